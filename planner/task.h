@@ -1,0 +1,78 @@
+#ifndef SEXTANT_PLANNER_TASK_H_
+#define SEXTANT_PLANNER_TASK_H_
+
+// The grounded temporal planning task: what the PDDL front end produces and what the planner,
+// the plan validator and the executive consume. Facts and actions are dense integer ids; time
+// is integer ticks at `resolution` ticks per PDDL time unit.
+//
+// This contract is shared by the front end, the validator and the planner; change it only
+// with all of them.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "stn/time.h"
+
+namespace sextant::planner {
+
+using stn::Time;
+using FactId = int32_t;
+using ActionId = int32_t;
+
+// A ground atom, e.g. (at auv wp1). Names are lower-case.
+struct Fact {
+  std::string predicate;
+  std::vector<std::string> args;
+};
+
+// A ground durative action. Conditions and effects are split by when they apply (PDDL 2.1).
+// Static facts have been compiled away: every condition listed here can change.
+struct GroundAction {
+  std::string schema;             // "go"
+  std::vector<std::string> args;  // {"auv", "wp1", "wp2"}
+  // Duration bounds in ticks, min <= max, min >= 0 (equal for (= ?duration e)).
+  Time min_duration = 0;
+  Time max_duration = 0;
+
+  std::vector<FactId> start_pos, start_neg;  // at start conditions
+  std::vector<FactId> over_pos, over_neg;    // over all conditions (open interval)
+  std::vector<FactId> end_pos, end_neg;      // at end conditions
+  std::vector<FactId> start_add, start_del;  // at start effects
+  std::vector<FactId> end_add, end_del;      // at end effects
+};
+
+// A timed initial literal: `fact` becomes true (positive) or false at `time` ticks.
+struct TimedLiteral {
+  Time time = 0;
+  FactId fact = 0;
+  bool positive = true;
+};
+
+struct Task {
+  std::string domain_name;
+  std::string problem_name;
+
+  // Ticks per PDDL time unit (e.g. 1000: 1 tick is 0.001 time units). Every duration and
+  // timed-literal time is an exact multiple of 1/resolution, or the front end refused it.
+  Time resolution = 1000;
+  // Minimum separation in ticks between interfering happenings (PDDL 2.1 epsilon).
+  Time epsilon = 1;
+
+  std::vector<Fact> facts;             // indexed by FactId
+  std::vector<GroundAction> actions;   // indexed by ActionId, in a deterministic order
+  std::vector<FactId> init;            // true at time 0 (sorted, unique)
+  std::vector<TimedLiteral> timed_literals;  // sorted by time
+  std::vector<FactId> goal_pos;        // must hold at the end of the plan
+  std::vector<FactId> goal_neg;        // must not hold at the end of the plan
+  bool minimize_total_time = false;    // (:metric minimize (total-time))
+};
+
+// "(at auv wp1)"
+std::string FactToString(const Fact& fact);
+// "(go auv wp1 wp2)"
+std::string ActionToString(const GroundAction& action);
+
+}  // namespace sextant::planner
+
+#endif  // SEXTANT_PLANNER_TASK_H_

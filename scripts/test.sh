@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds everything and runs every test. SEXTANT_SANITIZE=1 does it under ASan+UBSan
+# in a separate build directory.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+if [ "${SEXTANT_SANITIZE:-0}" = 1 ]; then
+  build="$root/build-asan"
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+else
+  build="$root/build"
+fi
+"$root/scripts/build.sh" "$build"
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)"

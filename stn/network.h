@@ -1,0 +1,160 @@
+#ifndef SEXTANT_STN_NETWORK_H_
+#define SEXTANT_STN_NETWORK_H_
+
+// The incremental Simple Temporal Network under Sextant's planner and executive.
+//
+// A network holds timepoints (0 is the origin, fixed at time 0) and constraints
+// `min <= t(to) - t(from) <= max`. Every timepoint's bounds [lb, ub] relative to the origin are
+// kept up to date incrementally: adding a constraint propagates only through the timepoints
+// whose bounds change. The network is always consistent: a constraint that would create a
+// negative cycle is refused, the network is left exactly as it was, and the refusal explains
+// which constraints form the cycle.
+//
+// This contract is shared by stn/, planner/ and executive/; change it only with all of them.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "stn/time.h"
+
+namespace sextant::stn {
+
+using TimepointId = int32_t;
+using ConstraintId = int32_t;
+
+inline constexpr TimepointId kOrigin = 0;
+
+struct Bounds {
+  Time lb = -kInfinity;
+  Time ub = kInfinity;
+  friend bool operator==(const Bounds&, const Bounds&) = default;
+};
+
+struct Constraint {
+  TimepointId from = kOrigin;
+  TimepointId to = kOrigin;
+  Time min = -kInfinity;  // t(to) - t(from) >= min
+  Time max = kInfinity;   // t(to) - t(from) <= max
+  std::string label;      // caller's words for it ("duration of (go auv s v1)"), for explanations
+};
+
+// One bound of one constraint, as it appears on a negative cycle or as the reason a bound is
+// tight. kMax is the edge from -> to with weight max; kMin the edge to -> from with weight -min.
+enum class Side { kMin, kMax };
+struct ConstraintSide {
+  ConstraintId id = -1;
+  Side side = Side::kMax;
+  friend bool operator==(const ConstraintSide&, const ConstraintSide&) = default;
+};
+
+// Why a change was refused: the constraints (with the bound of each that matters) on a negative
+// cycle, in cycle order. The refused constraint itself appears with id kCandidate; executed
+// times and "now" appear with ids kExecution and kNow.
+inline constexpr ConstraintId kCandidate = -2;
+inline constexpr ConstraintId kExecution = -3;
+inline constexpr ConstraintId kNow = -4;
+struct Conflict {
+  std::vector<ConstraintSide> cycle;
+  std::string message;  // readable, names the labels of the constraints involved
+};
+
+// A lower bound lb(t) is tight along a constraint side when lb(t) == lb(other) + weight: the
+// earliest time of t depends on `other` through that constraint.
+struct Support {
+  ConstraintSide via;
+  TimepointId other = kOrigin;
+};
+
+class Network {
+ public:
+  Network();  // with the origin only
+  ~Network();
+  Network(const Network&);
+  Network& operator=(const Network&);
+  Network(Network&&) noexcept;
+  Network& operator=(Network&&) noexcept;
+
+  // --- building -----------------------------------------------------------------------------
+  // A new timepoint, unconstrained: bounds (-inf, +inf). The name is for explanations.
+  TimepointId AddTimepoint(std::string_view name = "");
+  int32_t num_timepoints() const;
+  const std::string& name(TimepointId t) const;
+
+  // Adds `min <= t(to) - t(from) <= max`. Either bound may be infinite; min > max is
+  // INVALID_ARGUMENT; an unknown timepoint is INVALID_ARGUMENT. If it would make the network
+  // inconsistent, returns FAILED_PRECONDITION whose message explains the cycle, fills
+  // *conflict (when given), and leaves the network exactly as it was.
+  absl::StatusOr<ConstraintId> AddConstraint(TimepointId from, TimepointId to, Time min, Time max,
+                                             std::string_view label = "",
+                                             Conflict* conflict = nullptr);
+
+  // Removes a constraint added earlier (not undone). Bounds loosen where they depended on it;
+  // the cost follows the timepoints whose bounds it supported, not the network's size.
+  absl::Status RemoveConstraint(ConstraintId id);
+
+  bool IsActive(ConstraintId id) const;  // added, and not removed or undone
+  const Constraint& constraint(ConstraintId id) const;
+  // Constraint ids ever issued; inactive ones are skipped by callers via IsActive.
+  int32_t num_constraint_ids() const;
+
+  // --- backtracking ---------------------------------------------------------------------------
+  // A checkpoint is a mark on the trail; Undo(c) restores the network exactly (timepoints,
+  // constraints, bounds, executions, now) to what it was when c was taken. Cost proportional to
+  // what is undone. Checkpoints nest; undoing to c invalidates checkpoints taken after c.
+  using Checkpoint = int64_t;
+  Checkpoint MakeCheckpoint();
+  absl::Status Undo(Checkpoint checkpoint);
+
+  // --- queries --------------------------------------------------------------------------------
+  Bounds bounds(TimepointId t) const;  // relative to the origin, always up to date
+  Time lb(TimepointId t) const { return bounds(t).lb; }
+  Time ub(TimepointId t) const { return bounds(t).ub; }
+
+  // The tightest (shortest-path) distance: the largest value t(b) - t(a) may take. Computed on
+  // demand (no all-pairs matrix); kInfinity when unbounded.
+  Time Distance(TimepointId a, TimepointId b) const;
+  // Whether t(b) - t(a) >= separation is consistent with the network (a may precede b by at
+  // least `separation`; 0 allows simultaneity).
+  bool MayPrecede(TimepointId a, TimepointId b, Time separation = 0) const;
+
+  // The constraint sides along which lb(t) is tight (empty for the origin, for a timepoint
+  // whose lb is -inf, and for a timepoint whose lb comes only from its execution or from now).
+  std::vector<Support> LowerBoundSupport(TimepointId t) const;
+  // Whether lb(t) was raised by AdvanceNow (lb == now because of now, not a constraint).
+  bool LowerBoundFromNow(TimepointId t) const;
+
+  // --- execution ------------------------------------------------------------------------------
+  // Fixes t at the observed time. If that contradicts the network, returns FAILED_PRECONDITION
+  // with the conflict (the constraints it violates) and changes nothing: the caller repairs
+  // (removes constraints) and executes again.
+  absl::Status Execute(TimepointId t, Time at, Conflict* conflict = nullptr);
+  bool IsExecuted(TimepointId t) const;
+
+  // Moves "now" forward: every timepoint not yet executed gets lb >= now. Timepoints that can no
+  // longer be on time (ub < now) are not moved; they are returned as overdue, with the
+  // constraints that bound their ub, and the network is left consistent. now never decreases:
+  // an earlier time is INVALID_ARGUMENT.
+  struct Overdue {
+    TimepointId timepoint = kOrigin;
+    Time ub = 0;
+    std::vector<ConstraintSide> bounded_by;
+  };
+  absl::StatusOr<std::vector<Overdue>> AdvanceNow(Time now);
+  Time now() const;
+
+  // Bytes held by this network (for the memory benchmarks).
+  size_t MemoryBytes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sextant::stn
+
+#endif  // SEXTANT_STN_NETWORK_H_

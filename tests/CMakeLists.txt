@@ -1,0 +1,6 @@
+# Tests mirror the source folders.
+foreach(dir stn planner executive server clients)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
