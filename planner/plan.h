@@ -1,0 +1,105 @@
+#ifndef SEXTANT_PLANNER_PLAN_H_
+#define SEXTANT_PLANNER_PLAN_H_
+
+// The flexible partial-order plan: steps with STN timepoints, explicit causal links, goals with
+// windows and execution policies. The planner builds it, the replanner revises it, the
+// executive walks its causal links (the paper's Algorithm 2) and reads its STN.
+//
+// This contract is shared by planner/ and executive/: add to it, never rename or remove.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/task.h"
+#include "stn/network.h"
+
+namespace sextant::planner {
+
+using StepId = int32_t;
+using GoalId = int32_t;
+using LinkId = int32_t;
+
+// Execution policy of a goal (the paper's token policies). Fixed priority when several meet:
+// kEarliestStart > kLatestStart; the default when none is found is kLatestStart.
+enum class Policy { kNone, kEarliestStart, kLatestStart };
+
+struct TimeWindow {
+  Time earliest = 0;            // the fact must hold at some time in [earliest, latest] ...
+  Time latest = stn::kInfinity;
+  Time min_duration = 0;        // ... for at least this long
+};
+
+enum class GoalStatus { kPending, kAdmitted, kAchieved, kRefused, kDropped, kFailed };
+
+struct Goal {
+  GoalId id = -1;
+  std::string name;        // "sample-vent2", or the literal text for problem-file goals
+  FactId fact = -1;
+  bool positive = true;    // false: the fact must not hold
+  TimeWindow window;
+  Policy policy = Policy::kNone;
+  int32_t priority = 0;    // higher wins when goals cannot all be met
+  GoalStatus status = GoalStatus::kPending;
+  std::string reason;      // why refused / dropped / failed
+  StepId step = -1;        // the goal step that consumes the fact, while admitted
+};
+
+enum class StepKind {
+  kInitial,       // the initial state: a happening at the origin producing every init fact
+  kTimedLiteral,  // a timed initial literal, fixed at its time
+  kAction,        // a ground durative action
+  kGoal,          // consumes a goal's fact over [start, end] (end - start >= min_duration)
+};
+
+enum class StepStatus { kPlanned, kStarted, kFinished, kFailed };
+
+struct Step {
+  StepId id = -1;
+  StepKind kind = StepKind::kAction;
+  ActionId action = -1;          // kAction: index into Task::actions
+  int32_t timed_literal = -1;    // kTimedLiteral: index into Task::timed_literals
+  GoalId goal = -1;              // kGoal
+  stn::TimepointId start = stn::kOrigin;
+  stn::TimepointId end = stn::kOrigin;  // == start for instantaneous steps
+  StepStatus status = StepStatus::kPlanned;
+  bool active = true;            // false once removed from the plan (ids are never reused)
+};
+
+enum class Happening { kStart, kEnd };
+enum class ConditionKind { kAtStart, kOverAll, kAtEnd, kGoal };
+
+// producer's happening makes `fact` true (or false, for a negative condition) and it must stay so
+// until the consumer's condition has been used.
+struct CausalLink {
+  LinkId id = -1;
+  StepId producer = -1;
+  Happening produced_at = Happening::kEnd;
+  FactId fact = -1;
+  bool positive = true;
+  StepId consumer = -1;
+  ConditionKind condition = ConditionKind::kAtStart;
+  bool active = true;
+};
+
+// An ordering the plan needs beyond causal links and durations (threat resolution, mutual
+// exclusion of interfering happenings), with the STN constraint that enforces it.
+struct Ordering {
+  stn::ConstraintId constraint = -1;
+  std::string reason;
+};
+
+struct Plan {
+  std::shared_ptr<const Task> task;
+  stn::Network stn;
+  std::vector<Step> steps;        // indexed by StepId; steps[0] is the initial step
+  std::vector<CausalLink> links;  // indexed by LinkId
+  std::vector<Goal> goals;        // indexed by GoalId
+  std::vector<Ordering> orderings;
+  int64_t version = 0;
+};
+
+}  // namespace sextant::planner
+
+#endif  // SEXTANT_PLANNER_PLAN_H_
