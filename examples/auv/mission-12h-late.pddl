@@ -1,0 +1,19 @@
+; Unsolvable: Vent2 and back takes 261 minutes, but the mission closes after 240.
+(define (problem mission-12h-late)
+  (:domain auv)
+  (:objects auv1 - auv
+            surface - location
+            vent1 vent2 - vent)
+  (:init
+    (at auv1 surface)
+    (mission-open)
+    (at 240 (not (mission-open)))
+    (connected surface vent1) (connected vent1 surface)
+    (connected vent1 vent2) (connected vent2 vent1)
+    (= (transit surface vent1) 60) (= (transit vent1 surface) 60)
+    (= (transit vent1 vent2) 65) (= (transit vent2 vent1) 65)
+    (= (sample-time vent1) 11) (= (sample-time vent2) 11)
+    (= (rendezvous-time) 10)
+    (= (recover-time) 1))
+  (:goal (and (sampled vent2)
+              (at auv1 surface))))

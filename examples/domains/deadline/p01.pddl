@@ -1,0 +1,10 @@
+; The office opens at 5 and closes at 20; depot -> office takes 6. Solvable.
+(define (problem deadline-p01)
+  (:domain deadline)
+  (:objects depot office - place pkg - parcel)
+  (:init (van-at depot) (waiting pkg depot) (road depot office) (road office depot)
+         (= (drive-time depot office) 6) (= (drive-time office depot) 6)
+         (at 5 (office-open office))
+         (at 20 (not (office-open office))))
+  (:goal (delivered pkg))
+  (:metric minimize (total-time)))

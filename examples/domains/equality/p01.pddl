@@ -1,0 +1,5 @@
+(define (problem equality-p01)
+  (:domain equality)
+  (:objects s1 s2 s3 - slot)
+  (:init (holds-red s1) (holds-blue s2))
+  (:goal (and (holds-red s2) (holds-blue s1))))

@@ -1,0 +1,28 @@
+; Two rovers, two soil sites, two image targets; the lander is only in view from base.
+(define (problem explorer-p02)
+  (:domain explorer)
+  (:objects spirit opportunity - rover
+            base crater ridge gully - waypoint
+            cam1 cam2 - camera
+            flag dune cliff - target)
+  (:init (rover-at spirit base) (rover-at opportunity gully)
+         (store-free spirit) (store-free opportunity) (channel-free)
+         (path spirit base crater) (path spirit crater base)
+         (path spirit crater ridge) (path spirit ridge crater)
+         (path opportunity gully base) (path opportunity base gully)
+         (path opportunity gully ridge) (path opportunity ridge gully)
+         (= (drive-time spirit base crater) 12.5) (= (drive-time spirit crater base) 12.5)
+         (= (drive-time spirit crater ridge) 8) (= (drive-time spirit ridge crater) 8)
+         (= (drive-time opportunity gully base) 20) (= (drive-time opportunity base gully) 20)
+         (= (drive-time opportunity gully ridge) 6.25) (= (drive-time opportunity ridge gully) 6.25)
+         (= (sample-time spirit) 10) (= (sample-time opportunity) 15)
+         (= (transmit-time) 4)
+         (soil-at crater) (soil-at gully)
+         (on-board cam1 spirit) (on-board cam2 opportunity)
+         (calibration-target cam1 flag) (calibration-target cam2 flag)
+         (visible-from flag base) (visible-from flag gully)
+         (visible-from dune ridge) (visible-from cliff gully)
+         (lander-in-view base))
+  (:goal (and (soil-reported crater) (soil-reported gully)
+              (image-reported dune) (image-reported cliff)))
+  (:metric minimize (total-time)))

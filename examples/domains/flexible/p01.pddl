@@ -1,0 +1,8 @@
+(define (problem flexible-p01)
+  (:domain flexible)
+  (:objects d1 d2 - drone)
+  (:init (docked d1) (docked d2)
+         (= (min-charge d1) 3) (= (max-charge d1) 10)
+         (= (min-charge d2) 1.5) (= (max-charge d2) 4))
+  (:goal (and (flown d1) (flown d2)))
+  (:metric minimize (total-time)))

@@ -1,0 +1,7 @@
+(define (problem fractional-p01)
+  (:domain fractional)
+  (:objects a b c - tank)
+  (:init (empty a) (empty b) (empty c) (pump-free)
+         (= (fill-time a) 1.5) (= (fill-time b) 2.125) (= (fill-time c) 0.333))
+  (:goal (and (sealed a) (sealed b) (sealed c)))
+  (:metric minimize (total-time)))

@@ -1,0 +1,13 @@
+(define (problem haulage-p01)
+  (:domain haulage)
+  (:objects mill farm - place
+            ann - driver lorry - truck grain - crate)
+  (:init (at ann depot) (at lorry depot) (at grain farm) (seat-free lorry)
+         (gate-free depot) (gate-free farm) (gate-free mill)
+         (road depot farm) (road farm depot) (road farm mill) (road mill farm)
+         (= (drive-time depot farm) 10) (= (drive-time farm depot) 10)
+         (= (drive-time farm mill) 7) (= (drive-time mill farm) 7)
+         (footpath depot farm) (footpath farm depot)
+         (= (walk-time depot farm) 30) (= (walk-time farm depot) 30))
+  (:goal (and (at grain mill) (at ann depot)))
+  (:metric minimize (total-time)))

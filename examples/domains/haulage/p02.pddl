@@ -1,0 +1,21 @@
+; Two trucks, two drivers, three crates; both trucks start at the depot and its gate lets
+; one leave at a time.
+(define (problem haulage-p02)
+  (:domain haulage)
+  (:objects mill farm port - place
+            ann bob - driver lorry van - truck grain wool fish - crate)
+  (:init (at ann depot) (at bob depot) (at lorry depot) (at van depot)
+         (seat-free lorry) (seat-free van)
+         (at grain farm) (at wool farm) (at fish port)
+         (gate-free depot) (gate-free farm) (gate-free mill) (gate-free port)
+         (road depot farm) (road farm depot) (road farm mill) (road mill farm)
+         (road depot port) (road port depot) (road port mill) (road mill port)
+         (= (drive-time depot farm) 10) (= (drive-time farm depot) 10)
+         (= (drive-time farm mill) 7) (= (drive-time mill farm) 7)
+         (= (drive-time depot port) 4.5) (= (drive-time port depot) 4.5)
+         (= (drive-time port mill) 12) (= (drive-time mill port) 12)
+         (footpath depot farm) (footpath farm depot) (footpath depot port) (footpath port depot)
+         (= (walk-time depot farm) 30) (= (walk-time farm depot) 30)
+         (= (walk-time depot port) 15) (= (walk-time port depot) 15))
+  (:goal (and (at grain mill) (at wool mill) (at fish depot)))
+  (:metric minimize (total-time)))

@@ -1,0 +1,5 @@
+(define (problem matchlight-p01)
+  (:domain matchlight)
+  (:objects m1 - match f1 - fuse)
+  (:init (unused m1) (handfree))
+  (:goal (mended f1)))

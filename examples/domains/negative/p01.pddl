@@ -1,0 +1,6 @@
+(define (problem negative-p01)
+  (:domain negative)
+  (:objects m1 - machine j1 j2 - job)
+  (:init)
+  (:goal (and (done j1) (done j2) (not (alarm))))
+  (:metric minimize (total-time)))

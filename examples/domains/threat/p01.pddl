@@ -1,0 +1,6 @@
+(define (problem threat-p01)
+  (:domain threat)
+  (:objects frame - part)
+  (:init (dry frame))
+  (:goal (and (painted frame) (assembled frame) (dry frame)))
+  (:metric minimize (total-time)))

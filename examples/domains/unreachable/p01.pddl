@@ -1,0 +1,5 @@
+(define (problem unreachable-p01)
+  (:domain unreachable)
+  (:objects vault - door)
+  (:init (closed vault))
+  (:goal (and (knocked vault) (open vault))))
