@@ -1,0 +1,95 @@
+#ifndef SEXTANT_PLANNER_PLAN_VALIDATOR_H_
+#define SEXTANT_PLANNER_PLAN_VALIDATOR_H_
+
+// Sextant's own validator of temporal plans, with PDDL 2.1 semantics over a ground Task. It
+// does not depend on the planner: it judges any IpcPlan, whoever made it.
+//
+// Semantics (those of VAL, the IPC validator):
+// - Happenings are the plan's action starts and ends and the timed initial literals, grouped
+//   by exact time and taken in time order. Timed literals after the plan's last happening are
+//   not applied (goals are checked when the plan ends).
+// - At a happening, every at-start condition of a starting action and every at-end condition of
+//   an ending action must hold in the state just before it; then all deletes of the happening
+//   apply, then all adds.
+// - Over-all conditions must hold on the open interval (start, end): in the state after the
+//   start happening and after every happening strictly inside the interval.
+// - Two happenings closer than Task::epsilon ticks (or at the same time) must not interfere:
+//   one may not add or delete a fact the other needs (positively or negatively), nor add what
+//   the other deletes. The start and end of the same action are exempt, as are two timed
+//   literals.
+// - Durations must lie in [min_duration, max_duration]. Goals must hold at the end.
+// The first violation in time order is the verdict.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "planner/plan/ipc_plan.h"
+#include "planner/task.h"
+
+namespace sextant::planner {
+
+// An action that started before the state's time and has not ended: its end effects are
+// still to come, its over-all conditions must keep holding and its at-end conditions must hold
+// when it ends. Its duration is not checked again.
+struct RunningAction {
+  ActionId action = -1;
+  Time start = 0;  // < ExecutionState::time
+  Time end = 0;    // >= ExecutionState::time
+};
+
+// Where validation starts from: the facts true on the interval just before `time` (every
+// happening strictly before `time` has taken effect; none at `time` has), plus the actions
+// still running. Timed literals at or after `time` are still to come. The default, time 0 and
+// the Task's init with nothing running, is the start of the mission.
+struct ExecutionState {
+  Time time = 0;
+  std::vector<FactId> facts;
+  std::vector<RunningAction> running;
+};
+
+ExecutionState InitialState(const Task& task);
+
+struct ValidationOptions {
+  std::optional<ExecutionState> from;  // nullopt: InitialState(task)
+  bool check_goals = true;             // false: only executability
+};
+
+enum class Violation {
+  kNone,
+  kStartsBeforeState,   // a plan action starts before ExecutionState::time
+  kDuration,            // outside [min_duration, max_duration]
+  kInterference,        // two interfering happenings closer than epsilon
+  kStartCondition,
+  kOverAllCondition,
+  kEndCondition,
+  kGoal,
+};
+
+// "duration", "interference", ...
+const char* ViolationName(Violation v);
+
+struct ValidationReport {
+  bool valid = false;
+  Violation violation = Violation::kNone;
+  Time time = 0;            // when the first violation happens (the plan's end for goals)
+  int plan_index = -1;      // the plan action at fault, -1 if none (a running action, a goal)
+  int other_index = -1;     // kInterference: the other plan action, -1 if none or a TIL
+  FactId fact = -1;         // the fact involved, when one is
+  // "at 12.5: (go auv v1 v2) start: condition (at auv v1) does not hold"; "" when valid.
+  std::string message;
+  Time makespan = 0;        // end of the last happening of the plan
+  int happenings = 0;       // happening times processed (up to the violation)
+  std::vector<FactId> final_facts;  // sorted; the state at the end (or at the violation)
+};
+
+// Validates `plan` against `task`. A plan that is well-formed but wrong is an invalid report
+// (the Status is OK); InvalidArgument only for inputs that make no sense: an action id or fact
+// id out of range, a running action that is not running at the state's time.
+absl::StatusOr<ValidationReport> ValidatePlan(const Task& task, const IpcPlan& plan,
+                                              const ValidationOptions& options = {});
+
+}  // namespace sextant::planner
+
+#endif  // SEXTANT_PLANNER_PLAN_VALIDATOR_H_
