@@ -58,9 +58,19 @@ struct ConstraintSide {
 inline constexpr ConstraintId kCandidate = -2;
 inline constexpr ConstraintId kExecution = -3;
 inline constexpr ConstraintId kNow = -4;
+// The directed edge (t(to) - t(from) <= weight) that one side of a cycle stands for.
+struct CycleEdge {
+  TimepointId from = kOrigin;
+  TimepointId to = kOrigin;
+  Time weight = 0;
+  friend bool operator==(const CycleEdge&, const CycleEdge&) = default;
+};
 struct Conflict {
   std::vector<ConstraintSide> cycle;
   std::string message;  // readable, names the labels of the constraints involved
+  // Added: parallel to `cycle`, the edge of each side, so that callers (and tests) can see which
+  // timepoint an execution or "now" side is about, and check the cycle closes with weight < 0.
+  std::vector<CycleEdge> edges;
 };
 
 // A lower bound lb(t) is tight along a constraint side when lb(t) == lb(other) + weight: the
@@ -81,6 +91,9 @@ class Network {
 
   // --- building -----------------------------------------------------------------------------
   // A new timepoint, unconstrained: bounds (-inf, +inf). The name is for explanations.
+  // (Once AdvanceNow has been called, a new timepoint is not yet executed, so it starts at
+  // [now, +inf).) Undo retracts timepoint and constraint ids issued after the checkpoint; they
+  // may be issued again.
   TimepointId AddTimepoint(std::string_view name = "");
   int32_t num_timepoints() const;
   const std::string& name(TimepointId t) const;
@@ -145,7 +158,7 @@ class Network {
     std::vector<ConstraintSide> bounded_by;
   };
   absl::StatusOr<std::vector<Overdue>> AdvanceNow(Time now);
-  Time now() const;
+  Time now() const;  // -kInfinity until AdvanceNow is first called
 
   // Bytes held by this network (for the memory benchmarks).
   size_t MemoryBytes() const;

@@ -1,0 +1,226 @@
+#ifndef SEXTANT_STN_NETWORK_IMPL_H_
+#define SEXTANT_STN_NETWORK_IMPL_H_
+
+// Internal state of stn::Network. Not part of the contract: only stn/*.cc include it.
+//
+// The network is the distance graph of the constraints: a constraint [min, max] from a to b is
+// the edge a -> b of weight max and the edge b -> a of weight -min. On top of the edges the
+// caller adds:
+//   - an execution of t at time x is the constraint origin -> t [x, x] (id kExecution);
+//   - "now" is an implicit edge t -> origin of weight -now for every timepoint that is subject
+//     to now (not the origin, not executed, not exempted as overdue by the last AdvanceNow).
+//     It is implicit so that AdvanceNow does not touch the edge lists of every timepoint.
+//
+// Three things are kept per timepoint:
+//   - a feasible potential pot (a solution: pot(v) - pot(u) <= w for every edge u -> v). It
+//     certifies consistency and makes every reduced cost w + pot(u) - pot(v) non-negative, so
+//     that every propagation below is a Dijkstra (Johnson reweighting) instead of a
+//     Bellman-Ford, and costs what it touches.
+//   - ub = shortest distance origin -> t, with the edge that set it (ub_parent: the
+//     shortest-path tree, used to find what a removed edge supported);
+//   - lb = -(shortest distance t -> origin), with lb_parent (the reverse tree).
+// All of them are 128-bit internally: sums of many int64 weights can never overflow; the
+// public Time values are clamped to +-kInfinity only on the way out.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "stn/network.h"
+#include "stn/time.h"
+
+namespace sextant::stn::internal {
+
+__extension__ typedef __int128 Wide;  // __extension__: -Wpedantic knows no __int128
+inline constexpr Wide kWideInf = Wide{1} << 100;
+
+inline Wide ToWide(Time t) {
+  if (t >= kInfinity) return kWideInf;
+  if (t <= -kInfinity) return -kWideInf;
+  return t;
+}
+inline Time ToTime(Wide w) {
+  if (w >= kInfinity) return kInfinity;
+  if (w <= -kInfinity) return -kInfinity;
+  return static_cast<Time>(w);
+}
+
+// An edge reference: >= 0 indexes edges_; kNoEdge is none; <= -2 is the implicit "now" edge of
+// timepoint -2 - ref.
+using EdgeRef = int32_t;
+inline constexpr EdgeRef kNoEdge = -1;
+inline constexpr EdgeRef NowRef(TimepointId t) { return -2 - t; }
+inline constexpr bool IsNowRef(EdgeRef r) { return r <= -2; }
+inline constexpr TimepointId NowRefNode(EdgeRef r) { return -2 - r; }
+
+struct Edge {
+  TimepointId from = kOrigin;
+  TimepointId to = kOrigin;
+  Time weight = 0;              // finite
+  ConstraintId cid = -1;        // owning constraint, or kExecution
+  Side side = Side::kMax;
+  int32_t out_pos = -1;         // index in out_[from], -1 when detached
+  int32_t in_pos = -1;          // index in in_[to]
+};
+
+struct ConstraintRecord {
+  Constraint c;
+  EdgeRef edge_max = kNoEdge;
+  EdgeRef edge_min = kNoEdge;
+  bool active = false;
+};
+
+// One undoable change. Every write to the state below goes through a recording setter, so the
+// trail is the exact list of what to restore, and rolling back a refused operation is the same
+// code as Undo.
+enum class TrailKind : uint8_t {
+  kUb,             // a = timepoint, b = old parent, v = old ub
+  kLb,             // a = timepoint, b = old parent, v = old lb
+  kPot,            // a = timepoint, v = old potential
+  kNewTimepoint,   // undo: pop the last timepoint
+  kNewConstraint,  // undo: pop the last constraint record
+  kNewEdge,        // undo: pop the last edge
+  kAttach,         // a = edge; undo: pop it from the back of its two lists
+  kDetach,         // a = edge, b = out_pos, v = in_pos; undo: put it back at those positions
+  kActive,         // a = constraint, b = old flag
+  kExecuted,       // a = timepoint, b = old flag
+  kExempt,         // a = timepoint, b = old flag
+  kNow,            // v = old now
+};
+struct TrailEntry {
+  TrailKind kind;
+  int32_t a = 0;
+  int32_t b = 0;
+  Wide v = 0;
+};
+
+struct HeapItem {
+  Wide key;
+  TimepointId node;
+  bool operator>(const HeapItem& o) const {
+    return key > o.key || (key == o.key && node > o.node);
+  }
+};
+
+}  // namespace sextant::stn::internal
+
+namespace sextant::stn {
+
+struct Network::Impl {
+  using Wide = internal::Wide;
+  using EdgeRef = internal::EdgeRef;
+  using Edge = internal::Edge;
+  using ConstraintRecord = internal::ConstraintRecord;
+  using TrailEntry = internal::TrailEntry;
+  using TrailKind = internal::TrailKind;
+  using HeapItem = internal::HeapItem;
+
+  Impl();
+
+  // --- state ----------------------------------------------------------------------------------
+  std::vector<std::string> names_;
+  std::vector<Wide> lb_, ub_, pot_;
+  std::vector<EdgeRef> lb_parent_, ub_parent_;
+  std::vector<uint8_t> executed_, exempt_;
+  std::vector<std::vector<EdgeRef>> out_, in_;
+  std::vector<Edge> edges_;
+  std::vector<ConstraintRecord> constraints_;
+  Time now_ = -kInfinity;  // -kInfinity: AdvanceNow never called, no "now" edges
+
+  std::vector<TrailEntry> trail_;
+  struct CheckpointMark {
+    Checkpoint id;
+    size_t trail_pos;
+  };
+  std::vector<CheckpointMark> checkpoints_;
+  Checkpoint next_checkpoint_ = 1;
+
+  // --- scratch (no allocation per operation once warm) ------------------------------------------
+  std::vector<Wide> tmp_;
+  std::vector<EdgeRef> pred_;
+  std::vector<uint32_t> stamp_;
+  uint32_t epoch_ = 0;
+  std::vector<HeapItem> heap_;
+  std::vector<TimepointId> list_;
+
+  // --- small helpers ---------------------------------------------------------------------------
+  int32_t n() const { return static_cast<int32_t>(names_.size()); }
+  bool ValidTimepoint(TimepointId t) const { return t >= 0 && t < n(); }
+  bool NowSet() const { return now_ > -kInfinity; }
+  // Whether the implicit edge t -> origin of weight -now exists.
+  bool Constrained(TimepointId t) const {
+    return NowSet() && t != kOrigin && !executed_[t] && !exempt_[t];
+  }
+  TimepointId From(EdgeRef r) const {
+    return internal::IsNowRef(r) ? internal::NowRefNode(r) : edges_[r].from;
+  }
+  TimepointId To(EdgeRef r) const { return internal::IsNowRef(r) ? kOrigin : edges_[r].to; }
+  Wide Weight(EdgeRef r) const {
+    return internal::IsNowRef(r) ? -Wide{now_} : Wide{edges_[r].weight};
+  }
+  ConstraintSide SideOf(EdgeRef r) const {
+    if (internal::IsNowRef(r)) return {kNow, Side::kMin};
+    return {edges_[r].cid, edges_[r].side};
+  }
+  const std::string& DisplayName(TimepointId t, std::string* buf) const;
+
+  void NewEpoch();
+  bool Marked(TimepointId t) const { return stamp_[t] == epoch_; }
+  void Mark(TimepointId t) { stamp_[t] = epoch_; }
+  void HeapPush(Wide key, TimepointId t);
+  HeapItem HeapPop();
+
+  // --- trail (trail.cc) -------------------------------------------------------------------------
+  void SetUb(TimepointId t, Wide v, EdgeRef parent);
+  void SetLb(TimepointId t, Wide v, EdgeRef parent);
+  void SetPot(TimepointId t, Wide v);
+  void SetActive(ConstraintId c, bool active);
+  void SetExecuted(TimepointId t, bool executed);
+  void SetExempt(TimepointId t, bool exempt);
+  void SetNow(Time now);
+  void Attach(EdgeRef e);
+  void Detach(EdgeRef e);
+  void Rewind(size_t trail_pos);
+  // Called at the end of every public mutation: without a checkpoint nothing can be undone, so
+  // the trail is dropped and a long-running executive does not accumulate it.
+  void EndOperation();
+
+  // --- building (network.cc) --------------------------------------------------------------------
+  TimepointId AddTimepoint(std::string_view name);
+  EdgeRef NewEdge(TimepointId from, TimepointId to, Time weight, ConstraintId cid, Side side);
+
+  // --- propagation (propagation.cc) -------------------------------------------------------------
+  // Attaches a new edge and restores every invariant. On a negative cycle returns false with the
+  // cycle's edges in *cycle (starting with e); the caller rewinds the trail.
+  bool InsertEdge(EdgeRef e, std::vector<EdgeRef>* cycle);
+  bool RepairPotential(EdgeRef e, std::vector<EdgeRef>* cycle);
+  // Drain heap_ (keys: ub - pot, resp. pot - lb), relaxing forward (resp. backward); with
+  // restrict_to_marked only into timepoints marked in the current epoch.
+  void RunUbDijkstra(bool restrict_to_marked);
+  void RunLbDijkstra(bool restrict_to_marked);
+  // AdvanceNow: raises potentials so that every implicit now edge holds (multi-source reverse
+  // Dijkstra). Fails only on an internal inconsistency, which the callers rule out beforehand.
+  absl::Status RaisePotentialsForNow();
+  void RaiseLowerBoundsToNow();
+
+  // --- removal (removal.cc) ---------------------------------------------------------------------
+  // Loosens the bounds an edge that is already gone (detached, or an implicit now edge whose
+  // timepoint is no longer constrained) supported: resets the subtree it supported in each
+  // shortest-path tree and recomputes it from the remaining edges.
+  void LoosenAfterRemoval(EdgeRef e);
+  void LoosenUb(EdgeRef e);
+  void LoosenLb(EdgeRef e);
+
+  // --- explanation (explanation.cc) -------------------------------------------------------------
+  std::string DescribeSide(EdgeRef r, ConstraintId candidate) const;
+  void FillConflict(const std::vector<EdgeRef>& cycle, ConstraintId candidate,
+                    const std::string& what, Conflict* conflict) const;
+  std::string ConstraintText(TimepointId from, TimepointId to, Time min, Time max) const;
+
+  size_t MemoryBytes() const;
+};
+
+}  // namespace sextant::stn
+
+#endif  // SEXTANT_STN_NETWORK_IMPL_H_

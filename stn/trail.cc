@@ -1,0 +1,187 @@
+// The trail: every change to the network is recorded with the value it overwrote, so that a
+// checkpoint is just a trail position and undoing costs exactly what was changed since.
+
+#include <algorithm>
+
+#include "absl/strings/str_cat.h"
+#include "stn/network_impl.h"
+
+namespace sextant::stn {
+
+using internal::kNoEdge;
+using internal::TrailKind;
+
+void Network::Impl::SetUb(TimepointId t, Wide v, EdgeRef parent) {
+  trail_.push_back({TrailKind::kUb, t, ub_parent_[t], ub_[t]});
+  ub_[t] = v;
+  ub_parent_[t] = parent;
+}
+
+void Network::Impl::SetLb(TimepointId t, Wide v, EdgeRef parent) {
+  trail_.push_back({TrailKind::kLb, t, lb_parent_[t], lb_[t]});
+  lb_[t] = v;
+  lb_parent_[t] = parent;
+}
+
+void Network::Impl::SetPot(TimepointId t, Wide v) {
+  trail_.push_back({TrailKind::kPot, t, 0, pot_[t]});
+  pot_[t] = v;
+}
+
+void Network::Impl::SetActive(ConstraintId c, bool active) {
+  trail_.push_back({TrailKind::kActive, c, constraints_[c].active ? 1 : 0, 0});
+  constraints_[c].active = active;
+}
+
+void Network::Impl::SetExecuted(TimepointId t, bool executed) {
+  trail_.push_back({TrailKind::kExecuted, t, executed_[t], 0});
+  executed_[t] = executed ? 1 : 0;
+}
+
+void Network::Impl::SetExempt(TimepointId t, bool exempt) {
+  trail_.push_back({TrailKind::kExempt, t, exempt_[t], 0});
+  exempt_[t] = exempt ? 1 : 0;
+}
+
+void Network::Impl::SetNow(Time now) {
+  trail_.push_back({TrailKind::kNow, 0, 0, now_});
+  now_ = now;
+}
+
+void Network::Impl::Attach(EdgeRef e) {
+  Edge& edge = edges_[e];
+  edge.out_pos = static_cast<int32_t>(out_[edge.from].size());
+  out_[edge.from].push_back(e);
+  edge.in_pos = static_cast<int32_t>(in_[edge.to].size());
+  in_[edge.to].push_back(e);
+  trail_.push_back({TrailKind::kAttach, e, 0, 0});
+}
+
+// Swap-with-last removal, O(1). Its undo puts the edge back at the very same positions, so the
+// adjacency order (and with it every tie-break) is restored exactly.
+void Network::Impl::Detach(EdgeRef e) {
+  Edge& edge = edges_[e];
+  trail_.push_back({TrailKind::kDetach, e, edge.out_pos, edge.in_pos});
+  auto& out = out_[edge.from];
+  const EdgeRef last_out = out.back();
+  out[edge.out_pos] = last_out;
+  edges_[last_out].out_pos = edge.out_pos;
+  out.pop_back();
+  auto& in = in_[edge.to];
+  const EdgeRef last_in = in.back();
+  in[edge.in_pos] = last_in;
+  edges_[last_in].in_pos = edge.in_pos;
+  in.pop_back();
+  edge.out_pos = -1;
+  edge.in_pos = -1;
+}
+
+void Network::Impl::Rewind(size_t trail_pos) {
+  while (trail_.size() > trail_pos) {
+    const TrailEntry entry = trail_.back();
+    trail_.pop_back();
+    switch (entry.kind) {
+      case TrailKind::kUb:
+        ub_[entry.a] = entry.v;
+        ub_parent_[entry.a] = entry.b;
+        break;
+      case TrailKind::kLb:
+        lb_[entry.a] = entry.v;
+        lb_parent_[entry.a] = entry.b;
+        break;
+      case TrailKind::kPot:
+        pot_[entry.a] = entry.v;
+        break;
+      case TrailKind::kNewTimepoint:
+        names_.pop_back();
+        lb_.pop_back();
+        ub_.pop_back();
+        pot_.pop_back();
+        lb_parent_.pop_back();
+        ub_parent_.pop_back();
+        executed_.pop_back();
+        exempt_.pop_back();
+        out_.pop_back();
+        in_.pop_back();
+        break;
+      case TrailKind::kNewConstraint:
+        constraints_.pop_back();
+        break;
+      case TrailKind::kNewEdge:
+        edges_.pop_back();
+        break;
+      case TrailKind::kAttach: {
+        Edge& edge = edges_[entry.a];
+        out_[edge.from].pop_back();
+        in_[edge.to].pop_back();
+        edge.out_pos = -1;
+        edge.in_pos = -1;
+        break;
+      }
+      case TrailKind::kDetach: {
+        Edge& edge = edges_[entry.a];
+        auto& out = out_[edge.from];
+        const EdgeRef moved_out = out.size() > static_cast<size_t>(entry.b) ? out[entry.b] : kNoEdge;
+        if (moved_out == kNoEdge) {
+          out.push_back(entry.a);
+        } else {
+          edges_[moved_out].out_pos = static_cast<int32_t>(out.size());
+          out.push_back(moved_out);
+          out[entry.b] = entry.a;
+        }
+        edge.out_pos = entry.b;
+        const int32_t in_pos = static_cast<int32_t>(entry.v);
+        auto& in = in_[edge.to];
+        const EdgeRef moved_in = in.size() > static_cast<size_t>(in_pos) ? in[in_pos] : kNoEdge;
+        if (moved_in == kNoEdge) {
+          in.push_back(entry.a);
+        } else {
+          edges_[moved_in].in_pos = static_cast<int32_t>(in.size());
+          in.push_back(moved_in);
+          in[in_pos] = entry.a;
+        }
+        edge.in_pos = in_pos;
+        break;
+      }
+      case TrailKind::kActive:
+        constraints_[entry.a].active = entry.b != 0;
+        break;
+      case TrailKind::kExecuted:
+        executed_[entry.a] = static_cast<uint8_t>(entry.b);
+        break;
+      case TrailKind::kExempt:
+        exempt_[entry.a] = static_cast<uint8_t>(entry.b);
+        break;
+      case TrailKind::kNow:
+        now_ = static_cast<Time>(entry.v);
+        break;
+    }
+  }
+}
+
+void Network::Impl::EndOperation() {
+  if (checkpoints_.empty()) trail_.clear();
+}
+
+Network::Checkpoint Network::MakeCheckpoint() {
+  const Checkpoint id = impl_->next_checkpoint_++;
+  impl_->checkpoints_.push_back({id, impl_->trail_.size()});
+  return id;
+}
+
+absl::Status Network::Undo(Checkpoint checkpoint) {
+  auto& marks = impl_->checkpoints_;
+  // Ids increase along the stack, so the stack is sorted and a checkpoint is found by bisection.
+  auto it = std::lower_bound(marks.begin(), marks.end(), checkpoint,
+                             [](const Impl::CheckpointMark& m, Checkpoint c) { return m.id < c; });
+  if (it == marks.end() || it->id != checkpoint) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("Undo: unknown checkpoint ", checkpoint,
+                     " (never taken, or taken after a checkpoint that was since undone)"));
+  }
+  impl_->Rewind(it->trail_pos);
+  marks.erase(it + 1, marks.end());  // c stays valid: a search may undo to it again
+  return absl::OkStatus();
+}
+
+}  // namespace sextant::stn

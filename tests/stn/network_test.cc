@@ -1,0 +1,208 @@
+// Unit tests: building the network, consistency, conflicts, checkpoints.
+
+#include "stn/network.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace sextant::stn {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::vector<Bounds> AllBounds(const Network& net) {
+  std::vector<Bounds> all;
+  for (TimepointId t = 0; t < net.num_timepoints(); ++t) all.push_back(net.bounds(t));
+  return all;
+}
+
+TEST(NetworkTest, StartsWithTheOriginFixedAtZero) {
+  Network net;
+  EXPECT_EQ(net.num_timepoints(), 1);
+  EXPECT_EQ(net.bounds(kOrigin), (Bounds{0, 0}));
+  EXPECT_EQ(net.name(kOrigin), "origin");
+  EXPECT_EQ(net.num_constraint_ids(), 0);
+  EXPECT_EQ(net.now(), -kInfinity);
+}
+
+TEST(NetworkTest, NewTimepointIsUnbounded) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("a");
+  EXPECT_EQ(a, 1);
+  EXPECT_EQ(net.name(a), "a");
+  EXPECT_EQ(net.bounds(a), (Bounds{-kInfinity, kInfinity}));
+}
+
+TEST(NetworkTest, BoundsPropagateAlongChains) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("a");
+  const TimepointId b = net.AddTimepoint("b");
+  const TimepointId c = net.AddTimepoint("c");
+  ASSERT_TRUE(net.AddConstraint(b, c, 1, 2, "b to c").ok());
+  ASSERT_TRUE(net.AddConstraint(a, b, 5, 5, "duration").ok());
+  EXPECT_EQ(net.bounds(c), (Bounds{-kInfinity, kInfinity}));  // not tied to the origin yet
+  ASSERT_TRUE(net.AddConstraint(kOrigin, a, 10, 20, "window").ok());
+  EXPECT_EQ(net.bounds(a), (Bounds{10, 20}));
+  EXPECT_EQ(net.bounds(b), (Bounds{15, 25}));
+  EXPECT_EQ(net.bounds(c), (Bounds{16, 27}));
+  // A deadline on c tightens everything before it.
+  ASSERT_TRUE(net.AddConstraint(kOrigin, c, -kInfinity, 18, "deadline").ok());
+  EXPECT_EQ(net.bounds(c), (Bounds{16, 18}));
+  EXPECT_EQ(net.bounds(b), (Bounds{15, 17}));
+  EXPECT_EQ(net.bounds(a), (Bounds{10, 12}));
+}
+
+TEST(NetworkTest, InvalidConstraintsAreRefusedWithTheReason) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("a");
+  auto unknown = net.AddConstraint(a, 7, 0, 1, "x");
+  EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(unknown.status().message(), HasSubstr("unknown timepoint 7"));
+  auto negative = net.AddConstraint(-1, a, 0, 1, "x");
+  EXPECT_EQ(negative.status().code(), absl::StatusCode::kInvalidArgument);
+  auto reversed = net.AddConstraint(kOrigin, a, 5, 3, "window");
+  EXPECT_EQ(reversed.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(reversed.status().message(), HasSubstr("'window'"));
+  EXPECT_THAT(reversed.status().message(), HasSubstr("a - origin in [5, 3] has min > max"));
+  auto never = net.AddConstraint(kOrigin, a, kInfinity, kInfinity, "never");
+  EXPECT_EQ(never.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(never.status().message(), HasSubstr("infinite minimum"));
+  EXPECT_EQ(net.num_constraint_ids(), 0);
+  EXPECT_EQ(net.bounds(a), (Bounds{-kInfinity, kInfinity}));
+}
+
+TEST(NetworkTest, InconsistentConstraintIsRefusedAndExplained) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("start");
+  const TimepointId b = net.AddTimepoint("end");
+  const ConstraintId window = *net.AddConstraint(kOrigin, a, 10, 20, "window");
+  const ConstraintId duration = *net.AddConstraint(a, b, 5, 5, "duration");
+  const std::vector<Bounds> before = AllBounds(net);
+  Conflict conflict;
+  auto result = net.AddConstraint(kOrigin, b, 0, 12, "deadline", &conflict);
+  ASSERT_EQ(result.status().code(), absl::StatusCode::kFailedPrecondition);
+  // The cycle: the deadline's max, the duration's min, the window's min.
+  ASSERT_EQ(conflict.cycle.size(), 3u);
+  EXPECT_EQ(conflict.cycle[0], (ConstraintSide{kCandidate, Side::kMax}));
+  EXPECT_EQ(conflict.cycle[1], (ConstraintSide{duration, Side::kMin}));
+  EXPECT_EQ(conflict.cycle[2], (ConstraintSide{window, Side::kMin}));
+  Time sum = 0;
+  for (const CycleEdge& e : conflict.edges) sum += e.weight;
+  EXPECT_EQ(sum, 12 - 5 - 10);
+  EXPECT_EQ(conflict.message, result.status().message());
+  EXPECT_THAT(conflict.message, HasSubstr("constraint 'deadline' (end - origin in [0, 12])"));
+  EXPECT_THAT(conflict.message, HasSubstr("'duration' (end - start >= 5)"));
+  EXPECT_THAT(conflict.message, HasSubstr("'window' (start - origin >= 10)"));
+  EXPECT_THAT(conflict.message, HasSubstr("sums to -3"));
+  // Nothing changed.
+  EXPECT_EQ(AllBounds(net), before);
+  EXPECT_EQ(net.num_constraint_ids(), 2);
+  // The next id is the one the refused constraint would have had.
+  EXPECT_EQ(*net.AddConstraint(kOrigin, b, 0, 30, "deadline"), 2);
+}
+
+TEST(NetworkTest, CyclesAwayFromTheOriginAreDetectedExactly) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("a");
+  const TimepointId b = net.AddTimepoint("b");
+  const TimepointId c = net.AddTimepoint("c");
+  ASSERT_TRUE(net.AddConstraint(a, b, 1000000, kInfinity, "ab").ok());
+  ASSERT_TRUE(net.AddConstraint(b, c, 1000000, kInfinity, "bc").ok());
+  // c - a >= 2000000, so c - a <= 1999999 closes a cycle of weight -1 among unbounded points.
+  Conflict conflict;
+  auto refused = net.AddConstraint(a, c, -kInfinity, 1999999, "ca", &conflict);
+  ASSERT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(conflict.cycle.size(), 3u);
+  EXPECT_THAT(conflict.message, HasSubstr("sums to -1"));
+  EXPECT_TRUE(net.AddConstraint(a, c, -kInfinity, 2000000, "ca").ok());
+  EXPECT_EQ(net.bounds(c), (Bounds{-kInfinity, kInfinity}));
+}
+
+TEST(NetworkTest, SelfLoopsHoldOnlyWhenTheyContainZero) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("a");
+  EXPECT_TRUE(net.AddConstraint(a, a, -1, 5, "fine").ok());
+  Conflict conflict;
+  EXPECT_EQ(net.AddConstraint(a, a, 1, 2, "impossible", &conflict).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(conflict.cycle, (std::vector<ConstraintSide>{{kCandidate, Side::kMin}}));
+}
+
+TEST(NetworkTest, HugeFiniteTimesNeverOverflow) {
+  Network net;
+  TimepointId prev = kOrigin;
+  for (int i = 0; i < 6; ++i) {
+    const TimepointId t = net.AddTimepoint();
+    ASSERT_TRUE(net.AddConstraint(prev, t, kMaxFinite, kMaxFinite, "big").ok());
+    prev = t;
+  }
+  EXPECT_EQ(net.bounds(1), (Bounds{kMaxFinite, kMaxFinite}));
+  EXPECT_EQ(net.bounds(3), (Bounds{3 * kMaxFinite, 3 * kMaxFinite}));
+  // Beyond kInfinity a bound reads as infinite (documented), but stays exact inside: a
+  // deadline that contradicts it is still refused.
+  EXPECT_EQ(net.bounds(6).lb, kInfinity);
+  EXPECT_EQ(net.AddConstraint(kOrigin, prev, -kInfinity, kMaxFinite, "short").status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(net.Distance(1, 3), 2 * kMaxFinite);
+  EXPECT_EQ(net.Distance(3, 1), -2 * kMaxFinite);
+}
+
+TEST(NetworkTest, UndoRestoresEverything) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("a");
+  ASSERT_TRUE(net.AddConstraint(kOrigin, a, 0, 100, "a window").ok());
+  const std::vector<Bounds> base = AllBounds(net);
+  const Network::Checkpoint c1 = net.MakeCheckpoint();
+  const TimepointId b = net.AddTimepoint("b");
+  ASSERT_TRUE(net.AddConstraint(a, b, 10, 20, "ab").ok());
+  ASSERT_TRUE(net.AddConstraint(kOrigin, b, 0, 50, "b deadline").ok());
+  const std::vector<Bounds> middle = AllBounds(net);
+  const Network::Checkpoint c2 = net.MakeCheckpoint();
+  ASSERT_TRUE(net.AddConstraint(kOrigin, a, 30, 35, "late").ok());
+  ASSERT_TRUE(net.RemoveConstraint(0).ok());
+  ASSERT_TRUE(net.Undo(c2).ok());
+  EXPECT_EQ(AllBounds(net), middle);
+  EXPECT_TRUE(net.IsActive(0));
+  EXPECT_EQ(net.num_constraint_ids(), 3);
+  // Undo to the same checkpoint again is fine (a search tries the next alternative).
+  ASSERT_TRUE(net.AddConstraint(kOrigin, a, 1, 2, "early").ok());
+  ASSERT_TRUE(net.Undo(c2).ok());
+  EXPECT_EQ(AllBounds(net), middle);
+  ASSERT_TRUE(net.Undo(c1).ok());
+  EXPECT_EQ(AllBounds(net), base);
+  EXPECT_EQ(net.num_timepoints(), 2);
+  EXPECT_EQ(net.num_constraint_ids(), 1);
+  EXPECT_FALSE(net.IsActive(1));
+  // c2 was taken after c1, which was undone: it is gone.
+  const absl::Status stale = net.Undo(c2);
+  EXPECT_EQ(stale.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(stale.message(), HasSubstr("unknown checkpoint"));
+  EXPECT_EQ(net.Undo(-5).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(AllBounds(net), base);
+}
+
+TEST(NetworkTest, CopiesAreIndependent) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("a");
+  ASSERT_TRUE(net.AddConstraint(kOrigin, a, 0, 10, "w").ok());
+  Network copy = net;
+  ASSERT_TRUE(copy.AddConstraint(kOrigin, a, 5, 10, "later").ok());
+  EXPECT_EQ(net.bounds(a), (Bounds{0, 10}));
+  EXPECT_EQ(copy.bounds(a), (Bounds{5, 10}));
+  Network moved = std::move(copy);
+  EXPECT_EQ(moved.bounds(a), (Bounds{5, 10}));
+}
+
+TEST(NetworkTest, UnknownIdsAnswerSafely) {
+  Network net;
+  EXPECT_EQ(net.bounds(42), Bounds{});
+  EXPECT_EQ(net.name(42), "");
+  EXPECT_FALSE(net.IsActive(42));
+  EXPECT_EQ(net.constraint(42).label, "");
+  EXPECT_FALSE(net.IsExecuted(-1));
+}
+
+}  // namespace
+}  // namespace sextant::stn

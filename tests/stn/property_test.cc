@@ -1,0 +1,345 @@
+// Randomized property tests: random networks and random sequences of add / checkpoint / undo /
+// remove / execute / advance-now, checked after every operation against the Bellman-Ford
+// oracle: every bound, every verdict, every conflict cycle, supports and distances.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "stn/network.h"
+#include "tests/stn/oracle.h"
+
+namespace sextant::stn {
+namespace {
+
+using testing::OracleEdge;
+using testing::OracleModel;
+
+// What the random sequences exercised, so that a reader can see the interesting cases happen.
+struct Stats {
+  int added = 0, refused = 0, invalid = 0, removed = 0, undone = 0, executed = 0,
+      execute_refused = 0, overdue = 0, now_bounds = 0;
+};
+Stats stats;
+
+class Runner {
+ public:
+  explicit Runner(uint64_t seed) : rng_(seed) {}
+
+  void Run(int ops) {
+    const int initial = Uniform(2, 30);
+    for (int i = 1; i < initial; ++i) AddTimepoint();
+    for (int i = 0; i < ops && !::testing::Test::HasFatalFailure(); ++i) {
+      const int dice = Uniform(0, 99);
+      if (dice < 45) {
+        AddConstraint();
+      } else if (dice < 53) {
+        Checkpoint();
+      } else if (dice < 61) {
+        Undo();
+      } else if (dice < 71) {
+        Remove();
+      } else if (dice < 80) {
+        Execute();
+      } else if (dice < 88) {
+        AdvanceNow();
+      } else if (dice < 92) {
+        AddTimepoint();
+      } else {
+        CheckDistances(Uniform(0, model_.n - 1));
+      }
+      CheckAll();
+    }
+  }
+
+ private:
+  int Uniform(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
+  bool Chance(int percent) { return Uniform(0, 99) < percent; }
+
+  void AddTimepoint() {
+    ASSERT_EQ(net_.AddTimepoint("p" + std::to_string(model_.n)), model_.AddTimepoint());
+  }
+
+  void AddConstraint() {
+    const TimepointId from = Uniform(0, model_.n - 1);
+    const TimepointId to = Chance(5) ? from : Uniform(0, model_.n - 1);
+    Time min = Chance(20) ? -kInfinity : Uniform(-30, 30);
+    Time max = Chance(20) ? kInfinity : (min > -kInfinity ? min : 0) + Uniform(0, 30);
+    if (Chance(4)) std::swap(min, max);  // mostly min > max: invalid
+    if (min == -kInfinity && max == kInfinity && Chance(50)) max = Uniform(-10, 10);
+    Conflict conflict;
+    const auto result = net_.AddConstraint(from, to, min, max, "c", &conflict);
+    if (min > max || min >= kInfinity || max <= -kInfinity) {
+      ASSERT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument);
+      ++stats.invalid;
+      return;
+    }
+    OracleModel trial = model_;
+    trial.constraints.push_back({from, to, min, max, true});
+    if (trial.Consistent()) {
+      ASSERT_TRUE(result.ok()) << result.status();
+      ASSERT_EQ(*result, static_cast<ConstraintId>(model_.constraints.size()));
+      model_ = trial;
+      ++stats.added;
+    } else {
+      ASSERT_EQ(result.status().code(), absl::StatusCode::kFailedPrecondition);
+      CheckConflict(conflict, &trial.constraints.back(), std::nullopt);
+      ++stats.refused;
+    }
+  }
+
+  void Checkpoint() { stack_.push_back({net_.MakeCheckpoint(), model_}); }
+
+  void Undo() {
+    if (stack_.empty()) {
+      ASSERT_EQ(net_.Undo(12345678).code(), absl::StatusCode::kInvalidArgument);
+      return;
+    }
+    const size_t i = Uniform(0, static_cast<int>(stack_.size()) - 1);
+    const Network::Checkpoint stale = stack_.back().checkpoint;
+    ASSERT_TRUE(net_.Undo(stack_[i].checkpoint).ok());
+    model_ = stack_[i].model;
+    stack_.resize(i + 1);
+    ++stats.undone;
+    if (stale != stack_[i].checkpoint) {
+      ASSERT_EQ(net_.Undo(stale).code(), absl::StatusCode::kInvalidArgument);
+    }
+  }
+
+  void Remove() {
+    std::vector<ConstraintId> active;
+    for (size_t i = 0; i < model_.constraints.size(); ++i) {
+      if (model_.constraints[i].active) active.push_back(static_cast<ConstraintId>(i));
+    }
+    if (active.empty() || Chance(5)) {
+      ASSERT_EQ(net_.RemoveConstraint(static_cast<ConstraintId>(model_.constraints.size()) + 3)
+                    .code(),
+                absl::StatusCode::kNotFound);
+      return;
+    }
+    const ConstraintId id = active[Uniform(0, static_cast<int>(active.size()) - 1)];
+    ASSERT_TRUE(net_.RemoveConstraint(id).ok());
+    model_.constraints[id].active = false;
+    ++stats.removed;
+    ASSERT_EQ(net_.RemoveConstraint(id).code(), absl::StatusCode::kNotFound);
+  }
+
+  void Execute() {
+    if (model_.n < 2) return;
+    const TimepointId t = Uniform(1, model_.n - 1);
+    const Bounds b = net_.bounds(t);
+    Time at;
+    if (Chance(70) && IsFinite(b.lb) && IsFinite(b.ub)) {
+      at = b.lb + Uniform(0, static_cast<int>(std::min<Time>(b.ub - b.lb, 1000)));
+    } else if (Chance(50) && IsFinite(b.lb)) {
+      at = b.lb + Uniform(-5, 10);
+    } else {
+      at = Uniform(-10, 60);
+    }
+    Conflict conflict;
+    const absl::Status status = net_.Execute(t, at, &conflict);
+    if (model_.executed[t].has_value()) {
+      ASSERT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+      return;
+    }
+    OracleModel trial = model_;
+    trial.executed[t] = at;
+    if (trial.Consistent()) {
+      ASSERT_TRUE(status.ok()) << status;
+      model_ = trial;
+      ++stats.executed;
+    } else {
+      ASSERT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+      CheckConflict(conflict, nullptr, trial);
+      ++stats.execute_refused;
+    }
+  }
+
+  void AdvanceNow() {
+    const Time base = model_.now.value_or(0);
+    if (model_.now.has_value() && Chance(5)) {
+      ASSERT_EQ(net_.AdvanceNow(base - 1).status().code(), absl::StatusCode::kInvalidArgument);
+      return;
+    }
+    const Time now = base + Uniform(0, 15);
+    const std::vector<Time> ub = model_.Ub();
+    const auto result = net_.AdvanceNow(now);
+    ASSERT_TRUE(result.ok()) << result.status();
+    std::vector<TimepointId> late;
+    for (TimepointId t = 1; t < model_.n; ++t) {
+      if (model_.executed[t].has_value()) continue;
+      model_.exempt[t] = ub[t] < now;
+      if (ub[t] < now) late.push_back(t);
+    }
+    model_.now = now;
+    ASSERT_EQ(result->size(), late.size());
+    stats.overdue += static_cast<int>(late.size());
+    for (size_t i = 0; i < late.size(); ++i) {
+      const Network::Overdue& o = (*result)[i];
+      ASSERT_EQ(o.timepoint, late[i]);
+      ASSERT_EQ(o.ub, ub[late[i]]);
+      // bounded_by is a path origin ~> t whose weights add up to ub.
+      TimepointId at = kOrigin;
+      Time sum = 0;
+      for (size_t k = 0; k < o.bounded_by.size(); ++k) {
+        const ConstraintSide& s = o.bounded_by[k];
+        if (s.id == kExecution) {
+          ASSERT_EQ(s.side, Side::kMax);
+          ASSERT_EQ(at, kOrigin);
+          at = k + 1 < o.bounded_by.size() ? Tail(o.bounded_by[k + 1]) : late[i];
+          ASSERT_TRUE(model_.executed[at].has_value());
+          sum += *model_.executed[at];
+          continue;
+        }
+        ASSERT_GE(s.id, 0);
+        const OracleModel::C& c = model_.constraints[s.id];
+        ASSERT_TRUE(c.active);
+        if (s.side == Side::kMax) {
+          ASSERT_EQ(at, c.from);
+          at = c.to;
+          sum += c.max;
+        } else {
+          ASSERT_EQ(at, c.to);
+          at = c.from;
+          sum -= c.min;
+        }
+      }
+      ASSERT_EQ(at, late[i]);
+      ASSERT_EQ(sum, o.ub);
+    }
+  }
+
+  TimepointId Tail(const ConstraintSide& s) const {
+    if (s.id < 0) return kOrigin;
+    const OracleModel::C& c = model_.constraints[s.id];
+    return s.side == Side::kMax ? c.from : c.to;
+  }
+
+  // The reported cycle is closed, weighs < 0, and every side is a real edge of `trial`.
+  void CheckConflict(const Conflict& conflict, const OracleModel::C* candidate,
+                     const std::optional<OracleModel>& trial) {
+    ASSERT_FALSE(conflict.cycle.empty());
+    ASSERT_EQ(conflict.cycle.size(), conflict.edges.size());
+    ASSERT_FALSE(conflict.message.empty());
+    const OracleModel& m = trial.has_value() ? *trial : model_;
+    Time sum = 0;
+    bool has_new = false;
+    for (size_t i = 0; i < conflict.cycle.size(); ++i) {
+      const ConstraintSide& s = conflict.cycle[i];
+      const CycleEdge& e = conflict.edges[i];
+      ASSERT_EQ(e.to, conflict.edges[(i + 1) % conflict.edges.size()].from);
+      sum += e.weight;
+      if (s.id == kCandidate || s.id >= 0) {
+        ASSERT_TRUE(s.id == kCandidate || m.constraints[s.id].active);
+        const OracleModel::C& c = s.id == kCandidate ? *candidate : m.constraints[s.id];
+        has_new |= s.id == kCandidate;
+        const OracleEdge want = s.side == Side::kMax ? OracleEdge{c.from, c.to, c.max}
+                                                     : OracleEdge{c.to, c.from, -c.min};
+        ASSERT_EQ(e.from, want.from);
+        ASSERT_EQ(e.to, want.to);
+        ASSERT_EQ(e.weight, want.weight);
+      } else if (s.id == kExecution) {
+        const TimepointId t = s.side == Side::kMax ? e.to : e.from;
+        ASSERT_TRUE(m.executed[t].has_value());
+        ASSERT_EQ(e.weight, s.side == Side::kMax ? *m.executed[t] : -*m.executed[t]);
+        ASSERT_EQ(s.side == Side::kMax ? e.from : e.to, kOrigin);
+        has_new |= !model_.executed[t].has_value();
+      } else {
+        ASSERT_EQ(s.id, kNow);
+        ASSERT_TRUE(m.Constrained(e.from));
+        ASSERT_EQ(e.to, kOrigin);
+        ASSERT_EQ(e.weight, -*m.now);
+      }
+    }
+    ASSERT_LT(sum, 0) << conflict.message;
+    ASSERT_TRUE(has_new) << "the cycle must involve what was refused: " << conflict.message;
+  }
+
+  void CheckDistances(TimepointId a) {
+    const std::vector<Time> d = model_.DistancesFrom(a);
+    for (TimepointId b = 0; b < model_.n; ++b) {
+      ASSERT_EQ(net_.Distance(a, b), d[b]) << a << " -> " << b;
+      const Time sep = Uniform(-20, 20);
+      ASSERT_EQ(net_.MayPrecede(a, b, sep), d[b] >= sep);
+    }
+  }
+
+  void CheckAll() {
+    ASSERT_TRUE(model_.Consistent());
+    ASSERT_EQ(net_.num_timepoints(), model_.n);
+    ASSERT_EQ(net_.num_constraint_ids(), static_cast<int32_t>(model_.constraints.size()));
+    for (size_t i = 0; i < model_.constraints.size(); ++i) {
+      ASSERT_EQ(net_.IsActive(static_cast<ConstraintId>(i)), model_.constraints[i].active);
+    }
+    ASSERT_EQ(net_.now(), model_.now.value_or(-kInfinity));
+    const std::vector<Time> ub = model_.Ub();
+    const std::vector<Time> lb = model_.Lb();
+    for (TimepointId t = 0; t < model_.n; ++t) {
+      ASSERT_EQ(net_.bounds(t), (Bounds{lb[t], ub[t]})) << "timepoint " << t;
+      ASSERT_EQ(net_.IsExecuted(t), model_.executed[t].has_value());
+      ASSERT_EQ(net_.LowerBoundFromNow(t), model_.Constrained(t) && lb[t] == *model_.now);
+      stats.now_bounds += net_.LowerBoundFromNow(t) ? 1 : 0;
+      // Supports: exactly the constraint sides tight at lb(t).
+      std::vector<Support> want;
+      if (t != kOrigin && lb[t] > -kInfinity) {
+        for (size_t i = 0; i < model_.constraints.size(); ++i) {
+          const OracleModel::C& c = model_.constraints[i];
+          if (!c.active) continue;
+          const ConstraintId id = static_cast<ConstraintId>(i);
+          if (c.to == t && c.min > -kInfinity && lb[c.from] > -kInfinity &&
+              lb[t] == lb[c.from] + c.min) {
+            want.push_back({{id, Side::kMin}, c.from});
+          }
+          if (c.from == t && c.max < kInfinity && lb[c.to] > -kInfinity &&
+              lb[t] == lb[c.to] - c.max) {
+            want.push_back({{id, Side::kMax}, c.to});
+          }
+        }
+      }
+      const std::vector<Support> got = net_.LowerBoundSupport(t);
+      ASSERT_EQ(got.size(), want.size()) << "timepoint " << t;
+      for (size_t i = 0; i < got.size(); ++i) {
+        ASSERT_EQ(got[i].via, want[i].via);
+        ASSERT_EQ(got[i].other, want[i].other);
+      }
+    }
+  }
+
+  struct Saved {
+    Network::Checkpoint checkpoint;
+    OracleModel model;
+  };
+  std::mt19937_64 rng_;
+  Network net_;
+  OracleModel model_;
+  std::vector<Saved> stack_;
+};
+
+TEST(StnPropertyTest, RandomSequencesMatchBellmanFord) {
+  for (uint64_t seed = 1; seed <= 1500; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Runner(seed).Run(50);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// Long sequences on small networks: deep trails, many checkpoints, many removals.
+TEST(StnPropertyTest, LongSequencesMatchBellmanFord) {
+  for (uint64_t seed = 100001; seed <= 100040; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Runner(seed).Run(600);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  std::printf(
+      "exercised: %d added, %d refused (cycle), %d invalid, %d removed, %d undos, %d executed, "
+      "%d executions refused, %d overdue reports, %d lb-from-now observations\n",
+      stats.added, stats.refused, stats.invalid, stats.removed, stats.undone, stats.executed,
+      stats.execute_refused, stats.overdue, stats.now_bounds);
+}
+
+}  // namespace
+}  // namespace sextant::stn
