@@ -49,6 +49,19 @@ struct TimedLiteral {
   bool positive = true;
 };
 
+// Names of the lifted task, kept so that callers can look facts and actions up by name and say
+// precisely why a name is unknown (planner/pddl/names.h). Added by the PDDL front end.
+struct PredicateInfo {
+  std::string name;
+  int32_t arity = 0;
+  bool is_static = false;  // never changed by an action or a timed literal: compiled away
+};
+
+struct SchemaInfo {
+  std::string name;
+  int32_t arity = 0;
+};
+
 struct Task {
   std::string domain_name;
   std::string problem_name;
@@ -66,6 +79,10 @@ struct Task {
   std::vector<FactId> goal_pos;        // must hold at the end of the plan
   std::vector<FactId> goal_neg;        // must not hold at the end of the plan
   bool minimize_total_time = false;    // (:metric minimize (total-time))
+
+  std::vector<std::string> objects;         // every object and constant, in declaration order
+  std::vector<PredicateInfo> predicates;    // in declaration order
+  std::vector<SchemaInfo> schemas;          // durative actions, in declaration order
 };
 
 // "(at auv wp1)"

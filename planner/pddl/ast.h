@@ -1,0 +1,150 @@
+#ifndef SEXTANT_PLANNER_PDDL_AST_H_
+#define SEXTANT_PLANNER_PDDL_AST_H_
+
+// The checked, lifted PDDL task: what the domain and problem checkers build and the grounder
+// consumes. Every name has been resolved to an index, every arity and type checked; locations
+// are kept so that the grounder can still report errors at file:line:col.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "planner/pddl/lexer.h"
+#include "planner/pddl/rational.h"
+
+namespace sextant::planner::pddl {
+
+using TypeId = int32_t;
+using ObjectId = int32_t;
+using PredicateId = int32_t;
+using FunctionId = int32_t;
+
+// The alternatives of an `(either a b)` type, sorted and unique; one element for a plain type.
+using TypeSet = std::vector<TypeId>;
+
+inline constexpr TypeId kObjectType = 0;  // "object", the root of every hierarchy
+
+struct TypeTable {
+  std::vector<std::string> names;              // indexed by TypeId; names[0] == "object"
+  std::vector<std::vector<TypeId>> parents;    // declared supertypes
+  std::vector<std::vector<bool>> ancestor;     // ancestor[t][u]: t is u or a subtype of u
+  absl::flat_hash_map<std::string, TypeId> by_name;
+
+  bool IsSubtype(TypeId t, TypeId u) const { return ancestor[t][u]; }
+  // Every object of a type in `t` is in a type of `u`.
+  bool SetIsSubtype(const TypeSet& t, const TypeSet& u) const;
+  // Some type of `t` and some type of `u` are related (one is a subtype of the other).
+  bool SetsOverlap(const TypeSet& t, const TypeSet& u) const;
+  std::string SetToString(const TypeSet& t) const;  // "truck", "(either truck plane)"
+};
+
+struct Object {
+  std::string name;
+  TypeSet types;
+  Location loc;
+};
+
+struct Predicate {
+  std::string name;
+  std::vector<TypeSet> params;
+  Location loc;
+};
+
+struct Function {
+  std::string name;
+  std::vector<TypeSet> params;
+  Location loc;
+};
+
+// A variable (index into the schema's parameters) or an object.
+struct Term {
+  bool is_var = false;
+  int32_t id = 0;
+};
+
+inline constexpr PredicateId kEquality = -1;  // the built-in (= a b)
+
+struct Atom {
+  PredicateId predicate = 0;
+  std::vector<Term> args;
+  Location loc;
+};
+
+struct Literal {
+  Atom atom;
+  bool positive = true;
+};
+
+struct NumExpr {
+  enum class Op { kConst, kFunction, kAdd, kSub, kMul, kDiv, kNeg };
+  Op op = Op::kConst;
+  Rational value;            // kConst
+  FunctionId function = 0;   // kFunction
+  std::vector<Term> args;    // kFunction
+  std::vector<NumExpr> operands;
+  Location loc;
+};
+
+struct DurationConstraint {
+  enum class Kind { kEq, kLe, kGe };
+  Kind kind = Kind::kEq;
+  NumExpr expr;
+  Location loc;
+};
+
+enum When { kAtStart = 0, kOverAll = 1, kAtEnd = 2 };
+
+struct Schema {
+  std::string name;
+  std::vector<std::string> param_names;  // with the '?'
+  std::vector<TypeSet> param_types;
+  std::vector<DurationConstraint> duration;
+  std::array<std::vector<Literal>, 3> conditions;  // indexed by When
+  std::array<std::vector<Literal>, 2> effects;     // [0] at start, [1] at end
+  Location loc;
+};
+
+struct Domain {
+  std::string name;
+  std::string file;
+  std::vector<std::string> requirements;
+  TypeTable types;
+  std::vector<Object> constants;
+  std::vector<Predicate> predicates;
+  std::vector<Function> functions;
+  std::vector<Schema> schemas;
+  absl::flat_hash_map<std::string, ObjectId> constant_by_name;
+  absl::flat_hash_map<std::string, PredicateId> predicate_by_name;
+  absl::flat_hash_map<std::string, FunctionId> function_by_name;
+};
+
+struct FunctionValue {
+  FunctionId function = 0;
+  std::vector<ObjectId> args;
+  Rational value;
+  Location loc;
+};
+
+struct TimedLiteralAst {
+  Rational time;
+  Literal literal;  // ground: every term is an object
+  Location loc;
+};
+
+struct Problem {
+  std::string name;
+  std::string file;
+  std::vector<Object> objects;  // the domain's constants first (same ids), then the problem's
+  absl::flat_hash_map<std::string, ObjectId> object_by_name;
+  std::vector<Atom> init;       // ground atoms true at time 0
+  std::vector<FunctionValue> values;
+  std::vector<TimedLiteralAst> timed_literals;
+  std::vector<Literal> goals;   // ground literals (the conjunction, flattened)
+  bool minimize_total_time = false;
+};
+
+}  // namespace sextant::planner::pddl
+
+#endif  // SEXTANT_PLANNER_PDDL_AST_H_

@@ -1,0 +1,631 @@
+#include "planner/pddl/ground.h"
+
+#include <algorithm>
+#include <string>
+#include <tuple>
+#include <utility>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "planner/pddl/duration_parser.h"
+
+namespace sextant::planner::pddl {
+namespace {
+
+using Key = std::vector<int32_t>;  // {predicate, arg objects...}
+
+// The true tuples of one predicate with an index per argument position.
+struct Relation {
+  int arity = 0;
+  std::vector<ObjectId> tuples;  // flat, `arity` per tuple
+  int32_t count = 0;
+  std::vector<absl::flat_hash_map<ObjectId, std::vector<int32_t>>> by_pos;
+
+  void Add(const int32_t* args) {
+    if (by_pos.size() != static_cast<size_t>(arity)) by_pos.resize(arity);
+    for (int i = 0; i < arity; ++i) {
+      tuples.push_back(args[i]);
+      by_pos[i][args[i]].push_back(count);
+    }
+    ++count;
+  }
+};
+
+// How one schema is enumerated.
+struct SchemaPlan {
+  std::vector<const Atom*> join;             // each binds at least one new variable
+  std::vector<int32_t> free_vars;            // bound from their type's objects, after the join
+  std::vector<const Literal*> prechecks;     // no variables: checked once
+  std::vector<std::vector<const Literal*>> checks;  // by position, once all their vars are bound
+  std::vector<const Atom*> late;             // over all / at end conditions the action may itself
+                                             // achieve at start: checked on the full binding
+  std::vector<std::vector<ObjectId>> domain;
+  std::vector<std::vector<char>> in_domain;
+  std::vector<PredicateId> watched;          // fluent predicates whose growth can enable more
+  std::vector<int32_t> watched_counts;       // their sizes at the last pass
+  bool passed_once = false;
+  absl::flat_hash_set<std::vector<ObjectId>> seen;  // bindings done with (kept or dropped)
+};
+
+struct Recorded {
+  int32_t schema = 0;
+  std::vector<ObjectId> args;
+  Time min = 0, max = 0;
+};
+
+class Grounder {
+ public:
+  Grounder(const Domain& d, const Problem& p, const LoadOptions& o, GroundStats* s)
+      : domain_(d), problem_(p), options_(o), stats_(*s) {}
+
+  absl::StatusOr<Task> Run() {
+    if (options_.resolution <= 0 || options_.resolution > 1'000'000'000) {
+      return absl::InvalidArgumentError(absl::StrCat("time resolution must be in [1, 1e9] ticks per time unit, got ",
+                                                     options_.resolution));
+    }
+    ClassifyPredicates();
+    for (const FunctionValue& v : problem_.values) {
+      Key key = {v.function};
+      key.insert(key.end(), v.args.begin(), v.args.end());
+      values_[key] = v.value;
+    }
+    relations_.resize(domain_.predicates.size());
+    for (size_t i = 0; i < domain_.predicates.size(); ++i) {
+      relations_[i].arity = static_cast<int>(domain_.predicates[i].params.size());
+    }
+    for (const Atom& a : problem_.init) {
+      Key key = GroundKey(a, {});
+      if (is_static_[a.predicate]) {
+        if (static_true_.insert(key).second) relations_[a.predicate].Add(key.data() + 1);
+      } else {
+        const int32_t id = Intern(key);
+        if (!reachable_[id]) {
+          reachable_[id] = 1;
+          relations_[a.predicate].Add(key.data() + 1);
+        }
+        init_.push_back(id);
+      }
+    }
+    SEXTANT_PDDL_RETURN_IF_ERROR(GroundTimedLiterals());
+    SEXTANT_PDDL_RETURN_IF_ERROR(GroundGoals());
+    for (size_t s = 0; s < domain_.schemas.size(); ++s) plans_.push_back(MakePlan(domain_.schemas[s]));
+
+    bool grew = true;
+    while (grew) {
+      ++stats_.relaxed_rounds;
+      grew = false;
+      for (size_t s = 0; s < domain_.schemas.size(); ++s) {
+        SchemaPlan& plan = plans_[s];
+        if (!NeedsPass(plan)) continue;
+        current_ = static_cast<int32_t>(s);
+        binding_.assign(domain_.schemas[s].param_names.size(), -1);
+        if (RunChecks(plan.prechecks)) Step(plan, 0);
+        if (!status_.ok()) return status_;
+        for (int32_t id : pending_) relations_[fact_key_[id][0]].Add(fact_key_[id].data() + 1);
+        grew = grew || !pending_.empty();
+        pending_.clear();
+      }
+    }
+    return BuildTask();
+  }
+
+ private:
+  void ClassifyPredicates() {
+    is_static_.assign(domain_.predicates.size(), true);
+    for (const Schema& s : domain_.schemas) {
+      for (const auto& effects : s.effects) {
+        for (const Literal& l : effects) is_static_[l.atom.predicate] = false;
+      }
+    }
+    for (const TimedLiteralAst& t : problem_.timed_literals) is_static_[t.literal.atom.predicate] = false;
+  }
+
+  bool IsStatic(PredicateId p) const { return p == kEquality || is_static_[p]; }
+
+  Key GroundKey(const Atom& a, const std::vector<ObjectId>& binding) const {
+    Key key;
+    key.reserve(a.args.size() + 1);
+    key.push_back(a.predicate);
+    for (const Term& t : a.args) key.push_back(t.is_var ? binding[t.id] : t.id);
+    return key;
+  }
+
+  int32_t Intern(const Key& key) {
+    auto [it, inserted] = fact_id_.try_emplace(key, static_cast<int32_t>(fact_key_.size()));
+    if (inserted) {
+      fact_key_.push_back(key);
+      reachable_.push_back(0);
+      if (static_cast<int64_t>(fact_key_.size()) > options_.max_facts && status_.ok()) {
+        status_ = absl::ResourceExhaustedError(absl::StrCat("grounding exceeds the limit of ", options_.max_facts,
+                                                            " facts"));
+      }
+    }
+    return it->second;
+  }
+
+  std::string AtomText(const Key& key) const {
+    std::string out = absl::StrCat("(", key[0] == kEquality ? "=" : domain_.predicates[key[0]].name);
+    for (size_t i = 1; i < key.size(); ++i) absl::StrAppend(&out, " ", problem_.objects[key[i]].name);
+    return out + ")";
+  }
+
+  absl::StatusOr<Time> ToTicks(const Rational& value, const Location& loc, std::string_view what) {
+    std::optional<Rational> ticks = Mul(value, Rational(options_.resolution));
+    if (!ticks || Floor(*ticks) > stn::kMaxFinite) {
+      return ErrorAt(problem_.file, loc, absl::StrCat(std::string(what), " ", value.ToString(), " is too large"));
+    }
+    if (!ticks->IsInteger()) {
+      return ErrorAt(problem_.file, loc,
+                     absl::StrCat(std::string(what), " ", value.ToString(), " is not a whole number of ticks at ",
+                                  options_.resolution, " ticks per time unit"));
+    }
+    return ticks->num();
+  }
+
+  absl::Status GroundTimedLiterals() {
+    for (const TimedLiteralAst& t : problem_.timed_literals) {
+      absl::StatusOr<Time> ticks = ToTicks(t.time, t.loc, "time of timed initial literal");
+      if (!ticks.ok()) return ticks.status();
+      const Key key = GroundKey(t.literal.atom, {});
+      const int32_t id = Intern(key);
+      if (t.literal.positive && !reachable_[id]) {
+        reachable_[id] = 1;
+        relations_[key[0]].Add(key.data() + 1);
+      }
+      tils_.push_back(TimedLiteral{*ticks, id, t.literal.positive});
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status GroundGoals() {
+    for (const Literal& g : problem_.goals) {
+      const Key key = GroundKey(g.atom, {});
+      if (g.atom.predicate == kEquality) {
+        if ((key[1] == key[2]) != g.positive) {
+          return ErrorAt(problem_.file, g.atom.loc, absl::StrCat("goal ", g.positive ? "" : "(not ", AtomText(key),
+                                                                 g.positive ? "" : ")", " can never hold"));
+        }
+        continue;  // always true
+      }
+      if (is_static_[g.atom.predicate]) {
+        const bool holds = static_true_.contains(key);
+        if (holds == g.positive) continue;  // true forever: nothing can change it
+        // Never satisfiable; keep it as an ordinary fact (true from the start if it is the
+        // static fact of a negative goal) so that the planner reports the task unsolvable.
+        const int32_t id = Intern(key);
+        if (holds) {
+          reachable_[id] = 1;
+          init_.push_back(id);
+        }
+        (g.positive ? goal_pos_ : goal_neg_).push_back(id);
+        continue;
+      }
+      (g.positive ? goal_pos_ : goal_neg_).push_back(Intern(key));
+    }
+    return status_;
+  }
+
+  SchemaPlan MakePlan(const Schema& s) {
+    SchemaPlan plan;
+    const size_t n = s.param_names.size();
+    plan.domain.resize(n);
+    plan.in_domain.resize(n);
+    for (size_t v = 0; v < n; ++v) {
+      plan.in_domain[v].assign(problem_.objects.size(), 0);
+      for (size_t o = 0; o < problem_.objects.size(); ++o) {
+        if (domain_.types.SetIsSubtype(problem_.objects[o].types, s.param_types[v])) {
+          plan.domain[v].push_back(static_cast<ObjectId>(o));
+          plan.in_domain[v][o] = 1;
+        }
+      }
+    }
+    absl::flat_hash_set<PredicateId> start_added;
+    for (const Literal& l : s.effects[0]) {
+      if (l.positive) start_added.insert(l.atom.predicate);
+    }
+    // Candidates for the join: positive static conditions and positive fluent conditions the
+    // action cannot achieve itself. The rest are checks.
+    std::vector<const Literal*> joinable, checks;
+    for (int w = 0; w < 3; ++w) {
+      for (const Literal& l : s.conditions[w]) {
+        const PredicateId p = l.atom.predicate;
+        if (p == kEquality || (!l.positive && is_static_[p])) {
+          checks.push_back(&l);
+        } else if (!l.positive) {
+          continue;  // fluent negative conditions do not restrict relaxed reachability
+        } else if (w != kAtStart && !is_static_[p] && start_added.contains(p)) {
+          plan.late.push_back(&l.atom);
+        } else {
+          joinable.push_back(&l);
+        }
+        if (p != kEquality && !is_static_[p] && l.positive) plan.watched.push_back(p);
+      }
+    }
+    std::sort(plan.watched.begin(), plan.watched.end());
+    plan.watched.erase(std::unique(plan.watched.begin(), plan.watched.end()), plan.watched.end());
+    plan.watched_counts.assign(plan.watched.size(), -1);
+
+    std::vector<int> var_pos(n, -1);
+    std::vector<char> bound(n, 0);
+    auto unbound_vars = [&](const Atom& a) {
+      int count = 0;
+      std::vector<char> counted(n, 0);
+      for (const Term& t : a.args) {
+        if (t.is_var && !bound[t.id] && !counted[t.id]) {
+          counted[t.id] = 1;
+          ++count;
+        }
+      }
+      return count;
+    };
+    std::vector<char> used(joinable.size(), 0);
+    for (;;) {
+      int best = -1;
+      std::tuple<int, int, int> best_score;
+      for (size_t i = 0; i < joinable.size(); ++i) {
+        if (used[i]) continue;
+        const Atom& a = joinable[i]->atom;
+        const int fresh = unbound_vars(a);
+        if (fresh == 0) {  // fully bound already: a membership check
+          used[i] = 1;
+          if (plan.join.empty()) {
+            plan.prechecks.push_back(joinable[i]);
+          } else {
+            checks.push_back(joinable[i]);
+          }
+          continue;
+        }
+        const int has_bound = static_cast<int>(a.args.size()) > fresh ? 1 : 0;
+        const std::tuple<int, int, int> score = {has_bound, is_static_[a.predicate] ? 1 : 0, -fresh};
+        if (best < 0 || score > best_score) {
+          best = static_cast<int>(i);
+          best_score = score;
+        }
+      }
+      if (best < 0) break;
+      used[best] = 1;
+      const Atom& a = joinable[best]->atom;
+      for (const Term& t : a.args) {
+        if (t.is_var && !bound[t.id]) {
+          bound[t.id] = 1;
+          var_pos[t.id] = static_cast<int>(plan.join.size());
+        }
+      }
+      plan.join.push_back(&a);
+    }
+    for (size_t v = 0; v < n; ++v) {
+      if (!bound[v]) {
+        var_pos[v] = static_cast<int>(plan.join.size() + plan.free_vars.size());
+        plan.free_vars.push_back(static_cast<int32_t>(v));
+      }
+    }
+    plan.checks.resize(plan.join.size() + plan.free_vars.size());
+    for (const Literal* l : checks) {
+      int pos = -1;
+      for (const Term& t : l->atom.args) {
+        if (t.is_var) pos = std::max(pos, var_pos[t.id]);
+      }
+      if (pos < 0) {
+        plan.prechecks.push_back(l);
+      } else {
+        plan.checks[pos].push_back(l);
+      }
+    }
+    return plan;
+  }
+
+  bool NeedsPass(SchemaPlan& plan) {
+    bool changed = !plan.passed_once;
+    for (size_t i = 0; i < plan.watched.size(); ++i) {
+      const int32_t c = relations_[plan.watched[i]].count;
+      if (c != plan.watched_counts[i]) changed = true;
+      plan.watched_counts[i] = c;
+    }
+    plan.passed_once = true;
+    return changed;
+  }
+
+  bool Holds(const Literal& l) {
+    const Key key = GroundKey(l.atom, binding_);
+    if (l.atom.predicate == kEquality) return (key[1] == key[2]) == l.positive;
+    if (is_static_[l.atom.predicate]) return static_true_.contains(key) == l.positive;
+    auto it = fact_id_.find(key);  // fluent positive condition: relaxed reachable
+    return it != fact_id_.end() && reachable_[it->second];
+  }
+
+  bool RunChecks(const std::vector<const Literal*>& checks) {
+    for (const Literal* l : checks) {
+      if (!Holds(*l)) return false;
+    }
+    return true;
+  }
+
+  bool Tick() {
+    if (++stats_.binding_steps > options_.max_binding_steps && status_.ok()) {
+      status_ = absl::ResourceExhaustedError(absl::StrCat("grounding exceeds the limit of ",
+                                                          options_.max_binding_steps, " candidate bindings"));
+    }
+    return status_.ok();
+  }
+
+  void Step(SchemaPlan& plan, size_t pos) {
+    if (!status_.ok()) return;
+    const size_t j = plan.join.size();
+    if (pos == j + plan.free_vars.size()) {
+      Finish(plan);
+      return;
+    }
+    if (pos >= j) {
+      const int32_t v = plan.free_vars[pos - j];
+      for (ObjectId o : plan.domain[v]) {
+        if (!Tick()) return;
+        binding_[v] = o;
+        if (RunChecks(plan.checks[pos])) Step(plan, pos + 1);
+      }
+      binding_[v] = -1;
+      return;
+    }
+    const Atom& a = *plan.join[pos];
+    const Relation& rel = relations_[a.predicate];
+    const std::vector<int32_t>* candidates = nullptr;
+    for (size_t i = 0; i < a.args.size(); ++i) {
+      const Term& t = a.args[i];
+      const ObjectId value = t.is_var ? binding_[t.id] : t.id;
+      if (value < 0) continue;
+      if (rel.by_pos.empty()) return;  // no tuple at all
+      auto it = rel.by_pos[i].find(value);
+      if (it == rel.by_pos[i].end()) return;  // no tuple matches
+      if (candidates == nullptr || it->second.size() < candidates->size()) candidates = &it->second;
+    }
+    const int32_t count = candidates != nullptr ? static_cast<int32_t>(candidates->size()) : rel.count;
+    int32_t newly[kMaxArgs];
+    for (int32_t c = 0; c < count; ++c) {
+      if (!Tick()) return;
+      const int32_t index = candidates != nullptr ? (*candidates)[c] : c;
+      const ObjectId* tuple = &rel.tuples[static_cast<size_t>(index) * rel.arity];
+      int n_new = 0;
+      bool ok = true;
+      for (size_t i = 0; i < a.args.size() && ok; ++i) {
+        const Term& t = a.args[i];
+        if (!t.is_var) {
+          ok = t.id == tuple[i];
+        } else if (binding_[t.id] < 0) {
+          ok = plan.in_domain[t.id][tuple[i]] != 0;
+          if (ok) {
+            binding_[t.id] = tuple[i];
+            newly[n_new++] = t.id;
+          }
+        } else {
+          ok = binding_[t.id] == tuple[i];
+        }
+      }
+      if (ok && RunChecks(plan.checks[pos])) Step(plan, pos + 1);
+      for (int k = 0; k < n_new; ++k) binding_[newly[k]] = -1;
+      if (!status_.ok()) return;
+    }
+  }
+
+  // Returns false if the ground action is not applicable; sets status_ on a hard error.
+  bool Durations(const Schema& s, Time* min, Time* max) {
+    *min = 0;
+    *max = stn::kInfinity;
+    for (const DurationConstraint& c : s.duration) {
+      const EvalResult r = Evaluate(c.expr, binding_, values_);
+      if (r.status == EvalStatus::kMissingValue) {
+        ++stats_.dropped_missing_function;
+        return false;
+      }
+      if (r.status != EvalStatus::kOk) {
+        ++stats_.dropped_invalid_duration;
+        return false;
+      }
+      if (r.value.IsNegative()) {
+        if (c.kind == DurationConstraint::Kind::kGe) continue;  // no lower bound beyond 0
+        ++stats_.dropped_negative_duration;
+        return false;
+      }
+      std::optional<Rational> ticks = Mul(r.value, Rational(options_.resolution));
+      if (!ticks || Floor(*ticks) > stn::kMaxFinite) {
+        ++stats_.dropped_invalid_duration;
+        return false;
+      }
+      Time t = ticks->num();
+      if (!ticks->IsInteger()) {
+        if (options_.inexact_durations == InexactDuration::kRefuse) {
+          status_ = ErrorAt(domain_.file, c.loc,
+                            absl::StrCat("duration of ", ActionText(s), " is ", r.value.ToString(),
+                                         " time units, not a whole number of ticks at ", options_.resolution,
+                                         " ticks per time unit (use a finer resolution or allow rounding)"));
+          return false;
+        }
+        ++stats_.rounded_durations;
+        t = c.kind == DurationConstraint::Kind::kEq ? Round(*ticks)
+            : c.kind == DurationConstraint::Kind::kLe ? Floor(*ticks)
+                                                      : Ceil(*ticks);
+      }
+      if (c.kind != DurationConstraint::Kind::kLe) *min = std::max(*min, t);
+      if (c.kind != DurationConstraint::Kind::kGe) *max = std::min(*max, t);
+    }
+    if (*min > *max) {
+      ++stats_.dropped_invalid_duration;
+      return false;
+    }
+    return true;
+  }
+
+  std::string ActionText(const Schema& s) const {
+    std::string out = absl::StrCat("(", s.name);
+    for (ObjectId o : binding_) absl::StrAppend(&out, " ", problem_.objects[o].name);
+    return out + ")";
+  }
+
+  void Finish(SchemaPlan& plan) {
+    const Schema& s = domain_.schemas[current_];
+    if (plan.seen.contains(binding_)) return;
+    for (const Atom* a : plan.late) {
+      const Key key = GroundKey(*a, binding_);
+      auto it = fact_id_.find(key);
+      if (it != fact_id_.end() && reachable_[it->second]) continue;
+      bool self = false;
+      for (const Literal& e : s.effects[0]) {
+        self = self || (e.positive && GroundKey(e.atom, binding_) == key);
+      }
+      if (!self) return;  // maybe later, once more is reachable
+    }
+    plan.seen.insert(binding_);
+    Recorded r;
+    if (!Durations(s, &r.min, &r.max)) return;
+    r.schema = current_;
+    r.args = binding_;
+    recorded_.push_back(std::move(r));
+    if (static_cast<int64_t>(recorded_.size()) > options_.max_ground_actions && status_.ok()) {
+      status_ = absl::ResourceExhaustedError(absl::StrCat("grounding exceeds the limit of ",
+                                                          options_.max_ground_actions, " ground actions"));
+    }
+    for (const auto& effects : s.effects) {
+      for (const Literal& e : effects) {
+        if (!e.positive) continue;
+        const int32_t id = Intern(GroundKey(e.atom, binding_));
+        if (!reachable_[id]) {
+          reachable_[id] = 1;
+          pending_.push_back(id);
+        }
+      }
+    }
+  }
+
+  absl::StatusOr<Task> BuildTask() {
+    Task task;
+    task.domain_name = domain_.name;
+    task.problem_name = problem_.name;
+    task.resolution = options_.resolution;
+    task.epsilon = std::max<Time>(1, options_.resolution / 1000);
+    task.minimize_total_time = problem_.minimize_total_time;
+    for (const Object& o : problem_.objects) task.objects.push_back(o.name);
+    for (size_t p = 0; p < domain_.predicates.size(); ++p) {
+      task.predicates.push_back(PredicateInfo{domain_.predicates[p].name,
+                                              static_cast<int32_t>(domain_.predicates[p].params.size()),
+                                              static_cast<bool>(is_static_[p])});
+    }
+    for (const Schema& s : domain_.schemas) {
+      task.schemas.push_back(SchemaInfo{s.name, static_cast<int32_t>(s.param_names.size())});
+    }
+
+    // Facts sorted by predicate, then arguments (declaration order): deterministic and
+    // independent of the order in which the fixpoint happened to reach them.
+    std::vector<int32_t> order(fact_key_.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int32_t>(i);
+    std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return fact_key_[a] < fact_key_[b]; });
+    std::vector<FactId> remap(fact_key_.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+      remap[order[i]] = static_cast<FactId>(i);
+      const Key& key = fact_key_[order[i]];
+      Fact f;
+      f.predicate = domain_.predicates[key[0]].name;
+      for (size_t k = 1; k < key.size(); ++k) f.args.push_back(problem_.objects[key[k]].name);
+      task.facts.push_back(std::move(f));
+    }
+    auto sorted = [&](std::vector<int32_t> ids) {
+      for (int32_t& id : ids) id = remap[id];
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+      return ids;
+    };
+    task.init = sorted(init_);
+    task.goal_pos = sorted(goal_pos_);
+    task.goal_neg = sorted(goal_neg_);
+    for (TimedLiteral& t : tils_) t.fact = remap[t.fact];
+    std::stable_sort(tils_.begin(), tils_.end(), [](const TimedLiteral& a, const TimedLiteral& b) {
+      return a.time < b.time;
+    });
+    task.timed_literals = tils_;
+    for (FactId g : task.goal_pos) {
+      if (!reachable_[order[g]]) ++stats_.unreachable_goals;
+    }
+
+    std::sort(recorded_.begin(), recorded_.end(), [](const Recorded& a, const Recorded& b) {
+      return a.schema != b.schema ? a.schema < b.schema : a.args < b.args;
+    });
+    task.actions.reserve(recorded_.size());
+    for (const Recorded& r : recorded_) {
+      const Schema& s = domain_.schemas[r.schema];
+      GroundAction g;
+      g.schema = s.name;
+      for (ObjectId o : r.args) g.args.push_back(problem_.objects[o].name);
+      g.min_duration = r.min;
+      g.max_duration = r.max;
+      std::vector<FactId>* pos[3] = {&g.start_pos, &g.over_pos, &g.end_pos};
+      std::vector<FactId>* neg[3] = {&g.start_neg, &g.over_neg, &g.end_neg};
+      for (int w = 0; w < 3; ++w) {
+        for (const Literal& l : s.conditions[w]) {
+          if (IsStatic(l.atom.predicate)) continue;  // checked while grounding
+          auto it = fact_id_.find(GroundKey(l.atom, r.args));
+          // A fact that is never reachable makes a negative condition always true.
+          if (it == fact_id_.end() || !reachable_[it->second]) {
+            if (l.positive) return absl::InternalError("grounder kept an action with an unreachable condition");
+            continue;
+          }
+          (l.positive ? pos[w] : neg[w])->push_back(remap[it->second]);
+        }
+      }
+      std::vector<FactId>* add[2] = {&g.start_add, &g.end_add};
+      std::vector<FactId>* del[2] = {&g.start_del, &g.end_del};
+      for (int k = 0; k < 2; ++k) {
+        for (const Literal& l : s.effects[k]) {
+          auto it = fact_id_.find(GroundKey(l.atom, r.args));
+          if (it == fact_id_.end() || !reachable_[it->second]) continue;  // deleting a never-true fact
+          (l.positive ? add[k] : del[k])->push_back(remap[it->second]);
+        }
+      }
+      for (std::vector<FactId>* v : {&g.start_pos, &g.start_neg, &g.over_pos, &g.over_neg, &g.end_pos, &g.end_neg,
+                                     &g.start_add, &g.start_del, &g.end_add, &g.end_del}) {
+        std::sort(v->begin(), v->end());
+        v->erase(std::unique(v->begin(), v->end()), v->end());
+      }
+      task.actions.push_back(std::move(g));
+    }
+    stats_.lifted_actions = static_cast<int64_t>(domain_.schemas.size());
+    stats_.ground_actions = static_cast<int64_t>(task.actions.size());
+    stats_.facts = static_cast<int64_t>(task.facts.size());
+    stats_.static_facts = static_cast<int64_t>(static_true_.size());
+    stats_.static_predicates = std::count(is_static_.begin(), is_static_.end(), true);
+    return task;
+  }
+
+  static constexpr int kMaxArgs = 256;
+
+  const Domain& domain_;
+  const Problem& problem_;
+  const LoadOptions& options_;
+  GroundStats& stats_;
+  absl::Status status_;
+
+  std::vector<bool> is_static_;
+  FunctionValues values_;
+  absl::flat_hash_set<Key> static_true_;
+  absl::flat_hash_map<Key, int32_t> fact_id_;
+  std::vector<Key> fact_key_;
+  std::vector<char> reachable_;
+  std::vector<Relation> relations_;
+  std::vector<int32_t> pending_;
+  std::vector<int32_t> init_, goal_pos_, goal_neg_;
+  std::vector<TimedLiteral> tils_;
+
+  std::vector<SchemaPlan> plans_;
+  int32_t current_ = 0;
+  std::vector<ObjectId> binding_;
+  std::vector<Recorded> recorded_;
+};
+
+}  // namespace
+
+absl::StatusOr<Task> Ground(const Domain& domain, const Problem& problem, const LoadOptions& options,
+                            GroundStats* stats) {
+  GroundStats local;
+  Grounder grounder(domain, problem, options, stats != nullptr ? stats : &local);
+  return grounder.Run();
+}
+
+}  // namespace sextant::planner::pddl

@@ -1,0 +1,242 @@
+#include "planner/pddl/problem_parser.h"
+
+#include <algorithm>
+#include <array>
+#include <string>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "planner/pddl/check_common.h"
+#include "planner/pddl/sexpr.h"
+
+namespace sextant::planner::pddl {
+namespace {
+
+class ProblemChecker {
+ public:
+  ProblemChecker(const Domain& domain, std::string_view file) : domain_(domain), file_(file) {
+    scope_.file = file_;
+    scope_.domain = &domain_;
+    scope_.objects = &problem_.objects;
+    scope_.object_by_name = &problem_.object_by_name;
+  }
+
+  absl::StatusOr<Problem> Check(const SExpr& top) {
+    problem_.file = std::string(file_);
+    if (!top.HasHead("define")) return ErrorAt(file_, top.loc, "expected (define (problem NAME) ...)");
+    if (top.items.size() < 2 || !top.items[1].HasHead("problem") || top.items[1].items.size() != 2) {
+      if (top.items.size() >= 2 && top.items[1].HasHead("domain")) {
+        return ErrorAt(file_, top.items[1].loc, "expected a problem, found a domain (are the files swapped?)");
+      }
+      return ErrorAt(file_, top.loc, "expected (problem NAME) after define");
+    }
+    SEXTANT_PDDL_RETURN_IF_ERROR(CheckName(file_, top.items[1].items[1], "problem name"));
+    problem_.name = top.items[1].items[1].atom;
+
+    static constexpr std::array<std::string_view, 6> kSections = {":domain", ":requirements", ":objects",
+                                                                  ":init", ":goal", ":metric"};
+    const SExpr* sections[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+    for (size_t i = 2; i < top.items.size(); ++i) {
+      const SExpr& s = top.items[i];
+      if (!s.is_list || s.items.empty() || !s.items[0].IsAtom()) {
+        return ErrorAt(file_, s.loc, absl::StrCat("expected a section like (:init ...), found ", s.ToString()));
+      }
+      const std::string& key = s.items[0].atom;
+      auto it = std::find(kSections.begin(), kSections.end(), key);
+      if (it == kSections.end()) {
+        if (key == ":constraints") return UnsupportedAt(file_, s.loc, "PDDL3 constraints (:constraints ...)");
+        return ErrorAt(file_, s.loc, absl::StrCat("unknown problem section '", key, "'"));
+      }
+      const size_t k = static_cast<size_t>(it - kSections.begin());
+      if (sections[k] != nullptr) return ErrorAt(file_, s.loc, absl::StrCat("duplicate section ", key));
+      sections[k] = &s;
+    }
+    if (sections[0] == nullptr) return ErrorAt(file_, top.loc, "problem has no (:domain NAME)");
+    const SExpr& d = *sections[0];
+    if (d.items.size() != 2 || !d.items[1].IsAtom()) return ErrorAt(file_, d.loc, "expected (:domain NAME)");
+    if (d.items[1].atom != domain_.name) {
+      return ErrorAt(file_, d.items[1].loc, absl::StrCat("problem is for domain '", d.items[1].atom,
+                                                         "' but the domain is '", domain_.name, "'"));
+    }
+    if (sections[1] != nullptr) {
+      std::vector<std::string> reqs;
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParseRequirements(file_, *sections[1], &reqs));
+    }
+    for (const Object& c : domain_.constants) {
+      problem_.object_by_name[c.name] = static_cast<ObjectId>(problem_.objects.size());
+      problem_.objects.push_back(c);
+    }
+    if (sections[2] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseObjects(*sections[2]));
+    if (sections[3] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseInit(*sections[3]));
+    if (sections[4] == nullptr) return ErrorAt(file_, top.loc, "problem has no (:goal ...)");
+    SEXTANT_PDDL_RETURN_IF_ERROR(ParseGoal(*sections[4]));
+    if (sections[5] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseMetric(*sections[5]));
+    return std::move(problem_);
+  }
+
+ private:
+  absl::Status ParseObjects(const SExpr& section) {
+    absl::StatusOr<std::vector<TypedEntry>> entries =
+        ParseTypedList(file_, section.items, 1, domain_.types, /*variables=*/false);
+    if (!entries.ok()) return entries.status();
+    for (TypedEntry& e : *entries) {
+      auto it = problem_.object_by_name.find(e.name);
+      if (it != problem_.object_by_name.end()) {
+        // Real problems repeat the domain's constants in :objects; that is fine as long as the
+        // types agree.
+        const Object& prev = problem_.objects[it->second];
+        if (prev.types != e.types) {
+          return ErrorAt(file_, e.loc, absl::StrCat("object '", e.name, "' declared again with type ",
+                                                    domain_.types.SetToString(e.types), " (it is ",
+                                                    domain_.types.SetToString(prev.types), ")"));
+        }
+        continue;
+      }
+      problem_.object_by_name[e.name] = static_cast<ObjectId>(problem_.objects.size());
+      problem_.objects.push_back(Object{std::move(e.name), std::move(e.types), e.loc});
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status ParseFunctionValue(const SExpr& e) {
+    if (e.items.size() != 3) return ErrorAt(file_, e.loc, "expected (= (function args...) NUMBER)");
+    const SExpr& f = e.items[1];
+    const SExpr& v = e.items[2];
+    FunctionValue fv;
+    fv.loc = e.loc;
+    const SExpr* name = f.is_list ? (f.items.empty() ? nullptr : &f.items[0]) : &f;
+    if (name == nullptr || !name->IsAtom()) return ErrorAt(file_, f.loc, "expected a function term");
+    auto it = domain_.function_by_name.find(name->atom);
+    if (it == domain_.function_by_name.end()) {
+      if (!f.is_list && v.is_list) return ErrorAt(file_, e.loc, "expected (= (function args...) NUMBER)");
+      return ErrorAt(file_, name->loc, absl::StrCat("unknown function '", name->atom, "'"));
+    }
+    fv.function = it->second;
+    const Function& fn = domain_.functions[it->second];
+    const size_t n = f.is_list ? f.items.size() - 1 : 0;
+    if (n != fn.params.size()) {
+      return ErrorAt(file_, f.loc, absl::StrCat("wrong number of arguments for function '", fn.name,
+                                                "': expected ", fn.params.size(), ", got ", n));
+    }
+    for (size_t i = 0; i < n; ++i) {
+      absl::StatusOr<Term> t = ParseTerm(scope_, f.items[i + 1]);
+      if (!t.ok()) return t.status();
+      const TypeSet& have = problem_.objects[t->id].types;
+      if (!domain_.types.SetIsSubtype(have, fn.params[i])) {
+        return ErrorAt(file_, f.items[i + 1].loc,
+                       absl::StrCat("type mismatch: argument ", i + 1, " of function '", fn.name,
+                                    "' must be of type ", domain_.types.SetToString(fn.params[i]), ", but '",
+                                    problem_.objects[t->id].name, "' is of type ",
+                                    domain_.types.SetToString(have)));
+      }
+      fv.args.push_back(t->id);
+    }
+    if (!v.IsAtom() || !Rational::LooksNumeric(v.atom)) {
+      return ErrorAt(file_, v.loc, absl::StrCat("value of function '", fn.name, "' must be a number, found ",
+                                                v.ToString()));
+    }
+    std::optional<Rational> value = Rational::FromDecimal(v.atom);
+    if (!value) return ErrorAt(file_, v.loc, absl::StrCat("number '", v.atom, "' is too large or too precise"));
+    fv.value = *value;
+    std::vector<int32_t> key = {fv.function};
+    key.insert(key.end(), fv.args.begin(), fv.args.end());
+    auto [pos, inserted] = value_at_.try_emplace(key, problem_.values.size());
+    if (!inserted) {
+      const FunctionValue& prev = problem_.values[pos->second];
+      if (!(prev.value == fv.value)) {
+        return ErrorAt(file_, e.loc, absl::StrCat("function value given twice with different values (",
+                                                  prev.value.ToString(), " at ", FormatLocation(file_, prev.loc),
+                                                  ", now ", fv.value.ToString(), ")"));
+      }
+      return absl::OkStatus();
+    }
+    problem_.values.push_back(std::move(fv));
+    return absl::OkStatus();
+  }
+
+  absl::Status ParseInit(const SExpr& section) {
+    for (size_t i = 1; i < section.items.size(); ++i) {
+      const SExpr& e = section.items[i];
+      if (!e.is_list || e.items.empty() || !e.items[0].IsAtom()) {
+        return ErrorAt(file_, e.loc, absl::StrCat("expected an initial fact like (pred args...), found ", e.ToString()));
+      }
+      const std::string& h = e.items[0].atom;
+      if (h == "=" && e.items.size() == 3 && (e.items[1].is_list || domain_.function_by_name.contains(e.items[1].atom))) {
+        SEXTANT_PDDL_RETURN_IF_ERROR(ParseFunctionValue(e));
+        continue;
+      }
+      if (h == "at" && e.items.size() == 3 && e.items[1].IsAtom() && Rational::LooksNumeric(e.items[1].atom) &&
+          e.items[2].is_list) {
+        TimedLiteralAst til;
+        til.loc = e.loc;
+        std::optional<Rational> t = Rational::FromDecimal(e.items[1].atom);
+        if (!t) return ErrorAt(file_, e.items[1].loc, absl::StrCat("number '", e.items[1].atom, "' is too large or too precise"));
+        if (t->IsNegative()) {
+          return ErrorAt(file_, e.items[1].loc, absl::StrCat("timed initial literal at negative time ", t->ToString()));
+        }
+        til.time = *t;
+        const SExpr& lit = e.items[2];
+        const SExpr* atom_e = &lit;
+        til.literal.positive = true;
+        if (lit.HasHead("not")) {
+          if (lit.items.size() != 2) return ErrorAt(file_, lit.loc, "'not' takes exactly one argument");
+          til.literal.positive = false;
+          atom_e = &lit.items[1];
+        }
+        if (atom_e->HasHead("=")) {
+          if (atom_e->items.size() == 3 && atom_e->items[1].is_list) {
+            return UnsupportedAt(file_, atom_e->loc, "timed initial fluent (at TIME (= (f) v))");
+          }
+          return ErrorAt(file_, atom_e->loc, "equality cannot be a timed initial literal");
+        }
+        absl::StatusOr<Atom> atom = ParseAtom(scope_, *atom_e);
+        if (!atom.ok()) return atom.status();
+        til.literal.atom = std::move(*atom);
+        problem_.timed_literals.push_back(std::move(til));
+        continue;
+      }
+      if (h == "not") {
+        return ErrorAt(file_, e.loc, "negative literal in :init (the initial state lists only what is true)");
+      }
+      if (h == "=") return ErrorAt(file_, e.loc, "equality in :init");
+      absl::StatusOr<Atom> atom = ParseAtom(scope_, e);
+      if (!atom.ok()) return atom.status();
+      problem_.init.push_back(std::move(*atom));
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status ParseGoal(const SExpr& section) {
+    if (section.items.size() != 2) return ErrorAt(file_, section.loc, "expected (:goal CONDITION)");
+    return ParseCondition(scope_, section.items[1], &problem_.goals);
+  }
+
+  absl::Status ParseMetric(const SExpr& section) {
+    if (section.items.size() == 3 && section.items[1].IsAtom("minimize") &&
+        (section.items[2].IsAtom("total-time") ||
+         (section.items[2].is_list && section.items[2].items.size() == 1 &&
+          section.items[2].items[0].IsAtom("total-time")))) {
+      problem_.minimize_total_time = true;
+      return absl::OkStatus();
+    }
+    return UnsupportedAt(file_, section.loc,
+                         absl::StrCat("metric ", section.ToString(), " (only (:metric minimize (total-time)))"));
+  }
+
+  const Domain& domain_;
+  std::string_view file_;
+  Problem problem_;
+  Scope scope_;
+  absl::flat_hash_map<std::vector<int32_t>, size_t> value_at_;
+};
+
+}  // namespace
+
+absl::StatusOr<Problem> ParseProblem(const Domain& domain, std::string_view text, std::string_view file) {
+  absl::StatusOr<SExpr> top = ReadSExpr(text, file);
+  if (!top.ok()) return top.status();
+  ProblemChecker checker(domain, file);
+  return checker.Check(*top);
+}
+
+}  // namespace sextant::planner::pddl
