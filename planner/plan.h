@@ -81,6 +81,9 @@ struct CausalLink {
   StepId consumer = -1;
   ConditionKind condition = ConditionKind::kAtStart;
   bool active = true;
+  // The STN constraint producer happening (+ epsilon) <= consumer condition; -1 when none is
+  // needed (the producer is the consumer's own happening).
+  stn::ConstraintId constraint = -1;
 };
 
 // An ordering the plan needs beyond causal links and durations (threat resolution, mutual

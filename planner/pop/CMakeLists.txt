@@ -1,0 +1,14 @@
+# The temporal partial-order causal-link planner: forward snap-action search, lifted into a
+# partial-order plan (planner/plan.h) over the STN.
+sextant_library(sextant_pop
+  SOURCES
+    compiled_task.cc
+    lift.cc
+    path_context.cc
+    path_stn.cc
+    plan_builder.cc
+    planner.cc
+    relaxed_plan.cc
+    schedule.cc
+    search.cc
+  DEPS sextant_task sextant_stn sextant_plan_io absl::status absl::statusor absl::strings)

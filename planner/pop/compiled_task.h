@@ -1,0 +1,97 @@
+#ifndef SEXTANT_PLANNER_POP_COMPILED_TASK_H_
+#define SEXTANT_PLANNER_POP_COMPILED_TASK_H_
+
+// The task as the search sees it: every happening the search can add ("op": an action's start or
+// end, a timed initial literal, a goal step's start or end) with its conditions and effects, and
+// the goals. Goals with a time window become goal steps: a start that reads the fact inside the
+// window and an end min_duration later, the fact holding in between; each adds a "done" fact
+// (ids after the task's facts) that the goal test asks for.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "planner/plan.h"
+#include "planner/task.h"
+
+namespace sextant::planner::pop {
+
+enum class OpKind : uint8_t { kStart, kEnd, kTimedLiteral, kGoalStart, kGoalEnd };
+
+struct Op {
+  OpKind kind = OpKind::kStart;
+  int32_t index = 0;  // action, timed literal or window-goal index
+  friend bool operator==(const Op&, const Op&) = default;
+};
+
+// A goal with a window (see planner/plan.h TimeWindow): the fact must hold (or not, when
+// !positive) from some start in [earliest, latest] for min_duration.
+struct WindowGoal {
+  std::string name;
+  FactId fact = -1;
+  bool positive = true;
+  TimeWindow window;
+  Policy policy = Policy::kNone;
+  int32_t priority = 0;
+};
+
+// What a happening needs and does, in the search's terms.
+struct Snap {
+  std::vector<FactId> pre_pos, pre_neg;    // must hold just before (checked on the state)
+  std::vector<FactId> read_pos, read_neg;  // what it reads, for causal links and orderings
+  std::vector<FactId> add, del;
+  // Invariants that start holding with this happening (an action's over-all conditions, a goal
+  // step's fact) and are released by the matching end.
+  std::vector<FactId> inv_pos, inv_neg;
+};
+
+class CompiledTask {
+ public:
+  // INVALID_ARGUMENT when a fact id is out of range, a duration is negative or min > max, a
+  // timed literal is out of order, or a window is empty.
+  static absl::StatusOr<std::shared_ptr<const CompiledTask>> Create(
+      std::shared_ptr<const Task> task, std::vector<WindowGoal> window_goals);
+
+  const Task& task() const { return *task_; }
+  const std::shared_ptr<const Task>& shared_task() const { return task_; }
+  const std::vector<WindowGoal>& window_goals() const { return window_goals_; }
+
+  int32_t num_actions() const { return static_cast<int32_t>(task_->actions.size()); }
+  int32_t num_tils() const { return static_cast<int32_t>(task_->timed_literals.size()); }
+  int32_t num_window_goals() const { return static_cast<int32_t>(window_goals_.size()); }
+  int32_t num_task_facts() const { return static_cast<int32_t>(task_->facts.size()); }
+  // Task facts plus one "done" fact per window goal.
+  int32_t num_facts() const { return num_task_facts() + num_window_goals(); }
+  FactId done_fact(int32_t goal) const { return num_task_facts() + goal; }
+
+  int32_t num_ops() const { return static_cast<int32_t>(snaps_.size()); }
+  int32_t OpId(Op op) const;
+  Op OpAt(int32_t id) const;
+  const Snap& snap(Op op) const { return snaps_[OpId(op)]; }
+  const Snap& snap(int32_t op_id) const { return snaps_[op_id]; }
+
+  // Runnable items (actions, then goal steps) share one index space for "running" sets.
+  int32_t num_runnables() const { return num_actions() + num_window_goals(); }
+
+  // Actions whose start may be applicable when `fact` holds (indexed by their first positive
+  // start condition), and those with no positive start condition.
+  const std::vector<ActionId>& StartsTriggeredBy(FactId fact) const { return triggers_[fact]; }
+  const std::vector<ActionId>& UntriggeredStarts() const { return untriggered_; }
+
+  // A readable name for an op ("start (go auv a b)").
+  std::string OpName(Op op) const;
+
+ private:
+  CompiledTask() = default;
+  std::shared_ptr<const Task> task_;
+  std::vector<WindowGoal> window_goals_;
+  std::vector<Snap> snaps_;
+  std::vector<std::vector<ActionId>> triggers_;
+  std::vector<ActionId> untriggered_;
+};
+
+}  // namespace sextant::planner::pop
+
+#endif  // SEXTANT_PLANNER_POP_COMPILED_TASK_H_

@@ -1,0 +1,159 @@
+#include "planner/pop/path_context.h"
+
+#include <algorithm>
+
+namespace sextant::planner::pop {
+
+PathContext::PathContext(const CompiledTask* task, bool record_orderings)
+    : task_(task), record_(record_orderings) {
+  top_.assign(task->num_facts(), -1);
+  init_kind_.assign(task->num_facts(), kDel);
+  for (FactId f : task->task().init) init_kind_[f] = kAdd;
+  running_start_.assign(task->num_runnables(), -1);
+  touch_.assign(task->num_facts(), kNone);
+}
+
+Time PathContext::Makespan() const {
+  Time m = 0;
+  for (Time t : stn_.lbs()) m = std::max(m, t);
+  return m;
+}
+
+bool PathContext::Order(int32_t before, int32_t h, FactId fact) {
+  if (before == kInitHappening || before == h) return true;
+  // Several facts often order the same pair; one edge is enough.
+  if (std::find(ordered_after_.begin(), ordered_after_.end(), before) != ordered_after_.end()) {
+    if (record_) orderings_.push_back({before, h, fact});
+    return true;
+  }
+  ordered_after_.push_back(before);
+  if (record_) orderings_.push_back({before, h, fact});
+  return stn_.AddEdge(Node(before), Node(h), task_->task().epsilon);
+}
+
+bool PathContext::Touch(FactId fact, uint8_t kind, int32_t h) {
+  const bool simple = kind == kRead || kind == kAdd || kind == kDel;
+  const int32_t top = top_[fact];
+  const uint8_t top_kind = top < 0 ? init_kind_[fact] : groups_[top].kind;
+  if (simple && kind == top_kind) {
+    // Same kind as the last group: join it, follow the group before it.
+    if (top >= 0) {
+      const int32_t prev = groups_[top].prev;
+      if (prev >= 0) {
+        for (int32_t m : groups_[prev].members) {
+          if (!Order(m, h, fact)) return false;
+        }
+      }
+      groups_[top].members.push_back(h);
+      group_trail_.push_back({-1, top});
+    }
+    // Joining the initial state's group needs nothing: the initial state is at the origin.
+    return true;
+  }
+  if (top >= 0) {
+    for (int32_t m : groups_[top].members) {
+      if (!Order(m, h, fact)) return false;
+    }
+  }
+  groups_.push_back({simple ? kind : static_cast<uint8_t>(kRead | kAdd | kDel), top, {h}});
+  group_trail_.push_back({fact, top});
+  top_[fact] = static_cast<int32_t>(groups_.size()) - 1;
+  return true;
+}
+
+bool PathContext::Apply(Op op) {
+  const Task& task = task_->task();
+  const int32_t h = size();
+  Frame frame{stn_.GetMark(), group_trail_.size(), orderings_.size(), -1, -1};
+  stn_.AddNode();
+  ops_.push_back(op);
+  const int32_t node = Node(h);
+  bool ok = true;
+  const int32_t na = task_->num_actions();
+  switch (op.kind) {
+    case OpKind::kStart:
+      frame.runnable = op.index;
+      break;
+    case OpKind::kEnd: {
+      const GroundAction& a = task.actions[op.index];
+      ok = stn_.AddConstraint(Node(running_start_[op.index]), node, a.min_duration,
+                              a.max_duration);
+      frame.runnable = op.index;
+      break;
+    }
+    case OpKind::kTimedLiteral: {
+      const Time t = task.timed_literals[op.index].time;
+      ok = stn_.AddConstraint(0, node, t, t);
+      break;
+    }
+    case OpKind::kGoalStart: {
+      const TimeWindow& w = task_->window_goals()[op.index].window;
+      ok = stn_.AddConstraint(0, node, w.earliest, w.latest);
+      frame.runnable = na + op.index;
+      break;
+    }
+    case OpKind::kGoalEnd: {
+      const TimeWindow& w = task_->window_goals()[op.index].window;
+      ok = stn_.AddConstraint(Node(running_start_[na + op.index]), node, w.min_duration,
+                              w.min_duration);
+      frame.runnable = na + op.index;
+      break;
+    }
+  }
+  if (frame.runnable >= 0) {
+    frame.old_start = running_start_[frame.runnable];
+    const bool starts = op.kind == OpKind::kStart || op.kind == OpKind::kGoalStart;
+    running_start_[frame.runnable] = starts ? h : -1;
+  }
+  frames_.push_back(frame);
+  if (!ok) {
+    Undo();
+    return false;
+  }
+  // Gather how this happening touches each fact, then order it, in fact order.
+  const Snap& s = task_->snap(op);
+  touched_.clear();
+  auto mark = [&](const std::vector<FactId>& facts, uint8_t kind) {
+    for (FactId f : facts) {
+      if (touch_[f] == kNone) touched_.push_back(f);
+      touch_[f] |= kind;
+    }
+  };
+  mark(s.read_pos, kRead);
+  mark(s.read_neg, kRead);
+  mark(s.add, kAdd);
+  mark(s.del, kDel);
+  std::sort(touched_.begin(), touched_.end());
+  ordered_after_.clear();
+  for (FactId f : touched_) {
+    // "done" facts of goals are bookkeeping, not world state.
+    if (ok && f < task_->num_task_facts()) ok = Touch(f, touch_[f], h);
+    touch_[f] = kNone;
+  }
+  if (!ok) {
+    Undo();
+    return false;
+  }
+  return true;
+}
+
+void PathContext::Undo() {
+  const Frame frame = frames_.back();
+  frames_.pop_back();
+  while (group_trail_.size() > frame.group_trail) {
+    const GroupChange c = group_trail_.back();
+    group_trail_.pop_back();
+    if (c.fact < 0) {
+      groups_[c.group].members.pop_back();
+    } else {
+      top_[c.fact] = c.group;
+      groups_.pop_back();
+    }
+  }
+  orderings_.resize(frame.orderings);
+  if (frame.runnable >= 0) running_start_[frame.runnable] = frame.old_start;
+  stn_.Undo(frame.stn);
+  ops_.pop_back();
+}
+
+}  // namespace sextant::planner::pop

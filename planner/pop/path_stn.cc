@@ -1,0 +1,71 @@
+#include "planner/pop/path_stn.h"
+
+namespace sextant::planner::pop {
+
+PathStn::PathStn() { AddNode(); }
+
+int32_t PathStn::AddNode() {
+  lb_.push_back(0);
+  out_.emplace_back();
+  queued_.push_back(0);
+  return num_nodes() - 1;
+}
+
+bool PathStn::AddConstraint(int32_t from, int32_t to, Time min, Time max) {
+  if (stn::IsFinite(min) && !AddEdge(from, to, min)) return false;
+  if (stn::IsFinite(max) && !AddEdge(to, from, -max)) return false;
+  return true;
+}
+
+bool PathStn::AddEdge(int32_t from, int32_t to, Time weight) {
+  edges_.push_back({from, to, weight});
+  out_[from].push_back(static_cast<int32_t>(edges_.size()) - 1);
+  if (lb_[from] + weight <= lb_[to]) return true;
+  // Incremental longest-path propagation from `to`. The network was consistent before, so
+  // any positive cycle contains the new edge and therefore raises `from`; the origin is fixed
+  // at 0, so raising it is a cycle through the origin.
+  trail_.push_back({to, lb_[to]});
+  lb_[to] = lb_[from] + weight;
+  queue_.clear();
+  queue_.push_back(to);
+  queued_[to] = 1;
+  bool ok = true;
+  for (size_t head = 0; head < queue_.size(); ++head) {
+    const int32_t u = queue_[head];
+    queued_[u] = 0;
+    if (!ok) continue;
+    for (int32_t e : out_[u]) {
+      const Edge& edge = edges_[e];
+      const Time candidate = lb_[u] + edge.weight;
+      if (candidate <= lb_[edge.to]) continue;
+      if (edge.to == from || edge.to == 0) {
+        ok = false;
+        break;
+      }
+      trail_.push_back({edge.to, lb_[edge.to]});
+      lb_[edge.to] = candidate;
+      if (!queued_[edge.to]) {
+        queued_[edge.to] = 1;
+        queue_.push_back(edge.to);
+      }
+    }
+  }
+  for (size_t head = 0; head < queue_.size(); ++head) queued_[queue_[head]] = 0;
+  return ok;
+}
+
+void PathStn::Undo(const Mark& mark) {
+  while (trail_.size() > mark.trail) {
+    lb_[trail_.back().node] = trail_.back().old_lb;
+    trail_.pop_back();
+  }
+  while (edges_.size() > mark.edges) {
+    out_[edges_.back().from].pop_back();
+    edges_.pop_back();
+  }
+  lb_.resize(mark.nodes);
+  out_.resize(mark.nodes);
+  queued_.resize(mark.nodes);
+}
+
+}  // namespace sextant::planner::pop

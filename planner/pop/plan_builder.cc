@@ -1,0 +1,224 @@
+#include "planner/pop/plan_builder.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace sextant::planner::pop {
+namespace {
+
+bool Contains(const std::vector<FactId>& v, FactId f) {
+  return std::find(v.begin(), v.end(), f) != v.end();
+}
+
+absl::Status CheckStep(const Plan& plan, StepId step) {
+  if (step < 0 || step >= static_cast<StepId>(plan.steps.size()) || !plan.steps[step].active) {
+    return absl::InvalidArgumentError(absl::StrCat("no active step ", step, " in the plan"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+Plan NewPlan(std::shared_ptr<const Task> task) {
+  Plan plan;
+  plan.task = std::move(task);
+  Step init;
+  init.id = 0;
+  init.kind = StepKind::kInitial;
+  init.start = init.end = stn::kOrigin;
+  plan.steps.push_back(init);
+  for (size_t i = 0; i < plan.task->timed_literals.size(); ++i) {
+    const TimedLiteral& til = plan.task->timed_literals[i];
+    Step s;
+    s.id = static_cast<StepId>(plan.steps.size());
+    s.kind = StepKind::kTimedLiteral;
+    s.timed_literal = static_cast<int32_t>(i);
+    s.start = s.end = plan.stn.AddTimepoint(absl::StrCat("til", i));
+    // A fresh timepoint fixed at a non-negative time: cannot be inconsistent.
+    (void)plan.stn.AddConstraint(stn::kOrigin, s.start, til.time, til.time,
+                                 absl::StrCat("timed literal at ", til.time));
+    plan.steps.push_back(s);
+  }
+  return plan;
+}
+
+stn::TimepointId TimepointOf(const Plan& plan, StepId step, Happening at) {
+  const Step& s = plan.steps[step];
+  return at == Happening::kStart ? s.start : s.end;
+}
+
+std::string StepName(const Plan& plan, StepId step) {
+  const Step& s = plan.steps[step];
+  switch (s.kind) {
+    case StepKind::kInitial:
+      return "initial state";
+    case StepKind::kTimedLiteral: {
+      const TimedLiteral& til = plan.task->timed_literals[s.timed_literal];
+      const std::string fact = FactToString(plan.task->facts[til.fact]);
+      return absl::StrCat("at ", til.time, ": ", til.positive ? fact : absl::StrCat("(not ", fact,
+                                                                                    ")"));
+    }
+    case StepKind::kAction:
+      return ActionToString(plan.task->actions[s.action]);
+    case StepKind::kGoal:
+      return absl::StrCat("goal ", plan.goals[s.goal].name);
+  }
+  return "?";
+}
+
+absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action) {
+  if (action < 0 || action >= static_cast<ActionId>(plan.task->actions.size())) {
+    return absl::InvalidArgumentError(absl::StrCat("no action ", action, " in the task"));
+  }
+  const GroundAction& a = plan.task->actions[action];
+  Step s;
+  s.id = static_cast<StepId>(plan.steps.size());
+  s.kind = StepKind::kAction;
+  s.action = action;
+  const std::string name = ActionToString(a);
+  s.start = plan.stn.AddTimepoint(absl::StrCat("start ", name));
+  s.end = plan.stn.AddTimepoint(absl::StrCat("end ", name));
+  absl::StatusOr<stn::ConstraintId> c =
+      plan.stn.AddConstraint(s.start, s.end, a.min_duration, a.max_duration,
+                             absl::StrCat("duration of ", name));
+  if (!c.ok()) return c.status();  // fresh timepoints: only a malformed duration gets here
+  // Nothing happens before the mission origin (new timepoints are otherwise unbounded below).
+  (void)plan.stn.AddConstraint(stn::kOrigin, s.start, 0, stn::kInfinity,
+                               absl::StrCat("after the origin: ", name));
+  plan.steps.push_back(s);
+  return s.id;
+}
+
+absl::StatusOr<GoalId> AddGoal(Plan& plan, Goal goal) {
+  if (goal.fact < 0 || goal.fact >= static_cast<FactId>(plan.task->facts.size())) {
+    return absl::InvalidArgumentError(absl::StrCat("goal '", goal.name, "': no fact ", goal.fact));
+  }
+  const stn::Network::Checkpoint checkpoint = plan.stn.MakeCheckpoint();
+  Step s;
+  s.id = static_cast<StepId>(plan.steps.size());
+  s.kind = StepKind::kGoal;
+  goal.id = static_cast<GoalId>(plan.goals.size());
+  s.goal = goal.id;
+  s.start = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name));
+  s.end = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name, " end"));
+  absl::StatusOr<stn::ConstraintId> w =
+      plan.stn.AddConstraint(stn::kOrigin, s.start, goal.window.earliest, goal.window.latest,
+                             absl::StrCat("window of goal ", goal.name));
+  absl::StatusOr<stn::ConstraintId> d =
+      w.ok() ? plan.stn.AddConstraint(s.start, s.end, goal.window.min_duration,
+                                      goal.window.min_duration,
+                                      absl::StrCat("minimum duration of goal ", goal.name))
+             : w;
+  if (!d.ok()) {
+    (void)plan.stn.Undo(checkpoint);
+    return d.status();
+  }
+  goal.step = s.id;
+  goal.status = GoalStatus::kAdmitted;
+  plan.steps.push_back(s);
+  plan.goals.push_back(std::move(goal));
+  return plan.goals.back().id;
+}
+
+stn::TimepointId LinkConsumerPoint(const Plan& plan, const CausalLink& link) {
+  const Step& c = plan.steps[link.consumer];
+  return link.condition == ConditionKind::kAtEnd ? c.end : c.start;
+}
+
+stn::TimepointId LinkEnd(const Plan& plan, const CausalLink& link) {
+  const Step& c = plan.steps[link.consumer];
+  return link.condition == ConditionKind::kAtStart ? c.start : c.end;
+}
+
+absl::StatusOr<LinkId> AddCausalLink(Plan& plan, StepId producer, Happening produced_at,
+                                     FactId fact, bool positive, StepId consumer,
+                                     ConditionKind condition) {
+  if (absl::Status s = CheckStep(plan, producer); !s.ok()) return s;
+  if (absl::Status s = CheckStep(plan, consumer); !s.ok()) return s;
+  CausalLink link;
+  link.id = static_cast<LinkId>(plan.links.size());
+  link.producer = producer;
+  link.produced_at = produced_at;
+  link.fact = fact;
+  link.positive = positive;
+  link.consumer = consumer;
+  link.condition = condition;
+  const stn::TimepointId from = TimepointOf(plan, producer, produced_at);
+  const stn::TimepointId to = LinkConsumerPoint(plan, link);
+  if (from != to) {
+    const bool plain = plan.steps[producer].kind == StepKind::kInitial ||
+                       plan.steps[consumer].kind == StepKind::kGoal;
+    const Time sep = plain ? 0 : plan.task->epsilon;
+    const std::string fact_name = FactToString(plan.task->facts[fact]);
+    absl::StatusOr<stn::ConstraintId> c = plan.stn.AddConstraint(
+        from, to, sep, stn::kInfinity,
+        absl::StrCat("causal link ", StepName(plan, producer), " -", positive ? "" : "not ",
+                     fact_name, "-> ", StepName(plan, consumer)));
+    if (!c.ok()) return c.status();
+    link.constraint = *c;
+  }
+  plan.links.push_back(link);
+  return link.id;
+}
+
+absl::StatusOr<int32_t> AddOrdering(Plan& plan, stn::TimepointId before, stn::TimepointId after,
+                                    Time separation, std::string_view reason) {
+  absl::StatusOr<stn::ConstraintId> c = plan.stn.AddConstraint(
+      before, after, separation, stn::kInfinity, reason);
+  if (!c.ok()) return c.status();
+  plan.orderings.push_back({*c, std::string(reason)});
+  return static_cast<int32_t>(plan.orderings.size()) - 1;
+}
+
+bool Threatens(const Plan& plan, StepId step, Happening at, FactId fact, bool positive) {
+  const Step& s = plan.steps[step];
+  const Task& t = *plan.task;
+  switch (s.kind) {
+    case StepKind::kInitial:
+    case StepKind::kGoal:
+      return false;
+    case StepKind::kTimedLiteral: {
+      const TimedLiteral& til = t.timed_literals[s.timed_literal];
+      return til.fact == fact && til.positive != positive;
+    }
+    case StepKind::kAction: {
+      const GroundAction& a = t.actions[s.action];
+      const auto& add = at == Happening::kStart ? a.start_add : a.end_add;
+      const auto& del = at == Happening::kStart ? a.start_del : a.end_del;
+      // Add after delete: a happening that deletes and adds a fact leaves it true.
+      return positive ? Contains(del, fact) && !Contains(add, fact) : Contains(add, fact);
+    }
+  }
+  return false;
+}
+
+absl::Status ProtectLink(Plan& plan, const CausalLink& link, StepId threat, Happening threat_at,
+                         bool prefer_before) {
+  const stn::TimepointId t = TimepointOf(plan, threat, threat_at);
+  const stn::TimepointId producer = TimepointOf(plan, link.producer, link.produced_at);
+  const stn::TimepointId until = LinkEnd(plan, link);
+  if (t == until) return absl::OkStatus();  // the consumer's own happening uses it up
+  const Time eps = plan.task->epsilon;
+  // Already safe?
+  if (plan.stn.Distance(producer, t) <= -eps || plan.stn.Distance(t, until) <= -eps) {
+    return absl::OkStatus();
+  }
+  const std::string fact_name = FactToString(plan.task->facts[link.fact]);
+  const std::string why = absl::StrCat("threat: ", StepName(plan, threat), " would ",
+                                       link.positive ? "delete " : "add ", fact_name,
+                                       " needed from ", StepName(plan, link.producer), " to ",
+                                       StepName(plan, link.consumer));
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool before = (attempt == 0) == prefer_before;
+    if (before && plan.steps[link.producer].kind == StepKind::kInitial) continue;
+    absl::StatusOr<int32_t> o = before ? AddOrdering(plan, t, producer, eps, why)
+                                       : AddOrdering(plan, until, t, eps, why);
+    if (o.ok()) return absl::OkStatus();
+  }
+  return absl::FailedPreconditionError(why + ", and it can be ordered neither before nor after");
+}
+
+}  // namespace sextant::planner::pop

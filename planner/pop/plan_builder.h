@@ -1,0 +1,70 @@
+#ifndef SEXTANT_PLANNER_POP_PLAN_BUILDER_H_
+#define SEXTANT_PLANNER_POP_PLAN_BUILDER_H_
+
+// Building blocks for partial-order plans (planner/plan.h): steps with their timepoints and
+// duration constraints, goals with windows, causal links and orderings, each entered into the
+// plan's STN. Every operation either succeeds or leaves the plan exactly as it was (the STN
+// refuses an inconsistent constraint), so the plan and its STN are always consistent. The lift
+// of a search result and the refinement of an existing plan both build through this.
+
+#include <string>
+#include <string_view>
+
+#include "absl/status/statusor.h"
+#include "planner/plan.h"
+
+namespace sextant::planner::pop {
+
+// A plan with its initial step (steps[0], at the origin, producing the initial state) and one
+// fixed-time step per timed initial literal (steps[1 + i] for Task::timed_literals[i]).
+Plan NewPlan(std::shared_ptr<const Task> task);
+
+// The STN timepoint of a step's happening.
+stn::TimepointId TimepointOf(const Plan& plan, StepId step, Happening at);
+
+// A step for Task::actions[action]: start and end timepoints, min <= end - start <= max.
+absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action);
+
+// Admits `goal` into the plan with a goal step: start in [earliest, latest] from the origin,
+// end - start == window.min_duration. Sets goal.id, goal.step, goal.status = kAdmitted.
+// FAILED_PRECONDITION (plan unchanged) when the window cannot fit the plan.
+absl::StatusOr<GoalId> AddGoal(Plan& plan, Goal goal);
+
+// A causal link, and the constraint that the producer's happening comes before the consumer's
+// condition: epsilon before an action's condition (interfering happenings are never
+// simultaneous), no separation from the initial step or to a goal step. An over-all link is
+// checked at the consumer's start and must be protected until its end. FAILED_PRECONDITION
+// (plan unchanged) when the STN refuses the ordering.
+absl::StatusOr<LinkId> AddCausalLink(Plan& plan, StepId producer, Happening produced_at,
+                                     FactId fact, bool positive, StepId consumer,
+                                     ConditionKind condition);
+
+// before + separation <= after, recorded as an Ordering with its reason. FAILED_PRECONDITION
+// (plan unchanged) when inconsistent.
+absl::StatusOr<int32_t> AddOrdering(Plan& plan, stn::TimepointId before, stn::TimepointId after,
+                                    Time separation, std::string_view reason);
+
+// The timepoint until which a link's fact must hold: the consumer's end for over-all
+// conditions and goals, else the consumer's condition happening.
+stn::TimepointId LinkEnd(const Plan& plan, const CausalLink& link);
+// The timepoint at which a link's condition is first needed.
+stn::TimepointId LinkConsumerPoint(const Plan& plan, const CausalLink& link);
+
+// Protects `link` from `threat` (a happening that deletes the linked fact, or adds it for a
+// negative link): orders the threat epsilon before the producer (demotion) or epsilon after the
+// link's end (promotion), whichever the STN allows, trying `prefer_before` first. Nothing is
+// added when the STN already implies one of them. FAILED_PRECONDITION (plan unchanged) when
+// neither is possible.
+absl::Status ProtectLink(Plan& plan, const CausalLink& link, StepId threat, Happening threat_at,
+                         bool prefer_before);
+
+// Whether a step's happening deletes the fact (positive) or adds it (negative): threatens a
+// link on (fact, positive).
+bool Threatens(const Plan& plan, StepId step, Happening at, FactId fact, bool positive);
+
+// "(go auv1 surface vent1)", "goal (sampled vent2)", "initial state", "at 290: (not (p))".
+std::string StepName(const Plan& plan, StepId step);
+
+}  // namespace sextant::planner::pop
+
+#endif  // SEXTANT_PLANNER_POP_PLAN_BUILDER_H_

@@ -1,0 +1,57 @@
+#include "planner/pop/planner.h"
+
+#include <utility>
+
+#include "planner/pop/lift.h"
+#include "planner/pop/schedule.h"
+
+namespace sextant::planner::pop {
+
+std::string OutcomeName(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kSolved:
+      return "solved";
+    case Outcome::kUnsolvable:
+      return "unsolvable";
+    case Outcome::kBudgetExhausted:
+      return "budget exhausted";
+    case Outcome::kCancelled:
+      return "cancelled";
+  }
+  return "?";
+}
+
+absl::StatusOr<SolveResult> Solve(std::shared_ptr<const Task> task, const SolveOptions& options) {
+  absl::StatusOr<std::shared_ptr<const CompiledTask>> ct =
+      CompiledTask::Create(std::move(task), options.window_goals);
+  if (!ct.ok()) return ct.status();
+  absl::StatusOr<std::unique_ptr<Search>> search = Search::Create(*ct, options.search);
+  if (!search.ok()) return search.status();
+  const SearchStatus status = (*search)->Run();
+  SolveResult result;
+  result.stats = (*search)->stats();
+  result.reason = (*search)->reason();
+  switch (status) {
+    case SearchStatus::kSolved: {
+      absl::StatusOr<Plan> plan = LiftToPlan(**ct, (*search)->solution());
+      if (!plan.ok()) return plan.status();  // a bug: the search's sequence is executable
+      result.outcome = Outcome::kSolved;
+      result.plan = std::move(*plan);
+      result.makespan = Makespan(result.plan);
+      break;
+    }
+    case SearchStatus::kUnsolvable:
+      result.outcome = Outcome::kUnsolvable;
+      break;
+    case SearchStatus::kCancelled:
+      result.outcome = Outcome::kCancelled;
+      break;
+    case SearchStatus::kBudgetExhausted:
+    case SearchStatus::kRunning:
+      result.outcome = Outcome::kBudgetExhausted;
+      break;
+  }
+  return result;
+}
+
+}  // namespace sextant::planner::pop

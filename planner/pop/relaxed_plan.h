@@ -1,0 +1,56 @@
+#ifndef SEXTANT_PLANNER_POP_RELAXED_PLAN_H_
+#define SEXTANT_PLANNER_POP_RELAXED_PLAN_H_
+
+// The temporal relaxed-plan heuristic: an FF relaxed plan over snap actions (an action's start
+// and end are separate relaxed actions, the end needing a "running" fact the start adds, so that
+// required concurrency is visible), ignoring deletes, negative conditions and time. Its length
+// estimates the happenings still needed; its first-layer snaps are the helpful actions.
+
+#include <cstdint>
+#include <vector>
+
+#include "planner/pop/compiled_task.h"
+
+namespace sextant::planner::pop {
+
+inline constexpr int32_t kDeadEnd = INT32_MAX;
+
+class RelaxedPlanner {
+ public:
+  explicit RelaxedPlanner(const CompiledTask* task);
+
+  struct Result {
+    int32_t h = kDeadEnd;      // kDeadEnd: some goal cannot be reached even relaxed
+    std::vector<Op> helpful;   // snaps of the relaxed plan applicable in the state, by op id
+    FactId unreachable = -1;   // when h == kDeadEnd and a goal fact is the reason
+  };
+
+  // `facts`: the state (task facts + done facts, as a bitset of 64-bit words); `running`: the
+  // running items (action ids, then num_actions()+goal); `next_til`: timed literals from this
+  // index on are still to happen.
+  Result Evaluate(const std::vector<uint64_t>& facts, const std::vector<int32_t>& running,
+                  int32_t next_til);
+
+ private:
+  struct RSnap {
+    std::vector<int32_t> pre;
+    std::vector<int32_t> eff;
+    int32_t op_id;
+  };
+  int32_t RunFact(int32_t runnable) const { return num_world_facts_ + runnable; }
+
+  const CompiledTask* task_;
+  int32_t num_world_facts_;  // task facts + done facts
+  int32_t num_rfacts_;
+  std::vector<RSnap> snaps_;                  // indexed by op id
+  std::vector<std::vector<int32_t>> users_;   // relaxed fact -> snaps with it as a condition
+  std::vector<int32_t> goals_;                // relaxed goal facts (task goals, goals done)
+  // scratch
+  std::vector<int32_t> level_, achiever_, counter_, snap_level_;
+  std::vector<uint8_t> marked_, selected_;
+  std::vector<int32_t> layer_, next_layer_;
+};
+
+}  // namespace sextant::planner::pop
+
+#endif  // SEXTANT_PLANNER_POP_RELAXED_PLAN_H_

@@ -1,0 +1,339 @@
+#include "planner/pop/search.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace sextant::planner::pop {
+namespace {
+
+inline bool Has(const uint64_t* facts, FactId f) { return facts[f >> 6] >> (f & 63) & 1; }
+inline void Set(std::vector<uint64_t>& facts, FactId f) { facts[f >> 6] |= uint64_t{1} << (f & 63); }
+inline void Clear(std::vector<uint64_t>& facts, FactId f) {
+  facts[f >> 6] &= ~(uint64_t{1} << (f & 63));
+}
+
+bool AllHold(const uint64_t* facts, const std::vector<FactId>& pos,
+             const std::vector<FactId>& neg) {
+  for (FactId f : pos) {
+    if (!Has(facts, f)) return false;
+  }
+  for (FactId f : neg) {
+    if (Has(facts, f)) return false;
+  }
+  return true;
+}
+
+void ApplyEffects(const Snap& s, std::vector<uint64_t>& facts) {
+  for (FactId f : s.del) Clear(facts, f);
+  for (FactId f : s.add) Set(facts, f);
+}
+
+std::vector<int32_t> With(std::vector<int32_t> v, int32_t x) {
+  v.insert(std::lower_bound(v.begin(), v.end(), x), x);
+  return v;
+}
+
+std::vector<int32_t> Without(std::vector<int32_t> v, int32_t x) {
+  v.erase(std::lower_bound(v.begin(), v.end(), x));
+  return v;
+}
+
+}  // namespace
+
+std::string SearchStatusName(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::kRunning:
+      return "running";
+    case SearchStatus::kSolved:
+      return "solved";
+    case SearchStatus::kUnsolvable:
+      return "unsolvable";
+    case SearchStatus::kBudgetExhausted:
+      return "budget exhausted";
+    case SearchStatus::kCancelled:
+      return "cancelled";
+  }
+  return "?";
+}
+
+absl::StatusOr<std::unique_ptr<Search>> Search::Create(std::shared_ptr<const CompiledTask> task,
+                                                       SearchOptions options) {
+  if (task == nullptr) return absl::InvalidArgumentError("no compiled task given");
+  return std::unique_ptr<Search>(new Search(std::move(task), options));
+}
+
+Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
+    : task_(std::move(task)),
+      options_(options),
+      context_(task_.get()),
+      relaxed_(task_.get()),
+      words_((task_->num_facts() + 63) / 64 + 1) {}
+
+uint64_t Search::Hash(const std::vector<uint64_t>& facts, const std::vector<int32_t>& running,
+                      int32_t next_til) const {
+  uint64_t h = 0x9e3779b97f4a7c15ull ^ static_cast<uint64_t>(next_til);
+  auto mix = [&h](uint64_t x) {
+    h ^= x + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    h *= 0xff51afd7ed558ccdull;
+  };
+  for (size_t i = 0; i < words_; ++i) mix(facts[i]);
+  for (int32_t r : running) mix(static_cast<uint64_t>(r) + 1);
+  return h;
+}
+
+bool Search::SameState(int32_t node, const std::vector<uint64_t>& facts,
+                       const std::vector<int32_t>& running, int32_t next_til) const {
+  const Node& n = nodes_[node];
+  return n.next_til == next_til && n.running == running &&
+         std::equal(facts.begin(), facts.begin() + words_, FactsOf(node));
+}
+
+bool Search::IsGoal(const std::vector<uint64_t>& facts, const std::vector<int32_t>& running) const {
+  if (!running.empty()) return false;
+  const Task& t = task_->task();
+  if (!AllHold(facts.data(), t.goal_pos, t.goal_neg)) return false;
+  for (int32_t g = 0; g < task_->num_window_goals(); ++g) {
+    if (!Has(facts.data(), task_->done_fact(g))) return false;
+  }
+  return true;
+}
+
+bool Search::InvariantsHold(const std::vector<int32_t>& running,
+                            const std::vector<uint64_t>& facts, int32_t skip) const {
+  const int32_t na = task_->num_actions();
+  for (int32_t r : running) {
+    if (r == skip) continue;
+    const Snap& s = task_->snap(r < na ? Op{OpKind::kStart, r} : Op{OpKind::kGoalStart, r - na});
+    if (!AllHold(facts.data(), s.inv_pos, s.inv_neg)) return false;
+  }
+  return true;
+}
+
+bool Search::BeforeNextTil(int32_t next_til) const {
+  // The plan ends before the timed literals still to come: they do not apply (PDDL 2.2, VAL).
+  return next_til >= task_->num_tils() ||
+         context_.Makespan() < task_->task().timed_literals[next_til].time;
+}
+
+void Search::Initialize() {
+  initialized_ = true;
+  std::vector<uint64_t> facts(words_, 0);
+  for (FactId f : task_->task().init) Set(facts, f);
+  RelaxedPlanner::Result r = relaxed_.Evaluate(facts, {}, 0);
+  ++stats_.evaluated;
+  if (r.h == kDeadEnd) {
+    status_ = SearchStatus::kUnsolvable;
+    if (r.unreachable >= 0) {
+      reason_ = absl::StrCat("goal ", FactToString(task_->task().facts[r.unreachable]),
+                             " is not reachable from the initial state");
+    } else {
+      reason_ = "a goal is not reachable from the initial state";
+    }
+    return;
+  }
+  stats_.initial_h = stats_.best_h = r.h;
+  Node root{-1, Op{}, 0, r.h, 0, {}, {}};
+  for (Op op : r.helpful) root.helpful.push_back(task_->OpId(op));
+  nodes_.push_back(std::move(root));
+  pool_.insert(pool_.end(), facts.begin(), facts.end());
+  expanded_.push_back(0);
+  seen_[Hash(facts, {}, 0)].push_back(0);
+  if (IsGoal(facts, {}) && BeforeNextTil(0)) {
+    status_ = SearchStatus::kSolved;
+    makespan_ = 0;
+    return;
+  }
+  regular_.push({r.h, 0});
+}
+
+SearchStatus Search::Run() {
+  while (Step(1 << 20) == SearchStatus::kRunning) {
+  }
+  return status_;
+}
+
+SearchStatus Search::Step(int64_t expansions) {
+  if (status_ != SearchStatus::kRunning) return status_;
+  const auto begin = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return stats_.seconds +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  };
+  if (!initialized_) Initialize();
+  for (int64_t i = 0; i < expansions && status_ == SearchStatus::kRunning; ++i) {
+    if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
+      status_ = SearchStatus::kCancelled;
+      reason_ = "cancelled";
+      break;
+    }
+    if (options_.max_expansions >= 0 && stats_.expanded >= options_.max_expansions) {
+      status_ = SearchStatus::kBudgetExhausted;
+      reason_ = absl::StrCat("expansion budget of ", options_.max_expansions, " used up");
+      break;
+    }
+    if (options_.time_limit_seconds >= 0 && (i & 15) == 0 &&
+        elapsed() > options_.time_limit_seconds) {
+      status_ = SearchStatus::kBudgetExhausted;
+      reason_ = absl::StrCat("time limit of ", options_.time_limit_seconds, " s reached");
+      break;
+    }
+    // Preferred (helpful-action) successors first while they make progress, else alternate.
+    Queue* q = nullptr;
+    while (q == nullptr) {
+      if (preferred_.empty() && regular_.empty()) break;
+      const bool use_pref = !preferred_.empty() && (boost_ > 0 || (turn_++ & 1) == 0 ||
+                                                    regular_.empty());
+      Queue* candidate = use_pref ? &preferred_ : &regular_;
+      if (expanded_[candidate->top().node]) {
+        candidate->pop();
+        continue;
+      }
+      q = candidate;
+      if (use_pref && boost_ > 0) --boost_;
+    }
+    if (q == nullptr) {
+      status_ = SearchStatus::kUnsolvable;
+      reason_ = "search space exhausted: no plan meets the goals and deadlines";
+      break;
+    }
+    const int32_t node = q->top().node;
+    q->pop();
+    expanded_[node] = 1;
+    ++stats_.expanded;
+    SwitchTo(node);
+    Expand(node);
+  }
+  stats_.seconds = elapsed();
+  return status_;
+}
+
+void Search::SwitchTo(int32_t node) {
+  const int32_t current = path_.empty() ? 0 : path_.back();
+  if (current == node) return;
+  if (nodes_[node].parent == current) {
+    context_.Apply(nodes_[node].op);
+    path_.push_back(node);
+    return;
+  }
+  std::vector<int32_t> chain;
+  for (int32_t n = node; n != 0; n = nodes_[n].parent) chain.push_back(n);
+  std::reverse(chain.begin(), chain.end());
+  size_t common = 0;
+  while (common < chain.size() && common < path_.size() && chain[common] == path_[common]) {
+    ++common;
+  }
+  while (path_.size() > common) {
+    context_.Undo();
+    path_.pop_back();
+  }
+  for (size_t i = common; i < chain.size(); ++i) {
+    // These succeeded when the node was generated; the context is deterministic.
+    context_.Apply(nodes_[chain[i]].op);
+    path_.push_back(chain[i]);
+  }
+}
+
+void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, int32_t next_til,
+                          bool preferred) {
+  ++stats_.generated;
+  const uint64_t hash = Hash(scratch_facts_, running, next_til);
+  auto it = seen_.find(hash);
+  if (it != seen_.end()) {
+    for (int32_t other : it->second) {
+      if (SameState(other, scratch_facts_, running, next_til)) {
+        ++stats_.duplicates;
+        return;
+      }
+    }
+  }
+  if (!context_.Apply(op)) {
+    ++stats_.temporally_inconsistent;
+    return;
+  }
+  const int32_t id = static_cast<int32_t>(nodes_.size());
+  if (IsGoal(scratch_facts_, running) && BeforeNextTil(next_til)) {
+    solution_.clear();
+    for (int32_t h = 0; h < context_.size(); ++h) solution_.push_back(context_.op(h));
+    makespan_ = context_.Makespan();
+    status_ = SearchStatus::kSolved;
+    context_.Undo();
+    return;
+  }
+  RelaxedPlanner::Result r = relaxed_.Evaluate(scratch_facts_, running, next_til);
+  ++stats_.evaluated;
+  context_.Undo();
+  seen_[hash].push_back(id);
+  Node child{parent, op, nodes_[parent].depth + 1, r.h, next_til, std::move(running), {}};
+  nodes_.push_back(std::move(child));
+  pool_.insert(pool_.end(), scratch_facts_.begin(), scratch_facts_.begin() + words_);
+  expanded_.push_back(0);
+  if (r.h == kDeadEnd) {
+    ++stats_.dead_ends;
+    expanded_[id] = 1;
+    return;
+  }
+  for (Op h : r.helpful) nodes_[id].helpful.push_back(task_->OpId(h));
+  if (r.h < stats_.best_h) {
+    stats_.best_h = r.h;
+    boost_ += 1000;
+  }
+  regular_.push({r.h, id});
+  if (preferred) preferred_.push({r.h, id});
+}
+
+void Search::Expand(int32_t node) {
+  const int32_t na = task_->num_actions();
+  // Copy what we need: nodes_ grows while successors are added.
+  const std::vector<int32_t> running = nodes_[node].running;
+  const std::vector<int32_t> helpful = nodes_[node].helpful;
+  const int32_t next_til = nodes_[node].next_til;
+  const std::vector<uint64_t> facts(FactsOf(node), FactsOf(node) + words_);
+  auto is_helpful = [&](Op op) {
+    return std::binary_search(helpful.begin(), helpful.end(), task_->OpId(op));
+  };
+  auto try_op = [&](Op op, std::vector<int32_t> child_running, int32_t child_til, int32_t skip) {
+    if (status_ != SearchStatus::kRunning) return;
+    const Snap& s = task_->snap(op);
+    if (!AllHold(facts.data(), s.pre_pos, s.pre_neg)) return;
+    scratch_facts_ = facts;
+    ApplyEffects(s, scratch_facts_);
+    if (!AllHold(scratch_facts_.data(), s.inv_pos, s.inv_neg)) return;
+    if (!InvariantsHold(child_running, scratch_facts_, skip)) return;
+    TrySuccessor(node, op, std::move(child_running), child_til, is_helpful(op));
+  };
+  // Ends of running actions and goal steps.
+  for (int32_t r : running) {
+    const Op op = r < na ? Op{OpKind::kEnd, r} : Op{OpKind::kGoalEnd, r - na};
+    try_op(op, Without(running, r), next_til, -1);
+  }
+  // The next timed literal.
+  if (next_til < task_->num_tils()) {
+    try_op(Op{OpKind::kTimedLiteral, next_til}, running, next_til + 1, -1);
+  }
+  // Goal steps not yet done.
+  for (int32_t g = 0; g < task_->num_window_goals(); ++g) {
+    if (Has(facts.data(), task_->done_fact(g))) continue;
+    if (std::binary_search(running.begin(), running.end(), na + g)) continue;
+    try_op(Op{OpKind::kGoalStart, g}, With(running, na + g), next_til, -1);
+  }
+  // Starts of actions, found through their first positive start condition.
+  std::vector<ActionId> candidates = task_->UntriggeredStarts();
+  for (size_t w = 0; w < words_; ++w) {
+    for (uint64_t bits = facts[w]; bits != 0; bits &= bits - 1) {
+      const FactId f = static_cast<FactId>(w * 64 + __builtin_ctzll(bits));
+      if (f >= task_->num_facts()) break;
+      const auto& triggered = task_->StartsTriggeredBy(f);
+      candidates.insert(candidates.end(), triggered.begin(), triggered.end());
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  for (ActionId a : candidates) {
+    if (std::binary_search(running.begin(), running.end(), a)) continue;
+    try_op(Op{OpKind::kStart, a}, With(running, a), next_til, -1);
+  }
+}
+
+}  // namespace sextant::planner::pop

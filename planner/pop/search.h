@@ -1,0 +1,139 @@
+#ifndef SEXTANT_PLANNER_POP_SEARCH_H_
+#define SEXTANT_PLANNER_POP_SEARCH_H_
+
+// Forward-chaining temporal search over snap actions, in the manner of POPF: a state is the facts
+// that hold, the actions (and goal steps) running, and the timed literals still to come; a
+// successor starts an action, ends a running one, lets the next timed literal happen, or opens or
+// closes a goal step. The happenings of a path are kept in a PathContext (an STN of their
+// orderings, durations, timed-literal times and goal windows); a successor whose STN is
+// inconsistent is pruned, so deadlines cut the search. Greedy best-first on the temporal relaxed
+// plan heuristic, helpful actions in a preferred queue, duplicate states dropped.
+//
+// Bounded, cancellable and resumable: Step(n) expands at most n states and returns; the caller
+// may interleave other work and call Step again. Deterministic: ties break on generation order.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <queue>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "planner/pop/compiled_task.h"
+#include "planner/pop/path_context.h"
+#include "planner/pop/relaxed_plan.h"
+
+namespace sextant::planner::pop {
+
+enum class SearchStatus {
+  kRunning,          // call Step again
+  kSolved,           // solution() holds the happenings
+  kUnsolvable,       // a goal is unreachable, or the search space is exhausted
+  kBudgetExhausted,  // node or time budget used up
+  kCancelled,        // the cancellation token was set
+};
+
+std::string SearchStatusName(SearchStatus status);
+
+struct SearchOptions {
+  int64_t max_expansions = -1;      // < 0: unbounded
+  double time_limit_seconds = -1;   // < 0: unbounded
+  const std::atomic<bool>* cancel = nullptr;  // set to true to stop at the next check
+};
+
+struct SearchStats {
+  int64_t expanded = 0;
+  int64_t generated = 0;
+  int64_t evaluated = 0;
+  int64_t duplicates = 0;
+  int64_t temporally_inconsistent = 0;
+  int64_t dead_ends = 0;
+  int32_t initial_h = 0;
+  int32_t best_h = 0;
+  double seconds = 0;
+};
+
+class Search {
+ public:
+  static absl::StatusOr<std::unique_ptr<Search>> Create(std::shared_ptr<const CompiledTask> task,
+                                                        SearchOptions options = {});
+
+  // Expands up to `expansions` states. Returns kRunning when it stopped only because of that.
+  SearchStatus Step(int64_t expansions);
+  // Steps until the search ends.
+  SearchStatus Run();
+
+  SearchStatus status() const { return status_; }
+  // Why kUnsolvable / kBudgetExhausted / kCancelled, in words.
+  const std::string& reason() const { return reason_; }
+  const SearchStats& stats() const { return stats_; }
+  // The happenings of the solution, in the order the search applied them (kSolved only).
+  const std::vector<Op>& solution() const { return solution_; }
+  // Earliest finishing time of the solution's last happening.
+  Time makespan() const { return makespan_; }
+  const CompiledTask& task() const { return *task_; }
+
+ private:
+  struct Node {
+    int32_t parent;
+    Op op;
+    int32_t depth;
+    int32_t h;
+    int32_t next_til;
+    std::vector<int32_t> running;  // sorted runnable ids
+    std::vector<int32_t> helpful;  // sorted op ids
+  };
+  struct QueueEntry {
+    int32_t h;
+    int32_t node;
+    bool operator>(const QueueEntry& o) const { return h != o.h ? h > o.h : node > o.node; }
+  };
+  using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
+
+  Search(std::shared_ptr<const CompiledTask> task, SearchOptions options);
+  void Initialize();
+  void SwitchTo(int32_t node);
+  void Expand(int32_t node);
+  // Tries the successor of the current path's last node by `op` with the child facts in
+  // scratch_facts_ and running set `running`.
+  void TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, int32_t next_til,
+                    bool preferred);
+  bool InvariantsHold(const std::vector<int32_t>& running, const std::vector<uint64_t>& facts,
+                      int32_t skip) const;
+  uint64_t Hash(const std::vector<uint64_t>& facts, const std::vector<int32_t>& running,
+                int32_t next_til) const;
+  bool SameState(int32_t node, const std::vector<uint64_t>& facts,
+                 const std::vector<int32_t>& running, int32_t next_til) const;
+  bool IsGoal(const std::vector<uint64_t>& facts, const std::vector<int32_t>& running) const;
+  bool BeforeNextTil(int32_t next_til) const;
+  const uint64_t* FactsOf(int32_t node) const { return &pool_[size_t(node) * words_]; }
+
+  std::shared_ptr<const CompiledTask> task_;
+  SearchOptions options_;
+  PathContext context_;
+  RelaxedPlanner relaxed_;
+  size_t words_;
+  std::vector<Node> nodes_;
+  std::vector<uint64_t> pool_;
+  std::vector<uint8_t> expanded_;
+  std::vector<int32_t> path_;  // search node of each happening in context_
+  std::unordered_map<uint64_t, std::vector<int32_t>> seen_;
+  Queue preferred_, regular_;
+  int64_t boost_ = 0;
+  int64_t turn_ = 0;
+  std::vector<uint64_t> scratch_facts_;
+  SearchStatus status_ = SearchStatus::kRunning;
+  std::string reason_;
+  SearchStats stats_;
+  std::vector<Op> solution_;
+  Time makespan_ = 0;
+  std::chrono::steady_clock::time_point started_;
+  bool initialized_ = false;
+};
+
+}  // namespace sextant::planner::pop
+
+#endif  // SEXTANT_PLANNER_POP_SEARCH_H_

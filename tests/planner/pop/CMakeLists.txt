@@ -1,0 +1,9 @@
+sextant_test(pop_test
+  SOURCES
+    path_stn_test.cc
+    plan_builder_test.cc
+    search_test.cc
+    auv_test.cc
+    test_util.cc
+  DEPS sextant_pop sextant_pddl sextant_plan_io)
+target_compile_definitions(pop_test PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
