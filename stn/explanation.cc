@@ -21,8 +21,8 @@ const std::string& Network::Impl::DisplayName(TimepointId t, std::string* buf) c
 std::string Network::Impl::ConstraintText(TimepointId from, TimepointId to, Time min,
                                           Time max) const {
   std::string a, b;
-  const std::string& from_name = ValidTimepoint(from) ? DisplayName(from, &a) : (a = "?");
-  const std::string& to_name = ValidTimepoint(to) ? DisplayName(to, &b) : (b = "?");
+  const std::string from_name = ValidTimepoint(from) ? DisplayName(from, &a) : std::string("?");
+  const std::string to_name = ValidTimepoint(to) ? DisplayName(to, &b) : std::string("?");
   return absl::StrCat(to_name, " - ", from_name, " in [", TimeToString(min), ", ",
                       TimeToString(max), "]");
 }

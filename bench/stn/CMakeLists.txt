@@ -1,0 +1,2 @@
+# The baseline is Boost.Graph's Bellman-Ford on the same constraints, in the same run.
+sextant_benchmark(stn_bench SOURCES stn_bench.cc plan_network.cc DEPS sextant_stn Boost::graph)
