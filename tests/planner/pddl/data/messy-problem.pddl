@@ -1,0 +1,12 @@
+(define (problem MESSY-1) (:domain MESSY-ROVERS)
+  ; Base1 and Cam0 are domain constants repeated here, as real problem files do.
+  (:objects R1 - Rover WP1 WP2 - Waypoint Base1 - Base Cam0 - Camera)
+  (:init (At r1 base1)
+         (Visible Base1 WP1) (Visible WP1 Base1) (Visible WP1 WP2) (Visible WP2 WP1)
+         (= (distance base1 wp1) 10) (= (distance wp1 base1) 10)
+         (= (distance wp1 wp2) 2.5) (= (distance wp2 wp1) 2.5)
+         (= (speed r1) 4) (= (setup-time) 1.25)
+         (daylight)
+         (at 12.5 (not (daylight))) (AT 20 (daylight)))
+  (:goal (AND (has-image wp2) (At R1 Base1) (not (busy r1))))
+  (:metric minimize (total-time)))
