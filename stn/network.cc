@@ -104,20 +104,21 @@ absl::StatusOr<ConstraintId> Network::AddConstraint(TimepointId from, TimepointI
                                                     Time max, std::string_view label,
                                                     Conflict* conflict) {
   Impl& s = *impl_;
-  const std::string what = absl::StrCat("constraint '", std::string(label), "'");
+  // Built only on the error paths: the accepted path does not allocate for messages.
+  auto what = [&] { return absl::StrCat("constraint '", std::string(label), "'"); };
   if (!s.ValidTimepoint(from) || !s.ValidTimepoint(to)) {
     return absl::InvalidArgumentError(
-        absl::StrCat(what, ": unknown timepoint ", s.ValidTimepoint(from) ? to : from,
+        absl::StrCat(what(), ": unknown timepoint ", s.ValidTimepoint(from) ? to : from,
                      " (the network has ", s.n(), ")"));
   }
   if (min >= kInfinity || max <= -kInfinity) {
     return absl::InvalidArgumentError(absl::StrCat(
-        what, ": ", s.ConstraintText(from, to, min, max), " can never hold (infinite ",
+        what(), ": ", s.ConstraintText(from, to, min, max), " can never hold (infinite ",
         min >= kInfinity ? "minimum" : "maximum", ")"));
   }
   if (min > max) {
     return absl::InvalidArgumentError(
-        absl::StrCat(what, ": ", s.ConstraintText(from, to, min, max), " has min > max"));
+        absl::StrCat(what(), ": ", s.ConstraintText(from, to, min, max), " has min > max"));
   }
   const size_t start = s.trail_.size();
   const ConstraintId id = static_cast<ConstraintId>(s.constraints_.size());
@@ -133,7 +134,7 @@ absl::StatusOr<ConstraintId> Network::AddConstraint(TimepointId from, TimepointI
     (side == Side::kMax ? s.constraints_[id].edge_max : s.constraints_[id].edge_min) = e;
     if (!s.InsertEdge(e, &cycle)) {
       const std::string full_what =
-          absl::StrCat(what, " (", s.ConstraintText(from, to, min, max), ")");
+          absl::StrCat(what(), " (", s.ConstraintText(from, to, min, max), ")");
       Conflict local;
       Conflict* out = conflict != nullptr ? conflict : &local;
       s.FillConflict(cycle, id, full_what, out);

@@ -202,6 +202,7 @@ struct Network::Impl {
   // AdvanceNow: raises potentials so that every implicit now edge holds (multi-source reverse
   // Dijkstra). Fails only on an internal inconsistency, which the callers rule out beforehand.
   absl::Status RaisePotentialsForNow();
+  // Then: lb = now for the timepoints RaisePotentialsForNow found below it, and propagation.
   void RaiseLowerBoundsToNow();
 
   // --- removal (removal.cc) ---------------------------------------------------------------------

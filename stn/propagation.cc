@@ -145,13 +145,18 @@ void Network::Impl::RunLbDijkstra(bool restrict_to_marked) {
 absl::Status Network::Impl::RaisePotentialsForNow() {
   NewEpoch();
   heap_.clear();
+  list_.clear();
   const Wide floor = pot_[kOrigin] + now_;
+  // One scan finds both the potentials and the lower bounds below now (the latter are kept in
+  // list_ for RaiseLowerBoundsToNow: raising potentials changes no bound).
   for (TimepointId t = 1; t < n(); ++t) {
-    if (Constrained(t) && pot_[t] < floor) {
+    if (!Constrained(t)) continue;
+    if (pot_[t] < floor) {
       Mark(t);
       tmp_[t] = floor - pot_[t];
       HeapPush(-tmp_[t], t);
     }
+    if (lb_[t] < now_) list_.push_back(t);
   }
   while (!heap_.empty()) {
     const HeapItem item = HeapPop();
@@ -178,11 +183,9 @@ absl::Status Network::Impl::RaisePotentialsForNow() {
 
 void Network::Impl::RaiseLowerBoundsToNow() {
   heap_.clear();
-  for (TimepointId t = 1; t < n(); ++t) {
-    if (Constrained(t) && lb_[t] < now_) {
-      SetLb(t, now_, NowRef(t));
-      HeapPush(pot_[t] - lb_[t], t);
-    }
+  for (const TimepointId t : list_) {
+    SetLb(t, now_, NowRef(t));
+    HeapPush(pot_[t] - lb_[t], t);
   }
   RunLbDijkstra(false);
 }

@@ -178,6 +178,32 @@ void BM_ExecuteAdvance(benchmark::State& state) {
 }
 BENCHMARK(BM_ExecuteAdvance)->UseManualTime()->MinTime(0.1)->Arg(1000)->Arg(10000)->Arg(100000);
 
+// Distance queries on demand (threat and ordering decisions): two steps of random chains, a
+// few steps apart. No all-pairs matrix; a Bellman-Ford from a would cost about half of
+// BM_FullRecompute.
+void BM_Distance(benchmark::State& state) {
+  PlanNetwork& p = Plan(static_cast<int32_t>(state.range(0)));
+  Samples samples;
+  uint64_t x = 777;
+  auto next = [&](uint64_t mod) {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int32_t>((x >> 33) % mod);
+  };
+  for (auto _ : state) {
+    const int32_t k = next(p.steps_per_chain);
+    const int32_t k2 = std::min(p.steps_per_chain - 1, k + next(10));
+    const TimepointId a = p.ends[next(p.chains) * p.steps_per_chain + k];
+    const TimepointId b = p.starts[next(p.chains) * p.steps_per_chain + k2];
+    const Clock::time_point t0 = Clock::now();
+    benchmark::DoNotOptimize(p.net.Distance(a, b));
+    const Clock::duration d = Clock::now() - t0;
+    state.SetIterationTime(Seconds(d));
+    samples.Add(d);
+  }
+  samples.Report(state, "");
+}
+BENCHMARK(BM_Distance)->UseManualTime()->MinTime(0.1)->Arg(1000)->Arg(10000)->Arg(100000);
+
 // Memory: linear in timepoints plus constraints, no all-pairs matrix.
 void BM_Memory(benchmark::State& state) {
   // A fresh network: the cached ones hold the trails of the other benchmarks' checkpoints.
