@@ -1,0 +1,176 @@
+#ifndef SEXTANT_EXECUTIVE_EXECUTIVE_H_
+#define SEXTANT_EXECUTIVE_EXECUTIVE_H_
+
+// The plan executive: the paper's Algorithm 1 run once per tick over a flexible plan.
+//
+// Per tick, in this order:
+//   1. apply the queued observations (step started / ended / failed at time t, prev_now <= t <=
+//      now), executing the timepoints in the STN at their observed times. They are applied
+//      BEFORE now advances so that an end observed between two ticks lands at its true time
+//      (after AdvanceNow every open timepoint has lb >= now and an earlier time would no longer
+//      fit);
+//   2. advance the STN's now to the tick's time (timepoints that can no longer be on time are
+//      reported as overdue);
+//   3. let the policy search refresh (BeginTick);
+//   4. for every timepoint that is enabled, decide (Algorithm 1): a controllable one is
+//      dispatched at once when its policy is EARLIEST_START, otherwise only once its latest
+//      time is reached; dispatching executes it in the STN at now, which may enable others in the
+//      same tick (zero-length separations), and those are decided in the same tick too. A
+//      dispatch can also lower the latest time of a timepoint told to wait earlier in the tick
+//      down to now: such a wait is decided again, and replaced by a dispatch.
+//
+// Enabled, precisely: a timepoint t is enabled when it is not executed, lb(t) <= now, and every
+// timepoint that must not come after it has executed. "Must not come after" is read off the
+// STN's active constraints, per plan version: a constraint from u to t with min >= 0 (t - u >= 0:
+// causal links, durations, threat orderings), or from t to u with max <= 0. When two timepoints
+// are forced equal, the lower id goes first and the other follows in the same tick.
+//
+// Which timepoints the executive decides: action starts; action ends when controllable (flexible
+// duration, min < max, under EndControl::kControllableIfFlexible); the start and end of goal
+// steps (bookkeeping, decided by the goal's own policy). Contingent ends (fixed-duration actions,
+// or every action under kAllContingent) are only observed. Timepoints of the initial step and of
+// timed literals, and timepoints owned by no step, happen at their time: executed as soon as
+// they are enabled.
+//
+// "Latest time reached": ub(t) < now + tick_period, i.e. waiting for the next tick would miss
+// it. With a tick period of 1 this is the paper's "upper bound <= current tick".
+
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "executive/clock.h"
+#include "executive/policy_search.h"
+#include "planner/plan.h"
+#include "stn/network.h"
+
+namespace sextant::executive {
+
+using stn::TimepointId;
+
+enum class ObservationKind { kStarted, kEnded, kFailed };
+
+struct Observation {
+  StepId step = -1;
+  ObservationKind kind = ObservationKind::kEnded;
+  Time at = 0;
+};
+
+enum class DecisionAction { kDispatch, kWait };
+
+enum class DecisionReason {
+  kProactive,           // policy EARLIEST_START: dispatched as soon as enabled
+  kLatestStartReached,  // deferred until its latest time, which is now
+  kDeferred,            // waiting: policy LATEST_START and its latest time is later
+  kScheduled,           // initial state, timed literal or internal timepoint: at its time
+};
+
+struct Decision {
+  int64_t tick = 0;
+  Time now = 0;
+  StepId step = -1;  // -1 for a timepoint owned by no step
+  Happening happening = Happening::kStart;
+  TimepointId timepoint = stn::kOrigin;
+  DecisionAction action = DecisionAction::kWait;
+  DecisionReason reason = DecisionReason::kDeferred;
+  PolicyDecision policy;
+  Time latest = stn::kInfinity;  // ub of the timepoint when decided
+  std::vector<StepId> path;  // causal path to the goal the policy came from (when explaining)
+  std::string explanation;   // readable (when explaining)
+};
+
+struct TickResult {
+  Tick tick;
+  std::vector<Decision> decisions;  // in decision order; dispatches and waits
+  std::vector<stn::Network::Overdue> overdue;
+  std::vector<StepId> failed;          // steps observed failed this tick
+  std::vector<absl::Status> errors;    // observations or executions that could not be applied
+};
+
+enum class EndControl {
+  kControllableIfFlexible,  // an action's end is decided when min_duration < max_duration
+  kAllContingent,           // every action's end is observed from the vehicle
+};
+
+struct ExecutiveOptions {
+  Time tick_period = 1;
+  bool explain = true;  // fill Decision::path and ::explanation
+  EndControl end_control = EndControl::kControllableIfFlexible;
+};
+
+// How the executive treats a timepoint (per plan version).
+enum class TimepointRole { kControllable, kContingent, kScheduled, kUnused };
+
+class Executive {
+ public:
+  // Takes its own copy of the plan: it executes timepoints in that copy's STN and records step
+  // and goal status there. INVALID_ARGUMENT (and nothing built) when the plan's steps or links
+  // refer to timepoints or steps that do not exist, or `search` is null.
+  static absl::StatusOr<std::unique_ptr<Executive>> Create(planner::Plan plan,
+                                                           std::unique_ptr<PolicySearch> search,
+                                                           ExecutiveOptions options = {});
+
+  // Queues an observation for the next tick. INVALID_ARGUMENT (nothing queued) for a step that
+  // does not exist, is inactive, or is not an action (only the vehicle's actions are observed).
+  // Its time is checked when applied: an observation that cannot be applied is reported in
+  // TickResult::errors.
+  absl::Status Observe(const Observation& observation);
+
+  // A new plan version (from the replanner, built on plan()). INVALID_ARGUMENT when its version
+  // is not newer or it is malformed; the current plan then stays. Every cache is rebuilt.
+  absl::Status ReplacePlan(planner::Plan plan);
+
+  // One tick of Algorithm 1. INVALID_ARGUMENT (nothing changed) when the tick's time is earlier
+  // than the previous tick's.
+  absl::StatusOr<TickResult> Tick(const executive::Tick& tick);
+
+  const planner::Plan& plan() const { return plan_; }
+  PolicySearch& search() { return *search_; }
+  const ExecutiveOptions& options() const { return options_; }
+  TimepointRole role(TimepointId t) const;
+  // No open timepoint left that the executive will ever execute or observe: the remaining ones
+  // are deferred with an infinite latest time (the paper's Go(Surface, ?)) or wait on a failed
+  // step.
+  bool Done();
+
+  // "(go auv surface vent1)", "goal sample-vent2", "initial state", "timed literal 3".
+  static std::string StepLabel(const planner::Plan& plan, StepId step);
+
+ private:
+  Executive(planner::Plan plan, std::unique_ptr<PolicySearch> search, ExecutiveOptions options);
+  void Rebuild();  // per plan version: roles, predecessor lists, frontier; binds the search
+  void OnExecuted(TimepointId t, std::vector<TimepointId>* newly_enabled);
+  absl::Status Apply(const Observation& o);
+  void Decide(TimepointId t, const executive::Tick& tick, TickResult* result,
+              std::vector<TimepointId>* newly_enabled);
+  std::string Explain(const Decision& d) const;
+
+  struct TimepointInfo {
+    StepId step = -1;
+    Happening happening = Happening::kStart;
+    TimepointRole role = TimepointRole::kScheduled;
+  };
+
+  planner::Plan plan_;
+  std::unique_ptr<PolicySearch> search_;
+  ExecutiveOptions options_;
+  std::vector<TimepointInfo> info_;
+  // Successor lists (CSR) of the "must not come after" relation, and open predecessor counts.
+  std::vector<int32_t> succ_begin_;
+  std::vector<TimepointId> succ_;
+  std::vector<int32_t> pending_;
+  std::set<TimepointId> frontier_;  // open, every predecessor executed; ordered: determinism
+  std::vector<Observation> queue_;
+  int64_t last_tick_ = -1;
+  Time last_now_ = -stn::kInfinity;
+};
+
+std::string_view DecisionReasonName(DecisionReason r);
+
+}  // namespace sextant::executive
+
+#endif  // SEXTANT_EXECUTIVE_EXECUTIVE_H_

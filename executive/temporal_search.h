@@ -1,0 +1,77 @@
+#ifndef SEXTANT_EXECUTIVE_TEMPORAL_SEARCH_H_
+#define SEXTANT_EXECUTIVE_TEMPORAL_SEARCH_H_
+
+// "temporal": the temporal-aware refinement (the paper's future work, its Fig. 7).
+//
+// The rule. A timepoint X of a step S (its start, or its end when that is controllable) gets
+// EARLIEST_START from a goal G with policy EARLIEST_START exactly when both hold:
+//   (1) S reaches G's goal step along causal links (the paper's condition: cached, per version);
+//   (2) X lies on a tight path to G's goal-step START timepoint in the STN: following lower-bound
+//       supports (Network::LowerBoundSupport: constraint sides with lb(t) == lb(u) + w) backwards
+//       from G.start reaches X. Then G's earliest start waits on X: executing X later would make
+//       G later. The walk follows every tight constraint (causal links, durations, orderings
+//       from threat resolution), not only causal links, because any of them can carry the delay.
+// Otherwise S gets what the paper would give it, except that a paper-EARLIEST answer becomes
+// LATEST_START with source kNotTight: the goal does not wait on it, so waiting costs nothing
+// and keeps the vehicle free for goals that have not arrived yet.
+//
+// Why G.start and why backwards: G's earliest achievement is lb(G.start); its supports name the
+// constraints that hold it where it is. A guard whose time comes from a window (the 13:00
+// surfacing: lb from the origin, not from the steps before it) is a support chain that ends at
+// the origin, so the walk stops there and the steps before the guard are not reached: they stay
+// deferred, while the steps after the guard, whose lbs hang off the guard, are reached.
+// As time passes, AdvanceNow raises lb of an unexecuted, deferred X to now; the moment
+// now + (X's path length to the guard) equals the guard's lb the path becomes tight, X is
+// reached, and it turns proactive: exactly when waiting longer would delay the goal.
+//
+// Cost: condition (1) is an O(N + E) pass per plan version (one reverse causal search per
+// EARLIEST goal, kept as a bit set over steps). Condition (2) changes with time, so BeginTick
+// walks the tight supports of every EARLIEST goal once per tick (linear in the tight part of the
+// plan); PolicyFor is then an O(1) lookup. Several goals: the lowest goal id that qualifies.
+
+#include <cstdint>
+#include <vector>
+
+#include "executive/cached_search.h"
+#include "executive/policy_search.h"
+
+namespace sextant::executive {
+
+class TemporalSearch : public PolicySearch {
+ public:
+  std::string_view name() const override { return "temporal"; }
+  void Bind(const planner::Plan* plan) override;
+  void BeginTick() override;
+  PolicyDecision PolicyFor(StepId step, Happening at) override;
+  std::vector<StepId> ExplainPath(StepId step, Happening at) override;
+  size_t MemoryBytes() const override;
+
+ private:
+  struct EarlyGoal {
+    GoalId goal;
+    StepId step;
+    stn::TimepointId start;
+    std::vector<uint64_t> ancestors;  // bit per step: reaches this goal step causally
+  };
+  bool IsAncestor(const EarlyGoal& g, StepId s) const {
+    return (g.ancestors[static_cast<size_t>(s) >> 6] >> (s & 63)) & 1u;
+  }
+  stn::TimepointId TimepointOf(StepId step, Happening at) const;
+  // The tight walk from g.start; calls visit(timepoint, parent) for each timepoint reached.
+  template <typename Visit>
+  void WalkTight(const EarlyGoal& g, Visit visit);
+
+  const planner::Plan* plan_ = nullptr;
+  CachedSearch causal_;
+  std::vector<EarlyGoal> early_;       // by goal id
+  std::vector<StepId> owner_;          // timepoint -> step (-1: none)
+  std::vector<int32_t> label_;         // timepoint -> index into early_, or -1 (this tick)
+  std::vector<int32_t> seen_stamp_;    // timepoint -> walk stamp
+  int32_t stamp_ = 0;
+  std::vector<stn::TimepointId> stack_;
+  bool ticked_ = false;
+};
+
+}  // namespace sextant::executive
+
+#endif  // SEXTANT_EXECUTIVE_TEMPORAL_SEARCH_H_

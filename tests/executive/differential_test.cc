@@ -1,0 +1,128 @@
+// `cached` must make exactly the decisions of `paper` (the reference), tick for tick, over
+// hundreds of random missions with random goal arrivals; and every search is deterministic.
+
+#include <random>
+
+#include "gtest/gtest.h"
+#include "tests/executive/random_plans.h"
+#include "tests/executive/test_mission.h"
+
+namespace sextant::executive::testing {
+namespace {
+
+struct MissionRun {
+  std::vector<Decision> decisions;
+  std::vector<absl::Status> errors;
+  int arrivals = 0;
+};
+
+// One random mission: a random plan, 0..2 goal arrivals at random ticks, a vehicle whose
+// durations are drawn in [min, max]. The seed fixes everything, so two policies see the same
+// mission as long as they make the same decisions.
+MissionRun RunRandomMission(uint64_t seed, const char* policy, bool explain = true) {
+  std::mt19937_64 plan_rng(seed);
+  planner::Plan plan = RandomPlan(plan_rng);
+  std::mt19937_64 arrivals_rng(seed ^ 0x9e3779b97f4a7c15ull);
+  std::vector<stn::Time> arrival_ticks;
+  const int arrivals = std::uniform_int_distribution<int>(0, 2)(arrivals_rng);
+  for (int i = 0; i < arrivals; ++i) {
+    arrival_ticks.push_back(std::uniform_int_distribution<stn::Time>(1, 40)(arrivals_rng));
+  }
+  std::sort(arrival_ticks.begin(), arrival_ticks.end());
+  std::mt19937_64 vehicle_rng(seed + 17);
+  ExecutiveOptions options;
+  options.explain = explain;
+  options.end_control = seed % 2 == 0 ? EndControl::kAllContingent
+                                      : EndControl::kControllableIfFlexible;
+  TestMission m(std::move(plan), policy, options, &vehicle_rng);
+  MissionRun run;
+  stn::Time t = 0;
+  for (size_t i = 0; i < arrival_ticks.size(); ++i) {
+    m.RunUntil(arrival_ticks[i] - 1);
+    absl::StatusOr<planner::Plan> next =
+        AddRandomGoal(m.exec().plan(), arrivals_rng, static_cast<int>(i));
+    if (next.ok() && m.exec().ReplacePlan(*std::move(next)).ok()) ++run.arrivals;
+    t = arrival_ticks[i];
+  }
+  (void)t;
+  m.RunUntil(400);
+  run.decisions = m.decisions();
+  run.errors = m.errors();
+  return run;
+}
+
+TEST(Differential, CachedDecidesExactlyAsPaperOnRandomMissions) {
+  int with_arrivals = 0;
+  size_t decisions = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const MissionRun paper = RunRandomMission(seed, "paper");
+    const MissionRun cached = RunRandomMission(seed, "cached");
+    ASSERT_TRUE(paper.errors.empty()) << "seed " << seed << ": " << paper.errors.front();
+    ASSERT_EQ(paper.decisions.size(), cached.decisions.size()) << "seed " << seed;
+    with_arrivals += paper.arrivals > 0;
+    decisions += paper.decisions.size();
+    for (size_t i = 0; i < paper.decisions.size(); ++i) {
+      const Decision& a = paper.decisions[i];
+      const Decision& b = cached.decisions[i];
+      ASSERT_EQ(a.tick, b.tick) << "seed " << seed << " decision " << i;
+      ASSERT_EQ(a.timepoint, b.timepoint) << "seed " << seed << " decision " << i;
+      ASSERT_EQ(a.action, b.action) << "seed " << seed << " decision " << i;
+      ASSERT_EQ(a.reason, b.reason) << "seed " << seed << " decision " << i;
+      ASSERT_EQ(a.policy, b.policy) << "seed " << seed << " decision " << i << ": "
+                                    << a.explanation << " vs " << b.explanation;
+      // Shortest causal paths may differ in the middle, never in length or ends.
+      ASSERT_EQ(a.path.size(), b.path.size()) << "seed " << seed << " decision " << i;
+      if (!a.path.empty()) {
+        ASSERT_EQ(a.path.front(), b.path.front());
+        ASSERT_EQ(a.path.back(), b.path.back());
+      }
+    }
+  }
+  // The generator must actually exercise arrivals and many decisions.
+  EXPECT_GT(with_arrivals, 100);
+  EXPECT_GT(decisions, 10000u);
+}
+
+TEST(Differential, EverySearchIsDeterministic) {
+  for (const char* policy : {"paper", "cached", "temporal", "proactive", "deferred"}) {
+    for (uint64_t seed = 1000; seed < 1020; ++seed) {
+      const MissionRun a = RunRandomMission(seed, policy);
+      const MissionRun b = RunRandomMission(seed, policy);
+      ASSERT_EQ(a.decisions.size(), b.decisions.size()) << policy << " seed " << seed;
+      for (size_t i = 0; i < a.decisions.size(); ++i) {
+        ASSERT_EQ(a.decisions[i].tick, b.decisions[i].tick);
+        ASSERT_EQ(a.decisions[i].timepoint, b.decisions[i].timepoint);
+        ASSERT_EQ(a.decisions[i].action, b.decisions[i].action);
+        ASSERT_EQ(a.decisions[i].explanation, b.decisions[i].explanation);
+        ASSERT_EQ(a.decisions[i].path, b.decisions[i].path);
+      }
+    }
+  }
+}
+
+TEST(Differential, TemporalIsNeverMoreProactiveThanPaperForTheSameState) {
+  // Same plan and same state: the temporal search only ever turns paper-EARLIEST answers into
+  // LATEST ones, never the reverse.
+  for (uint64_t seed = 1; seed <= 100; ++seed) {
+    std::mt19937_64 rng(seed);
+    planner::Plan plan = RandomPlan(rng);
+    auto paper = MakePolicySearch("paper");
+    auto temporal = MakePolicySearch("temporal");
+    ASSERT_TRUE(paper.ok() && temporal.ok());
+    (*paper)->Bind(&plan);
+    (*temporal)->Bind(&plan);
+    (*temporal)->BeginTick();
+    for (StepId s = 0; s < static_cast<StepId>(plan.steps.size()); ++s) {
+      for (Happening h : {Happening::kStart, Happening::kEnd}) {
+        const PolicyDecision p = (*paper)->PolicyFor(s, h);
+        const PolicyDecision t = (*temporal)->PolicyFor(s, h);
+        if (t.policy == Policy::kEarliestStart) {
+          EXPECT_EQ(p.policy, Policy::kEarliestStart) << "seed " << seed << " step " << s;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sextant::executive::testing
