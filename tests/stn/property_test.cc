@@ -28,10 +28,13 @@ Stats stats;
 
 class Runner {
  public:
-  explicit Runner(uint64_t seed) : rng_(seed) {}
+  // Time values are multiplied by `scale`: with 10^15 the sums run far beyond 32 bits and close
+  // to the int64 range the oracle works in.
+  Runner(uint64_t seed, Time scale = 1, int max_initial = 30)
+      : rng_(seed), scale_(scale), max_initial_(max_initial) {}
 
   void Run(int ops) {
-    const int initial = Uniform(2, 30);
+    const int initial = Uniform(2, max_initial_);
     for (int i = 1; i < initial; ++i) AddTimepoint();
     for (int i = 0; i < ops && !::testing::Test::HasFatalFailure(); ++i) {
       const int dice = Uniform(0, 99);
@@ -59,6 +62,7 @@ class Runner {
  private:
   int Uniform(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
   bool Chance(int percent) { return Uniform(0, 99) < percent; }
+  Time Scaled(int lo, int hi) { return scale_ * Uniform(lo, hi); }
 
   void AddTimepoint() {
     ASSERT_EQ(net_.AddTimepoint("p" + std::to_string(model_.n)), model_.AddTimepoint());
@@ -67,10 +71,10 @@ class Runner {
   void AddConstraint() {
     const TimepointId from = Uniform(0, model_.n - 1);
     const TimepointId to = Chance(5) ? from : Uniform(0, model_.n - 1);
-    Time min = Chance(20) ? -kInfinity : Uniform(-30, 30);
-    Time max = Chance(20) ? kInfinity : (min > -kInfinity ? min : 0) + Uniform(0, 30);
+    Time min = Chance(20) ? -kInfinity : Scaled(-30, 30);
+    Time max = Chance(20) ? kInfinity : (min > -kInfinity ? min : 0) + Scaled(0, 30);
     if (Chance(4)) std::swap(min, max);  // mostly min > max: invalid
-    if (min == -kInfinity && max == kInfinity && Chance(50)) max = Uniform(-10, 10);
+    if (min == -kInfinity && max == kInfinity && Chance(50)) max = Scaled(-10, 10);
     Conflict conflict;
     const auto result = net_.AddConstraint(from, to, min, max, "c", &conflict);
     if (min > max || min >= kInfinity || max <= -kInfinity) {
@@ -134,11 +138,11 @@ class Runner {
     const Bounds b = net_.bounds(t);
     Time at;
     if (Chance(70) && IsFinite(b.lb) && IsFinite(b.ub)) {
-      at = b.lb + Uniform(0, static_cast<int>(std::min<Time>(b.ub - b.lb, 1000)));
+      at = b.lb + std::uniform_int_distribution<Time>(0, b.ub - b.lb)(rng_);
     } else if (Chance(50) && IsFinite(b.lb)) {
-      at = b.lb + Uniform(-5, 10);
+      at = b.lb + Scaled(-5, 10);
     } else {
-      at = Uniform(-10, 60);
+      at = Scaled(-10, 60);
     }
     Conflict conflict;
     const absl::Status status = net_.Execute(t, at, &conflict);
@@ -165,7 +169,7 @@ class Runner {
       ASSERT_EQ(net_.AdvanceNow(base - 1).status().code(), absl::StatusCode::kInvalidArgument);
       return;
     }
-    const Time now = base + Uniform(0, 15);
+    const Time now = base + Scaled(0, 15);
     const std::vector<Time> ub = model_.Ub();
     const auto result = net_.AdvanceNow(now);
     ASSERT_TRUE(result.ok()) << result.status();
@@ -263,7 +267,7 @@ class Runner {
     const std::vector<Time> d = model_.DistancesFrom(a);
     for (TimepointId b = 0; b < model_.n; ++b) {
       ASSERT_EQ(net_.Distance(a, b), d[b]) << a << " -> " << b;
-      const Time sep = Uniform(-20, 20);
+      const Time sep = Scaled(-20, 20);
       ASSERT_EQ(net_.MayPrecede(a, b, sep), d[b] >= sep);
     }
   }
@@ -314,6 +318,8 @@ class Runner {
     OracleModel model;
   };
   std::mt19937_64 rng_;
+  Time scale_;
+  int max_initial_;
   Network net_;
   OracleModel model_;
   std::vector<Saved> stack_;
@@ -323,6 +329,24 @@ TEST(StnPropertyTest, RandomSequencesMatchBellmanFord) {
   for (uint64_t seed = 1; seed <= 1500; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     Runner(seed).Run(50);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// Times near 10^15..10^17: the same properties where 32-bit or careless 64-bit sums would break.
+TEST(StnPropertyTest, LargeTimesMatchBellmanFord) {
+  for (uint64_t seed = 5001; seed <= 5200; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Runner(seed, 1000000000000000).Run(50);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// Larger networks (up to 150 timepoints): longer propagations, deeper shortest-path trees.
+TEST(StnPropertyTest, LargerNetworksMatchBellmanFord) {
+  for (uint64_t seed = 9001; seed <= 9006; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Runner(seed, 1, 150).Run(300);
     if (::testing::Test::HasFatalFailure()) return;
   }
 }
