@@ -39,8 +39,10 @@ struct SchemaPlan {
   std::vector<int32_t> free_vars;            // bound from their type's objects, after the join
   std::vector<const Literal*> prechecks;     // no variables: checked once
   std::vector<std::vector<const Literal*>> checks;  // by position, once all their vars are bound
-  std::vector<const Atom*> late;             // over all / at end conditions the action may itself
-                                             // achieve at start: checked on the full binding
+  // A start plan enumerates the bindings under which the action can start (static and at-start
+  // conditions only) and makes its at-start effects reachable: concurrent actions, and the
+  // action's own over-all and at-end conditions, may need them before the action can end.
+  bool start_only = false;
   std::vector<std::vector<ObjectId>> domain;
   std::vector<std::vector<char>> in_domain;
   std::vector<PredicateId> watched;          // fluent predicates whose growth can enable more
@@ -90,22 +92,30 @@ class Grounder {
     }
     SEXTANT_PDDL_RETURN_IF_ERROR(GroundTimedLiterals());
     SEXTANT_PDDL_RETURN_IF_ERROR(GroundGoals());
-    for (size_t s = 0; s < domain_.schemas.size(); ++s) plans_.push_back(MakePlan(domain_.schemas[s]));
+    for (size_t s = 0; s < domain_.schemas.size(); ++s) {
+      const Schema& schema = domain_.schemas[s];
+      const bool adds_at_start =
+          std::any_of(schema.effects[0].begin(), schema.effects[0].end(), [](const Literal& l) { return l.positive; });
+      plans_.push_back(MakePlan(schema, /*start_only=*/false));
+      start_plans_.push_back(adds_at_start ? MakePlan(schema, /*start_only=*/true) : SchemaPlan());
+    }
 
     bool grew = true;
     while (grew) {
       ++stats_.relaxed_rounds;
       grew = false;
       for (size_t s = 0; s < domain_.schemas.size(); ++s) {
-        SchemaPlan& plan = plans_[s];
-        if (!NeedsPass(plan)) continue;
-        current_ = static_cast<int32_t>(s);
-        binding_.assign(domain_.schemas[s].param_names.size(), -1);
-        if (RunChecks(plan.prechecks)) Step(plan, 0);
-        if (!status_.ok()) return status_;
-        for (int32_t id : pending_) relations_[fact_key_[id][0]].Add(fact_key_[id].data() + 1);
-        grew = grew || !pending_.empty();
-        pending_.clear();
+        for (SchemaPlan* plan : {&start_plans_[s], &plans_[s]}) {
+          if (plan == &start_plans_[s] && !plan->start_only) continue;  // no at-start additions
+          if (!NeedsPass(*plan)) continue;
+          current_ = static_cast<int32_t>(s);
+          binding_.assign(domain_.schemas[s].param_names.size(), -1);
+          if (RunChecks(plan->prechecks)) Step(*plan, 0);
+          if (!status_.ok()) return status_;
+          for (int32_t id : pending_) relations_[fact_key_[id][0]].Add(fact_key_[id].data() + 1);
+          grew = grew || !pending_.empty();
+          pending_.clear();
+        }
       }
     }
     return BuildTask();
@@ -207,8 +217,9 @@ class Grounder {
     return status_;
   }
 
-  SchemaPlan MakePlan(const Schema& s) {
+  SchemaPlan MakePlan(const Schema& s, bool start_only) {
     SchemaPlan plan;
+    plan.start_only = start_only;
     const size_t n = s.param_names.size();
     plan.domain.resize(n);
     plan.in_domain.resize(n);
@@ -221,12 +232,8 @@ class Grounder {
         }
       }
     }
-    absl::flat_hash_set<PredicateId> start_added;
-    for (const Literal& l : s.effects[0]) {
-      if (l.positive) start_added.insert(l.atom.predicate);
-    }
-    // Candidates for the join: positive static conditions and positive fluent conditions the
-    // action cannot achieve itself. The rest are checks.
+    // Candidates for the join: positive static conditions and positive fluent conditions (for a
+    // start plan, only the at-start ones). Equalities and static negatives are checks.
     std::vector<const Literal*> joinable, checks;
     for (int w = 0; w < 3; ++w) {
       for (const Literal& l : s.conditions[w]) {
@@ -235,12 +242,26 @@ class Grounder {
           checks.push_back(&l);
         } else if (!l.positive) {
           continue;  // fluent negative conditions do not restrict relaxed reachability
-        } else if (w != kAtStart && !is_static_[p] && start_added.contains(p)) {
-          plan.late.push_back(&l.atom);
-        } else {
+        } else if (!start_only || w == kAtStart || is_static_[p]) {
           joinable.push_back(&l);
+          if (!is_static_[p]) plan.watched.push_back(p);
         }
-        if (p != kEquality && !is_static_[p] && l.positive) plan.watched.push_back(p);
+      }
+    }
+    // A start plan binds only the variables its join or its at-start additions mention; the
+    // others may take any value (an over-approximation, which relaxed reachability allows).
+    std::vector<char> relevant(n, start_only ? 0 : 1);
+    if (start_only) {
+      for (const Literal* l : joinable) {
+        for (const Term& t : l->atom.args) {
+          if (t.is_var) relevant[t.id] = 1;
+        }
+      }
+      for (const Literal& l : s.effects[0]) {
+        if (!l.positive) continue;
+        for (const Term& t : l.atom.args) {
+          if (t.is_var) relevant[t.id] = 1;
+        }
       }
     }
     std::sort(plan.watched.begin(), plan.watched.end());
@@ -296,7 +317,7 @@ class Grounder {
       plan.join.push_back(&a);
     }
     for (size_t v = 0; v < n; ++v) {
-      if (!bound[v]) {
+      if (!bound[v] && relevant[v]) {
         var_pos[v] = static_cast<int>(plan.join.size() + plan.free_vars.size());
         plan.free_vars.push_back(static_cast<int32_t>(v));
       }
@@ -304,9 +325,12 @@ class Grounder {
     plan.checks.resize(plan.join.size() + plan.free_vars.size());
     for (const Literal* l : checks) {
       int pos = -1;
+      bool all_relevant = true;
       for (const Term& t : l->atom.args) {
         if (t.is_var) pos = std::max(pos, var_pos[t.id]);
+        if (t.is_var) all_relevant = all_relevant && relevant[t.id];
       }
+      if (!all_relevant) continue;
       if (pos < 0) {
         plan.prechecks.push_back(l);
       } else {
@@ -463,18 +487,11 @@ class Grounder {
 
   void Finish(SchemaPlan& plan) {
     const Schema& s = domain_.schemas[current_];
-    if (plan.seen.contains(binding_)) return;
-    for (const Atom* a : plan.late) {
-      const Key key = GroundKey(*a, binding_);
-      auto it = fact_id_.find(key);
-      if (it != fact_id_.end() && reachable_[it->second]) continue;
-      bool self = false;
-      for (const Literal& e : s.effects[0]) {
-        self = self || (e.positive && GroundKey(e.atom, binding_) == key);
-      }
-      if (!self) return;  // maybe later, once more is reachable
+    if (!plan.seen.insert(binding_).second) return;
+    if (plan.start_only) {
+      MarkReachable(s.effects[0]);
+      return;
     }
-    plan.seen.insert(binding_);
     Recorded r;
     if (!Durations(s, &r.min, &r.max)) return;
     r.schema = current_;
@@ -484,14 +501,16 @@ class Grounder {
       status_ = absl::ResourceExhaustedError(absl::StrCat("grounding exceeds the limit of ",
                                                           options_.max_ground_actions, " ground actions"));
     }
-    for (const auto& effects : s.effects) {
-      for (const Literal& e : effects) {
-        if (!e.positive) continue;
-        const int32_t id = Intern(GroundKey(e.atom, binding_));
-        if (!reachable_[id]) {
-          reachable_[id] = 1;
-          pending_.push_back(id);
-        }
+    for (const auto& effects : s.effects) MarkReachable(effects);
+  }
+
+  void MarkReachable(const std::vector<Literal>& effects) {
+    for (const Literal& e : effects) {
+      if (!e.positive) continue;
+      const int32_t id = Intern(GroundKey(e.atom, binding_));
+      if (!reachable_[id]) {
+        reachable_[id] = 1;
+        pending_.push_back(id);
       }
     }
   }
@@ -613,7 +632,8 @@ class Grounder {
   std::vector<int32_t> init_, goal_pos_, goal_neg_;
   std::vector<TimedLiteral> tils_;
 
-  std::vector<SchemaPlan> plans_;
+  std::vector<SchemaPlan> plans_;        // full plans, by schema
+  std::vector<SchemaPlan> start_plans_;  // start plans (start_only false: none needed)
   int32_t current_ = 0;
   std::vector<ObjectId> binding_;
   std::vector<Recorded> recorded_;

@@ -6,9 +6,12 @@
 // Static predicates (in no action effect and no timed literal) are compiled away. Actions are
 // instantiated by binding parameters incrementally, joining the positive conditions against the
 // facts known so far (static facts first) and checking static conditions and equalities as soon
-// as their arguments are bound, inside a relaxed-reachability fixpoint: a ground action is kept
-// only if its positive conditions are reachable from the initial state and the timed literals
-// ignoring deletes. So memory and time follow what is reachable, not the cross product.
+// as their arguments are bound, inside a relaxed-reachability fixpoint (deletes ignored) over the facts of the initial state
+// and the timed literals. Each durative action is split as in temporal relaxed planning: once
+// its static and at-start conditions are reachable its at-start additions are (so that an action
+// can support its own over-all / at-end conditions, or those of an action that runs during it);
+// it is kept as a ground action once all its positive conditions are reachable too. So memory
+// and time follow what is reachable, not the cross product of the parameter types.
 //
 // Durations are evaluated exactly and converted to integer ticks. A ground action whose
 // duration needs a function value that :init lacks, or evaluates to a negative, inconsistent or
