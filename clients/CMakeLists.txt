@@ -1,0 +1,3 @@
+# Command-line clients. The offline commands (validate, ground, solve) link the planner
+# libraries directly; commands that talk to sextantd use the generated API.
+add_subdirectory(cli)

@@ -1,0 +1,21 @@
+# `sextant`, the command-line client. Each subcommand lives in its own *_command.cc and is
+# registered from main.cc (see commands.h).
+find_package(CLI11 CONFIG REQUIRED)
+
+if(NOT TARGET sextant_pddl)
+  message(STATUS "sextant CLI: planner/pddl (sextant_pddl) is not there yet; not building it")
+  return()
+endif()
+
+add_executable(sextant
+  main.cc
+  task_loading.cc
+  validate_command.cc
+  ground_command.cc
+  # solve_command.cc  (the offline planner: add it here and one Register line in main.cc)
+)
+target_link_libraries(sextant PRIVATE sextant_pddl sextant_plan_io CLI11::CLI11
+                                      absl::status absl::statusor absl::strings)
+target_include_directories(sextant PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(sextant PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+sextant_target_options(sextant)

@@ -1,0 +1,46 @@
+#ifndef SEXTANT_CLIENTS_CLI_TASK_LOADING_H_
+#define SEXTANT_CLIENTS_CLI_TASK_LOADING_H_
+
+// What the offline subcommands share: the DOMAIN PROBLEM arguments and front-end options,
+// loading and grounding with statistics, and leaving with an exit status.
+
+#include <iosfwd>
+#include <string>
+
+#include "CLI/CLI.hpp"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "planner/pddl/options.h"
+#include "planner/task.h"
+
+namespace sextant::cli {
+
+struct TaskArgs {
+  std::string domain;
+  std::string problem;
+  std::string resolution = "1000";  // ticks per PDDL time unit
+  std::string epsilon = "0.001";    // in PDDL time units
+  bool round_durations = false;
+};
+
+// Adds the DOMAIN and PROBLEM positionals and --resolution, --epsilon, --round-durations.
+void AddTaskArgs(CLI::App& command, TaskArgs& args);
+
+// Parses and grounds; the Task's epsilon is set from --epsilon. Errors keep the front end's
+// "file:line:col: ..." text.
+absl::StatusOr<planner::Task> LoadTaskForCli(const TaskArgs& args,
+                                             planner::pddl::GroundStats* stats);
+
+// Two lines: names and what the front end did ("parsed and grounded in ...: N schemas, ...").
+void PrintTaskSummary(std::ostream& out, const TaskArgs& args, const planner::Task& task,
+                      const planner::pddl::GroundStats& stats);
+
+// Prints "sextant: <status message>" on stderr and leaves with kExitBadInput.
+[[noreturn]] void FailBadInput(const absl::Status& status);
+
+// Leaves the command with `code` (main returns it). Never returns.
+[[noreturn]] void ExitWith(int code);
+
+}  // namespace sextant::cli
+
+#endif  // SEXTANT_CLIENTS_CLI_TASK_LOADING_H_

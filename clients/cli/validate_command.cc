@@ -1,0 +1,59 @@
+// sextant validate DOMAIN PROBLEM PLAN: parse and ground, read an IPC plan, and judge it with
+// Sextant's validator. Exit 0: valid; 1: invalid plan; 2: bad input.
+
+#include <iostream>
+#include <memory>
+
+#include "clients/cli/commands.h"
+#include "clients/cli/task_loading.h"
+#include "planner/plan/ipc_plan.h"
+#include "planner/plan/plan_reader.h"
+#include "planner/plan/validator.h"
+
+namespace sextant::cli {
+namespace {
+
+struct ValidateArgs {
+  TaskArgs task;
+  std::string plan;
+  bool quiet = false;
+};
+
+void RunValidate(const ValidateArgs& args) {
+  planner::pddl::GroundStats stats;
+  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &stats);
+  if (!task.ok()) FailBadInput(task.status());
+  absl::StatusOr<planner::IpcPlan> plan = planner::ReadPlanFile(*task, args.plan);
+  if (!plan.ok()) FailBadInput(plan.status());
+  absl::StatusOr<planner::ValidationReport> report = planner::ValidatePlan(*task, *plan);
+  if (!report.ok()) FailBadInput(report.status());
+
+  if (!args.quiet) {
+    PrintTaskSummary(std::cout, args.task, *task, stats);
+    std::cout << "plan " << args.plan << ": " << plan->actions.size() << " actions, makespan "
+              << planner::FormatTimeCompact(report->makespan, task->resolution) << ", "
+              << report->happenings << " happenings checked\n";
+  }
+  if (report->valid) {
+    std::cout << "valid\n";
+    return;
+  }
+  std::cout << "invalid: " << report->message << "\n";
+  ExitWith(kExitFailed);
+}
+
+}  // namespace
+
+void RegisterValidateCommand(CLI::App& app) {
+  auto args = std::make_shared<ValidateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate", "Check a temporal plan against a PDDL domain and problem (exit 0 valid, 1 "
+                  "invalid, 2 bad input)");
+  AddTaskArgs(*cmd, args->task);
+  cmd->add_option("PLAN", args->plan, "IPC-format plan file: 'start: (action args) [duration]'")
+      ->required();
+  cmd->add_flag("-q,--quiet", args->quiet, "print only the verdict");
+  cmd->callback([args] { RunValidate(*args); });
+}
+
+}  // namespace sextant::cli
