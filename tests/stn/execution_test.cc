@@ -12,7 +12,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class ExecutionTest : public ::testing::Test {
+class StnExecutionTest : public ::testing::Test {
  protected:
   void SetUp() override {
     start_ = net_.AddTimepoint("dive start");
@@ -27,7 +27,7 @@ class ExecutionTest : public ::testing::Test {
   ConstraintId duration_;
 };
 
-TEST_F(ExecutionTest, ExecuteFixesTheTimepointAndPropagates) {
+TEST_F(StnExecutionTest, ExecuteFixesTheTimepointAndPropagates) {
   ASSERT_TRUE(net_.Execute(start_, 20).ok());
   EXPECT_TRUE(net_.IsExecuted(start_));
   EXPECT_EQ(net_.bounds(start_), (Bounds{20, 20}));
@@ -39,7 +39,7 @@ TEST_F(ExecutionTest, ExecuteFixesTheTimepointAndPropagates) {
   EXPECT_EQ(net_.LowerBoundSupport(end_)[0].via, (ConstraintSide{duration_, Side::kMin}));
 }
 
-TEST_F(ExecutionTest, ExecutionThatContradictsTheNetworkIsRefused) {
+TEST_F(StnExecutionTest, ExecutionThatContradictsTheNetworkIsRefused) {
   ASSERT_TRUE(net_.Execute(start_, 20).ok());
   Conflict conflict;
   const absl::Status status = net_.Execute(end_, 45, &conflict);
@@ -57,7 +57,7 @@ TEST_F(ExecutionTest, ExecutionThatContradictsTheNetworkIsRefused) {
   EXPECT_EQ(net_.bounds(surface_), (Bounds{50, kInfinity}));
 }
 
-TEST_F(ExecutionTest, BadExecutionsAreRefused) {
+TEST_F(StnExecutionTest, BadExecutionsAreRefused) {
   EXPECT_EQ(net_.Execute(kOrigin, 0).code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(net_.Execute(17, 0).code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(net_.Execute(start_, kInfinity).code(), absl::StatusCode::kInvalidArgument);
@@ -67,7 +67,7 @@ TEST_F(ExecutionTest, BadExecutionsAreRefused) {
   EXPECT_THAT(twice.message(), HasSubstr("dive start was already executed at 15"));
 }
 
-TEST_F(ExecutionTest, AdvanceNowRaisesLowerBoundsOfWhatIsNotExecuted) {
+TEST_F(StnExecutionTest, AdvanceNowRaisesLowerBoundsOfWhatIsNotExecuted) {
   ASSERT_TRUE(net_.AdvanceNow(5).ok());
   EXPECT_EQ(net_.now(), 5);
   EXPECT_EQ(net_.bounds(start_), (Bounds{10, 100}));  // already later than now
@@ -90,7 +90,7 @@ TEST_F(ExecutionTest, AdvanceNowRaisesLowerBoundsOfWhatIsNotExecuted) {
   EXPECT_EQ(net_.AdvanceNow(kInfinity).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
-TEST_F(ExecutionTest, OverdueTimepointsAreReportedNotMoved) {
+TEST_F(StnExecutionTest, OverdueTimepointsAreReportedNotMoved) {
   ASSERT_TRUE(net_.Execute(start_, 20).ok());
   auto overdue = net_.AdvanceNow(70);
   ASSERT_TRUE(overdue.ok());
@@ -109,7 +109,7 @@ TEST_F(ExecutionTest, OverdueTimepointsAreReportedNotMoved) {
   EXPECT_TRUE(again->empty());
 }
 
-TEST_F(ExecutionTest, LateObservationLoosensWhatNowHeldUp) {
+TEST_F(StnExecutionTest, LateObservationLoosensWhatNowHeldUp) {
   ASSERT_TRUE(net_.AdvanceNow(50).ok());
   EXPECT_EQ(net_.bounds(end_), (Bounds{80, 140}));
   // The start actually happened at 12, reported late.
@@ -119,7 +119,7 @@ TEST_F(ExecutionTest, LateObservationLoosensWhatNowHeldUp) {
   EXPECT_TRUE(net_.LowerBoundFromNow(end_));
 }
 
-TEST_F(ExecutionTest, UndoRestoresExecutionsAndNow) {
+TEST_F(StnExecutionTest, UndoRestoresExecutionsAndNow) {
   const Network::Checkpoint c = net_.MakeCheckpoint();
   ASSERT_TRUE(net_.AdvanceNow(30).ok());
   ASSERT_TRUE(net_.Execute(start_, 30).ok());

@@ -18,7 +18,7 @@ std::vector<Bounds> AllBounds(const Network& net) {
   return all;
 }
 
-TEST(NetworkTest, StartsWithTheOriginFixedAtZero) {
+TEST(StnNetworkTest, StartsWithTheOriginFixedAtZero) {
   Network net;
   EXPECT_EQ(net.num_timepoints(), 1);
   EXPECT_EQ(net.bounds(kOrigin), (Bounds{0, 0}));
@@ -27,7 +27,7 @@ TEST(NetworkTest, StartsWithTheOriginFixedAtZero) {
   EXPECT_EQ(net.now(), -kInfinity);
 }
 
-TEST(NetworkTest, NewTimepointIsUnbounded) {
+TEST(StnNetworkTest, NewTimepointIsUnbounded) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   EXPECT_EQ(a, 1);
@@ -35,7 +35,7 @@ TEST(NetworkTest, NewTimepointIsUnbounded) {
   EXPECT_EQ(net.bounds(a), (Bounds{-kInfinity, kInfinity}));
 }
 
-TEST(NetworkTest, BoundsPropagateAlongChains) {
+TEST(StnNetworkTest, BoundsPropagateAlongChains) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const TimepointId b = net.AddTimepoint("b");
@@ -54,7 +54,7 @@ TEST(NetworkTest, BoundsPropagateAlongChains) {
   EXPECT_EQ(net.bounds(a), (Bounds{10, 12}));
 }
 
-TEST(NetworkTest, InvalidConstraintsAreRefusedWithTheReason) {
+TEST(StnNetworkTest, InvalidConstraintsAreRefusedWithTheReason) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   auto unknown = net.AddConstraint(a, 7, 0, 1, "x");
@@ -73,7 +73,7 @@ TEST(NetworkTest, InvalidConstraintsAreRefusedWithTheReason) {
   EXPECT_EQ(net.bounds(a), (Bounds{-kInfinity, kInfinity}));
 }
 
-TEST(NetworkTest, InconsistentConstraintIsRefusedAndExplained) {
+TEST(StnNetworkTest, InconsistentConstraintIsRefusedAndExplained) {
   Network net;
   const TimepointId a = net.AddTimepoint("start");
   const TimepointId b = net.AddTimepoint("end");
@@ -103,7 +103,7 @@ TEST(NetworkTest, InconsistentConstraintIsRefusedAndExplained) {
   EXPECT_EQ(*net.AddConstraint(kOrigin, b, 0, 30, "deadline"), 2);
 }
 
-TEST(NetworkTest, CyclesAwayFromTheOriginAreDetectedExactly) {
+TEST(StnNetworkTest, CyclesAwayFromTheOriginAreDetectedExactly) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const TimepointId b = net.AddTimepoint("b");
@@ -120,7 +120,7 @@ TEST(NetworkTest, CyclesAwayFromTheOriginAreDetectedExactly) {
   EXPECT_EQ(net.bounds(c), (Bounds{-kInfinity, kInfinity}));
 }
 
-TEST(NetworkTest, SelfLoopsHoldOnlyWhenTheyContainZero) {
+TEST(StnNetworkTest, SelfLoopsHoldOnlyWhenTheyContainZero) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   EXPECT_TRUE(net.AddConstraint(a, a, -1, 5, "fine").ok());
@@ -130,7 +130,7 @@ TEST(NetworkTest, SelfLoopsHoldOnlyWhenTheyContainZero) {
   EXPECT_EQ(conflict.cycle, (std::vector<ConstraintSide>{{kCandidate, Side::kMin}}));
 }
 
-TEST(NetworkTest, HugeFiniteTimesNeverOverflow) {
+TEST(StnNetworkTest, HugeFiniteTimesNeverOverflow) {
   Network net;
   TimepointId prev = kOrigin;
   for (int i = 0; i < 6; ++i) {
@@ -149,7 +149,7 @@ TEST(NetworkTest, HugeFiniteTimesNeverOverflow) {
   EXPECT_EQ(net.Distance(3, 1), -2 * kMaxFinite);
 }
 
-TEST(NetworkTest, UndoRestoresEverything) {
+TEST(StnNetworkTest, UndoRestoresEverything) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   ASSERT_TRUE(net.AddConstraint(kOrigin, a, 0, 100, "a window").ok());
@@ -183,7 +183,7 @@ TEST(NetworkTest, UndoRestoresEverything) {
   EXPECT_EQ(AllBounds(net), base);
 }
 
-TEST(NetworkTest, CopiesAreIndependent) {
+TEST(StnNetworkTest, CopiesAreIndependent) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   ASSERT_TRUE(net.AddConstraint(kOrigin, a, 0, 10, "w").ok());
@@ -195,7 +195,7 @@ TEST(NetworkTest, CopiesAreIndependent) {
   EXPECT_EQ(moved.bounds(a), (Bounds{5, 10}));
 }
 
-TEST(NetworkTest, UnknownIdsAnswerSafely) {
+TEST(StnNetworkTest, UnknownIdsAnswerSafely) {
   Network net;
   EXPECT_EQ(net.bounds(42), Bounds{});
   EXPECT_EQ(net.name(42), "");

@@ -9,7 +9,7 @@
 namespace sextant::stn {
 namespace {
 
-TEST(QueriesTest, DistanceIsTheTightestSeparation) {
+TEST(StnQueriesTest, DistanceIsTheTightestSeparation) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const TimepointId b = net.AddTimepoint("b");
@@ -33,7 +33,7 @@ TEST(QueriesTest, DistanceIsTheTightestSeparation) {
   EXPECT_EQ(net.Distance(99, a), kInfinity);
 }
 
-TEST(QueriesTest, MayPrecedeFollowsDistance) {
+TEST(StnQueriesTest, MayPrecedeFollowsDistance) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const TimepointId b = net.AddTimepoint("b");
@@ -46,7 +46,7 @@ TEST(QueriesTest, MayPrecedeFollowsDistance) {
   EXPECT_TRUE(net.MayPrecede(b, a, -kInfinity));
 }
 
-TEST(QueriesTest, LowerBoundSupportNamesEveryTightConstraint) {
+TEST(StnQueriesTest, LowerBoundSupportNamesEveryTightConstraint) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const TimepointId b = net.AddTimepoint("b");
@@ -82,7 +82,7 @@ TEST(QueriesTest, LowerBoundSupportNamesEveryTightConstraint) {
   EXPECT_TRUE(net.LowerBoundSupport(free).empty());
 }
 
-TEST(QueriesTest, MemoryGrowsWithTheNetwork) {
+TEST(StnQueriesTest, MemoryGrowsWithTheNetwork) {
   Network net;
   const size_t empty = net.MemoryBytes();
   EXPECT_GT(empty, 0u);

@@ -10,7 +10,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-TEST(RemovalTest, BoundsLoosenWhereTheyDependedOnTheConstraint) {
+TEST(StnRemovalTest, BoundsLoosenWhereTheyDependedOnTheConstraint) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const TimepointId b = net.AddTimepoint("b");
@@ -30,7 +30,7 @@ TEST(RemovalTest, BoundsLoosenWhereTheyDependedOnTheConstraint) {
   EXPECT_EQ(net.bounds(d), (Bounds{1, 2}));
 }
 
-TEST(RemovalTest, RemovingTheConflictingConstraintLetsTheOtherIn) {
+TEST(StnRemovalTest, RemovingTheConflictingConstraintLetsTheOtherIn) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const ConstraintId early = *net.AddConstraint(kOrigin, a, 0, 10, "early");
@@ -40,7 +40,7 @@ TEST(RemovalTest, RemovingTheConflictingConstraintLetsTheOtherIn) {
   EXPECT_EQ(net.bounds(a), (Bounds{20, 30}));
 }
 
-TEST(RemovalTest, RemovingTwiceOrUnknownIsNotFound) {
+TEST(StnRemovalTest, RemovingTwiceOrUnknownIsNotFound) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const ConstraintId id = *net.AddConstraint(kOrigin, a, 0, 10, "w");
@@ -55,7 +55,7 @@ TEST(RemovalTest, RemovingTwiceOrUnknownIsNotFound) {
   EXPECT_EQ(net.constraint(id).label, "w");
 }
 
-TEST(RemovalTest, RemovalUnderACheckpointIsUndone) {
+TEST(StnRemovalTest, RemovalUnderACheckpointIsUndone) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
   const TimepointId b = net.AddTimepoint("b");
