@@ -22,11 +22,11 @@ Time PathContext::Makespan() const {
 bool PathContext::Order(int32_t before, int32_t h, FactId fact) {
   if (before == kInitHappening || before == h) return true;
   // Several facts often order the same pair; one edge is enough.
-  if (std::find(ordered_after_.begin(), ordered_after_.end(), before) != ordered_after_.end()) {
+  if (ordered_stamp_[before] == apply_count_) {
     if (record_) orderings_.push_back({before, h, fact});
     return true;
   }
-  ordered_after_.push_back(before);
+  ordered_stamp_[before] = apply_count_;
   if (record_) orderings_.push_back({before, h, fact});
   return stn_.AddEdge(Node(before), Node(h), task_->task().epsilon);
 }
@@ -124,7 +124,8 @@ bool PathContext::Apply(Op op) {
   mark(s.add, kAdd);
   mark(s.del, kDel);
   std::sort(touched_.begin(), touched_.end());
-  ordered_after_.clear();
+  if (ordered_stamp_.size() <= static_cast<size_t>(h)) ordered_stamp_.resize(2 * h + 16, -1);
+  ++apply_count_;  // a fresh stamp: happening indices are reused after Undo
   for (FactId f : touched_) {
     // "done" facts of goals are bookkeeping, not world state.
     if (ok && f < task_->num_task_facts()) ok = Touch(f, touch_[f], h);

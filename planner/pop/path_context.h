@@ -92,7 +92,10 @@ class PathContext {
   std::vector<PathOrdering> orderings_;
   std::vector<uint8_t> touch_;         // scratch, per fact
   std::vector<FactId> touched_;        // scratch
-  std::vector<int32_t> ordered_after_; // scratch: happenings already ordered before h
+  // Per happening: the Apply call (apply_count_) that last ordered a happening after it, so
+  // that each pair gets one edge.
+  std::vector<int64_t> ordered_stamp_;
+  int64_t apply_count_ = 0;
 };
 
 }  // namespace sextant::planner::pop

@@ -41,12 +41,15 @@ RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
   }
   goals_ = task->task().goal_pos;
   for (int32_t g = 0; g < task->num_window_goals(); ++g) goals_.push_back(task->done_fact(g));
+  for (int32_t id = 0; id < task->num_ops(); ++id) {
+    if (snaps_[id].pre.empty()) no_pre_.push_back(id);
+  }
   level_.resize(num_rfacts_);
   achiever_.resize(num_rfacts_);
-  marked_.resize(num_rfacts_);
+  marked_.assign(num_rfacts_, 0);
   counter_.resize(snaps_.size());
   snap_level_.resize(snaps_.size());
-  selected_.resize(snaps_.size());
+  selected_.assign(snaps_.size(), 0);
 }
 
 RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& facts,
@@ -55,13 +58,15 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
   Result result;
   constexpr int32_t kUnreached = INT32_MAX;
   std::fill(level_.begin(), level_.end(), kUnreached);
-  std::fill(achiever_.begin(), achiever_.end(), -1);
   std::fill(snap_level_.begin(), snap_level_.end(), kUnreached);
   const int32_t na = task_->num_actions();
   const int32_t til_base = 2 * na;
+  const int32_t goal_end_base = 2 * na + task_->num_tils() + task_->num_window_goals();
   layer_.clear();
-  for (int32_t f = 0; f < num_world_facts_; ++f) {
-    if (facts[f >> 6] >> (f & 63) & 1) {
+  for (size_t w = 0; w < facts.size(); ++w) {
+    for (uint64_t bits = facts[w]; bits != 0; bits &= bits - 1) {
+      const int32_t f = static_cast<int32_t>(w * 64 + __builtin_ctzll(bits));
+      if (f >= num_world_facts_) break;
       level_[f] = 0;
       layer_.push_back(f);
     }
@@ -71,96 +76,104 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
     layer_.push_back(RunFact(r));
   }
   // Targets: the goals, and the end of everything running (the plan must close them).
-  std::vector<int32_t> targets = goals_;
-  for (int32_t r : running) {
-    targets.push_back(-1 - (r < na ? na + r : 2 * na + task_->num_tils() +
-                                                  task_->num_window_goals() + (r - na)));
-  }
+  // target_fact_/target_snap_ count how many targets name each fact / snap.
   int32_t open_targets = 0;
-  auto target_reached = [&](int32_t t) {
-    return t >= 0 ? level_[t] != kUnreached : snap_level_[-1 - t] != kUnreached;
-  };
-  for (int32_t t : targets) open_targets += target_reached(t) ? 0 : 1;
-
+  for (int32_t g : goals_) {
+    if (level_[g] == kUnreached && marked_[g]++ == 0) ++open_targets;
+  }
+  std::vector<int32_t>& end_targets = end_targets_;
+  end_targets.clear();
+  for (int32_t r : running) {
+    const int32_t id = r < na ? na + r : goal_end_base + (r - na);
+    end_targets.push_back(id);
+    if (selected_[id]++ == 0) ++open_targets;
+  }
   for (size_t id = 0; id < snaps_.size(); ++id) {
     counter_[id] = static_cast<int32_t>(snaps_[id].pre.size());
   }
+  next_layer_.clear();
   auto fire = [&](int32_t id, int32_t lvl) {
-    if (snap_level_[id] != kUnreached) return;
-    if (static_cast<int32_t>(id) >= til_base && static_cast<int32_t>(id) < til_base +
-        task_->num_tils() && id - til_base < next_til) {
+    if (id >= til_base && id < til_base + task_->num_tils() && id - til_base < next_til) {
       return;  // already happened
     }
     snap_level_[id] = lvl;
+    if (selected_[id]) {
+      selected_[id] = 0;
+      --open_targets;
+    }
     for (int32_t f : snaps_[id].eff) {
       if (level_[f] == kUnreached) {
         level_[f] = lvl + 1;
         achiever_[f] = id;
         next_layer_.push_back(f);
+        if (marked_[f]) {
+          marked_[f] = 0;
+          --open_targets;
+        }
       }
     }
   };
+  for (int32_t id : no_pre_) fire(id, 0);
   int32_t lvl = 0;
-  next_layer_.clear();
-  for (size_t id = 0; id < snaps_.size(); ++id) {
-    if (counter_[id] == 0) fire(static_cast<int32_t>(id), 0);
-  }
-  while (true) {
+  while (open_targets > 0) {
     for (int32_t f : layer_) {
       for (int32_t id : users_[f]) {
         if (--counter_[id] == 0) fire(id, lvl);
       }
     }
-    open_targets = 0;
-    for (int32_t t : targets) open_targets += target_reached(t) ? 0 : 1;
     if (open_targets == 0 || next_layer_.empty()) break;
     layer_.swap(next_layer_);
     next_layer_.clear();
     ++lvl;
   }
   if (open_targets > 0) {
-    for (int32_t t : targets) {
-      if (!target_reached(t)) {
-        result.unreachable = t >= 0 && t < task_->num_task_facts() ? t : -1;
-        break;
+    for (int32_t g : goals_) {
+      if (level_[g] == kUnreached && result.unreachable < 0 && g < task_->num_task_facts()) {
+        result.unreachable = g;
       }
+      marked_[g] = 0;
     }
+    for (int32_t id : end_targets) selected_[id] = 0;
     return result;
   }
-  // Extract the relaxed plan backwards from the targets.
-  std::fill(marked_.begin(), marked_.end(), 0);
-  std::fill(selected_.begin(), selected_.end(), 0);
-  std::vector<std::vector<int32_t>> agenda(lvl + 2);
+  // Extract the relaxed plan backwards from the targets, highest level first. marked_ and
+  // selected_ are all clear here.
+  agenda_.clear();
+  touched_facts_.clear();
+  touched_snaps_.clear();
   int32_t count = 0;
-  auto select = [&](int32_t id, auto&& self_fact) -> void {
-    if (selected_[id]) return;
-    selected_[id] = 1;
-    ++count;
-    for (int32_t p : snaps_[id].pre) self_fact(p);
-  };
   auto want_fact = [&](int32_t f) {
     if (marked_[f] || level_[f] == 0) return;
     marked_[f] = 1;
-    agenda[level_[f]].push_back(f);
+    touched_facts_.push_back(f);
+    agenda_.push_back({level_[f], f});
+    std::push_heap(agenda_.begin(), agenda_.end());
   };
-  for (int32_t t : targets) {
-    if (t >= 0) {
-      want_fact(t);
-    } else {
-      select(-1 - t, want_fact);
-    }
-  }
-  for (int32_t l = static_cast<int32_t>(agenda.size()) - 1; l > 0; --l) {
-    for (size_t i = 0; i < agenda[l].size(); ++i) {
-      select(achiever_[agenda[l][i]], want_fact);
-    }
+  auto select = [&](int32_t id) {
+    if (selected_[id]) return;
+    selected_[id] = 1;
+    touched_snaps_.push_back(id);
+    ++count;
+    for (int32_t p : snaps_[id].pre) want_fact(p);
+  };
+  for (int32_t g : goals_) want_fact(g);
+  for (int32_t id : end_targets) select(id);
+  while (!agenda_.empty()) {
+    std::pop_heap(agenda_.begin(), agenda_.end());
+    const int32_t f = agenda_.back().second;
+    agenda_.pop_back();
+    select(achiever_[f]);
   }
   result.h = count;
-  for (size_t id = 0; id < snaps_.size(); ++id) {
-    if (selected_[id] && snap_level_[id] == 0) {
-      result.helpful.push_back(task_->OpAt(static_cast<int32_t>(id)));
-    }
+  std::vector<int32_t>& helpful = end_targets_;  // reused: no longer needed
+  helpful.clear();
+  for (int32_t id : touched_snaps_) {
+    if (snap_level_[id] == 0) helpful.push_back(id);
+    selected_[id] = 0;
   }
+  std::sort(helpful.begin(), helpful.end());
+  for (int32_t id : helpful) result.helpful.push_back(task_->OpAt(id));
+  for (int32_t f : touched_facts_) marked_[f] = 0;
   return result;
 }
 

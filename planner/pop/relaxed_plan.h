@@ -7,6 +7,7 @@
 // estimates the happenings still needed; its first-layer snaps are the helpful actions.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "planner/pop/compiled_task.h"
@@ -45,10 +46,13 @@ class RelaxedPlanner {
   std::vector<RSnap> snaps_;                  // indexed by op id
   std::vector<std::vector<int32_t>> users_;   // relaxed fact -> snaps with it as a condition
   std::vector<int32_t> goals_;                // relaxed goal facts (task goals, goals done)
-  // scratch
+  std::vector<int32_t> no_pre_;               // snaps without conditions
+  // Scratch. marked_ and selected_ are kept all-zero between calls (they are cleared by what
+  // touched them, not by a full fill).
   std::vector<int32_t> level_, achiever_, counter_, snap_level_;
   std::vector<uint8_t> marked_, selected_;
-  std::vector<int32_t> layer_, next_layer_;
+  std::vector<int32_t> layer_, next_layer_, end_targets_, touched_facts_, touched_snaps_;
+  std::vector<std::pair<int32_t, int32_t>> agenda_;  // (level, fact), a max-heap
 };
 
 }  // namespace sextant::planner::pop

@@ -135,7 +135,7 @@ void Search::Initialize() {
     return;
   }
   stats_.initial_h = stats_.best_h = r.h;
-  Node root{-1, Op{}, 0, r.h, 0, {}, {}};
+  Node root{-1, Op{}, 0, r.h, 0, 0, {}, {}};
   for (Op op : r.helpful) root.helpful.push_back(task_->OpId(op));
   nodes_.push_back(std::move(root));
   pool_.insert(pool_.end(), facts.begin(), facts.end());
@@ -146,7 +146,7 @@ void Search::Initialize() {
     makespan_ = 0;
     return;
   }
-  regular_.push({r.h, 0});
+  regular_.push({r.h, 0, 0});
 }
 
 SearchStatus Search::Run() {
@@ -158,26 +158,35 @@ SearchStatus Search::Run() {
 SearchStatus Search::Step(int64_t expansions) {
   if (status_ != SearchStatus::kRunning) return status_;
   const auto begin = std::chrono::steady_clock::now();
+  step_begin_ = begin;
   auto elapsed = [&] {
     return stats_.seconds +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
   if (!initialized_) Initialize();
+  // Stopping with a plan in hand (while improving it) is success.
+  auto stop = [&](SearchStatus status, std::string reason) {
+    status_ = has_solution_ ? SearchStatus::kSolved : status;
+    reason_ = has_solution_ ? "" : std::move(reason);
+  };
   for (int64_t i = 0; i < expansions && status_ == SearchStatus::kRunning; ++i) {
     if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
-      status_ = SearchStatus::kCancelled;
-      reason_ = "cancelled";
+      stop(SearchStatus::kCancelled, "cancelled");
+      break;
+    }
+    if (has_solution_ && stats_.expanded >= improve_limit_) {
+      status_ = SearchStatus::kSolved;
       break;
     }
     if (options_.max_expansions >= 0 && stats_.expanded >= options_.max_expansions) {
-      status_ = SearchStatus::kBudgetExhausted;
-      reason_ = absl::StrCat("expansion budget of ", options_.max_expansions, " used up");
+      stop(SearchStatus::kBudgetExhausted,
+           absl::StrCat("expansion budget of ", options_.max_expansions, " used up"));
       break;
     }
     if (options_.time_limit_seconds >= 0 && (i & 15) == 0 &&
         elapsed() > options_.time_limit_seconds) {
-      status_ = SearchStatus::kBudgetExhausted;
-      reason_ = absl::StrCat("time limit of ", options_.time_limit_seconds, " s reached");
+      stop(SearchStatus::kBudgetExhausted,
+           absl::StrCat("time limit of ", options_.time_limit_seconds, " s reached"));
       break;
     }
     // Preferred (helpful-action) successors first while they make progress, else alternate.
@@ -187,7 +196,8 @@ SearchStatus Search::Step(int64_t expansions) {
       const bool use_pref = !preferred_.empty() && (boost_ > 0 || (turn_++ & 1) == 0 ||
                                                     regular_.empty());
       Queue* candidate = use_pref ? &preferred_ : &regular_;
-      if (expanded_[candidate->top().node]) {
+      const int32_t top = candidate->top().node;
+      if (expanded_[top] || (has_solution_ && nodes_[top].makespan >= makespan_)) {
         candidate->pop();
         continue;
       }
@@ -195,8 +205,8 @@ SearchStatus Search::Step(int64_t expansions) {
       if (use_pref && boost_ > 0) --boost_;
     }
     if (q == nullptr) {
-      status_ = SearchStatus::kUnsolvable;
-      reason_ = "search space exhausted: no plan meets the goals and deadlines";
+      stop(SearchStatus::kUnsolvable,
+           "search space exhausted: no plan meets the goals and deadlines");
       break;
     }
     const int32_t node = q->top().node;
@@ -240,48 +250,80 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
                           bool preferred) {
   ++stats_.generated;
   const uint64_t hash = Hash(scratch_facts_, running, next_til);
+  // The best makespan this state was reached with before (a duplicate is dropped, unless,
+  // while improving a plan, it is reached earlier than before).
+  Time seen_makespan = stn::kInfinity;
   auto it = seen_.find(hash);
   if (it != seen_.end()) {
     for (int32_t other : it->second) {
       if (SameState(other, scratch_facts_, running, next_til)) {
-        ++stats_.duplicates;
-        return;
+        seen_makespan = std::min(seen_makespan, nodes_[other].makespan);
+        if (!has_solution_) break;
       }
     }
+  }
+  if (seen_makespan < stn::kInfinity && !has_solution_) {
+    ++stats_.duplicates;
+    return;
+  }
+  // The heuristic first: a dead end (often a timed literal that closes the mission) is dropped
+  // before its orderings are computed.
+  RelaxedPlanner::Result r = relaxed_.Evaluate(scratch_facts_, running, next_til);
+  ++stats_.evaluated;
+  if (r.h == kDeadEnd) {
+    ++stats_.dead_ends;
+    return;
   }
   if (!context_.Apply(op)) {
     ++stats_.temporally_inconsistent;
     return;
   }
-  const int32_t id = static_cast<int32_t>(nodes_.size());
-  if (IsGoal(scratch_facts_, running) && BeforeNextTil(next_til)) {
-    solution_.clear();
-    for (int32_t h = 0; h < context_.size(); ++h) solution_.push_back(context_.op(h));
-    makespan_ = context_.Makespan();
-    status_ = SearchStatus::kSolved;
+  // A lower bound of the makespan of every plan through this node: bounds only grow.
+  const Time makespan =
+      std::max(nodes_[parent].makespan, context_.EarliestTime(context_.size() - 1));
+  if (has_solution_ && (makespan >= makespan_ || makespan >= seen_makespan)) {
+    ++stats_.duplicates;
     context_.Undo();
     return;
   }
-  RelaxedPlanner::Result r = relaxed_.Evaluate(scratch_facts_, running, next_til);
-  ++stats_.evaluated;
-  context_.Undo();
+  const int32_t id = static_cast<int32_t>(nodes_.size());
+  if (IsGoal(scratch_facts_, running) && BeforeNextTil(next_til)) {
+    const Time total = context_.Makespan();
+    if (!has_solution_ || total < makespan_) {
+      solution_.clear();
+      for (int32_t h = 0; h < context_.size(); ++h) solution_.push_back(context_.op(h));
+      makespan_ = total;
+      ++stats_.solutions;
+      if (!has_solution_) {
+        has_solution_ = true;
+        stats_.first_solution_expanded = stats_.expanded;
+        stats_.first_solution_seconds =
+            stats_.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                           step_begin_).count();
+        const int64_t extra = options_.improve_expansions >= 0
+                                  ? options_.improve_expansions
+                                  : std::max<int64_t>(1000, stats_.expanded);
+        improve_limit_ = stats_.expanded + extra;
+        if (extra == 0) status_ = SearchStatus::kSolved;
+      }
+    }
+    context_.Undo();
+    return;
+  }
   seen_[hash].push_back(id);
-  Node child{parent, op, nodes_[parent].depth + 1, r.h, next_til, std::move(running), {}};
+  Node child{parent, op, nodes_[parent].depth + 1, r.h, next_til, makespan, std::move(running),
+             {}};
   nodes_.push_back(std::move(child));
   pool_.insert(pool_.end(), scratch_facts_.begin(), scratch_facts_.begin() + words_);
   expanded_.push_back(0);
-  if (r.h == kDeadEnd) {
-    ++stats_.dead_ends;
-    expanded_[id] = 1;
-    return;
-  }
+  context_.Undo();
   for (Op h : r.helpful) nodes_[id].helpful.push_back(task_->OpId(h));
   if (r.h < stats_.best_h) {
     stats_.best_h = r.h;
     boost_ += 1000;
   }
-  regular_.push({r.h, id});
-  if (preferred) preferred_.push({r.h, id});
+  regular_.push({r.h, makespan, id});
+  if (preferred) preferred_.push({r.h, makespan, id});
 }
 
 void Search::Expand(int32_t node) {
@@ -291,7 +333,13 @@ void Search::Expand(int32_t node) {
   const std::vector<int32_t> helpful = nodes_[node].helpful;
   const int32_t next_til = nodes_[node].next_til;
   const std::vector<uint64_t> facts(FactsOf(node), FactsOf(node) + words_);
+  // Timed literals happen in order: the next one is helpful when any later one is.
+  const int32_t first_til = task_->OpId(Op{OpKind::kTimedLiteral, 0});
+  const bool til_helpful = std::any_of(helpful.begin(), helpful.end(), [&](int32_t id) {
+    return id >= first_til + next_til && id < first_til + task_->num_tils();
+  });
   auto is_helpful = [&](Op op) {
+    if (op.kind == OpKind::kTimedLiteral) return til_helpful;
     return std::binary_search(helpful.begin(), helpful.end(), task_->OpId(op));
   };
   auto try_op = [&](Op op, std::vector<int32_t> child_running, int32_t child_til, int32_t skip) {

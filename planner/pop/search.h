@@ -42,6 +42,10 @@ struct SearchOptions {
   int64_t max_expansions = -1;      // < 0: unbounded
   double time_limit_seconds = -1;   // < 0: unbounded
   const std::atomic<bool>* cancel = nullptr;  // set to true to stop at the next check
+  // After the first plan, keep searching this many more expansions for one that finishes
+  // earlier (pruning by makespan). < 0: as many as the first plan took, at least 1000; 0: stop
+  // at the first plan. Any budget or cancellation then ends the search with the best plan.
+  int64_t improve_expansions = -1;
 };
 
 struct SearchStats {
@@ -51,6 +55,9 @@ struct SearchStats {
   int64_t duplicates = 0;
   int64_t temporally_inconsistent = 0;
   int64_t dead_ends = 0;
+  int64_t solutions = 0;  // plans found (each better than the one before)
+  int64_t first_solution_expanded = 0;  // expansions when the first plan was found
+  double first_solution_seconds = 0;
   int32_t initial_h = 0;
   int32_t best_h = 0;
   double seconds = 0;
@@ -83,13 +90,20 @@ class Search {
     int32_t depth;
     int32_t h;
     int32_t next_til;
+    Time makespan;  // latest earliest time on the path (a tie-breaker)
     std::vector<int32_t> running;  // sorted runnable ids
     std::vector<int32_t> helpful;  // sorted op ids
   };
+  // Best heuristic first; among equals the most recently generated (depth first across
+  // plateaus: the relaxed plan often stays flat while a vehicle travels away from home).
   struct QueueEntry {
     int32_t h;
+    Time makespan;
     int32_t node;
-    bool operator>(const QueueEntry& o) const { return h != o.h ? h > o.h : node > o.node; }
+    bool operator>(const QueueEntry& o) const {
+      if (h != o.h) return h > o.h;
+      return node < o.node;
+    }
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
 
@@ -130,7 +144,9 @@ class Search {
   SearchStats stats_;
   std::vector<Op> solution_;
   Time makespan_ = 0;
-  std::chrono::steady_clock::time_point started_;
+  bool has_solution_ = false;
+  int64_t improve_limit_ = 0;
+  std::chrono::steady_clock::time_point step_begin_;
   bool initialized_ = false;
 };
 

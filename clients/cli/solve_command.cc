@@ -1,0 +1,97 @@
+// sextant solve DOMAIN PROBLEM: the offline planner. The plan (IPC format, exact times, the
+// earliest schedule of the partial-order plan) goes to stdout; statistics go to stderr.
+
+#include <iostream>
+#include <memory>
+
+#include "absl/strings/str_format.h"
+#include "clients/cli/commands.h"
+#include "clients/cli/task_loading.h"
+#include "planner/plan/ipc_plan.h"
+#include "planner/pop/planner.h"
+#include "planner/pop/schedule.h"
+
+namespace sextant::cli {
+namespace {
+
+// Exit statuses of `sextant solve` (besides kExitOk and kExitBadInput).
+constexpr int kExitUnsolvable = 3;
+constexpr int kExitBudgetExhausted = 4;
+
+struct SolveArgs {
+  TaskArgs task;
+  double time_limit = 60;
+  int64_t max_expansions = -1;
+  bool quiet = false;
+};
+
+void RunSolve(const SolveArgs& args) {
+  planner::pddl::GroundStats ground_stats;
+  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &ground_stats);
+  if (!task.ok()) FailBadInput(task.status());
+  if (!args.quiet) PrintTaskSummary(std::cerr, args.task, *task, ground_stats);
+  auto shared = std::make_shared<const planner::Task>(std::move(*task));
+  planner::pop::SolveOptions options;
+  options.search.time_limit_seconds = args.time_limit;
+  options.search.max_expansions = args.max_expansions;
+  absl::StatusOr<planner::pop::SolveResult> result = planner::pop::Solve(shared, options);
+  if (!result.ok()) FailBadInput(result.status());
+  const planner::pop::SearchStats& s = result->stats;
+  if (!args.quiet) {
+    std::cerr << absl::StrFormat(
+        "search: %s in %.1f ms; %d expanded, %d generated, %d evaluated, %d duplicates, %d "
+        "temporally inconsistent, %d dead ends; initial h %d; first plan after %d expansions "
+        "(%.1f ms), %d plans\n",
+        planner::pop::OutcomeName(result->outcome), s.seconds * 1e3, s.expanded, s.generated,
+        s.evaluated, s.duplicates, s.temporally_inconsistent, s.dead_ends, s.initial_h,
+        s.first_solution_expanded, s.first_solution_seconds * 1e3, s.solutions);
+  }
+  switch (result->outcome) {
+    case planner::pop::Outcome::kSolved: {
+      const planner::Plan& plan = result->plan;
+      int32_t actions = 0;
+      for (const planner::Step& step : plan.steps) {
+        actions += step.kind == planner::StepKind::kAction ? 1 : 0;
+      }
+      if (!args.quiet) {
+        std::cerr << absl::StrFormat(
+            "plan: %d actions, %d causal links, %d orderings, makespan %s\n", actions,
+            plan.links.size(), plan.orderings.size(),
+            planner::FormatTimeCompact(result->makespan, shared->resolution));
+      }
+      std::cout << planner::pop::FormatIpcPlan(plan);
+      return;
+    }
+    case planner::pop::Outcome::kUnsolvable:
+      std::cerr << "sextant: no plan: " << result->reason << "\n";
+      ExitWith(kExitUnsolvable);
+      return;
+    case planner::pop::Outcome::kBudgetExhausted:
+    case planner::pop::Outcome::kCancelled:
+      std::cerr << "sextant: gave up: " << result->reason << "\n";
+      ExitWith(kExitBudgetExhausted);
+      return;
+  }
+}
+
+}  // namespace
+
+void RegisterSolveCommand(CLI::App& app) {
+  auto args = std::make_shared<SolveArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "solve",
+      "Plan a PDDL temporal problem: IPC-format plan on stdout, statistics on stderr.\n"
+      "Exit status: 0 solved, 2 bad input, 3 unsolvable (a goal is unreachable or the\n"
+      "search space is exhausted), 4 budget exhausted (--time-limit, --max-expansions)");
+  AddTaskArgs(*cmd, args->task);
+  cmd->add_option("--time-limit", args->time_limit, "search time limit in seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-expansions", args->max_expansions,
+                  "search node budget (negative: unbounded)")
+      ->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "no statistics on stderr");
+  cmd->callback([args] { RunSolve(*args); });
+}
+
+}  // namespace sextant::cli
