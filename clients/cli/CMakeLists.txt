@@ -12,9 +12,9 @@ add_executable(sextant
   task_loading.cc
   validate_command.cc
   ground_command.cc
-  # solve_command.cc  (the offline planner: add it here and one Register line in main.cc)
+  solve_command.cc
 )
-target_link_libraries(sextant PRIVATE sextant_pddl sextant_plan_io CLI11::CLI11
+target_link_libraries(sextant PRIVATE sextant_pddl sextant_plan_io sextant_pop CLI11::CLI11
                                       absl::status absl::statusor absl::strings)
 target_include_directories(sextant PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(sextant PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
 
   sextant::cli::RegisterValidateCommand(app);
   sextant::cli::RegisterGroundCommand(app);
-  // sextant::cli::RegisterSolveCommand(app);  (solve_command.cc)
+  sextant::cli::RegisterSolveCommand(app);
 
   try {
     app.parse(argc, argv);
