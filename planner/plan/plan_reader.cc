@@ -82,19 +82,24 @@ class LineParser {
 
 struct ActionIndex {
   absl::flat_hash_map<std::string, ActionId> by_key;
-  absl::flat_hash_set<std::string> schemas;
-  absl::flat_hash_map<std::string, size_t> arity;  // of each schema, as ground
+  // Arity of every known schema: the domain's (Task::schemas) when the front end recorded
+  // them, else those of the ground actions.
+  absl::flat_hash_map<std::string, size_t> arity;
+  absl::flat_hash_set<std::string> grounded;  // schemas with at least one ground action
+  absl::flat_hash_set<std::string> objects;   // empty when the Task does not list them
 };
 
 ActionIndex BuildIndex(const Task& task) {
   ActionIndex index;
   index.by_key.reserve(task.actions.size());
+  for (const SchemaInfo& s : task.schemas) index.arity.emplace(Lower(s.name), s.arity);
+  for (const std::string& o : task.objects) index.objects.insert(Lower(o));
   for (size_t i = 0; i < task.actions.size(); ++i) {
     const GroundAction& a = task.actions[i];
     // The first action with a key wins, so that duplicates (never produced by the grounder)
     // still resolve deterministically.
     index.by_key.emplace(ActionKey(a.schema, a.args), static_cast<ActionId>(i));
-    index.schemas.insert(Lower(a.schema));
+    index.grounded.insert(Lower(a.schema));
     index.arity.emplace(Lower(a.schema), a.args.size());
   }
   return index;
@@ -131,6 +136,7 @@ absl::StatusOr<TimedAction> ParseLine(const Task& task, const ActionIndex& index
   const std::string_view name = p.Word();
   if (name.empty()) return p.Error(name_col, "expected an action name");
   std::vector<std::string> args;
+  std::vector<size_t> arg_cols;
   while (true) {
     p.SkipSpace();
     if (p.Peek() == ')') break;
@@ -144,26 +150,39 @@ absl::StatusOr<TimedAction> ParseLine(const Task& task, const ActionIndex& index
                                            "' in the arguments of ", std::string(name)));
     }
     args.emplace_back(arg);
+    arg_cols.push_back(arg_col);
   }
   p.Advance();  // ')'
   const std::string shown =
       args.empty() ? absl::StrCat("(", Lower(name), ")")
                    : absl::StrCat("(", Lower(name), " ", Lower(absl::StrJoin(args, " ")), ")");
   const std::string schema = Lower(name);
-  if (!index.schemas.contains(schema)) {
+  const auto arity = index.arity.find(schema);
+  if (arity == index.arity.end()) {
     return p.Error(name_col, absl::StrCat("unknown action '", schema,
-                                          "': the task has no ground action of that name"));
+                                          "': the task has no action of that name"));
   }
-  if (const size_t arity = index.arity.at(schema); arity != args.size()) {
+  if (arity->second != args.size()) {
     return p.Error(name_col, absl::StrCat("action ", shown, " has ", args.size(),
-                                          " arguments; '", schema, "' takes ", arity));
+                                          " arguments; '", schema, "' takes ", arity->second));
+  }
+  if (!index.objects.empty()) {
+    for (size_t k = 0; k < args.size(); ++k) {
+      if (!index.objects.contains(Lower(args[k]))) {
+        return p.Error(arg_cols[k], absl::StrCat("unknown object '", Lower(args[k]), "' in ",
+                                                 shown));
+      }
+    }
   }
   const auto it = index.by_key.find(ActionKey(name, args));
   if (it == index.by_key.end()) {
     return p.Error(open_col,
-                   absl::StrCat("unknown action ", shown,
-                                ": not a ground action of the task (unknown objects, wrong "
-                                "types, false static conditions, or unreachable)"));
+                   absl::StrCat(shown, " is not a ground action of the task (wrong types, false ",
+                                "static conditions, no duration, or unreachable from the ",
+                                "initial state)",
+                                index.grounded.contains(schema)
+                                    ? ""
+                                    : absl::StrCat("; '", schema, "' has no ground action at all")));
   }
   out.action = it->second;
   const GroundAction& action = task.actions[out.action];

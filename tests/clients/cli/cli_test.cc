@@ -117,7 +117,7 @@ TEST(SextantValidateTest, UnknownActionInPlanIsBadInputWithLineAndColumn) {
       Sextant({"validate", Ex("auv/domain.pddl"), Ex("auv/mission-12h.pddl"), plan});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "sextant: " + plan +
-                       ":2:10: unknown action 'dive': the task has no ground action of that "
+                       ":2:10: unknown action 'dive': the task has no action of that "
                        "name\n");
 }
 

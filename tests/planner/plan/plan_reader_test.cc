@@ -42,12 +42,26 @@ TEST(ReadPlanTest, EmptyTextIsTheEmptyPlan) {
 
 TEST(ReadPlanTest, UnknownActionNameIsNamedWithLineAndColumn) {
   EXPECT_EQ(ErrorOf(AuvTask(), "0: (go auv1 surface vent1) [60]\n1: (fly auv1) [2]\n"),
-            "p.plan:2:5: unknown action 'fly': the task has no ground action of that name");
+            "p.plan:2:5: unknown action 'fly': the task has no action of that name");
 }
 
 TEST(ReadPlanTest, UnknownArgumentsAreNamed) {
   EXPECT_THAT(ErrorOf(AuvTask(), "0: (go auv1 surface vent2) [60]\n"),
-              HasSubstr("p.plan:1:4: unknown action (go auv1 surface vent2): not a ground action"));
+              HasSubstr("p.plan:1:4: (go auv1 surface vent2) is not a ground action of the task"));
+}
+
+TEST(ReadPlanTest, UnknownObjectsAndUngroundedSchemasAreNamed) {
+  Task task = AuvTask();
+  task.objects = {"auv1", "surface", "vent1", "vent2"};
+  task.schemas = {{"go", 3}, {"sample", 2}, {"recover", 2}};
+  EXPECT_EQ(ErrorOf(task, "0: (go auv1 surface vent9) [60]\n"),
+            "p.plan:1:21: unknown object 'vent9' in (go auv1 surface vent9)");
+  EXPECT_EQ(ErrorOf(task, "0: (recover auv1 surface) [1]\n"),
+            "p.plan:1:4: (recover auv1 surface) is not a ground action of the task (wrong types, "
+            "false static conditions, no duration, or unreachable from the initial state); "
+            "'recover' has no ground action at all");
+  EXPECT_EQ(ErrorOf(task, "0: (recover auv1) [1]\n"),
+            "p.plan:1:5: action (recover auv1) has 1 arguments; 'recover' takes 2");
 }
 
 TEST(ReadPlanTest, WrongArityIsNamed) {
