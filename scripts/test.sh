@@ -5,10 +5,12 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 if [ "${SEXTANT_SANITIZE:-0}" = 1 ]; then
   build="$root/build-asan"
+  extra=(-DSEXTANT_BUILD_BENCH=OFF)  # benchmarks are not tests; skip them under the sanitizers
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 else
   build="$root/build"
+  extra=()
 fi
-"$root/scripts/build.sh" "$build"
+"$root/scripts/build.sh" "$build" "${extra[@]}"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
