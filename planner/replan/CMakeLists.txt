@@ -1,0 +1,9 @@
+# Replanning during execution: the execution state of a plan, and the transactional mission
+# editor (add / cancel / change goals, observations) that refines, splices or replans.
+sextant_library(sextant_replan
+  SOURCES
+    state.cc
+    splice.cc
+    mission.cc
+  DEPS sextant_pop sextant_pddl sextant_plan_io sextant_task sextant_stn
+       absl::status absl::statusor absl::strings)

@@ -1,0 +1,642 @@
+#include "planner/replan/mission.h"
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "planner/pddl/names.h"
+#include "planner/plan/ipc_plan.h"
+#include "planner/pop/plan_builder.h"
+
+namespace sextant::planner::replan {
+namespace {
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Every action step not yet started and every open goal's step: what replanning may redo.
+std::vector<StepId> UnexecutedRest(const Plan& plan) {
+  std::vector<StepId> out;
+  for (const Step& s : plan.steps) {
+    if (!s.active || plan.stn.IsExecuted(s.start)) continue;
+    if (s.kind == StepKind::kAction) out.push_back(s.id);
+    if (s.kind == StepKind::kGoal && s.goal >= 0 &&
+        plan.goals[s.goal].status == GoalStatus::kAdmitted) {
+      out.push_back(s.id);
+    }
+  }
+  return out;
+}
+
+PlanChanges Diff(const Plan& before, const Plan& after) {
+  PlanChanges c;
+  c.version_before = before.version;
+  c.version_after = after.version;
+  for (const Step& s : after.steps) {
+    const bool was = s.id < static_cast<StepId>(before.steps.size()) && before.steps[s.id].active;
+    if (s.active && !was) c.steps_added.push_back(s.id);
+    if (!s.active && was) c.steps_removed.push_back(s.id);
+  }
+  for (const CausalLink& l : after.links) {
+    const bool was = l.id < static_cast<LinkId>(before.links.size()) && before.links[l.id].active;
+    if (l.active && !was) c.links_added.push_back(l.id);
+    if (!l.active && was) c.links_removed.push_back(l.id);
+  }
+  const int32_t n = std::min(before.stn.num_timepoints(), after.stn.num_timepoints());
+  for (stn::TimepointId t = 1; t < n; ++t) {
+    const stn::Bounds a = before.stn.bounds(t), b = after.stn.bounds(t);
+    if (!(a == b)) c.bounds_moved.push_back({t, a, b});
+  }
+  return c;
+}
+
+}  // namespace
+
+std::string EditOutcomeName(EditOutcome outcome) {
+  switch (outcome) {
+    case EditOutcome::kAdmitted:
+      return "admitted";
+    case EditOutcome::kAdmittedWithDrops:
+      return "admitted-with-drops";
+    case EditOutcome::kRefused:
+      return "refused";
+    case EditOutcome::kApplied:
+      return "applied";
+    case EditOutcome::kRepaired:
+      return "repaired";
+  }
+  return "?";
+}
+
+std::string MethodName(Method method) {
+  switch (method) {
+    case Method::kNone:
+      return "none";
+    case Method::kReuse:
+      return "reuse";
+    case Method::kSplice:
+      return "splice";
+    case Method::kReplan:
+      return "replan";
+  }
+  return "?";
+}
+
+Mission::Mission(Plan plan) : plan_(std::move(plan)) {
+  now_ = std::max<Time>(0, plan_.stn.now());
+}
+
+std::string Mission::TimeText(Time t) const {
+  if (t >= stn::kInfinity) return "never";
+  return FormatTimeCompact(t, plan_.task->resolution);
+}
+
+std::string Mission::Valid(const Plan& plan) const {
+  absl::StatusOr<std::string> v = ValidateFromNow(plan, observations_, now_);
+  if (!v.ok()) return std::string(v.status().message());
+  return *v;
+}
+
+void Mission::Finish(Plan trial, const EditOptions& options, EditResult& result) {
+  trial.version = plan_.version + 1;
+  result.changes = Diff(plan_, trial);
+  if (options.dry_run) {
+    result.proposed = std::make_shared<const Plan>(std::move(trial));
+    result.committed = false;
+    return;
+  }
+  plan_ = std::move(trial);
+  result.committed = true;
+}
+
+absl::Status Mission::ReplanRest(Plan& trial, const std::vector<GoalId>& goals,
+                                 const SpliceOptions& options) const {
+  if (absl::Status s = RemoveSteps(trial, UnexecutedRest(trial)); !s.ok()) return s;
+  const std::vector<Time> cuts = QuiescentCuts(trial, now_);
+  if (cuts.empty()) return absl::InternalError("no quiescent time after now");
+  return SpliceAt(trial, observations_, cuts.front(), goals, options);
+}
+
+bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditResult& result) {
+  std::string last;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (options.refine) {
+    Plan base = trial;
+    if (absl::Status s = AttachGoalStep(base, goal); !s.ok()) {
+      last = std::string(s.message());
+    } else {
+      Plan t = base;
+      if (absl::Status r = ReuseProducer(t, goal); r.ok()) {
+        if (const std::string v = Valid(t); v.empty()) {
+          trial = std::move(t);
+          result.method = Method::kReuse;
+          result.refine_seconds = Since(t0);
+          return true;
+        } else {
+          last = v;
+        }
+      } else {
+        last = std::string(r.message());
+      }
+      int32_t tried = 0;
+      for (Time cut : QuiescentCuts(trial, now_)) {
+        if (tried++ >= options.max_cuts) break;
+        Plan c = trial;
+        absl::Status sp = SpliceAt(c, observations_, cut, {goal}, options.splice);
+        if (sp.ok()) {
+          if (const std::string v = Valid(c); v.empty()) {
+            trial = std::move(c);
+            result.method = Method::kSplice;
+            result.refine_seconds = Since(t0);
+            return true;
+          } else {
+            last = v;
+          }
+        } else {
+          last = std::string(sp.message());
+        }
+      }
+    }
+  }
+  result.refine_seconds = Since(t0);
+  if (!options.replan) {
+    result.reason = last;
+    return false;
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<GoalId> goals = OpenGoals(trial);
+  if (std::find(goals.begin(), goals.end(), goal) == goals.end()) goals.push_back(goal);
+  {
+    Plan c = trial;
+    absl::Status s = ReplanRest(c, goals, options.splice);
+    if (s.ok() && Valid(c).empty()) {
+      trial = std::move(c);
+      result.method = Method::kReplan;
+      result.replan_seconds = Since(t1);
+      return true;
+    }
+    last = s.ok() ? Valid(c) : std::string(s.message());
+  }
+  // Oversubscription: displace lower-priority goals, the lowest (then the newest) first.
+  const int32_t pri = trial.goals[goal].priority;
+  std::vector<GoalId> lower;
+  for (GoalId g : goals) {
+    if (g != goal && trial.goals[g].priority < pri) lower.push_back(g);
+  }
+  std::stable_sort(lower.begin(), lower.end(), [&](GoalId a, GoalId b) {
+    if (trial.goals[a].priority != trial.goals[b].priority) {
+      return trial.goals[a].priority < trial.goals[b].priority;
+    }
+    return a > b;
+  });
+  std::vector<GoalId> dropped;
+  for (GoalId d : lower) {
+    dropped.push_back(d);
+    std::vector<GoalId> keep;
+    for (GoalId g : goals) {
+      if (std::find(dropped.begin(), dropped.end(), g) == dropped.end()) keep.push_back(g);
+    }
+    Plan c = trial;
+    for (GoalId x : dropped) {
+      c.goals[x].status = GoalStatus::kDropped;
+      c.goals[x].reason = absl::StrCat("displaced by higher-priority goal ", trial.goals[goal].name,
+                                       " (priority ", pri, " > ", trial.goals[x].priority, ")");
+    }
+    absl::Status s = ReplanRest(c, keep, options.splice);
+    if (s.ok() && Valid(c).empty()) {
+      trial = std::move(c);
+      result.method = Method::kReplan;
+      result.dropped = dropped;
+      result.replan_seconds = Since(t1);
+      return true;
+    }
+  }
+  result.replan_seconds = Since(t1);
+  result.reason = RefusalReason(trial, goal, options, last);
+  return false;
+}
+
+std::string Mission::RefusalReason(const Plan& trial, GoalId goal, const EditOptions& options,
+                                   const std::string& last) const {
+  const Goal& g = trial.goals[goal];
+  const std::string window =
+      absl::StrCat("[", TimeText(g.window.earliest), ", ", TimeText(g.window.latest), "]");
+  {
+    Plan c = trial;
+    if (absl::Status s = AttachGoalStep(c, goal); !s.ok()) {
+      return absl::StrCat("goal ", g.name, " cannot be admitted: its window ", window,
+                          " cannot hold at or after now (", TimeText(now_), "): ", s.message());
+    }
+  }
+  // Alone, from the current state, inside its window?
+  Plan alone = trial;
+  for (GoalId o : OpenGoals(alone)) {
+    if (o != goal) alone.goals[o].status = GoalStatus::kDropped;
+  }
+  if (ReplanRest(alone, {goal}, options.splice).ok()) {
+    std::vector<std::string> others;
+    int32_t top = g.priority;
+    for (GoalId o : OpenGoals(trial)) {
+      if (o == goal) continue;
+      const Goal& og = trial.goals[o];
+      top = std::max(top, og.priority);
+      others.push_back(absl::StrCat(og.name, " [", TimeText(og.window.earliest), ", ",
+                                    TimeText(og.window.latest), "] priority ", og.priority));
+    }
+    return absl::StrCat("goal ", g.name, " in ", window,
+                        " can be met alone but not together with the admitted goals (",
+                        absl::StrJoin(others, "; "), ") and the commitments already executed; ",
+                        "widen its window, cancel one of those goals, or give it a priority above ",
+                        top, " to displace them. Last conflict: ", last);
+  }
+  // Without its deadline: when could it be met at the earliest?
+  Plan relaxed = trial;
+  for (GoalId o : OpenGoals(relaxed)) {
+    if (o != goal) relaxed.goals[o].status = GoalStatus::kDropped;
+  }
+  relaxed.goals[goal].window.latest = stn::kInfinity;
+  relaxed.goals[goal].window.earliest = std::max(g.window.earliest, now_);
+  if (ReplanRest(relaxed, {goal}, options.splice).ok()) {
+    const Time at = relaxed.stn.lb(relaxed.steps[relaxed.goals[goal].step].start);
+    return absl::StrCat("goal ", g.name, " cannot be met by ", TimeText(g.window.latest),
+                        ": from the current state (now ", TimeText(now_),
+                        ") the earliest it can be achieved is ", TimeText(at),
+                        "; move its deadline to ", TimeText(at), " or later");
+  }
+  return absl::StrCat("goal ", g.name, " cannot be achieved from the current state (now ",
+                      TimeText(now_), "): ", last);
+}
+
+absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOptions& options) {
+  pddl::NameIndex names(*plan_.task);
+  absl::StatusOr<pddl::GroundLiteral> lit = names.ParseLiteral(spec.literal, "<goal>");
+  if (!lit.ok()) return lit.status();
+  if (spec.window.earliest > spec.window.latest || spec.window.min_duration < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("goal ", spec.literal, ": empty window [",
+                                                   spec.window.earliest, ", ",
+                                                   spec.window.latest, "]"));
+  }
+  Plan trial = plan_;
+  Goal g;
+  g.id = static_cast<GoalId>(trial.goals.size());
+  g.name = spec.name.empty() ? spec.literal : spec.name;
+  g.fact = lit->fact;
+  g.positive = lit->positive;
+  g.window = spec.window;
+  g.policy = spec.policy;
+  g.priority = spec.priority;
+  g.status = GoalStatus::kAdmitted;
+  trial.goals.push_back(g);
+  EditResult result;
+  result.goal = g.id;
+  if (!Admit(trial, g.id, options, result)) {
+    result.outcome = EditOutcome::kRefused;
+    result.committed = false;
+    result.changes.version_before = result.changes.version_after = plan_.version;
+    return result;
+  }
+  result.outcome =
+      result.dropped.empty() ? EditOutcome::kAdmitted : EditOutcome::kAdmittedWithDrops;
+  Finish(std::move(trial), options, result);
+  return result;
+}
+
+absl::StatusOr<EditResult> Mission::CancelGoal(GoalId goal, const EditOptions& options) {
+  if (goal < 0 || goal >= static_cast<GoalId>(plan_.goals.size())) {
+    return absl::NotFoundError(absl::StrCat("no goal ", goal));
+  }
+  const Goal& g = plan_.goals[goal];
+  if (g.status != GoalStatus::kAdmitted) {
+    return absl::FailedPreconditionError(absl::StrCat("goal ", g.name, " is not admitted"));
+  }
+  if (GoalSettled(plan_, g)) {
+    return absl::FailedPreconditionError(absl::StrCat("goal ", g.name, " is already achieved"));
+  }
+  Plan trial = plan_;
+  if (g.step >= 0 && trial.steps[g.step].active) {
+    if (absl::Status s = RemoveSteps(trial, {g.step}); !s.ok()) return s;
+  }
+  trial.goals[goal].status = GoalStatus::kDropped;
+  trial.goals[goal].reason = "cancelled";
+  if (absl::Status s = RemoveSteps(trial, StepsServingNone(trial)); !s.ok()) return s;
+  EditResult result;
+  result.goal = goal;
+  if (const std::string v = Valid(trial); !v.empty()) {
+    // What remains no longer validates (a removed step was holding a fact a later step needs
+    // without a link): replan the rest for the goals that stay.
+    Plan c = trial;
+    absl::Status s = ReplanRest(c, OpenGoals(c), options.splice);
+    if (!s.ok() || !Valid(c).empty()) {
+      return absl::InternalError(absl::StrCat("cancelling ", g.name, " leaves an invalid plan: ", v));
+    }
+    trial = std::move(c);
+    result.method = Method::kReplan;
+  }
+  result.outcome = EditOutcome::kApplied;
+  Finish(std::move(trial), options, result);
+  return result;
+}
+
+absl::StatusOr<EditResult> Mission::ChangeGoal(GoalId goal, const TimeWindow& window,
+                                               Policy policy, int32_t priority,
+                                               const EditOptions& options) {
+  if (goal < 0 || goal >= static_cast<GoalId>(plan_.goals.size())) {
+    return absl::NotFoundError(absl::StrCat("no goal ", goal));
+  }
+  if (window.earliest > window.latest || window.min_duration < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("goal ", plan_.goals[goal].name,
+                                                   ": empty window"));
+  }
+  const Goal& g = plan_.goals[goal];
+  if (g.status != GoalStatus::kAdmitted || GoalSettled(plan_, g)) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("goal ", g.name, " is not an open admitted goal"));
+  }
+  Plan trial = plan_;
+  if (g.step >= 0 && trial.steps[g.step].active) {
+    if (absl::Status s = RemoveSteps(trial, {g.step}); !s.ok()) return s;
+  }
+  Goal& ng = trial.goals[goal];
+  ng.window = window;
+  ng.policy = policy;
+  ng.priority = priority;
+  EditResult result;
+  result.goal = goal;
+  if (!Admit(trial, goal, options, result)) {
+    result.outcome = EditOutcome::kRefused;
+    result.changes.version_before = result.changes.version_after = plan_.version;
+    return result;
+  }
+  // Steps that only served the old placement go.
+  Plan pruned = trial;
+  if (RemoveSteps(pruned, StepsServingNone(pruned)).ok() && Valid(pruned).empty()) {
+    trial = std::move(pruned);
+  }
+  result.outcome =
+      result.dropped.empty() ? EditOutcome::kAdmitted : EditOutcome::kAdmittedWithDrops;
+  Finish(std::move(trial), options, result);
+  return result;
+}
+
+absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const EditOptions& options,
+                             EditResult& result) const {
+  result.reason = trigger;
+  std::vector<GoalId> goals = OpenGoals(trial);
+  std::stable_sort(goals.begin(), goals.end(), [&](GoalId a, GoalId b) {
+    return trial.goals[a].priority > trial.goals[b].priority;
+  });
+  {
+    Plan c = trial;
+    if (ReplanRest(c, goals, options.splice).ok() && Valid(c).empty()) {
+      trial = std::move(c);
+      result.method = Method::kReplan;
+      return absl::OkStatus();
+    }
+  }
+  // Not all of them: keep goals greedily, highest priority first, each only if the rest can
+  // still be planned with it; the others are failed, with the trigger as their reason.
+  std::vector<GoalId> kept, failed;
+  for (GoalId g : goals) {
+    std::vector<GoalId> with = kept;
+    with.push_back(g);
+    Plan c = trial;
+    for (GoalId o : goals) {
+      if (std::find(with.begin(), with.end(), o) == with.end()) c.goals[o].status = GoalStatus::kFailed;
+    }
+    if (ReplanRest(c, with, options.splice).ok() && Valid(c).empty()) {
+      kept = std::move(with);
+    } else {
+      failed.push_back(g);
+    }
+  }
+  Plan c = trial;
+  for (GoalId f : failed) {
+    c.goals[f].status = GoalStatus::kFailed;
+    c.goals[f].reason = absl::StrCat(trigger, "; no repair can meet it any more");
+  }
+  absl::Status s = ReplanRest(c, kept, options.splice);
+  if (!s.ok()) return absl::InternalError(absl::StrCat("no repair after: ", trigger, ": ", s.message()));
+  if (const std::string v = Valid(c); !v.empty()) {
+    return absl::InternalError(absl::StrCat("no valid repair after: ", trigger, ": ", v));
+  }
+  result.failed = failed;
+  trial = std::move(c);
+  result.method = Method::kReplan;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<EditResult> Mission::AdvanceTime(Time now) {
+  if (now < now_) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("time cannot go back: now is ", now_, ", asked for ", now));
+  }
+  Plan trial = plan_;
+  // Timed literals happen by the clock; a goal whose fact's producers have all executed is met
+  // at its scheduled time (nobody else executes goal steps).
+  for (Step& s : trial.steps) {
+    if (!s.active) continue;
+    if (s.kind == StepKind::kTimedLiteral && !trial.stn.IsExecuted(s.start)) {
+      const Time t = trial.task->timed_literals[s.timed_literal].time;
+      if (t <= now) (void)trial.stn.Execute(s.start, t);
+    }
+    if (s.kind != StepKind::kGoal || s.goal < 0) continue;
+    Goal& g = trial.goals[s.goal];
+    // A goal without a deadline must hold at the end: it is never settled early.
+    if (g.status != GoalStatus::kAdmitted || IsEndGoal(g) || trial.stn.IsExecuted(s.end)) continue;
+    bool ready = true;
+    for (const CausalLink& l : trial.links) {
+      if (l.active && l.consumer == s.id &&
+          !trial.stn.IsExecuted(pop::TimepointOf(trial, l.producer, l.produced_at))) {
+        ready = false;
+      }
+    }
+    if (!ready) continue;
+    if (!trial.stn.IsExecuted(s.start)) {
+      const Time t = trial.stn.lb(s.start);
+      if (t > now || !trial.stn.Execute(s.start, t).ok()) continue;
+    }
+    const Time te = trial.stn.lb(s.end);
+    if (te <= now && trial.stn.Execute(s.end, te).ok()) g.status = GoalStatus::kAchieved;
+  }
+  absl::StatusOr<std::vector<stn::Network::Overdue>> overdue = trial.stn.AdvanceNow(now);
+  if (!overdue.ok()) return overdue.status();
+  // An action under way that should have ended by now is running late: its end is observed,
+  // not scheduled, so its duration loses its upper bound; what depends on it moves with now.
+  bool relaxed = false;
+  for (const stn::Network::Overdue& o : *overdue) {
+    for (const Step& s : trial.steps) {
+      if (!s.active || s.kind != StepKind::kAction || s.end != o.timepoint) continue;
+      if (!trial.stn.IsExecuted(s.start)) continue;
+      for (stn::ConstraintId c = 0; c < trial.stn.num_constraint_ids(); ++c) {
+        if (!trial.stn.IsActive(c)) continue;
+        const stn::Constraint& k = trial.stn.constraint(c);
+        if (k.from == s.start && k.to == s.end) (void)trial.stn.RemoveConstraint(c);
+      }
+      const GroundAction& a = trial.task->actions[s.action];
+      (void)trial.stn.AddConstraint(s.start, s.end, a.min_duration, stn::kInfinity,
+                                    absl::StrCat("duration of ", ActionToString(a),
+                                                 " (running late)"));
+      relaxed = true;
+    }
+  }
+  if (relaxed) {
+    overdue = trial.stn.AdvanceNow(now);
+    if (!overdue.ok()) return overdue.status();
+  }
+  const Time old_now = now_;
+  now_ = now;
+  EditResult result;
+  result.outcome = EditOutcome::kApplied;
+  if (!overdue->empty() || !Valid(trial).empty()) {
+    const std::string trigger =
+        overdue->empty()
+            ? absl::StrCat("at ", TimeText(now), " the plan no longer validates: ", Valid(trial))
+            : absl::StrCat("at ", TimeText(now), " ", trial.stn.name((*overdue)[0].timepoint),
+                           " is overdue (latest ", TimeText((*overdue)[0].ub), ")");
+    if (absl::Status s = Repair(trial, trigger, {}, result); !s.ok()) {
+      now_ = old_now;
+      return s;
+    }
+    result.outcome = EditOutcome::kRepaired;
+  }
+  Finish(std::move(trial), {}, result);
+  return result;
+}
+
+absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kind, Time at) {
+  if (step < 0 || step >= static_cast<StepId>(plan_.steps.size()) || !plan_.steps[step].active ||
+      plan_.steps[step].kind != StepKind::kAction) {
+    return absl::InvalidArgumentError(absl::StrCat("step ", step, " is not an action in the plan"));
+  }
+  if (at > now_) {
+    absl::StatusOr<EditResult> adv = AdvanceTime(at);
+    if (!adv.ok()) return adv.status();
+  }
+  Plan trial = plan_;
+  Step& s = trial.steps[step];
+  const std::string name = pop::StepName(trial, step);
+  const bool start_done = trial.stn.IsExecuted(s.start);
+  if (kind == ObservationKind::kStarted && start_done) {
+    return absl::FailedPreconditionError(absl::StrCat(name, " has already started"));
+  }
+  if (kind != ObservationKind::kStarted && !start_done) {
+    return absl::FailedPreconditionError(absl::StrCat(name, " has not started"));
+  }
+  if (kind != ObservationKind::kStarted && trial.stn.IsExecuted(s.end)) {
+    return absl::FailedPreconditionError(absl::StrCat(name, " has already ended"));
+  }
+  EditResult result;
+  result.outcome = EditOutcome::kApplied;
+  const stn::TimepointId tp = kind == ObservationKind::kStarted ? s.start : s.end;
+  std::string trigger;
+  if (kind != ObservationKind::kStarted) {
+    const GroundAction& a = trial.task->actions[s.action];
+    const Time d = at - trial.stn.lb(s.start);
+    if (kind == ObservationKind::kFailed || d < a.min_duration || d > a.max_duration) {
+      // The duration (or the whole effect) is not what was planned: free the end of the
+      // duration constraint; the observed time is what counts.
+      for (stn::ConstraintId c = 0; c < trial.stn.num_constraint_ids(); ++c) {
+        if (!trial.stn.IsActive(c)) continue;
+        const stn::Constraint& k = trial.stn.constraint(c);
+        if (k.from == s.start && k.to == s.end) (void)trial.stn.RemoveConstraint(c);
+      }
+      trigger = kind == ObservationKind::kFailed
+                    ? absl::StrCat(name, " failed at ", TimeText(at))
+                    : absl::StrCat(name, " ended at ", TimeText(at), " after ", TimeText(d),
+                                   " instead of ", TimeText(a.min_duration));
+    }
+    if (kind == ObservationKind::kFailed) {
+      s.status = StepStatus::kFailed;
+      for (CausalLink& l : trial.links) {
+        if (!l.active || l.producer != step || l.produced_at != Happening::kEnd) continue;
+        if (l.constraint >= 0 && trial.stn.IsActive(l.constraint)) {
+          (void)trial.stn.RemoveConstraint(l.constraint);
+        }
+        l.active = false;
+      }
+    }
+  }
+  stn::Conflict conflict;
+  absl::Status ex = trial.stn.Execute(tp, at, &conflict);
+  if (!ex.ok()) {
+    // The observed time contradicts what is planned after it: take the unexecuted rest out
+    // (keeping this step) and execute again; the repair below plans the rest anew.
+    std::vector<StepId> rest;
+    for (StepId r : UnexecutedRest(trial)) {
+      if (r != step) rest.push_back(r);
+    }
+    if (absl::Status rm = RemoveSteps(trial, rest); !rm.ok()) return rm;
+    ex = trial.stn.Execute(tp, at, &conflict);
+    if (!ex.ok()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "observation of ", name, " at ", TimeText(at),
+          " contradicts what has already been executed: ", conflict.message));
+    }
+    if (trigger.empty()) {
+      trigger = absl::StrCat(name, " observed at ", TimeText(at), ": ", conflict.message);
+    }
+  }
+  if (kind == ObservationKind::kStarted) s.status = StepStatus::kStarted;
+  if (kind == ObservationKind::kEnded) s.status = StepStatus::kFinished;
+  if (!trigger.empty() || !Valid(trial).empty()) {
+    if (trigger.empty()) trigger = absl::StrCat(name, " at ", TimeText(at), ": ", Valid(trial));
+    if (absl::Status r = Repair(trial, trigger, {}, result); !r.ok()) return r;
+    result.outcome = EditOutcome::kRepaired;
+  }
+  Finish(std::move(trial), {}, result);
+  return result;
+}
+
+absl::StatusOr<EditResult> Mission::ObserveFact(std::string_view literal, bool value, Time at) {
+  pddl::NameIndex names(*plan_.task);
+  absl::StatusOr<pddl::GroundLiteral> lit = names.ParseLiteral(literal, "<observation>");
+  if (!lit.ok()) return lit.status();
+  return ObserveFact(lit->fact, lit->positive ? value : !value, at);
+}
+
+absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at) {
+  if (fact < 0 || fact >= static_cast<FactId>(plan_.task->facts.size())) {
+    return absl::InvalidArgumentError(absl::StrCat("no fact ", fact));
+  }
+  if (at > now_) {
+    absl::StatusOr<EditResult> adv = AdvanceTime(at);
+    if (!adv.ok()) return adv.status();
+  }
+  const std::vector<FactObservation> saved = observations_;
+  observations_.push_back({at, fact, value});
+  Plan trial = plan_;
+  EditResult result;
+  result.outcome = EditOutcome::kApplied;
+  if (const std::string v = Valid(trial); !v.empty()) {
+    const std::string trigger =
+        absl::StrCat(FactToString(trial.task->facts[fact]), " observed ",
+                     value ? "true" : "false", " at ", TimeText(at), ": ", v);
+    if (absl::Status r = Repair(trial, trigger, {}, result); !r.ok()) {
+      observations_ = saved;
+      return r;
+    }
+    result.outcome = EditOutcome::kRepaired;
+  }
+  Finish(std::move(trial), {}, result);
+  return result;
+}
+
+absl::StatusOr<Plan> InsertGoal(const Plan& current, const GoalSpec& goal, Time now,
+                                const EditOptions& options) {
+  Mission m(current);
+  if (now > m.now()) {
+    absl::StatusOr<EditResult> adv = m.AdvanceTime(now);
+    if (!adv.ok()) return adv.status();
+  }
+  absl::StatusOr<EditResult> r = m.AddGoal(goal, options);
+  if (!r.ok()) return r.status();
+  if (r->outcome == EditOutcome::kRefused) return absl::FailedPreconditionError(r->reason);
+  Plan out = m.plan();
+  out.version = current.version + 1;
+  return out;
+}
+
+}  // namespace sextant::planner::replan

@@ -1,0 +1,141 @@
+#ifndef SEXTANT_PLANNER_REPLAN_MISSION_H_
+#define SEXTANT_PLANNER_REPLAN_MISSION_H_
+
+// The mission editor: one plan under execution, changed only by transactions. Every operation
+// works on a copy of the plan and either commits it as a new version (Plan::version + 1) with the
+// list of what changed, or leaves the plan exactly as it was (byte for byte: CanonicalDump).
+//
+// Adding a goal: (1) refine the current plan, keeping all its steps, links and orderings: reuse a
+// producer already in the plan, else splice in a sub-plan found by the forward search from the
+// state at a quiescent cut (earliest first); (2) if that fails, replan the unexecuted rest from
+// the current state for every open goal (executed and running steps stay); (3) if that fails and
+// the newcomer has a higher priority than some open goals, drop the lowest-priority ones, one
+// more at a time, and replan (the answer lists them); (4) else refuse, saying why. Every plan
+// committed validates from the current state (planner/plan/validator.h, from-state mode).
+//
+// Observations fix executed timepoints in the STN; a broken causal link, an overdue timepoint or
+// an observation the plan cannot absorb triggers a repair (replan the unexecuted rest for every
+// open goal, dropping the lowest-priority goals that can no longer be met: reported failed).
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "planner/plan.h"
+#include "planner/replan/splice.h"
+#include "planner/replan/state.h"
+
+namespace sextant::planner::replan {
+
+struct GoalSpec {
+  std::string name;     // "" : the literal text
+  std::string literal;  // "(sampled vent1)" or "(not (at auv1 surface))"
+  TimeWindow window;    // ticks from the mission origin
+  Policy policy = Policy::kEarliestStart;
+  int32_t priority = 0;
+};
+
+enum class EditOutcome {
+  kAdmitted,           // the goal is in the plan
+  kAdmittedWithDrops,  // ... and lower-priority goals were dropped (EditResult::dropped)
+  kRefused,            // nothing changed; EditResult::reason says why
+  kApplied,            // a cancel / change / observation / time advance took effect
+  kRepaired,           // an observation broke the plan and it was repaired
+};
+std::string EditOutcomeName(EditOutcome outcome);
+
+enum class Method { kNone, kReuse, kSplice, kReplan };
+std::string MethodName(Method method);
+
+struct BoundsChange {
+  stn::TimepointId timepoint = 0;
+  stn::Bounds before, after;
+};
+
+struct PlanChanges {
+  int64_t version_before = 0;
+  int64_t version_after = 0;
+  std::vector<StepId> steps_added, steps_removed;
+  std::vector<LinkId> links_added, links_removed;
+  std::vector<BoundsChange> bounds_moved;  // timepoints of the old plan whose bounds changed
+};
+
+struct EditResult {
+  EditOutcome outcome = EditOutcome::kRefused;
+  GoalId goal = -1;  // the goal added / cancelled / changed
+  Method method = Method::kNone;
+  std::string reason;            // refused: why, in words a person can act on; repaired: what broke
+  std::vector<GoalId> dropped;   // displaced by a higher-priority newcomer
+  std::vector<GoalId> failed;    // can no longer be met after an observation (with Goal::reason)
+  PlanChanges changes;
+  bool committed = false;        // false for a dry run and for a refusal
+  std::shared_ptr<const Plan> proposed;  // dry run: the plan it would commit
+  double refine_seconds = 0;     // time in refinement (reuse + splice)
+  double replan_seconds = 0;     // time in replanning the rest
+};
+
+struct EditOptions {
+  bool dry_run = false;
+  bool refine = true;   // try refinement first
+  bool replan = true;   // fall back to replanning the rest
+  int32_t max_cuts = 6; // refinement: cuts tried
+  SpliceOptions splice;
+};
+
+enum class ObservationKind { kStarted, kEnded, kFailed };
+
+class Mission {
+ public:
+  // The plan as it stands (executions in its STN); now = its STN's now (0 if never advanced).
+  explicit Mission(Plan plan);
+
+  const Plan& plan() const { return plan_; }
+  Time now() const { return now_; }
+  const std::vector<FactObservation>& observations() const { return observations_; }
+
+  // INVALID_ARGUMENT / NOT_FOUND (nothing changed) for malformed input: a literal that names no
+  // fact, an empty window, an unknown goal, a step that is not an action, time going back.
+  absl::StatusOr<EditResult> AddGoal(const GoalSpec& spec, const EditOptions& options = {});
+  absl::StatusOr<EditResult> CancelGoal(GoalId goal, const EditOptions& options = {});
+  absl::StatusOr<EditResult> ChangeGoal(GoalId goal, const TimeWindow& window, Policy policy,
+                                        int32_t priority, const EditOptions& options = {});
+
+  absl::StatusOr<EditResult> AdvanceTime(Time now);
+  // A step started / ended / failed at `at` (at <= now is applied as is; a later time advances
+  // now first).
+  absl::StatusOr<EditResult> ObserveStep(StepId step, ObservationKind kind, Time at);
+  // A fact seen true or false at `at`.
+  absl::StatusOr<EditResult> ObserveFact(std::string_view literal, bool value, Time at);
+  absl::StatusOr<EditResult> ObserveFact(FactId fact, bool value, Time at);
+
+ private:
+  // The admission pipeline for trial.goals[goal] (status admitted, no step yet).
+  bool Admit(Plan& trial, GoalId goal, const EditOptions& options, EditResult& result);
+  // Replans the unexecuted rest of `trial` for `goals` (all else open is dropped from the try).
+  absl::Status ReplanRest(Plan& trial, const std::vector<GoalId>& goals,
+                          const SpliceOptions& options) const;
+  // Replans the rest for every open goal, failing the lowest-priority ones until it works.
+  absl::Status Repair(Plan& trial, const std::string& trigger, const EditOptions& options,
+                      EditResult& result) const;
+  std::string RefusalReason(const Plan& trial, GoalId goal, const EditOptions& options,
+                            const std::string& last) const;
+  std::string Valid(const Plan& plan) const;
+  void Finish(Plan trial, const EditOptions& options, EditResult& result);
+  std::string TimeText(Time t) const;
+
+  Plan plan_;
+  Time now_ = 0;
+  std::vector<FactObservation> observations_;
+};
+
+// For a mission simulator's goal inserter (executive/sim GoalInserter): a new version of
+// `current` that also achieves `goal` at `now`, or FAILED_PRECONDITION with the refusal reason.
+absl::StatusOr<Plan> InsertGoal(const Plan& current, const GoalSpec& goal, Time now,
+                                const EditOptions& options = {});
+
+}  // namespace sextant::planner::replan
+
+#endif  // SEXTANT_PLANNER_REPLAN_MISSION_H_

@@ -1,0 +1,584 @@
+#include "planner/replan/splice.h"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <set>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "planner/pop/plan_builder.h"
+#include "planner/pop/planner.h"
+
+namespace sextant::planner::replan {
+namespace {
+
+using pop::AddCausalLink;
+using pop::AddOrdering;
+using pop::LinkConsumerPoint;
+using pop::LinkEnd;
+using pop::StepName;
+using pop::Threatens;
+using pop::TimepointOf;
+
+constexpr char kGoalPrefix[] = "#replan-goal-";
+
+bool Contains(const std::vector<FactId>& v, FactId f) {
+  return std::find(v.begin(), v.end(), f) != v.end();
+}
+
+// Whether `a` is certainly at least `eps` before `b`: by the bounds first (cheap), then by the
+// network's distance.
+bool SurelyBefore(const stn::Network& n, stn::TimepointId a, stn::TimepointId b, Time eps) {
+  if (n.ub(a) < stn::kInfinity && n.lb(b) > -stn::kInfinity && n.ub(a) + eps <= n.lb(b)) {
+    return true;
+  }
+  return n.Distance(b, a) <= -eps;
+}
+
+const Goal* GoalOfStep(const Plan& plan, StepId s) {
+  const Step& st = plan.steps[s];
+  if (st.kind != StepKind::kGoal || st.goal < 0) return nullptr;
+  return &plan.goals[st.goal];
+}
+
+// Protects `link` from the happening (threat, at): the threat goes epsilon before the producer
+// or epsilon after the link's end (not after an end goal: it must hold at the end).
+absl::Status Protect(Plan& plan, const CausalLink& link, StepId threat, Happening at,
+                     bool prefer_before) {
+  const stn::TimepointId t = TimepointOf(plan, threat, at);
+  const stn::TimepointId producer = TimepointOf(plan, link.producer, link.produced_at);
+  const stn::TimepointId until = LinkEnd(plan, link);
+  if (t == until || t == producer) return absl::OkStatus();
+  const Time eps = plan.task->epsilon;
+  // A fact sourced from an observation (or the initial state) with an executed deleter before:
+  // the state already accounts for the deletion.
+  if (plan.steps[link.producer].kind == StepKind::kInitial && plan.stn.IsExecuted(t)) {
+    return absl::OkStatus();
+  }
+  if (SurelyBefore(plan.stn, t, producer, eps) || SurelyBefore(plan.stn, until, t, eps)) {
+    return absl::OkStatus();
+  }
+  const Goal* g = GoalOfStep(plan, link.consumer);
+  const bool allow_after = g == nullptr || !IsEndGoal(*g);
+  const std::string fact_name = FactToString(plan.task->facts[link.fact]);
+  const std::string why = absl::StrCat("threat: ", StepName(plan, threat), " would ",
+                                       link.positive ? "delete " : "add ", fact_name,
+                                       " needed from ", StepName(plan, link.producer), " to ",
+                                       StepName(plan, link.consumer));
+  std::string last;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool before = (attempt == 0) == prefer_before;
+    if (before && plan.steps[link.producer].kind == StepKind::kInitial) continue;
+    if (!before && !allow_after) continue;
+    absl::StatusOr<int32_t> o = before ? AddOrdering(plan, t, producer, eps, why)
+                                       : AddOrdering(plan, until, t, eps, why);
+    if (o.ok()) return absl::OkStatus();
+    last = std::string(o.status().message());
+  }
+  return absl::FailedPreconditionError(
+      absl::StrCat(why, ", and it can be ordered neither before nor after", last.empty() ? "" : ": ",
+                   last));
+}
+
+struct Happen {
+  StepId step;
+  Happening at;
+};
+
+// The facts a happening reads, adds and deletes (conditions at that instant only).
+void Touches(const Plan& plan, const Step& s, Happening at, std::vector<FactId>& pre,
+             std::vector<FactId>& add, std::vector<FactId>& del) {
+  pre.clear();
+  add.clear();
+  del.clear();
+  if (s.kind == StepKind::kTimedLiteral) {
+    const TimedLiteral& til = plan.task->timed_literals[s.timed_literal];
+    (til.positive ? add : del).push_back(til.fact);
+    return;
+  }
+  if (s.kind != StepKind::kAction) return;
+  const GroundAction& a = plan.task->actions[s.action];
+  if (at == Happening::kStart) {
+    pre = a.start_pos;
+    pre.insert(pre.end(), a.start_neg.begin(), a.start_neg.end());
+    add = a.start_add;
+    del = a.start_del;
+  } else {
+    pre = a.end_pos;
+    pre.insert(pre.end(), a.end_neg.begin(), a.end_neg.end());
+    add = a.end_add;
+    del = a.end_del;
+  }
+}
+
+}  // namespace
+
+bool IsEndGoal(const Goal& goal) { return goal.window.latest >= stn::kInfinity; }
+
+absl::Status AttachGoalStep(Plan& plan, GoalId goal_id) {
+  Goal& goal = plan.goals[goal_id];
+  const stn::Network::Checkpoint checkpoint = plan.stn.MakeCheckpoint();
+  Step s;
+  s.id = static_cast<StepId>(plan.steps.size());
+  s.kind = StepKind::kGoal;
+  s.goal = goal_id;
+  s.start = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name));
+  s.end = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name, " end"));
+  absl::StatusOr<stn::ConstraintId> w =
+      plan.stn.AddConstraint(stn::kOrigin, s.start, goal.window.earliest, goal.window.latest,
+                             absl::StrCat("window of goal ", goal.name));
+  absl::StatusOr<stn::ConstraintId> d =
+      w.ok() ? plan.stn.AddConstraint(s.start, s.end, goal.window.min_duration,
+                                      goal.window.min_duration,
+                                      absl::StrCat("minimum duration of goal ", goal.name))
+             : w;
+  if (!d.ok()) {
+    (void)plan.stn.Undo(checkpoint);
+    return absl::FailedPreconditionError(
+        absl::StrCat("the window of goal ", goal.name, " cannot fit: ", d.status().message()));
+  }
+  goal.step = s.id;
+  plan.steps.push_back(s);
+  return absl::OkStatus();
+}
+
+absl::Status ReuseProducer(Plan& plan, GoalId goal_id) {
+  const Goal goal = plan.goals[goal_id];
+  const Task& task = *plan.task;
+  std::vector<std::pair<Time, Happen>> candidates;
+  const bool in_init = std::binary_search(task.init.begin(), task.init.end(), goal.fact);
+  if (in_init == goal.positive) candidates.push_back({0, {0, Happening::kStart}});
+  for (const Step& s : plan.steps) {
+    if (!s.active || s.status == StepStatus::kFailed) continue;
+    for (Happening at : {Happening::kStart, Happening::kEnd}) {
+      if (s.kind == StepKind::kAction) {
+        const GroundAction& a = task.actions[s.action];
+        const auto& add = at == Happening::kStart ? a.start_add : a.end_add;
+        const auto& del = at == Happening::kStart ? a.start_del : a.end_del;
+        if (goal.positive ? !Contains(add, goal.fact) : !Contains(del, goal.fact)) continue;
+      } else if (s.kind == StepKind::kTimedLiteral && at == Happening::kStart) {
+        const TimedLiteral& til = task.timed_literals[s.timed_literal];
+        if (til.fact != goal.fact || til.positive != goal.positive) continue;
+      } else {
+        continue;
+      }
+      candidates.push_back({ScheduledTime(plan, TimepointOf(plan, s.id, at)), {s.id, at}});
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::string last = "nothing in the plan produces it";
+  int tries = 0;
+  for (const auto& [time, h] : candidates) {
+    if (++tries > 8) break;
+    const size_t links = plan.links.size();
+    const size_t orderings = plan.orderings.size();
+    const stn::Network::Checkpoint cp = plan.stn.MakeCheckpoint();
+    absl::Status st = AddCausalLink(plan, h.step, h.at, goal.fact, goal.positive, goal.step,
+                                    ConditionKind::kGoal)
+                          .status();
+    if (st.ok()) {
+      const CausalLink link = plan.links.back();
+      for (const Step& s : plan.steps) {
+        if (!st.ok()) break;
+        if (!s.active || s.id == goal.step) continue;
+        for (Happening at : {Happening::kStart, Happening::kEnd}) {
+          if (s.kind == StepKind::kTimedLiteral && at == Happening::kEnd) continue;
+          if (!Threatens(plan, s.id, at, goal.fact, goal.positive)) continue;
+          st = Protect(plan, link, s.id, at, ScheduledTime(plan, TimepointOf(plan, s.id, at)) <
+                                                 time);
+          if (!st.ok()) break;
+        }
+      }
+    }
+    if (st.ok()) return absl::OkStatus();
+    last = std::string(st.message());
+    (void)plan.stn.Undo(cp);
+    plan.links.resize(links);
+    plan.orderings.resize(orderings);
+  }
+  return absl::FailedPreconditionError(
+      absl::StrCat("no existing producer of ", goal.name, " fits: ", last));
+}
+
+std::vector<Time> QuiescentCuts(const Plan& plan, Time now) {
+  std::vector<std::pair<Time, Time>> intervals;
+  std::vector<Time> candidates = {now};
+  for (const Step& s : plan.steps) {
+    if (!s.active || s.kind != StepKind::kAction) continue;
+    const Time a = ScheduledTime(plan, s.start);
+    const Time b = ScheduledTime(plan, s.end);
+    intervals.push_back({a, b});
+    if (b >= now) candidates.push_back(b);
+  }
+  std::sort(intervals.begin(), intervals.end());
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  std::vector<Time> out;
+  size_t i = 0;
+  Time max_end = -stn::kInfinity;
+  for (Time c : candidates) {
+    // Intervals starting at or before c; c is quiescent when none of them ends after it.
+    while (i < intervals.size() && intervals[i].first <= c) {
+      max_end = std::max(max_end, intervals[i].second);
+      ++i;
+    }
+    if (max_end <= c) out.push_back(c);
+  }
+  return out;
+}
+
+absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observations, Time cut,
+                      const std::vector<GoalId>& goals, const SpliceOptions& options) {
+  const Task& task = *plan.task;
+  const int32_t nf = static_cast<int32_t>(task.facts.size());
+  std::vector<Time> sched(plan.stn.num_timepoints());
+  for (stn::TimepointId t = 0; t < plan.stn.num_timepoints(); ++t) sched[t] = plan.stn.lb(t);
+  const PlanState st = StateAt(plan, observations, cut, /*inclusive=*/true);
+  if (!st.running.empty()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(StepName(plan, st.running[0]), " is under way at ", cut));
+  }
+
+  // The sub-task: the state at the cut, the timed literals still to come (shifted), the facts
+  // later steps need from before the cut, and the goals with their windows shifted.
+  auto sub = std::make_shared<Task>(task);
+  sub->init.clear();
+  for (FactId f = 0; f < nf; ++f) {
+    if (st.holds[f]) sub->init.push_back(f);
+  }
+  sub->timed_literals.clear();
+  std::vector<int32_t> til_map;
+  for (size_t i = 0; i < task.timed_literals.size(); ++i) {
+    TimedLiteral til = task.timed_literals[i];
+    if (til.time <= cut) continue;
+    til.time -= cut;
+    sub->timed_literals.push_back(til);
+    til_map.push_back(static_cast<int32_t>(i));
+  }
+  std::vector<uint8_t> need_pos(nf, 0), need_neg(nf, 0);
+  for (const CausalLink& l : plan.links) {
+    if (!l.active) continue;
+    const Goal* g = GoalOfStep(plan, l.consumer);
+    if (g != nullptr && GoalSettled(plan, *g)) continue;
+    const Time p = sched[TimepointOf(plan, l.producer, l.produced_at)];
+    const Time e = sched[LinkEnd(plan, l)];
+    const bool end_goal = g != nullptr && IsEndGoal(*g);
+    if (p <= cut && (e > cut || end_goal)) (l.positive ? need_pos : need_neg)[l.fact] = 1;
+  }
+  sub->goal_pos.clear();
+  sub->goal_neg.clear();
+  for (FactId f = 0; f < nf; ++f) {
+    if (need_pos[f]) sub->goal_pos.push_back(f);
+    if (need_neg[f]) sub->goal_neg.push_back(f);
+  }
+  std::vector<pop::WindowGoal> wgs;
+  std::map<std::string, GoalId> by_name;
+  for (GoalId gid : goals) {
+    const Goal& g = plan.goals[gid];
+    pop::WindowGoal w;
+    w.name = absl::StrCat(kGoalPrefix, gid);
+    w.fact = g.fact;
+    w.positive = g.positive;
+    w.policy = g.policy;
+    w.priority = g.priority;
+    w.window.min_duration = g.window.min_duration;
+    w.window.earliest = std::max<Time>(0, g.window.earliest - cut);
+    if (g.window.latest < stn::kInfinity) {
+      if (g.window.latest < cut) {
+        return absl::FailedPreconditionError(
+            absl::StrCat("the window of goal ", g.name, " closes at ", g.window.latest,
+                         ", before ", cut));
+      }
+      w.window.latest = g.window.latest - cut;
+    }
+    by_name[w.name] = gid;
+    wgs.push_back(std::move(w));
+  }
+  pop::SolveOptions so;
+  so.search.max_expansions = options.max_expansions;
+  so.search.time_limit_seconds = options.time_limit_seconds;
+  so.search.improve_expansions = 0;
+  so.window_goals = std::move(wgs);
+  absl::StatusOr<pop::SolveResult> res = pop::Solve(sub, so);
+  if (!res.ok()) return res.status();
+  if (res->outcome != pop::Outcome::kSolved) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "no plan from the state at ", cut, " (", pop::OutcomeName(res->outcome), "): ",
+        res->reason));
+  }
+  const Plan& sp = res->plan;
+
+  // Steps.
+  std::vector<StepId> til_step(task.timed_literals.size(), -1);
+  for (const Step& s : plan.steps) {
+    if (s.kind == StepKind::kTimedLiteral) til_step[s.timed_literal] = s.id;
+  }
+  std::vector<StepId> smap(sp.steps.size(), -1);
+  std::vector<stn::TimepointId> tmap(sp.stn.num_timepoints(), -1);
+  std::vector<uint8_t> restore_step(sp.steps.size(), 0);
+  std::vector<StepId> new_steps;
+  auto map_tp = [&](stn::TimepointId from, stn::TimepointId to) {
+    tmap[from] = to;
+    if (static_cast<size_t>(to) >= sched.size()) sched.resize(to + 1, 0);
+    sched[to] = cut + sp.stn.lb(from);
+  };
+  for (const Step& ps : sp.steps) {
+    if (!ps.active) continue;
+    switch (ps.kind) {
+      case StepKind::kInitial:
+        break;
+      case StepKind::kTimedLiteral: {
+        const StepId m = til_step[til_map[ps.timed_literal]];
+        smap[ps.id] = m;
+        tmap[ps.start] = plan.steps[m].start;
+        break;
+      }
+      case StepKind::kAction: {
+        absl::StatusOr<StepId> id = pop::AddActionStep(plan, ps.action);
+        if (!id.ok()) return id.status();
+        smap[ps.id] = *id;
+        map_tp(ps.start, plan.steps[*id].start);
+        map_tp(ps.end, plan.steps[*id].end);
+        new_steps.push_back(*id);
+        break;
+      }
+      case StepKind::kGoal: {
+        auto it = by_name.find(sp.goals[ps.goal].name);
+        if (it == by_name.end()) {
+          restore_step[ps.id] = 1;
+          break;
+        }
+        if (absl::Status s = AttachGoalStep(plan, it->second); !s.ok()) return s;
+        const StepId m = plan.goals[it->second].step;
+        smap[ps.id] = m;
+        map_tp(ps.start, plan.steps[m].start);
+        map_tp(ps.end, plan.steps[m].end);
+        break;
+      }
+    }
+  }
+  for (GoalId gid : goals) {
+    if (plan.goals[gid].step < 0) {
+      return absl::InternalError(absl::StrCat("the sub-plan has no step for ", plan.goals[gid].name));
+    }
+  }
+
+  // Causal links; the sub-plan's achievers of the facts to restore.
+  const size_t old_links = plan.links.size();
+  std::vector<LinkId> new_links;
+  std::map<std::pair<FactId, bool>, FactSource> restorer;
+  for (const CausalLink& pl : sp.links) {
+    if (!pl.active) continue;
+    const bool from_initial = sp.steps[pl.producer].kind == StepKind::kInitial;
+    if (restore_step[pl.consumer]) {
+      if (!from_initial) restorer[{pl.fact, pl.positive}] = {smap[pl.producer], pl.produced_at};
+      continue;
+    }
+    const FactSource prod =
+        from_initial ? st.source[pl.fact] : FactSource{smap[pl.producer], pl.produced_at};
+    absl::StatusOr<LinkId> l = AddCausalLink(plan, prod.step, prod.at, pl.fact, pl.positive,
+                                             smap[pl.consumer], pl.condition);
+    if (!l.ok()) return l.status();
+    new_links.push_back(*l);
+  }
+  for (const Ordering& o : sp.orderings) {
+    if (!sp.stn.IsActive(o.constraint)) continue;
+    const stn::Constraint& c = sp.stn.constraint(o.constraint);
+    const stn::TimepointId from = tmap[c.from];
+    const stn::TimepointId to = tmap[c.to];
+    if (from < 0 || to < 0 || c.min <= -stn::kInfinity) continue;
+    absl::StatusOr<int32_t> r = AddOrdering(plan, from, to, c.min, o.reason);
+    if (!r.ok()) return r.status();
+  }
+
+  // Who deletes / adds each fact, over the whole plan now.
+  std::vector<std::vector<Happen>> deleters(nf), adders(nf), touchers(nf);
+  std::vector<FactId> pre, add, del;
+  for (const Step& s : plan.steps) {
+    if (!s.active || (s.kind != StepKind::kAction && s.kind != StepKind::kTimedLiteral)) continue;
+    for (Happening at : {Happening::kStart, Happening::kEnd}) {
+      if (s.kind == StepKind::kTimedLiteral && at == Happening::kEnd) continue;
+      Touches(plan, s, at, pre, add, del);
+      for (FactId f : del) deleters[f].push_back({s.id, at});
+      for (FactId f : add) adders[f].push_back({s.id, at});
+      std::set<FactId> all(pre.begin(), pre.end());
+      all.insert(add.begin(), add.end());
+      all.insert(del.begin(), del.end());
+      for (FactId f : all) touchers[f].push_back({s.id, at});
+    }
+  }
+  auto time_of = [&](StepId s, Happening at) { return sched[TimepointOf(plan, s, at)]; };
+  auto protect_all = [&](LinkId lid) -> absl::Status {
+    const CausalLink link = plan.links[lid];
+    const auto& cands = link.positive ? deleters[link.fact] : adders[link.fact];
+    const Time pt = time_of(link.producer, link.produced_at);
+    for (const Happen& h : cands) {
+      if (h.step == link.consumer && h.step == link.producer) continue;
+      if (!Threatens(plan, h.step, h.at, link.fact, link.positive)) continue;
+      if (absl::Status s = Protect(plan, link, h.step, h.at, time_of(h.step, h.at) < pt); !s.ok()) {
+        return s;
+      }
+    }
+    return absl::OkStatus();
+  };
+  for (LinkId lid : new_links) {
+    if (absl::Status s = protect_all(lid); !s.ok()) return s;
+  }
+  // Links that were in the plan, against the new steps' happenings.
+  std::vector<std::vector<LinkId>> links_by_fact(nf);
+  for (size_t i = 0; i < old_links; ++i) {
+    const CausalLink& l = plan.links[i];
+    if (l.active && !plan.stn.IsExecuted(LinkEnd(plan, l))) links_by_fact[l.fact].push_back(l.id);
+  }
+  for (StepId ns : new_steps) {
+    for (Happening at : {Happening::kStart, Happening::kEnd}) {
+      Touches(plan, plan.steps[ns], at, pre, add, del);
+      std::vector<FactId> facts = del;
+      facts.insert(facts.end(), add.begin(), add.end());
+      for (FactId f : facts) {
+        for (LinkId lid : links_by_fact[f]) {
+          if (!plan.links[lid].active) continue;
+          const CausalLink link = plan.links[lid];
+          if (!Threatens(plan, ns, at, f, link.positive)) continue;
+          const Time pt = time_of(link.producer, link.produced_at);
+          absl::Status s = Protect(plan, link, ns, at, time_of(ns, at) < pt);
+          if (s.ok()) continue;
+          // Re-link the consumer to the sub-plan's achiever of the fact, when it has one.
+          auto r = restorer.find({f, link.positive});
+          if (r == restorer.end() || plan.stn.IsExecuted(LinkConsumerPoint(plan, link))) return s;
+          if (link.constraint >= 0 && plan.stn.IsActive(link.constraint)) {
+            if (absl::Status rm = plan.stn.RemoveConstraint(link.constraint); !rm.ok()) return rm;
+          }
+          plan.links[lid].active = false;
+          absl::StatusOr<LinkId> nl = AddCausalLink(plan, r->second.step, r->second.at, f,
+                                                    link.positive, link.consumer, link.condition);
+          if (!nl.ok()) return nl.status();
+          if (absl::Status ps = protect_all(*nl); !ps.ok()) return ps;
+        }
+      }
+    }
+  }
+  // Interfering happenings stay epsilon apart.
+  const Time eps = task.epsilon;
+  std::set<std::pair<stn::TimepointId, stn::TimepointId>> done;
+  std::vector<FactId> pre2, add2, del2;
+  for (StepId ns : new_steps) {
+    for (Happening at : {Happening::kStart, Happening::kEnd}) {
+      Touches(plan, plan.steps[ns], at, pre, add, del);
+      std::set<FactId> all(pre.begin(), pre.end());
+      all.insert(add.begin(), add.end());
+      all.insert(del.begin(), del.end());
+      const stn::TimepointId a = TimepointOf(plan, ns, at);
+      for (FactId f : all) {
+        for (const Happen& h : touchers[f]) {
+          if (h.step == ns) continue;
+          const stn::TimepointId b = TimepointOf(plan, h.step, h.at);
+          if (!done.insert({std::min(a, b), std::max(a, b)}).second) continue;
+          Touches(plan, plan.steps[h.step], h.at, pre2, add2, del2);
+          const bool a_changes = Contains(add, f) || Contains(del, f);
+          const bool b_changes = Contains(add2, f) || Contains(del2, f);
+          const bool interfere = (a_changes && Contains(pre2, f)) ||
+                                 (b_changes && Contains(pre, f)) ||
+                                 (Contains(add, f) && Contains(del2, f)) ||
+                                 (Contains(del, f) && Contains(add2, f));
+          if (!interfere) continue;
+          if (SurelyBefore(plan.stn, a, b, eps) || SurelyBefore(plan.stn, b, a, eps)) continue;
+          const std::string why =
+              absl::StrCat("mutex on ", FactToString(task.facts[f]), ": ", StepName(plan, ns),
+                           " and ", StepName(plan, h.step));
+          const bool a_first = sched[a] <= sched[b];
+          absl::StatusOr<int32_t> o = a_first ? AddOrdering(plan, a, b, eps, why)
+                                              : AddOrdering(plan, b, a, eps, why);
+          if (!o.ok()) {
+            o = a_first ? AddOrdering(plan, b, a, eps, why) : AddOrdering(plan, a, b, eps, why);
+          }
+          if (!o.ok()) return o.status();
+        }
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status RemoveSteps(Plan& plan, const std::vector<StepId>& steps) {
+  std::vector<uint8_t> gone_tp(plan.stn.num_timepoints(), 0);
+  std::vector<uint8_t> gone_step(plan.steps.size(), 0);
+  for (StepId id : steps) {
+    if (id <= 0 || id >= static_cast<StepId>(plan.steps.size()) || !plan.steps[id].active) {
+      return absl::InvalidArgumentError(absl::StrCat("no active step ", id, " to remove"));
+    }
+    const Step& s = plan.steps[id];
+    if (s.kind == StepKind::kInitial || s.kind == StepKind::kTimedLiteral) {
+      return absl::InvalidArgumentError(absl::StrCat("step ", id, " cannot be removed"));
+    }
+    if (plan.stn.IsExecuted(s.start)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(StepName(plan, id), " has started: it cannot be removed"));
+    }
+    gone_step[id] = 1;
+    gone_tp[s.start] = gone_tp[s.end] = 1;
+  }
+  for (stn::ConstraintId c = 0; c < plan.stn.num_constraint_ids(); ++c) {
+    if (!plan.stn.IsActive(c)) continue;
+    const stn::Constraint& k = plan.stn.constraint(c);
+    if (gone_tp[k.from] || gone_tp[k.to]) {
+      if (absl::Status s = plan.stn.RemoveConstraint(c); !s.ok()) return s;
+    }
+  }
+  for (CausalLink& l : plan.links) {
+    if (l.active && (gone_step[l.producer] || gone_step[l.consumer])) l.active = false;
+  }
+  for (StepId id : steps) {
+    Step& s = plan.steps[id];
+    s.active = false;
+    if (s.kind == StepKind::kGoal && s.goal >= 0 && plan.goals[s.goal].step == id) {
+      plan.goals[s.goal].step = -1;
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::vector<GoalId> OpenGoals(const Plan& plan) {
+  std::vector<GoalId> out;
+  for (const Goal& g : plan.goals) {
+    if (g.status == GoalStatus::kAdmitted && !GoalSettled(plan, g)) out.push_back(g.id);
+  }
+  return out;
+}
+
+std::vector<StepId> StepsServingNone(const Plan& plan) {
+  std::vector<std::vector<StepId>> producers(plan.steps.size());
+  for (const CausalLink& l : plan.links) {
+    if (l.active) producers[l.consumer].push_back(l.producer);
+  }
+  std::vector<uint8_t> needed(plan.steps.size(), 0);
+  std::vector<StepId> stack;
+  for (const Goal& g : plan.goals) {
+    if (g.status != GoalStatus::kAdmitted && g.status != GoalStatus::kAchieved) continue;
+    if (g.step >= 0 && plan.steps[g.step].active) stack.push_back(g.step);
+  }
+  for (const Step& s : plan.steps) {
+    // Steps under way keep what they need: they cannot be taken back.
+    if (s.active && s.kind == StepKind::kAction && plan.stn.IsExecuted(s.start)) {
+      stack.push_back(s.id);
+    }
+  }
+  while (!stack.empty()) {
+    const StepId s = stack.back();
+    stack.pop_back();
+    if (needed[s]) continue;
+    needed[s] = 1;
+    for (StepId p : producers[s]) stack.push_back(p);
+  }
+  std::vector<StepId> out;
+  for (const Step& s : plan.steps) {
+    if (s.active && s.kind == StepKind::kAction && !needed[s.id] && !plan.stn.IsExecuted(s.start)) {
+      out.push_back(s.id);
+    }
+  }
+  return out;
+}
+
+}  // namespace sextant::planner::replan

@@ -1,0 +1,63 @@
+#ifndef SEXTANT_PLANNER_REPLAN_SPLICE_H_
+#define SEXTANT_PLANNER_REPLAN_SPLICE_H_
+
+// The plan-editing moves of the replanner, each on a plan the caller may throw away (the
+// mission editor works on a copy and commits only what succeeds):
+//  - reuse: support a goal from a happening already in the plan (a causal link, protected);
+//  - splice: plan from the state at a cut with the forward search for the goals and for the
+//    facts that later steps need from before the cut, and weave the sub-plan in (its steps,
+//    links, orderings), protecting every link against every new threat, keeping interfering
+//    happenings epsilon apart, and re-linking a later consumer to the sub-plan's achiever when
+//    a link cannot be protected;
+//  - remove steps (and the constraints and links that touch them).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "planner/plan.h"
+#include "planner/replan/state.h"
+
+namespace sextant::planner::replan {
+
+struct SpliceOptions {
+  int64_t max_expansions = 20000;   // per sub-search
+  double time_limit_seconds = 2.0;  // per sub-search
+};
+
+// A goal step for plans.goals[goal] (which has none): start in its window, end min_duration
+// later. FAILED_PRECONDITION when the window does not fit.
+absl::Status AttachGoalStep(Plan& plan, GoalId goal);
+
+// Links goal's step to an existing happening that produces its fact, trying producers in order
+// of their scheduled time, and protects the link. FAILED_PRECONDITION when none fits.
+absl::Status ReuseProducer(Plan& plan, GoalId goal);
+
+// Times at or after `now` where no action is under way in the earliest schedule: now (when
+// quiescent) and the ends of actions, ascending.
+std::vector<Time> QuiescentCuts(const Plan& plan, Time now);
+
+// Plans from the state at `cut` for `goals` (entries of plan.goals without a goal step, given
+// steps here) and splices the sub-plan in. FAILED_PRECONDITION with the reason on failure (the
+// plan is then partly edited: discard it).
+absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observations, Time cut,
+                      const std::vector<GoalId>& goals, const SpliceOptions& options);
+
+// Deactivates the steps, their links, and every STN constraint on their timepoints. Executed
+// happenings are never removed: INVALID_ARGUMENT.
+absl::Status RemoveSteps(Plan& plan, const std::vector<StepId>& steps);
+
+// Action steps not yet started that no goal in `keep` depends on through causal links.
+std::vector<StepId> StepsServingNone(const Plan& plan);
+
+// Goals with status kAdmitted that an edit must keep meeting (not settled).
+std::vector<GoalId> OpenGoals(const Plan& plan);
+
+// Whether a goal holds "at the end" (no deadline): its link may not be protected by moving a
+// threat after it.
+bool IsEndGoal(const Goal& goal);
+
+}  // namespace sextant::planner::replan
+
+#endif  // SEXTANT_PLANNER_REPLAN_SPLICE_H_

@@ -1,0 +1,243 @@
+#include "planner/replan/mission.h"
+
+#include <string>
+
+#include "gtest/gtest.h"
+#include "planner/pddl/names.h"
+#include "planner/pop/plan_builder.h"
+#include "planner/replan/state.h"
+#include "tests/planner/replan/test_util.h"
+
+namespace sextant::planner::replan {
+namespace {
+
+using testing::CheckPlan;
+using testing::ExecuteEarliestUntil;
+using testing::FindAction;
+using testing::LoadAuv;
+using testing::SolveOrDie;
+
+// Minutes to ticks in the 12-hour missions.
+Time Min(const Plan& p, double minutes) {
+  return static_cast<Time>(minutes * static_cast<double>(p.task->resolution));
+}
+
+// The paper's experiment at 11:30 (minute 210), executed as early as possible until then.
+Mission PaperMissionAt1130() {
+  Plan plan = SolveOrDie(LoadAuv("mission-12h-surface1300.pddl"));
+  ExecuteEarliestUntil(plan, Min(plan, 210));
+  return Mission(std::move(plan));
+}
+
+GoalSpec Spec(std::string literal, TimeWindow w = {}, int32_t priority = 0) {
+  GoalSpec g;
+  g.literal = std::move(literal);
+  g.window = w;
+  g.priority = priority;
+  return g;
+}
+
+TEST(MissionTest, PaperScenarioSampleVent1IsPlacedAfterThe1300Surfacing) {
+  Mission m = PaperMissionAt1130();
+  const Plan& before = m.plan();
+  // At 11:30 the vehicle has sampled Vent2 and is on its way back (proactive execution).
+  const StepId back = FindAction(before, "(go auv1 vent1 surface)");
+  ASSERT_GE(back, 0);
+  EXPECT_TRUE(before.stn.IsExecuted(before.steps[back].start));
+  EXPECT_FALSE(before.stn.IsExecuted(before.steps[back].end));
+  const int64_t v0 = before.version;
+
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent1)"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->outcome, EditOutcome::kAdmitted) << r->reason;
+  EXPECT_EQ(r->method, Method::kSplice) << "refinement should suffice";
+  EXPECT_TRUE(r->committed);
+  const Plan& p = m.plan();
+  EXPECT_EQ(p.version, v0 + 1);
+  EXPECT_EQ(r->changes.version_after, v0 + 1);
+  EXPECT_FALSE(r->changes.steps_added.empty());
+
+  const StepId sample = FindAction(p, "(sample auv1 vent1)");
+  const StepId meet = FindAction(p, "(rendezvous auv1 surface)");
+  ASSERT_GE(sample, 0);
+  ASSERT_GE(meet, 0);
+  // After the 13:00 rendezvous, in every schedule the STN allows.
+  EXPECT_LE(p.stn.Distance(p.steps[sample].start, p.steps[meet].end), -p.task->epsilon);
+  EXPECT_GE(p.stn.lb(p.steps[sample].start), Min(p, 300));
+  // Refinement kept every step that was there.
+  for (const Step& s : before.steps) EXPECT_EQ(p.steps[s.id].active, s.active) << s.id;
+  EXPECT_EQ(CheckPlan(m), "");
+  // And the plan still gets back by 20:00: the latest start of the final return is 19:00.
+  const StepId home = FindAction(p, "(go auv1 vent1 surface)", 1);
+  ASSERT_GE(home, 0);
+  // (less the epsilon that keeps the arrival apart from the mission's end)
+  EXPECT_EQ(p.stn.ub(p.steps[home].start), Min(p, 660) - p.task->epsilon);
+}
+
+TEST(MissionTest, GoalThatCannotFitIsRefusedWithReasonAndPlanUnchanged) {
+  Mission m = PaperMissionAt1130();
+  const std::string dump = CanonicalDump(m.plan());
+  // By 12:00 (minute 240): the vehicle is still on its way up and Vent1 is an hour away.
+  TimeWindow w;
+  w.latest = Min(m.plan(), 240);
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent1)", w));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->outcome, EditOutcome::kRefused);
+  EXPECT_FALSE(r->committed);
+  EXPECT_NE(r->reason.find("cannot be met by 240"), std::string::npos) << r->reason;
+  EXPECT_NE(r->reason.find("earliest it can be achieved is 332"), std::string::npos) << r->reason;
+  EXPECT_EQ(CanonicalDump(m.plan()), dump);
+}
+
+TEST(MissionTest, BadInputIsAnErrorAndChangesNothing) {
+  Mission m = PaperMissionAt1130();
+  const std::string dump = CanonicalDump(m.plan());
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent9)"));
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(std::string(r.status().message()).find("vent9"), std::string::npos);
+  TimeWindow empty;
+  empty.earliest = 10;
+  empty.latest = 5;
+  EXPECT_FALSE(m.AddGoal(Spec("(sampled vent1)", empty)).ok());
+  EXPECT_FALSE(m.CancelGoal(99).ok());
+  EXPECT_FALSE(m.AdvanceTime(0).ok());
+  EXPECT_EQ(CanonicalDump(m.plan()), dump);
+}
+
+TEST(MissionTest, DryRunComputesButCommitsNothing) {
+  Mission m = PaperMissionAt1130();
+  const std::string dump = CanonicalDump(m.plan());
+  EditOptions o;
+  o.dry_run = true;
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent1)"), o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->outcome, EditOutcome::kAdmitted);
+  EXPECT_FALSE(r->committed);
+  ASSERT_NE(r->proposed, nullptr);
+  EXPECT_GE(FindAction(*r->proposed, "(sample auv1 vent1)"), 0);
+  EXPECT_EQ(CanonicalDump(m.plan()), dump);
+}
+
+// At the start of the paper's experiment, "be at Vent2 from 12:40 to 13:30" cannot be met
+// together with the 13:00 rendezvous at the surface.
+TEST(MissionTest, HigherPriorityGoalDisplacesLowerOneOtherwiseRefused) {
+  Plan plan = SolveOrDie(LoadAuv("mission-12h-surface1300.pddl"));
+  TimeWindow w;
+  w.earliest = Min(plan, 280);
+  w.latest = Min(plan, 280);
+  w.min_duration = Min(plan, 50);
+  {
+    Mission m(plan);
+    const std::string dump = CanonicalDump(m.plan());
+    absl::StatusOr<EditResult> r = m.AddGoal(Spec("(at auv1 vent2)", w, 0));
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->outcome, EditOutcome::kRefused);
+    EXPECT_NE(r->reason.find("not together with the admitted goals"), std::string::npos)
+        << r->reason;
+    EXPECT_NE(r->reason.find("(met-ship auv1)"), std::string::npos) << r->reason;
+    EXPECT_EQ(CanonicalDump(m.plan()), dump);
+  }
+  Mission m(plan);
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(at auv1 vent2)", w, 5));
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->outcome, EditOutcome::kAdmittedWithDrops) << r->reason;
+  ASSERT_EQ(r->dropped.size(), 1u);
+  const Goal& dropped = m.plan().goals[r->dropped[0]];
+  EXPECT_EQ(dropped.name, "(met-ship auv1)");
+  EXPECT_EQ(dropped.status, GoalStatus::kDropped);
+  EXPECT_NE(dropped.reason.find("displaced"), std::string::npos);
+  EXPECT_EQ(FindAction(m.plan(), "(rendezvous auv1 surface)"), -1);
+  EXPECT_EQ(CheckPlan(m), "");
+}
+
+TEST(MissionTest, CancelRemovesTheStepsThatServedOnlyThatGoal) {
+  Mission m = PaperMissionAt1130();
+  absl::StatusOr<EditResult> add = m.AddGoal(Spec("(sampled vent1)"));
+  ASSERT_TRUE(add.ok() && add->outcome == EditOutcome::kAdmitted);
+  const StepId sample = FindAction(m.plan(), "(sample auv1 vent1)");
+  ASSERT_GE(sample, 0);
+  absl::StatusOr<EditResult> c = m.CancelGoal(add->goal);
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->outcome, EditOutcome::kApplied);
+  EXPECT_FALSE(m.plan().steps[sample].active);
+  EXPECT_EQ(m.plan().goals[add->goal].status, GoalStatus::kDropped);
+  EXPECT_EQ(FindAction(m.plan(), "(sample auv1 vent1)"), -1);
+  EXPECT_FALSE(c->changes.steps_removed.empty());
+  EXPECT_EQ(CheckPlan(m), "");
+  // The rendezvous and the return stay.
+  EXPECT_GE(FindAction(m.plan(), "(rendezvous auv1 surface)"), 0);
+}
+
+TEST(MissionTest, ChangeGoalWindowIsTransactional) {
+  Mission m = PaperMissionAt1130();
+  absl::StatusOr<EditResult> add = m.AddGoal(Spec("(sampled vent1)"));
+  ASSERT_TRUE(add.ok() && add->outcome == EditOutcome::kAdmitted);
+  const std::string dump = CanonicalDump(m.plan());
+  TimeWindow tight;
+  tight.latest = Min(m.plan(), 250);
+  absl::StatusOr<EditResult> bad =
+      m.ChangeGoal(add->goal, tight, Policy::kEarliestStart, 0);
+  ASSERT_TRUE(bad.ok()) << bad.status();
+  EXPECT_EQ(bad->outcome, EditOutcome::kRefused);
+  EXPECT_EQ(CanonicalDump(m.plan()), dump);
+  TimeWindow later;
+  later.earliest = Min(m.plan(), 500);
+  absl::StatusOr<EditResult> ok = m.ChangeGoal(add->goal, later, Policy::kLatestStart, 1);
+  ASSERT_TRUE(ok.ok()) << ok.status();
+  EXPECT_EQ(ok->outcome, EditOutcome::kAdmitted) << ok->reason;
+  const Goal& g = m.plan().goals[add->goal];
+  EXPECT_EQ(g.policy, Policy::kLatestStart);
+  EXPECT_GE(m.plan().stn.lb(m.plan().steps[g.step].start), Min(m.plan(), 500));
+  EXPECT_EQ(CheckPlan(m), "");
+}
+
+TEST(MissionTest, DelayedTransitIsAbsorbedThenBreaksTheRendezvousWhichFails) {
+  Mission m = PaperMissionAt1130();
+  const StepId back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+  ASSERT_GE(back, 0);
+  // Still under way at 13:00 (due at 12:21): it runs late; the rendezvous can still start.
+  absl::StatusOr<EditResult> a = m.AdvanceTime(Min(m.plan(), 300));
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(a->outcome, EditOutcome::kApplied) << a->reason;
+  EXPECT_EQ(CheckPlan(m), "");
+  absl::StatusOr<EditResult> e = m.ObserveStep(back, ObservationKind::kEnded, Min(m.plan(), 300));
+  ASSERT_TRUE(e.ok()) << e.status();
+  EXPECT_EQ(CheckPlan(m), "");
+  EXPECT_TRUE(m.plan().stn.IsExecuted(m.plan().steps[back].end));
+  EXPECT_EQ(m.plan().stn.lb(m.plan().steps[back].end), Min(m.plan(), 300));
+  for (const Goal& g : m.plan().goals) EXPECT_NE(g.status, GoalStatus::kFailed) << g.name;
+
+  // The same transit, later still: at 13:15 the rendezvous window (closes 13:10) is lost.
+  Mission late = PaperMissionAt1130();
+  absl::StatusOr<EditResult> l = late.AdvanceTime(Min(late.plan(), 315));
+  ASSERT_TRUE(l.ok()) << l.status();
+  EXPECT_EQ(l->outcome, EditOutcome::kRepaired);
+  ASSERT_EQ(l->failed.size(), 1u);
+  const Goal& f = late.plan().goals[l->failed[0]];
+  EXPECT_EQ(f.name, "(met-ship auv1)");
+  EXPECT_EQ(f.status, GoalStatus::kFailed);
+  EXPECT_NE(f.reason.find("overdue"), std::string::npos) << f.reason;
+  EXPECT_EQ(CheckPlan(late), "");
+  absl::StatusOr<EditResult> e2 =
+      late.ObserveStep(back, ObservationKind::kEnded, Min(late.plan(), 320));
+  ASSERT_TRUE(e2.ok()) << e2.status();
+  EXPECT_EQ(CheckPlan(late), "");
+}
+
+TEST(MissionTest, FailedStepAndContradictingFactAreRepairedOrReported) {
+  Mission m = PaperMissionAt1130();
+  const StepId back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+  // The vehicle reports it is back at Vent1 (the ascent aborted) at 11:40.
+  absl::StatusOr<EditResult> f = m.ObserveStep(back, ObservationKind::kFailed, Min(m.plan(), 220));
+  ASSERT_TRUE(f.ok()) << f.status();
+  EXPECT_EQ(f->outcome, EditOutcome::kRepaired);
+  // Nowhere (the transit deleted its origin and never arrived): nothing can be planned.
+  EXPECT_FALSE(f->failed.empty());
+  for (GoalId g : f->failed) EXPECT_NE(m.plan().goals[g].reason.find("failed"), std::string::npos);
+  absl::StatusOr<EditResult> o = m.ObserveFact("(at auv1 vent1)", true, Min(m.plan(), 221));
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(CheckPlan(m), "");
+}
+
+}  // namespace
+}  // namespace sextant::planner::replan
