@@ -1,0 +1,24 @@
+# sextantd: the gRPC server over the executive. The concurrency core (serial executor, event
+# log) has no gRPC or protobuf; the mission layer uses the generated messages (not gRPC); only
+# service.cc includes gRPC.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+
+sextant_library(sextant_server_core
+  SOURCES serial_executor.cc event_log.cc
+  DEPS absl::status absl::statusor absl::strings Threads::Threads)
+
+sextant_library(sextant_mission_file
+  SOURCES mission_file.cc
+  DEPS sextant_proto absl::status absl::statusor absl::strings)
+
+sextant_library(sextant_server
+  SOURCES proto_convert.cc mission.cc mission_host.cc plan_reviser.cc service.cc
+  DEPS sextant_server_core sextant_mission_file sextant_proto sextant_executive sextant_pddl
+       sextant_pop sextant_plan_io gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
+       absl::status absl::statusor absl::strings)
+
+add_executable(sextantd main.cc)
+target_link_libraries(sextantd PRIVATE sextant_server CLI11::CLI11 spdlog::spdlog)
+set_target_properties(sextantd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+sextant_target_options(sextantd)

@@ -1,0 +1,73 @@
+// sextantd: Sextant's plan-execution server. Hosts missions, plans them, executes them with the
+// paper's executive on their clocks, and streams dispatch decisions over gRPC (sextant.v1).
+//
+//   sextantd --listen 127.0.0.1:50051 --mission examples/auv/mission-12h.textproto
+//
+// SIGTERM / SIGINT: streams end first (UNAVAILABLE), then calls in flight finish, then exit 0.
+
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "CLI/CLI.hpp"
+#include "server/server.h"
+#include "spdlog/spdlog.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sextantd: Sextant's plan-execution server (gRPC API sextant.v1)"};
+  sextant::server::ServerOptions options;
+  std::vector<std::string> missions;
+  std::string log_level = "info";
+  app.add_option("--listen", options.listen, "address to listen on, host:port (port 0: any)")
+      ->capture_default_str();
+  app.add_option("--mission", missions,
+                 "mission configuration file to preload (protobuf text format; repeatable)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--max-missions", options.max_missions, "missions the server may host")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--subscriber-queue", options.subscriber_queue,
+                 "events a stream may have queued before it is dropped (missions' default)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--event-history", options.event_history,
+                 "events kept per mission for resuming streams (missions' default)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l sextantd %v");
+
+  // Every thread started from here on inherits the blocked signals; main waits for them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto server = sextant::server::SextantServer::Start(options);
+  if (!server.ok()) {
+    spdlog::error("{}", std::string(server.status().message()));
+    return 1;
+  }
+  for (const std::string& file : missions) {
+    absl::StatusOr<std::string> id = (*server)->PreloadMission(file);
+    if (!id.ok()) {
+      spdlog::error("--mission {}: {}", file, std::string(id.status().message()));
+      (*server)->Shutdown();
+      return 2;
+    }
+    spdlog::info("mission={} preloaded from {}", *id, file);
+  }
+  std::printf("sextantd listening on port %d\n", (*server)->port());
+  std::fflush(stdout);
+  int sig = 0;
+  sigwait(&signals, &sig);
+  spdlog::info("signal {}: stopping", sig);
+  (*server)->Shutdown();
+  return 0;
+}

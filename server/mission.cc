@@ -1,0 +1,533 @@
+#include "server/mission.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "executive/policy_search.h"
+#include "planner/pddl/load.h"
+#include "planner/plan/ipc_plan.h"
+#include "planner/pop/planner.h"
+#include "planner/pop/schedule.h"
+#include "sextant/v1/sextant.pb.h"
+#include "server/proto_convert.h"
+
+namespace sextant::server {
+namespace {
+
+using planner::Goal;
+using planner::GoalStatus;
+using planner::Plan;
+using planner::Step;
+using planner::StepKind;
+
+std::string S(std::string_view v) { return std::string(v); }
+std::string S(absl::string_view v) { return std::string(v); }
+
+// A status of a given code with `prefix: ` before the message of `status`.
+absl::Status Prefixed(absl::StatusCode code, std::string_view prefix, const absl::Status& status) {
+  return absl::Status(code, absl::StrCat(S(prefix), ": ", S(status.message())));
+}
+
+absl::StatusOr<int> ParseClockTime(const std::string& text) {
+  int h = 0, m = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d:%d%c", &h, &m, &tail) != 2 || h < 0 || h > 23 || m < 0 ||
+      m > 59) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("config.start_clock_time: '", text, "' is not a clock time HH:MM"));
+  }
+  return h * 60 + m;
+}
+
+double UnitSeconds(v1::TimeUnit unit) {
+  switch (unit) {
+    case v1::MINUTE: return 60;
+    case v1::HOUR: return 3600;
+    default: return 1;
+  }
+}
+
+}  // namespace
+
+Mission::~Mission() = default;
+
+absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
+                                                         const v1::CreateMissionRequest& request,
+                                                         std::shared_ptr<PlanReviser> reviser,
+                                                         Publisher publish) {
+  auto m = std::unique_ptr<Mission>(new Mission());
+  m->id_ = std::move(id);
+  m->config_ = std::make_unique<v1::MissionConfig>(request.config());
+  v1::MissionConfig& config = *m->config_;
+  config.set_id(m->id_);
+  if (config.policy_search().empty()) config.set_policy_search("paper");
+  if (config.tick_period().empty()) config.set_tick_period("1");
+  if (config.subscriber_queue() < 0) {
+    return absl::InvalidArgumentError("config.subscriber_queue: must not be negative");
+  }
+  if (config.event_history() < 0) {
+    return absl::InvalidArgumentError("config.event_history: must not be negative");
+  }
+  absl::StatusOr<std::unique_ptr<executive::PolicySearch>> search =
+      executive::MakePolicySearch(config.policy_search());
+  if (!search.ok()) {
+    return Prefixed(absl::StatusCode::kInvalidArgument, "config.policy_search", search.status());
+  }
+  if (!config.start_clock_time().empty()) {
+    if (absl::StatusOr<int> t = ParseClockTime(config.start_clock_time()); !t.ok()) {
+      return t.status();
+    }
+  }
+  if (!v1::ClockMode_IsValid(config.clock().mode())) {
+    return absl::InvalidArgumentError("config.clock.mode: unknown clock mode");
+  }
+  if (!v1::TimeUnit_IsValid(config.time_unit())) {
+    return absl::InvalidArgumentError("config.time_unit: unknown time unit");
+  }
+  if (config.plan_time_limit_seconds() < 0) {
+    return absl::InvalidArgumentError("config.plan_time_limit_seconds: must not be negative");
+  }
+  if (!v1::Policy_IsValid(config.default_goal_policy())) {
+    return absl::InvalidArgumentError("config.default_goal_policy: unknown policy");
+  }
+
+  const std::string domain_name =
+      request.domain_name().empty() ? "domain.pddl" : request.domain_name();
+  const std::string problem_name =
+      request.problem_name().empty() ? "problem.pddl" : request.problem_name();
+  if (request.domain_pddl().empty()) return absl::InvalidArgumentError("domain_pddl: empty");
+  if (request.problem_pddl().empty()) return absl::InvalidArgumentError("problem_pddl: empty");
+  absl::StatusOr<planner::Task> task = planner::pddl::LoadTask(
+      request.domain_pddl(), domain_name, request.problem_pddl(), problem_name);
+  if (!task.ok()) {
+    // Unsupported features and every syntax error are the client's input: INVALID_ARGUMENT,
+    // with the front end's "file:line:col: ..." message.
+    const absl::StatusCode code = task.status().code() == absl::StatusCode::kResourceExhausted
+                                      ? absl::StatusCode::kResourceExhausted
+                                      : absl::StatusCode::kInvalidArgument;
+    return absl::Status(code, task.status().message());
+  }
+  m->task_ = std::make_shared<const planner::Task>(std::move(*task));
+  m->names_ = std::make_unique<planner::pddl::NameIndex>(*m->task_);
+  const Time resolution = m->task_->resolution;
+
+  absl::StatusOr<Time> period = planner::ParseTime(config.tick_period(), resolution);
+  if (!period.ok()) {
+    return Prefixed(absl::StatusCode::kInvalidArgument, "config.tick_period", period.status());
+  }
+  if (*period <= 0) return absl::InvalidArgumentError("config.tick_period: must be positive");
+  m->tick_period_ = *period;
+
+  switch (config.clock().mode()) {
+    case v1::ACCELERATED:
+      if (!(config.clock().time_scale() > 0) || !std::isfinite(config.clock().time_scale())) {
+        return absl::InvalidArgumentError(
+            "config.clock.time_scale: must be a positive number in ACCELERATED mode");
+      }
+      m->clock_.mode = ClockSettings::Mode::kAccelerated;
+      m->clock_.ticks_per_second = config.clock().time_scale() * static_cast<double>(resolution);
+      break;
+    case v1::REAL_TIME:
+      m->clock_.mode = ClockSettings::Mode::kRealTime;
+      m->clock_.ticks_per_second =
+          static_cast<double>(resolution) / UnitSeconds(config.time_unit());
+      break;
+    default:
+      m->clock_.mode = ClockSettings::Mode::kSimulated;
+      break;
+  }
+
+  // The problem file's goals get their policies from the configuration.
+  std::vector<planner::pddl::GroundLiteral> configured;
+  for (int i = 0; i < config.goal_policies_size(); ++i) {
+    const std::string field = absl::StrCat("config.goal_policies[", i, "]");
+    absl::StatusOr<planner::pddl::GroundLiteral> lit =
+        m->names_->ParseLiteral(config.goal_policies(i).literal(), field + ".literal");
+    if (!lit.ok()) return absl::InvalidArgumentError(lit.status().message());
+    const bool in_problem =
+        lit->positive ? std::count(m->task_->goal_pos.begin(), m->task_->goal_pos.end(), lit->fact) > 0
+                      : std::count(m->task_->goal_neg.begin(), m->task_->goal_neg.end(), lit->fact) > 0;
+    if (!in_problem) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".literal: '",
+                                                     config.goal_policies(i).literal(),
+                                                     "' is not a goal of the problem"));
+    }
+    if (!v1::Policy_IsValid(config.goal_policies(i).policy())) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".policy: unknown policy"));
+    }
+    configured.push_back(*lit);
+  }
+
+  planner::pop::SolveOptions solve;
+  solve.search.time_limit_seconds =
+      config.plan_time_limit_seconds() > 0 ? config.plan_time_limit_seconds() : 30;
+  absl::StatusOr<planner::pop::SolveResult> solved = planner::pop::Solve(m->task_, solve);
+  if (!solved.ok()) return absl::InvalidArgumentError(solved.status().message());
+  if (solved->outcome != planner::pop::Outcome::kSolved) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("no plan for ", problem_name, ": ",
+                     planner::pop::OutcomeName(solved->outcome), ": ", solved->reason));
+  }
+  Plan plan = std::move(solved->plan);
+  for (Goal& g : plan.goals) {
+    g.policy = FromProto(config.default_goal_policy());
+    for (size_t i = 0; i < configured.size(); ++i) {
+      if (configured[i].fact == g.fact && configured[i].positive == g.positive) {
+        g.policy = FromProto(config.goal_policies(static_cast<int>(i)).policy());
+      }
+    }
+  }
+  executive::ExecutiveOptions options;
+  options.tick_period = m->tick_period_;
+  options.explain = true;
+  absl::StatusOr<std::unique_ptr<executive::Executive>> exec =
+      executive::Executive::Create(std::move(plan), std::move(*search), options);
+  if (!exec.ok()) return absl::InternalError(exec.status().message());
+  m->executive_ = std::move(*exec);
+  m->reviser_ = std::move(reviser);
+  m->publish_ = std::move(publish);
+
+  m->PublishNewPlan("initial plan");
+  m->PublishGoalChanges();
+  m->PublishState(v1::EXECUTING, "initial plan ready");
+  m->RunTick();
+  return m;
+}
+
+size_t Mission::MemoryBytes() const {
+  return executive_->plan().stn.MemoryBytes() + executive_->search().MemoryBytes();
+}
+
+void Mission::FillInfo(v1::MissionInfo* info) const {
+  info->set_id(id_);
+  *info->mutable_config() = *config_;
+  info->set_state(ended_ ? v1::ENDED : completed_ ? v1::COMPLETED : v1::EXECUTING);
+  info->set_domain_name(task_->domain_name);
+  info->set_problem_name(task_->problem_name);
+  info->set_resolution(task_->resolution);
+  info->set_now(now_);
+  info->set_tick(tick_);
+  info->set_tick_period(tick_period_);
+  info->set_plan_version(executive_->plan().version);
+  int admitted = 0, achieved = 0;
+  for (const Goal& g : executive_->plan().goals) {
+    admitted += g.status == GoalStatus::kAdmitted ? 1 : 0;
+    achieved += g.status == GoalStatus::kAchieved ? 1 : 0;
+  }
+  info->set_goals_admitted(admitted);
+  info->set_goals_achieved(achieved);
+}
+
+void Mission::AdvanceTo(Time target) {
+  while (running() && next_tick_time() <= target) RunTick();
+}
+
+absl::Status Mission::AdvanceBy(Time duration) {
+  if (clock_.mode != ClockSettings::Mode::kSimulated) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "mission ", id_, " runs on its own clock (", v1::ClockMode_Name(config_->clock().mode()),
+        "); only SIMULATED missions are advanced by AdvanceClock"));
+  }
+  if (absl::Status st = RequireRunning(); !st.ok()) return st;
+  if (duration <= 0) return absl::InvalidArgumentError("duration: must be positive");
+  if (duration > stn::kMaxFinite / 2) return absl::InvalidArgumentError("duration: too large");
+  const Time ticks = (duration + tick_period_ - 1) / tick_period_;
+  AdvanceTo(now_ + ticks * tick_period_);
+  return absl::OkStatus();
+}
+
+absl::Status Mission::RequireRunning() const {
+  if (ended_) return absl::FailedPreconditionError(absl::StrCat("mission ", id_, " has ended"));
+  if (completed_) {
+    return absl::FailedPreconditionError(absl::StrCat("mission ", id_, " is completed"));
+  }
+  return absl::OkStatus();
+}
+
+void Mission::RunTick() {
+  const Time previous = now_;
+  ++tick_;
+  now_ = tick_ * tick_period_;
+  v1::MissionEvent event;
+  // Observations whose time has come, stamped inside (previous, now].
+  while (!pending_.empty() && pending_.begin()->first <= now_) {
+    executive::Observation o = pending_.begin()->second;
+    pending_.erase(pending_.begin());
+    o.at = std::clamp(o.at, previous, now_);
+    if (absl::Status st = executive_->Observe(o); !st.ok()) {
+      event.Clear();
+      event.set_now(now_);
+      v1::ObservationApplied* a = event.mutable_observation();
+      ToProto(o, a->mutable_observation());
+      a->set_ok(false);
+      a->set_error(S(st.message()));
+      publish_(event);
+    }
+  }
+  absl::StatusOr<executive::TickResult> result = executive_->Tick({tick_, now_});
+  event.Clear();
+  event.set_now(now_);
+  event.mutable_clock()->set_tick(tick_);
+  event.mutable_clock()->set_now(now_);
+  publish_(event);
+  if (!result.ok()) {
+    event.Clear();
+    event.set_now(now_);
+    event.mutable_state()->set_state(v1::EXECUTING);
+    event.mutable_state()->set_reason(absl::StrCat("tick failed: ", S(result.status().message())));
+    publish_(event);
+    return;
+  }
+  const Plan& plan = executive_->plan();
+  for (const executive::Decision& d : result->decisions) {
+    if (d.action == executive::DecisionAction::kWait) {
+      auto it = reported_waits_.find(d.timepoint);
+      if (it != reported_waits_.end() && it->second == d.latest) continue;
+      reported_waits_[d.timepoint] = d.latest;
+    } else {
+      reported_waits_.erase(d.timepoint);
+    }
+    event.Clear();
+    event.set_now(now_);
+    ToProto(plan, d, event.mutable_decision());
+    publish_(event);
+  }
+  for (const absl::Status& st : result->errors) {
+    event.Clear();
+    event.set_now(now_);
+    event.mutable_observation()->set_ok(false);
+    event.mutable_observation()->set_error(S(st.message()));
+    publish_(event);
+  }
+  for (const stn::Network::Overdue& o : result->overdue) {
+    event.Clear();
+    event.set_now(now_);
+    v1::Overdue* od = event.mutable_overdue();
+    od->set_step(-1);
+    for (const Step& s : plan.steps) {
+      if (s.active && (s.start == o.timepoint || s.end == o.timepoint)) {
+        od->set_step(s.id);
+        od->set_label(executive::Executive::StepLabel(plan, s.id));
+      }
+    }
+    od->set_latest(o.ub);
+    publish_(event);
+  }
+  PublishGoalChanges();
+  if (executive_->Done()) {
+    completed_ = true;
+    PublishState(v1::COMPLETED, "every timepoint the executive will execute has executed");
+  }
+}
+
+void Mission::PublishNewPlan(const std::string& cause) {
+  v1::MissionEvent event;
+  event.set_now(now_);
+  event.mutable_plan_changed()->set_version(executive_->plan().version);
+  event.mutable_plan_changed()->set_cause(cause);
+  publish_(event);
+  reported_waits_.clear();  // a new version: every wait is news again
+}
+
+void Mission::PublishGoalChanges() {
+  const std::vector<Goal>& goals = executive_->plan().goals;
+  last_goal_status_.resize(goals.size(), GoalStatus::kPending);
+  for (size_t i = 0; i < goals.size(); ++i) {
+    if (goals[i].status == last_goal_status_[i]) continue;
+    last_goal_status_[i] = goals[i].status;
+    v1::MissionEvent event;
+    event.set_now(now_);
+    FillGoal(goals[i], event.mutable_goal_status()->mutable_goal());
+    publish_(event);
+  }
+}
+
+void Mission::PublishState(int state, const std::string& reason) {
+  v1::MissionEvent event;
+  event.set_now(now_);
+  event.mutable_state()->set_state(static_cast<v1::MissionState>(state));
+  event.mutable_state()->set_reason(reason);
+  publish_(event);
+}
+
+void Mission::FillGoal(const Goal& goal, v1::GoalInfo* info) const {
+  ToProto(*task_, goal, info);
+}
+
+absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request) {
+  if (absl::Status st = RequireRunning(); !st.ok()) return st;
+  const Plan& plan = executive_->plan();
+  std::vector<executive::Observation> queued;
+  for (int i = 0; i < request.observations_size(); ++i) {
+    const v1::Observation& o = request.observations(i);
+    const std::string field = absl::StrCat("observations[", i, "]");
+    executive::Observation e;
+    switch (o.kind()) {
+      case v1::OBSERVED_STARTED: e.kind = executive::ObservationKind::kStarted; break;
+      case v1::OBSERVED_ENDED: e.kind = executive::ObservationKind::kEnded; break;
+      case v1::OBSERVED_FAILED: e.kind = executive::ObservationKind::kFailed; break;
+      case v1::OBSERVED_FACT:
+        return absl::UnimplementedError(absl::StrCat(
+            field, ".kind: fact observations need the replanner (planner/replan), which this "
+                   "build of sextantd does not have"));
+      default:
+        return absl::InvalidArgumentError(absl::StrCat(field, ".kind: unspecified or unknown"));
+    }
+    if (o.step() < 0 || o.step() >= static_cast<int>(plan.steps.size()) ||
+        !plan.steps[o.step()].active) {
+      return absl::NotFoundError(
+          absl::StrCat(field, ".step: no step ", o.step(), " in plan version ", plan.version));
+    }
+    if (plan.steps[o.step()].kind != StepKind::kAction) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, ".step: step ", o.step(), " (", executive::Executive::StepLabel(plan, o.step()),
+          ") is not an action: only the vehicle's actions are observed"));
+    }
+    e.step = o.step();
+    e.at = o.has_at() ? o.at() : now_;
+    if (e.at < 0 || e.at > stn::kMaxFinite) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".at: ", e.at, " is out of range"));
+    }
+    queued.push_back(e);
+  }
+  for (const executive::Observation& e : queued) pending_.emplace(std::max(e.at, now_), e);
+  return static_cast<int>(queued.size());
+}
+
+void Mission::FillPlan(v1::PlanInfo* out) {
+  const Plan& plan = executive_->plan();
+  out->set_version(plan.version);
+  out->set_now(now_);
+  out->set_policy_search(S(executive_->search().name()));
+  for (const Step& s : plan.steps) {
+    if (!s.active) continue;
+    v1::StepInfo* info = out->add_steps();
+    ToProto(plan, s, info);
+    if (s.kind == StepKind::kAction || s.kind == StepKind::kGoal) {
+      const executive::PolicyDecision p = executive_->search().PolicyFor(s.id);
+      ToProto(plan, p, executive_->search().ExplainPath(s.id), info->mutable_policy());
+    }
+  }
+  for (const planner::CausalLink& l : plan.links) {
+    if (!l.active) continue;
+    ToProto(plan, l, out->add_links());
+  }
+  for (const Goal& g : plan.goals) FillGoal(g, out->add_goals());
+}
+
+std::string Mission::ExportIpcPlan() const {
+  return planner::pop::FormatIpcPlan(executive_->plan());
+}
+
+void Mission::ListGoals(v1::ListGoalsResponse* response) const {
+  for (const Goal& g : executive_->plan().goals) FillGoal(g, response->add_goals());
+}
+
+absl::Status Mission::InstallRevision(PlanRevision revision, const std::string& cause) {
+  if (absl::Status st = executive_->ReplacePlan(std::move(revision.plan)); !st.ok()) {
+    return absl::InternalError(
+        absl::StrCat("the replanner's revision was refused by the executive: ", S(st.message())));
+  }
+  PublishNewPlan(cause);
+  PublishGoalChanges();
+  return absl::OkStatus();
+}
+
+absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResponse* response) {
+  if (absl::Status st = RequireRunning(); !st.ok()) return st;
+  absl::StatusOr<planner::pddl::GroundLiteral> lit =
+      names_->ParseLiteral(request.literal(), "literal");
+  if (!lit.ok()) {
+    // Unknown names are NOT_FOUND, syntax INVALID_ARGUMENT; a fact that is static or
+    // unreachable cannot be a goal: the goal is refused (FAILED_PRECONDITION).
+    return lit.status();
+  }
+  GoalSpec spec;
+  spec.name = request.name().empty() ? request.literal() : request.name();
+  spec.fact = lit->fact;
+  spec.positive = lit->positive;
+  if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
+  if (!v1::Policy_IsValid(request.policy())) {
+    return absl::InvalidArgumentError("policy: unknown policy");
+  }
+  spec.policy = FromProto(request.policy() == v1::POLICY_UNSPECIFIED
+                              ? config_->default_goal_policy()
+                              : request.policy());
+  spec.priority = request.priority();
+  if (reviser_ == nullptr) {
+    return absl::UnimplementedError(
+        "goal addition needs the replanner (planner/replan, issue 5), which this build of "
+        "sextantd does not have; give the goal in the problem file at mission creation");
+  }
+  absl::StatusOr<PlanRevision> revision = reviser_->AddGoal(executive_->plan(), spec, now_);
+  if (!revision.ok()) return revision.status();
+  response->set_plan_version(revision->plan.version);
+  if (revision->goal >= 0 && revision->goal < static_cast<int>(revision->plan.goals.size())) {
+    ToProto(*task_, revision->plan.goals[revision->goal], response->mutable_goal());
+  }
+  if (request.dry_run()) return absl::OkStatus();
+  const std::string cause = absl::StrCat("goal ", spec.name, " added",
+                                         revision->summary.empty() ? "" : ": ", revision->summary);
+  return InstallRevision(std::move(*revision), cause);
+}
+
+absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
+                                 v1::ChangeGoalResponse* response) {
+  if (absl::Status st = RequireRunning(); !st.ok()) return st;
+  const Plan& plan = executive_->plan();
+  if (request.goal_id() < 0 || request.goal_id() >= static_cast<int>(plan.goals.size())) {
+    return absl::NotFoundError(absl::StrCat("goal_id: no goal ", request.goal_id()));
+  }
+  const Goal& g = plan.goals[request.goal_id()];
+  GoalSpec spec{g.name, g.fact, g.positive, g.window, g.policy, request.priority()};
+  if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
+  if (!v1::Policy_IsValid(request.policy())) {
+    return absl::InvalidArgumentError("policy: unknown policy");
+  }
+  if (request.policy() != v1::POLICY_UNSPECIFIED) spec.policy = FromProto(request.policy());
+  if (reviser_ == nullptr) {
+    return absl::UnimplementedError(
+        "changing a goal needs the replanner (planner/replan, issue 5), which this build of "
+        "sextantd does not have");
+  }
+  absl::StatusOr<PlanRevision> revision =
+      reviser_->ChangeGoal(plan, request.goal_id(), spec, now_);
+  if (!revision.ok()) return revision.status();
+  response->set_plan_version(revision->plan.version);
+  ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
+  if (request.dry_run()) return absl::OkStatus();
+  return InstallRevision(std::move(*revision), absl::StrCat("goal ", g.name, " changed"));
+}
+
+absl::Status Mission::CancelGoal(const v1::CancelGoalRequest& request,
+                                 v1::CancelGoalResponse* response) {
+  if (absl::Status st = RequireRunning(); !st.ok()) return st;
+  const Plan& plan = executive_->plan();
+  if (request.goal_id() < 0 || request.goal_id() >= static_cast<int>(plan.goals.size())) {
+    return absl::NotFoundError(absl::StrCat("goal_id: no goal ", request.goal_id()));
+  }
+  if (reviser_ == nullptr) {
+    return absl::UnimplementedError(
+        "cancelling a goal needs the replanner (planner/replan, issue 5), which this build of "
+        "sextantd does not have");
+  }
+  const std::string name = plan.goals[request.goal_id()].name;
+  absl::StatusOr<PlanRevision> revision = reviser_->CancelGoal(plan, request.goal_id(), now_);
+  if (!revision.ok()) return revision.status();
+  response->set_plan_version(revision->plan.version);
+  ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
+  if (request.dry_run()) return absl::OkStatus();
+  return InstallRevision(std::move(*revision), absl::StrCat("goal ", name, " cancelled"));
+}
+
+absl::Status Mission::End() {
+  if (ended_) return absl::FailedPreconditionError(absl::StrCat("mission ", id_, " has ended"));
+  ended_ = true;
+  PublishState(v1::ENDED, "ended by request");
+  return absl::OkStatus();
+}
+
+}  // namespace sextant::server

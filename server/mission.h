@@ -1,0 +1,137 @@
+#ifndef SEXTANT_SERVER_MISSION_H_
+#define SEXTANT_SERVER_MISSION_H_
+
+// One mission: its grounded task, the executive over its plan, its clock, and the translation
+// of everything that happens into sextant.v1 events. Not thread-safe by design: a Mission is
+// owned by one SerialExecutor (mission_host.h) and only ever touched from its thread.
+//
+// Time: mission ticks (STN units from the origin). Tick k of the executive happens at
+// k * tick_period; tick 0 runs when the mission is created, so the first dispatches come at
+// once. Observations stamped in the future wait for the tick that reaches their time;
+// observations stamped before the last tick are applied at the last tick.
+//
+// The generated protobuf types are only forward-declared here (compile time).
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "executive/executive.h"
+#include "planner/pddl/names.h"
+#include "planner/plan.h"
+#include "server/plan_reviser.h"
+
+namespace sextant::v1 {
+class AddGoalRequest;
+class AddGoalResponse;
+class CancelGoalRequest;
+class CancelGoalResponse;
+class ChangeGoalRequest;
+class ChangeGoalResponse;
+class CreateMissionRequest;
+class GoalInfo;
+class ListGoalsResponse;
+class MissionConfig;
+class MissionEvent;
+class MissionInfo;
+class PlanInfo;
+class ReportObservationRequest;
+}  // namespace sextant::v1
+
+namespace sextant::server {
+
+using stn::Time;
+
+// What a mission needs of its clock, read from the MissionConfig.
+struct ClockSettings {
+  enum class Mode { kSimulated, kAccelerated, kRealTime };
+  Mode mode = Mode::kSimulated;
+  // kAccelerated / kRealTime: mission ticks per wall second.
+  double ticks_per_second = 0;
+};
+
+class Mission {
+ public:
+  // Receives each event (everything set but its sequence number) for publishing.
+  using Publisher = std::function<void(v1::MissionEvent& event)>;
+
+  // Parses, grounds and plans the request's problem, checks the configuration, builds the
+  // executive and runs tick 0. INVALID_ARGUMENT naming the field or the PDDL file:line:col;
+  // FAILED_PRECONDITION when the problem has no plan. `reviser` may be null: goal changes are
+  // then UNIMPLEMENTED.
+  static absl::StatusOr<std::unique_ptr<Mission>> Create(std::string id,
+                                                         const v1::CreateMissionRequest& request,
+                                                         std::shared_ptr<PlanReviser> reviser,
+                                                         Publisher publish);
+  ~Mission();
+
+  const std::string& id() const { return id_; }
+  const v1::MissionConfig& config() const { return *config_; }
+  const ClockSettings& clock() const { return clock_; }
+  Time tick_period() const { return tick_period_; }
+  Time now() const { return now_; }
+  Time next_tick_time() const { return (tick_ + 1) * tick_period_; }
+  bool running() const { return !completed_ && !ended_; }
+  size_t MemoryBytes() const;
+
+  void FillInfo(v1::MissionInfo* info) const;
+
+  // Runs every tick due at or before `target` (none when the mission is not running).
+  void AdvanceTo(Time target);
+  // AdvanceClock: the clock moves by `duration` (> 0), rounded up to whole tick periods.
+  // FAILED_PRECONDITION unless the mission runs on simulated time and is running.
+  absl::Status AdvanceBy(Time duration);
+
+  // Validates every observation (nothing is queued when one is bad: INVALID_ARGUMENT or
+  // NOT_FOUND naming observations[i]) and queues them. Returns how many were queued.
+  absl::StatusOr<int> Observe(const v1::ReportObservationRequest& request);
+
+  void FillPlan(v1::PlanInfo* plan);
+  std::string ExportIpcPlan() const;
+  void ListGoals(v1::ListGoalsResponse* response) const;
+
+  absl::Status AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResponse* response);
+  absl::Status ChangeGoal(const v1::ChangeGoalRequest& request, v1::ChangeGoalResponse* response);
+  absl::Status CancelGoal(const v1::CancelGoalRequest& request, v1::CancelGoalResponse* response);
+
+  // EndMission: no more ticks; publishes the state change. FAILED_PRECONDITION when ended.
+  absl::Status End();
+
+ private:
+  Mission() = default;
+  void RunTick();
+  void PublishNewPlan(const std::string& cause);
+  void PublishGoalChanges();
+  void PublishState(int state, const std::string& reason);
+  void FillGoal(const planner::Goal& goal, v1::GoalInfo* info) const;
+  absl::Status InstallRevision(PlanRevision revision, const std::string& cause);
+  absl::Status RequireRunning() const;
+
+  std::string id_;
+  std::unique_ptr<v1::MissionConfig> config_;
+  ClockSettings clock_;
+  std::shared_ptr<const planner::Task> task_;
+  std::unique_ptr<planner::pddl::NameIndex> names_;
+  std::unique_ptr<executive::Executive> executive_;
+  std::shared_ptr<PlanReviser> reviser_;
+  Publisher publish_;
+  Time tick_period_ = 1;
+  int64_t tick_ = -1;
+  Time now_ = 0;
+  bool completed_ = false;
+  bool ended_ = false;
+  // Observations waiting for their time, by time then arrival (determinism).
+  std::multimap<Time, executive::Observation> pending_;
+  // Waits already reported, per timepoint: the latest time they were reported with.
+  std::map<stn::TimepointId, Time> reported_waits_;
+  std::vector<planner::GoalStatus> last_goal_status_;
+};
+
+}  // namespace sextant::server
+
+#endif  // SEXTANT_SERVER_MISSION_H_

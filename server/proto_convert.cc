@@ -1,0 +1,223 @@
+#include "server/proto_convert.h"
+
+#include "absl/strings/str_cat.h"
+#include "executive/policy_search.h"
+#include "sextant/v1/sextant.pb.h"
+
+namespace sextant::server {
+namespace {
+
+using planner::Happening;
+using planner::Plan;
+using planner::Step;
+
+v1::Happening ToProto(Happening h) { return h == Happening::kStart ? v1::START : v1::END; }
+
+std::string Literal(const planner::Task& task, planner::FactId fact, bool positive) {
+  if (fact < 0 || fact >= static_cast<planner::FactId>(task.facts.size())) return "(?)";
+  const std::string f = planner::FactToString(task.facts[fact]);
+  return positive ? f : absl::StrCat("(not ", f, ")");
+}
+
+v1::PolicySource ToProto(executive::PolicySource s) {
+  switch (s) {
+    case executive::PolicySource::kOwn: return v1::SOURCE_OWN;
+    case executive::PolicySource::kGoal: return v1::SOURCE_GOAL;
+    case executive::PolicySource::kTight: return v1::SOURCE_TIGHT;
+    case executive::PolicySource::kNotTight: return v1::SOURCE_NOT_TIGHT;
+    case executive::PolicySource::kDefault: return v1::SOURCE_DEFAULT;
+    case executive::PolicySource::kBaseline: return v1::SOURCE_BASELINE;
+  }
+  return v1::POLICY_SOURCE_UNSPECIFIED;
+}
+
+v1::GoalStatus ToProto(planner::GoalStatus s) {
+  switch (s) {
+    case planner::GoalStatus::kPending: return v1::PENDING;
+    case planner::GoalStatus::kAdmitted: return v1::ADMITTED;
+    case planner::GoalStatus::kAchieved: return v1::ACHIEVED;
+    case planner::GoalStatus::kRefused: return v1::REFUSED;
+    case planner::GoalStatus::kDropped: return v1::DROPPED;
+    case planner::GoalStatus::kFailed: return v1::FAILED;
+  }
+  return v1::GOAL_STATUS_UNSPECIFIED;
+}
+
+// Why a step has its policy, in words (the same for a plan listing and a dispatch).
+std::string ExplainPolicy(const Plan& plan, const executive::PolicyDecision& p,
+                          const std::vector<planner::StepId>& path) {
+  const std::string policy(executive::PolicyName(p.policy));
+  const bool has_goal = p.goal >= 0 && p.goal < static_cast<planner::GoalId>(plan.goals.size());
+  const std::string goal = has_goal ? plan.goals[p.goal].name : "?";
+  std::string why;
+  switch (p.source) {
+    case executive::PolicySource::kOwn:
+      return absl::StrCat(policy, ": the policy of goal ", goal, " itself");
+    case executive::PolicySource::kGoal:
+      why = absl::StrCat(policy, " inherited from goal ", goal);
+      break;
+    case executive::PolicySource::kTight:
+      why = absl::StrCat(policy, " from goal ", goal, ", whose earliest time waits on it");
+      break;
+    case executive::PolicySource::kNotTight:
+      why = absl::StrCat(policy, ": leads to EARLIEST_START goal ", goal,
+                         ", which does not wait on it");
+      break;
+    case executive::PolicySource::kDefault:
+      return absl::StrCat("default ", policy, ": no goal with a policy is reached");
+    case executive::PolicySource::kBaseline:
+      return absl::StrCat(policy, " for every step (baseline)");
+  }
+  if (path.size() > 1) {
+    absl::StrAppend(&why, " via ");
+    for (size_t i = 0; i < path.size(); ++i) {
+      absl::StrAppend(&why, i == 0 ? "" : " -> ", executive::Executive::StepLabel(plan, path[i]));
+    }
+  }
+  return why;
+}
+
+}  // namespace
+
+planner::Policy FromProto(v1::Policy policy) {
+  switch (policy) {
+    case v1::EARLIEST_START: return planner::Policy::kEarliestStart;
+    case v1::LATEST_START: return planner::Policy::kLatestStart;
+    default: return planner::Policy::kNone;
+  }
+}
+
+v1::Policy ToProto(planner::Policy policy) {
+  switch (policy) {
+    case planner::Policy::kEarliestStart: return v1::EARLIEST_START;
+    case planner::Policy::kLatestStart: return v1::LATEST_START;
+    case planner::Policy::kNone: break;
+  }
+  return v1::POLICY_UNSPECIFIED;
+}
+
+absl::Status FromProto(const v1::TimeWindow& window, std::string_view field,
+                       planner::TimeWindow* out) {
+  const std::string f(field);
+  if (window.earliest() < 0 || window.latest() < 0 || window.min_duration() < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(f, ": times must not be negative"));
+  }
+  if (window.earliest() > stn::kMaxFinite || window.latest() > stn::kMaxFinite ||
+      window.min_duration() > stn::kMaxFinite) {
+    return absl::InvalidArgumentError(absl::StrCat(f, ": a time is out of range"));
+  }
+  out->earliest = window.earliest();
+  out->latest = window.latest() == 0 ? stn::kInfinity : window.latest();
+  out->min_duration = window.min_duration();
+  if (out->earliest > out->latest) {
+    return absl::InvalidArgumentError(absl::StrCat(f, ": earliest ", out->earliest,
+                                                   " is after latest ", out->latest));
+  }
+  return absl::OkStatus();
+}
+
+void ToProto(const planner::Task& task, const planner::Goal& goal, v1::GoalInfo* out) {
+  out->set_id(goal.id);
+  out->set_name(goal.name);
+  out->set_literal(Literal(task, goal.fact, goal.positive));
+  out->mutable_window()->set_earliest(goal.window.earliest);
+  out->mutable_window()->set_latest(goal.window.latest);
+  out->mutable_window()->set_min_duration(goal.window.min_duration);
+  out->set_policy(ToProto(goal.policy));
+  out->set_priority(goal.priority);
+  out->set_status(ToProto(goal.status));
+  out->set_reason(goal.reason);
+  out->set_step(goal.step);
+}
+
+void ToProto(const Plan& plan, const Step& step, v1::StepInfo* out) {
+  out->set_id(step.id);
+  switch (step.kind) {
+    case planner::StepKind::kInitial: out->set_kind(v1::INITIAL); break;
+    case planner::StepKind::kTimedLiteral: out->set_kind(v1::TIMED_LITERAL); break;
+    case planner::StepKind::kAction: out->set_kind(v1::ACTION); break;
+    case planner::StepKind::kGoal: out->set_kind(v1::GOAL); break;
+  }
+  out->set_label(executive::Executive::StepLabel(plan, step.id));
+  switch (step.status) {
+    case planner::StepStatus::kPlanned: out->set_status(v1::PLANNED); break;
+    case planner::StepStatus::kStarted: out->set_status(v1::STARTED); break;
+    case planner::StepStatus::kFinished: out->set_status(v1::FINISHED); break;
+    case planner::StepStatus::kFailed: out->set_status(v1::STEP_FAILED); break;
+  }
+  const stn::Bounds s = plan.stn.bounds(step.start);
+  const stn::Bounds e = plan.stn.bounds(step.end);
+  out->set_start_lb(s.lb);
+  out->set_start_ub(s.ub);
+  out->set_end_lb(e.lb);
+  out->set_end_ub(e.ub);
+  if (plan.stn.IsExecuted(step.start)) out->set_started_at(s.lb);
+  if (plan.stn.IsExecuted(step.end)) out->set_ended_at(e.lb);
+  if (step.kind == planner::StepKind::kAction && plan.task != nullptr) {
+    const planner::GroundAction& a = plan.task->actions[step.action];
+    out->set_min_duration(a.min_duration);
+    out->set_max_duration(a.max_duration);
+  }
+  out->set_goal(step.kind == planner::StepKind::kGoal ? step.goal : -1);
+}
+
+void ToProto(const Plan& plan, const executive::PolicyDecision& policy,
+             const std::vector<planner::StepId>& path, v1::PolicyInfo* out) {
+  out->set_policy(ToProto(policy.policy));
+  out->set_source(ToProto(policy.source));
+  out->set_goal(policy.goal);
+  out->set_distance(policy.distance);
+  for (planner::StepId s : path) out->add_path(s);
+  out->set_explanation(ExplainPolicy(plan, policy, path));
+}
+
+void ToProto(const Plan& plan, const planner::CausalLink& link, v1::CausalLinkInfo* out) {
+  out->set_id(link.id);
+  out->set_producer(link.producer);
+  out->set_produced_at(ToProto(link.produced_at));
+  out->set_fact(Literal(*plan.task, link.fact, link.positive));
+  out->set_consumer(link.consumer);
+  switch (link.condition) {
+    case planner::ConditionKind::kAtStart: out->set_condition("at start"); break;
+    case planner::ConditionKind::kOverAll: out->set_condition("over all"); break;
+    case planner::ConditionKind::kAtEnd: out->set_condition("at end"); break;
+    case planner::ConditionKind::kGoal: out->set_condition("goal"); break;
+  }
+}
+
+void ToProto(const Plan& plan, const executive::Decision& d, v1::DispatchDecision* out) {
+  out->set_tick(d.tick);
+  out->set_now(d.now);
+  out->set_step(d.step);
+  out->set_label(d.step >= 0 ? executive::Executive::StepLabel(plan, d.step) : "internal");
+  out->set_happening(ToProto(d.happening));
+  out->set_action(d.action == executive::DecisionAction::kDispatch ? v1::DISPATCH : v1::WAIT);
+  switch (d.reason) {
+    case executive::DecisionReason::kProactive: out->set_reason(v1::PROACTIVE); break;
+    case executive::DecisionReason::kLatestStartReached:
+      out->set_reason(v1::LATEST_START_REACHED);
+      break;
+    case executive::DecisionReason::kDeferred: out->set_reason(v1::DEFERRED); break;
+    case executive::DecisionReason::kScheduled: out->set_reason(v1::SCHEDULED); break;
+  }
+  ToProto(plan, d.policy, d.path, out->mutable_policy());
+  if (!d.explanation.empty()) out->mutable_policy()->set_explanation(d.explanation);
+  out->set_latest(d.latest);
+  if (d.step >= 0 && plan.steps[d.step].kind == planner::StepKind::kAction && plan.task) {
+    const planner::GroundAction& a = plan.task->actions[plan.steps[d.step].action];
+    out->set_min_duration(a.min_duration);
+    out->set_max_duration(a.max_duration);
+  }
+}
+
+void ToProto(const executive::Observation& o, v1::Observation* out) {
+  switch (o.kind) {
+    case executive::ObservationKind::kStarted: out->set_kind(v1::OBSERVED_STARTED); break;
+    case executive::ObservationKind::kEnded: out->set_kind(v1::OBSERVED_ENDED); break;
+    case executive::ObservationKind::kFailed: out->set_kind(v1::OBSERVED_FAILED); break;
+  }
+  out->set_step(o.step);
+  out->set_at(o.at);
+}
+
+}  // namespace sextant::server

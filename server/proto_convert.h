@@ -1,0 +1,46 @@
+#ifndef SEXTANT_SERVER_PROTO_CONVERT_H_
+#define SEXTANT_SERVER_PROTO_CONVERT_H_
+
+// Translation between the core types (planner, executive) and sextant.v1 messages. Only the
+// server's .cc files include this; the generated types are forward-declared.
+
+#include <string_view>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "executive/executive.h"
+#include "planner/plan.h"
+
+namespace sextant::v1 {
+enum Policy : int;
+class CausalLinkInfo;
+class DispatchDecision;
+class GoalInfo;
+class Observation;
+class PolicyInfo;
+class StepInfo;
+class TimeWindow;
+}  // namespace sextant::v1
+
+namespace sextant::server {
+
+planner::Policy FromProto(v1::Policy policy);
+v1::Policy ToProto(planner::Policy policy);
+
+// A request window: latest 0 means unbounded; INVALID_ARGUMENT naming `field` when
+// earliest > latest or a value is negative.
+absl::Status FromProto(const v1::TimeWindow& window, std::string_view field,
+                       planner::TimeWindow* out);
+
+void ToProto(const planner::Task& task, const planner::Goal& goal, v1::GoalInfo* out);
+void ToProto(const planner::Plan& plan, const planner::Step& step, v1::StepInfo* out);
+void ToProto(const planner::Plan& plan, const executive::PolicyDecision& policy,
+             const std::vector<planner::StepId>& path, v1::PolicyInfo* out);
+void ToProto(const planner::Plan& plan, const planner::CausalLink& link, v1::CausalLinkInfo* out);
+void ToProto(const planner::Plan& plan, const executive::Decision& decision,
+             v1::DispatchDecision* out);
+void ToProto(const executive::Observation& observation, v1::Observation* out);
+
+}  // namespace sextant::server
+
+#endif  // SEXTANT_SERVER_PROTO_CONVERT_H_

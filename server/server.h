@@ -1,0 +1,55 @@
+#ifndef SEXTANT_SERVER_SERVER_H_
+#define SEXTANT_SERVER_SERVER_H_
+
+// sextantd's gRPC server: the sextant.v1.Sextant service over many hosted missions, plus the
+// gRPC health service and server reflection. No gRPC types in this header (compile time):
+// the implementation lives in service.cc.
+//
+//   auto server = SextantServer::Start({.listen = "127.0.0.1:0"});
+//   int port = (*server)->port();
+//   ...
+//   (*server)->Shutdown();  // ends streams first, then stops gRPC, then the missions
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace sextant::server {
+
+struct ServerOptions {
+  std::string listen = "127.0.0.1:50051";  // host:port; port 0 picks a free one
+  int max_missions = 1000;
+  // Defaults for missions whose configuration leaves them 0.
+  int32_t subscriber_queue = 1024;
+  int32_t event_history = 4096;
+};
+
+class SextantServer {
+ public:
+  // UNAVAILABLE when the address cannot be bound (e.g. already in use: SO_REUSEPORT is off).
+  static absl::StatusOr<std::unique_ptr<SextantServer>> Start(const ServerOptions& options);
+  ~SextantServer();  // Shutdown()
+
+  int port() const;
+  // Creates the mission a configuration file describes (mission_file.h) and waits for its
+  // initial plan; returns its id.
+  absl::StatusOr<std::string> PreloadMission(const std::string& config_path);
+  // Ends every stream (UNAVAILABLE), stops accepting calls, waits for the calls in flight
+  // (at most `deadline_seconds`), stops the missions. Idempotent.
+  void Shutdown(double deadline_seconds = 5);
+  // Blocks until Shutdown has been called (from another thread or a signal watcher).
+  void Wait();
+
+  struct Impl;
+
+ private:
+  explicit SextantServer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sextant::server
+
+#endif  // SEXTANT_SERVER_SERVER_H_

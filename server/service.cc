@@ -1,0 +1,528 @@
+// The sextant.v1.Sextant service on gRPC's callback API, and SextantServer.
+//
+// Unary calls never block a gRPC thread: each posts its work to the mission's executor and
+// finishes from there. A call whose work is dropped (the mission stopping) is finished with
+// UNAVAILABLE by its guard's destructor, so Shutdown never waits on a forgotten call.
+//
+// Watch streams: one WatchReactor per subscriber over an EventLog subscription. gRPC may run a
+// reaction inline inside StartWrite/Finish, so no lock is ever held while calling them, and
+// OnDone never takes the event log's lock (it only detaches the subscription).
+
+#include <atomic>
+#include <condition_variable>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <regex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/grpcpp.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "server/mission_file.h"
+#include "server/mission_host.h"
+#include "server/plan_reviser.h"
+#include "server/server.h"
+#include "sextant/v1/sextant.grpc.pb.h"
+#include "sextant/v1/sextant.pb.h"
+#include "spdlog/spdlog.h"
+
+namespace sextant::server {
+namespace {
+
+grpc::Status ToGrpc(const absl::Status& s) {
+  if (s.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(static_cast<int>(s.code())),
+                      std::string(s.message()));
+}
+
+// Finishes a unary call exactly once; UNAVAILABLE when its work was dropped unrun.
+class UnaryCall {
+ public:
+  UnaryCall(grpc::ServerUnaryReactor* reactor, std::string method)
+      : reactor_(reactor), method_(std::move(method)) {}
+  ~UnaryCall() {
+    if (!done_) Finish(absl::UnavailableError("the server is shutting down"));
+  }
+  void Finish(const absl::Status& status) {
+    done_ = true;
+    if (!status.ok()) {
+      spdlog::info("rpc={} code={} message=\"{}\"", method_,
+                   absl::StatusCodeToString(status.code()), std::string(status.message()));
+    }
+    reactor_->Finish(ToGrpc(status));
+  }
+
+ private:
+  grpc::ServerUnaryReactor* reactor_;
+  std::string method_;
+  bool done_ = false;
+};
+
+// The stream of one subscriber. Owned by itself (self_) until OnDone; the subscription's
+// wake-up holds it only weakly.
+class WatchReactor : public grpc::ServerWriteReactor<v1::MissionEvent> {
+ public:
+  explicit WatchReactor(std::string mission) : mission_(std::move(mission)) {}
+
+  // Starts delivering (or finishes at once with `error`).
+  static WatchReactor* Create(std::string mission, absl::StatusOr<std::shared_ptr<Subscription>> sub) {
+    auto r = std::make_shared<WatchReactor>(std::move(mission));
+    r->self_ = r;
+    if (!sub.ok()) {
+      r->finishing_ = true;
+      r->Finish(ToGrpc(sub.status()));
+      return r.get();
+    }
+    r->sub_ = std::move(*sub);
+    std::weak_ptr<WatchReactor> weak = r;
+    r->sub_->SetOnReady([weak] {
+      if (std::shared_ptr<WatchReactor> self = weak.lock()) self->Pump();
+    });
+    r->Pump();
+    return r.get();
+  }
+
+  void OnWriteDone(bool ok) override {
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      writing_ = false;
+      if (!ok) {
+        // The client went away or the call was cancelled.
+        if (finishing_) return;
+        finishing_ = true;
+      }
+    }
+    if (!ok) {
+      Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled"));
+      return;
+    }
+    Pump();
+  }
+
+  void OnCancel() override {
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      cancelled_ = true;
+      if (writing_ || finishing_) return;  // OnWriteDone(false) finishes
+      finishing_ = true;
+    }
+    Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled"));
+  }
+
+  void OnDone() override {
+    if (sub_ != nullptr) sub_->Detach();
+    std::shared_ptr<WatchReactor> keep = std::move(self_);  // may be the last reference
+  }
+
+ private:
+  // Writes the next event, or finishes when the subscription has ended and is drained.
+  void Pump() {
+    grpc::Status final_status;
+    bool finish = false;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      if (writing_ || finishing_ || cancelled_) return;
+      if (std::optional<Event> e = sub_->Pop()) {
+        if (!current_.ParseFromString(*e->payload)) {
+          spdlog::error("mission={} event {} does not parse", mission_, e->sequence);
+        }
+        current_.set_sequence(e->sequence);
+        writing_ = true;
+      } else {
+        switch (sub_->state()) {
+          case Subscription::State::kOpen:
+            return;
+          case Subscription::State::kDropped:
+            final_status = grpc::Status(
+                grpc::StatusCode::RESOURCE_EXHAUSTED,
+                absl::StrCat("subscriber fell behind (queue of ", sub_->capacity(),
+                             " events full); resume with from_sequence ", sub_->resume_from()));
+            spdlog::warn("mission={} dropped a slow subscriber at sequence {}", mission_,
+                         sub_->resume_from());
+            break;
+          case Subscription::State::kClosed:
+            final_status = ToGrpc(sub_->close_status());
+            break;
+        }
+        finishing_ = true;
+        finish = true;
+      }
+    }
+    // Outside the lock: gRPC may run OnWriteDone / OnDone inline.
+    if (finish) {
+      Finish(final_status);
+    } else {
+      StartWrite(&current_);
+    }
+  }
+
+  const std::string mission_;
+  std::shared_ptr<WatchReactor> self_;
+  std::shared_ptr<Subscription> sub_;
+  std::mutex mu_;
+  bool writing_ = false;
+  bool finishing_ = false;
+  bool cancelled_ = false;
+  v1::MissionEvent current_;  // the message in flight: lives until OnWriteDone
+};
+
+bool ValidMissionId(const std::string& id) {
+  static const std::regex kId("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
+  return std::regex_match(id, kId);
+}
+
+}  // namespace
+
+class ServiceImpl final : public v1::Sextant::CallbackService {
+ public:
+  explicit ServiceImpl(const ServerOptions& options) : options_(options) {}
+
+  // Stops every mission: streams end with UNAVAILABLE, queued work is dropped (its calls
+  // finish with UNAVAILABLE).
+  void StopAll() {
+    std::vector<std::shared_ptr<MissionHost>> hosts;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      stopping_ = true;
+      for (auto& [id, h] : missions_) hosts.push_back(h);
+    }
+    for (auto& h : hosts) h->Stop(absl::UnavailableError("the server is shutting down"));
+  }
+
+  void CloseStreams() {
+    std::vector<std::shared_ptr<MissionHost>> hosts;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      stopping_ = true;
+      for (auto& [id, h] : missions_) hosts.push_back(h);
+    }
+    for (auto& h : hosts) {
+      h->log().Close(absl::UnavailableError("the server is shutting down"), /*discard=*/true);
+    }
+  }
+
+  // Creates a mission; `done` runs on the mission's thread (or here, on an early error).
+  void Create(v1::CreateMissionRequest request,
+              std::function<void(const absl::Status&, std::shared_ptr<MissionHost>)> done) {
+    std::string id = request.config().id();
+    std::shared_ptr<MissionHost> host;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      if (stopping_) return done(absl::UnavailableError("the server is shutting down"), nullptr);
+      if (id.empty()) {
+        do {
+          id = absl::StrCat("m", ++next_id_);
+        } while (missions_.count(id) > 0);
+      } else if (!ValidMissionId(id)) {
+        return done(absl::InvalidArgumentError(absl::StrCat(
+                        "config.id: '", id,
+                        "' is not a mission id (letters, digits, '_', '.', '-'; at most 64)")),
+                    nullptr);
+      } else if (missions_.count(id) > 0) {
+        return done(absl::AlreadyExistsError(absl::StrCat("config.id: mission '", id,
+                                                          "' already exists")),
+                    nullptr);
+      }
+      if (static_cast<int>(missions_.size()) >= options_.max_missions) {
+        return done(absl::ResourceExhaustedError(absl::StrCat(
+                        "the server already hosts ", missions_.size(), " missions (the limit)")),
+                    nullptr);
+      }
+      const int32_t history = request.config().event_history() > 0
+                                  ? request.config().event_history()
+                                  : options_.event_history;
+      const int32_t queue = request.config().subscriber_queue() > 0
+                                ? request.config().subscriber_queue()
+                                : options_.subscriber_queue;
+      host = std::make_shared<MissionHost>(id, history, queue);
+      missions_[id] = host;
+    }
+    std::weak_ptr<MissionHost> weak = host;
+    host->Start(std::move(request), MakeDefaultPlanReviser(),
+                [this, id, weak, done = std::move(done)](const absl::Status& status) {
+                  if (!status.ok()) {
+                    // Nothing of the failed mission stays (the id is free again).
+                    std::lock_guard<std::mutex> l(mu_);
+                    if (!stopping_) missions_.erase(id);
+                  } else {
+                    spdlog::info("mission={} created", id);
+                  }
+                  done(status, status.ok() ? weak.lock() : nullptr);
+                });
+  }
+
+  grpc::ServerUnaryReactor* CreateMission(grpc::CallbackServerContext* context,
+                                          const v1::CreateMissionRequest* request,
+                                          v1::CreateMissionResponse* response) override {
+    auto call = std::make_shared<UnaryCall>(context->DefaultReactor(), "CreateMission");
+    Create(*request, [call, response](const absl::Status& status,
+                                      std::shared_ptr<MissionHost> host) {
+      if (status.ok()) response->mutable_mission()->ParseFromString(host->InfoSnapshot());
+      call->Finish(status);
+    });
+    return context->DefaultReactor();
+  }
+
+  grpc::ServerUnaryReactor* ListMissions(grpc::CallbackServerContext* context,
+                                         const v1::ListMissionsRequest* /*request*/,
+                                         v1::ListMissionsResponse* response) override {
+    std::vector<std::shared_ptr<MissionHost>> hosts;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      for (auto& [id, h] : missions_) hosts.push_back(h);
+    }
+    for (auto& h : hosts) {
+      const std::string info = h->InfoSnapshot();
+      v1::MissionInfo* m = response->add_missions();
+      if (info.empty()) {
+        m->set_id(h->id());
+        m->set_state(v1::PLANNING);
+      } else {
+        m->ParseFromString(info);
+      }
+    }
+    context->DefaultReactor()->Finish(grpc::Status::OK);
+    return context->DefaultReactor();
+  }
+
+  grpc::ServerUnaryReactor* GetMission(grpc::CallbackServerContext* context,
+                                       const v1::GetMissionRequest* request,
+                                       v1::GetMissionResponse* response) override {
+    return OnMission(context, "GetMission", request->mission_id(),
+                     [response](Mission& m) {
+                       m.FillInfo(response->mutable_mission());
+                       return absl::OkStatus();
+                     });
+  }
+
+  grpc::ServerUnaryReactor* EndMission(grpc::CallbackServerContext* context,
+                                       const v1::EndMissionRequest* request,
+                                       v1::EndMissionResponse* response) override {
+    return OnMission(context, "EndMission", request->mission_id(), [response](Mission& m) {
+      absl::Status st = m.End();
+      if (st.ok()) m.FillInfo(response->mutable_mission());
+      return st;
+    });
+  }
+
+  grpc::ServerUnaryReactor* AddGoal(grpc::CallbackServerContext* context,
+                                    const v1::AddGoalRequest* request,
+                                    v1::AddGoalResponse* response) override {
+    return OnMission(context, "AddGoal", request->mission_id(), [request, response](Mission& m) {
+      return m.AddGoal(*request, response);
+    });
+  }
+
+  grpc::ServerUnaryReactor* ChangeGoal(grpc::CallbackServerContext* context,
+                                       const v1::ChangeGoalRequest* request,
+                                       v1::ChangeGoalResponse* response) override {
+    return OnMission(context, "ChangeGoal", request->mission_id(),
+                     [request, response](Mission& m) { return m.ChangeGoal(*request, response); });
+  }
+
+  grpc::ServerUnaryReactor* CancelGoal(grpc::CallbackServerContext* context,
+                                       const v1::CancelGoalRequest* request,
+                                       v1::CancelGoalResponse* response) override {
+    return OnMission(context, "CancelGoal", request->mission_id(),
+                     [request, response](Mission& m) { return m.CancelGoal(*request, response); });
+  }
+
+  grpc::ServerUnaryReactor* ListGoals(grpc::CallbackServerContext* context,
+                                      const v1::ListGoalsRequest* request,
+                                      v1::ListGoalsResponse* response) override {
+    return OnMission(context, "ListGoals", request->mission_id(), [response](Mission& m) {
+      m.ListGoals(response);
+      return absl::OkStatus();
+    });
+  }
+
+  grpc::ServerUnaryReactor* ReportObservation(grpc::CallbackServerContext* context,
+                                              const v1::ReportObservationRequest* request,
+                                              v1::ReportObservationResponse* response) override {
+    return OnMission(context, "ReportObservation", request->mission_id(),
+                     [request, response](Mission& m) {
+                       absl::StatusOr<int> n = m.Observe(*request);
+                       if (!n.ok()) return n.status();
+                       response->set_accepted(*n);
+                       return absl::OkStatus();
+                     });
+  }
+
+  grpc::ServerUnaryReactor* GetPlan(grpc::CallbackServerContext* context,
+                                    const v1::GetPlanRequest* request,
+                                    v1::GetPlanResponse* response) override {
+    return OnMission(context, "GetPlan", request->mission_id(), [response](Mission& m) {
+      m.FillPlan(response->mutable_plan());
+      return absl::OkStatus();
+    });
+  }
+
+  grpc::ServerUnaryReactor* ExportPlan(grpc::CallbackServerContext* context,
+                                       const v1::ExportPlanRequest* request,
+                                       v1::ExportPlanResponse* response) override {
+    return OnMission(context, "ExportPlan", request->mission_id(), [response](Mission& m) {
+      response->set_ipc_plan(m.ExportIpcPlan());
+      return absl::OkStatus();
+    });
+  }
+
+  grpc::ServerUnaryReactor* AdvanceClock(grpc::CallbackServerContext* context,
+                                         const v1::AdvanceClockRequest* request,
+                                         v1::AdvanceClockResponse* response) override {
+    return OnMission(context, "AdvanceClock", request->mission_id(),
+                     [request, response](Mission& m) {
+                       absl::Status st = m.AdvanceBy(request->duration());
+                       if (st.ok()) m.FillInfo(response->mutable_mission());
+                       return st;
+                     });
+  }
+
+  grpc::ServerWriteReactor<v1::MissionEvent>* Watch(grpc::CallbackServerContext* /*context*/,
+                                                    const v1::WatchRequest* request) override {
+    std::shared_ptr<MissionHost> host = Find(request->mission_id());
+    if (host == nullptr) {
+      return WatchReactor::Create(request->mission_id(), MissingMission(request->mission_id()));
+    }
+    bool stopping;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      stopping = stopping_;
+    }
+    if (stopping) {
+      return WatchReactor::Create(request->mission_id(),
+                                  absl::UnavailableError("the server is shutting down"));
+    }
+    absl::StatusOr<std::shared_ptr<Subscription>> sub =
+        host->log().Subscribe(request->from_sequence(), host->subscriber_queue());
+    if (!sub.ok()) {
+      sub = absl::Status(sub.status().code(),
+                         absl::StrCat("mission ", request->mission_id(), ": ",
+                                      std::string(sub.status().message())));
+    }
+    return WatchReactor::Create(request->mission_id(), std::move(sub));
+  }
+
+  std::shared_ptr<MissionHost> Find(const std::string& id) {
+    std::lock_guard<std::mutex> l(mu_);
+    auto it = missions_.find(id);
+    return it == missions_.end() ? nullptr : it->second;
+  }
+
+ private:
+  static absl::Status MissingMission(const std::string& id) {
+    if (id.empty()) return absl::InvalidArgumentError("mission_id: empty");
+    return absl::NotFoundError(absl::StrCat("mission_id: no mission '", id, "'"));
+  }
+
+  // Runs `work` on the mission's thread and finishes the call with its status.
+  grpc::ServerUnaryReactor* OnMission(grpc::CallbackServerContext* context, const char* method,
+                                      const std::string& id,
+                                      std::function<absl::Status(Mission&)> work) {
+    auto call = std::make_shared<UnaryCall>(context->DefaultReactor(), method);
+    std::shared_ptr<MissionHost> host = Find(id);
+    if (host == nullptr) {
+      call->Finish(MissingMission(id));
+      return context->DefaultReactor();
+    }
+    host->Run([call, work = std::move(work), id](Mission* m) {
+      if (m == nullptr) {
+        call->Finish(absl::NotFoundError(absl::StrCat("mission_id: no mission '", id, "'")));
+        return;
+      }
+      call->Finish(work(*m));
+    });
+    // A refused post drops the closure: the guard finishes the call with UNAVAILABLE.
+    return context->DefaultReactor();
+  }
+
+  const ServerOptions options_;
+  std::mutex mu_;
+  std::map<std::string, std::shared_ptr<MissionHost>> missions_;
+  int64_t next_id_ = 0;
+  bool stopping_ = false;
+};
+
+struct SextantServer::Impl {
+  std::unique_ptr<ServiceImpl> service;
+  std::unique_ptr<grpc::Server> server;
+  int port = 0;
+  std::mutex mu;
+  std::condition_variable cv;
+  bool shut_down = false;  // Shutdown has begun
+  bool finished = false;   // Shutdown has completed
+};
+
+SextantServer::SextantServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+SextantServer::~SextantServer() { Shutdown(); }
+
+absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const ServerOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->service = std::make_unique<ServiceImpl>(options);
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  // A second server on the same port must fail, not share the port with the first.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &impl->port);
+  builder.RegisterService(impl->service.get());
+  impl->server = builder.BuildAndStart();
+  if (impl->server == nullptr || impl->port == 0) {
+    if (impl->server != nullptr) impl->server->Shutdown();
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen,
+                                               " (address in use or not valid)"));
+  }
+  spdlog::info("listening on {} (port {})", options.listen, impl->port);
+  return std::unique_ptr<SextantServer>(new SextantServer(std::move(impl)));
+}
+
+int SextantServer::port() const { return impl_->port; }
+
+absl::StatusOr<std::string> SextantServer::PreloadMission(const std::string& config_path) {
+  v1::CreateMissionRequest request;
+  if (absl::Status st = LoadMissionFile(config_path, &request); !st.ok()) return st;
+  std::promise<absl::StatusOr<std::string>> promise;
+  std::future<absl::StatusOr<std::string>> result = promise.get_future();
+  impl_->service->Create(std::move(request), [&promise](const absl::Status& status,
+                                                        std::shared_ptr<MissionHost> host) {
+    if (status.ok()) {
+      promise.set_value(host->id());
+    } else {
+      promise.set_value(status);
+    }
+  });
+  return result.get();
+}
+
+void SextantServer::Shutdown(double deadline_seconds) {
+  {
+    std::lock_guard<std::mutex> l(impl_->mu);
+    if (impl_->shut_down) return;
+    impl_->shut_down = true;
+  }
+  spdlog::info("shutting down: ending streams");
+  // Streams first: an open stream would hold grpc::Server::Shutdown until its deadline.
+  impl_->service->CloseStreams();
+  impl_->service->StopAll();
+  impl_->server->Shutdown(std::chrono::system_clock::now() +
+                          std::chrono::milliseconds(static_cast<int64_t>(deadline_seconds * 1e3)));
+  impl_->server->Wait();
+  spdlog::info("shut down");
+  {
+    std::lock_guard<std::mutex> l(impl_->mu);
+    impl_->finished = true;
+  }
+  impl_->cv.notify_all();
+}
+
+void SextantServer::Wait() {
+  std::unique_lock<std::mutex> l(impl_->mu);
+  impl_->cv.wait(l, [this] { return impl_->finished; });
+}
+
+}  // namespace sextant::server

@@ -1,0 +1,7 @@
+# The server's concurrency core without gRPC, the mission layer, and the gRPC service against an
+# in-process server on 127.0.0.1 with an ephemeral port.
+if(NOT TARGET sextant_server)
+  return()
+endif()
+sextant_test(server_core_test SOURCES event_log_test.cc serial_executor_test.cc
+  DEPS sextant_server_core)
