@@ -106,8 +106,53 @@ void BM_ParseAndGround(benchmark::State& state) {
   state.counters["parse_ms"] = stats.parse_seconds * 1e3;
   state.counters["ground_ms"] = stats.ground_seconds * 1e3;
   state.counters["problem_kb"] = static_cast<double>(problem.size()) / 1024.0;
+  state.counters["rounds"] = static_cast<double>(stats.relaxed_rounds);
+  state.counters["binding_steps"] = static_cast<double>(stats.binding_steps);
   state.counters["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // process high-water mark
 }
+
+// A robot on an n x n grid: few actions per cell, but the reachability fixpoint needs as many
+// rounds as the grid is wide, the worst case for round-based grounding.
+constexpr std::string_view kGridDomain = R"(
+(define (domain grid) (:requirements :typing :durative-actions)
+  (:types cell robot)
+  (:predicates (at ?r - robot ?c - cell) (adjacent ?a ?b - cell) (visited ?c - cell))
+  (:durative-action move :parameters (?r - robot ?from ?to - cell) :duration (= ?duration 1)
+    :condition (and (at start (at ?r ?from)) (over all (adjacent ?from ?to)))
+    :effect (and (at start (not (at ?r ?from))) (at end (at ?r ?to)) (at end (visited ?to)))))
+)";
+
+std::string MakeGrid(int n) {
+  std::string objects, init = "(at r c0-0)";
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      absl::StrAppend(&objects, " c", i, "-", j);
+      if (i + 1 < n) absl::StrAppend(&init, " (adjacent c", i, "-", j, " c", i + 1, "-", j, ") (adjacent c", i + 1, "-", j, " c", i, "-", j, ")");
+      if (j + 1 < n) absl::StrAppend(&init, " (adjacent c", i, "-", j, " c", i, "-", j + 1, ") (adjacent c", i, "-", j + 1, " c", i, "-", j, ")");
+    }
+  }
+  return absl::StrCat("(define (problem grid-gen) (:domain grid) (:objects r - robot", objects, " - cell) (:init ", init,
+                      ") (:goal (visited c", n - 1, "-", n - 1, ")))");
+}
+
+void BM_GridReachability(benchmark::State& state) {
+  const std::string problem = MakeGrid(static_cast<int>(state.range(0)));
+  GroundStats stats;
+  for (auto _ : state) {
+    absl::StatusOr<Task> task = LoadTask(kGridDomain, "grid.pddl", problem, "grid-gen.pddl", {}, &stats);
+    if (!task.ok()) {
+      state.SkipWithError(std::string(task.status().message()).c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(task->actions.data());
+  }
+  state.counters["ground_actions"] = static_cast<double>(stats.ground_actions);
+  state.counters["facts"] = static_cast<double>(stats.facts);
+  state.counters["rounds"] = static_cast<double>(stats.relaxed_rounds);
+  state.counters["binding_steps"] = static_cast<double>(stats.binding_steps);
+}
+
+BENCHMARK(BM_GridReachability)->Arg(30)->Arg(100)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_ParseAndGround)
     ->Args({5, 5, 2, 20})

@@ -16,18 +16,23 @@ namespace {
 
 using Key = std::vector<int32_t>;  // {predicate, arg objects...}
 
-// The true tuples of one predicate with an index per argument position.
+// The true tuples of one predicate with an index per argument position. Tuples are appended
+// while the grounder iterates over them (so that one pass can follow a chain of reachable facts
+// to its end); iterations therefore go by index, never by pointer or iterator.
 struct Relation {
   int arity = 0;
   std::vector<ObjectId> tuples;  // flat, `arity` per tuple
   int32_t count = 0;
-  std::vector<absl::flat_hash_map<ObjectId, std::vector<int32_t>>> by_pos;
+  std::vector<absl::flat_hash_map<ObjectId, int32_t>> list_of;  // per position: object -> list
+  std::vector<std::vector<int32_t>> lists;                        // tuple indices, ascending
 
   void Add(const int32_t* args) {
-    if (by_pos.size() != static_cast<size_t>(arity)) by_pos.resize(arity);
+    if (list_of.size() != static_cast<size_t>(arity)) list_of.resize(arity);
     for (int i = 0; i < arity; ++i) {
       tuples.push_back(args[i]);
-      by_pos[i][args[i]].push_back(count);
+      auto [it, inserted] = list_of[i].try_emplace(args[i], static_cast<int32_t>(lists.size()));
+      if (inserted) lists.emplace_back();
+      lists[it->second].push_back(count);
     }
     ++count;
   }
@@ -110,11 +115,10 @@ class Grounder {
           if (!NeedsPass(*plan)) continue;
           current_ = static_cast<int32_t>(s);
           binding_.assign(domain_.schemas[s].param_names.size(), -1);
+          const int64_t before = new_facts_;
           if (RunChecks(plan->prechecks)) Step(*plan, 0);
           if (!status_.ok()) return status_;
-          for (int32_t id : pending_) relations_[fact_key_[id][0]].Add(fact_key_[id].data() + 1);
-          grew = grew || !pending_.empty();
-          pending_.clear();
+          grew = grew || new_facts_ != before;
         }
       }
     }
@@ -392,22 +396,24 @@ class Grounder {
       return;
     }
     const Atom& a = *plan.join[pos];
-    const Relation& rel = relations_[a.predicate];
-    const std::vector<int32_t>* candidates = nullptr;
+    const Relation& rel = relations_[a.predicate];  // may grow below: index only
+    int32_t list = -1;
     for (size_t i = 0; i < a.args.size(); ++i) {
       const Term& t = a.args[i];
       const ObjectId value = t.is_var ? binding_[t.id] : t.id;
       if (value < 0) continue;
-      if (rel.by_pos.empty()) return;  // no tuple at all
-      auto it = rel.by_pos[i].find(value);
-      if (it == rel.by_pos[i].end()) return;  // no tuple matches
-      if (candidates == nullptr || it->second.size() < candidates->size()) candidates = &it->second;
+      if (rel.list_of.empty()) return;  // no tuple at all
+      auto it = rel.list_of[i].find(value);
+      if (it == rel.list_of[i].end()) return;  // no tuple matches (yet: a later round sees it)
+      if (list < 0 || rel.lists[it->second].size() < rel.lists[list].size()) list = it->second;
     }
-    const int32_t count = candidates != nullptr ? static_cast<int32_t>(candidates->size()) : rel.count;
     int32_t newly[kMaxArgs];
-    for (int32_t c = 0; c < count; ++c) {
+    for (int32_t c = 0;; ++c) {
+      const int32_t limit = list >= 0 ? static_cast<int32_t>(rel.lists[list].size()) : rel.count;
+      if (c >= limit) break;
       if (!Tick()) return;
-      const int32_t index = candidates != nullptr ? (*candidates)[c] : c;
+      const int32_t index = list >= 0 ? rel.lists[list][c] : c;
+      // Read before recursing: the recursion may append to `rel` and move its storage.
       const ObjectId* tuple = &rel.tuples[static_cast<size_t>(index) * rel.arity];
       int n_new = 0;
       bool ok = true;
@@ -510,7 +516,8 @@ class Grounder {
       const int32_t id = Intern(GroundKey(e.atom, binding_));
       if (!reachable_[id]) {
         reachable_[id] = 1;
-        pending_.push_back(id);
+        relations_[fact_key_[id][0]].Add(fact_key_[id].data() + 1);
+        ++new_facts_;
       }
     }
   }
@@ -628,7 +635,7 @@ class Grounder {
   std::vector<Key> fact_key_;
   std::vector<char> reachable_;
   std::vector<Relation> relations_;
-  std::vector<int32_t> pending_;
+  int64_t new_facts_ = 0;  // facts made reachable by actions so far
   std::vector<int32_t> init_, goal_pos_, goal_neg_;
   std::vector<TimedLiteral> tils_;
 
