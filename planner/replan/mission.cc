@@ -23,10 +23,8 @@ std::vector<StepId> UnexecutedRest(const Plan& plan) {
   for (const Step& s : plan.steps) {
     if (!s.active || plan.stn.IsExecuted(s.start)) continue;
     if (s.kind == StepKind::kAction) out.push_back(s.id);
-    if (s.kind == StepKind::kGoal && s.goal >= 0 &&
-        plan.goals[s.goal].status == GoalStatus::kAdmitted) {
-      out.push_back(s.id);
-    }
+    // Every goal step not yet reached: open goals get new ones, dropped or failed goals none.
+    if (s.kind == StepKind::kGoal) out.push_back(s.id);
   }
   return out;
 }
