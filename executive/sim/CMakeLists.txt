@@ -1,7 +1,7 @@
 # The mission simulator (library + program) and the hand-built AUV plans it runs.
 sextant_library(sextant_mission_sim
   SOURCES plan_builder.cc auv_plans.cc mission_sim.cc
-  DEPS sextant_executive absl::status absl::statusor absl::strings absl::str_format)
+  DEPS sextant_executive absl::flat_hash_map absl::status absl::statusor absl::strings absl::str_format)
 
 find_package(CLI11 CONFIG QUIET)
 add_executable(sextant-mission-sim main.cc)

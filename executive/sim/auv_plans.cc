@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "absl/strings/str_cat.h"
 
@@ -41,8 +42,25 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
   auto widen = [&](Time d) { return d + static_cast<Time>(std::ceil(spec.noise * d)); };
   const int32_t far = vents.empty() ? spec.num_waypoints : vents.back().waypoint;
   PlanBuilder b({{"at", {"auv", "ship"}}}, spec.horizon);
+  // Every action precedes the last go home: one deadline on it bounds them all (see
+  // PlanBuilder::set_horizon_per_action).
+  b.set_horizon_per_action(false);
   ChainPlan out;
   auto at = [&](int32_t wp) { return b.Fact("at", {"auv", WaypointName(wp)}); };
+  // Links and orderings are collected and added last, from the end of the chain back to its
+  // start: the STN's incremental potential repair then touches O(1) timepoints per constraint,
+  // where adding them front to back shifts every earlier potential (quadratic at 10,000 steps).
+  std::vector<std::function<absl::Status()>> constraints;
+  auto link = [&](StepId p, Happening h, FactId f, StepId c, ConditionKind k) {
+    constraints.push_back([&b, p, h, f, c, k] { return b.Link(p, h, f, c, k); });
+    return absl::OkStatus();
+  };
+  auto order = [&](StepId before_end_of, StepId after_start_of, std::string reason) {
+    constraints.push_back([&b, before_end_of, after_start_of, reason] {
+      return b.Order(b.EndOf(before_end_of), b.StartOf(after_start_of), 0, reason);
+    });
+    return absl::OkStatus();
+  };
   auto leg = [&](int32_t a, int32_t c) {
     return (a == 0 || c == 0) ? spec.ship_leg : spec.leg;
   };
@@ -60,7 +78,7 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
       auto s = b.Action("sample", {"auv", vent}, spec.survey,
                         widen(spec.survey) + spec.survey_slack);
       if (!s.ok()) return s.status();
-      if (auto st = b.Link(arriving, Happening::kEnd, at(wp), *s, ConditionKind::kAtStart);
+      if (auto st = link(arriving, Happening::kEnd, at(wp), *s, ConditionKind::kAtStart);
           !st.ok()) {
         return st;
       }
@@ -68,7 +86,7 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
       auto g = b.Goal(absl::StrCat("sample-", vent), sampled, vents[next_vent].policy,
                       planner::TimeWindow{});
       if (!g.ok()) return g.status();
-      if (auto st = b.Link(*s, Happening::kEnd, sampled, b.plan().goals[*g].step,
+      if (auto st = link(*s, Happening::kEnd, sampled, b.plan().goals[*g].step,
                            ConditionKind::kGoal);
           !st.ok()) {
         return st;
@@ -86,7 +104,7 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
     auto s = b.Action("go", {"auv", WaypointName(here), WaypointName(to)}, leg(here, to),
                       widen(leg(here, to)));
     if (!s.ok()) return s.status();
-    if (auto st = b.Link(holder, holder_at, at(here), *s, ConditionKind::kAtStart); !st.ok()) {
+    if (auto st = link(holder, holder_at, at(here), *s, ConditionKind::kAtStart); !st.ok()) {
       return st;
     }
     list->push_back(*s);
@@ -94,8 +112,8 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
   };
   auto after_users = [&](StepId user, StepId go_step) -> absl::Status {
     if (user < 0) return absl::OkStatus();
-    return b.Order(b.EndOf(user), b.StartOf(go_step), 0,
-                   absl::StrCat("go ", go_step, " deletes what sample ", user, " needs over all"));
+    return order(user, go_step,
+                 absl::StrCat("go ", go_step, " deletes what sample ", user, " needs over all"));
   };
 
   StepId pending_user = -1;
@@ -116,6 +134,15 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
     holder = out.inbound.back();
     holder_at = Happening::kEnd;
     here = wp;
+  }
+  for (auto it = constraints.rbegin(); it != constraints.rend(); ++it) {
+    if (auto st = (*it)(); !st.ok()) return st;
+  }
+  if (auto st = b.Deadline(b.EndOf(holder), spec.horizon,
+                           absl::StrCat("mission horizon: back at the ship by ",
+                                        stn::TimeToString(spec.horizon)));
+      !st.ok()) {
+    return st;
   }
   // The final goal: at the ship from the horizon on.
   auto g = b.Goal("at-ship", at(0), spec.final_policy,

@@ -40,13 +40,17 @@ PlanBuilder::PlanBuilder(const Plan& base)
 }
 
 FactId PlanBuilder::Fact(std::string_view predicate, std::vector<std::string> args) {
-  for (size_t i = 0; i < task_->facts.size(); ++i) {
-    if (task_->facts[i].predicate == predicate && task_->facts[i].args == args) {
-      return static_cast<FactId>(i);
+  if (fact_index_.size() != task_->facts.size()) {  // a base plan's facts, indexed on first use
+    fact_index_.clear();
+    for (size_t i = 0; i < task_->facts.size(); ++i) {
+      fact_index_.emplace(planner::FactToString(task_->facts[i]), static_cast<FactId>(i));
     }
   }
-  task_->facts.push_back(planner::Fact{std::string(predicate), std::move(args)});
-  return static_cast<FactId>(task_->facts.size() - 1);
+  planner::Fact f{std::string(predicate), std::move(args)};
+  std::string key = planner::FactToString(f);
+  auto [it, inserted] = fact_index_.emplace(std::move(key), static_cast<FactId>(task_->facts.size()));
+  if (inserted) task_->facts.push_back(std::move(f));
+  return it->second;
 }
 
 absl::StatusOr<StepId> PlanBuilder::Action(std::string_view schema, std::vector<std::string> args,
@@ -75,16 +79,18 @@ absl::StatusOr<StepId> PlanBuilder::Action(std::string_view schema, std::vector<
     return undo(c.status());
   }
   // Actions start no earlier than the origin (the mission start) and end by the horizon.
-  if (auto c = plan_.stn.AddConstraint(stn::kOrigin, start, 0, stn::kInfinity,
-                                       absl::StrCat("mission start before ", label));
-      !c.ok()) {
-    return undo(c.status());
-  }
-  if (auto c = plan_.stn.AddConstraint(stn::kOrigin, end, 0, horizon_,
-                                       absl::StrCat("mission horizon: ", label, " ends by ",
-                                                    stn::TimeToString(horizon_)));
-      !c.ok()) {
-    return undo(c.status());
+  if (horizon_per_action_) {
+    if (auto c = plan_.stn.AddConstraint(stn::kOrigin, start, 0, stn::kInfinity,
+                                         absl::StrCat("mission start before ", label));
+        !c.ok()) {
+      return undo(c.status());
+    }
+    if (auto c = plan_.stn.AddConstraint(stn::kOrigin, end, 0, horizon_,
+                                         absl::StrCat("mission horizon: ", label, " ends by ",
+                                                      stn::TimeToString(horizon_)));
+        !c.ok()) {
+      return undo(c.status());
+    }
   }
   task_->actions.push_back(std::move(a));
   planner::Step s;
@@ -183,6 +189,11 @@ absl::Status PlanBuilder::Order(TimepointId before, TimepointId after, Time sepa
   if (!id.ok()) return id.status();
   plan_.orderings.push_back(planner::Ordering{*id, std::string(reason)});
   return absl::OkStatus();
+}
+
+absl::Status PlanBuilder::Deadline(TimepointId t, Time latest, std::string_view label) {
+  auto id = plan_.stn.AddConstraint(stn::kOrigin, t, -stn::kInfinity, latest, label);
+  return id.ok() ? absl::OkStatus() : id.status();
 }
 
 Plan PlanBuilder::Build() {

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "planner/plan.h"
 
@@ -55,6 +56,14 @@ class PlanBuilder {
   absl::Status Order(TimepointId before, TimepointId after, Time separation,
                      std::string_view reason);
 
+  // Whether Action() puts "starts after the origin" and "ends by the horizon" on every action
+  // (default). Chain-shaped plans, where every action follows the initial step and precedes a
+  // last one, can switch it off and put one Deadline on the last: the same bounds, without the
+  // STN re-propagating through the whole chain for every action added.
+  void set_horizon_per_action(bool on) { horizon_per_action_ = on; }
+  // t <= latest (from the origin).
+  absl::Status Deadline(TimepointId t, Time latest, std::string_view label);
+
   const Plan& plan() const { return plan_; }
   Plan& mutable_plan() { return plan_; }
   StepId initial() const { return 0; }
@@ -67,8 +76,10 @@ class PlanBuilder {
 
  private:
   std::shared_ptr<planner::Task> task_;
+  absl::flat_hash_map<std::string, FactId> fact_index_;  // FactToString -> id (lookups only)
   Plan plan_;
   Time horizon_ = stn::kInfinity;
+  bool horizon_per_action_ = true;
 };
 
 }  // namespace sextant::executive::sim

@@ -1,0 +1,1 @@
+sextant_benchmark(executive_bench SOURCES executive_bench.cc DEPS sextant_mission_sim sextant_executive)
