@@ -54,20 +54,18 @@ std::optional<Rational> Rational::FromDecimal(std::string_view text) {
     negative = text[i] == '-';
     ++i;
   }
+  // Trailing zeros after the point add precision, not value: stop before them.
+  size_t end = text.size();
+  if (text.find('.') != std::string_view::npos) {
+    while (end > i && text[end - 1] == '0') --end;
+  }
   int64_t num = 0, den = 1;
   bool after_dot = false;
-  for (; i < text.size(); ++i) {
+  for (; i < end; ++i) {
     const char c = text[i];
     if (c == '.') {
       after_dot = true;
       continue;
-    }
-    if (after_dot && c == '0') {
-      // Trailing zeros after the point add precision, not value: skip them lazily by keeping
-      // them only if a non-zero digit follows.
-      size_t j = i;
-      while (j < text.size() && text[j] == '0') ++j;
-      if (j == text.size()) break;
     }
     if (__builtin_mul_overflow(num, int64_t{10}, &num)) return std::nullopt;
     if (__builtin_add_overflow(num, int64_t{c - '0'}, &num)) return std::nullopt;
