@@ -44,6 +44,9 @@ struct Goal {
   GoalStatus status = GoalStatus::kPending;
   std::string reason;      // why refused / dropped / failed
   StepId step = -1;        // the goal step that consumes the fact, while admitted
+  // A problem-file goal: the fact must hold at the end of the plan (its link is re-established
+  // from the new last achiever when steps are added after it).
+  bool at_end = false;
 };
 
 enum class StepKind {

@@ -8,6 +8,7 @@ sextant_library(sextant_pop
     path_stn.cc
     plan_builder.cc
     planner.cc
+    refine.cc
     relaxed_plan.cc
     schedule.cc
     search.cc

@@ -24,14 +24,24 @@ struct Where {
 
 }  // namespace
 
-absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& happenings) {
+namespace {
+
+// Lifts prefix + added into `plan`: the prefix happenings are already steps of the plan (at
+// prefix_where); the added ones become new steps, links and orderings. `fresh`: the plan is new
+// (its end goals are created), else its end goals are re-linked to their new last achievers.
+absl::Status LiftInto(Plan& plan, const CompiledTask& ct, const std::vector<Op>& prefix,
+                      const std::vector<Where>& prefix_where, const std::vector<Op>& added,
+                      bool fresh) {
   const Task& task = ct.task();
-  Plan plan = NewPlan(ct.shared_task());
   const int32_t nf = ct.num_task_facts();
   const int32_t na = ct.num_actions();
+  std::vector<Op> happenings = prefix;
+  happenings.insert(happenings.end(), added.begin(), added.end());
+  const int32_t k = static_cast<int32_t>(prefix.size());
 
   // Happening index -> step and happening; -1 is the initial state.
   std::vector<Where> where(happenings.size());
+  for (int32_t h = 0; h < k; ++h) where[h] = prefix_where[h];
   auto producer_of = [&](int32_t h) { return h < 0 ? Where{0, Happening::kStart} : where[h]; };
   std::vector<StepId> running(ct.num_runnables(), -1);
   // Latest earlier adder / deleter of each fact, and whether it holds.
@@ -55,7 +65,13 @@ absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& h
     const int32_t h = static_cast<int32_t>(i);
     const Op op = happenings[i];
     if (op.index < 0) return absl::InvalidArgumentError("negative op index");
-    switch (op.kind) {
+    if (h < k) {
+      // Already in the plan: only follow what it does.
+      if (op.kind == OpKind::kStart) running[op.index] = where[i].step;
+      if (op.kind == OpKind::kEnd) running[op.index] = -1;
+      if (op.kind == OpKind::kGoalStart) running[na + op.index] = where[i].step;
+      if (op.kind == OpKind::kGoalEnd) running[na + op.index] = -1;
+    } else switch (op.kind) {
       case OpKind::kStart: {
         if (op.index >= na) return absl::InvalidArgumentError("action index out of range");
         absl::StatusOr<StepId> s = AddActionStep(plan, op.index);
@@ -164,6 +180,7 @@ absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& h
     ordered.insert({TimepointOf(plan, l.producer, l.produced_at), LinkConsumerPoint(plan, l)});
   }
   for (const PathOrdering& o : context.orderings()) {
+    if (o.after < k) continue;  // between prefix happenings: the plan has it already
     const Where b = where[o.before];
     const Where a = where[o.after];
     const stn::TimepointId from = TimepointOf(plan, b.step, b.at);
@@ -201,6 +218,7 @@ absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& h
                       : absl::StrCat("(not ", FactToString(task.facts[f]), ")");
     g.fact = f;
     g.positive = positive;
+    g.at_end = true;
     absl::StatusOr<GoalId> id = AddGoal(plan, std::move(g));
     if (!id.ok()) return id.status();
     const Where p = producer_of(positive ? last_add[f] : last_del[f]);
@@ -208,14 +226,42 @@ absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& h
                          ConditionKind::kGoal)
         .status();
   };
-  for (const auto& [f, positive] : end_goals) {
-    if (absl::Status st = end_goal(f, positive); !st.ok()) return st;
+  if (fresh) {
+    for (const auto& [f, positive] : end_goals) {
+      if (absl::Status st = end_goal(f, positive); !st.ok()) return st;
+    }
+  } else {
+    // End goals now hold from their new last achiever.
+    for (size_t g = 0; g < plan.goals.size(); ++g) {
+      const Goal goal = plan.goals[g];
+      if (!goal.at_end || goal.status != GoalStatus::kAdmitted || goal.step < 0) continue;
+      if (holds[goal.fact] != (goal.positive ? 1 : 0)) {
+        return absl::FailedPreconditionError(
+            absl::StrCat("goal ", goal.name, " would no longer hold at the end"));
+      }
+      const Where p = producer_of(goal.positive ? last_add[goal.fact] : last_del[goal.fact]);
+      bool current = false;
+      for (CausalLink& l : plan.links) {
+        if (!l.active || l.consumer != goal.step) continue;
+        if (l.producer == p.step && l.produced_at == p.at) {
+          current = true;
+        } else {
+          l.active = false;
+        }
+      }
+      if (!current) {
+        absl::StatusOr<LinkId> l = AddCausalLink(plan, p.step, p.at, goal.fact, goal.positive,
+                                                 goal.step, ConditionKind::kGoal);
+        if (!l.ok()) return l.status();
+      }
+    }
   }
   for (int32_t i = applied_tils; i < ct.num_tils(); ++i) {
     const StepId til = 1 + i;
     const size_t num_links = plan.links.size();
     for (size_t l = 0; l < num_links; ++l) {
       const CausalLink to_protect = plan.links[l];
+      if (!to_protect.active) continue;
       if (!Threatens(plan, til, Happening::kStart, to_protect.fact, to_protect.positive)) {
         continue;
       }
@@ -226,7 +272,26 @@ absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& h
       }
     }
   }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& happenings) {
+  Plan plan = NewPlan(ct.shared_task());
+  if (absl::Status s = LiftInto(plan, ct, {}, {}, happenings, /*fresh=*/true); !s.ok()) return s;
   return plan;
+}
+
+absl::Status ExtendPlan(Plan& plan, const CompiledTask& ct, const std::vector<Op>& prefix,
+                        const std::vector<PlanHappening>& prefix_where,
+                        const std::vector<Op>& added) {
+  if (prefix.size() != prefix_where.size()) {
+    return absl::InvalidArgumentError("prefix and its steps differ in length");
+  }
+  std::vector<Where> where;
+  for (const PlanHappening& w : prefix_where) where.push_back({w.step, w.at});
+  return LiftInto(plan, ct, prefix, where, added, /*fresh=*/false);
 }
 
 }  // namespace sextant::planner::pop

@@ -20,6 +20,21 @@ namespace sextant::planner::pop {
 // without its start); FAILED_PRECONDITION when its timing is inconsistent.
 absl::StatusOr<Plan> LiftToPlan(const CompiledTask& task, const std::vector<Op>& happenings);
 
+// A happening of an existing plan's step.
+struct PlanHappening {
+  StepId step = -1;
+  Happening at = Happening::kStart;
+};
+
+// Adds the happenings `added` to `plan`, which already holds the happenings `prefix` (as the
+// steps prefix_where): new steps, causal links from the latest achievers (old or new), the
+// orderings the new happenings need, and end goals re-linked to their new last achievers. The
+// task's window goals index the plan's goals as the caller compiled them. On error the plan may
+// be partly changed: callers work on a copy.
+absl::Status ExtendPlan(Plan& plan, const CompiledTask& task, const std::vector<Op>& prefix,
+                        const std::vector<PlanHappening>& prefix_where,
+                        const std::vector<Op>& added);
+
 }  // namespace sextant::planner::pop
 
 #endif  // SEXTANT_PLANNER_POP_LIFT_H_

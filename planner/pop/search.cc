@@ -60,9 +60,12 @@ std::string SearchStatusName(SearchStatus status) {
 }
 
 absl::StatusOr<std::unique_ptr<Search>> Search::Create(std::shared_ptr<const CompiledTask> task,
-                                                       SearchOptions options) {
+                                                       SearchOptions options,
+                                                       const std::vector<Op>& prefix) {
   if (task == nullptr) return absl::InvalidArgumentError("no compiled task given");
-  return std::unique_ptr<Search>(new Search(std::move(task), options));
+  std::unique_ptr<Search> search(new Search(std::move(task), options));
+  if (absl::Status s = search->ApplyPrefix(prefix); !s.ok()) return s;
+  return search;
 }
 
 Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
@@ -118,32 +121,85 @@ bool Search::BeforeNextTil(int32_t next_til) const {
          context_.Makespan() < task_->task().timed_literals[next_til].time;
 }
 
+absl::Status Search::ApplyPrefix(const std::vector<Op>& prefix) {
+  root_facts_.assign(words_, 0);
+  for (FactId f : task_->task().init) Set(root_facts_, f);
+  const int32_t na = task_->num_actions();
+  for (size_t i = 0; i < prefix.size(); ++i) {
+    const Op op = prefix[i];
+    if (op.index < 0 || task_->OpId(op) >= task_->num_ops() ||
+        (op.kind == OpKind::kStart && op.index >= na) ||
+        (op.kind == OpKind::kEnd && op.index >= na) ||
+        (op.kind == OpKind::kTimedLiteral && op.index >= task_->num_tils())) {
+      return absl::InvalidArgumentError(absl::StrCat("prefix happening ", i, ": bad op"));
+    }
+    const Snap& s = task_->snap(op);
+    const int32_t runnable = op.kind == OpKind::kStart || op.kind == OpKind::kEnd
+                                 ? op.index
+                                 : na + op.index;
+    const bool starts = op.kind == OpKind::kStart || op.kind == OpKind::kGoalStart;
+    const bool ends = op.kind == OpKind::kEnd || op.kind == OpKind::kGoalEnd;
+    const bool running = std::binary_search(root_running_.begin(), root_running_.end(), runnable);
+    std::string problem;
+    if (op.kind == OpKind::kTimedLiteral && op.index != root_til_) {
+      problem = "timed literal out of order";
+    } else if ((starts && running) || (ends && !running)) {
+      problem = starts ? "starts what is running" : "ends what is not running";
+    } else if (!AllHold(root_facts_.data(), s.pre_pos, s.pre_neg)) {
+      problem = "a condition does not hold";
+    }
+    std::vector<int32_t> next_running = root_running_;
+    if (problem.empty()) {
+      if (starts) next_running = With(next_running, runnable);
+      if (ends) next_running = Without(next_running, runnable);
+      std::vector<uint64_t> next = root_facts_;
+      ApplyEffects(s, next);
+      if (!AllHold(next.data(), s.inv_pos, s.inv_neg) ||
+          !InvariantsHold(next_running, next, -1)) {
+        problem = "an invariant is broken";
+      } else if (!context_.Apply(op)) {
+        problem = "its timing is inconsistent";
+      }
+      root_facts_ = std::move(next);
+    }
+    if (!problem.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("prefix happening ", i, " (", task_->OpName(op), "): ", problem));
+    }
+    root_running_ = std::move(next_running);
+    if (op.kind == OpKind::kTimedLiteral) ++root_til_;
+  }
+  prefix_size_ = static_cast<int32_t>(prefix.size());
+  return absl::OkStatus();
+}
+
 void Search::Initialize() {
   initialized_ = true;
-  std::vector<uint64_t> facts(words_, 0);
-  for (FactId f : task_->task().init) Set(facts, f);
-  RelaxedPlanner::Result r = relaxed_.Evaluate(facts, {}, 0);
+  const std::vector<uint64_t> facts = root_facts_;
+  RelaxedPlanner::Result r = relaxed_.Evaluate(facts, root_running_, root_til_);
   ++stats_.evaluated;
   if (r.h == kDeadEnd) {
     status_ = SearchStatus::kUnsolvable;
     if (r.unreachable >= 0) {
       reason_ = absl::StrCat("goal ", FactToString(task_->task().facts[r.unreachable]),
-                             " is not reachable from the initial state");
+                             " is not reachable from the ",
+                             prefix_size_ > 0 ? "end of the plan" : "initial state");
     } else {
-      reason_ = "a goal is not reachable from the initial state";
+      reason_ = absl::StrCat("a goal is not reachable from the ",
+                             prefix_size_ > 0 ? "end of the plan" : "initial state");
     }
     return;
   }
   stats_.initial_h = stats_.best_h = r.h;
-  Node root{-1, Op{}, 0, r.h, 0, 0, {}, {}};
+  Node root{-1, Op{}, 0, r.h, root_til_, context_.Makespan(), root_running_, {}};
   for (Op op : r.helpful) root.helpful.push_back(task_->OpId(op));
   nodes_.push_back(std::move(root));
   pool_.insert(pool_.end(), facts.begin(), facts.end());
   expanded_.push_back(0);
-  seen_[Hash(facts, {}, 0)].push_back(0);
-  if (IsGoal(facts, {}) && BeforeNextTil(0)) {
+  seen_[Hash(facts, root_running_, root_til_)].push_back(0);
+  if (IsGoal(facts, root_running_) && BeforeNextTil(root_til_)) {
     status_ = SearchStatus::kSolved;
-    makespan_ = 0;
+    makespan_ = context_.Makespan();
     return;
   }
   regular_.push({r.h, 0, 0});
@@ -291,7 +347,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     const Time total = context_.Makespan();
     if (!has_solution_ || total < makespan_) {
       solution_.clear();
-      for (int32_t h = 0; h < context_.size(); ++h) solution_.push_back(context_.op(h));
+      for (int32_t h = prefix_size_; h < context_.size(); ++h) solution_.push_back(context_.op(h));
       makespan_ = total;
       ++stats_.solutions;
       if (!has_solution_) {

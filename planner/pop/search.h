@@ -65,8 +65,12 @@ struct SearchStats {
 
 class Search {
  public:
+  // `prefix`: happenings already in the plan (in an order that executes), searched on from
+  // the state they leave; new happenings are ordered after the prefix happenings they
+  // interfere with. INVALID_ARGUMENT when the prefix does not execute.
   static absl::StatusOr<std::unique_ptr<Search>> Create(std::shared_ptr<const CompiledTask> task,
-                                                        SearchOptions options = {});
+                                                        SearchOptions options = {},
+                                                        const std::vector<Op>& prefix = {});
 
   // Expands up to `expansions` states. Returns kRunning when it stopped only because of that.
   SearchStatus Step(int64_t expansions);
@@ -77,7 +81,8 @@ class Search {
   // Why kUnsolvable / kBudgetExhausted / kCancelled, in words.
   const std::string& reason() const { return reason_; }
   const SearchStats& stats() const { return stats_; }
-  // The happenings of the solution, in the order the search applied them (kSolved only).
+  // The happenings of the solution after the prefix, in the order the search applied them
+  // (kSolved only).
   const std::vector<Op>& solution() const { return solution_; }
   // Earliest finishing time of the solution's last happening.
   Time makespan() const { return makespan_; }
@@ -108,6 +113,7 @@ class Search {
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
 
   Search(std::shared_ptr<const CompiledTask> task, SearchOptions options);
+  absl::Status ApplyPrefix(const std::vector<Op>& prefix);
   void Initialize();
   void SwitchTo(int32_t node);
   void Expand(int32_t node);
@@ -148,6 +154,10 @@ class Search {
   int64_t improve_limit_ = 0;
   std::chrono::steady_clock::time_point step_begin_;
   bool initialized_ = false;
+  std::vector<uint64_t> root_facts_;
+  std::vector<int32_t> root_running_;
+  int32_t root_til_ = 0;
+  int32_t prefix_size_ = 0;
 };
 
 }  // namespace sextant::planner::pop
