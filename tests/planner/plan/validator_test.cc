@@ -310,6 +310,48 @@ TEST(ValidatorTest, ValidatesFromAGivenStateWithARunningAction) {
   EXPECT_THAT(broken.message, HasSubstr("in the start state"));
 }
 
+TEST(ValidatorTest, RunningActionEndTakesPartInMutualExclusion) {
+  const Task task = AuvTask();
+  ExecutionState now;
+  now.time = 30000;
+  for (FactId f = 0; f < static_cast<FactId>(task.facts.size()); ++f) {
+    if (FactToString(task.facts[f]) == "(mission-open)") now.facts.push_back(f);
+  }
+  now.running = {{testing::kGoSV1, 0, 60000}};
+  ValidationOptions options;
+  options.from = now;
+  options.check_goals = false;
+  // Starting the next leg exactly when the running transit arrives interferes with its end.
+  const ValidationReport r = Validate(task, "60: (go auv1 vent1 vent2) [65]\n", options);
+  EXPECT_EQ(r.violation, Violation::kInterference);
+  EXPECT_EQ(r.plan_index, 0);
+  EXPECT_EQ(r.other_index, -1);
+  EXPECT_THAT(r.message, HasSubstr("interferes with (go auv1 surface vent1) end at 60"));
+  EXPECT_TRUE(Validate(task, "60.001: (go auv1 vent1 vent2) [65]\n", options).valid);
+}
+
+TEST(ValidatorTest, TimedLiteralsBeforeTheStateAreNotReplayed) {
+  const Task task = AuvTask();
+  // After the mission closed, a state that (wrongly) still holds (mission-open) is taken as
+  // given: the closing literal at 720 is in the past and is not applied again.
+  ExecutionState later;
+  later.time = 800000;
+  for (FactId f = 0; f < static_cast<FactId>(task.facts.size()); ++f) {
+    const std::string name = FactToString(task.facts[f]);
+    if (name == "(mission-open)" || name == "(at auv1 vent1)") later.facts.push_back(f);
+  }
+  ValidationOptions options;
+  options.from = later;
+  options.check_goals = false;
+  EXPECT_TRUE(Validate(task, "800: (sample auv1 vent1) [11]\n", options).valid);
+  // From the default state the literal applies, and the same start fails.
+  EXPECT_EQ(Validate(task,
+                     "0: (go auv1 surface vent1) [60]\n800: (sample auv1 vent1) [11]\n",
+                     NoGoals())
+                .violation,
+            Violation::kStartCondition);
+}
+
 TEST(ValidatorTest, InputsThatMakeNoSenseAreInvalidArgument) {
   const Task task = AuvTask();
   IpcPlan plan;
