@@ -275,8 +275,16 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   }
   std::vector<pop::WindowGoal> wgs;
   std::map<std::string, GoalId> by_name;
+  // Goals without a deadline hold at the end: the sub-task's own (end) goals, not window goals.
+  std::map<std::pair<FactId, bool>, std::vector<GoalId>> end_goals;
   for (GoalId gid : goals) {
     const Goal& g = plan.goals[gid];
+    if (IsEndGoal(g) && g.window.earliest <= cut && g.window.min_duration == 0) {
+      end_goals[{g.fact, g.positive}].push_back(gid);
+      if (g.positive && !need_pos[g.fact]) need_pos[g.fact] = 1, sub->goal_pos.push_back(g.fact);
+      if (!g.positive && !need_neg[g.fact]) need_neg[g.fact] = 1, sub->goal_neg.push_back(g.fact);
+      continue;
+    }
     pop::WindowGoal w;
     w.name = absl::StrCat(kGoalPrefix, gid);
     w.fact = g.fact;
@@ -296,6 +304,8 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     by_name[w.name] = gid;
     wgs.push_back(std::move(w));
   }
+  std::sort(sub->goal_pos.begin(), sub->goal_pos.end());
+  std::sort(sub->goal_neg.begin(), sub->goal_neg.end());
   pop::SolveOptions so;
   so.search.max_expansions = options.max_expansions;
   so.search.time_limit_seconds = options.time_limit_seconds;
@@ -318,6 +328,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   std::vector<StepId> smap(sp.steps.size(), -1);
   std::vector<stn::TimepointId> tmap(sp.stn.num_timepoints(), -1);
   std::vector<uint8_t> restore_step(sp.steps.size(), 0);
+  std::vector<std::vector<StepId>> restore_targets(sp.steps.size());
   std::vector<StepId> new_steps;
   auto map_tp = [&](stn::TimepointId from, stn::TimepointId to) {
     tmap[from] = to;
@@ -348,6 +359,13 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
         auto it = by_name.find(sp.goals[ps.goal].name);
         if (it == by_name.end()) {
           restore_step[ps.id] = 1;
+          auto e = end_goals.find({sp.goals[ps.goal].fact, sp.goals[ps.goal].positive});
+          if (e == end_goals.end()) break;
+          for (GoalId gid : e->second) {
+            if (plan.goals[gid].step >= 0) continue;
+            if (absl::Status a = AttachGoalStep(plan, gid); !a.ok()) return a;
+            restore_targets[ps.id].push_back(plan.goals[gid].step);
+          }
           break;
         }
         if (absl::Status s = AttachGoalStep(plan, it->second); !s.ok()) return s;
@@ -372,12 +390,18 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   for (const CausalLink& pl : sp.links) {
     if (!pl.active) continue;
     const bool from_initial = sp.steps[pl.producer].kind == StepKind::kInitial;
-    if (restore_step[pl.consumer]) {
-      if (!from_initial) restorer[{pl.fact, pl.positive}] = {smap[pl.producer], pl.produced_at};
-      continue;
-    }
     const FactSource prod =
         from_initial ? st.source[pl.fact] : FactSource{smap[pl.producer], pl.produced_at};
+    if (restore_step[pl.consumer]) {
+      if (!from_initial) restorer[{pl.fact, pl.positive}] = prod;
+      for (StepId target : restore_targets[pl.consumer]) {
+        absl::StatusOr<LinkId> l = AddCausalLink(plan, prod.step, prod.at, pl.fact, pl.positive,
+                                                 target, ConditionKind::kGoal);
+        if (!l.ok()) return l.status();
+        new_links.push_back(*l);
+      }
+      continue;
+    }
     absl::StatusOr<LinkId> l = AddCausalLink(plan, prod.step, prod.at, pl.fact, pl.positive,
                                              smap[pl.consumer], pl.condition);
     if (!l.ok()) return l.status();

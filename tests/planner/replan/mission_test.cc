@@ -241,3 +241,30 @@ TEST(MissionTest, FailedStepAndContradictingFactAreRepairedOrReported) {
 
 }  // namespace
 }  // namespace sextant::planner::replan
+
+namespace sextant::planner::replan {
+namespace {
+
+TEST(MissionTest, FallbackReplanAloneAlsoAdmitsTheGoalAfterTheRendezvous) {
+  Plan plan = testing::SolveOrDie(testing::LoadAuv("mission-12h-surface1300.pddl"));
+  testing::ExecuteEarliestUntil(plan, 210 * plan.task->resolution);
+  Mission m(std::move(plan));
+  EditOptions o;
+  o.refine = false;
+  GoalSpec g;
+  g.literal = "(sampled vent1)";
+  absl::StatusOr<EditResult> r = m.AddGoal(g, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->outcome, EditOutcome::kAdmitted) << r->reason;
+  EXPECT_EQ(r->method, Method::kReplan);
+  const Plan& p = m.plan();
+  const StepId sample = testing::FindAction(p, "(sample auv1 vent1)");
+  const StepId meet = testing::FindAction(p, "(rendezvous auv1 surface)");
+  ASSERT_GE(sample, 0);
+  ASSERT_GE(meet, 0);
+  EXPECT_GE(p.stn.lb(p.steps[sample].start), p.stn.lb(p.steps[meet].end));
+  EXPECT_EQ(testing::CheckPlan(m), "");
+}
+
+}  // namespace
+}  // namespace sextant::planner::replan
