@@ -73,10 +73,25 @@ class Grounder {
                                                      options_.resolution));
     }
     ClassifyPredicates();
+    std::vector<char> has_value(domain_.functions.size(), 0);
     for (const FunctionValue& v : problem_.values) {
       Key key = {v.function};
       key.insert(key.end(), v.args.begin(), v.args.end());
       values_[key] = v.value;
+      has_value[v.function] = 1;
+    }
+    // A function some groundings lack makes only those inapplicable; one that :init never gives
+    // a value for at all makes the whole action useless, which is a modelling error.
+    for (const Schema& s : domain_.schemas) {
+      for (const DurationConstraint& c : s.duration) {
+        const NumExpr* missing = FirstWithoutValue(c.expr, has_value);
+        if (missing != nullptr) {
+          return ErrorAt(domain_.file, missing->loc,
+                         absl::StrCat("function '", domain_.functions[missing->function].name,
+                                      "' has no value in the :init of ", problem_.file, ", so action '", s.name,
+                                      "' can never be applied"));
+        }
+      }
     }
     relations_.resize(domain_.predicates.size());
     for (size_t i = 0; i < domain_.predicates.size(); ++i) {
@@ -134,6 +149,14 @@ class Grounder {
       }
     }
     for (const TimedLiteralAst& t : problem_.timed_literals) is_static_[t.literal.atom.predicate] = false;
+  }
+
+  static const NumExpr* FirstWithoutValue(const NumExpr& e, const std::vector<char>& has_value) {
+    if (e.op == NumExpr::Op::kFunction && !has_value[e.function]) return &e;
+    for (const NumExpr& sub : e.operands) {
+      if (const NumExpr* m = FirstWithoutValue(sub, has_value)) return m;
+    }
+    return nullptr;
   }
 
   bool IsStatic(PredicateId p) const { return p == kEquality || is_static_[p]; }

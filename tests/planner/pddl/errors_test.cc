@@ -239,6 +239,14 @@ TEST(PddlErrorsExtra, TimedLiteralNotAWholeTick) {
                                                  "ticks at 1000 ticks per time unit")));
 }
 
+TEST(PddlErrorsExtra, FunctionWithNoValueAtAll) {
+  const std::string problem = Replace(kProblem, " (= (dist a b) 3)", "");
+  EXPECT_THAT(LoadError(kDomain, problem),
+              ::testing::StartsWith(absl::StrCat("domain.pddl:", LineColOf(kDomain, "(dist ?a ?b))\n"),
+                                                 ": function 'dist' has no value in the :init of problem.pddl, so "
+                                                 "action 'move' can never be applied")));
+}
+
 TEST(PddlErrorsExtra, EmptyInputs) {
   EXPECT_THAT(LoadError("", kProblem), ::testing::StartsWith("domain.pddl:1:1: syntax error: empty input"));
   EXPECT_THAT(LoadError(kDomain, "  ; only a comment\n"),

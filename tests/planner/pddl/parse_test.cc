@@ -277,7 +277,7 @@ TEST(PddlParse, FunctionDeclarationsWithAndWithoutNumberType) {
 
 TEST(PddlParse, MetricIsOptional) {
   absl::StatusOr<Task> task = Load(kTransitDomain, R"(
-(define (problem t) (:domain transit) (:objects auv1 - auv) (:init (at auv1 surface)) (:goal (at auv1 surface))))");
+(define (problem t) (:domain transit) (:objects auv1 - auv) (:init (at auv1 surface) (= (transit surface surface) 1)) (:goal (at auv1 surface))))");
   ASSERT_TRUE(task.ok()) << task.status();
   EXPECT_FALSE(task->minimize_total_time);
 }
