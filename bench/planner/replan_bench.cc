@@ -137,6 +137,15 @@ void BM_AdmitGoal(benchmark::State& state) {
     if (r.ok() && r->outcome != EditOutcome::kRefused) ++admitted, method = r->method;
     benchmark::DoNotOptimize(r);
   }
+  {
+    // What one copy of the plan costs (every transaction works on copies).
+    const auto t0 = std::chrono::steady_clock::now();
+    Plan copy = c.mission->plan();
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(copy);
+    state.counters["copy_ms"] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    state.counters["stn_kb"] = static_cast<double>(copy.stn.MemoryBytes()) / 1024.0;
+  }
   std::sort(ms.begin(), ms.end());
   auto pct = [&](double q) { return ms[static_cast<size_t>(q * static_cast<double>(ms.size() - 1))]; };
   state.counters["p50_ms"] = pct(0.5);

@@ -140,7 +140,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
         last = std::string(r.message());
       }
       int32_t tried = 0;
-      for (Time cut : QuiescentCuts(trial, now_)) {
+      for (Time cut : RankCuts(trial, QuiescentCuts(trial, now_), trial.goals[goal])) {
         if (tried++ >= options.max_cuts) break;
         Plan c = trial;
         absl::Status sp = SpliceAt(c, observations_, cut, {goal}, options.splice);

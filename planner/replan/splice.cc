@@ -229,6 +229,66 @@ std::vector<Time> QuiescentCuts(const Plan& plan, Time now) {
   return out;
 }
 
+std::vector<Time> RankCuts(const Plan& plan, const std::vector<Time>& cuts, const Goal& goal) {
+  const Task& task = *plan.task;
+  // The start conditions of each achiever of the goal's fact.
+  std::vector<const std::vector<FactId>*> achievers;
+  for (const GroundAction& a : task.actions) {
+    const auto& eff = goal.positive ? a.end_add : a.end_del;
+    const auto& eff2 = goal.positive ? a.start_add : a.start_del;
+    if (Contains(eff, goal.fact) || Contains(eff2, goal.fact)) achievers.push_back(&a.start_pos);
+  }
+  struct Ev {
+    Time time;
+    StepId step;
+    Happening at;
+  };
+  std::vector<Ev> events;
+  for (const Step& s : plan.steps) {
+    if (!s.active) continue;
+    if (s.kind == StepKind::kTimedLiteral) events.push_back({plan.stn.lb(s.start), s.id, Happening::kStart});
+    if (s.kind != StepKind::kAction) continue;
+    events.push_back({plan.stn.lb(s.start), s.id, Happening::kStart});
+    events.push_back({plan.stn.lb(s.end), s.id, Happening::kEnd});
+  }
+  std::sort(events.begin(), events.end(), [](const Ev& a, const Ev& b) {
+    return a.time != b.time ? a.time < b.time : a.step != b.step ? a.step < b.step : a.at < b.at;
+  });
+  std::vector<uint8_t> holds(task.facts.size(), 0);
+  for (FactId f : task.init) holds[f] = 1;
+  std::vector<FactId> pre, add, del;
+  std::vector<std::pair<int, Time>> scored;
+  size_t i = 0;
+  for (Time cut : cuts) {
+    while (i < events.size() && events[i].time <= cut) {
+      size_t j = i;
+      while (j < events.size() && events[j].time == events[i].time) ++j;
+      for (size_t k = i; k < j; ++k) {
+        Touches(plan, plan.steps[events[k].step], events[k].at, pre, add, del);
+        if (events[k].at == Happening::kEnd && plan.steps[events[k].step].status == StepStatus::kFailed) continue;
+        for (FactId f : del) holds[f] = 0;
+      }
+      for (size_t k = i; k < j; ++k) {
+        Touches(plan, plan.steps[events[k].step], events[k].at, pre, add, del);
+        if (events[k].at == Happening::kEnd && plan.steps[events[k].step].status == StepStatus::kFailed) continue;
+        for (FactId f : add) holds[f] = 1;
+      }
+      i = j;
+    }
+    int best = 0;
+    for (const std::vector<FactId>* p : achievers) {
+      int n = 0;
+      for (FactId f : *p) n += holds[f];
+      best = std::max(best, n);
+    }
+    scored.push_back({-best, cut});
+  }
+  std::stable_sort(scored.begin(), scored.end());
+  std::vector<Time> out;
+  for (const auto& [score, cut] : scored) out.push_back(cut);
+  return out;
+}
+
 absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observations, Time cut,
                       const std::vector<GoalId>& goals, const SpliceOptions& options) {
   const Task& task = *plan.task;

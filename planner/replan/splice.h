@@ -38,6 +38,11 @@ absl::Status ReuseProducer(Plan& plan, GoalId goal);
 // quiescent) and the ends of actions, ascending.
 std::vector<Time> QuiescentCuts(const Plan& plan, Time now);
 
+// Orders cuts for a goal: first those where an achiever of the goal's fact has the most of its
+// start conditions already true (in the earliest schedule), earliest first among equals. One
+// sweep over the schedule; a heuristic only: every cut is still checked by SpliceAt.
+std::vector<Time> RankCuts(const Plan& plan, const std::vector<Time>& cuts, const Goal& goal);
+
 // Plans from the state at `cut` for `goals` (entries of plan.goals without a goal step, given
 // steps here) and splices the sub-plan in. FAILED_PRECONDITION with the reason on failure (the
 // plan is then partly edited: discard it).
