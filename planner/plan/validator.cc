@@ -141,9 +141,8 @@ void Validator::BuildEvents() {
   report_.makespan = last;
   for (size_t i = 0; i < task_.timed_literals.size(); ++i) {
     const TimedLiteral& til = task_.timed_literals[i];
-    // Literals before the state are already in its facts; those after the plan ends do not
-    // matter to it.
-    if (til.time >= from_.time && til.time <= last) {
+    // Literals before the state are already in its facts.
+    if (til.time >= from_.time) {
       events_.push_back({til.time, Source::kTimedLiteral, static_cast<int>(i)});
     }
   }
@@ -410,18 +409,22 @@ bool Validator::CheckInvariants(Time t, const char* cause) {
 }
 
 bool Validator::CheckGoals(Time t) {
+  const std::string when =
+      t > report_.makespan
+          ? absl::StrCat("at the end (", FormatTimeCompact(t, task_.resolution),
+                         ", after the last timed literal; the plan ends at ",
+                         FormatTimeCompact(report_.makespan, task_.resolution), ")")
+          : absl::StrCat("at the end (", FormatTimeCompact(t, task_.resolution), ")");
   for (FactId f : task_.goal_pos) {
     if (!state_[f]) {
       return Fail(Violation::kGoal, t, -1, f,
-                  absl::StrCat("at the end (", FormatTimeCompact(t, task_.resolution),
-                               "): goal ", Fact(f), " does not hold"));
+                  absl::StrCat(when, ": goal ", Fact(f), " does not hold"));
     }
   }
   for (FactId f : task_.goal_neg) {
     if (state_[f]) {
       return Fail(Violation::kGoal, t, -1, f,
-                  absl::StrCat("at the end (", FormatTimeCompact(t, task_.resolution),
-                               "): goal ", NotFact(f), " does not hold"));
+                  absl::StrCat(when, ": goal ", NotFact(f), " does not hold"));
     }
   }
   return true;
@@ -469,7 +472,10 @@ absl::StatusOr<ValidationReport> Validator::Run() {
     if (!CheckInvariants(t, "after this happening")) return finish();
     begin = end;
   }
-  if (check_goals_ && !CheckGoals(report_.makespan)) return finish();
+  // Goals hold in the final state, after every timed literal (PDDL 2.2).
+  const Time final_time =
+      events_.empty() ? from_.time : std::max(report_.makespan, events_.back().time);
+  if (check_goals_ && !CheckGoals(final_time)) return finish();
   report_.valid = true;
   return finish();
 }

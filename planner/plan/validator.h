@@ -6,8 +6,9 @@
 //
 // Semantics (those of VAL, the IPC validator):
 // - Happenings are the plan's action starts and ends and the timed initial literals, grouped
-//   by exact time and taken in time order. Timed literals after the plan's last happening are
-//   not applied (goals are checked when the plan ends).
+//   by exact time and taken in time order. Every timed literal is applied, also those after the
+//   plan's last action: goals are checked in the final state, after all of them (the PDDL 2.2
+//   semantics, and VAL's).
 // - At a happening, every at-start condition of a starting action and every at-end condition of
 //   an ending action must hold in the state just before it; then all deletes of the happening
 //   apply, then all adds.
@@ -73,15 +74,16 @@ const char* ViolationName(Violation v);
 struct ValidationReport {
   bool valid = false;
   Violation violation = Violation::kNone;
-  Time time = 0;            // when the first violation happens (the plan's end for goals)
+  Time time = 0;            // when the first violation happens (the final happening for goals)
   int plan_index = -1;      // the plan action at fault, -1 if none (a running action, a goal)
   int other_index = -1;     // kInterference: the other plan action, -1 if none or a TIL
   FactId fact = -1;         // the fact involved, when one is
   // "at 12.5: (go auv v1 v2) start: condition (at auv v1) does not hold"; "" when valid.
   std::string message;
-  Time makespan = 0;        // end of the last happening of the plan
+  Time makespan = 0;        // end of the plan's last action (or running action)
   int happenings = 0;       // happening times processed (up to the violation)
-  std::vector<FactId> final_facts;  // sorted; the state at the end (or at the violation)
+  // Sorted; the final state, after every timed literal (or the state at the violation).
+  std::vector<FactId> final_facts;
 };
 
 // Validates `plan` against `task`. A plan that is well-formed but wrong is an invalid report

@@ -172,7 +172,9 @@ TEST(ExamplePlansTest, ReplanFromTheMiddleOfTheMission) {
   const auto g = ValidatePlan(task, *no_meet, options);
   ASSERT_TRUE(g.ok());
   EXPECT_EQ(g->violation, Violation::kGoal);
-  EXPECT_EQ(g->message, "at the end (346.002): goal (met-ship auv1) does not hold");
+  EXPECT_EQ(g->message,
+            "at the end (720, after the last timed literal; the plan ends at 346.002): goal "
+            "(met-ship auv1) does not hold");
 }
 
 }  // namespace

@@ -42,12 +42,11 @@ TEST(ValidatorTest, ProactiveAuvPlanIsValidAndBackAt1221) {
   EXPECT_EQ(r.violation, Violation::kNone);
   EXPECT_EQ(r.message, "");
   EXPECT_EQ(r.makespan, 261004);  // 12:21, plus four epsilons
-  EXPECT_EQ(r.happenings, 10);
-  // The final state: at the surface, vent2 sampled, the mission still open.
+  EXPECT_EQ(r.happenings, 11);  // 5 starts, 5 ends, the mission closing at 720
+  // The final state, after the mission closed: at the surface, vent2 sampled.
   std::vector<std::string> facts;
   for (FactId f : r.final_facts) facts.push_back(FactToString(task.facts[f]));
-  EXPECT_THAT(facts, ::testing::UnorderedElementsAre("(mission-open)", "(at auv1 surface)",
-                                                     "(sampled vent2)"));
+  EXPECT_THAT(facts, ::testing::UnorderedElementsAre("(at auv1 surface)", "(sampled vent2)"));
 }
 
 TEST(ValidatorTest, DeferredReturnEndingAtTheDeadlineIsValid) {
@@ -184,9 +183,33 @@ TEST(ValidatorTest, UnreachedGoalIsNamed) {
                                       "0: (go auv1 surface vent1) [60]\n"
                                       "60.001: (go auv1 vent1 surface) [60]\n");
   EXPECT_EQ(r.violation, Violation::kGoal);
-  EXPECT_EQ(r.time, 120001);
-  EXPECT_EQ(r.message, "at the end (120.001): goal (sampled vent2) does not hold");
+  EXPECT_EQ(r.time, 720000);
+  EXPECT_EQ(r.message,
+            "at the end (720, after the last timed literal; the plan ends at 120.001): goal "
+            "(sampled vent2) does not hold");
   EXPECT_TRUE(Validate(AuvTask(), "0: (go auv1 surface vent1) [60]\n", NoGoals()).valid);
+}
+
+TEST(ValidatorTest, GoalsAreCheckedAfterEveryTimedLiteral) {
+  TaskBuilder b;
+  GroundAction& a = b.Action("bake", 2);
+  a.end_add = {b.F("cake")};
+  b.Goal("cake");
+  b.Til(10, "cake", false);  // the cake is eaten at 10, after the plan
+  const ValidationReport eaten = Validate(b.Build(), "0: (bake) [2]\n");
+  EXPECT_EQ(eaten.violation, Violation::kGoal);
+  EXPECT_EQ(eaten.makespan, 2000);
+  EXPECT_EQ(eaten.time, 10000);
+  EXPECT_EQ(eaten.message,
+            "at the end (10, after the last timed literal; the plan ends at 2): goal (cake) does "
+            "not hold");
+  // Baking again after the literal makes it valid.
+  EXPECT_TRUE(Validate(b.Build(), "0: (bake) [2]\n10.001: (bake) [2]\n").valid);
+  // A goal a timed literal gives after the last action holds in the final state.
+  TaskBuilder gift;
+  gift.Goal("present");
+  gift.Til(5, "present", true);
+  EXPECT_TRUE(Validate(gift.Build(), "").valid);
 }
 
 TEST(ValidatorTest, EmptyPlanChecksGoalsInTheInitialState) {
