@@ -268,3 +268,29 @@ TEST(MissionTest, FallbackReplanAloneAlsoAdmitsTheGoalAfterTheRendezvous) {
 
 }  // namespace
 }  // namespace sextant::planner::replan
+
+namespace sextant::planner::replan {
+namespace {
+
+// The shape the mission simulator's GoalInserter wants: plan + goal + now -> next version.
+TEST(InsertGoalTest, ReturnsTheNextVersionOrTheRefusal) {
+  Plan plan = testing::SolveOrDie(testing::LoadAuv("mission-12h-surface1300.pddl"));
+  testing::ExecuteEarliestUntil(plan, 200 * plan.task->resolution);
+  const std::string dump = CanonicalDump(plan);
+  GoalSpec g;
+  g.literal = "(sampled vent1)";
+  absl::StatusOr<Plan> next = InsertGoal(plan, g, 210 * plan.task->resolution);
+  ASSERT_TRUE(next.ok()) << next.status();
+  EXPECT_EQ(next->version, plan.version + 1);
+  EXPECT_GE(testing::FindAction(*next, "(sample auv1 vent1)"), 0);
+  EXPECT_EQ(next->stn.now(), 210 * plan.task->resolution);
+  g.window.latest = 215 * plan.task->resolution;
+  absl::StatusOr<Plan> refused = InsertGoal(plan, g, 210 * plan.task->resolution);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_NE(std::string(refused.status().message()).find("earliest"), std::string::npos)
+      << refused.status();
+  EXPECT_EQ(CanonicalDump(plan), dump);
+}
+
+}  // namespace
+}  // namespace sextant::planner::replan
