@@ -406,7 +406,12 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
   const TimepointInfo& ti = info_[t];
   if (ti.role == TimepointRole::kContingent || ti.role == TimepointRole::kUnused) return;
   const stn::Bounds b = net.bounds(t);
-  if (b.lb > tick.now) return;  // not yet: its earliest time is still ahead
+  // Possible before the next tick? Then it is decided now, and a dispatch happens at its
+  // earliest time within this tick's period (max(now, lb)): with a coarse tick over a fine
+  // plan resolution, waiting for the tick after lb could miss a latest time in between.
+  const Time next_tick = stn::AddTime(tick.now, options_.tick_period);
+  if (b.lb >= next_tick) return;  // not yet: its earliest time is after this tick's period
+  const Time at = std::max(tick.now, b.lb);
   if (ti.step >= 0 && plan_.steps[ti.step].status == StepStatus::kFailed) return;
 
   Decision d;
@@ -415,6 +420,7 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
   d.step = ti.step;
   d.happening = ti.happening;
   d.timepoint = t;
+  d.at = at;
   d.latest = b.ub;
   if (ti.role == TimepointRole::kScheduled) {
     d.action = DecisionAction::kDispatch;
@@ -424,7 +430,7 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
     if (d.policy.policy == Policy::kEarliestStart) {
       d.action = DecisionAction::kDispatch;
       d.reason = DecisionReason::kProactive;
-    } else if (b.ub < stn::AddTime(tick.now, options_.tick_period)) {
+    } else if (b.ub < next_tick) {
       d.action = DecisionAction::kDispatch;
       d.reason = DecisionReason::kLatestStartReached;
     } else {
@@ -435,10 +441,10 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
   }
   if (d.action == DecisionAction::kDispatch) {
     stn::Conflict conflict;
-    if (absl::Status s = net.Execute(t, tick.now, &conflict); !s.ok()) {
+    if (absl::Status s = net.Execute(t, at, &conflict); !s.ok()) {
       result->errors.push_back(absl::FailedPreconditionError(
           absl::StrCat("dispatching ", StepLabel(plan_, ti.step), " (timepoint ", t, ") at ",
-                       tick.now, " failed: ", s.message())));
+                       at, " failed: ", s.message())));
       return;
     }
   }

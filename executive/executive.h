@@ -14,12 +14,14 @@
 //   3. let the policy search refresh (BeginTick);
 //   4. for every timepoint that is enabled, decide (Algorithm 1): a controllable one is
 //      dispatched at once when its policy is EARLIEST_START, otherwise only once its latest
-//      time is reached; dispatching executes it in the STN at now, which may enable others in the
+//      time is reached; dispatching executes it in the STN at max(now, lb) (its earliest moment
+//      in this tick's period: a plan finer than the tick loses no time), which may enable others in the
 //      same tick (zero-length separations), and those are decided in the same tick too. A
 //      dispatch can also lower the latest time of a timepoint told to wait earlier in the tick
 //      down to now: such a wait is decided again, and replaced by a dispatch.
 //
-// Enabled, precisely: a timepoint t is enabled when it is not executed, lb(t) <= now, and every
+// Enabled, precisely: a timepoint t is enabled when it is not executed, lb(t) < now + tick_period
+// (it becomes possible within this tick's period; with a period of 1, lb(t) <= now), and every
 // timepoint that must not come after it has executed. "Must not come after" is read off the
 // STN's active constraints, per plan version: a constraint from u to t with min >= 0 (t - u >= 0:
 // causal links, durations, threat orderings), or from t to u with max <= 0. When two timepoints
@@ -75,6 +77,7 @@ struct Decision {
   StepId step = -1;  // -1 for a timepoint owned by no step
   Happening happening = Happening::kStart;
   TimepointId timepoint = stn::kOrigin;
+  Time at = 0;  // when it is dispatched: max(now, lb), within this tick's period
   DecisionAction action = DecisionAction::kWait;
   DecisionReason reason = DecisionReason::kDeferred;
   PolicyDecision policy;

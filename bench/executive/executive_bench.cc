@@ -88,7 +88,7 @@ planner::Plan WaitingSnapshot(const sim::ChainPlan& chain, Time* at) {
       if (d.action != DecisionAction::kDispatch || d.happening != Happening::kStart) continue;
       const planner::Step& s = exec->plan().steps[d.step];
       if (s.kind != planner::StepKind::kAction) continue;
-      running.emplace_back(t.now + exec->plan().task->actions[s.action].min_duration, d.step);
+      running.emplace_back(d.at + exec->plan().task->actions[s.action].min_duration, d.step);
     }
     if (exec->plan().stn.IsExecuted(exec->plan().steps[last_sample].end)) {
       *at = t.now;

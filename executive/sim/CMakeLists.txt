@@ -5,7 +5,9 @@ sextant_library(sextant_mission_sim
 
 find_package(CLI11 CONFIG QUIET)
 add_executable(sextant-mission-sim main.cc)
-target_link_libraries(sextant-mission-sim PRIVATE sextant_mission_sim)
+# The program (not the library) plans PDDL missions and inserts goals through the replanner.
+target_link_libraries(sextant-mission-sim PRIVATE sextant_mission_sim sextant_replan sextant_pop
+                                                  sextant_pddl)
 if(CLI11_FOUND)
   target_link_libraries(sextant-mission-sim PRIVATE CLI11::CLI11)
 endif()

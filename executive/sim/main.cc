@@ -10,6 +10,10 @@
 #include <vector>
 
 #include "CLI/CLI.hpp"
+#include "absl/strings/str_join.h"
+#include "planner/pddl/load.h"
+#include "planner/pop/planner.h"
+#include "planner/replan/mission.h"
 #include "absl/strings/str_split.h"
 #include "executive/policy_search.h"
 #include "executive/sim/mission_sim.h"
@@ -36,6 +40,11 @@ int main(int argc, char** argv) {
   app.add_option("--goal-waypoint", options.goal_waypoint,
                  "waypoint of the arriving sample goals (0: random)")
       ->check(CLI::NonNegativeNumber);
+  std::string domain, problem;
+  app.add_option("--domain", domain, "PDDL domain: plan the mission with the planner (with --problem)");
+  app.add_option("--problem", problem, "PDDL problem; arriving goals then go through the replanner");
+  app.add_option("--location-prefix", options.location_prefix,
+                 "arriving goals sample <prefix><waypoint> (\"waypoint\" for examples/auv)");
   bool no_explain = false;
   app.add_flag("--no-explain", no_explain, "decisions without explanations");
   CLI11_PARSE(app, argc, argv);
@@ -58,18 +67,70 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  // No replanner is linked in yet: arriving goals are reported as not inserted.
-  auto summaries = sextant::executive::sim::RunSimulation(options, names, nullptr);
+  sextant::executive::sim::GoalInserter inserter;
+  std::string insertion = "no replanner (hand-built chain plans): arriving goals are not inserted";
+  if (!domain.empty() || !problem.empty()) {
+    if (domain.empty() || problem.empty()) {
+      std::fprintf(stderr, "--domain and --problem go together\n");
+      return 2;
+    }
+    if (options.noise > 0) {
+      std::fprintf(stderr, "--noise applies to hand-built chain plans only\n");
+      return 2;
+    }
+    auto task = sextant::planner::pddl::LoadTaskFromFiles(domain, problem);
+    if (!task.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(task.status().message()).c_str());
+      return 1;
+    }
+    auto shared = std::make_shared<const sextant::planner::Task>(*std::move(task));
+    auto solved = sextant::planner::pop::Solve(shared, {});
+    if (!solved.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(solved.status().message()).c_str());
+      return 1;
+    }
+    if (solved->outcome != sextant::planner::pop::Outcome::kSolved) {
+      std::fprintf(stderr, "the planner found no plan: %s\n", solved->reason.c_str());
+      return 1;
+    }
+    sextant::planner::Plan plan = std::move(solved->plan);
+    // Science goals (sampled ...) are proactive, the operational ones deferred: the paper's
+    // set-up. Problem files carry no policies.
+    for (sextant::planner::Goal& g : plan.goals) {
+      const bool science = g.fact >= 0 && plan.task->facts[g.fact].predicate == "sampled";
+      g.policy = science ? sextant::planner::Policy::kEarliestStart
+                         : sextant::planner::Policy::kLatestStart;
+    }
+    // --horizon and --tick-period are in PDDL time units; the STN counts resolution ticks.
+    options.resolution = plan.task->resolution;
+    options.chain.horizon *= options.resolution;
+    options.tick_period *= options.resolution;
+    options.base_plan = std::make_shared<const sextant::planner::Plan>(std::move(plan));
+    inserter = [](const sextant::planner::Plan& current,
+                  const sextant::executive::sim::GoalRequest& g,
+                  sextant::stn::Time now) -> absl::StatusOr<sextant::planner::Plan> {
+      sextant::planner::replan::GoalSpec spec;
+      spec.name = g.name;
+      spec.literal = "(" + g.predicate + (g.args.empty() ? "" : " ") +
+                     absl::StrJoin(g.args, " ") + ")";
+      spec.window = g.window;
+      spec.policy = g.policy;
+      return sextant::planner::replan::InsertGoal(current, spec, now);
+    };
+    insertion = "through the replanner (planner/replan InsertGoal) on the planner's plan";
+  }
+  auto summaries = sextant::executive::sim::RunSimulation(options, names, inserter);
   if (!summaries.ok()) {
     std::fprintf(stderr, "%s\n", std::string(summaries.status().message()).c_str());
     return 1;
   }
   std::printf("%d missions per policy, %lld ticks each at period %lld, %d arriving goal(s), "
               "noise %.2f, seed %llu\n",
-              options.missions, static_cast<long long>(options.chain.horizon),
-              static_cast<long long>(options.tick_period), options.random_goals, options.noise,
+              options.missions,
+              static_cast<long long>(options.chain.horizon / options.resolution),
+              static_cast<long long>(options.tick_period / options.resolution), options.random_goals, options.noise,
               static_cast<unsigned long long>(options.seed));
-  std::printf("goal insertion: no replanner linked; arriving goals are counted as not inserted\n");
+  std::printf("goal insertion: %s\n", insertion.c_str());
   std::printf("%s", sextant::executive::sim::FormatSummary(*summaries).c_str());
   return 0;
 }

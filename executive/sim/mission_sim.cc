@@ -44,14 +44,19 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
   ChainSpec spec = options.chain;
   // Noise widens every action's duration range; the vehicle's actual durations vary within it.
   spec.noise = options.noise;
-  absl::StatusOr<ChainPlan> chain = BuildChainPlan(spec);
-  if (!chain.ok()) return chain.status();
-  Plan plan = std::move(chain->plan);
+  Plan plan;
+  if (options.base_plan != nullptr) {
+    plan = *options.base_plan;
+  } else {
+    absl::StatusOr<ChainPlan> chain = BuildChainPlan(spec);
+    if (!chain.ok()) return chain.status();
+    plan = std::move(chain->plan);
+  }
 
   ExecutiveOptions eo;
   eo.tick_period = options.tick_period;
   eo.explain = options.explain;
-  eo.end_control = options.noise > 0 ? EndControl::kAllContingent
+  eo.end_control = options.noise > 0 && options.base_plan == nullptr ? EndControl::kAllContingent
                                      : EndControl::kControllableIfFlexible;
   absl::StatusOr<std::unique_ptr<PolicySearch>> search = MakePolicySearch(policy);
   if (!search.ok()) return search.status();
@@ -70,9 +75,10 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
       wp = where(rng);
     }
     GoalRequest g;
-    g.name = absl::StrCat("sample-", WaypointName(wp), "-", i);
+    const std::string where = absl::StrCat(options.location_prefix, wp);
+    g.name = absl::StrCat("sample-", where, "-", i);
     g.predicate = "sampled";
-    g.args = {WaypointName(wp)};
+    g.args = {where};
     g.policy = Policy::kEarliestStart;
     arrivals.emplace_back(when(rng) / options.tick_period * options.tick_period, std::move(g));
   }
@@ -140,7 +146,7 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
       const planner::GroundAction& a = p.task->actions[s.action];
       std::uniform_int_distribution<Time> dur(a.min_duration, a.max_duration);
       const Time actual = options.noise > 0 ? dur(rng) : a.min_duration;
-      running.emplace(tick.now + actual, d.step);
+      running.emplace(d.at + actual, d.step);
     }
   }
 
@@ -189,9 +195,10 @@ absl::StatusOr<std::vector<PolicySummary>> RunSimulation(const SimOptions& optio
       transit += static_cast<double>(r->transit);
       ticks.insert(ticks.end(), r->tick_us.begin(), r->tick_us.end());
     }
+    s.resolution = options.resolution;
     if (s.missions > 0) {
-      s.mean_makespan = makespan / s.missions;
-      s.mean_transit = transit / s.missions;
+      s.mean_makespan = makespan / s.missions / static_cast<double>(options.resolution);
+      s.mean_transit = transit / s.missions / static_cast<double>(options.resolution);
     }
     size_t under = 0;
     for (double t : ticks) under += t < 200.0 ? 1 : 0;

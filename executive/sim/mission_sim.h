@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,13 @@ struct SimOptions {
   int32_t random_goals = 1;     // goals arriving per mission, at random ticks
   int32_t goal_waypoint = 8;    // where they ask to sample (Vent1); 0: a random waypoint
   bool explain = true;          // decisions carry explanations (part of the timed work)
+  // When set, every mission runs this plan (e.g. the planner's plan for a PDDL mission) instead
+  // of a hand-built chain; chain.horizon is still the mission length and noise is not applied.
+  std::shared_ptr<const Plan> base_plan;
+  std::string location_prefix = "wp";  // arriving goals sample "<prefix><waypoint>"
+  // STN ticks per mission time unit (a PDDL task's resolution). tick_period and chain.horizon
+  // are in STN ticks; the summary reports makespan and transit in mission time units.
+  Time resolution = 1;
 };
 
 struct MissionResult {
@@ -75,6 +83,7 @@ struct PolicySummary {
   int64_t errors = 0;
   int64_t ticks = 0;
   double p50_us = 0, p90_us = 0, p99_us = 0, max_us = 0;
+  Time resolution = 1;     // makespan and transit above are already divided by it
   double under_200us = 0;  // fraction of ticks under 0.2 ms (the paper's figure: 90%)
 };
 

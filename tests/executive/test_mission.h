@@ -95,7 +95,7 @@ class TestMission {
       if (rng_ != nullptr) {
         dur = std::uniform_int_distribution<stn::Time>(a.min_duration, a.max_duration)(*rng_);
       }
-      running_.emplace(tick.now + dur, d.step);
+      running_.emplace(d.at + dur, d.step);
     }
   }
 
