@@ -124,6 +124,7 @@ void BM_AdmitGoal(benchmark::State& state) {
   }
   EditOptions o;
   o.dry_run = true;
+  o.return_proposed = false;
   o.refine = mode != 2;
   o.replan = mode != 1;
   std::vector<double> ms;

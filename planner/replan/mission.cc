@@ -51,6 +51,54 @@ PlanChanges Diff(const Plan& before, const Plan& after) {
   return c;
 }
 
+// An in-place transaction: the STN rolls back through its checkpoint (exactly, and in time
+// proportional to what is undone), the plan's vectors from copies. Much cheaper than copying
+// the whole plan (its STN) for every attempt.
+struct Snapshot {
+  stn::Network::Checkpoint checkpoint = 0;
+  std::vector<Step> steps;
+  std::vector<CausalLink> links;
+  std::vector<Goal> goals;
+  std::vector<Ordering> orderings;
+  int64_t version = 0;
+};
+
+Snapshot Save(Plan& p) {
+  return {p.stn.MakeCheckpoint(), p.steps, p.links, p.goals, p.orderings, p.version};
+}
+
+void Restore(Plan& p, const Snapshot& s) {
+  (void)p.stn.Undo(s.checkpoint);
+  p.steps = s.steps;
+  p.links = s.links;
+  p.goals = s.goals;
+  p.orderings = s.orderings;
+  p.version = s.version;
+}
+
+PlanChanges DiffSince(const Snapshot& before, const std::vector<stn::Bounds>& bounds,
+                      const Plan& after) {
+  PlanChanges c;
+  c.version_before = before.version;
+  c.version_after = after.version;
+  for (const Step& s : after.steps) {
+    const bool was = s.id < static_cast<StepId>(before.steps.size()) && before.steps[s.id].active;
+    if (s.active && !was) c.steps_added.push_back(s.id);
+    if (!s.active && was) c.steps_removed.push_back(s.id);
+  }
+  for (const CausalLink& l : after.links) {
+    const bool was = l.id < static_cast<LinkId>(before.links.size()) && before.links[l.id].active;
+    if (l.active && !was) c.links_added.push_back(l.id);
+    if (!l.active && was) c.links_removed.push_back(l.id);
+  }
+  const int32_t n = std::min<int32_t>(static_cast<int32_t>(bounds.size()), after.stn.num_timepoints());
+  for (stn::TimepointId t = 1; t < n; ++t) {
+    const stn::Bounds b = after.stn.bounds(t);
+    if (!(bounds[t] == b)) c.bounds_moved.push_back({t, bounds[t], b});
+  }
+  return c;
+}
+
 }  // namespace
 
 std::string EditOutcomeName(EditOutcome outcome) {
@@ -122,14 +170,13 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
   std::string last;
   const auto t0 = std::chrono::steady_clock::now();
   if (options.refine) {
-    Plan base = trial;
-    if (absl::Status s = AttachGoalStep(base, goal); !s.ok()) {
+    const Snapshot before_attach = Save(trial);
+    if (absl::Status s = AttachGoalStep(trial, goal); !s.ok()) {
       last = std::string(s.message());
+      Restore(trial, before_attach);
     } else {
-      Plan t = base;
-      if (absl::Status r = ReuseProducer(t, goal); r.ok()) {
-        if (const std::string v = Valid(t); v.empty()) {
-          trial = std::move(t);
+      if (absl::Status r = ReuseProducer(trial, goal); r.ok()) {
+        if (const std::string v = Valid(trial); v.empty()) {
           result.method = Method::kReuse;
           result.refine_seconds = Since(t0);
           return true;
@@ -139,14 +186,14 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
       } else {
         last = std::string(r.message());
       }
+      Restore(trial, before_attach);
       int32_t tried = 0;
       for (Time cut : RankCuts(trial, QuiescentCuts(trial, now_), trial.goals[goal])) {
         if (tried++ >= options.max_cuts) break;
-        Plan c = trial;
-        absl::Status sp = SpliceAt(c, observations_, cut, {goal}, options.splice);
+        const Snapshot before_splice = Save(trial);
+        absl::Status sp = SpliceAt(trial, observations_, cut, {goal}, options.splice);
         if (sp.ok()) {
-          if (const std::string v = Valid(c); v.empty()) {
-            trial = std::move(c);
+          if (const std::string v = Valid(trial); v.empty()) {
             result.method = Method::kSplice;
             result.refine_seconds = Since(t0);
             return true;
@@ -156,6 +203,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
         } else {
           last = std::string(sp.message());
         }
+        Restore(trial, before_splice);
       }
     }
   }
@@ -168,15 +216,16 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
   std::vector<GoalId> goals = OpenGoals(trial);
   if (std::find(goals.begin(), goals.end(), goal) == goals.end()) goals.push_back(goal);
   {
-    Plan c = trial;
-    absl::Status s = ReplanRest(c, goals, options.splice);
-    if (s.ok() && Valid(c).empty()) {
-      trial = std::move(c);
+    const Snapshot before = Save(trial);
+    absl::Status s = ReplanRest(trial, goals, options.splice);
+    const std::string v = s.ok() ? Valid(trial) : std::string(s.message());
+    if (s.ok() && v.empty()) {
       result.method = Method::kReplan;
       result.replan_seconds = Since(t1);
       return true;
     }
-    last = s.ok() ? Valid(c) : std::string(s.message());
+    last = v;
+    Restore(trial, before);
   }
   // Oversubscription: displace lower-priority goals, the lowest (then the newest) first.
   const int32_t pri = trial.goals[goal].priority;
@@ -197,20 +246,21 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
     for (GoalId g : goals) {
       if (std::find(dropped.begin(), dropped.end(), g) == dropped.end()) keep.push_back(g);
     }
-    Plan c = trial;
+    const Snapshot before = Save(trial);
     for (GoalId x : dropped) {
-      c.goals[x].status = GoalStatus::kDropped;
-      c.goals[x].reason = absl::StrCat("displaced by higher-priority goal ", trial.goals[goal].name,
-                                       " (priority ", pri, " > ", trial.goals[x].priority, ")");
+      trial.goals[x].status = GoalStatus::kDropped;
+      trial.goals[x].reason = absl::StrCat("displaced by higher-priority goal ",
+                                           trial.goals[goal].name, " (priority ", pri, " > ",
+                                           trial.goals[x].priority, ")");
     }
-    absl::Status s = ReplanRest(c, keep, options.splice);
-    if (s.ok() && Valid(c).empty()) {
-      trial = std::move(c);
+    absl::Status s = ReplanRest(trial, keep, options.splice);
+    if (s.ok() && Valid(trial).empty()) {
       result.method = Method::kReplan;
       result.dropped = dropped;
       result.replan_seconds = Since(t1);
       return true;
     }
+    Restore(trial, before);
   }
   result.replan_seconds = Since(t1);
   result.reason = RefusalReason(trial, goal, options, last);
@@ -277,7 +327,11 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
                                                    spec.window.earliest, ", ",
                                                    spec.window.latest, "]"));
   }
-  Plan trial = plan_;
+  // In place, rolled back unless committed.
+  std::vector<stn::Bounds> bounds(plan_.stn.num_timepoints());
+  for (stn::TimepointId t = 0; t < plan_.stn.num_timepoints(); ++t) bounds[t] = plan_.stn.bounds(t);
+  const Snapshot start = Save(plan_);
+  Plan& trial = plan_;
   Goal g;
   g.id = static_cast<GoalId>(trial.goals.size());
   g.name = spec.name.empty() ? spec.literal : spec.name;
@@ -291,6 +345,7 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
   EditResult result;
   result.goal = g.id;
   if (!Admit(trial, g.id, options, result)) {
+    Restore(plan_, start);
     result.outcome = EditOutcome::kRefused;
     result.committed = false;
     result.changes.version_before = result.changes.version_after = plan_.version;
@@ -298,7 +353,15 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
   }
   result.outcome =
       result.dropped.empty() ? EditOutcome::kAdmitted : EditOutcome::kAdmittedWithDrops;
-  Finish(std::move(trial), options, result);
+  plan_.version = start.version + 1;
+  result.changes = DiffSince(start, bounds, plan_);
+  if (options.dry_run) {
+    if (options.return_proposed) result.proposed = std::make_shared<const Plan>(plan_);
+    Restore(plan_, start);
+    result.committed = false;
+  } else {
+    result.committed = true;
+  }
   return result;
 }
 

@@ -79,6 +79,7 @@ struct EditResult {
 
 struct EditOptions {
   bool dry_run = false;
+  bool return_proposed = true;  // dry run: also return the plan it would commit (a copy)
   bool refine = true;   // try refinement first
   bool replan = true;   // fall back to replanning the rest
   int32_t max_cuts = 6; // refinement: cuts tried
