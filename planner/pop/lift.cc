@@ -265,8 +265,9 @@ absl::Status LiftInto(Plan& plan, const CompiledTask& ct, const std::vector<Op>&
       if (!Threatens(plan, til, Happening::kStart, to_protect.fact, to_protect.positive)) {
         continue;
       }
+      // Bulk protection of many links: skip the shortest-path check for implied orderings.
       if (absl::Status st = ProtectLink(plan, to_protect, til, Happening::kStart,
-                                        /*prefer_before=*/false);
+                                        /*prefer_before=*/false, /*check_implied=*/false);
           !st.ok()) {
         return st;
       }

@@ -196,14 +196,20 @@ bool Threatens(const Plan& plan, StepId step, Happening at, FactId fact, bool po
 }
 
 absl::Status ProtectLink(Plan& plan, const CausalLink& link, StepId threat, Happening threat_at,
-                         bool prefer_before) {
+                         bool prefer_before, bool check_implied) {
   const stn::TimepointId t = TimepointOf(plan, threat, threat_at);
   const stn::TimepointId producer = TimepointOf(plan, link.producer, link.produced_at);
   const stn::TimepointId until = LinkEnd(plan, link);
   if (t == until) return absl::OkStatus();  // the consumer's own happening uses it up
   const Time eps = plan.task->epsilon;
-  // Already safe?
-  if (plan.stn.Distance(producer, t) <= -eps || plan.stn.Distance(t, until) <= -eps) {
+  // Already safe? The bounds decide it cheaply when they separate the two; else, if asked,
+  // two shortest-path queries.
+  if (plan.stn.ub(t) + eps <= plan.stn.lb(producer) ||
+      plan.stn.ub(until) + eps <= plan.stn.lb(t)) {
+    return absl::OkStatus();
+  }
+  if (check_implied &&
+      (plan.stn.Distance(producer, t) <= -eps || plan.stn.Distance(t, until) <= -eps)) {
     return absl::OkStatus();
   }
   const std::string fact_name = FactToString(plan.task->facts[link.fact]);

@@ -53,10 +53,11 @@ stn::TimepointId LinkConsumerPoint(const Plan& plan, const CausalLink& link);
 // Protects `link` from `threat` (a happening that deletes the linked fact, or adds it for a
 // negative link): orders the threat epsilon before the producer (demotion) or epsilon after the
 // link's end (promotion), whichever the STN allows, trying `prefer_before` first. Nothing is
-// added when the STN already implies one of them. FAILED_PRECONDITION (plan unchanged) when
-// neither is possible.
+// added when the STN already implies one of them (checked by shortest paths only when
+// `check_implied`; always by the bounds). FAILED_PRECONDITION (plan unchanged) when neither is
+// possible.
 absl::Status ProtectLink(Plan& plan, const CausalLink& link, StepId threat, Happening threat_at,
-                         bool prefer_before);
+                         bool prefer_before, bool check_implied = true);
 
 // Whether a step's happening deletes the fact (positive) or adds it (negative): threatens a
 // link on (fact, positive).
