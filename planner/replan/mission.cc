@@ -29,28 +29,6 @@ std::vector<StepId> UnexecutedRest(const Plan& plan) {
   return out;
 }
 
-PlanChanges Diff(const Plan& before, const Plan& after) {
-  PlanChanges c;
-  c.version_before = before.version;
-  c.version_after = after.version;
-  for (const Step& s : after.steps) {
-    const bool was = s.id < static_cast<StepId>(before.steps.size()) && before.steps[s.id].active;
-    if (s.active && !was) c.steps_added.push_back(s.id);
-    if (!s.active && was) c.steps_removed.push_back(s.id);
-  }
-  for (const CausalLink& l : after.links) {
-    const bool was = l.id < static_cast<LinkId>(before.links.size()) && before.links[l.id].active;
-    if (l.active && !was) c.links_added.push_back(l.id);
-    if (!l.active && was) c.links_removed.push_back(l.id);
-  }
-  const int32_t n = std::min(before.stn.num_timepoints(), after.stn.num_timepoints());
-  for (stn::TimepointId t = 1; t < n; ++t) {
-    const stn::Bounds a = before.stn.bounds(t), b = after.stn.bounds(t);
-    if (!(a == b)) c.bounds_moved.push_back({t, a, b});
-  }
-  return c;
-}
-
 // An in-place transaction: the STN rolls back through its checkpoint (exactly, and in time
 // proportional to what is undone), the plan's vectors from copies. Much cheaper than copying
 // the whole plan (its STN) for every attempt.
@@ -75,6 +53,41 @@ void Restore(Plan& p, const Snapshot& s) {
   p.orderings = s.orderings;
   p.version = s.version;
 }
+
+PlanChanges DiffSince(const Snapshot& before, const std::vector<stn::Bounds>& bounds,
+                      const Plan& after);
+
+// Rolls the plan back when it goes out of scope, unless committed.
+class Transaction {
+ public:
+  explicit Transaction(Plan& plan) : plan_(plan), start_(Save(plan)) {
+    bounds_.resize(plan.stn.num_timepoints());
+    for (stn::TimepointId t = 0; t < plan.stn.num_timepoints(); ++t) bounds_[t] = plan.stn.bounds(t);
+  }
+  ~Transaction() {
+    if (!done_) Restore(plan_, start_);
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  // A new version; a dry run returns it (a copy) and rolls back.
+  void Finish(const EditOptions& options, EditResult& result) {
+    plan_.version = start_.version + 1;
+    result.changes = DiffSince(start_, bounds_, plan_);
+    if (options.dry_run) {
+      if (options.return_proposed) result.proposed = std::make_shared<const Plan>(plan_);
+      result.committed = false;
+      return;  // the destructor rolls back
+    }
+    result.committed = true;
+    done_ = true;
+  }
+
+ private:
+  Plan& plan_;
+  Snapshot start_;
+  std::vector<stn::Bounds> bounds_;
+  bool done_ = false;
+};
 
 PlanChanges DiffSince(const Snapshot& before, const std::vector<stn::Bounds>& bounds,
                       const Plan& after) {
@@ -144,18 +157,6 @@ std::string Mission::Valid(const Plan& plan) const {
   absl::StatusOr<std::string> v = ValidateFromNow(plan, observations_, now_);
   if (!v.ok()) return std::string(v.status().message());
   return *v;
-}
-
-void Mission::Finish(Plan trial, const EditOptions& options, EditResult& result) {
-  trial.version = plan_.version + 1;
-  result.changes = Diff(plan_, trial);
-  if (options.dry_run) {
-    result.proposed = std::make_shared<const Plan>(std::move(trial));
-    result.committed = false;
-    return;
-  }
-  plan_ = std::move(trial);
-  result.committed = true;
 }
 
 absl::Status Mission::ReplanRest(Plan& trial, const std::vector<GoalId>& goals,
@@ -376,7 +377,8 @@ absl::StatusOr<EditResult> Mission::CancelGoal(GoalId goal, const EditOptions& o
   if (GoalSettled(plan_, g)) {
     return absl::FailedPreconditionError(absl::StrCat("goal ", g.name, " is already achieved"));
   }
-  Plan trial = plan_;
+  Transaction tx(plan_);
+  Plan& trial = plan_;
   if (g.step >= 0 && trial.steps[g.step].active) {
     if (absl::Status s = RemoveSteps(trial, {g.step}); !s.ok()) return s;
   }
@@ -388,16 +390,14 @@ absl::StatusOr<EditResult> Mission::CancelGoal(GoalId goal, const EditOptions& o
   if (const std::string v = Valid(trial); !v.empty()) {
     // What remains no longer validates (a removed step was holding a fact a later step needs
     // without a link): replan the rest for the goals that stay.
-    Plan c = trial;
-    absl::Status s = ReplanRest(c, OpenGoals(c), options.splice);
-    if (!s.ok() || !Valid(c).empty()) {
+    absl::Status s = ReplanRest(trial, OpenGoals(trial), options.splice);
+    if (!s.ok() || !Valid(trial).empty()) {
       return absl::InternalError(absl::StrCat("cancelling ", g.name, " leaves an invalid plan: ", v));
     }
-    trial = std::move(c);
     result.method = Method::kReplan;
   }
   result.outcome = EditOutcome::kApplied;
-  Finish(std::move(trial), options, result);
+  tx.Finish(options, result);
   return result;
 }
 
@@ -416,7 +416,8 @@ absl::StatusOr<EditResult> Mission::ChangeGoal(GoalId goal, const TimeWindow& wi
     return absl::FailedPreconditionError(
         absl::StrCat("goal ", g.name, " is not an open admitted goal"));
   }
-  Plan trial = plan_;
+  Transaction tx(plan_);
+  Plan& trial = plan_;
   if (g.step >= 0 && trial.steps[g.step].active) {
     if (absl::Status s = RemoveSteps(trial, {g.step}); !s.ok()) return s;
   }
@@ -432,13 +433,15 @@ absl::StatusOr<EditResult> Mission::ChangeGoal(GoalId goal, const TimeWindow& wi
     return result;
   }
   // Steps that only served the old placement go.
-  Plan pruned = trial;
-  if (RemoveSteps(pruned, StepsServingNone(pruned)).ok() && Valid(pruned).empty()) {
-    trial = std::move(pruned);
+  {
+    const Snapshot before = Save(trial);
+    if (!RemoveSteps(trial, StepsServingNone(trial)).ok() || !Valid(trial).empty()) {
+      Restore(trial, before);
+    }
   }
   result.outcome =
       result.dropped.empty() ? EditOutcome::kAdmitted : EditOutcome::kAdmittedWithDrops;
-  Finish(std::move(trial), options, result);
+  tx.Finish(options, result);
   return result;
 }
 
@@ -450,12 +453,12 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
     return trial.goals[a].priority > trial.goals[b].priority;
   });
   {
-    Plan c = trial;
-    if (ReplanRest(c, goals, options.splice).ok() && Valid(c).empty()) {
-      trial = std::move(c);
+    const Snapshot before = Save(trial);
+    if (ReplanRest(trial, goals, options.splice).ok() && Valid(trial).empty()) {
       result.method = Method::kReplan;
       return absl::OkStatus();
     }
+    Restore(trial, before);
   }
   // Not all of them: keep goals greedily, highest priority first, each only if the rest can
   // still be planned with it; the others are failed, with the trigger as their reason.
@@ -463,17 +466,18 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   for (GoalId g : goals) {
     std::vector<GoalId> with = kept;
     with.push_back(g);
-    Plan c = trial;
+    const Snapshot before = Save(trial);
     for (GoalId o : goals) {
-      if (std::find(with.begin(), with.end(), o) == with.end()) c.goals[o].status = GoalStatus::kFailed;
+      if (std::find(with.begin(), with.end(), o) == with.end()) trial.goals[o].status = GoalStatus::kFailed;
     }
-    if (ReplanRest(c, with, options.splice).ok() && Valid(c).empty()) {
+    if (ReplanRest(trial, with, options.splice).ok() && Valid(trial).empty()) {
       kept = std::move(with);
     } else {
       failed.push_back(g);
     }
+    Restore(trial, before);
   }
-  Plan c = trial;
+  Plan& c = trial;
   for (GoalId f : failed) {
     c.goals[f].status = GoalStatus::kFailed;
     c.goals[f].reason = absl::StrCat(trigger, "; no repair can meet it any more");
@@ -484,7 +488,6 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
     return absl::InternalError(absl::StrCat("no valid repair after: ", trigger, ": ", v));
   }
   result.failed = failed;
-  trial = std::move(c);
   result.method = Method::kReplan;
   return absl::OkStatus();
 }
@@ -494,7 +497,8 @@ absl::StatusOr<EditResult> Mission::AdvanceTime(Time now) {
     return absl::InvalidArgumentError(
         absl::StrCat("time cannot go back: now is ", now_, ", asked for ", now));
   }
-  Plan trial = plan_;
+  Transaction tx(plan_);
+  Plan& trial = plan_;
   // Timed literals happen by the clock; a goal whose fact's producers have all executed is met
   // at its scheduled time (nobody else executes goal steps).
   for (Step& s : trial.steps) {
@@ -563,7 +567,7 @@ absl::StatusOr<EditResult> Mission::AdvanceTime(Time now) {
     }
     result.outcome = EditOutcome::kRepaired;
   }
-  Finish(std::move(trial), {}, result);
+  tx.Finish({}, result);
   return result;
 }
 
@@ -576,7 +580,8 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
     absl::StatusOr<EditResult> adv = AdvanceTime(at);
     if (!adv.ok()) return adv.status();
   }
-  Plan trial = plan_;
+  Transaction tx(plan_);
+  Plan& trial = plan_;
   Step& s = trial.steps[step];
   const std::string name = pop::StepName(trial, step);
   const bool start_done = trial.stn.IsExecuted(s.start);
@@ -647,7 +652,7 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
     if (absl::Status r = Repair(trial, trigger, {}, result); !r.ok()) return r;
     result.outcome = EditOutcome::kRepaired;
   }
-  Finish(std::move(trial), {}, result);
+  tx.Finish({}, result);
   return result;
 }
 
@@ -668,7 +673,8 @@ absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at
   }
   const std::vector<FactObservation> saved = observations_;
   observations_.push_back({at, fact, value});
-  Plan trial = plan_;
+  Transaction tx(plan_);
+  Plan& trial = plan_;
   EditResult result;
   result.outcome = EditOutcome::kApplied;
   if (const std::string v = Valid(trial); !v.empty()) {
@@ -681,7 +687,7 @@ absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at
     }
     result.outcome = EditOutcome::kRepaired;
   }
-  Finish(std::move(trial), {}, result);
+  tx.Finish({}, result);
   return result;
 }
 

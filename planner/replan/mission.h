@@ -124,7 +124,6 @@ class Mission {
   std::string RefusalReason(const Plan& trial, GoalId goal, const EditOptions& options,
                             const std::string& last) const;
   std::string Valid(const Plan& plan) const;
-  void Finish(Plan trial, const EditOptions& options, EditResult& result);
   std::string TimeText(Time t) const;
 
   Plan plan_;
