@@ -1,7 +1,66 @@
 #!/usr/bin/env bash
-# The main job. Until the demo mission exists (issue 7), it builds and shows the best runnable
-# thing there is.
+# The demo: the paper's AUV scenario live. Builds (scripts/build.sh installs what is missing),
+# then runs sextantd with the experiment mission (sample Vent2, meet the ship at the surface
+# around 13:00, be back by 20:00) on accelerated simulated time (15 mission minutes per wall
+# second), the simulated vehicle, and the CLI adding "sample Vent1" at 11:30 mission time. It
+# prints the dispatch stream and the final timeline. About a minute of wall time after the build.
+#
+#   scripts/demo.sh            # build dir: build/ (SEXTANT_BUILD_DIR to change it)
+#   SEXTANT_DEMO_NO_BUILD=1 scripts/demo.sh   # reuse an existing build
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-"$root/scripts/build.sh" "$root/build"
-echo "demo: built; the demo mission does not exist yet."
+build="${SEXTANT_BUILD_DIR:-$root/build}"
+if [ "${SEXTANT_DEMO_NO_BUILD:-0}" != 1 ]; then
+  "$root/scripts/build.sh" "$build"
+fi
+bin="$build/bin"
+port="${SEXTANT_DEMO_PORT:-50061}"
+export SEXTANT_SERVER="127.0.0.1:$port"
+mission=auv-experiment
+logs="$(mktemp -d)"
+server_pid=""; vehicle_pid=""
+cleanup() {
+  [ -n "$vehicle_pid" ] && kill "$vehicle_pid" 2>/dev/null || true
+  [ -n "$server_pid" ] && kill -TERM "$server_pid" 2>/dev/null && wait "$server_pid" 2>/dev/null || true
+}
+trap cleanup EXIT
+
+echo "== sextantd --mission examples/auv/mission-12h-surface1300.textproto (logs: $logs/sextantd.log)"
+"$bin/sextantd" --listen "$SEXTANT_SERVER" \
+  --mission "$root/examples/auv/mission-12h-surface1300.textproto" >"$logs/sextantd.log" 2>&1 &
+server_pid=$!
+for _ in $(seq 1 100); do
+  "$bin/sextant" mission show "$mission" >/dev/null 2>&1 && break
+  kill -0 "$server_pid" 2>/dev/null || { cat "$logs/sextantd.log"; exit 1; }
+  sleep 0.1
+done
+"$bin/sextant" mission show "$mission"
+
+echo "== the initial plan"
+"$bin/sextant" plan show "$mission" --width 60
+
+echo "== sextant-vehicle-sim (its lines start with 'vehicle |')"
+"$bin/sextant-vehicle-sim" --mission "$mission" 2>&1 | sed -u 's/^/    vehicle | /' &
+vehicle_pid=$!
+
+echo "== the dispatch stream until 11:30 (sextant watch $mission --from 1 --until 11:30)"
+"$bin/sextant" watch "$mission" --from 1 --until 11:30 | tee "$logs/watch1.txt"
+last=$(tail -n 1 "$logs/watch1.txt" | sed -n 's/^#\([0-9]*\).*/\1/p')
+
+echo "== 11:30: sextant goal add $mission '(sampled vent1)' --policy earliest"
+"$bin/sextant" goal add "$mission" "(sampled vent1)" --policy earliest || \
+  echo "(the goal was not admitted: exit status $?)"
+
+echo "== the revised plan"
+"$bin/sextant" plan show "$mission" --width 60
+
+echo "== the dispatch stream to the end of the mission"
+"$bin/sextant" watch "$mission" --from "$(( ${last:-0} + 1 ))"
+
+wait "$vehicle_pid" 2>/dev/null || true
+vehicle_pid=""
+echo "== the final timeline"
+"$bin/sextant" plan show "$mission" --width 60
+"$bin/sextant" goal list "$mission"
+echo "== the executed plan (IPC format)"
+"$bin/sextant" plan export "$mission"

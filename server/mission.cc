@@ -447,6 +447,7 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
   }
   GoalSpec spec;
   spec.name = request.name().empty() ? request.literal() : request.name();
+  spec.literal = request.literal();
   spec.fact = lit->fact;
   spec.positive = lit->positive;
   if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
@@ -482,7 +483,7 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
     return absl::NotFoundError(absl::StrCat("goal_id: no goal ", request.goal_id()));
   }
   const Goal& g = plan.goals[request.goal_id()];
-  GoalSpec spec{g.name, g.fact, g.positive, g.window, g.policy, request.priority()};
+  GoalSpec spec{g.name, "", g.fact, g.positive, g.window, g.policy, request.priority()};
   if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
   if (!v1::Policy_IsValid(request.policy())) {
     return absl::InvalidArgumentError("policy: unknown policy");

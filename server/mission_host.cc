@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "sextant/v1/sextant.pb.h"
+#include "spdlog/spdlog.h"
 
 namespace sextant::server {
 
@@ -78,6 +79,8 @@ void MissionHost::ScheduleTick() {
                                .count();
     const stn::Time target =
         self->epoch_time_ + static_cast<stn::Time>(std::floor(elapsed * rate));
+    spdlog::debug("mission={} wake: elapsed {:.3f}s rate {} target {} next {}", self->id_, elapsed,
+                  rate, target, self->mission_->next_tick_time());
     // At least the tick this wake-up was for (floating point may land a hair short).
     self->mission_->AdvanceTo(std::max(target, self->mission_->next_tick_time()));
     self->AfterOperation();

@@ -16,6 +16,7 @@ namespace sextant::server {
 
 struct GoalSpec {
   std::string name;
+  std::string literal;  // as the client wrote it: "(sampled vent1)"
   planner::FactId fact = -1;
   bool positive = true;
   planner::TimeWindow window;

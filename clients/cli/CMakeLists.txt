@@ -13,8 +13,11 @@ add_executable(sextant
   validate_command.cc
   ground_command.cc
   solve_command.cc
+  online_format.cc
+  online_commands.cc
 )
 target_link_libraries(sextant PRIVATE sextant_pddl sextant_plan_io sextant_pop CLI11::CLI11
+                                      sextant_proto sextant_mission_file
                                       absl::status absl::statusor absl::strings)
 target_include_directories(sextant PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(sextant PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -8,6 +8,7 @@
 
 #include "CLI/CLI.hpp"
 #include "clients/cli/commands.h"
+#include "clients/cli/online_commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"sextant: temporal planning and plan execution"};
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   sextant::cli::RegisterValidateCommand(app);
   sextant::cli::RegisterGroundCommand(app);
   sextant::cli::RegisterSolveCommand(app);
+  sextant::cli::RegisterOnlineCommands(app);
 
   try {
     app.parse(argc, argv);

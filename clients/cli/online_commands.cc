@@ -1,0 +1,510 @@
+// sextant mission|goal|plan|watch|observe|clock: the CLI's gRPC client side.
+
+#include "clients/cli/online_commands.h"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "clients/cli/online_format.h"
+#include "google/protobuf/util/json_util.h"
+#include "grpcpp/grpcpp.h"
+#include "server/mission_file.h"
+#include "sextant/v1/sextant.grpc.pb.h"
+
+namespace sextant::cli {
+namespace {
+
+struct Common {
+  std::string server = "127.0.0.1:50051";
+  bool json = false;
+  double timeout = 60;  // seconds per call
+};
+
+void AddCommon(CLI::App* cmd, Common& c) {
+  cmd->add_option("--server", c.server, "sextantd address host:port")
+      ->envname("SEXTANT_SERVER")
+      ->capture_default_str();
+  cmd->add_flag("--json", c.json, "print JSON (one object per line) instead of text");
+  cmd->add_option("--timeout", c.timeout, "seconds to wait for each call")->capture_default_str();
+}
+
+int ExitCodeOf(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::OK: return 0;
+    case grpc::INVALID_ARGUMENT:
+    case grpc::OUT_OF_RANGE: return 2;
+    case grpc::NOT_FOUND: return 3;
+    case grpc::FAILED_PRECONDITION:
+    case grpc::ALREADY_EXISTS:
+    case grpc::RESOURCE_EXHAUSTED: return 4;
+    case grpc::UNAVAILABLE:
+    case grpc::DEADLINE_EXCEEDED: return 5;
+    case grpc::UNIMPLEMENTED: return 6;
+    default: return 1;
+  }
+}
+
+[[noreturn]] void Exit(int code) {
+  std::cout.flush();
+  throw CLI::RuntimeError(code);
+}
+
+[[noreturn]] void Fail(const grpc::Status& st, const Common& c) {
+  std::cerr << "sextant: " << st.error_message();
+  if (st.error_code() == grpc::UNAVAILABLE) std::cerr << " (server " << c.server << ")";
+  std::cerr << "\n";
+  Exit(ExitCodeOf(st.error_code()));
+}
+
+[[noreturn]] void FailInput(const std::string& message) {
+  std::cerr << "sextant: " << message << "\n";
+  Exit(2);
+}
+
+std::string Json(const google::protobuf::Message& m) {
+  std::string out;
+  google::protobuf::util::JsonPrintOptions o;
+  o.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(m, &out, o);
+  return out;
+}
+
+class Client {
+ public:
+  explicit Client(const Common& c)
+      : common_(c),
+        stub_(v1::Sextant::NewStub(grpc::CreateChannel(c.server, grpc::InsecureChannelCredentials()))) {}
+
+  template <typename Req, typename Resp>
+  Resp Call(grpc::Status (v1::Sextant::Stub::*method)(grpc::ClientContext*, const Req&, Resp*),
+            const Req& request) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() +
+                     std::chrono::milliseconds(static_cast<int64_t>(common_.timeout * 1000)));
+    Resp response;
+    grpc::Status st = (stub_.get()->*method)(&ctx, request, &response);
+    if (!st.ok()) Fail(st, common_);
+    return response;
+  }
+
+  v1::MissionInfo Mission(const std::string& id) {
+    v1::GetMissionRequest r;
+    r.set_mission_id(id);
+    return Call(&v1::Sextant::Stub::GetMission, r).mission();
+  }
+
+  v1::Sextant::Stub& stub() { return *stub_; }
+
+ private:
+  const Common& common_;
+  std::unique_ptr<v1::Sextant::Stub> stub_;
+};
+
+v1::Policy ParsePolicy(const std::string& text, const std::string& option) {
+  std::string t = absl::AsciiStrToLower(text);
+  if (t == "earliest" || t == "proactive" || t == "earliest_start") return v1::EARLIEST_START;
+  if (t == "latest" || t == "deferred" || t == "latest_start") return v1::LATEST_START;
+  if (t == "none" || t.empty()) return v1::POLICY_UNSPECIFIED;
+  FailInput(absl::StrCat(option, ": '", text, "' is not a policy (earliest, latest, none)"));
+}
+
+int64_t TimeOrFail(const MissionClock& clock, const std::string& text, const std::string& option,
+                   bool duration) {
+  absl::StatusOr<int64_t> t = duration ? clock.ParseDuration(text) : clock.ParseTime(text);
+  if (!t.ok()) FailInput(absl::StrCat(option, ": ", std::string(t.status().message())));
+  return *t;
+}
+
+// ---- mission ----------------------------------------------------------------------------
+
+struct MissionCreateArgs {
+  Common c;
+  std::string config, domain, problem, id, policy_search, tick, clock, start, unit, default_policy;
+  double time_scale = 0;
+  std::vector<std::string> goal_policies;
+};
+
+std::string ReadFileOrFail(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) FailInput(absl::StrCat("cannot read ", path));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void MissionCreate(const MissionCreateArgs& a) {
+  v1::CreateMissionRequest req;
+  if (!a.config.empty()) {
+    absl::Status st = server::LoadMissionFile(a.config, &req);
+    if (!st.ok()) {
+      std::cerr << "sextant: " << st.message() << "\n";
+      Exit(st.code() == absl::StatusCode::kNotFound ? 3 : 2);
+    }
+  }
+  if (!a.domain.empty()) {
+    req.set_domain_pddl(ReadFileOrFail(a.domain));
+    req.set_domain_name(a.domain);
+  }
+  if (!a.problem.empty()) {
+    req.set_problem_pddl(ReadFileOrFail(a.problem));
+    req.set_problem_name(a.problem);
+  }
+  if (req.domain_pddl().empty() || req.problem_pddl().empty()) {
+    FailInput("give DOMAIN and PROBLEM, or --config FILE");
+  }
+  v1::MissionConfig& cfg = *req.mutable_config();
+  if (!a.id.empty()) cfg.set_id(a.id);
+  if (!a.policy_search.empty()) cfg.set_policy_search(a.policy_search);
+  if (!a.tick.empty()) cfg.set_tick_period(a.tick);
+  if (!a.clock.empty()) {
+    std::string m = absl::AsciiStrToLower(a.clock);
+    if (m == "simulated") cfg.mutable_clock()->set_mode(v1::SIMULATED);
+    else if (m == "accelerated") cfg.mutable_clock()->set_mode(v1::ACCELERATED);
+    else if (m == "realtime" || m == "real-time") cfg.mutable_clock()->set_mode(v1::REAL_TIME);
+    else FailInput(absl::StrCat("--clock: '", a.clock, "' is not simulated, accelerated or realtime"));
+  }
+  if (a.time_scale > 0) cfg.mutable_clock()->set_time_scale(a.time_scale);
+  if (!a.start.empty()) cfg.set_start_clock_time(a.start);
+  if (!a.unit.empty()) {
+    std::string u = absl::AsciiStrToLower(a.unit);
+    if (u == "second" || u == "s") cfg.set_time_unit(v1::SECOND);
+    else if (u == "minute" || u == "min") cfg.set_time_unit(v1::MINUTE);
+    else if (u == "hour" || u == "h") cfg.set_time_unit(v1::HOUR);
+    else FailInput(absl::StrCat("--time-unit: '", a.unit, "' is not second, minute or hour"));
+  }
+  if (!a.default_policy.empty()) cfg.set_default_goal_policy(ParsePolicy(a.default_policy, "--default-policy"));
+  for (const std::string& gp : a.goal_policies) {
+    const size_t eq = gp.rfind('=');
+    if (eq == std::string::npos) FailInput(absl::StrCat("--goal-policy: '", gp, "' is not LITERAL=POLICY"));
+    v1::GoalPolicy* p = cfg.add_goal_policies();
+    p->set_literal(gp.substr(0, eq));
+    p->set_policy(ParsePolicy(gp.substr(eq + 1), "--goal-policy"));
+  }
+  Client client(a.c);
+  v1::CreateMissionResponse resp = client.Call(&v1::Sextant::Stub::CreateMission, req);
+  if (a.c.json) {
+    std::cout << Json(resp.mission()) << "\n";
+  } else {
+    std::cout << resp.mission().id() << "\n";
+  }
+}
+
+// ---- watch ------------------------------------------------------------------------------
+
+struct WatchArgs {
+  Common c;
+  std::string mission, until;
+  int64_t from = 0;
+  bool ticks = false, waits = true;
+};
+
+void Watch(const WatchArgs& a) {
+  Client client(a.c);
+  const v1::MissionInfo info = client.Mission(a.mission);
+  const MissionClock clock = MissionClock::Of(info);
+  const int64_t until = a.until.empty() ? -1 : TimeOrFail(clock, a.until, "--until", false);
+  grpc::ClientContext ctx;
+  v1::WatchRequest req;
+  req.set_mission_id(a.mission);
+  req.set_from_sequence(a.from);
+  std::unique_ptr<grpc::ClientReader<v1::MissionEvent>> reader = client.stub().Watch(&ctx, req);
+  v1::MissionEvent e;
+  while (reader->Read(&e)) {
+    const bool show = (a.ticks || e.event_case() != v1::MissionEvent::kClock) &&
+                      (a.waits || !(e.has_decision() && e.decision().action() == v1::WAIT));
+    if (show) {
+      std::cout << (a.c.json ? Json(e) : EventLine(e, clock)) << std::endl;
+    }
+    if (until >= 0 && e.now() >= until) {
+      ctx.TryCancel();
+      while (reader->Read(&e)) {
+      }
+      (void)reader->Finish();
+      return;
+    }
+  }
+  grpc::Status st = reader->Finish();
+  if (!st.ok()) Fail(st, a.c);
+}
+
+// ---- plan -------------------------------------------------------------------------------
+
+struct PlanArgs {
+  Common c;
+  std::string mission;
+  int width = 72;
+  bool no_gantt = false;
+};
+
+v1::PlanInfo GetPlan(Client& client, const std::string& mission) {
+  v1::GetPlanRequest r;
+  r.set_mission_id(mission);
+  return client.Call(&v1::Sextant::Stub::GetPlan, r).plan();
+}
+
+}  // namespace
+
+void RegisterOnlineCommands(CLI::App& app) {
+  // mission
+  CLI::App* mission = app.add_subcommand("mission", "Create, list, show and end missions on sextantd");
+  mission->require_subcommand(1);
+  {
+    auto a = std::make_shared<MissionCreateArgs>();
+    CLI::App* cmd = mission->add_subcommand(
+        "create", "Create a mission from PDDL files and/or a mission configuration file; prints its id");
+    AddCommon(cmd, a->c);
+    cmd->add_option("DOMAIN", a->domain, "PDDL domain file");
+    cmd->add_option("PROBLEM", a->problem, "PDDL problem file");
+    cmd->add_option("--config", a->config, "mission configuration (sextant.v1.MissionConfig, text format)");
+    cmd->add_option("--id", a->id, "mission id (default: chosen by the server)");
+    cmd->add_option("--policy-search", a->policy_search, "paper, cached, temporal, proactive, deferred");
+    cmd->add_option("--tick", a->tick, "tick period in PDDL time units (default 1)");
+    cmd->add_option("--clock", a->clock, "simulated (default), accelerated, realtime");
+    cmd->add_option("--time-scale", a->time_scale, "accelerated: mission time units per wall second");
+    cmd->add_option("--start", a->start, "clock time of the mission origin, HH:MM");
+    cmd->add_option("--time-unit", a->unit, "what one PDDL time unit is: second, minute, hour");
+    cmd->add_option("--default-policy", a->default_policy, "policy of goals without one: earliest, latest, none");
+    cmd->add_option("--goal-policy", a->goal_policies, "LITERAL=POLICY for a problem goal, e.g. '(sampled vent2)=earliest'");
+    cmd->callback([a] { MissionCreate(*a); });
+  }
+  {
+    auto c = std::make_shared<Common>();
+    CLI::App* cmd = mission->add_subcommand("list", "List the hosted missions");
+    AddCommon(cmd, *c);
+    cmd->callback([c] {
+      Client client(*c);
+      v1::ListMissionsResponse r = client.Call(&v1::Sextant::Stub::ListMissions, v1::ListMissionsRequest());
+      for (const v1::MissionInfo& m : r.missions()) std::cout << (c->json ? Json(m) : MissionLine(m)) << "\n";
+    });
+  }
+  for (const char* name : {"show", "end"}) {
+    auto c = std::make_shared<Common>();
+    auto id = std::make_shared<std::string>();
+    const bool end = std::string(name) == "end";
+    CLI::App* cmd = mission->add_subcommand(name, end ? "End a mission (no more ticks; streams end)" : "Show a mission");
+    AddCommon(cmd, *c);
+    cmd->add_option("MISSION", *id, "mission id")->required();
+    cmd->callback([c, id, end] {
+      Client client(*c);
+      v1::MissionInfo m;
+      if (end) {
+        v1::EndMissionRequest r;
+        r.set_mission_id(*id);
+        m = client.Call(&v1::Sextant::Stub::EndMission, r).mission();
+      } else {
+        m = client.Mission(*id);
+      }
+      std::cout << (c->json ? Json(m) : MissionLine(m)) << "\n";
+    });
+  }
+
+  // goal
+  CLI::App* goal = app.add_subcommand("goal", "Add, list, change and cancel a mission's goals");
+  goal->require_subcommand(1);
+  {
+    struct Args {
+      Common c;
+      std::string mission, literal, name, earliest, latest, min_duration, policy;
+      int priority = 0;
+      bool dry_run = false;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = goal->add_subcommand("add", "Add a goal, e.g. goal add auv-experiment '(sampled vent1)' --policy earliest");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("LITERAL", a->literal, "the fact, e.g. '(sampled vent1)' or '(not (at auv1 vent2))'")->required();
+    cmd->add_option("--name", a->name, "a name for the goal (default: the literal)");
+    cmd->add_option("--earliest", a->earliest, "window start: clock time 11:30 or time from the origin 3h30m");
+    cmd->add_option("--latest", a->latest, "window end (default: unbounded)");
+    cmd->add_option("--min-duration", a->min_duration, "how long the fact must hold, e.g. 10m");
+    cmd->add_option("--policy", a->policy, "earliest (proactive), latest (deferred), none (default: the mission's)");
+    cmd->add_option("--priority", a->priority, "higher wins when goals cannot all be met");
+    cmd->add_flag("--dry-run", a->dry_run, "plan it and report, change nothing");
+    cmd->callback([a] {
+      Client client(a->c);
+      const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
+      v1::AddGoalRequest r;
+      r.set_mission_id(a->mission);
+      r.set_literal(a->literal);
+      r.set_name(a->name);
+      if (!a->earliest.empty()) r.mutable_window()->set_earliest(TimeOrFail(clock, a->earliest, "--earliest", false));
+      if (!a->latest.empty()) r.mutable_window()->set_latest(TimeOrFail(clock, a->latest, "--latest", false));
+      if (!a->min_duration.empty()) r.mutable_window()->set_min_duration(TimeOrFail(clock, a->min_duration, "--min-duration", true));
+      r.set_policy(ParsePolicy(a->policy, "--policy"));
+      r.set_priority(a->priority);
+      r.set_dry_run(a->dry_run);
+      v1::AddGoalResponse resp = client.Call(&v1::Sextant::Stub::AddGoal, r);
+      if (a->c.json) {
+        std::cout << Json(resp) << "\n";
+      } else {
+        std::cout << (a->dry_run ? "would admit: " : "admitted: ") << GoalLine(resp.goal(), clock)
+                  << " (plan version " << resp.plan_version() << ")\n";
+      }
+    });
+  }
+  {
+    auto c = std::make_shared<Common>();
+    auto id = std::make_shared<std::string>();
+    CLI::App* cmd = goal->add_subcommand("list", "List a mission's goals with status and reasons");
+    AddCommon(cmd, *c);
+    cmd->add_option("MISSION", *id, "mission id")->required();
+    cmd->callback([c, id] {
+      Client client(*c);
+      const MissionClock clock = MissionClock::Of(client.Mission(*id));
+      v1::ListGoalsRequest r;
+      r.set_mission_id(*id);
+      const v1::ListGoalsResponse goals = client.Call(&v1::Sextant::Stub::ListGoals, r);
+      for (const v1::GoalInfo& g : goals.goals()) {
+        std::cout << (c->json ? Json(g) : GoalLine(g, clock)) << "\n";
+      }
+    });
+  }
+  {
+    struct Args {
+      Common c;
+      std::string mission;
+      int goal = -1;
+      bool dry_run = false;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = goal->add_subcommand("cancel", "Cancel a goal");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("GOAL", a->goal, "goal id (goal list)")->required();
+    cmd->add_flag("--dry-run", a->dry_run, "report what would change, change nothing");
+    cmd->callback([a] {
+      Client client(a->c);
+      const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
+      v1::CancelGoalRequest r;
+      r.set_mission_id(a->mission);
+      r.set_goal_id(a->goal);
+      r.set_dry_run(a->dry_run);
+      v1::CancelGoalResponse resp = client.Call(&v1::Sextant::Stub::CancelGoal, r);
+      std::cout << (a->c.json ? Json(resp) : GoalLine(resp.goal(), clock)) << "\n";
+    });
+  }
+
+  // plan
+  CLI::App* plan = app.add_subcommand("plan", "Show, draw and export a mission's current plan");
+  plan->require_subcommand(1);
+  {
+    auto a = std::make_shared<PlanArgs>();
+    CLI::App* cmd = plan->add_subcommand("show", "Steps with bounds, status and policy (and why), then a timeline");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("--width", a->width, "timeline width in columns")->capture_default_str();
+    cmd->add_flag("--no-gantt", a->no_gantt, "table only");
+    cmd->callback([a] {
+      Client client(a->c);
+      const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
+      const v1::PlanInfo p = GetPlan(client, a->mission);
+      if (a->c.json) {
+        std::cout << Json(p) << "\n";
+        return;
+      }
+      std::cout << PlanTable(p, clock);
+      if (!a->no_gantt) std::cout << "\n" << PlanGantt(p, clock, a->width);
+    });
+  }
+  {
+    auto a = std::make_shared<PlanArgs>();
+    CLI::App* cmd = plan->add_subcommand("dot", "The causal graph in Graphviz dot (proactive steps green)");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->callback([a] {
+      Client client(a->c);
+      const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
+      std::cout << PlanDot(GetPlan(client, a->mission), clock);
+    });
+  }
+  {
+    auto a = std::make_shared<PlanArgs>();
+    CLI::App* cmd = plan->add_subcommand("export", "The plan as an IPC plan file (executed and earliest times)");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->callback([a] {
+      Client client(a->c);
+      v1::ExportPlanRequest r;
+      r.set_mission_id(a->mission);
+      std::cout << client.Call(&v1::Sextant::Stub::ExportPlan, r).ipc_plan();
+    });
+  }
+
+  // watch
+  {
+    auto a = std::make_shared<WatchArgs>();
+    CLI::App* cmd = app.add_subcommand("watch", "Follow a mission's dispatch stream (decisions, plan and goal changes)");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("--from", a->from, "first sequence number (0: from now on; 1: from the start)")->capture_default_str();
+    cmd->add_option("--until", a->until, "stop at this mission time (11:30, or 3h30m from the origin)");
+    cmd->add_flag("--ticks", a->ticks, "also print every clock tick");
+    cmd->add_flag("!--no-waits", a->waits, "hide WAIT decisions");
+    cmd->callback([a] { Watch(*a); });
+  }
+
+  // observe
+  {
+    struct Args {
+      Common c;
+      std::string mission, what, at;
+      int step = -1;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = app.add_subcommand("observe", "Report that a step started, ended or failed");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("STEP", a->step, "step id (plan show)")->required();
+    cmd->add_option("WHAT", a->what, "started, ended or failed")->required()
+        ->check(CLI::IsMember({"started", "ended", "failed"}));
+    cmd->add_option("--at", a->at, "when (default: the mission's now): 11:30 or 3h30m from the origin");
+    cmd->callback([a] {
+      Client client(a->c);
+      v1::ReportObservationRequest r;
+      r.set_mission_id(a->mission);
+      v1::Observation* o = r.add_observations();
+      o->set_step(a->step);
+      o->set_kind(a->what == "started" ? v1::OBSERVED_STARTED : a->what == "ended" ? v1::OBSERVED_ENDED : v1::OBSERVED_FAILED);
+      if (!a->at.empty()) {
+        const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
+        o->set_at(TimeOrFail(clock, a->at, "--at", false));
+      }
+      v1::ReportObservationResponse resp = client.Call(&v1::Sextant::Stub::ReportObservation, r);
+      std::cout << (a->c.json ? Json(resp) : absl::StrCat("queued ", resp.accepted(), " observation(s)")) << "\n";
+    });
+  }
+
+  // clock
+  CLI::App* clock = app.add_subcommand("clock", "Drive a simulated-time mission's clock");
+  clock->require_subcommand(1);
+  {
+    struct Args {
+      Common c;
+      std::string mission, duration;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = clock->add_subcommand("advance", "Advance a SIMULATED mission's clock, e.g. clock advance m1 3h30m");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("DURATION", a->duration, "3h30m, 90s, or time units")->required();
+    cmd->callback([a] {
+      Client client(a->c);
+      const MissionClock clk = MissionClock::Of(client.Mission(a->mission));
+      v1::AdvanceClockRequest r;
+      r.set_mission_id(a->mission);
+      r.set_duration(TimeOrFail(clk, a->duration, "DURATION", true));
+      const v1::MissionInfo m = client.Call(&v1::Sextant::Stub::AdvanceClock, r).mission();
+      std::cout << (a->c.json ? Json(m) : absl::StrCat("now ", clk.FormatTime(m.now()), " (tick ", m.tick(), ")")) << "\n";
+    });
+  }
+}
+
+}  // namespace sextant::cli

@@ -1,0 +1,19 @@
+#ifndef SEXTANT_CLIENTS_CLI_ONLINE_COMMANDS_H_
+#define SEXTANT_CLIENTS_CLI_ONLINE_COMMANDS_H_
+
+// The subcommands that talk to sextantd: mission, goal, plan, watch, observe, clock.
+// Each takes --server (env SEXTANT_SERVER, default 127.0.0.1:50051) and --json.
+//
+// Exit statuses: 0 done; 1 other error; 2 bad input (usage, INVALID_ARGUMENT, OUT_OF_RANGE);
+// 3 not found (mission, goal, step, name); 4 refused (FAILED_PRECONDITION, ALREADY_EXISTS,
+// RESOURCE_EXHAUSTED); 5 server unavailable; 6 not implemented by the server.
+
+#include "CLI/CLI.hpp"
+
+namespace sextant::cli {
+
+void RegisterOnlineCommands(CLI::App& app);
+
+}  // namespace sextant::cli
+
+#endif  // SEXTANT_CLIENTS_CLI_ONLINE_COMMANDS_H_

@@ -1,0 +1,282 @@
+#include "clients/cli/online_format.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_replace.h"
+
+namespace sextant::cli {
+namespace {
+
+constexpr int64_t kInfinity = std::numeric_limits<int64_t>::max() / 4;
+
+bool Unbounded(int64_t t) { return t >= kInfinity / 2 || t <= -kInfinity / 2; }
+
+std::string Str(std::string_view s) { return std::string(s); }
+
+}  // namespace
+
+MissionClock MissionClock::Of(const v1::MissionInfo& mission) {
+  MissionClock c;
+  c.resolution = mission.resolution() > 0 ? mission.resolution() : 1000;
+  switch (mission.config().time_unit()) {
+    case v1::MINUTE: c.unit_seconds = 60; break;
+    case v1::HOUR: c.unit_seconds = 3600; break;
+    default: c.unit_seconds = 1; break;
+  }
+  int h = 0, m = 0;
+  if (std::sscanf(mission.config().start_clock_time().c_str(), "%d:%d", &h, &m) == 2) {
+    c.start_minutes = h * 60 + m;
+  }
+  return c;
+}
+
+absl::StatusOr<int64_t> MissionClock::ParseDuration(std::string_view text) const {
+  const std::string t = Str(text);
+  if (t.empty()) return absl::InvalidArgumentError("empty duration");
+  bool has_unit = false;
+  for (char ch : t) has_unit = has_unit || ch == 'h' || ch == 'm' || ch == 's' || ch == 'd';
+  if (!has_unit) {
+    double units = 0;
+    if (!absl::SimpleAtod(t, &units) || units < 0) {
+      return absl::InvalidArgumentError(absl::StrCat("'", t, "' is not a duration (3h30m, 90s, or time units)"));
+    }
+    const double ticks = units * static_cast<double>(resolution);
+    if (std::abs(ticks - std::round(ticks)) > 1e-6) {
+      return absl::InvalidArgumentError(absl::StrCat("'", t, "' is not a whole number of ticks"));
+    }
+    return static_cast<int64_t>(std::llround(ticks));
+  }
+  // Numbers followed by d/h/m/s, e.g. 1h30m, 45s, 2d.
+  double seconds = 0;
+  size_t i = 0;
+  while (i < t.size()) {
+    size_t j = i;
+    while (j < t.size() && (std::isdigit(static_cast<unsigned char>(t[j])) || t[j] == '.')) ++j;
+    if (j == i || j == t.size()) {
+      return absl::InvalidArgumentError(absl::StrCat("'", t, "' is not a duration (e.g. 3h30m, 90s)"));
+    }
+    double v = 0;
+    if (!absl::SimpleAtod(t.substr(i, j - i), &v)) {
+      return absl::InvalidArgumentError(absl::StrCat("'", t, "' is not a duration"));
+    }
+    switch (t[j]) {
+      case 'd': seconds += v * 86400; break;
+      case 'h': seconds += v * 3600; break;
+      case 'm': seconds += v * 60; break;
+      case 's': seconds += v; break;
+      default:
+        return absl::InvalidArgumentError(absl::StrCat("'", t, "': unknown unit '", t.substr(j, 1), "'"));
+    }
+    i = j + 1;
+  }
+  const double ticks = seconds / unit_seconds * static_cast<double>(resolution);
+  if (std::abs(ticks - std::round(ticks)) > 1e-6) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("'", t, "' is not a whole number of mission ticks"));
+  }
+  return static_cast<int64_t>(std::llround(ticks));
+}
+
+absl::StatusOr<int64_t> MissionClock::ParseTime(std::string_view text) const {
+  const std::string t = Str(text);
+  if (t.find(':') == std::string::npos) return ParseDuration(t);
+  int h = 0, m = 0, s = 0;
+  char tail = 0;
+  const int n = std::sscanf(t.c_str(), "%d:%d:%d%c", &h, &m, &s, &tail);
+  if ((n != 2 && n != 3) || h < 0 || h > 47 || m < 0 || m > 59 || s < 0 || s > 59) {
+    return absl::InvalidArgumentError(absl::StrCat("'", t, "' is not a clock time HH:MM[:SS]"));
+  }
+  if (start_minutes < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "'", t, "': the mission has no start clock time; give a time from its origin, e.g. 3h30m"));
+  }
+  const double seconds = (h * 60 + m - start_minutes) * 60.0 + s;
+  if (seconds < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("'", t, "' is before the mission start"));
+  }
+  return static_cast<int64_t>(std::llround(seconds / unit_seconds * static_cast<double>(resolution)));
+}
+
+std::string MissionClock::FormatTime(int64_t ticks) const {
+  if (Unbounded(ticks)) return ticks > 0 ? "inf" : "-inf";
+  const double units = static_cast<double>(ticks) / static_cast<double>(resolution);
+  if (start_minutes < 0) return absl::StrFormat("t=%g", units);
+  const double seconds = units * unit_seconds + start_minutes * 60.0;
+  const int64_t whole = static_cast<int64_t>(std::floor(seconds + 1e-9));
+  const int64_t h = whole / 3600, m = (whole / 60) % 60, s = whole % 60;
+  if (s == 0) return absl::StrFormat("%02d:%02d", h, m);
+  return absl::StrFormat("%02d:%02d:%02d", h, m, s);
+}
+
+std::string MissionClock::FormatDuration(int64_t ticks) const {
+  if (Unbounded(ticks)) return "inf";
+  const double seconds = static_cast<double>(ticks) / static_cast<double>(resolution) * unit_seconds;
+  const int64_t whole = static_cast<int64_t>(std::llround(seconds));
+  const int64_t h = whole / 3600, m = (whole / 60) % 60, s = whole % 60;
+  std::string out;
+  if (h > 0) absl::StrAppend(&out, h, "h");
+  if (m > 0 || (h > 0 && s > 0)) absl::StrAppend(&out, h > 0 ? absl::StrFormat("%02dm", m) : absl::StrCat(m, "m"));
+  if (s > 0 || out.empty()) absl::StrAppend(&out, s, "s");
+  return out;
+}
+
+std::string PolicyWord(v1::Policy policy) {
+  switch (policy) {
+    case v1::EARLIEST_START: return "proactive";
+    case v1::LATEST_START: return "deferred";
+    default: return "none";
+  }
+}
+
+std::string EventLine(const v1::MissionEvent& e, const MissionClock& clock) {
+  std::string head = absl::StrFormat("#%-5d %s  ", e.sequence(), clock.FormatTime(e.now()));
+  switch (e.event_case()) {
+    case v1::MissionEvent::kDecision: {
+      const v1::DispatchDecision& d = e.decision();
+      const std::string what =
+          absl::StrCat(d.happening() == v1::END ? "end   " : "start ", d.label());
+      if (d.action() == v1::DISPATCH) {
+        std::string why;
+        switch (d.reason()) {
+          case v1::PROACTIVE: why = "proactive"; break;
+          case v1::LATEST_START_REACHED: why = "latest start reached"; break;
+          case v1::SCHEDULED: why = "at its time"; break;
+          default: why = "deferred"; break;
+        }
+        return absl::StrCat(head, "DISPATCH ", what, "  [", why, "] ", d.policy().explanation());
+      }
+      return absl::StrCat(head, "WAIT     ", what, " until ", clock.FormatTime(d.latest()), "  ",
+                          d.policy().explanation());
+    }
+    case v1::MissionEvent::kPlanChanged:
+      return absl::StrCat(head, "PLAN     version ", e.plan_changed().version(), ": ",
+                          e.plan_changed().cause());
+    case v1::MissionEvent::kGoalStatus:
+      return absl::StrCat(head, "GOAL     ", GoalLine(e.goal_status().goal(), clock));
+    case v1::MissionEvent::kClock:
+      return absl::StrCat(head, "TICK     ", e.clock().tick());
+    case v1::MissionEvent::kObservation:
+      return absl::StrCat(head, "OBSERVE  ", e.observation().ok() ? "applied" : "refused: ",
+                          e.observation().error());
+    case v1::MissionEvent::kOverdue:
+      return absl::StrCat(head, "OVERDUE  ", e.overdue().label(), " (latest ",
+                          clock.FormatTime(e.overdue().latest()), ")");
+    case v1::MissionEvent::kState:
+      return absl::StrCat(head, "MISSION  ", v1::MissionState_Name(e.state().state()), ": ",
+                          e.state().reason());
+    case v1::MissionEvent::EVENT_NOT_SET:
+      break;
+  }
+  return absl::StrCat(head, "(unknown event)");
+}
+
+std::string MissionLine(const v1::MissionInfo& m) {
+  const MissionClock clock = MissionClock::Of(m);
+  return absl::StrFormat("%-16s %-10s %-24s now %-8s plan v%d  goals %d admitted, %d achieved  %s %s",
+                         m.id(), v1::MissionState_Name(m.state()), m.problem_name(),
+                         clock.FormatTime(m.now()), m.plan_version(), m.goals_admitted(),
+                         m.goals_achieved(), v1::ClockMode_Name(m.config().clock().mode()),
+                         m.config().policy_search());
+}
+
+std::string GoalLine(const v1::GoalInfo& g, const MissionClock& clock) {
+  std::string window;
+  if (g.window().earliest() > 0 || !Unbounded(g.window().latest())) {
+    window = absl::StrCat(" window [", clock.FormatTime(g.window().earliest()), ", ",
+                          clock.FormatTime(g.window().latest()), "]");
+  }
+  return absl::StrCat(g.id(), " ", g.literal(), " ", v1::GoalStatus_Name(g.status()), " (",
+                      PolicyWord(g.policy()), g.priority() != 0 ? absl::StrCat(", priority ", g.priority()) : "",
+                      ")", window, g.reason().empty() ? "" : absl::StrCat(": ", g.reason()));
+}
+
+std::string PlanTable(const v1::PlanInfo& plan, const MissionClock& clock) {
+  std::string out = absl::StrFormat("plan version %d at %s (%s search)\n", plan.version(),
+                                    clock.FormatTime(plan.now()), plan.policy_search());
+  absl::StrAppend(&out, absl::StrFormat("%-4s %-34s %-9s %-15s %-15s %-10s %s\n", "id", "step",
+                                        "status", "start [lb, ub]", "end [lb, ub]", "policy", "why"));
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.kind() != v1::ACTION && s.kind() != v1::GOAL) continue;
+    auto range = [&](int64_t lb, int64_t ub, bool executed) {
+      if (executed) return clock.FormatTime(lb);
+      return absl::StrCat(clock.FormatTime(lb), "-", clock.FormatTime(ub));
+    };
+    std::string status = v1::StepStatus_Name(s.status());
+    absl::AsciiStrToLower(&status);
+    absl::StrAppend(&out, absl::StrFormat("%-4d %-34s %-9s %-15s %-15s %-10s %s\n", s.id(),
+                                          s.label(), status,
+                                          range(s.start_lb(), s.start_ub(), s.has_started_at()),
+                                          range(s.end_lb(), s.end_ub(), s.has_ended_at()),
+                                          PolicyWord(s.policy().policy()),
+                                          s.policy().explanation()));
+  }
+  absl::StrAppend(&out, "goals:\n");
+  for (const v1::GoalInfo& g : plan.goals()) absl::StrAppend(&out, "  ", GoalLine(g, clock), "\n");
+  return out;
+}
+
+std::string PlanGantt(const v1::PlanInfo& plan, const MissionClock& clock, int width) {
+  width = std::max(width, 20);
+  int64_t horizon = 1;
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.kind() != v1::ACTION && s.kind() != v1::GOAL) continue;
+    horizon = std::max(horizon, s.end_lb());
+    if (!Unbounded(s.start_ub())) horizon = std::max(horizon, s.start_ub() + (s.end_lb() - s.start_lb()));
+  }
+  auto col = [&](int64_t t) {
+    return static_cast<int>(std::clamp<int64_t>(t * width / horizon, 0, width - 1));
+  };
+  std::string out = absl::StrFormat("%-36s %s%s%s\n", "", clock.FormatTime(0),
+                                    std::string(std::max(1, width - 10), ' '),
+                                    clock.FormatTime(horizon));
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.kind() != v1::ACTION) continue;
+    std::string row(width, ' ');
+    const bool executed = s.has_started_at();
+    const int a = col(s.start_lb()), b = std::max(col(s.end_lb()), a);
+    for (int i = a; i <= b; ++i) row[i] = executed ? '#' : '=';
+    if (!executed && !Unbounded(s.start_ub()) && s.start_ub() > s.start_lb()) {
+      const int c = col(s.start_ub());
+      for (int i = b + 1; i <= std::min(width - 1, c + (b - a)); ++i) row[i] = '.';
+    }
+    row[col(plan.now())] = row[col(plan.now())] == ' ' ? '|' : row[col(plan.now())];
+    const char mark = s.policy().policy() == v1::EARLIEST_START ? 'P' : 'D';
+    absl::StrAppend(&out, absl::StrFormat("%c %-34s %s\n", mark, s.label().substr(0, 34), row));
+  }
+  absl::StrAppend(&out, "P proactive, D deferred; # executed, = planned (earliest), . room to defer, | now\n");
+  return out;
+}
+
+std::string PlanDot(const v1::PlanInfo& plan, const MissionClock& clock) {
+  auto esc = [](const std::string& s) { return absl::StrReplaceAll(s, {{"\"", "\\\""}}); };
+  std::string out = "digraph plan {\n  rankdir=LR;\n  node [shape=box, style=\"rounded,filled\", fillcolor=white];\n";
+  for (const v1::StepInfo& s : plan.steps()) {
+    std::string fill = "white", extra;
+    if (s.kind() == v1::ACTION || s.kind() == v1::GOAL) {
+      fill = s.policy().policy() == v1::EARLIEST_START ? "palegreen" : "lightblue";
+    }
+    if (s.kind() == v1::GOAL) extra = ", shape=ellipse";
+    if (s.has_started_at()) extra += ", penwidth=3";
+    absl::StrAppend(&out, absl::StrFormat(
+                              "  s%d [label=\"%s\\n%s%s\", fillcolor=%s%s];\n", s.id(), esc(s.label()),
+                              clock.FormatTime(s.start_lb()),
+                              s.kind() == v1::ACTION ? absl::StrCat(" ", PolicyWord(s.policy().policy())) : "",
+                              fill, extra));
+  }
+  for (const v1::CausalLinkInfo& l : plan.links()) {
+    absl::StrAppend(&out, absl::StrFormat("  s%d -> s%d [label=\"%s\"];\n", l.producer(),
+                                          l.consumer(), esc(l.fact())));
+  }
+  absl::StrAppend(&out, "  // palegreen: proactive (EARLIEST_START), lightblue: deferred\n}\n");
+  return out;
+}
+
+}  // namespace sextant::cli

@@ -1,0 +1,200 @@
+// sextant-vehicle-sim: a simulated vehicle bridge. Subscribes to a mission's dispatch stream,
+// "executes" each dispatched action for its planned duration (optionally a random duration
+// within the action's bounds, optionally failing chosen steps), and reports the ends back as
+// observations, following mission time through the stream's clock ticks. When the stream
+// drops it reconnects and resumes from its last sequence number. Exits 0 when the mission ends.
+//
+//   sextant-vehicle-sim --server 127.0.0.1:50051 --mission auv-experiment
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+
+#include "CLI/CLI.hpp"
+#include "absl/strings/str_cat.h"
+#include "clients/cli/online_format.h"
+#include "grpcpp/grpcpp.h"
+#include "sextant/v1/sextant.grpc.pb.h"
+
+namespace {
+
+using sextant::cli::MissionClock;
+namespace v1 = sextant::v1;
+
+struct Options {
+  std::string server = "127.0.0.1:50051";
+  std::string mission;
+  double noise = 0;
+  uint64_t seed = 1;
+  std::vector<std::string> fail;  // fail the steps whose label contains one of these
+  bool quiet = false;
+  int max_reconnects = 50;
+};
+
+struct Running {
+  int32_t step = -1;
+  std::string label;
+  int64_t end = 0;
+  bool fail = false;
+};
+
+class Vehicle {
+ public:
+  explicit Vehicle(const Options& o)
+      : o_(o),
+        stub_(v1::Sextant::NewStub(grpc::CreateChannel(o.server, grpc::InsecureChannelCredentials()))),
+        rng_(o.seed) {}
+
+  int Run() {
+    int reconnects = 0;
+    int64_t next = 1;  // the whole stream from the start: tick 0's dispatches included
+    while (true) {
+      if (!Refresh()) {
+        if (++reconnects > o_.max_reconnects) return Log("giving up: server unreachable"), 5;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        continue;
+      }
+      grpc::ClientContext ctx;
+      v1::WatchRequest req;
+      req.set_mission_id(o_.mission);
+      req.set_from_sequence(next);
+      auto reader = stub_->Watch(&ctx, req);
+      v1::MissionEvent e;
+      while (reader->Read(&e)) {
+        next = e.sequence() + 1;
+        reconnects = 0;
+        Handle(e);
+      }
+      grpc::Status st = reader->Finish();
+      if (st.ok()) return Log("mission ended; vehicle done"), 0;
+      switch (st.error_code()) {
+        case grpc::FAILED_PRECONDITION:
+          return Log(absl::StrCat("stream ended: ", st.error_message())), 0;
+        case grpc::NOT_FOUND:
+        case grpc::INVALID_ARGUMENT:
+          std::cerr << "sextant-vehicle-sim: " << st.error_message() << "\n";
+          return 3;
+        case grpc::OUT_OF_RANGE:
+          Log(absl::StrCat("cannot resume (", st.error_message(), "); continuing from now"));
+          next = 0;
+          break;
+        default:
+          Log(absl::StrCat("stream dropped (", st.error_message(), "); resuming from #", next));
+          break;
+      }
+      if (++reconnects > o_.max_reconnects) return Log("giving up"), 5;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100 * std::min(reconnects, 10)));
+    }
+  }
+
+ private:
+  bool Refresh() {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    v1::GetMissionRequest r;
+    r.set_mission_id(o_.mission);
+    v1::GetMissionResponse resp;
+    if (!stub_->GetMission(&ctx, r, &resp).ok()) return false;
+    clock_ = MissionClock::Of(resp.mission());
+    return true;
+  }
+
+  void Handle(const v1::MissionEvent& e) {
+    now_ = std::max(now_, e.now());
+    if (e.has_decision() && e.decision().action() == v1::DISPATCH &&
+        e.decision().happening() == v1::START && e.decision().max_duration() > 0 &&
+        running_.count(e.decision().step()) == 0) {
+      const v1::DispatchDecision& d = e.decision();
+      int64_t duration = d.min_duration();
+      if (o_.noise > 0 && d.max_duration() > d.min_duration()) {
+        std::uniform_real_distribution<double> u(0, std::min(1.0, o_.noise));
+        duration += static_cast<int64_t>(u(rng_) * static_cast<double>(d.max_duration() - d.min_duration()));
+      }
+      Running r{d.step(), d.label(), d.now() + duration, false};
+      for (const std::string& f : o_.fail) {
+        if (!f.empty() && d.label().find(f) != std::string::npos) {
+          r.fail = true;
+          r.end = d.now() + duration / 2;
+        }
+      }
+      Log(absl::StrCat(clock_.FormatTime(d.now()), " vehicle: start ", d.label(), " for ",
+                       clock_.FormatDuration(duration), r.fail ? " (will fail)" : ""));
+      running_[d.step()] = r;
+    }
+    // Report what is done by now, in end-time order.
+    std::vector<Running> done;
+    for (auto it = running_.begin(); it != running_.end();) {
+      if (it->second.end <= now_) {
+        done.push_back(it->second);
+        it = running_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    std::sort(done.begin(), done.end(), [](const Running& a, const Running& b) {
+      return a.end != b.end ? a.end < b.end : a.step < b.step;
+    });
+    for (const Running& r : done) Report(r);
+  }
+
+  void Report(const Running& r) {
+    v1::ReportObservationRequest req;
+    req.set_mission_id(o_.mission);
+    v1::Observation* o = req.add_observations();
+    o->set_kind(r.fail ? v1::OBSERVED_FAILED : v1::OBSERVED_ENDED);
+    o->set_step(r.step);
+    o->set_at(r.end);
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      grpc::ClientContext ctx;
+      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+      v1::ReportObservationResponse resp;
+      grpc::Status st = stub_->ReportObservation(&ctx, req, &resp);
+      if (st.ok()) {
+        Log(absl::StrCat(clock_.FormatTime(r.end), " vehicle: ", r.fail ? "FAILED " : "ended ",
+                         r.label));
+        return;
+      }
+      if (st.error_code() != grpc::UNAVAILABLE) {
+        Log(absl::StrCat("observation of ", r.label, " refused: ", st.error_message()));
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  }
+
+  void Log(const std::string& line) const {
+    if (!o_.quiet) std::cout << line << std::endl;
+  }
+
+  Options o_;
+  std::unique_ptr<v1::Sextant::Stub> stub_;
+  std::mt19937_64 rng_;
+  MissionClock clock_;
+  int64_t now_ = 0;
+  std::map<int32_t, Running> running_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"sextant-vehicle-sim: a simulated vehicle bridge for a sextantd mission"};
+  app.add_option("--server", o.server, "sextantd address")->envname("SEXTANT_SERVER")->capture_default_str();
+  app.add_option("--mission", o.mission, "mission id")->required();
+  app.add_option("--noise", o.noise,
+                 "0..1: how far into an action's [min, max] duration range its actual duration "
+                 "may fall (random, from --seed)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--seed", o.seed, "random seed")->capture_default_str();
+  app.add_option("--fail", o.fail, "fail (half way) the steps whose label contains TEXT; repeatable");
+  app.add_flag("--quiet", o.quiet, "print nothing");
+  app.add_option("--max-reconnects", o.max_reconnects, "consecutive reconnection attempts")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  return Vehicle(o).Run();
+}
