@@ -2,7 +2,7 @@
 #define SEXTANT_PLANNER_REPLAN_MISSION_H_
 
 // The mission editor: one plan under execution, changed only by transactions. Every operation
-// works on a copy of the plan and either commits it as a new version (Plan::version + 1) with the
+// works on the plan in place (rolled back through an STN checkpoint) and either commits it as a new version (Plan::version + 1) with the
 // list of what changed, or leaves the plan exactly as it was (byte for byte: CanonicalDump).
 //
 // Adding a goal: (1) refine the current plan, keeping all its steps, links and orderings: reuse a
