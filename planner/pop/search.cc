@@ -116,9 +116,23 @@ bool Search::InvariantsHold(const std::vector<int32_t>& running,
 }
 
 bool Search::BeforeNextTil(int32_t next_til) const {
-  // The plan ends before the timed literals still to come: they do not apply (PDDL 2.2, VAL).
-  return next_til >= task_->num_tils() ||
-         context_.Makespan() < task_->task().timed_literals[next_til].time;
+  // The plan ends before the timed literals still to come, and none of them undoes a goal
+  // (validators check the goals after every timed literal, PDDL 2.2).
+  if (next_til >= task_->num_tils()) return true;
+  const Task& t = task_->task();
+  if (context_.Makespan() >= t.timed_literals[next_til].time) return false;
+  for (int32_t i = next_til; i < task_->num_tils(); ++i) {
+    const TimedLiteral& til = t.timed_literals[i];
+    const auto& goals = til.positive ? t.goal_neg : t.goal_pos;
+    if (std::find(goals.begin(), goals.end(), til.fact) == goals.end()) continue;
+    // The last timed literal on this fact decides.
+    bool last = true;
+    for (int32_t j = i + 1; j < task_->num_tils(); ++j) {
+      last &= t.timed_literals[j].fact != til.fact;
+    }
+    if (last) return false;
+  }
+  return true;
 }
 
 absl::Status Search::ApplyPrefix(const std::vector<Op>& prefix) {

@@ -271,3 +271,23 @@ TEST(BadInputTest, RefusedWithWhatIsWrong) {
 
 }  // namespace
 }  // namespace sextant::planner::pop
+
+namespace sextant::planner::pop {
+namespace {
+
+TEST(DeadlineTest, TimedLiteralAfterThePlanCannotUndoAGoal) {
+  testing::TaskBuilder b;
+  const FactId p = b.Fact("p");
+  b.Init(p);
+  b.Action("make-p", 1).end_add = {p};
+  b.Til(50, p, false);
+  b.Goal(p);
+  SolveResult r = testing::SolveChecked(b.Build());
+  ASSERT_EQ(r.outcome, Outcome::kSolved) << r.reason;
+  const StepId make = testing::FindStep(r.plan, "(make-p");
+  ASSERT_GE(make, 0);
+  EXPECT_GT(r.plan.stn.lb(r.plan.steps[make].end), 50);
+}
+
+}  // namespace
+}  // namespace sextant::planner::pop
