@@ -259,13 +259,15 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   grpc::ServerUnaryReactor* CreateMission(grpc::CallbackServerContext* context,
                                           const v1::CreateMissionRequest* request,
                                           v1::CreateMissionResponse* response) override {
-    auto call = std::make_shared<UnaryCall>(context->DefaultReactor(), "CreateMission");
+    // DefaultReactor() constructs the reactor anew on every call: take it once.
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+    auto call = std::make_shared<UnaryCall>(reactor, "CreateMission");
     Create(*request, [call, response](const absl::Status& status,
                                       std::shared_ptr<MissionHost> host) {
       if (status.ok()) response->mutable_mission()->ParseFromString(host->InfoSnapshot());
       call->Finish(status);
     });
-    return context->DefaultReactor();
+    return reactor;
   }
 
   grpc::ServerUnaryReactor* ListMissions(grpc::CallbackServerContext* context,
@@ -286,8 +288,9 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
         m->ParseFromString(info);
       }
     }
-    context->DefaultReactor()->Finish(grpc::Status::OK);
-    return context->DefaultReactor();
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+    reactor->Finish(grpc::Status::OK);
+    return reactor;
   }
 
   grpc::ServerUnaryReactor* GetMission(grpc::CallbackServerContext* context,
@@ -423,11 +426,12 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   grpc::ServerUnaryReactor* OnMission(grpc::CallbackServerContext* context, const char* method,
                                       const std::string& id,
                                       std::function<absl::Status(Mission&)> work) {
-    auto call = std::make_shared<UnaryCall>(context->DefaultReactor(), method);
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+    auto call = std::make_shared<UnaryCall>(reactor, method);
     std::shared_ptr<MissionHost> host = Find(id);
     if (host == nullptr) {
       call->Finish(MissingMission(id));
-      return context->DefaultReactor();
+      return reactor;
     }
     host->Run([call, work = std::move(work), id](Mission* m) {
       if (m == nullptr) {
@@ -437,7 +441,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
       call->Finish(work(*m));
     });
     // A refused post drops the closure: the guard finishes the call with UNAVAILABLE.
-    return context->DefaultReactor();
+    return reactor;
   }
 
   const ServerOptions options_;

@@ -1,1 +1,11 @@
 add_subdirectory(cli)
+# The online subcommands against an in-process sextantd.
+if(TARGET sextant AND TARGET sextant_server)
+  sextant_test(sextant_online_cli_test SOURCES online_cli_test.cc cli/run_process.cc
+    DEPS sextant_server absl::strings)
+  target_compile_definitions(sextant_online_cli_test PRIVATE
+    SEXTANT_CLI_PATH="$<TARGET_FILE:sextant>"
+    SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  target_include_directories(sextant_online_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(sextant_online_cli_test sextant)
+endif()

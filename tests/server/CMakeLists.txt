@@ -5,3 +5,6 @@ if(NOT TARGET sextant_server)
 endif()
 sextant_test(server_core_test SOURCES event_log_test.cc serial_executor_test.cc
   DEPS sextant_server_core)
+sextant_test(server_service_test SOURCES service_test.cc DEPS sextant_server sextant_proto)
+target_compile_definitions(server_service_test PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
