@@ -101,7 +101,6 @@ class Vehicle {
     v1::GetMissionResponse resp;
     if (!stub_->GetMission(&ctx, r, &resp).ok()) return false;
     clock_ = MissionClock::Of(resp.mission());
-    tick_period_ = resp.mission().tick_period();
     return true;
   }
 
@@ -127,12 +126,10 @@ class Vehicle {
                        clock_.FormatDuration(duration), r.fail ? " (will fail)" : ""));
       running_[d.step()] = r;
     }
-    // Report what is done by the next tick, in end-time order: the server holds an observation
-    // stamped ahead of its clock until that tick, which then applies it before deciding, so a
-    // step that must follow at once is not a tick late.
+    // Report what is done by now, in end-time order.
     std::vector<Running> done;
     for (auto it = running_.begin(); it != running_.end();) {
-      if (it->second.end <= now_ + tick_period_) {
+      if (it->second.end <= now_) {
         done.push_back(it->second);
         it = running_.erase(it);
       } else {
@@ -179,7 +176,6 @@ class Vehicle {
   std::mt19937_64 rng_;
   MissionClock clock_;
   int64_t now_ = 0;
-  int64_t tick_period_ = 0;
   std::map<int32_t, Running> running_;
 };
 
