@@ -14,6 +14,9 @@ option(SEXTANT_BUILD_BENCH "Build the benchmarks" ON)
 if(SEXTANT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ (std::function in
+  # std::regex) once the sanitizers instrument the code; the normal build keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 find_package(Threads REQUIRED)

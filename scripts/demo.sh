@@ -54,9 +54,11 @@ echo "== 11:30: sextant goal add $mission '(sampled vent1)' --policy earliest"
 echo "== the revised plan"
 "$bin/sextant" plan show "$mission" --width 60
 
-echo "== the dispatch stream to the end of the mission"
-"$bin/sextant" watch "$mission" --from "$(( ${last:-0} + 1 ))"
+echo "== the dispatch stream to the end of the mission (20:00; at most 20:30)"
+# Bounded: a mission that cannot complete (a step overdue) must not keep the demo running.
+"$bin/sextant" watch "$mission" --from "$(( ${last:-0} + 1 ))" --until 20:30
 
+kill "$vehicle_pid" 2>/dev/null || true
 wait "$vehicle_pid" 2>/dev/null || true
 vehicle_pid=""
 echo "== the final timeline"

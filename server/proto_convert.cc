@@ -203,6 +203,7 @@ void ToProto(const Plan& plan, const executive::Decision& d, v1::DispatchDecisio
   ToProto(plan, d.policy, d.path, out->mutable_policy());
   if (!d.explanation.empty()) out->mutable_policy()->set_explanation(d.explanation);
   out->set_latest(d.latest);
+  out->set_at(d.at);
   if (d.step >= 0 && plan.steps[d.step].kind == planner::StepKind::kAction && plan.task) {
     const planner::GroundAction& a = plan.task->actions[plan.steps[d.step].action];
     out->set_min_duration(a.min_duration);

@@ -115,14 +115,15 @@ class Vehicle {
         std::uniform_real_distribution<double> u(0, std::min(1.0, o_.noise));
         duration += static_cast<int64_t>(u(rng_) * static_cast<double>(d.max_duration() - d.min_duration()));
       }
-      Running r{d.step(), d.label(), d.now() + duration, false};
+      // Timed from when the server executed the start, which may be an epsilon after this tick.
+      Running r{d.step(), d.label(), d.at() + duration, false};
       for (const std::string& f : o_.fail) {
         if (!f.empty() && d.label().find(f) != std::string::npos) {
           r.fail = true;
-          r.end = d.now() + duration / 2;
+          r.end = d.at() + duration / 2;
         }
       }
-      Log(absl::StrCat(clock_.FormatTime(d.now()), " vehicle: start ", d.label(), " for ",
+      Log(absl::StrCat(clock_.FormatTime(d.at()), " vehicle: start ", d.label(), " for ",
                        clock_.FormatDuration(duration), r.fail ? " (will fail)" : ""));
       running_[d.step()] = r;
     }
