@@ -35,6 +35,29 @@ int main(int argc, char** argv) {
                  "events kept per mission for resuming streams (missions' default)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--data-dir", options.data_dir,
+                 "directory of the SQLite journal: every accepted input is written there before "
+                 "it is acknowledged, and missions are rebuilt from it on start (default: none, "
+                 "missions live in memory only)");
+  app.add_option("--tls-cert", options.tls_cert_file, "TLS certificate chain (PEM) of the listener")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", options.tls_key_file, "TLS private key (PEM) of the listener")
+      ->check(CLI::ExistingFile);
+  app.add_option("--token-file", options.token_file,
+                 "bearer tokens with roles, one 'ROLE TOKEN' per line (operator, vehicle, viewer)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--allow-insecure-remote", options.allow_insecure_remote,
+               "allow listening on a non-loopback address without TLS and tokens");
+  app.add_option("--max-message-bytes", options.max_message_bytes, "largest request accepted")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-pddl-bytes", options.mission_limits.max_pddl_bytes,
+                 "largest domain or problem text a mission may be created from")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-goals", options.mission_limits.max_goals, "goals a mission may hold")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();

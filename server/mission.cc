@@ -57,8 +57,10 @@ Mission::~Mission() = default;
 absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
                                                          const v1::CreateMissionRequest& request,
                                                          std::shared_ptr<PlanReviser> reviser,
-                                                         Publisher publish) {
+                                                         Publisher publish,
+                                                         const MissionLimits& limits) {
   auto m = std::unique_ptr<Mission>(new Mission());
+  m->limits_ = limits;
   m->id_ = std::move(id);
   m->config_ = std::make_unique<v1::MissionConfig>(request.config());
   v1::MissionConfig& config = *m->config_;
@@ -222,7 +224,24 @@ void Mission::FillInfo(v1::MissionInfo* info) const {
 }
 
 void Mission::AdvanceTo(Time target) {
-  while (running() && next_tick_time() <= target) RunTick();
+  while (running()) {
+    const Time observation = next_observation_time();
+    if (observation < next_tick_time() && observation <= target) {
+      React(std::max(observation, now_));
+    } else if (next_tick_time() <= target) {
+      RunTick();
+    } else {
+      break;
+    }
+  }
+}
+
+void Mission::ReactUntil(Time until) {
+  AdvanceTo(std::min(until, next_tick_time() - 1));
+}
+
+Time Mission::next_observation_time() const {
+  return pending_.empty() ? stn::kInfinity : pending_.begin()->first;
 }
 
 absl::Status Mission::AdvanceBy(Time duration) {
@@ -251,6 +270,16 @@ void Mission::RunTick() {
   const Time previous = now_;
   ++tick_;
   now_ = tick_ * tick_period_;
+  RunRound(previous, /*clock_event=*/true);
+}
+
+void Mission::React(Time t) {
+  const Time previous = now_;
+  now_ = t;
+  RunRound(previous, /*clock_event=*/false);
+}
+
+void Mission::RunRound(Time previous, bool clock_event) {
   v1::MissionEvent event;
   // Observations whose time has come, stamped inside (previous, now].
   while (!pending_.empty() && pending_.begin()->first <= now_) {
@@ -268,11 +297,13 @@ void Mission::RunTick() {
     }
   }
   absl::StatusOr<executive::TickResult> result = executive_->Tick({tick_, now_});
-  event.Clear();
-  event.set_now(now_);
-  event.mutable_clock()->set_tick(tick_);
-  event.mutable_clock()->set_now(now_);
-  publish_(event);
+  if (clock_event) {
+    event.Clear();
+    event.set_now(now_);
+    event.mutable_clock()->set_tick(tick_);
+    event.mutable_clock()->set_now(now_);
+    publish_(event);
+  }
   if (!result.ok()) {
     event.Clear();
     event.set_now(now_);
@@ -394,6 +425,7 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
     queued.push_back(e);
   }
   for (const executive::Observation& e : queued) pending_.emplace(std::max(e.at, now_), e);
+  ReactUntil(now_);  // what is due now is applied now, and decided on at once
   return static_cast<int>(queued.size());
 }
 

@@ -7,8 +7,12 @@
 //
 // Time: mission ticks (STN units from the origin). Tick k of the executive happens at
 // k * tick_period; tick 0 runs when the mission is created, so the first dispatches come at
-// once. Observations stamped in the future wait for the tick that reaches their time;
-// observations stamped before the last tick are applied at the last tick.
+// once. An observation is applied at its time and the executive decides again right then (a
+// "reaction round" between ticks), so a step that must follow a reported end at once is
+// dispatched without waiting for the next tick: with a coarse tick (a minute) over a plan whose
+// steps are an epsilon apart, waiting for the tick would miss latest starts. Observations
+// stamped in the future wait until the clock reaches their time; those stamped before the
+// mission's current time are applied at the current time (the executive learnt of them then).
 //
 // The generated protobuf types are only forward-declared here (compile time).
 
@@ -24,6 +28,7 @@
 #include "executive/executive.h"
 #include "planner/pddl/names.h"
 #include "planner/plan.h"
+#include "server/limits.h"
 #include "server/plan_reviser.h"
 
 namespace sextant::v1 {
@@ -67,7 +72,8 @@ class Mission {
   static absl::StatusOr<std::unique_ptr<Mission>> Create(std::string id,
                                                          const v1::CreateMissionRequest& request,
                                                          std::shared_ptr<PlanReviser> reviser,
-                                                         Publisher publish);
+                                                         Publisher publish,
+                                                         const MissionLimits& limits = {});
   ~Mission();
 
   const std::string& id() const { return id_; }
@@ -81,14 +87,21 @@ class Mission {
 
   void FillInfo(v1::MissionInfo* info) const;
 
-  // Runs every tick due at or before `target` (none when the mission is not running).
+  // Runs, in time order, every tick due at or before `target` and a reaction round at the time
+  // of every queued observation due at or before it (none when the mission is not running).
   void AdvanceTo(Time target);
+  // The reaction rounds due at or before `until` but not the next tick: a self-ticking clock
+  // calls this between ticks with the current mission time.
+  void ReactUntil(Time until);
+  // The time of the earliest queued observation, or stn::kInfinity.
+  Time next_observation_time() const;
   // AdvanceClock: the clock moves by `duration` (> 0), rounded up to whole tick periods.
   // FAILED_PRECONDITION unless the mission runs on simulated time and is running.
   absl::Status AdvanceBy(Time duration);
 
   // Validates every observation (nothing is queued when one is bad: INVALID_ARGUMENT or
-  // NOT_FOUND naming observations[i]) and queues them. Returns how many were queued.
+  // NOT_FOUND naming observations[i]) and queues them; those due now are applied at once, in a
+  // reaction round. Returns how many were queued.
   absl::StatusOr<int> Observe(const v1::ReportObservationRequest& request);
 
   void FillPlan(v1::PlanInfo* plan);
@@ -105,6 +118,11 @@ class Mission {
  private:
   Mission() = default;
   void RunTick();
+  // Moves now to `t` (now <= t < next tick) and runs a decision round there.
+  void React(Time t);
+  // Applies the queued observations due by now (stamped in (previous, now]; earlier ones at
+  // `previous`), then runs the executive at (tick_, now_) and publishes what it decided.
+  void RunRound(Time previous, bool clock_event);
   void PublishNewPlan(const std::string& cause);
   void PublishGoalChanges();
   void PublishState(int state, const std::string& reason);
@@ -120,6 +138,7 @@ class Mission {
   std::unique_ptr<executive::Executive> executive_;
   std::shared_ptr<PlanReviser> reviser_;
   Publisher publish_;
+  MissionLimits limits_;
   Time tick_period_ = 1;
   int64_t tick_ = -1;
   Time now_ = 0;

@@ -34,7 +34,7 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   // Creates the mission on its own thread (parse, plan, tick 0) and then calls `done` there
   // with the outcome. On success a self-ticking clock starts.
   void Start(v1::CreateMissionRequest request, std::shared_ptr<PlanReviser> reviser,
-             std::function<void(const absl::Status&)> done);
+             std::function<void(const absl::Status&)> done, const MissionLimits& limits = {});
 
   // Runs `fn` on the mission's thread with the mission (null when its creation failed). False
   // when the host is stopped (fn is not run). After fn, a mission that stopped running closes
@@ -55,6 +55,14 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
  private:
   void ScheduleTick();
   void AfterOperation();
+  // Self-ticking clocks: the mission time the wall clock has reached, and the wall time at
+  // which the mission reaches `t`.
+  stn::Time WallNow() const;
+  std::chrono::steady_clock::time_point WallTimeOf(stn::Time t) const;
+  // Self-ticking clocks: applies the observations whose time the wall clock has reached (a
+  // reaction round each, between ticks) and wakes up again for the next one due before the
+  // next tick.
+  void ReactToObservations();
 
   const std::string id_;
   const size_t queue_;

@@ -16,6 +16,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "server/limits.h"
 
 namespace sextant::server {
 
@@ -25,6 +26,19 @@ struct ServerOptions {
   // Defaults for missions whose configuration leaves them 0.
   int32_t subscriber_queue = 1024;
   int32_t event_history = 4096;
+  // Every accepted input is journaled (SQLite) under this directory and missions are rebuilt
+  // from it on start; empty: missions live in memory only.
+  std::string data_dir;
+  // TLS on the listener: PEM certificate chain and private key files (both or neither).
+  std::string tls_cert_file;
+  std::string tls_key_file;
+  // Bearer tokens with roles (operator, vehicle, viewer); empty: no authentication.
+  std::string token_file;
+  // Listening on a non-loopback address without TLS and tokens needs this (and logs a warning).
+  bool allow_insecure_remote = false;
+  // Largest request message accepted (bytes).
+  int32_t max_message_bytes = 8 << 20;
+  MissionLimits mission_limits;
 };
 
 class SextantServer {

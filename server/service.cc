@@ -27,6 +27,7 @@
 #include "server/mission_host.h"
 #include "server/plan_reviser.h"
 #include "server/server.h"
+#include "server/auth/credentials.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 #include "sextant/v1/sextant.pb.h"
 #include "spdlog/spdlog.h"
@@ -253,7 +254,8 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                     spdlog::info("mission={} created", id);
                   }
                   done(status, status.ok() ? weak.lock() : nullptr);
-                });
+                },
+                options_.mission_limits);
   }
 
   grpc::ServerUnaryReactor* CreateMission(grpc::CallbackServerContext* context,
@@ -473,7 +475,11 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
   grpc::ServerBuilder builder;
   // A second server on the same port must fail, not share the port with the first.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &impl->port);
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      MakeServerCredentials(options);
+  if (!credentials.ok()) return credentials.status();
+  builder.AddListeningPort(options.listen, *credentials, &impl->port);
+  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
   builder.RegisterService(impl->service.get());
   impl->server = builder.BuildAndStart();
   if (impl->server == nullptr || impl->port == 0) {

@@ -101,6 +101,7 @@ class Vehicle {
     v1::GetMissionResponse resp;
     if (!stub_->GetMission(&ctx, r, &resp).ok()) return false;
     clock_ = MissionClock::Of(resp.mission());
+    tick_period_ = std::max<int64_t>(1, resp.mission().tick_period());
     return true;
   }
 
@@ -127,10 +128,12 @@ class Vehicle {
                        clock_.FormatDuration(duration), r.fail ? " (will fail)" : ""));
       running_[d.step()] = r;
     }
-    // Report what is done by now, in end-time order.
+    // Report, in end-time order and stamped with their true times, the ends that come before
+    // the next tick: the server applies each at its time and decides again right then, so a
+    // step that must follow at once is not held back to the next tick (past its latest start).
     std::vector<Running> done;
     for (auto it = running_.begin(); it != running_.end();) {
-      if (it->second.end <= now_) {
+      if (it->second.end < now_ + tick_period_) {
         done.push_back(it->second);
         it = running_.erase(it);
       } else {
@@ -177,6 +180,7 @@ class Vehicle {
   std::mt19937_64 rng_;
   MissionClock clock_;
   int64_t now_ = 0;
+  int64_t tick_period_ = 1;
   std::map<int32_t, Running> running_;
 };
 
