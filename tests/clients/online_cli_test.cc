@@ -13,6 +13,14 @@
 namespace sextant::cli {
 namespace {
 
+// Options with only the address set (designated initializers would have to name every field).
+server::ServerOptions ListenOn(const std::string& address) {
+  server::ServerOptions options;
+  options.listen = address;
+  return options;
+}
+
+
 using ::testing::HasSubstr;
 using testing::ProcessResult;
 using testing::RunProcess;
@@ -20,7 +28,7 @@ using testing::RunProcess;
 class OnlineCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto server = server::SextantServer::Start({.listen = "127.0.0.1:0"});
+    auto server = server::SextantServer::Start(ListenOn("127.0.0.1:0"));
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = std::move(*server);
     address_ = absl::StrCat("127.0.0.1:", server_->port());

@@ -20,6 +20,14 @@
 namespace sextant::server {
 namespace {
 
+// Options with only the address set (designated initializers would have to name every field).
+server::ServerOptions ListenOn(const std::string& address) {
+  server::ServerOptions options;
+  options.listen = address;
+  return options;
+}
+
+
 using ::testing::HasSubstr;
 
 std::string ReadFile(const std::string& path) {
@@ -34,7 +42,7 @@ const std::string kAuv = SEXTANT_EXAMPLES_DIR "/auv/";
 class ServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto server = SextantServer::Start({.listen = "127.0.0.1:0"});
+    auto server = SextantServer::Start(ListenOn("127.0.0.1:0"));
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = std::move(*server);
     channel_ = grpc::CreateChannel(absl::StrCat("127.0.0.1:", server_->port()),
@@ -256,7 +264,7 @@ TEST_F(ServiceTest, BadRequestsGetTheRightCodeAndChangeNothing) {
 }
 
 TEST_F(ServiceTest, SecondServerOnTheSamePortFails) {
-  auto second = SextantServer::Start({.listen = absl::StrCat("127.0.0.1:", server_->port())});
+  auto second = SextantServer::Start(ListenOn(absl::StrCat("127.0.0.1:", server_->port())));
   EXPECT_FALSE(second.ok());
   EXPECT_EQ(second.status().code(), absl::StatusCode::kUnavailable);
 }
