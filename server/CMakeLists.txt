@@ -14,7 +14,7 @@ sextant_library(sextant_mission_file
 
 sextant_library(sextant_server
   SOURCES proto_convert.cc mission.cc mission_host.cc plan_reviser.cc service.cc
-          auth/credentials.cc
+          auth/authorizer.cc auth/credentials.cc
   DEPS sextant_server_core sextant_mission_file sextant_proto sextant_executive sextant_pddl
        sextant_pop sextant_plan_io sextant_replan gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
        absl::status absl::statusor absl::strings)

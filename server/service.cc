@@ -27,6 +27,7 @@
 #include "server/mission_host.h"
 #include "server/plan_reviser.h"
 #include "server/server.h"
+#include "server/auth/authorizer.h"
 #include "server/auth/credentials.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 #include "sextant/v1/sextant.pb.h"
@@ -181,7 +182,8 @@ bool ValidMissionId(const std::string& id) {
 
 class ServiceImpl final : public v1::Sextant::CallbackService {
  public:
-  explicit ServiceImpl(const ServerOptions& options) : options_(options) {}
+  ServiceImpl(const ServerOptions& options, std::shared_ptr<const Authorizer> authorizer)
+      : options_(options), authorizer_(std::move(authorizer)) {}
 
   // Stops every mission: streams end with UNAVAILABLE, queued work is dropped (its calls
   // finish with UNAVAILABLE).
@@ -264,6 +266,10 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
     // DefaultReactor() constructs the reactor anew on every call: take it once.
     grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     auto call = std::make_shared<UnaryCall>(reactor, "CreateMission");
+    if (absl::Status st = authorizer_->Check(*context, "CreateMission"); !st.ok()) {
+      call->Finish(st);
+      return reactor;
+    }
     Create(*request, [call, response](const absl::Status& status,
                                       std::shared_ptr<MissionHost> host) {
       if (status.ok()) response->mutable_mission()->ParseFromString(host->InfoSnapshot());
@@ -275,6 +281,11 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   grpc::ServerUnaryReactor* ListMissions(grpc::CallbackServerContext* context,
                                          const v1::ListMissionsRequest* /*request*/,
                                          v1::ListMissionsResponse* response) override {
+    if (absl::Status st = authorizer_->Check(*context, "ListMissions"); !st.ok()) {
+      grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+      reactor->Finish(ToGrpc(st));
+      return reactor;
+    }
     std::vector<std::shared_ptr<MissionHost>> hosts;
     {
       std::lock_guard<std::mutex> l(mu_);
@@ -387,8 +398,11 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                      });
   }
 
-  grpc::ServerWriteReactor<v1::MissionEvent>* Watch(grpc::CallbackServerContext* /*context*/,
+  grpc::ServerWriteReactor<v1::MissionEvent>* Watch(grpc::CallbackServerContext* context,
                                                     const v1::WatchRequest* request) override {
+    if (absl::Status st = authorizer_->Check(*context, "Watch"); !st.ok()) {
+      return WatchReactor::Create(request->mission_id(), st);
+    }
     std::shared_ptr<MissionHost> host = Find(request->mission_id());
     if (host == nullptr) {
       return WatchReactor::Create(request->mission_id(), MissingMission(request->mission_id()));
@@ -430,6 +444,10 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                                       std::function<absl::Status(Mission&)> work) {
     grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     auto call = std::make_shared<UnaryCall>(reactor, method);
+    if (absl::Status st = authorizer_->Check(*context, method); !st.ok()) {
+      call->Finish(st);
+      return reactor;
+    }
     std::shared_ptr<MissionHost> host = Find(id);
     if (host == nullptr) {
       call->Finish(MissingMission(id));
@@ -447,6 +465,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   }
 
   const ServerOptions options_;
+  const std::shared_ptr<const Authorizer> authorizer_;
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<MissionHost>> missions_;
   int64_t next_id_ = 0;
@@ -469,7 +488,9 @@ SextantServer::~SextantServer() { Shutdown(); }
 
 absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const ServerOptions& options) {
   auto impl = std::make_unique<Impl>();
-  impl->service = std::make_unique<ServiceImpl>(options);
+  absl::StatusOr<std::shared_ptr<const Authorizer>> authorizer = Authorizer::FromOptions(options);
+  if (!authorizer.ok()) return authorizer.status();
+  impl->service = std::make_unique<ServiceImpl>(options, *std::move(authorizer));
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
