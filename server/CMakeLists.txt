@@ -12,11 +12,14 @@ sextant_library(sextant_mission_file
   SOURCES mission_file.cc
   DEPS sextant_proto absl::status absl::statusor absl::strings)
 
+# server/auth: TLS credentials and bearer-token roles; server/journal: the SQLite journal.
+add_subdirectory(auth)
+add_subdirectory(journal)
+
 sextant_library(sextant_server
   SOURCES proto_convert.cc mission.cc mission_host.cc plan_reviser.cc service.cc
-          auth/authorizer.cc auth/credentials.cc
   DEPS sextant_server_core sextant_mission_file sextant_proto sextant_executive sextant_pddl
-       sextant_pop sextant_plan_io sextant_replan gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
+       sextant_pop sextant_plan_io sextant_replan sextant_server_auth sextant_server_journal gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
        absl::status absl::statusor absl::strings)
 
 add_executable(sextantd main.cc)

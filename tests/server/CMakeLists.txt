@@ -11,3 +11,7 @@ sextant_test(server_service_test SOURCES service_test.cc DEPS sextant_server sex
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 target_compile_definitions(server_service_test PRIVATE
   SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# One folder per part of issue 8/7, each with its own CMakeLists.
+foreach(dir journal hostile integration auth)
+  add_subdirectory(${dir})
+endforeach()

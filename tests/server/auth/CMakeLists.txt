@@ -1,0 +1,1 @@
+# Tests of the server: auth (see the sources here).

@@ -1,0 +1,1 @@
+# Tests of the server: hostile (see the sources here).

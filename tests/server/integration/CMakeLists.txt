@@ -1,0 +1,1 @@
+# Tests of the server: integration (see the sources here).

@@ -1,0 +1,1 @@
+# Tests of the server: journal (see the sources here).
