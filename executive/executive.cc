@@ -21,6 +21,8 @@ std::string_view DecisionReasonName(DecisionReason r) {
       return "deferred";
     case DecisionReason::kScheduled:
       return "scheduled";
+    case DecisionReason::kMissionEnd:
+      return "mission end";
   }
   return "deferred";
 }
@@ -396,6 +398,47 @@ absl::StatusOr<TickResult> Executive::Tick(const executive::Tick& tick) {
       drain(from);
     }
   }
+
+  // 5. The end of the mission: nothing is left that will ever be executed, so the goals whose
+  // steps are still open (deferred without a deadline: "hold it until the end") hold now, at
+  // the end. Their steps are closed and the goals recorded achieved; an open goal step stays
+  // only when it waits on a failed step (it is then not in the frontier).
+  while (Done()) {
+    std::vector<TimepointId> open;
+    for (TimepointId t : frontier_) {
+      const TimepointInfo& ti = info_[t];
+      if (ti.step >= 0 && plan_.steps[ti.step].kind == StepKind::kGoal &&
+          plan_.steps[ti.step].status != StepStatus::kFailed) {
+        open.push_back(t);
+      }
+    }
+    if (open.empty()) break;
+    for (TimepointId t : open) {
+      const stn::Bounds b = plan_.stn.bounds(t);
+      Decision d;
+      d.tick = tick.index;
+      d.now = tick.now;
+      d.step = info_[t].step;
+      d.happening = info_[t].happening;
+      d.timepoint = t;
+      d.at = std::max(tick.now, b.lb);
+      d.latest = b.ub;
+      d.action = DecisionAction::kDispatch;
+      d.reason = DecisionReason::kMissionEnd;
+      d.policy = search_->PolicyFor(d.step, d.happening);
+      stn::Conflict conflict;
+      if (absl::Status st = plan_.stn.Execute(t, d.at, &conflict); !st.ok()) {
+        result.errors.push_back(absl::FailedPreconditionError(
+            absl::StrCat("closing ", StepLabel(plan_, d.step), " at the end of the mission: ",
+                         st.message())));
+        return result;
+      }
+      if (options_.explain) d.explanation = Explain(d);
+      result.decisions.push_back(std::move(d));
+      std::vector<TimepointId> newly_enabled;
+      OnExecuted(t, &newly_enabled);
+    }
+  }
   return result;
 }
 
@@ -458,6 +501,9 @@ std::string Executive::Explain(const Decision& d) const {
   std::string what = absl::StrCat(d.happening == Happening::kStart ? "start of " : "end of ",
                                   StepLabel(plan_, d.step));
   if (d.reason == DecisionReason::kScheduled) return absl::StrCat(what, ": at its time");
+  if (d.reason == DecisionReason::kMissionEnd) {
+    return absl::StrCat(what, ": the mission is complete, the goal holds at its end");
+  }
   std::string why;
   const PolicyDecision& p = d.policy;
   switch (p.source) {
@@ -495,6 +541,7 @@ std::string Executive::Explain(const Decision& d) const {
     case DecisionReason::kDeferred:
       return absl::StrCat(what, ": wait until ", stn::TimeToString(d.latest), "; ", why);
     case DecisionReason::kScheduled:
+    case DecisionReason::kMissionEnd:
       break;
   }
   return what;

@@ -34,6 +34,10 @@
 // timed literals, and timepoints owned by no step, happen at their time: executed as soon as
 // they are enabled.
 //
+// At the end of the mission (nothing left the executive will ever execute, see Done) the goal
+// steps still open, deferred without a deadline (the problem's "be at the surface" goals, held
+// until the end), are closed: their goals hold at the end and are recorded achieved.
+//
 // "Latest time reached": ub(t) < now + tick_period, i.e. waiting for the next tick would miss
 // it. With a tick period of 1 this is the paper's "upper bound <= current tick".
 
@@ -69,6 +73,7 @@ enum class DecisionReason {
   kLatestStartReached,  // deferred until its latest time, which is now
   kDeferred,            // waiting: policy LATEST_START and its latest time is later
   kScheduled,           // initial state, timed literal or internal timepoint: at its time
+  kMissionEnd,          // a goal step closed when nothing else is left: its goal holds
 };
 
 struct Decision {

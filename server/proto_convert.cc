@@ -199,6 +199,7 @@ void ToProto(const Plan& plan, const executive::Decision& d, v1::DispatchDecisio
       break;
     case executive::DecisionReason::kDeferred: out->set_reason(v1::DEFERRED); break;
     case executive::DecisionReason::kScheduled: out->set_reason(v1::SCHEDULED); break;
+    case executive::DecisionReason::kMissionEnd: out->set_reason(v1::MISSION_END); break;
   }
   ToProto(plan, d.policy, d.path, out->mutable_policy());
   if (!d.explanation.empty()) out->mutable_policy()->set_explanation(d.explanation);

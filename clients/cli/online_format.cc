@@ -149,6 +149,7 @@ std::string EventLine(const v1::MissionEvent& e, const MissionClock& clock) {
           case v1::PROACTIVE: why = "proactive"; break;
           case v1::LATEST_START_REACHED: why = "latest start reached"; break;
           case v1::SCHEDULED: why = "at its time"; break;
+          case v1::MISSION_END: why = "mission end"; break;
           default: why = "deferred"; break;
         }
         return absl::StrCat(head, "DISPATCH ", what, "  [", why, "] ", d.policy().explanation());
