@@ -164,6 +164,37 @@ absl::Status Network::RemoveConstraint(ConstraintId id) {
   return absl::OkStatus();
 }
 
+absl::Status Network::RemoveConstraints(const std::vector<ConstraintId>& ids) {
+  Impl& s = *impl_;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (!IsActive(ids[i])) {
+      return absl::NotFoundError(absl::StrCat(
+          "RemoveConstraints: constraint ", ids[i], " (entry ", i, ")",
+          ids[i] >= 0 && ids[i] < num_constraint_ids() ? " was already removed"
+                                                       : " does not exist"));
+    }
+  }
+  std::vector<ConstraintId> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    return absl::InvalidArgumentError("RemoveConstraints: a constraint is named twice");
+  }
+  std::vector<internal::EdgeRef> removed;
+  removed.reserve(2 * ids.size());
+  for (const ConstraintId id : ids) {
+    s.SetActive(id, false);
+    for (const internal::EdgeRef e : {s.constraints_[id].edge_max, s.constraints_[id].edge_min}) {
+      if (e == kNoEdge) continue;
+      s.Detach(e);
+      removed.push_back(e);
+    }
+  }
+  s.LoosenUb(removed);
+  s.LoosenLb(removed);
+  s.EndOperation();
+  return absl::OkStatus();
+}
+
 bool Network::IsActive(ConstraintId id) const {
   return id >= 0 && id < num_constraint_ids() && impl_->constraints_[id].active;
 }

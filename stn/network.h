@@ -109,6 +109,11 @@ class Network {
   // Removes a constraint added earlier (not undone). Bounds loosen where they depended on it;
   // the cost follows the timepoints whose bounds it supported, not the network's size.
   absl::Status RemoveConstraint(ConstraintId id);
+  // Added: removes several constraints at once, loosening the bounds they supported in one pass
+  // (removing a plan's unexecuted rest one constraint at a time would re-settle the rest of a
+  // chain for each). The ids must be distinct and active: else NOT_FOUND / INVALID_ARGUMENT
+  // and nothing is removed.
+  absl::Status RemoveConstraints(const std::vector<ConstraintId>& ids);
 
   bool IsActive(ConstraintId id) const;  // added, and not removed or undone
   const Constraint& constraint(ConstraintId id) const;
@@ -122,6 +127,13 @@ class Network {
   using Checkpoint = int64_t;
   Checkpoint MakeCheckpoint();
   absl::Status Undo(Checkpoint checkpoint);
+  // Added: forgets a checkpoint, keeping every change made since (a transaction that commits,
+  // or one that was undone and is not retried). Other checkpoints stay valid. The trail is kept
+  // only back to the oldest live checkpoint, so a caller that releases what it no longer needs
+  // does not accumulate it (every Undo(c) keeps c valid: release it too when done).
+  // INVALID_ARGUMENT for an unknown checkpoint.
+  absl::Status Release(Checkpoint checkpoint);
+  int32_t num_checkpoints() const;  // live checkpoints (for tests and leak checks)
 
   // --- queries --------------------------------------------------------------------------------
   Bounds bounds(TimepointId t) const;  // relative to the origin, always up to date

@@ -133,7 +133,7 @@ struct Network::Impl {
     Checkpoint id;
     size_t trail_pos;
   };
-  std::vector<CheckpointMark> checkpoints_;
+  std::vector<CheckpointMark> checkpoints_;  // sorted by id (and so by trail_pos)
   Checkpoint next_checkpoint_ = 1;
 
   // --- scratch (no allocation per operation once warm) ------------------------------------------
@@ -143,6 +143,7 @@ struct Network::Impl {
   uint32_t epoch_ = 0;
   std::vector<HeapItem> heap_;
   std::vector<TimepointId> list_;
+  std::vector<EdgeRef> one_edge_;
 
   // --- small helpers ---------------------------------------------------------------------------
   int32_t n() const { return static_cast<int32_t>(names_.size()); }
@@ -210,8 +211,14 @@ struct Network::Impl {
   // timepoint is no longer constrained) supported: resets the subtree it supported in each
   // shortest-path tree and recomputes it from the remaining edges.
   void LoosenAfterRemoval(EdgeRef e);
-  void LoosenUb(EdgeRef e);
-  void LoosenLb(EdgeRef e);
+  // The same for several removed edges at once: one reset and one Dijkstra over the union of
+  // the subtrees they supported.
+  void LoosenUb(const std::vector<EdgeRef>& removed);
+  void LoosenLb(const std::vector<EdgeRef>& removed);
+  void LoosenLb(EdgeRef e) {
+    one_edge_.assign(1, e);
+    LoosenLb(one_edge_);
+  }
 
   // --- explanation (explanation.cc) -------------------------------------------------------------
   std::string DescribeSide(EdgeRef r, ConstraintId candidate) const;

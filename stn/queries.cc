@@ -150,6 +150,7 @@ size_t Network::Impl::MemoryBytes() const {
   vec(stamp_);
   vec(heap_);
   vec(list_);
+  vec(one_edge_);
   return bytes;
 }
 

@@ -18,17 +18,22 @@ using internal::kWideInf;
 using internal::NowRef;
 
 void Network::Impl::LoosenAfterRemoval(EdgeRef e) {
-  if (!IsNowRef(e)) LoosenUb(e);  // a now edge leads into the origin: never a ub parent
-  LoosenLb(e);
+  one_edge_.assign(1, e);
+  if (!IsNowRef(e)) LoosenUb(one_edge_);  // a now edge leads into the origin: never a ub parent
+  LoosenLb(one_edge_);
 }
 
-void Network::Impl::LoosenUb(EdgeRef e) {
-  const TimepointId head = To(e);
-  if (ub_parent_[head] != e) return;
+void Network::Impl::LoosenUb(const std::vector<EdgeRef>& removed) {
   NewEpoch();
   list_.clear();
-  list_.push_back(head);
-  Mark(head);
+  for (const EdgeRef e : removed) {
+    if (IsNowRef(e)) continue;
+    const TimepointId head = To(e);
+    if (ub_parent_[head] != e || Marked(head)) continue;
+    list_.push_back(head);
+    Mark(head);
+  }
+  if (list_.empty()) return;
   for (size_t i = 0; i < list_.size(); ++i) {
     for (const EdgeRef r : out_[list_[i]]) {
       const TimepointId q = edges_[r].to;
@@ -60,13 +65,16 @@ void Network::Impl::LoosenUb(EdgeRef e) {
   RunUbDijkstra(true);
 }
 
-void Network::Impl::LoosenLb(EdgeRef e) {
-  const TimepointId tail = From(e);
-  if (lb_parent_[tail] != e) return;
+void Network::Impl::LoosenLb(const std::vector<EdgeRef>& removed) {
   NewEpoch();
   list_.clear();
-  list_.push_back(tail);
-  Mark(tail);
+  for (const EdgeRef e : removed) {
+    const TimepointId tail = From(e);
+    if (lb_parent_[tail] != e || Marked(tail)) continue;
+    list_.push_back(tail);
+    Mark(tail);
+  }
+  if (list_.empty()) return;
   for (size_t i = 0; i < list_.size(); ++i) {
     for (const EdgeRef r : in_[list_[i]]) {
       const TimepointId q = edges_[r].from;

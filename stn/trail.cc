@@ -184,4 +184,36 @@ absl::Status Network::Undo(Checkpoint checkpoint) {
   return absl::OkStatus();
 }
 
+absl::Status Network::Release(Checkpoint checkpoint) {
+  auto& marks = impl_->checkpoints_;
+  auto it = std::lower_bound(marks.begin(), marks.end(), checkpoint,
+                             [](const Impl::CheckpointMark& m, Checkpoint c) { return m.id < c; });
+  if (it == marks.end() || it->id != checkpoint) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("Release: unknown checkpoint ", checkpoint,
+                     " (never taken, already released, or invalidated by an earlier undo)"));
+  }
+  const bool oldest = it == marks.begin();
+  marks.erase(it);
+  auto& trail = impl_->trail_;
+  if (marks.empty()) {
+    trail.clear();
+    // Give the memory back: a big transaction's trail should not stay allocated.
+    if (trail.capacity() > 256) std::vector<internal::TrailEntry>().swap(trail);
+  } else if (oldest) {
+    // Nothing before the oldest live checkpoint can be undone any more. Dropping that prefix
+    // costs the entries kept, so do it only once it is at least half of the trail (amortized).
+    const size_t drop = marks.front().trail_pos;
+    if (drop > 0 && 2 * drop >= trail.size()) {
+      trail.erase(trail.begin(), trail.begin() + static_cast<std::ptrdiff_t>(drop));
+      for (Impl::CheckpointMark& m : marks) m.trail_pos -= drop;
+    }
+  }
+  return absl::OkStatus();
+}
+
+int32_t Network::num_checkpoints() const {
+  return static_cast<int32_t>(impl_->checkpoints_.size());
+}
+
 }  // namespace sextant::stn

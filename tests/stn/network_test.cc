@@ -183,6 +183,40 @@ TEST(StnNetworkTest, UndoRestoresEverything) {
   EXPECT_EQ(AllBounds(net), base);
 }
 
+TEST(StnNetworkTest, ReleasedCheckpointsKeepTheChangesAndFreeTheTrail) {
+  Network net;
+  std::vector<TimepointId> chain = {kOrigin};
+  for (int i = 0; i < 200; ++i) chain.push_back(net.AddTimepoint("t"));
+  const size_t before = net.MemoryBytes();
+  const Network::Checkpoint outer = net.MakeCheckpoint();
+  for (size_t i = 1; i < chain.size(); ++i) {
+    ASSERT_TRUE(net.AddConstraint(chain[i - 1], chain[i], 1, 5, "step").ok());
+  }
+  // Every bound of the chain moves again when its deadline arrives: a long trail.
+  const Network::Checkpoint inner = net.MakeCheckpoint();
+  ASSERT_TRUE(net.AddConstraint(kOrigin, chain.back(), 0, 300, "deadline").ok());
+  const std::vector<Bounds> done = AllBounds(net);
+  const size_t with_trail = net.MemoryBytes();
+  EXPECT_EQ(net.num_checkpoints(), 2);
+  // Releasing the outer one keeps the inner one valid.
+  ASSERT_TRUE(net.Release(outer).ok());
+  EXPECT_EQ(net.num_checkpoints(), 1);
+  EXPECT_EQ(AllBounds(net), done);
+  ASSERT_TRUE(net.Undo(inner).ok());
+  EXPECT_EQ(net.ub(chain.back()), 1000);
+  EXPECT_EQ(net.num_constraint_ids(), 200);
+  // Released, nothing can be undone any more: the trail is gone, the network stays.
+  ASSERT_TRUE(net.Release(inner).ok());
+  EXPECT_EQ(net.num_checkpoints(), 0);
+  EXPECT_EQ(net.ub(chain.back()), 1000);
+  EXPECT_LT(net.MemoryBytes(), with_trail);
+  EXPECT_GT(net.MemoryBytes(), before);
+  const absl::Status again = net.Release(inner);
+  EXPECT_EQ(again.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(again.message(), HasSubstr("unknown checkpoint"));
+  EXPECT_EQ(net.Undo(inner).code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(StnNetworkTest, CopiesAreIndependent) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");

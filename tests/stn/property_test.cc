@@ -104,6 +104,15 @@ class Runner {
       return;
     }
     const size_t i = Uniform(0, static_cast<int>(stack_.size()) - 1);
+    if (Chance(20)) {
+      // Released: the changes stay, the other checkpoints stay valid, this one is gone.
+      const Network::Checkpoint c = stack_[i].checkpoint;
+      ASSERT_TRUE(net_.Release(c).ok());
+      stack_.erase(stack_.begin() + static_cast<std::ptrdiff_t>(i));
+      ASSERT_EQ(net_.Release(c).code(), absl::StatusCode::kInvalidArgument);
+      ASSERT_EQ(net_.num_checkpoints(), static_cast<int32_t>(stack_.size()));
+      return;
+    }
     const Network::Checkpoint stale = stack_.back().checkpoint;
     ASSERT_TRUE(net_.Undo(stack_[i].checkpoint).ok());
     model_ = stack_[i].model;
@@ -123,6 +132,27 @@ class Runner {
       ASSERT_EQ(net_.RemoveConstraint(static_cast<ConstraintId>(model_.constraints.size()) + 3)
                     .code(),
                 absl::StatusCode::kNotFound);
+      return;
+    }
+    if (Chance(30)) {
+      // Several at once (as a replanner removes a plan's rest); a list naming one twice is
+      // refused whole.
+      std::vector<ConstraintId> batch;
+      for (int k = Uniform(1, 4); k > 0 && !active.empty(); --k) {
+        const size_t j = Uniform(0, static_cast<int>(active.size()) - 1);
+        batch.push_back(active[j]);
+        active.erase(active.begin() + static_cast<std::ptrdiff_t>(j));
+      }
+      if (Chance(10)) {
+        std::vector<ConstraintId> twice = batch;
+        twice.push_back(batch.front());
+        ASSERT_EQ(net_.RemoveConstraints(twice).code(), absl::StatusCode::kInvalidArgument);
+        return;
+      }
+      ASSERT_TRUE(net_.RemoveConstraints(batch).ok());
+      for (ConstraintId id : batch) model_.constraints[id].active = false;
+      stats.removed += static_cast<int>(batch.size());
+      ASSERT_EQ(net_.RemoveConstraints(batch).code(), absl::StatusCode::kNotFound);
       return;
     }
     const ConstraintId id = active[Uniform(0, static_cast<int>(active.size()) - 1)];
