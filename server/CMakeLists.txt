@@ -2,7 +2,8 @@
 # log) has no gRPC or protobuf; the mission layer uses the generated messages (not gRPC); only
 # service.cc includes gRPC.
 find_package(CLI11 CONFIG REQUIRED)
-find_package(spdlog CONFIG REQUIRED)
+# GLOBAL: tests in other folders link spdlog::spdlog too.
+find_package(spdlog CONFIG REQUIRED GLOBAL)
 
 sextant_library(sextant_server_core
   SOURCES serial_executor.cc event_log.cc

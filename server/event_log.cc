@@ -105,8 +105,10 @@ absl::StatusOr<std::shared_ptr<Subscription>> EventLog::Subscribe(int64_t from_s
   const int64_t oldest = events_.empty() ? next : events_.front().sequence;
   if (from_sequence != 0 && from_sequence < oldest) {
     return absl::OutOfRangeError(absl::StrCat(
-        "from_sequence: event ", from_sequence, " is no longer kept; the oldest kept is ",
-        oldest));
+        "from_sequence: event ", from_sequence, " is too old to replay: the mission keeps its ",
+        "last ", history_, " events (sextantd --event-history, or the mission's event_history) ",
+        "and the oldest kept is ", oldest, "; resume from ", oldest,
+        " (events before it are lost to this subscriber) or from 0 for new events only"));
   }
   const int64_t first = from_sequence == 0 ? next : from_sequence;
   if (closed_ && first == next) {

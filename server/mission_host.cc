@@ -1,17 +1,96 @@
 #include "server/mission_host.h"
 
+#include <charconv>
 #include <cmath>
 #include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "sextant/v1/sextant.pb.h"
 #include "spdlog/spdlog.h"
 
 namespace sextant::server {
 
-MissionHost::MissionHost(std::string id, size_t history, size_t queue)
-    : id_(std::move(id)), queue_(queue), log_(history) {}
+absl::Status ApplyInput(Mission& m, std::string_view method,
+                        const google::protobuf::Message& request,
+                        google::protobuf::Message* response) {
+  if (method == "AddGoal") {
+    return m.AddGoal(static_cast<const v1::AddGoalRequest&>(request),
+                     static_cast<v1::AddGoalResponse*>(response));
+  }
+  if (method == "ChangeGoal") {
+    return m.ChangeGoal(static_cast<const v1::ChangeGoalRequest&>(request),
+                        static_cast<v1::ChangeGoalResponse*>(response));
+  }
+  if (method == "CancelGoal") {
+    return m.CancelGoal(static_cast<const v1::CancelGoalRequest&>(request),
+                        static_cast<v1::CancelGoalResponse*>(response));
+  }
+  if (method == "ReportObservation") {
+    absl::StatusOr<int> n = m.Observe(static_cast<const v1::ReportObservationRequest&>(request));
+    if (!n.ok()) return n.status();
+    static_cast<v1::ReportObservationResponse*>(response)->set_accepted(*n);
+    return absl::OkStatus();
+  }
+  if (method == "AdvanceClock") {
+    absl::Status st = m.AdvanceBy(static_cast<const v1::AdvanceClockRequest&>(request).duration());
+    if (st.ok()) m.FillInfo(static_cast<v1::AdvanceClockResponse*>(response)->mutable_mission());
+    return st;
+  }
+  if (method == "EndMission") {
+    absl::Status st = m.End();
+    if (st.ok()) m.FillInfo(static_cast<v1::EndMissionResponse*>(response)->mutable_mission());
+    return st;
+  }
+  return absl::InternalError(absl::StrCat("'", std::string(method), "' is not a mission input"));
+}
+
+std::unique_ptr<google::protobuf::Message> NewInputRequest(std::string_view method) {
+  if (method == "AddGoal") return std::make_unique<v1::AddGoalRequest>();
+  if (method == "ChangeGoal") return std::make_unique<v1::ChangeGoalRequest>();
+  if (method == "CancelGoal") return std::make_unique<v1::CancelGoalRequest>();
+  if (method == "ReportObservation") return std::make_unique<v1::ReportObservationRequest>();
+  if (method == "AdvanceClock") return std::make_unique<v1::AdvanceClockRequest>();
+  if (method == "EndMission") return std::make_unique<v1::EndMissionRequest>();
+  return nullptr;
+}
+
+std::unique_ptr<google::protobuf::Message> NewInputResponse(std::string_view method) {
+  if (method == "AddGoal") return std::make_unique<v1::AddGoalResponse>();
+  if (method == "ChangeGoal") return std::make_unique<v1::ChangeGoalResponse>();
+  if (method == "CancelGoal") return std::make_unique<v1::CancelGoalResponse>();
+  if (method == "ReportObservation") return std::make_unique<v1::ReportObservationResponse>();
+  if (method == "AdvanceClock") return std::make_unique<v1::AdvanceClockResponse>();
+  if (method == "EndMission") return std::make_unique<v1::EndMissionResponse>();
+  return nullptr;
+}
+
+namespace {
+constexpr char kAdvanceTo[] = "AdvanceTo";
+constexpr char kCreateMission[] = "CreateMission";
+}  // namespace
+
+MissionHost::MissionHost(std::string id, size_t history, size_t queue,
+                         std::shared_ptr<journal::Journal> journal)
+    : id_(std::move(id)), queue_(queue), journal_(std::move(journal)), log_(history) {}
 
 MissionHost::~MissionHost() { executor_.Stop(); }
+
+absl::Status MissionHost::CreateMission(const v1::CreateMissionRequest& request,
+                                        std::shared_ptr<PlanReviser> reviser,
+                                        const MissionLimits& limits) {
+  // The publisher lives inside mission_, a member of this host: it refers to the host by a
+  // plain pointer (a shared_ptr here would be a cycle that keeps every mission alive forever).
+  absl::StatusOr<std::unique_ptr<Mission>> mission = Mission::Create(
+      id_, request, std::move(reviser),
+      [this](v1::MissionEvent& event) {
+        event.clear_sequence();
+        log_.Publish(event.SerializeAsString());
+      },
+      limits);
+  if (!mission.ok()) return mission.status();
+  mission_ = std::move(*mission);
+  return absl::OkStatus();
+}
 
 void MissionHost::Start(v1::CreateMissionRequest request, std::shared_ptr<PlanReviser> reviser,
                         std::function<void(const absl::Status&)> done,
@@ -19,27 +98,162 @@ void MissionHost::Start(v1::CreateMissionRequest request, std::shared_ptr<PlanRe
   auto self = shared_from_this();
   const bool posted = executor_.Post([self, request = std::move(request), limits,
                                       reviser = std::move(reviser), done = std::move(done)] {
-    absl::StatusOr<std::unique_ptr<Mission>> mission =
-        Mission::Create(self->id_, request, reviser, [self](v1::MissionEvent& event) {
-          event.clear_sequence();
-          self->log_.Publish(event.SerializeAsString());
-        }, limits);
-    if (!mission.ok()) {
-      self->log_.Close(mission.status(), /*discard=*/true);
-      done(mission.status());
+    if (self->journal_ != nullptr) {
+      v1::CreateMissionRequest journaled = request;
+      journaled.mutable_config()->set_id(self->id_);  // a replay must not pick another id
+      absl::Status st = self->journal_->Append({self->id_, 1, kCreateMission,
+                                                journaled.SerializeAsString(), 0, ""});
+      if (!st.ok()) {
+        self->log_.Close(st, /*discard=*/true);
+        done(st);
+        return;
+      }
+    }
+    self->next_seq_ = 2;
+    if (absl::Status st = self->CreateMission(request, reviser, limits); !st.ok()) {
+      if (self->journal_ != nullptr) {
+        if (absl::Status del = self->journal_->DeleteMission(self->id_); !del.ok()) {
+          // Harmless: recovery drops a creation that fails again and has nothing after it.
+          spdlog::warn("mission={} failed creation stays journaled: {}", self->id_,
+                       std::string(del.message()));
+        }
+      }
+      self->log_.Close(st, /*discard=*/true);
+      done(st);
       return;
     }
-    self->mission_ = std::move(*mission);
-    self->epoch_ = std::chrono::steady_clock::now();
-    self->epoch_time_ = self->mission_->now();
     self->AfterOperation();
     done(absl::OkStatus());
-    if (self->mission_->running() &&
-        self->mission_->clock().mode != ClockSettings::Mode::kSimulated) {
-      self->ScheduleTick();
-    }
+    self->StartClock();
   });
   if (!posted) done(absl::UnavailableError("the server is shutting down"));
+}
+
+void MissionHost::Recover(std::vector<journal::Record> records,
+                          std::shared_ptr<PlanReviser> reviser,
+                          std::function<void(const RecoverOutcome&)> done,
+                          const MissionLimits& limits) {
+  auto self = shared_from_this();
+  const bool posted = executor_.Post([self, records = std::move(records), limits,
+                                      reviser = std::move(reviser), done = std::move(done)] {
+    const auto started = std::chrono::steady_clock::now();
+    RecoverOutcome out;
+    auto fail = [&](const journal::Record& r, const std::string& what) {
+      out.status = absl::DataLossError(absl::StrCat("journal: mission ", self->id_, ", record ",
+                                                    r.seq, " (", r.method, "): ", what));
+      self->log_.Close(out.status, /*discard=*/true);
+      done(out);
+    };
+    const journal::Record& first = records.front();
+    v1::CreateMissionRequest request;
+    if (first.seq != 1 || first.method != kCreateMission ||
+        !request.ParseFromString(first.payload)) {
+      return fail(first, "the first record is not a valid mission creation");
+    }
+    if (absl::Status st = self->CreateMission(request, reviser, limits); !st.ok()) {
+      out.creation_failed = true;
+      return fail(first, absl::StrCat("the creation fails on replay: ", st.ToString()));
+    }
+    for (size_t i = 1; i < records.size(); ++i) {
+      const journal::Record& r = records[i];
+      if (r.seq != static_cast<int64_t>(i) + 1) {
+        return fail(r, absl::StrCat("out of sequence (expected ", i + 1, ")"));
+      }
+      if (r.at != self->mission_->now()) {
+        return fail(r, absl::StrCat("the replay diverged: recorded at mission time ", r.at,
+                                    ", replayed at ", self->mission_->now()));
+      }
+      if (absl::Status st = self->Replay(r); !st.ok()) {
+        return fail(r, std::string(st.message()));
+      }
+      if (!r.request_id.empty()) self->request_ids_.insert(r.request_id);
+    }
+    self->next_seq_ = static_cast<int64_t>(records.size()) + 1;
+    out.inputs = records.size() - 1;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    self->AfterOperation();
+    done(out);
+    self->StartClock();
+  });
+  if (!posted) {
+    RecoverOutcome out;
+    out.status = absl::UnavailableError("the server is shutting down");
+    done(out);
+  }
+}
+
+absl::Status MissionHost::Replay(const journal::Record& r) {
+  if (r.method == kAdvanceTo) {
+    int64_t target = 0;
+    const char* end = r.payload.data() + r.payload.size();
+    auto [p, ec] = std::from_chars(r.payload.data(), end, target);
+    if (ec != std::errc() || p != end) {
+      return absl::InvalidArgumentError(absl::StrCat("'", r.payload, "' is not a mission time"));
+    }
+    mission_->AdvanceTo(target);
+    return absl::OkStatus();
+  }
+  std::unique_ptr<google::protobuf::Message> request = NewInputRequest(r.method);
+  std::unique_ptr<google::protobuf::Message> response = NewInputResponse(r.method);
+  if (request == nullptr) return absl::InvalidArgumentError("not a method this server knows");
+  if (!request->ParseFromString(r.payload)) {
+    return absl::InvalidArgumentError("the request does not parse");
+  }
+  // The outcome is the one the input had when it was taken (refusals included): the mission
+  // is deterministic, and a refused input may still have left a trace (a refused goal).
+  (void)ApplyInput(*mission_, r.method, *request, response.get());
+  return absl::OkStatus();
+}
+
+absl::Status MissionHost::BeforeInput(const std::string& method, const std::string& request,
+                                      const std::string& request_id) {
+  if (!request_id.empty() && request_ids_.count(request_id) > 0) {
+    return absl::AlreadyExistsError(absl::StrCat("request id '", request_id,
+                                                 "' was already applied to mission ", id_,
+                                                 " (a retry: not applied again)"));
+  }
+  if (journal_ != nullptr) {
+    absl::Status st =
+        journal_->Append({id_, next_seq_, method, request, mission_->now(), request_id});
+    if (!st.ok()) {
+      spdlog::error("mission={} journal write failed, {} refused: {}", id_, method,
+                    std::string(st.message()));
+      return absl::UnavailableError(
+          absl::StrCat("the input could not be journaled (not applied): ",
+                       std::string(st.message())));
+    }
+    ++next_seq_;
+  }
+  if (!request_id.empty()) request_ids_.insert(request_id);
+  return absl::OkStatus();
+}
+
+bool MissionHost::AdvanceTo(stn::Time target) {
+  const stn::Time observation = mission_->next_observation_time();
+  const bool changes = mission_->running() &&
+                       ((observation < mission_->next_tick_time() && observation <= target) ||
+                        mission_->next_tick_time() <= target);
+  if (!changes) return true;
+  if (journal_ != nullptr) {
+    absl::Status st = journal_->Append(
+        {id_, next_seq_, kAdvanceTo, std::to_string(target), mission_->now(), ""});
+    if (!st.ok()) {
+      spdlog::error("mission={} journal write failed, clock held at {}: {}", id_,
+                    mission_->now(), std::string(st.message()));
+      return false;
+    }
+    ++next_seq_;
+  }
+  mission_->AdvanceTo(target);
+  return true;
+}
+
+void MissionHost::StartClock() {
+  epoch_ = std::chrono::steady_clock::now();
+  epoch_time_ = mission_->now();
+  if (mission_->running() && mission_->clock().mode != ClockSettings::Mode::kSimulated) {
+    ScheduleTick();
+  }
 }
 
 bool MissionHost::Run(std::function<void(Mission*)> fn) {
@@ -68,7 +282,8 @@ std::chrono::steady_clock::time_point MissionHost::WallTimeOf(stn::Time t) const
 
 void MissionHost::ReactToObservations() {
   if (!mission_->running() || mission_->clock().mode == ClockSettings::Mode::kSimulated) return;
-  mission_->ReactUntil(WallNow());
+  // Mission::ReactUntil's bound, taken here so that the journaled step is the one applied.
+  if (!AdvanceTo(std::min(WallNow(), mission_->next_tick_time() - 1))) return;
   const stn::Time next = mission_->next_observation_time();
   if (!mission_->running() || next >= mission_->next_tick_time()) return;  // the tick takes it
   std::weak_ptr<MissionHost> weak = weak_from_this();
@@ -99,16 +314,26 @@ void MissionHost::AfterOperation() {
 void MissionHost::ScheduleTick() {
   std::weak_ptr<MissionHost> weak = weak_from_this();
   executor_.PostAt(WallTimeOf(mission_->next_tick_time()), [weak] {
-    std::shared_ptr<MissionHost> self = weak.lock();
-    if (self == nullptr || self->mission_ == nullptr || !self->mission_->running()) return;
-    const stn::Time target = self->WallNow();
-    spdlog::debug("mission={} wake: target {} next {}", self->id_, target,
-                  self->mission_->next_tick_time());
-    // At least the tick this wake-up was for (floating point may land a hair short).
-    self->mission_->AdvanceTo(std::max(target, self->mission_->next_tick_time()));
-    self->AfterOperation();
-    if (self->mission_->running()) self->ScheduleTick();
+    if (std::shared_ptr<MissionHost> self = weak.lock()) self->Tick();
   });
+}
+
+void MissionHost::Tick() {
+  if (mission_ == nullptr || !mission_->running()) return;
+  const stn::Time target = WallNow();
+  spdlog::debug("mission={} wake: target {} next {}", id_, target, mission_->next_tick_time());
+  // At least the tick this wake-up was for (floating point may land a hair short).
+  if (!AdvanceTo(std::max(target, mission_->next_tick_time()))) {
+    // The journal cannot be written: the clock holds (nothing unjournaled may happen) and
+    // tries again in a second.
+    std::weak_ptr<MissionHost> weak = weak_from_this();
+    executor_.PostAt(std::chrono::steady_clock::now() + std::chrono::seconds(1), [weak] {
+      if (std::shared_ptr<MissionHost> self = weak.lock()) self->Tick();
+    });
+    return;
+  }
+  AfterOperation();
+  if (mission_->running()) ScheduleTick();
 }
 
 void MissionHost::Stop(const absl::Status& status) {

@@ -2,12 +2,21 @@
 #define SEXTANT_SERVER_MISSION_HOST_H_
 
 // A hosted mission: the Mission, the SerialExecutor that owns it (every operation on it runs
-// there, one at a time), its EventLog, and its clock. Missions on ACCELERATED or REAL_TIME
-// clocks tick themselves from wall time; SIMULATED ones only move through AdvanceBy.
+// there, one at a time), its EventLog, its clock, and (with a data dir) its journal.
+// Missions on ACCELERATED or REAL_TIME clocks tick themselves from wall time; SIMULATED ones
+// only move through AdvanceBy.
 //
 // Ticks are scheduled from the wall time at which the clock started, not from the previous
 // tick, so a late wake-up catches up (each overdue tick still runs, in order) and the
 // mission's time never drifts from the configured rate.
+//
+// Journal (write-ahead): everything that changes the mission is appended to the journal before
+// it is applied: its creation, every mutating input (BeforeInput, called by the service on the
+// mission's thread), and every clock step a self-ticking clock takes (an "AdvanceTo" record:
+// the mission time that step reached). Mission is deterministic, so replaying those records in
+// order (Recover) rebuilds the same plan, plan version and event stream, with the same
+// sequence numbers. A self-ticking clock resumes after a restart from the mission time it had
+// reached, at its rate from the restart: the time the server was down is not mission time.
 //
 // No gRPC here: the gRPC service (service.cc) posts work with Run and answers from it.
 
@@ -15,31 +24,75 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "server/event_log.h"
+#include "server/journal/journal.h"
 #include "server/mission.h"
 #include "server/plan_reviser.h"
 #include "server/serial_executor.h"
 
+namespace google::protobuf {
+class Message;
+}  // namespace google::protobuf
+
 namespace sextant::server {
+
+// The mutating inputs a mission takes, by RPC method name: "AddGoal", "ChangeGoal",
+// "CancelGoal", "ReportObservation", "AdvanceClock", "EndMission". The live service and the
+// replay of a journal both apply inputs through this one function, so they cannot differ.
+// `request` and `response` are the method's sextant.v1 messages.
+absl::Status ApplyInput(Mission& mission, std::string_view method,
+                        const google::protobuf::Message& request,
+                        google::protobuf::Message* response);
+// Empty request and response messages of a mutating method; null for any other name.
+std::unique_ptr<google::protobuf::Message> NewInputRequest(std::string_view method);
+std::unique_ptr<google::protobuf::Message> NewInputResponse(std::string_view method);
 
 class MissionHost : public std::enable_shared_from_this<MissionHost> {
  public:
-  // `history`: events kept for resuming streams; `queue`: a subscriber's queue bound.
-  MissionHost(std::string id, size_t history, size_t queue);
+  // `history`: events kept for resuming streams; `queue`: a subscriber's queue bound;
+  // `journal`: where inputs are written before they are applied (null: nowhere).
+  MissionHost(std::string id, size_t history, size_t queue,
+              std::shared_ptr<journal::Journal> journal = nullptr);
   ~MissionHost();
 
-  // Creates the mission on its own thread (parse, plan, tick 0) and then calls `done` there
-  // with the outcome. On success a self-ticking clock starts.
+  // Creates the mission on its own thread (journal, parse, plan, tick 0) and then calls `done`
+  // there with the outcome. On success a self-ticking clock starts. A failed creation leaves
+  // nothing in the journal.
   void Start(v1::CreateMissionRequest request, std::shared_ptr<PlanReviser> reviser,
              std::function<void(const absl::Status&)> done, const MissionLimits& limits = {});
+
+  // Rebuilds the mission from its journal records (records[0]: its creation) on its own
+  // thread, then calls `done` there. Errors name the mission and the record (a record that
+  // does not parse, a replay that reaches a different mission time than the one recorded).
+  // `creation_failed` is set when the creation itself failed to replay.
+  struct RecoverOutcome {
+    absl::Status status;
+    bool creation_failed = false;
+    size_t inputs = 0;  // records replayed after the creation
+    double seconds = 0;  // wall time of the replay
+  };
+  void Recover(std::vector<journal::Record> records, std::shared_ptr<PlanReviser> reviser,
+               std::function<void(const RecoverOutcome&)> done, const MissionLimits& limits = {});
 
   // Runs `fn` on the mission's thread with the mission (null when its creation failed). False
   // when the host is stopped (fn is not run). After fn, a mission that stopped running closes
   // its event stream (subscribers drain and end with OK).
   bool Run(std::function<void(Mission* mission)> fn);
+
+  // On the mission's thread, just before a mutating input is applied: journals it (nothing
+  // without a journal; dry runs must not be passed here). ALREADY_EXISTS when `request_id`
+  // (the client's idempotency key, may be empty) was already applied to this mission: a retry
+  // of an input whose answer was lost, which must not be applied twice. UNAVAILABLE when the
+  // journal cannot be written: the input must then be refused, not applied.
+  absl::Status BeforeInput(const std::string& method, const std::string& request,
+                           const std::string& request_id);
 
   // Stops the clock and the thread; ends every stream at once with `status`.
   void Stop(const absl::Status& status);
@@ -53,8 +106,17 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   SerialExecutor& executor() { return executor_; }
 
  private:
+  absl::Status CreateMission(const v1::CreateMissionRequest& request,
+                             std::shared_ptr<PlanReviser> reviser, const MissionLimits& limits);
+  absl::Status Replay(const journal::Record& record);
+  // After creation or recovery: the clock's epoch is now, and a self-ticking clock starts.
+  void StartClock();
   void ScheduleTick();
+  void Tick();
   void AfterOperation();
+  // Journals and takes a clock step to `target` (nothing when it would change nothing).
+  // False when the journal could not be written (the step is not taken).
+  bool AdvanceTo(stn::Time target);
   // Self-ticking clocks: the mission time the wall clock has reached, and the wall time at
   // which the mission reaches `t`.
   stn::Time WallNow() const;
@@ -66,6 +128,7 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
 
   const std::string id_;
   const size_t queue_;
+  const std::shared_ptr<journal::Journal> journal_;
   EventLog log_;
   mutable std::mutex info_mu_;
   std::string info_;
@@ -73,6 +136,8 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   std::unique_ptr<Mission> mission_;
   std::chrono::steady_clock::time_point epoch_;
   stn::Time epoch_time_ = 0;
+  int64_t next_seq_ = 1;                // the journal sequence number of the next record
+  std::set<std::string> request_ids_;  // idempotency keys of the inputs applied
   // Declared last: destroyed (and joined) first, while the members above still exist.
   SerialExecutor executor_;
 };

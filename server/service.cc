@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <regex>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,7 @@
 #include "server/server.h"
 #include "server/auth/authorizer.h"
 #include "server/auth/credentials.h"
+#include "server/journal/journal.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 #include "sextant/v1/sextant.pb.h"
 #include "spdlog/spdlog.h"
@@ -173,6 +175,11 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::MissionEvent> {
   v1::MissionEvent current_;  // the message in flight: lives until OnWriteDone
 };
 
+// The client's idempotency key of a mutating call (metadata "sextant-request-id"): a retry
+// carrying the key of an input already applied is answered ALREADY_EXISTS, not applied twice.
+constexpr char kRequestIdKey[] = "sextant-request-id";
+constexpr size_t kMaxRequestIdBytes = 128;
+
 bool ValidMissionId(const std::string& id) {
   static const std::regex kId("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
   return std::regex_match(id, kId);
@@ -182,8 +189,77 @@ bool ValidMissionId(const std::string& id) {
 
 class ServiceImpl final : public v1::Sextant::CallbackService {
  public:
-  ServiceImpl(const ServerOptions& options, std::shared_ptr<const Authorizer> authorizer)
-      : options_(options), authorizer_(std::move(authorizer)) {}
+  ServiceImpl(const ServerOptions& options, std::shared_ptr<const Authorizer> authorizer,
+              std::shared_ptr<journal::Journal> journal)
+      : options_(options), authorizer_(std::move(authorizer)), journal_(std::move(journal)) {}
+
+  // Rebuilds every journaled mission by replay (each on its own thread, in parallel) and
+  // waits for all. A creation that fails again with nothing journaled after it was never
+  // acknowledged: it is dropped. Any other failure stops the start.
+  absl::Status Recover() {
+    if (journal_ == nullptr) return absl::OkStatus();
+    absl::StatusOr<std::vector<journal::Record>> all = journal_->ReadAll();
+    if (!all.ok()) return all.status();
+    std::vector<std::pair<std::string, std::vector<journal::Record>>> by_mission;
+    std::map<std::string, size_t> index;
+    for (journal::Record& r : *all) {
+      auto [it, added] = index.emplace(r.mission, by_mission.size());
+      if (added) by_mission.emplace_back(r.mission, std::vector<journal::Record>{});
+      by_mission[it->second].second.push_back(std::move(r));
+    }
+    struct Pending {
+      std::string id;
+      size_t records;
+      std::shared_ptr<MissionHost> host;
+      std::promise<MissionHost::RecoverOutcome> outcome;
+    };
+    std::vector<std::unique_ptr<Pending>> pending;
+    for (auto& [id, records] : by_mission) {
+      v1::CreateMissionRequest create;
+      (void)create.ParseFromString(records.front().payload);  // a bad one: the host reports it
+      auto p = std::make_unique<Pending>();
+      p->id = id;
+      p->records = records.size();
+      p->host = NewHost(id, create);
+      {
+        std::lock_guard<std::mutex> l(mu_);
+        missions_[id] = p->host;
+      }
+      p->host->Recover(std::move(records), MakeDefaultPlanReviser(),
+                       [out = &p->outcome](const MissionHost::RecoverOutcome& o) {
+                         out->set_value(o);
+                       },
+                       options_.mission_limits);
+      pending.push_back(std::move(p));
+    }
+    absl::Status first_error;
+    for (auto& p : pending) {
+      const MissionHost::RecoverOutcome o = p->outcome.get_future().get();
+      if (o.status.ok()) {
+        {
+          std::lock_guard<std::mutex> l(mu_);
+          recovered_.insert(p->id);
+        }
+        spdlog::info("mission={} recovered: {} inputs replayed in {:.3f} s, last sequence {}",
+                     p->id, o.inputs, o.seconds, p->host->log().last_sequence());
+        continue;
+      }
+      if (o.creation_failed && p->records == 1) {
+        spdlog::warn("mission={} dropped: its creation was never acknowledged and fails again "
+                     "({})", p->id, std::string(o.status.message()));
+        {
+          std::lock_guard<std::mutex> l(mu_);
+          missions_.erase(p->id);
+        }
+        if (absl::Status st = journal_->DeleteMission(p->id); !st.ok() && first_error.ok()) {
+          first_error = st;
+        }
+        continue;
+      }
+      if (first_error.ok()) first_error = o.status;
+    }
+    return first_error;
+  }
 
   // Stops every mission: streams end with UNAVAILABLE, queued work is dropped (its calls
   // finish with UNAVAILABLE).
@@ -236,13 +312,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                         "the server already hosts ", missions_.size(), " missions (the limit)")),
                     nullptr);
       }
-      const int32_t history = request.config().event_history() > 0
-                                  ? request.config().event_history()
-                                  : options_.event_history;
-      const int32_t queue = request.config().subscriber_queue() > 0
-                                ? request.config().subscriber_queue()
-                                : options_.subscriber_queue;
-      host = std::make_shared<MissionHost>(id, history, queue);
+      host = NewHost(id, request);
       missions_[id] = host;
     }
     std::weak_ptr<MissionHost> weak = host;
@@ -310,8 +380,10 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                                        const v1::GetMissionRequest* request,
                                        v1::GetMissionResponse* response) override {
     return OnMission(context, "GetMission", request->mission_id(),
-                     [response](Mission& m) {
+                     [response](MissionHost& host, Mission& m) {
                        m.FillInfo(response->mutable_mission());
+                       // Read on the mission's thread: the last event its operations published.
+                       response->mutable_mission()->set_last_sequence(host.log().last_sequence());
                        return absl::OkStatus();
                      });
   }
@@ -319,33 +391,25 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   grpc::ServerUnaryReactor* EndMission(grpc::CallbackServerContext* context,
                                        const v1::EndMissionRequest* request,
                                        v1::EndMissionResponse* response) override {
-    return OnMission(context, "EndMission", request->mission_id(), [response](Mission& m) {
-      absl::Status st = m.End();
-      if (st.ok()) m.FillInfo(response->mutable_mission());
-      return st;
-    });
+    return OnInput(context, "EndMission", request, /*dry_run=*/false, response);
   }
 
   grpc::ServerUnaryReactor* AddGoal(grpc::CallbackServerContext* context,
                                     const v1::AddGoalRequest* request,
                                     v1::AddGoalResponse* response) override {
-    return OnMission(context, "AddGoal", request->mission_id(), [request, response](Mission& m) {
-      return m.AddGoal(*request, response);
-    });
+    return OnInput(context, "AddGoal", request, request->dry_run(), response);
   }
 
   grpc::ServerUnaryReactor* ChangeGoal(grpc::CallbackServerContext* context,
                                        const v1::ChangeGoalRequest* request,
                                        v1::ChangeGoalResponse* response) override {
-    return OnMission(context, "ChangeGoal", request->mission_id(),
-                     [request, response](Mission& m) { return m.ChangeGoal(*request, response); });
+    return OnInput(context, "ChangeGoal", request, request->dry_run(), response);
   }
 
   grpc::ServerUnaryReactor* CancelGoal(grpc::CallbackServerContext* context,
                                        const v1::CancelGoalRequest* request,
                                        v1::CancelGoalResponse* response) override {
-    return OnMission(context, "CancelGoal", request->mission_id(),
-                     [request, response](Mission& m) { return m.CancelGoal(*request, response); });
+    return OnInput(context, "CancelGoal", request, request->dry_run(), response);
   }
 
   grpc::ServerUnaryReactor* ListGoals(grpc::CallbackServerContext* context,
@@ -360,13 +424,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   grpc::ServerUnaryReactor* ReportObservation(grpc::CallbackServerContext* context,
                                               const v1::ReportObservationRequest* request,
                                               v1::ReportObservationResponse* response) override {
-    return OnMission(context, "ReportObservation", request->mission_id(),
-                     [request, response](Mission& m) {
-                       absl::StatusOr<int> n = m.Observe(*request);
-                       if (!n.ok()) return n.status();
-                       response->set_accepted(*n);
-                       return absl::OkStatus();
-                     });
+    return OnInput(context, "ReportObservation", request, /*dry_run=*/false, response);
   }
 
   grpc::ServerUnaryReactor* GetPlan(grpc::CallbackServerContext* context,
@@ -390,12 +448,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   grpc::ServerUnaryReactor* AdvanceClock(grpc::CallbackServerContext* context,
                                          const v1::AdvanceClockRequest* request,
                                          v1::AdvanceClockResponse* response) override {
-    return OnMission(context, "AdvanceClock", request->mission_id(),
-                     [request, response](Mission& m) {
-                       absl::Status st = m.AdvanceBy(request->duration());
-                       if (st.ok()) m.FillInfo(response->mutable_mission());
-                       return st;
-                     });
+    return OnInput(context, "AdvanceClock", request, /*dry_run=*/false, response);
   }
 
   grpc::ServerWriteReactor<v1::MissionEvent>* Watch(grpc::CallbackServerContext* context,
@@ -426,6 +479,12 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
     return WatchReactor::Create(request->mission_id(), std::move(sub));
   }
 
+  // True when mission `id` was rebuilt from the journal at start.
+  bool Recovered(const std::string& id) {
+    std::lock_guard<std::mutex> l(mu_);
+    return recovered_.count(id) > 0;
+  }
+
   std::shared_ptr<MissionHost> Find(const std::string& id) {
     std::lock_guard<std::mutex> l(mu_);
     auto it = missions_.find(id);
@@ -433,6 +492,53 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   }
 
  private:
+  std::shared_ptr<MissionHost> NewHost(const std::string& id,
+                                       const v1::CreateMissionRequest& request) {
+    const int32_t history = request.config().event_history() > 0
+                                ? request.config().event_history()
+                                : options_.event_history;
+    const int32_t queue = request.config().subscriber_queue() > 0
+                              ? request.config().subscriber_queue()
+                              : options_.subscriber_queue;
+    return std::make_shared<MissionHost>(id, history, queue, journal_);
+  }
+
+  // A mutating input: journaled before it is applied (dry runs are neither journaled nor
+  // applied), then applied through the same ApplyInput a replay uses.
+  template <typename Request, typename Response>
+  grpc::ServerUnaryReactor* OnInput(grpc::CallbackServerContext* context, const char* method,
+                                    const Request* request, bool dry_run, Response* response) {
+    std::string request_id;
+    auto key = context->client_metadata().find(kRequestIdKey);
+    if (key != context->client_metadata().end()) {
+      request_id.assign(key->second.data(), key->second.size());
+    }
+    if (request_id.size() > kMaxRequestIdBytes) {
+      grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+      reactor->Finish(ToGrpc(absl::InvalidArgumentError(
+          absl::StrCat("metadata ", kRequestIdKey, ": longer than ", kMaxRequestIdBytes,
+                       " bytes"))));
+      return reactor;
+    }
+    return OnMission(context, method, request->mission_id(),
+                     [method, request, response, dry_run, request_id = std::move(request_id)](
+                         MissionHost& host, Mission& m) {
+                       if (!dry_run) {
+                         absl::Status st = host.BeforeInput(
+                             method, request->SerializeAsString(), request_id);
+                         if (!st.ok()) return st;
+                       }
+                       return ApplyInput(m, method, *request, response);
+                     });
+  }
+
+  grpc::ServerUnaryReactor* OnMission(grpc::CallbackServerContext* context, const char* method,
+                                      const std::string& id,
+                                      std::function<absl::Status(Mission&)> work) {
+    return OnMission(context, method, id,
+                     [work = std::move(work)](MissionHost&, Mission& m) { return work(m); });
+  }
+
   static absl::Status MissingMission(const std::string& id) {
     if (id.empty()) return absl::InvalidArgumentError("mission_id: empty");
     return absl::NotFoundError(absl::StrCat("mission_id: no mission '", id, "'"));
@@ -441,7 +547,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   // Runs `work` on the mission's thread and finishes the call with its status.
   grpc::ServerUnaryReactor* OnMission(grpc::CallbackServerContext* context, const char* method,
                                       const std::string& id,
-                                      std::function<absl::Status(Mission&)> work) {
+                                      std::function<absl::Status(MissionHost&, Mission&)> work) {
     grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     auto call = std::make_shared<UnaryCall>(reactor, method);
     if (absl::Status st = authorizer_->Check(*context, method); !st.ok()) {
@@ -453,12 +559,14 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
       call->Finish(MissingMission(id));
       return reactor;
     }
-    host->Run([call, work = std::move(work), id](Mission* m) {
+    // A plain pointer: the closure runs on the host's own executor, so the host is alive then
+    // (a shared_ptr would tie the host to its own queue).
+    host->Run([call, work = std::move(work), id, h = host.get()](Mission* m) {
       if (m == nullptr) {
         call->Finish(absl::NotFoundError(absl::StrCat("mission_id: no mission '", id, "'")));
         return;
       }
-      call->Finish(work(*m));
+      call->Finish(work(*h, *m));
     });
     // A refused post drops the closure: the guard finishes the call with UNAVAILABLE.
     return reactor;
@@ -466,10 +574,12 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
 
   const ServerOptions options_;
   const std::shared_ptr<const Authorizer> authorizer_;
+  const std::shared_ptr<journal::Journal> journal_;  // null without a data dir
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<MissionHost>> missions_;
   int64_t next_id_ = 0;
   bool stopping_ = false;
+  std::set<std::string> recovered_;  // missions rebuilt from the journal
 };
 
 struct SextantServer::Impl {
@@ -490,7 +600,19 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
   auto impl = std::make_unique<Impl>();
   absl::StatusOr<std::shared_ptr<const Authorizer>> authorizer = Authorizer::FromOptions(options);
   if (!authorizer.ok()) return authorizer.status();
-  impl->service = std::make_unique<ServiceImpl>(options, *std::move(authorizer));
+  std::shared_ptr<journal::Journal> journal;
+  if (!options.data_dir.empty()) {
+    absl::StatusOr<std::unique_ptr<journal::Journal>> opened = journal::Journal::Open(options.data_dir);
+    if (!opened.ok()) return opened.status();
+    journal = std::move(*opened);
+    spdlog::info("journal {}", journal->path());
+  }
+  impl->service = std::make_unique<ServiceImpl>(options, *std::move(authorizer), journal);
+  // Missions first: no call is served before every journaled mission is back as it was.
+  if (absl::Status st = impl->service->Recover(); !st.ok()) {
+    impl->service->StopAll();
+    return st;
+  }
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -505,6 +627,7 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
   impl->server = builder.BuildAndStart();
   if (impl->server == nullptr || impl->port == 0) {
     if (impl->server != nullptr) impl->server->Shutdown();
+    impl->service->StopAll();
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen,
                                                " (address in use or not valid)"));
   }
@@ -517,6 +640,12 @@ int SextantServer::port() const { return impl_->port; }
 absl::StatusOr<std::string> SextantServer::PreloadMission(const std::string& config_path) {
   v1::CreateMissionRequest request;
   if (absl::Status st = LoadMissionFile(config_path, &request); !st.ok()) return st;
+  // Restarted on a data dir that holds this mission: it came back from the journal, as it
+  // was; preloading it anew would lose its history.
+  if (const std::string& id = request.config().id(); !id.empty() && impl_->service->Recovered(id)) {
+    spdlog::info("mission={} recovered from the journal; {} not preloaded again", id, config_path);
+    return id;
+  }
   std::promise<absl::StatusOr<std::string>> promise;
   std::future<absl::StatusOr<std::string>> result = promise.get_future();
   impl_->service->Create(std::move(request), [&promise](const absl::Status& status,

@@ -1,9 +1,8 @@
 add_subdirectory(cli)
 # The online subcommands against an in-process sextantd.
 if(TARGET sextant AND TARGET sextant_server)
-  # Leak detection off: the in-process server's known shutdown leak (see tests/server).
   sextant_test(sextant_online_cli_test SOURCES online_cli_test.cc cli/run_process.cc
-    DEPS sextant_server absl::strings ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    DEPS sextant_server absl::strings)
   target_compile_definitions(sextant_online_cli_test PRIVATE
     SEXTANT_CLI_PATH="$<TARGET_FILE:sextant>"
     SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -41,6 +41,10 @@ TEST(EventLogTest, ResumesFromASequenceNumberWithTheKeptHistory) {
   auto too_old = log.Subscribe(2, 8);
   EXPECT_EQ(too_old.status().code(), absl::StatusCode::kOutOfRange);
   EXPECT_NE(too_old.status().message().find("oldest kept is 4"), std::string::npos);
+  // The retention and how to change it are named: the subscriber knows what it lost and why.
+  EXPECT_NE(too_old.status().message().find("too old to replay"), std::string::npos);
+  EXPECT_NE(too_old.status().message().find("keeps its last 3 events"), std::string::npos);
+  EXPECT_NE(too_old.status().message().find("--event-history"), std::string::npos);
   EXPECT_EQ(log.Subscribe(99, 8).status().code(), absl::StatusCode::kOutOfRange);
   EXPECT_EQ(log.Subscribe(-1, 8).status().code(), absl::StatusCode::kInvalidArgument);
 }

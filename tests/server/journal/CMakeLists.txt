@@ -1,1 +1,26 @@
-# Tests of the server: journal (see the sources here).
+# Tests of the server's journal and recovery: the SQLite journal itself, replay equality of an
+# in-process server restarted on the same data dir, and the crash test (the real sextantd killed
+# with SIGKILL at random moments; SEXTANT_CRASH_KILLS sets how many, default 10).
+if(NOT TARGET sextant_server_journal)
+  return()
+endif()
+find_package(SQLite3 REQUIRED)
+sextant_test(server_journal_test SOURCES journal_test.cc
+  DEPS sextant_server_journal SQLite::SQLite3)
+
+add_library(sextant_journal_test_client STATIC mission_script.cc client.cc)
+target_link_libraries(sextant_journal_test_client PUBLIC sextant_proto gRPC::grpc++)
+target_include_directories(sextant_journal_test_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sextant_journal_test_client PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+sextant_target_options(sextant_journal_test_client)
+
+sextant_test(server_recovery_test SOURCES recovery_test.cc
+  DEPS sextant_server sextant_journal_test_client absl::strings)
+
+if(TARGET sextantd)
+  sextant_test(server_crash_test SOURCES crash_test.cc
+    DEPS sextant_journal_test_client absl::strings)
+  target_compile_definitions(server_crash_test PRIVATE SEXTANTD_PATH="$<TARGET_FILE:sextantd>")
+  add_dependencies(server_crash_test sextantd)
+endif()

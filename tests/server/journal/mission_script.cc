@@ -1,0 +1,91 @@
+#include "tests/server/journal/mission_script.h"
+
+#include <fstream>
+#include <sstream>
+
+namespace sextant::server::journal_test {
+namespace {
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kAuv = SEXTANT_EXAMPLES_DIR "/auv/";
+
+}  // namespace
+
+v1::CreateMissionRequest CreateRequest(const std::string& id) {
+  v1::CreateMissionRequest r;
+  r.set_domain_pddl(ReadFile(kAuv + "domain.pddl"));
+  r.set_problem_pddl(ReadFile(kAuv + "mission-12h.pddl"));
+  r.set_domain_name("domain.pddl");
+  r.set_problem_name("mission-12h.pddl");
+  v1::MissionConfig* c = r.mutable_config();
+  c->set_id(id);
+  c->set_policy_search("paper");
+  c->set_tick_period("1");
+  c->mutable_clock()->set_mode(v1::SIMULATED);
+  c->set_time_unit(v1::MINUTE);
+  c->set_default_goal_policy(v1::LATEST_START);
+  v1::GoalPolicy* p = c->add_goal_policies();
+  p->set_literal("(sampled vent2)");
+  p->set_policy(v1::EARLIEST_START);
+  return r;
+}
+
+Input NextInput(int k, int length, const std::string& id, const v1::MissionInfo& mission,
+                const v1::PlanInfo& plan, const v1::ListGoalsResponse& goals) {
+  Input in;
+  if (k >= length || mission.state() != v1::EXECUTING) return in;
+  // The operator: a new goal at 09:30, its window changed at 10:30 (the paper's scenario).
+  if (k == 3) {
+    auto r = std::make_unique<v1::AddGoalRequest>();
+    r->set_mission_id(id);
+    r->set_literal("(sampled vent1)");
+    r->set_policy(v1::EARLIEST_START);
+    r->set_priority(1);
+    in.method = "AddGoal";
+    in.request = std::move(r);
+    return in;
+  }
+  if (k == 6) {
+    for (const v1::GoalInfo& g : goals.goals()) {
+      if (g.literal() != "(sampled vent1)") continue;
+      auto r = std::make_unique<v1::ChangeGoalRequest>();
+      r->set_mission_id(id);
+      r->set_goal_id(g.id());
+      r->set_priority(2);
+      in.method = "ChangeGoal";
+      in.request = std::move(r);
+      return in;
+    }
+  }
+  // The vehicle: every started action whose planned duration has passed has ended.
+  auto obs = std::make_unique<v1::ReportObservationRequest>();
+  obs->set_mission_id(id);
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.kind() == v1::ACTION && s.has_started_at() && !s.has_ended_at() &&
+        s.started_at() + s.min_duration() <= plan.now()) {
+      v1::Observation* o = obs->add_observations();
+      o->set_kind(v1::OBSERVED_ENDED);
+      o->set_step(s.id());
+      o->set_at(s.started_at() + s.min_duration());
+    }
+  }
+  if (obs->observations_size() > 0) {
+    in.method = "ReportObservation";
+    in.request = std::move(obs);
+    return in;
+  }
+  auto r = std::make_unique<v1::AdvanceClockRequest>();
+  r->set_mission_id(id);
+  r->set_duration(k % 2 == 0 ? 7 : 11);  // uneven steps: ends land between them
+  in.method = "AdvanceClock";
+  in.request = std::move(r);
+  return in;
+}
+
+}  // namespace sextant::server::journal_test

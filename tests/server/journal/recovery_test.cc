@@ -1,0 +1,218 @@
+// Recovery by replay, in process: a server restarted on the same data dir has every mission
+// back with the same plan, plan version, goals and event stream (same sequence numbers), and
+// new events continue the sequence. Also: journaling changes nothing a client sees, a damaged
+// journal stops the start, a failed creation leaves nothing behind, a self-ticking clock
+// resumes where it was.
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "server/server.h"
+#include "tests/server/journal/client.h"
+#include "tests/server/journal/mission_script.h"
+
+namespace sextant::server::journal_test {
+namespace {
+
+using ::testing::HasSubstr;
+
+class RecoveryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = (std::filesystem::temp_directory_path() /
+            absl::StrCat("sextant_recovery_test_", ::getpid(), "_",
+                         ::testing::UnitTest::GetInstance()->current_test_info()->name()))
+               .string();
+    std::filesystem::remove_all(dir_);
+  }
+  void TearDown() override {
+    stub_.reset();
+    if (server_) server_->Shutdown();
+    server_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  absl::Status StartServer(bool journaled) {
+    stub_.reset();
+    if (server_) server_->Shutdown();
+    server_.reset();
+    ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.event_history = 100000;
+    if (journaled) options.data_dir = dir_;
+    absl::StatusOr<std::unique_ptr<SextantServer>> server = SextantServer::Start(options);
+    if (!server.ok()) return server.status();
+    server_ = std::move(*server);
+    stub_ = v1::Sextant::NewStub(grpc::CreateChannel(
+        absl::StrCat("127.0.0.1:", server_->port()), grpc::InsecureChannelCredentials()));
+    return absl::OkStatus();
+  }
+
+  // Runs inputs first..length-1 of the script; returns each input's status code.
+  std::vector<int> Drive(int first, int length) {
+    std::vector<int> codes;
+    for (int k = first;; ++k) {
+      State s;
+      EXPECT_TRUE(ReadState(*stub_, "m", &s).ok());
+      Input in = NextInput(k, length, "m", s.mission, s.plan, s.goals);
+      if (in.request == nullptr) break;
+      codes.push_back(Send(*stub_, in, absl::StrCat("in-", k)).error_code());
+    }
+    return codes;
+  }
+
+  struct Final {
+    State state;
+    std::vector<std::string> events;
+  };
+  Final Read() {
+    Final f;
+    EXPECT_TRUE(ReadState(*stub_, "m", &f.state).ok());
+    grpc::Status st = ReadEvents(*stub_, "m", 1, f.state.mission.last_sequence(), &f.events);
+    EXPECT_TRUE(st.ok()) << st.error_message();
+    return f;
+  }
+
+  static void ExpectSame(const Final& a, const Final& b) {
+    EXPECT_EQ(a.state.mission.SerializeAsString(), b.state.mission.SerializeAsString());
+    EXPECT_EQ(a.state.plan.SerializeAsString(), b.state.plan.SerializeAsString());
+    EXPECT_EQ(a.state.goals.SerializeAsString(), b.state.goals.SerializeAsString());
+    ASSERT_EQ(a.events.size(), b.events.size());
+    for (size_t i = 0; i < a.events.size(); ++i) {
+      ASSERT_EQ(a.events[i], b.events[i]) << "event " << i + 1;
+    }
+  }
+
+  std::string dir_;
+  std::unique_ptr<SextantServer> server_;
+  std::unique_ptr<v1::Sextant::Stub> stub_;
+};
+
+TEST_F(RecoveryTest, RestartReplaysToTheSamePlanGoalsAndEvents) {
+  // The same script in memory only: the reference.
+  ASSERT_TRUE(StartServer(/*journaled=*/false).ok());
+  ASSERT_TRUE(SendCreate(*stub_, CreateRequest("m")).ok());
+  const std::vector<int> reference_codes = Drive(0, 30);
+  const Final reference = Read();
+
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  ASSERT_TRUE(SendCreate(*stub_, CreateRequest("m")).ok());
+  EXPECT_EQ(Drive(0, 30), reference_codes);
+  // The script's inputs were taken (AddGoal, ChangeGoal and the vehicle's reports included).
+  EXPECT_EQ(std::count(reference_codes.begin(), reference_codes.end(), 0),
+            static_cast<std::ptrdiff_t>(reference_codes.size()));
+  const Final before = Read();
+  ExpectSame(reference, before);  // journaling changes nothing a client sees
+  ASSERT_EQ(before.state.mission.state(), v1::EXECUTING);
+  ASSERT_GT(before.state.mission.plan_version(), 1);  // the added goal replanned
+  ASSERT_GT(before.events.size(), 30u);
+  ASSERT_GT(before.state.mission.now(), 150);  // hours of the mission have passed
+
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  const Final after = Read();
+  ExpectSame(before, after);
+
+  // A subscriber resumes across the restart from its last sequence number.
+  const int64_t last = before.state.mission.last_sequence();
+  std::vector<std::string> tail;
+  ASSERT_TRUE(ReadEvents(*stub_, "m", last - 4, last, &tail).ok());
+  EXPECT_EQ(tail, std::vector<std::string>(before.events.end() - 5, before.events.end()));
+
+  // A retry of an input applied before the restart is recognised, not applied twice.
+  State s;
+  ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
+  Input again = NextInput(29, 30, "m", s.mission, s.plan, s.goals);
+  ASSERT_NE(again.request, nullptr);
+  grpc::Status retry = Send(*stub_, again, "in-29");
+  EXPECT_EQ(retry.error_code(), grpc::ALREADY_EXISTS);
+  EXPECT_THAT(retry.error_message(), HasSubstr("already applied"));
+
+  // New inputs continue the mission and its sequence; both runs still agree.
+  Drive(30, 45);
+  const Final continued = Read();
+  EXPECT_GT(continued.state.mission.last_sequence(), last);
+  for (size_t i = 0; i < before.events.size(); ++i) {
+    ASSERT_EQ(continued.events[i], before.events[i]);
+  }
+  ASSERT_TRUE(StartServer(/*journaled=*/false).ok());
+  ASSERT_TRUE(SendCreate(*stub_, CreateRequest("m")).ok());
+  Drive(0, 45);
+  ExpectSame(Read(), continued);
+}
+
+TEST_F(RecoveryTest, DamagedJournalStopsTheStart) {
+  std::filesystem::create_directories(dir_);
+  {
+    std::ofstream out(dir_ + "/journal.sqlite", std::ios::binary);
+    for (int i = 0; i < 500; ++i) out << "not a journal ";
+  }
+  absl::Status st = StartServer(/*journaled=*/true);
+  EXPECT_EQ(st.code(), absl::StatusCode::kDataLoss) << st;
+  EXPECT_THAT(std::string(st.message()), HasSubstr(dir_ + "/journal.sqlite"));
+  EXPECT_THAT(std::string(st.message()), HasSubstr("does not start on an empty state"));
+}
+
+TEST_F(RecoveryTest, FailedCreationLeavesNothingBehind) {
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  v1::CreateMissionRequest bad = CreateRequest("bad");
+  bad.set_problem_pddl("(define (problem p) (:domain auv) (:goal (nonsense)))");
+  EXPECT_EQ(SendCreate(*stub_, bad).error_code(), grpc::INVALID_ARGUMENT);
+  ASSERT_TRUE(SendCreate(*stub_, CreateRequest("good")).ok());
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  grpc::ClientContext ctx;
+  v1::ListMissionsResponse list;
+  ASSERT_TRUE(stub_->ListMissions(&ctx, v1::ListMissionsRequest(), &list).ok());
+  ASSERT_EQ(list.missions_size(), 1);
+  EXPECT_EQ(list.missions(0).id(), "good");
+  // The id of the failed creation is free.
+  EXPECT_TRUE(SendCreate(*stub_, CreateRequest("bad")).ok());
+}
+
+TEST_F(RecoveryTest, SelfTickingClockResumesFromTheTimeItHadReached) {
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  v1::CreateMissionRequest r = CreateRequest("m");
+  r.mutable_config()->mutable_clock()->set_mode(v1::ACCELERATED);
+  r.mutable_config()->mutable_clock()->set_time_scale(200);  // 200 mission minutes a second
+  ASSERT_TRUE(SendCreate(*stub_, r).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  Input add;
+  auto goal = std::make_unique<v1::AddGoalRequest>();
+  goal->set_mission_id("m");
+  goal->set_literal("(sampled vent1)");
+  add.method = "AddGoal";
+  add.request = std::move(goal);
+  ASSERT_TRUE(Send(*stub_, add, "").ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  State s;
+  ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
+  std::vector<std::string> first_run;
+  ASSERT_TRUE(ReadEvents(*stub_, "m", 1, s.mission.last_sequence(), &first_run).ok());
+  ASSERT_GT(first_run.size(), 50u);
+  // Restarted (the clock stops at the shutdown): every event of the first run comes back, the
+  // same, from the journaled clock steps and inputs.
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  std::vector<std::string> replayed;
+  ASSERT_TRUE(ReadEvents(*stub_, "m", 1, static_cast<int64_t>(first_run.size()), &replayed).ok());
+  ASSERT_EQ(replayed.size(), first_run.size());
+  for (size_t i = 0; i < first_run.size(); ++i) ASSERT_EQ(replayed[i], first_run[i]) << i + 1;
+  ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
+  EXPECT_GT(s.mission.now(), 60);
+  bool vent1 = false;
+  for (const v1::GoalInfo& g : s.goals.goals()) vent1 = vent1 || g.literal() == "(sampled vent1)";
+  EXPECT_TRUE(vent1);
+  const int64_t resumed_at = s.mission.now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
+  EXPECT_GT(s.mission.now(), resumed_at);  // and the clock runs on from there
+}
+
+}  // namespace
+}  // namespace sextant::server::journal_test
