@@ -259,14 +259,14 @@ def table(summary_rows, rounds, unit):
         if r["reaction"] == "0":
             by_policy[r["policy"]].append(float(r["us"]))
     out = ["| policy | missions | goals achieved | refused | dropped | mean makespan (%s) | "
-           "mean time in transit (%s) | p50 | p90 | p99 | max | ticks under 0.2 ms |" %
+           "mean time in transit (%s) | executive errors | p50 | p90 | p99 | max | ticks under 0.2 ms |" %
            (unit, unit),
-           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for s in summary_rows:
         values = sorted(by_policy[s["policy"]])
-        out.append("| `%s` | %s | %s / %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %.1f%% |" % (
+        out.append("| `%s` | %s | %s / %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %.1f%% |" % (
             s["policy"], s["missions"], s["achieved"], s["goals_total"], s["refused"],
-            s["dropped"], float(s["mean_makespan"]), float(s["mean_transit"]),
+            s["dropped"], float(s["mean_makespan"]), float(s["mean_transit"]), s["errors"],
             fmt_us(percentile(values, 0.5)), fmt_us(percentile(values, 0.9)),
             fmt_us(percentile(values, 0.99)), fmt_us(values[-1] if values else 0),
             100.0 * float(s["under_200us"])))
@@ -315,7 +315,11 @@ def tables(data, out, scenario, missions):
             "Goals counted: the problem's goals (sample Waypoint10, be recovered at the ship "
             "after tick 200, be at the ship) plus the arriving one. Evaluation time: one call of "
             "`Executive::Tick` (Algorithm 1 with explanations) per 1 Hz tick; reaction rounds "
-            "between ticks are not counted. Goal insertion (the replanner) is not timed here.",
+            "between ticks are not counted. Goal insertion (the replanner) is not timed here. "
+            "Executive errors: dispatches or observations the executive refused (`TickResult::"
+            "errors`). Those inspected were the ends of zero-length goal steps, dispatched at the end "
+            "of the mission a tick after their starts, which the STN refuses (an executive "
+            "defect, reported; the goals themselves are met).",
             "",
             "## The AUV mission: 'sample Vent1' added at %s" % clock(scenario["insert_at"],
                                                                     scenario["start_minutes"]),

@@ -6,6 +6,8 @@
 // goal (sample Vent1 at Waypoint8) arriving at a random tick.
 
 #include <cstdio>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "planner/pddl/load.h"
 #include "planner/pop/planner.h"
 #include "planner/replan/mission.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "executive/policy_search.h"
 #include "executive/sim/mission_sim.h"
@@ -47,8 +50,57 @@ int main(int argc, char** argv) {
                  "arriving goals sample <prefix><waypoint> (\"waypoint\" for examples/auv)");
   bool no_explain = false;
   app.add_flag("--no-explain", no_explain, "decisions without explanations");
+  std::vector<std::string> inserts;
+  app.add_option("--insert", inserts,
+                 "TIME:LOCATION: a (sampled LOCATION) goal, proactive, arriving at TIME (mission "
+                 "time units) in every mission; repeatable")
+      ->type_name("TIME:LOCATION");
+  app.add_flag("--react", options.reaction_rounds,
+               "reaction rounds: an action end between two ticks is applied at its time and "
+               "decided on at once (as sextantd does)");
+  std::string rounds_csv, timeline_csv, goals_csv, summary_csv;
+  app.add_option("--ticks-csv", rounds_csv,
+                 "write every decision round (ticks and reaction rounds) of every mission: "
+                 "evaluation time, dispatches, waits");
+  app.add_option("--timeline-csv", timeline_csv,
+                 "write the executed actions of every mission (start, end)");
+  app.add_option("--goals-csv", goals_csv,
+                 "write every goal of every mission: arrival, admission, achieved");
+  app.add_option("--summary-csv", summary_csv, "write the per-policy summary as CSV");
   CLI11_PARSE(app, argc, argv);
   options.explain = !no_explain;
+  std::vector<std::pair<double, std::string>> scheduled;
+  for (const std::string& spec : inserts) {
+    std::vector<std::string> parts = absl::StrSplit(spec, absl::MaxSplits(':', 1));
+    double at = 0;
+    if (parts.size() != 2 || parts[1].empty() || !absl::SimpleAtod(parts[0], &at) || at < 0) {
+      std::fprintf(stderr, "--insert %s: expected TIME:LOCATION with TIME >= 0 (e.g. 210:vent1)\n",
+                   spec.c_str());
+      return 2;
+    }
+    scheduled.emplace_back(at, parts[1]);
+  }
+  // Opened before the missions run, so that a bad path fails at once.
+  struct Output {
+    const std::string* path;
+    std::unique_ptr<std::ofstream> out;
+  };
+  std::vector<Output> outputs;
+  for (const std::string* path : {&rounds_csv, &timeline_csv, &goals_csv, &summary_csv}) {
+    Output o{path, nullptr};
+    if (!path->empty()) {
+      o.out = std::make_unique<std::ofstream>(*path, std::ios::trunc);
+      if (!*o.out) {
+        std::fprintf(stderr, "cannot write %s\n", path->c_str());
+        return 1;
+      }
+    }
+    outputs.push_back(std::move(o));
+  }
+  options.record = !rounds_csv.empty() || !timeline_csv.empty() || !goals_csv.empty();
+  if (outputs[0].out) *outputs[0].out << sextant::executive::sim::kRoundsCsvHeader;
+  if (outputs[1].out) *outputs[1].out << sextant::executive::sim::kTimelineCsvHeader;
+  if (outputs[2].out) *outputs[2].out << sextant::executive::sim::kGoalsCsvHeader;
   if (waypoints != options.chain.num_waypoints || horizon != options.chain.horizon) {
     options.chain.num_waypoints = waypoints;
     options.chain.horizon = horizon;
@@ -119,10 +171,35 @@ int main(int argc, char** argv) {
     };
     insertion = "through the replanner (planner/replan InsertGoal) on the planner's plan";
   }
-  auto summaries = sextant::executive::sim::RunSimulation(options, names, inserter);
+  for (const auto& [at, where] : scheduled) {
+    sextant::executive::sim::GoalRequest g;
+    g.name = "sample-" + where;
+    g.predicate = "sampled";
+    g.args = {where};
+    g.policy = sextant::planner::Policy::kEarliestStart;
+    options.scheduled_goals.emplace_back(
+        static_cast<sextant::stn::Time>(at * static_cast<double>(options.resolution)), g);
+  }
+  auto write_mission = [&](std::string_view policy, int32_t mission,
+                           const sextant::executive::sim::MissionResult& r) {
+    namespace sim = sextant::executive::sim;
+    if (outputs[0].out) *outputs[0].out << sim::RoundsCsv(policy, mission, r, options.resolution);
+    if (outputs[1].out) {
+      *outputs[1].out << sim::TimelineCsv(policy, mission, r, options.resolution);
+    }
+    if (outputs[2].out) *outputs[2].out << sim::GoalsCsv(policy, mission, r, options.resolution);
+  };
+  auto summaries = sextant::executive::sim::RunSimulation(options, names, inserter, write_mission);
   if (!summaries.ok()) {
     std::fprintf(stderr, "%s\n", std::string(summaries.status().message()).c_str());
     return 1;
+  }
+  if (outputs[3].out) *outputs[3].out << sextant::executive::sim::FormatSummaryCsv(*summaries);
+  for (Output& o : outputs) {
+    if (o.out && !o.out->flush()) {
+      std::fprintf(stderr, "cannot write %s\n", o.path->c_str());
+      return 1;
+    }
   }
   std::printf("%d missions per policy, %lld ticks each at period %lld, %d arriving goal(s), "
               "noise %.2f, seed %llu\n",
@@ -130,7 +207,8 @@ int main(int argc, char** argv) {
               static_cast<long long>(options.chain.horizon / options.resolution),
               static_cast<long long>(options.tick_period / options.resolution), options.random_goals, options.noise,
               static_cast<unsigned long long>(options.seed));
-  std::printf("goal insertion: %s\n", insertion.c_str());
+  std::printf("goal insertion: %s%s\n", insertion.c_str(),
+              options.reaction_rounds ? "; reaction rounds between ticks" : "");
   std::printf("%s", sextant::executive::sim::FormatSummary(*summaries).c_str());
   return 0;
 }

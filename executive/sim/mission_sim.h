@@ -17,6 +17,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -54,6 +56,48 @@ struct SimOptions {
   // STN ticks per mission time unit (a PDDL task's resolution). tick_period and chain.horizon
   // are in STN ticks; the summary reports makespan and transit in mission time units.
   Time resolution = 1;
+  // Goals that arrive at fixed times (STN ticks from the origin, rounded down to a tick), in
+  // addition to the random_goals: the paper's "sample Vent1 at 11:30" run.
+  std::vector<std::pair<Time, GoalRequest>> scheduled_goals;
+  // Reaction rounds, as the server's missions run them: an action end that falls between two
+  // ticks is applied at its own time and the executive decides again at once. Off: the end is
+  // learnt at the next tick (a deferred chain with no slack then misses its latest starts on
+  // planner plans, whose happenings lie an epsilon apart, off the tick grid).
+  bool reaction_rounds = false;
+  // Fill MissionResult::rounds, ::timeline and ::goals (what the figures are drawn from).
+  bool record = false;
+};
+
+// One decision round of the executive: a tick, or a reaction round between ticks.
+struct RoundRecord {
+  int64_t tick = 0;       // index of the tick (a reaction round carries the last tick's)
+  Time now = 0;           // STN ticks
+  bool reaction = false;  // a reaction round (not a clock tick)
+  double us = 0;          // evaluation time (Executive::Tick), µs
+  int32_t dispatched = 0;     // timepoints dispatched this round
+  int32_t at_latest = 0;      // ... of which because their latest start was reached (deferred)
+  int32_t proactive = 0;      // ... of which because their policy is EARLIEST_START
+  int32_t waiting = 0;        // controllable timepoints told to wait (deferred) this round
+  int32_t goals_arrived = 0;  // goals that arrived just before this round
+  int32_t plan_steps = 0;     // active steps of the plan in force
+};
+
+// An action the vehicle executed (or started): what the mission timeline figure draws.
+struct ExecutedStep {
+  std::string label;  // "(go auv1 surface vent1)"
+  std::string schema;
+  std::vector<std::string> args;
+  Time start = 0;
+  Time end = -1;  // -1: not ended by the end of the mission
+};
+
+struct GoalRecord {
+  std::string name;
+  Time arrived = -1;  // -1: in the initial plan
+  // "admitted", "refused: <why>", "not inserted"
+  std::string admission = "admitted";
+  bool achieved = false;
+  Time achieved_at = -1;  // when its fact was established (the producer's time), when known
 };
 
 struct MissionResult {
@@ -68,6 +112,11 @@ struct MissionResult {
   int64_t dispatches = 0;
   int64_t errors = 0;              // executive errors (observations or dispatches refused)
   std::vector<double> tick_us;     // evaluation time of each tick (Executive::Tick), µs
+  int64_t reactions = 0;           // reaction rounds (SimOptions::reaction_rounds)
+  // With SimOptions::record:
+  std::vector<RoundRecord> rounds;
+  std::vector<ExecutedStep> timeline;
+  std::vector<GoalRecord> goals;
 };
 
 struct PolicySummary {
@@ -85,6 +134,7 @@ struct PolicySummary {
   double p50_us = 0, p90_us = 0, p99_us = 0, max_us = 0;
   Time resolution = 1;     // makespan and transit above are already divided by it
   double under_200us = 0;  // fraction of ticks under 0.2 ms (the paper's figure: 90%)
+  int64_t reactions = 0;   // reaction rounds (not in the tick percentiles)
 };
 
 // One mission under one policy. `mission` seeds the random arrivals and durations: the same
@@ -92,12 +142,34 @@ struct PolicySummary {
 absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_view policy,
                                          int32_t mission, const GoalInserter& inserter);
 
+// Called with every mission's result as RunSimulation goes (e.g. to write it out).
+using MissionObserver =
+    std::function<void(std::string_view policy, int32_t mission, const MissionResult& result)>;
+
 // options.missions missions under each policy.
 absl::StatusOr<std::vector<PolicySummary>> RunSimulation(const SimOptions& options,
                                                          const std::vector<std::string>& policies,
-                                                         const GoalInserter& inserter);
+                                                         const GoalInserter& inserter,
+                                                         const MissionObserver& observer = {});
 
 std::string FormatSummary(const std::vector<PolicySummary>& summaries);
+// The same, as CSV with a header line (mission time units, µs).
+std::string FormatSummaryCsv(const std::vector<PolicySummary>& summaries);
+
+// CSV lines (no header) of one mission's records, times in mission units (STN ticks divided by
+// `resolution`). Headers: kRoundsCsvHeader, kTimelineCsvHeader, kGoalsCsvHeader.
+inline constexpr char kRoundsCsvHeader[] =
+    "policy,mission,tick,now,reaction,us,dispatched,at_latest,proactive,waiting,goals_arrived,"
+    "plan_steps\n";
+inline constexpr char kTimelineCsvHeader[] = "policy,mission,label,schema,args,start,end\n";
+inline constexpr char kGoalsCsvHeader[] =
+    "policy,mission,goal,arrived,admission,achieved,achieved_at\n";
+std::string RoundsCsv(std::string_view policy, int32_t mission, const MissionResult& r,
+                      Time resolution);
+std::string TimelineCsv(std::string_view policy, int32_t mission, const MissionResult& r,
+                        Time resolution);
+std::string GoalsCsv(std::string_view policy, int32_t mission, const MissionResult& r,
+                     Time resolution);
 
 }  // namespace sextant::executive::sim
 

@@ -2,6 +2,9 @@
 
 #include "executive/sim/mission_sim.h"
 
+#include <algorithm>
+#include <string>
+
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -71,6 +74,67 @@ TEST(MissionSim, NoiseVariesDurationsWithinThePlansRanges) {
   EXPECT_EQ(a->errors, 0);
   EXPECT_GE(a->transit, 66);
   EXPECT_LE(a->transit, 66 + 33 + 10);
+}
+
+TEST(MissionSim, RecordsRoundsTimelineAndGoals) {
+  SimOptions o;
+  o.random_goals = 0;
+  o.record = true;
+  GoalRequest g;
+  g.name = "sample-wp8";
+  g.predicate = "sampled";
+  g.args = {"wp8"};
+  o.scheduled_goals.emplace_back(127, g);
+  GoalInserter refuse = [](const Plan&, const GoalRequest& goal, Time) -> absl::StatusOr<Plan> {
+    return absl::FailedPreconditionError("no room for " + goal.name);
+  };
+  auto r = RunMission(o, "proactive", 0, refuse);
+  ASSERT_TRUE(r.ok()) << r.status();
+  // One record per tick; the goal arrives at the tick of 127.
+  ASSERT_EQ(r->rounds.size(), 202u);
+  EXPECT_EQ(r->rounds[127].now, 127);
+  EXPECT_EQ(r->rounds[127].goals_arrived, 1);
+  EXPECT_EQ(r->rounds[0].proactive, r->rounds[0].dispatched);
+  EXPECT_GT(r->rounds[0].dispatched, 0);
+  // The vehicle went out and back: 10 legs out, a survey, 10 legs back, a recovery or none.
+  ASSERT_GE(r->timeline.size(), 21u);
+  EXPECT_EQ(r->timeline[0].schema, "go");
+  EXPECT_EQ(r->timeline[0].start, 0);
+  EXPECT_EQ(r->timeline[0].end, 15);
+  EXPECT_EQ(r->timeline.back().end, 76);
+  ASSERT_EQ(r->goals.size(), 3u);
+  EXPECT_EQ(r->goals[2].name, "sample-wp8");
+  EXPECT_EQ(r->goals[2].arrived, 127);
+  EXPECT_EQ(r->goals[2].admission, "refused: no room for sample-wp8");
+  EXPECT_FALSE(r->goals[2].achieved);
+  EXPECT_TRUE(r->goals[0].achieved);
+  // CSV: one line per record, as many fields as the header.
+  const std::string rounds = RoundsCsv("proactive", 0, *r, 1);
+  EXPECT_EQ(std::count(rounds.begin(), rounds.end(), '\n'), 202);
+  const std::string header = kRoundsCsvHeader;
+  const std::string first = rounds.substr(0, rounds.find('\n') + 1);
+  EXPECT_EQ(std::count(first.begin(), first.end(), ','),
+            std::count(header.begin(), header.end(), ','));
+  EXPECT_THAT(TimelineCsv("proactive", 0, *r, 1),
+              ::testing::StartsWith("proactive,0,(go auv ship wp1),go,auv ship wp1,0,15\n"));
+  EXPECT_THAT(GoalsCsv("proactive", 0, *r, 1),
+              ::testing::HasSubstr("proactive,0,sample-wp8,127,refused: no room for sample-wp8,0,\n"));
+}
+
+TEST(MissionSim, ReactionRoundsApplyEndsBetweenTicksAtTheirTime) {
+  SimOptions o;
+  o.random_goals = 0;
+  o.tick_period = 4;  // the first leg ends at 15, between the ticks at 12 and 16
+  auto late = RunMission(o, "proactive", 0, nullptr);
+  o.reaction_rounds = true;
+  auto on_time = RunMission(o, "proactive", 0, nullptr);
+  ASSERT_TRUE(late.ok() && on_time.ok());
+  EXPECT_EQ(late->reactions, 0);
+  EXPECT_GT(late->makespan, 76);  // each leg waits for the next tick
+  EXPECT_GT(on_time->reactions, 0);
+  EXPECT_EQ(on_time->makespan, 76);
+  EXPECT_EQ(on_time->errors, 0);
+  EXPECT_EQ(on_time->ticks, late->ticks);  // reaction rounds are not ticks
 }
 
 }  // namespace
