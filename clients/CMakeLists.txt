@@ -1,4 +1,5 @@
 # Command-line clients. The offline commands (validate, ground, solve) link the planner
 # libraries directly; commands that talk to sextantd use the generated API.
+add_subdirectory(common)
 add_subdirectory(cli)
 add_subdirectory(vehicle_sim)

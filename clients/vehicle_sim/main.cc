@@ -5,6 +5,10 @@
 // drops it reconnects and resumes from its last sequence number. Exits 0 when the mission ends.
 //
 //   sextant-vehicle-sim --server 127.0.0.1:50051 --mission auv-experiment
+//   SEXTANT_TOKEN_FILE=vehicle.token SEXTANT_CA_CERT=ca.pem sextant-vehicle-sim --mission m1
+//
+// Against a server with tokens it needs a `vehicle` token (it reads the mission, watches the
+// dispatch stream and reports observations); see docs/security.md.
 
 #include <chrono>
 #include <cstdio>
@@ -18,6 +22,8 @@
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
 #include "clients/cli/online_format.h"
+#include "clients/common/connection.h"
+#include "clients/common/connection_flags.h"
 #include "grpcpp/grpcpp.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 
@@ -27,7 +33,7 @@ using sextant::cli::MissionClock;
 namespace v1 = sextant::v1;
 
 struct Options {
-  std::string server = "127.0.0.1:50051";
+  sextant::clients::Connection connection;  // --server, --token, --ca-cert, ...
   std::string mission;
   double noise = 0;
   uint64_t seed = 1;
@@ -45,16 +51,20 @@ struct Running {
 
 class Vehicle {
  public:
-  explicit Vehicle(const Options& o)
-      : o_(o),
-        stub_(v1::Sextant::NewStub(grpc::CreateChannel(o.server, grpc::InsecureChannelCredentials()))),
-        rng_(o.seed) {}
+  Vehicle(const Options& o, std::shared_ptr<grpc::Channel> channel)
+      : o_(o), stub_(v1::Sextant::NewStub(std::move(channel))), rng_(o.seed) {}
 
   int Run() {
     int reconnects = 0;
     int64_t next = 1;  // the whole stream from the start: tick 0's dispatches included
     while (true) {
-      if (!Refresh()) {
+      if (grpc::Status st = Refresh(); !st.ok()) {
+        // A refused token or role will not change by retrying.
+        if (st.error_code() == grpc::UNAUTHENTICATED ||
+            st.error_code() == grpc::PERMISSION_DENIED) {
+          std::cerr << "sextant-vehicle-sim: " << st.error_message() << "\n";
+          return 4;
+        }
         if (++reconnects > o_.max_reconnects) return Log("giving up: server unreachable"), 5;
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
         continue;
@@ -79,6 +89,10 @@ class Vehicle {
         case grpc::INVALID_ARGUMENT:
           std::cerr << "sextant-vehicle-sim: " << st.error_message() << "\n";
           return 3;
+        case grpc::UNAUTHENTICATED:
+        case grpc::PERMISSION_DENIED:
+          std::cerr << "sextant-vehicle-sim: " << st.error_message() << "\n";
+          return 4;
         case grpc::OUT_OF_RANGE:
           Log(absl::StrCat("cannot resume (", st.error_message(), "); continuing from now"));
           next = 0;
@@ -93,16 +107,17 @@ class Vehicle {
   }
 
  private:
-  bool Refresh() {
+  grpc::Status Refresh() {
     grpc::ClientContext ctx;
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
     v1::GetMissionRequest r;
     r.set_mission_id(o_.mission);
     v1::GetMissionResponse resp;
-    if (!stub_->GetMission(&ctx, r, &resp).ok()) return false;
+    grpc::Status st = stub_->GetMission(&ctx, r, &resp);
+    if (!st.ok()) return st;
     clock_ = MissionClock::Of(resp.mission());
     tick_period_ = std::max<int64_t>(1, resp.mission().tick_period());
-    return true;
+    return grpc::Status::OK;
   }
 
   void Handle(const v1::MissionEvent& e) {
@@ -189,7 +204,10 @@ class Vehicle {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"sextant-vehicle-sim: a simulated vehicle bridge for a sextantd mission"};
-  app.add_option("--server", o.server, "sextantd address")->envname("SEXTANT_SERVER")->capture_default_str();
+  app.add_option("--server", o.connection.server, "sextantd address")
+      ->envname("SEXTANT_SERVER")
+      ->capture_default_str();
+  sextant::clients::AddConnectionOptions(&app, &o.connection);
   app.add_option("--mission", o.mission, "mission id")->required();
   app.add_option("--noise", o.noise,
                  "0..1: how far into an action's [min, max] duration range its actual duration "
@@ -201,5 +219,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-reconnects", o.max_reconnects, "consecutive reconnection attempts")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  return Vehicle(o).Run();
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = sextant::clients::MakeChannel(o.connection);
+  if (!channel.ok()) {
+    std::cerr << "sextant-vehicle-sim: " << channel.status().message() << "\n";
+    return 2;
+  }
+  return Vehicle(o, *std::move(channel)).Run();
 }

@@ -1,1 +1,16 @@
-# Tests of the server: auth (see the sources here).
+# Tests of server/auth (TLS credentials, bearer tokens and roles) and clients/common.
+if(NOT TARGET sextant_server)
+  return()
+endif()
+sextant_test(server_auth_test
+  SOURCES token_file_test.cc roles_test.cc listen_address_test.cc
+  DEPS sextant_server_auth sextant_proto)
+# An in-process sextantd over TLS with a test CA made by the openssl command at test time.
+# Leak detection off as for the other in-process server tests (known leak of mission STN
+# memory at shutdown, see tests/server/CMakeLists.txt).
+sextant_test(server_auth_tls_test
+  SOURCES tls_server_test.cc test_pki.cc
+  DEPS sextant_server sextant_client_common sextant_proto spdlog::spdlog
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+target_compile_definitions(server_auth_tls_test PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
