@@ -83,7 +83,14 @@ class Server {
       std::string line;
       while (std::getline(in, line)) {
         const auto at = line.find("sextantd listening on port ");
-        if (at != std::string::npos && !in.eof()) return std::atoi(line.c_str() + at + 27);
+        if (at != std::string::npos && !in.eof()) {
+          {
+            std::lock_guard<std::mutex> l(mu_);
+            up_ = generation_;
+          }
+          cv_.notify_all();
+          return std::atoi(line.c_str() + at + 27);
+        }
       }
       int status = 0;
       if (::waitpid(pid, &status, WNOHANG) == pid) {
@@ -135,6 +142,14 @@ class Server {
     std::lock_guard<std::mutex> l(mu_);
     return killed_ == generation_;
   }
+  // Killer side: waits until the process of `generation` listens; false if it is gone first.
+  bool AwaitUp(int64_t generation, const std::atomic<bool>& done) {
+    std::unique_lock<std::mutex> l(mu_);
+    cv_.wait_for(l, std::chrono::seconds(30), [&] {
+      return up_ >= generation || generation_ != generation || pid_ == 0 || done;
+    });
+    return up_ == generation && generation_ == generation;
+  }
   void Wake() { cv_.notify_all(); }
 
  private:
@@ -145,6 +160,7 @@ class Server {
   pid_t pid_ = 0;
   int64_t generation_ = 0;
   int64_t killed_ = 0;
+  int64_t up_ = 0;  // the last generation seen listening
   bool reaped_ = false;  // Start saw the process end (its status in exited_)
   int exited_ = 0;
 };
@@ -156,6 +172,7 @@ struct Outcome {
   std::vector<std::string> events;
   int kills = 0;
   int retried = 0;  // retries answered "already applied": taken before the kill
+  int inputs_cut = 0;  // inputs whose call a kill cut off (then resent)
 };
 
 // Drives the script against sextantd on `dir`, killing it `kills` times.
@@ -181,14 +198,22 @@ Outcome Drive(const std::string& dir, int kills, uint32_t seed) {
   if (kills > 0) {
     killer = std::thread([&] {
       std::mt19937 rng(seed);
-      // From the process's start: covers starting (replay) and in-flight moments.
-      std::uniform_int_distribution<int> delay_ms(0, 120);
+      // One kill in four while the process starts (opening the journal, replaying); the others
+      // while it serves: a few milliseconds in, so inputs are cut off in flight.
+      std::uniform_int_distribution<int> starting_ms(0, 60);
+      std::uniform_int_distribution<int> serving_ms(5, 80);
+      std::uniform_int_distribution<int> which(0, 3);
       int64_t seen = 0;
       while (!done && kills_made < kills) {
         const int64_t generation = server.AwaitProcess(seen, done);
         if (generation == seen) continue;
         seen = generation;
-        std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+        if (which(rng) == 0) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(starting_ms(rng)));
+        } else {
+          if (!server.AwaitUp(generation, done)) continue;
+          std::this_thread::sleep_for(std::chrono::milliseconds(serving_ms(rng)));
+        }
         if (done) break;
         if (server.Kill(generation)) ++kills_made;
       }
@@ -250,6 +275,7 @@ Outcome Drive(const std::string& dir, int kills, uint32_t seed) {
     if (in.request == nullptr) break;
     const std::string id = absl::StrCat("input-", k);
     while (lost(st = Send(*stub, in, id))) {
+      ++out.inputs_cut;
       if (!restart(st)) return out;
     }
     if (st.error_code() == grpc::ALREADY_EXISTS &&
@@ -312,8 +338,10 @@ TEST(CrashTest, SigkillAtRandomMomentsLosesNoAcknowledgedInput) {
   ASSERT_FALSE(HasFailure());
   const Outcome crashed = Drive(base + "/crashed", kills, seed);
   ASSERT_FALSE(HasFailure());
-  std::printf("crash test: %d kills, %zu inputs, %d retries found already applied, %zu events\n",
-              crashed.kills, crashed.inputs.size(), crashed.retried, crashed.events.size());
+  std::printf("crash test: %d kills, %zu inputs, %d calls of an input cut off by a kill, %d "
+              "retries found already applied, %zu events\n",
+              crashed.kills, crashed.inputs.size(), crashed.inputs_cut, crashed.retried,
+              crashed.events.size());
   EXPECT_EQ(crashed.kills, kills);
   ASSERT_GT(reference.inputs.size(), 20u);
   // The same inputs were decided (the state each decision read was the same)...
