@@ -107,21 +107,30 @@ def ratios(index):
     # Incremental STN additions against the full recomputation, at the same size.
     stn = []
     for name, r in sorted(index.items()):
-        m = re.fullmatch(r"BM_Add/(\d+)(/manual_time)?", name)
+        m = re.fullmatch(r"BM_Add/(\d+)(/.*)?", name)
         if not m:
             continue
         n = m.group(1)
-        full = index.get("BM_FullRecompute/%s" % n) or index.get("BM_FullRecompute/%s/min_time:0.200" % n)
-        if full is None:
-            full = next((v for k, v in index.items() if re.fullmatch(r"BM_FullRecompute/%s(/.*)?" % n, k)), None)
+        full = next((v for k, v in sorted(index.items())
+                     if re.fullmatch(r"BM_FullRecompute/%s(/.*)?" % n, k)), None)
         if full:
-            stn.append((int(n), r["real"], full["real"]))
+            stn.append((int(n), r, full))
     if stn:
         out += ["### Incremental STN against full recomputation (`stn_bench`)", "",
-                "| timepoints | add a constraint (incremental) | full Bellman-Ford recomputation | ratio |",
-                "|---:|---:|---:|---:|"]
-        for n, add, full in sorted(stn):
-            out.append("| %d | %s | %s | %s |" % (n, fmt_ns(add), fmt_ns(full), fmt_ratio(full / add if add else None)))
+                "Adding one ordering between two steps of a plan-shaped network of N timepoints "
+                "(incremental propagation, refused when it breaks a deadline, then undone "
+                "untimed; `BM_Add`: mean and median of the timed additions) against "
+                "recomputing every bound from scratch with Boost's Bellman-Ford "
+                "(`BM_FullRecompute`), same N, same run.", "",
+                "| timepoints | add: mean (real) | add: median | full recomputation (real) | full recomputation (CPU) | full / mean add | full / median add |",
+                "|---:|---:|---:|---:|---:|---:|---:|"]
+        for n, add, full in sorted(stn, key=lambda x: x[0]):
+            median = add["counters"].get("median_us")
+            median_ns = median * 1e3 if median is not None else None
+            out.append("| %d | %s | %s | %s | %s | %s | %s |" % (
+                n, fmt_ns(add["real"]), fmt_ns(median_ns), fmt_ns(full["real"]),
+                fmt_ns(full["cpu"]), fmt_ratio(full["real"] / add["real"] if add["real"] else None),
+                fmt_ratio(full["real"] / median_ns if median_ns else None)))
         out.append("")
     # cached against paper, per decision and per tick.
     ex = []
@@ -134,6 +143,7 @@ def ratios(index):
         ex.append((m.group(1), int(m.group(2)), m.group(3) or "", r, cached, temporal))
     if ex:
         out += ["### `cached` and `temporal` against `paper` (`executive_bench`, CPU time)", "",
+                "CPU time per operation (the machine's load inflates real time), same run.", "",
                 "| benchmark | steps | paper | cached | temporal | paper / cached | temporal / cached |",
                 "|---|---:|---:|---:|---:|---:|---:|"]
         order = {"PolicyFor": 0, "Tick": 1, "Bind": 2}
@@ -180,7 +190,7 @@ def main():
             "| load average when the report was written | %s |" % " ".join(load_avg),
             "| kernel | %s |" % platform.release(),
             "| run | %s |" % date,
-            "| Google Benchmark library build | %s |" % (build_type or "?"),
+            "| Google Benchmark library (as Debian's package reports its build) | %s |" % (build_type or "?"),
             "| `--benchmark_min_time` | %s s (benchmarks that fix their own time or iterations keep them) |" % min_time,
             "",
             "The machine is shared: other builds ran at the same time, so absolute times and "

@@ -7,14 +7,14 @@
 #
 # BUILD_DIR: default build-release (configured in Release here). --min-time (default 0.05) is
 # passed to every benchmark as --benchmark_min_time (benchmarks that fix their own time or
-# iterations keep them); --timeout (default 900) bounds each benchmark binary: one that runs
+# iterations keep them); --timeout (default 300) bounds each benchmark binary: one that runs
 # longer is reported as not finished. --only NAME runs only that binary (the report then
 # covers what the last runs left in BUILD_DIR/bench-json).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-release"
 min_time=0.05
-timeout_s=900
+timeout_s=300
 only=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -27,7 +27,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 cmake -G Ninja -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-mapfile -t targets < <(ninja -C "$build" -t targets all | sed -n 's/^\([A-Za-z0-9_]*_bench\): .*/\1/p' | sort -u)
+mapfile -t targets < <(ninja -C "$build" -t targets all | sed -n 's/^\([A-Za-z0-9_]*_bench\): .*/\1/p' | grep -v '^cmake_' | sort -u)
 if [ -n "$only" ]; then targets=("$only"); fi
 [ ${#targets[@]} -gt 0 ] || { echo "bench_report.sh: no *_bench targets in $build" >&2; exit 1; }
 cmake --build "$build" --target "${targets[@]}" -j2

@@ -317,7 +317,7 @@ def tables(data, out, scenario, missions):
             "`Executive::Tick` (Algorithm 1 with explanations) per 1 Hz tick; reaction rounds "
             "between ticks are not counted. Goal insertion (the replanner) is not timed here. "
             "Executive errors: dispatches or observations the executive refused (`TickResult::"
-            "errors`). Those inspected were the ends of zero-length goal steps, dispatched at the end "
+            "errors`). Those inspected (in the AUV mission below) were the ends of zero-length goal steps, dispatched at the end "
             "of the mission a tick after their starts, which the STN refuses (an executive "
             "defect, reported; the goals themselves are met).",
             "",
