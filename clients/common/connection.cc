@@ -95,7 +95,14 @@ absl::StatusOr<std::string> ResolveToken(const Connection& c) {
   std::string line;
   while (std::getline(lines, line)) {
     absl::string_view t = absl::StripAsciiWhitespace(line);
-    if (!t.empty()) return std::string(t);
+    if (t.empty()) continue;
+    if (t.find_first_of(" \t") != absl::string_view::npos) {
+      // E.g. a line copied from the server's token file ("ROLE TOKEN"); never quoted.
+      return absl::InvalidArgumentError(absl::StrCat(
+          "token file (--token-file / SEXTANT_TOKEN_FILE) '", c.token_file,
+          "': the first line holds more than one word; it must hold the token alone"));
+    }
+    return std::string(t);
   }
   return absl::InvalidArgumentError(absl::StrCat(
       "token file (--token-file / SEXTANT_TOKEN_FILE) '", c.token_file, "' is empty"));

@@ -512,6 +512,12 @@ TEST(AuthClientConnectionTest, TokenFromAFileOrRefusedWhenAmbiguousOrMissing) {
   ASSERT_TRUE(token.ok()) << token.status();
   EXPECT_EQ(*token, kVehicleToken);
 
+  c.token_file = Pki().Write("client.token", absl::StrCat("vehicle ", kVehicleToken, "\n"));
+  token = clients::ResolveToken(c);
+  EXPECT_EQ(token.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(token.status().message()), HasSubstr("must hold the token alone"));
+  EXPECT_THAT(std::string(token.status().message()), Not(HasSubstr(kVehicleToken)));
+
   c.token = kOperatorToken;
   token = clients::ResolveToken(c);
   EXPECT_EQ(token.status().code(), absl::StatusCode::kInvalidArgument);
