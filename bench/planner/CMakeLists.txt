@@ -2,5 +2,11 @@
 sextant_benchmark(pddl_bench SOURCES pddl_bench.cc DEPS sextant_pddl)
 sextant_benchmark(pop_bench SOURCES pop_bench.cc DEPS sextant_pop sextant_pddl)
 target_compile_definitions(pop_bench PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-sextant_benchmark(replan_bench SOURCES replan_bench.cc DEPS sextant_replan sextant_pop sextant_pddl)
-target_compile_definitions(replan_bench PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The replanning benchmarks' AUV chain missions (planned and partly executed).
+sextant_library(sextant_bench_chain_mission SOURCES chain_mission.cc DEPS sextant_pop sextant_pddl)
+target_compile_definitions(sextant_bench_chain_mission PRIVATE
+                           SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sextant_benchmark(replan_bench SOURCES replan_bench.cc
+                  DEPS sextant_replan sextant_bench_chain_mission)
+sextant_benchmark(replan_scale_bench SOURCES replan_scale_bench.cc
+                  DEPS sextant_replan sextant_bench_chain_mission)

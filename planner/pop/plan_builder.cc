@@ -92,16 +92,21 @@ absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action) {
   return s.id;
 }
 
-absl::StatusOr<GoalId> AddGoal(Plan& plan, Goal goal) {
-  if (goal.fact < 0 || goal.fact >= static_cast<FactId>(plan.task->facts.size())) {
-    return absl::InvalidArgumentError(absl::StrCat("goal '", goal.name, "': no fact ", goal.fact));
+absl::Status AddGoalStep(Plan& plan, GoalId goal_id) {
+  if (goal_id < 0 || goal_id >= static_cast<GoalId>(plan.goals.size())) {
+    return absl::InvalidArgumentError(absl::StrCat("no goal ", goal_id, " in the plan"));
+  }
+  Goal& goal = plan.goals[goal_id];
+  if (goal.step >= 0 && goal.step < static_cast<StepId>(plan.steps.size()) &&
+      plan.steps[goal.step].active) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("goal ", goal.name, " already has step ", goal.step));
   }
   const stn::Network::Checkpoint checkpoint = plan.stn.MakeCheckpoint();
   Step s;
   s.id = static_cast<StepId>(plan.steps.size());
   s.kind = StepKind::kGoal;
-  goal.id = static_cast<GoalId>(plan.goals.size());
-  s.goal = goal.id;
+  s.goal = goal_id;
   s.start = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name));
   s.end = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name, " end"));
   absl::StatusOr<stn::ConstraintId> w =
@@ -114,12 +119,28 @@ absl::StatusOr<GoalId> AddGoal(Plan& plan, Goal goal) {
              : w;
   if (!d.ok()) {
     (void)plan.stn.Undo(checkpoint);
+    (void)plan.stn.Release(checkpoint);
     return d.status();
   }
+  // Kept: a checkpoint left behind would make the STN keep its trail for ever.
+  (void)plan.stn.Release(checkpoint);
   goal.step = s.id;
-  goal.status = GoalStatus::kAdmitted;
   plan.steps.push_back(s);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<GoalId> AddGoal(Plan& plan, Goal goal) {
+  if (goal.fact < 0 || goal.fact >= static_cast<FactId>(plan.task->facts.size())) {
+    return absl::InvalidArgumentError(absl::StrCat("goal '", goal.name, "': no fact ", goal.fact));
+  }
+  goal.id = static_cast<GoalId>(plan.goals.size());
+  goal.step = -1;
+  goal.status = GoalStatus::kAdmitted;
   plan.goals.push_back(std::move(goal));
+  if (absl::Status s = AddGoalStep(plan, plan.goals.back().id); !s.ok()) {
+    plan.goals.pop_back();
+    return s;
+  }
   return plan.goals.back().id;
 }
 

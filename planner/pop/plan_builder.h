@@ -25,10 +25,17 @@ stn::TimepointId TimepointOf(const Plan& plan, StepId step, Happening at);
 // A step for Task::actions[action]: start and end timepoints, min <= end - start <= max.
 absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action);
 
-// Admits `goal` into the plan with a goal step: start in [earliest, latest] from the origin,
-// end - start == window.min_duration. Sets goal.id, goal.step, goal.status = kAdmitted.
-// FAILED_PRECONDITION (plan unchanged) when the window cannot fit the plan.
+// Admits `goal` into the plan with a goal step (AddGoalStep). Sets goal.id, goal.step,
+// goal.status = kAdmitted. FAILED_PRECONDITION (plan unchanged) when the window cannot fit the
+// plan.
 absl::StatusOr<GoalId> AddGoal(Plan& plan, Goal goal);
+
+// A goal step for plan.goals[goal], a goal already in the plan without one (a new goal, or one
+// whose step a replanner removed): start in [earliest, latest] from the origin, end - start ==
+// window.min_duration; sets its `step`. The goal's status is left to the caller.
+// FAILED_PRECONDITION (plan unchanged) when the window cannot fit the plan; INVALID_ARGUMENT
+// for an unknown goal or one that has a step.
+absl::Status AddGoalStep(Plan& plan, GoalId goal);
 
 // A causal link, and the constraint that the producer's happening comes before the consumer's
 // condition: epsilon before an action's condition (interfering happenings are never

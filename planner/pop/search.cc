@@ -205,12 +205,13 @@ void Search::Initialize() {
     return;
   }
   stats_.initial_h = stats_.best_h = r.h;
-  Node root{-1, Op{}, 0, r.h, root_til_, context_.Makespan(), root_running_, {}};
+  const uint64_t root_hash = Hash(facts, root_running_, root_til_);
+  Node root{-1, Op{}, 0, r.h, root_til_, context_.Makespan(), root_hash, root_running_, {}};
   for (Op op : r.helpful) root.helpful.push_back(task_->OpId(op));
   nodes_.push_back(std::move(root));
   pool_.insert(pool_.end(), facts.begin(), facts.end());
   expanded_.push_back(0);
-  seen_[Hash(facts, root_running_, root_til_)].push_back(0);
+  seen_[root_hash].push_back(0);
   if (IsGoal(facts, root_running_) && BeforeNextTil(root_til_)) {
     status_ = SearchStatus::kSolved;
     makespan_ = context_.Makespan();
@@ -275,19 +276,79 @@ SearchStatus Search::Step(int64_t expansions) {
       if (use_pref && boost_ > 0) --boost_;
     }
     if (q == nullptr) {
+      if (merge_duplicates_ && stats_.duplicates > 0 && !has_solution_) {
+        // Some states were dropped as duplicates whatever their timing: not a proof yet.
+        StartCompleteSearch();
+        continue;
+      }
       stop(SearchStatus::kUnsolvable,
-           "search space exhausted: no plan meets the goals and deadlines");
+           merge_duplicates_
+               ? "search space exhausted: no plan meets the goals and deadlines"
+               : "search space exhausted: no sequence of happenings meets the goals and "
+                 "deadlines (searched again without merging states that differ only in timing)");
+      break;
+    }
+    if (!merge_duplicates_ && stats_.expanded >= complete_limit_) {
+      stop(SearchStatus::kBudgetExhausted,
+           absl::StrCat("no plan found, but no proof either: the search space was exhausted with "
+                        "states merged regardless of their timing, and the complete search "
+                        "without merging used up its ", stats_.complete_expanded,
+                        " expansions"));
       break;
     }
     const int32_t node = q->top().node;
     q->pop();
     expanded_[node] = 1;
     ++stats_.expanded;
+    if (!merge_duplicates_) ++stats_.complete_expanded;
     SwitchTo(node);
     Expand(node);
   }
   stats_.seconds = elapsed();
   return status_;
+}
+
+bool Search::RevisitsAncestor(int32_t parent, const std::vector<uint64_t>& facts,
+                              const std::vector<int32_t>& running, int32_t next_til,
+                              uint64_t hash) const {
+  int32_t latest_start = -1;
+  for (int32_t r : running) latest_start = std::max(latest_start, context_.StartOf(r));
+  for (int32_t a = parent; a >= 0; a = nodes_[a].parent) {
+    // The happening that led to node a (the root: the prefix's last).
+    const int32_t index = prefix_size_ + nodes_[a].depth - 1;
+    if (index < latest_start) break;
+    if (nodes_[a].hash == hash && SameState(a, facts, running, next_til)) return true;
+  }
+  return false;
+}
+
+// Why the complete search may still drop a state that revisits an ancestor's (same facts,
+// running items and next timed literal, every running item started at or before the
+// ancestor): for any continuation C, the path ancestor + C is a relaxation of the path
+// ancestor + cycle + C. C's durations hang on the same starts, timed literals and windows are
+// fixed, and every ordering C gets after the ancestor's happenings is implied in the longer
+// path through the cycle's happenings that touched the same facts (PathContext's groups).
+// So if the longer path leads to a plan, the shorter one does too, and nothing is lost.
+// Without this, repeating a happening that changes nothing would make every space infinite.
+void Search::StartCompleteSearch() {
+  merge_duplicates_ = false;
+  while (!path_.empty()) {
+    context_.Undo();
+    path_.pop_back();
+  }
+  nodes_.clear();
+  pool_.clear();
+  expanded_.clear();
+  seen_.clear();
+  preferred_ = Queue();
+  regular_ = Queue();
+  boost_ = 0;
+  turn_ = 0;
+  const int64_t budget = options_.complete_expansions >= 0
+                             ? options_.complete_expansions
+                             : std::max<int64_t>(100000, 4 * stats_.expanded);
+  complete_limit_ = stats_.expanded + budget;
+  Initialize();
 }
 
 void Search::SwitchTo(int32_t node) {
@@ -323,7 +384,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
   // The best makespan this state was reached with before (a duplicate is dropped, unless,
   // while improving a plan, it is reached earlier than before).
   Time seen_makespan = stn::kInfinity;
-  auto it = seen_.find(hash);
+  auto it = merge_duplicates_ ? seen_.find(hash) : seen_.end();
   if (it != seen_.end()) {
     for (int32_t other : it->second) {
       if (SameState(other, scratch_facts_, running, next_til)) {
@@ -346,6 +407,11 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
   }
   if (!context_.Apply(op)) {
     ++stats_.temporally_inconsistent;
+    return;
+  }
+  if (!merge_duplicates_ && RevisitsAncestor(parent, scratch_facts_, running, next_til, hash)) {
+    ++stats_.duplicates;
+    context_.Undo();
     return;
   }
   // A lower bound of the makespan of every plan through this node: bounds only grow.
@@ -380,9 +446,9 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     context_.Undo();
     return;
   }
-  seen_[hash].push_back(id);
-  Node child{parent, op, nodes_[parent].depth + 1, r.h, next_til, makespan, std::move(running),
-             {}};
+  if (merge_duplicates_) seen_[hash].push_back(id);
+  Node child{parent, op, nodes_[parent].depth + 1, r.h, next_til, makespan, hash,
+             std::move(running), {}};
   nodes_.push_back(std::move(child));
   pool_.insert(pool_.end(), scratch_facts_.begin(), scratch_facts_.begin() + words_);
   expanded_.push_back(0);

@@ -31,7 +31,8 @@ namespace sextant::planner::pop {
 enum class SearchStatus {
   kRunning,          // call Step again
   kSolved,           // solution() holds the happenings
-  kUnsolvable,       // a goal is unreachable, or the search space is exhausted
+  kUnsolvable,       // proven: a goal is unreachable even relaxed, or the complete search
+                     // space is exhausted (see Search)
   kBudgetExhausted,  // node or time budget used up
   kCancelled,        // the cancellation token was set
 };
@@ -46,6 +47,13 @@ struct SearchOptions {
   // earlier (pruning by makespan). < 0: as many as the first plan took, at least 1000; 0: stop
   // at the first plan. Any budget or cancellation then ends the search with the best plan.
   int64_t improve_expansions = -1;
+  // Duplicate detection ignores timing: a state reached again later than before... or earlier,
+  // with more room before a deadline, is dropped, so exhausting the search then proves
+  // nothing. When that happens the search starts over without merging states (complete for
+  // the happening sequences it considers) for at most this many more expansions; if that ends
+  // too, the outcome is proven kUnsolvable, else kBudgetExhausted. < 0: max(100000, 4 x the
+  // expansions before).
+  int64_t complete_expansions = -1;
 };
 
 struct SearchStats {
@@ -57,6 +65,8 @@ struct SearchStats {
   int64_t dead_ends = 0;
   int64_t solutions = 0;  // plans found (each better than the one before)
   int64_t first_solution_expanded = 0;  // expansions when the first plan was found
+  // Expansions of the complete search without duplicate merging (0: not needed).
+  int64_t complete_expanded = 0;
   double first_solution_seconds = 0;
   int32_t initial_h = 0;
   int32_t best_h = 0;
@@ -96,6 +106,7 @@ class Search {
     int32_t h;
     int32_t next_til;
     Time makespan;  // latest earliest time on the path (a tie-breaker)
+    uint64_t hash;  // of the state (facts, running, next timed literal)
     std::vector<int32_t> running;  // sorted runnable ids
     std::vector<int32_t> helpful;  // sorted op ids
   };
@@ -115,6 +126,8 @@ class Search {
   Search(std::shared_ptr<const CompiledTask> task, SearchOptions options);
   absl::Status ApplyPrefix(const std::vector<Op>& prefix);
   void Initialize();
+  // Back to the root, searching again without merging duplicate states.
+  void StartCompleteSearch();
   void SwitchTo(int32_t node);
   void Expand(int32_t node);
   // Tries the successor of the current path's last node by `op` with the child facts in
@@ -128,6 +141,12 @@ class Search {
   bool SameState(int32_t node, const std::vector<uint64_t>& facts,
                  const std::vector<int32_t>& running, int32_t next_til) const;
   bool IsGoal(const std::vector<uint64_t>& facts, const std::vector<int32_t>& running) const;
+  // Whether the state just applied to the context (a successor of `parent`) is that of an
+  // ancestor on the same path, every running item having started at or before that ancestor:
+  // then the ancestor dominates it (see StartCompleteSearch).
+  bool RevisitsAncestor(int32_t parent, const std::vector<uint64_t>& facts,
+                        const std::vector<int32_t>& running, int32_t next_til,
+                        uint64_t hash) const;
   bool BeforeNextTil(int32_t next_til) const;
   const uint64_t* FactsOf(int32_t node) const { return &pool_[size_t(node) * words_]; }
 
@@ -158,6 +177,8 @@ class Search {
   std::vector<int32_t> root_running_;
   int32_t root_til_ = 0;
   int32_t prefix_size_ = 0;
+  bool merge_duplicates_ = true;  // false in the complete search
+  int64_t complete_limit_ = 0;    // total expansions at which the complete search gives up
 };
 
 }  // namespace sextant::planner::pop

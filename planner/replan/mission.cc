@@ -31,8 +31,27 @@ std::vector<StepId> UnexecutedRest(const Plan& plan) {
 
 // An in-place transaction: the STN rolls back through its checkpoint (exactly, and in time
 // proportional to what is undone), the plan's vectors from copies. Much cheaper than copying
-// the whole plan (its STN) for every attempt.
-struct Snapshot {
+// the whole plan (its STN) for every attempt. The checkpoint is released when the snapshot
+// goes out of scope, whether it was restored or its changes kept: a checkpoint left behind
+// would make the STN keep its trail (every bound change since) for the rest of the mission.
+class Snapshot {
+ public:
+  explicit Snapshot(Plan& p)
+      : plan_(&p),
+        checkpoint(p.stn.MakeCheckpoint()),
+        steps(p.steps),
+        links(p.links),
+        goals(p.goals),
+        orderings(p.orderings),
+        version(p.version) {}
+  ~Snapshot() { (void)plan_->stn.Release(checkpoint); }
+  Snapshot(const Snapshot&) = delete;
+  Snapshot& operator=(const Snapshot&) = delete;
+
+ private:
+  Plan* plan_;
+
+ public:
   stn::Network::Checkpoint checkpoint = 0;
   std::vector<Step> steps;
   std::vector<CausalLink> links;
@@ -40,10 +59,6 @@ struct Snapshot {
   std::vector<Ordering> orderings;
   int64_t version = 0;
 };
-
-Snapshot Save(Plan& p) {
-  return {p.stn.MakeCheckpoint(), p.steps, p.links, p.goals, p.orderings, p.version};
-}
 
 void Restore(Plan& p, const Snapshot& s) {
   (void)p.stn.Undo(s.checkpoint);
@@ -60,7 +75,7 @@ PlanChanges DiffSince(const Snapshot& before, const std::vector<stn::Bounds>& bo
 // Rolls the plan back when it goes out of scope, unless committed.
 class Transaction {
  public:
-  explicit Transaction(Plan& plan) : plan_(plan), start_(Save(plan)) {
+  explicit Transaction(Plan& plan) : plan_(plan), start_(plan) {
     bounds_.resize(plan.stn.num_timepoints());
     for (stn::TimepointId t = 0; t < plan.stn.num_timepoints(); ++t) bounds_[t] = plan.stn.bounds(t);
   }
@@ -171,7 +186,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
   std::string last;
   const auto t0 = std::chrono::steady_clock::now();
   if (options.refine) {
-    const Snapshot before_attach = Save(trial);
+    const Snapshot before_attach(trial);
     if (absl::Status s = AttachGoalStep(trial, goal); !s.ok()) {
       last = std::string(s.message());
       Restore(trial, before_attach);
@@ -191,7 +206,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
       int32_t tried = 0;
       for (Time cut : RankCuts(trial, QuiescentCuts(trial, now_), trial.goals[goal])) {
         if (tried++ >= options.max_cuts) break;
-        const Snapshot before_splice = Save(trial);
+        const Snapshot before_splice(trial);
         absl::Status sp = SpliceAt(trial, observations_, cut, {goal}, options.splice);
         if (sp.ok()) {
           if (const std::string v = Valid(trial); v.empty()) {
@@ -217,7 +232,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
   std::vector<GoalId> goals = OpenGoals(trial);
   if (std::find(goals.begin(), goals.end(), goal) == goals.end()) goals.push_back(goal);
   {
-    const Snapshot before = Save(trial);
+    const Snapshot before(trial);
     absl::Status s = ReplanRest(trial, goals, options.splice);
     const std::string v = s.ok() ? Valid(trial) : std::string(s.message());
     if (s.ok() && v.empty()) {
@@ -247,7 +262,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
     for (GoalId g : goals) {
       if (std::find(dropped.begin(), dropped.end(), g) == dropped.end()) keep.push_back(g);
     }
-    const Snapshot before = Save(trial);
+    const Snapshot before(trial);
     for (GoalId x : dropped) {
       trial.goals[x].status = GoalStatus::kDropped;
       trial.goals[x].reason = absl::StrCat("displaced by higher-priority goal ",
@@ -331,7 +346,7 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
   // In place, rolled back unless committed.
   std::vector<stn::Bounds> bounds(plan_.stn.num_timepoints());
   for (stn::TimepointId t = 0; t < plan_.stn.num_timepoints(); ++t) bounds[t] = plan_.stn.bounds(t);
-  const Snapshot start = Save(plan_);
+  const Snapshot start(plan_);
   Plan& trial = plan_;
   Goal g;
   g.id = static_cast<GoalId>(trial.goals.size());
@@ -434,7 +449,7 @@ absl::StatusOr<EditResult> Mission::ChangeGoal(GoalId goal, const TimeWindow& wi
   }
   // Steps that only served the old placement go.
   {
-    const Snapshot before = Save(trial);
+    const Snapshot before(trial);
     if (!RemoveSteps(trial, StepsServingNone(trial)).ok() || !Valid(trial).empty()) {
       Restore(trial, before);
     }
@@ -453,7 +468,7 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
     return trial.goals[a].priority > trial.goals[b].priority;
   });
   {
-    const Snapshot before = Save(trial);
+    const Snapshot before(trial);
     if (ReplanRest(trial, goals, options.splice).ok() && Valid(trial).empty()) {
       result.method = Method::kReplan;
       return absl::OkStatus();
@@ -466,7 +481,7 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   for (GoalId g : goals) {
     std::vector<GoalId> with = kept;
     with.push_back(g);
-    const Snapshot before = Save(trial);
+    const Snapshot before(trial);
     for (GoalId o : goals) {
       if (std::find(with.begin(), with.end(), o) == with.end()) trial.goals[o].status = GoalStatus::kFailed;
     }

@@ -86,6 +86,22 @@ struct Happen {
   Happening at;
 };
 
+// How a happening touches a fact (bits).
+constexpr uint8_t kRead = 1, kAdd = 2, kDel = 4;
+struct Touch {
+  StepId step;
+  Happening at;
+  uint8_t kind;
+};
+
+// Two touches of one fact interfere when one changes it and the other reads it, or one adds
+// and the other deletes it (PDDL 2.1 mutual exclusion).
+bool Interfere(uint8_t a, uint8_t b) {
+  const bool a_changes = (a & (kAdd | kDel)) != 0, b_changes = (b & (kAdd | kDel)) != 0;
+  return (a_changes && (b & kRead)) || (b_changes && (a & kRead)) ||
+         ((a & kAdd) && (b & kDel)) || ((a & kDel) && (b & kAdd));
+}
+
 // The facts a happening reads, adds and deletes (conditions at that instant only).
 void Touches(const Plan& plan, const Step& s, Happening at, std::vector<FactId>& pre,
              std::vector<FactId>& add, std::vector<FactId>& del) {
@@ -117,30 +133,10 @@ void Touches(const Plan& plan, const Step& s, Happening at, std::vector<FactId>&
 bool IsEndGoal(const Goal& goal) { return goal.window.latest >= stn::kInfinity; }
 
 absl::Status AttachGoalStep(Plan& plan, GoalId goal_id) {
-  Goal& goal = plan.goals[goal_id];
-  const stn::Network::Checkpoint checkpoint = plan.stn.MakeCheckpoint();
-  Step s;
-  s.id = static_cast<StepId>(plan.steps.size());
-  s.kind = StepKind::kGoal;
-  s.goal = goal_id;
-  s.start = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name));
-  s.end = plan.stn.AddTimepoint(absl::StrCat("goal ", goal.name, " end"));
-  absl::StatusOr<stn::ConstraintId> w =
-      plan.stn.AddConstraint(stn::kOrigin, s.start, goal.window.earliest, goal.window.latest,
-                             absl::StrCat("window of goal ", goal.name));
-  absl::StatusOr<stn::ConstraintId> d =
-      w.ok() ? plan.stn.AddConstraint(s.start, s.end, goal.window.min_duration,
-                                      goal.window.min_duration,
-                                      absl::StrCat("minimum duration of goal ", goal.name))
-             : w;
-  if (!d.ok()) {
-    (void)plan.stn.Undo(checkpoint);
-    return absl::FailedPreconditionError(
-        absl::StrCat("the window of goal ", goal.name, " cannot fit: ", d.status().message()));
-  }
-  goal.step = s.id;
-  plan.steps.push_back(s);
-  return absl::OkStatus();
+  absl::Status s = pop::AddGoalStep(plan, goal_id);
+  if (s.ok() || !absl::IsFailedPrecondition(s)) return s;
+  return absl::FailedPreconditionError(absl::StrCat("the window of goal ", plan.goals[goal_id].name,
+                                                    " cannot fit: ", s.message()));
 }
 
 absl::Status ReuseProducer(Plan& plan, GoalId goal_id) {
@@ -192,9 +188,13 @@ absl::Status ReuseProducer(Plan& plan, GoalId goal_id) {
         }
       }
     }
-    if (st.ok()) return absl::OkStatus();
+    if (st.ok()) {
+      (void)plan.stn.Release(cp);
+      return absl::OkStatus();
+    }
     last = std::string(st.message());
     (void)plan.stn.Undo(cp);
+    (void)plan.stn.Release(cp);
     plan.links.resize(links);
     plan.orderings.resize(orderings);
   }
@@ -370,6 +370,9 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   so.search.max_expansions = options.max_expansions;
   so.search.time_limit_seconds = options.time_limit_seconds;
   so.search.improve_expansions = 0;
+  // Only "solved or not" matters here (a cut that does not work is just not used), so no
+  // complete re-search to prove a failure: it would spend the budget of every refusal.
+  so.search.complete_expansions = 0;
   so.window_goals = std::move(wgs);
   absl::StatusOr<pop::SolveResult> res = pop::Solve(sub, so);
   if (!res.ok()) return res.status();
@@ -477,20 +480,38 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     if (!r.ok()) return r.status();
   }
 
-  // Who deletes / adds each fact, over the whole plan now.
-  std::vector<std::vector<Happen>> deleters(nf), adders(nf), touchers(nf);
-  std::vector<FactId> pre, add, del;
+  // Who deletes / adds / touches each fact, over the whole plan now. A touch records how
+  // (kRead / kAdd / kDel bits); `changers` are the touches that add or delete.
+  std::vector<std::vector<Happen>> deleters(nf), adders(nf);
+  std::vector<std::vector<Touch>> touchers(nf), changers(nf);
+  std::vector<FactId> pre, add, del, touched;
+  std::vector<uint8_t> mask(nf, 0);
+  // The facts a happening touches, each with its mask in mask[] (reset by the caller).
+  auto touch_masks = [&](const Step& s, Happening at) {
+    Touches(plan, s, at, pre, add, del);
+    touched.clear();
+    auto put = [&](const std::vector<FactId>& facts, uint8_t bit) {
+      for (FactId f : facts) {
+        if (mask[f] == 0) touched.push_back(f);
+        mask[f] |= bit;
+      }
+    };
+    put(pre, kRead);
+    put(add, kAdd);
+    put(del, kDel);
+  };
   for (const Step& s : plan.steps) {
     if (!s.active || (s.kind != StepKind::kAction && s.kind != StepKind::kTimedLiteral)) continue;
     for (Happening at : {Happening::kStart, Happening::kEnd}) {
       if (s.kind == StepKind::kTimedLiteral && at == Happening::kEnd) continue;
-      Touches(plan, s, at, pre, add, del);
+      touch_masks(s, at);
       for (FactId f : del) deleters[f].push_back({s.id, at});
       for (FactId f : add) adders[f].push_back({s.id, at});
-      std::set<FactId> all(pre.begin(), pre.end());
-      all.insert(add.begin(), add.end());
-      all.insert(del.begin(), del.end());
-      for (FactId f : all) touchers[f].push_back({s.id, at});
+      for (FactId f : touched) {
+        touchers[f].push_back({s.id, at, mask[f]});
+        if (mask[f] & (kAdd | kDel)) changers[f].push_back({s.id, at, mask[f]});
+        mask[f] = 0;
+      }
     }
   }
   auto time_of = [&](StepId s, Happening at) { return sched[TimepointOf(plan, s, at)]; };
@@ -544,30 +565,22 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
       }
     }
   }
-  // Interfering happenings stay epsilon apart.
+  // Interfering happenings stay epsilon apart: a change of a fact against any other touch of
+  // it, so a happening that only reads a fact meets only its changers (the many readers of a
+  // fact like "mission open" are never paired with each other).
   const Time eps = task.epsilon;
   std::set<std::pair<stn::TimepointId, stn::TimepointId>> done;
-  std::vector<FactId> pre2, add2, del2;
   for (StepId ns : new_steps) {
     for (Happening at : {Happening::kStart, Happening::kEnd}) {
-      Touches(plan, plan.steps[ns], at, pre, add, del);
-      std::set<FactId> all(pre.begin(), pre.end());
-      all.insert(add.begin(), add.end());
-      all.insert(del.begin(), del.end());
+      touch_masks(plan.steps[ns], at);
       const stn::TimepointId a = TimepointOf(plan, ns, at);
-      for (FactId f : all) {
-        for (const Happen& h : touchers[f]) {
-          if (h.step == ns) continue;
+      for (FactId f : touched) {
+        const uint8_t ma = mask[f];
+        mask[f] = 0;
+        for (const Touch& h : (ma & (kAdd | kDel)) ? touchers[f] : changers[f]) {
+          if (h.step == ns || !Interfere(ma, h.kind)) continue;
           const stn::TimepointId b = TimepointOf(plan, h.step, h.at);
           if (!done.insert({std::min(a, b), std::max(a, b)}).second) continue;
-          Touches(plan, plan.steps[h.step], h.at, pre2, add2, del2);
-          const bool a_changes = Contains(add, f) || Contains(del, f);
-          const bool b_changes = Contains(add2, f) || Contains(del2, f);
-          const bool interfere = (a_changes && Contains(pre2, f)) ||
-                                 (b_changes && Contains(pre, f)) ||
-                                 (Contains(add, f) && Contains(del2, f)) ||
-                                 (Contains(del, f) && Contains(add2, f));
-          if (!interfere) continue;
           if (SurelyBefore(plan.stn, a, b, eps) || SurelyBefore(plan.stn, b, a, eps)) continue;
           const std::string why =
               absl::StrCat("mutex on ", FactToString(task.facts[f]), ": ", StepName(plan, ns),
@@ -604,13 +617,14 @@ absl::Status RemoveSteps(Plan& plan, const std::vector<StepId>& steps) {
     gone_step[id] = 1;
     gone_tp[s.start] = gone_tp[s.end] = 1;
   }
+  // All at once: one by one, each removal would re-settle every bound after it.
+  std::vector<stn::ConstraintId> gone;
   for (stn::ConstraintId c = 0; c < plan.stn.num_constraint_ids(); ++c) {
     if (!plan.stn.IsActive(c)) continue;
     const stn::Constraint& k = plan.stn.constraint(c);
-    if (gone_tp[k.from] || gone_tp[k.to]) {
-      if (absl::Status s = plan.stn.RemoveConstraint(c); !s.ok()) return s;
-    }
+    if (gone_tp[k.from] || gone_tp[k.to]) gone.push_back(c);
   }
+  if (absl::Status s = plan.stn.RemoveConstraints(gone); !s.ok()) return s;
   for (CausalLink& l : plan.links) {
     if (l.active && (gone_step[l.producer] || gone_step[l.consumer])) l.active = false;
   }

@@ -217,6 +217,98 @@ TEST(UnsolvableTest, UnreachableGoalEndsAtOnceWithItsName) {
   EXPECT_NE(r.reason.find("(never)"), std::string::npos) << r.reason;
 }
 
+// A transit: from `from` (deleted at its start) to `to` (added at its end).
+void Transit(TaskBuilder& b, const std::string& name, Time duration, FactId from, FactId to) {
+  GroundAction& a = b.Action(name, duration);
+  a.start_pos = {from};
+  a.start_del = {from};
+  a.end_add = {to};
+}
+
+// Two routes from a to b: a slow one (one transit of 10) that the heuristic prefers (fewer
+// happenings) and a fast one (two transits of 1); at b, a 2-tick job while the office is open,
+// until `closes`. The slow route reaches the state "at b, office open" first and too late; the
+// fast route reaches the very same state early enough, and a search that merges states
+// regardless of their timing drops it as a duplicate.
+std::shared_ptr<const Task> TwoRoutesTask(Time closes) {
+  TaskBuilder b;
+  const FactId at_a = b.Fact("at-a"), at_m = b.Fact("at-m"), at_b = b.Fact("at-b");
+  const FactId open = b.Fact("open"), done = b.Fact("done");
+  b.Init(at_a);
+  b.Init(open);
+  b.Til(closes, open, false);
+  Transit(b, "slow-a-b", 10, at_a, at_b);
+  Transit(b, "fast-a-m", 1, at_a, at_m);
+  Transit(b, "fast-m-b", 1, at_m, at_b);
+  GroundAction& job = b.Action("job", 2);
+  job.start_pos = {at_b, open};
+  job.over_pos = {open};
+  job.end_pos = {open};
+  job.end_add = {done};
+  b.Goal(done);
+  return b.Build();
+}
+
+TEST(CompletenessTest, StateReachedAgainInTimeIsNotLostAsADuplicate) {
+  SolveOptions options;
+  options.search.improve_expansions = 0;
+  SolveResult r = SolveChecked(TwoRoutesTask(8), options);
+  ASSERT_EQ(r.outcome, Outcome::kSolved) << r.reason;
+  EXPECT_GE(FindStep(r.plan, "(fast-a-m"), 0);
+  EXPECT_GE(FindStep(r.plan, "(fast-m-b"), 0);
+  EXPECT_EQ(FindStep(r.plan, "(slow-a-b"), -1);
+  EXPECT_LT(r.makespan, 8);
+  // It took the search without merging to find it: the merging search had dropped the state.
+  EXPECT_GT(r.stats.complete_expanded, 0);
+}
+
+TEST(CompletenessTest, DeadlineNoRouteMeetsIsProvenUnsolvable) {
+  // Fast: 1 + eps + 1 + eps + 2 = 6 > 5, and the slow route is later still.
+  SolveResult r = SolveChecked(TwoRoutesTask(5));
+  EXPECT_EQ(r.outcome, Outcome::kUnsolvable) << r.reason;
+  EXPECT_NE(r.reason.find("without merging"), std::string::npos) << r.reason;
+}
+
+TEST(CompletenessTest, NoProofWithinTheCompleteSearchBudgetIsNotUnsolvable) {
+  SolveOptions options;
+  options.search.complete_expansions = 0;
+  SolveResult r = SolveChecked(TwoRoutesTask(5), options);
+  EXPECT_EQ(r.outcome, Outcome::kBudgetExhausted) << r.reason;
+  EXPECT_NE(r.reason.find("no proof"), std::string::npos) << r.reason;
+}
+
+// "One instance per ground action" is about overlap only: an action needed twice in sequence
+// is planned twice (here the transit a -> b: there to fetch, back to work, there again).
+TEST(InstancesTest, AnActionNeededTwiceIsPlannedTwice) {
+  TaskBuilder b;
+  const FactId at_a = b.Fact("at-a"), at_b = b.Fact("at-b"), tool = b.Fact("tool");
+  const FactId made = b.Fact("made");
+  b.Init(at_a);
+  Transit(b, "go-a-b", 3, at_a, at_b);
+  Transit(b, "go-b-a", 3, at_b, at_a);
+  GroundAction& fetch = b.Action("fetch", 1);
+  fetch.start_pos = {at_b};
+  fetch.over_pos = {at_b};
+  fetch.end_add = {tool};
+  GroundAction& work = b.Action("work", 2);
+  work.start_pos = {at_a, tool};
+  work.over_pos = {at_a};
+  work.end_add = {made};
+  b.Goal(made);
+  b.Goal(at_b);
+  SolveResult r = SolveChecked(b.Build());
+  ASSERT_EQ(r.outcome, Outcome::kSolved) << r.reason;
+  const StepId first = FindStep(r.plan, "(go-a-b");
+  const StepId second = FindStep(r.plan, "(go-a-b", 1);
+  ASSERT_GE(first, 0);
+  ASSERT_GE(second, 0);
+  EXPECT_EQ(FindStep(r.plan, "(go-a-b", 2), -1);
+  // The second transit starts after the work that needed the first one's way back.
+  const StepId w = FindStep(r.plan, "(work");
+  ASSERT_GE(w, 0);
+  EXPECT_GT(r.plan.stn.lb(r.plan.steps[second].start), r.plan.stn.lb(r.plan.steps[w].start));
+}
+
 TEST(SearchApiTest, StepByStepCancelAndBudget) {
   std::shared_ptr<const Task> task = testing::LoadExample("auv", "experiment-200.pddl");
   absl::StatusOr<std::shared_ptr<const CompiledTask>> ct = CompiledTask::Create(task, {});
