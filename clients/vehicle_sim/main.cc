@@ -65,6 +65,10 @@ class Vehicle {
           std::cerr << "sextant-vehicle-sim: " << st.error_message() << "\n";
           return 4;
         }
+        if (reconnects == 0) {
+          Log(absl::StrCat("server ", o_.connection.server, " unreachable (", st.error_message(),
+                           "); retrying"));
+        }
         if (++reconnects > o_.max_reconnects) return Log("giving up: server unreachable"), 5;
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
         continue;

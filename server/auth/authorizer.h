@@ -2,10 +2,11 @@
 #define SEXTANT_SERVER_AUTH_AUTHORIZER_H_
 
 // Who may call what: bearer tokens ("authorization: Bearer <token>" metadata) mapped to roles by
-// the server's token file, and the role each sextant.v1 method needs: `operator` (missions,
-// goals), `vehicle` (observations, the dispatch stream), `viewer` (read-only). Missing or
-// unknown token: UNAUTHENTICATED; wrong role: PERMISSION_DENIED. Tokens never appear in
-// messages or logs.
+// the server's token file (token_file.h), and the roles each sextant.v1 method allows
+// (roles.h): `operator` (missions, goals, clock), `vehicle` (observations), every role reads
+// (including the dispatch stream). Missing, malformed or unknown token: UNAUTHENTICATED; wrong
+// role: PERMISSION_DENIED naming the method and the role it needs. Tokens never appear in
+// messages or logs. See docs/security.md.
 
 #include <memory>
 #include <string_view>
