@@ -14,6 +14,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "clients/cli/online_format.h"
+#include "clients/cli/plan_svg.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpcpp/grpcpp.h"
 #include "server/mission_file.h"
@@ -242,6 +243,9 @@ struct PlanArgs {
   std::string mission;
   int width = 72;
   bool no_gantt = false;
+  bool svg = false;
+  int svg_width = 1100;
+  std::string output;  // plan svg -o FILE
 };
 
 v1::PlanInfo GetPlan(Client& client, const std::string& mission) {
@@ -402,10 +406,15 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("MISSION", a->mission, "mission id")->required();
     cmd->add_option("--width", a->width, "timeline width in columns")->capture_default_str();
     cmd->add_flag("--no-gantt", a->no_gantt, "table only");
+    cmd->add_flag("--svg", a->svg, "print the plan as an SVG timeline instead (as plan svg)");
     cmd->callback([a] {
       Client client(a->c);
       const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
       const v1::PlanInfo p = GetPlan(client, a->mission);
+      if (a->svg) {
+        std::cout << PlanSvg(p, clock);
+        return;
+      }
       if (a->c.json) {
         std::cout << Json(p) << "\n";
         return;
@@ -423,6 +432,36 @@ void RegisterOnlineCommands(CLI::App& app) {
       Client client(a->c);
       const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
       std::cout << PlanDot(GetPlan(client, a->mission), clock);
+    });
+  }
+  {
+    auto a = std::make_shared<PlanArgs>();
+    CLI::App* cmd = plan->add_subcommand(
+        "svg", "The plan as an SVG timeline: start windows, earliest and latest times, executed "
+               "parts, proactive/deferred, now");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("-o,--output", a->output, "write to FILE instead of standard output");
+    cmd->add_option("--width", a->svg_width, "width in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(400, 20000));
+    cmd->callback([a] {
+      Client client(a->c);
+      const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
+      PlanSvgOptions options;
+      options.width = a->svg_width;
+      const std::string svg = PlanSvg(GetPlan(client, a->mission), clock, options);
+      if (a->output.empty()) {
+        std::cout << svg;
+        return;
+      }
+      std::ofstream out(a->output, std::ios::trunc);
+      out << svg;
+      if (!out.flush()) {
+        std::cerr << "sextant: cannot write " << a->output << "\n";
+        Exit(1);
+      }
+      std::cerr << "wrote " << a->output << "\n";
     });
   }
   {

@@ -8,3 +8,12 @@ target_compile_definitions(sextant_cli_test PRIVATE
   SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_include_directories(sextant_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(sextant_cli_test sextant)
+
+# The plan SVG renderer on its own (no server, no process).
+sextant_test(sextant_plan_svg_test SOURCES plan_svg_test.cc DEPS sextant_cli_format absl::str_format)
+
+# docs/api.md is generated from the proto's comments: fail when someone changed one but not the
+# other (regenerate with tools/api_doc.py).
+add_test(NAME api_doc_up_to_date
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/api_doc.py --check
+                 --protoc $<TARGET_FILE:protobuf::protoc>)
