@@ -198,6 +198,16 @@ def main():
             "same run, side by side.", "",
             "## Side-by-side ratios", ""]
     text += ratios(by_name(all_rows)) or ["(no benchmark of the ratios ran)", ""]
+    all_path = os.path.join(src, "ALL_TARGETS")
+    never = []
+    if os.path.exists(all_path):
+        never = [t for t in open(all_path).read().split() if t not in names]
+    if never:
+        text += ["## Not run in this report", "",
+                 "Benchmarks of the project that this report does not cover (not run: "
+                 "`tools/bench_report.sh --only` left them out): %s. Run "
+                 "`tools/bench_report.sh` without `--only` to include them." %
+                 ", ".join("`%s`" % t for t in never), ""]
     text += ["## Every benchmark", ""]
     for n in names:
         text += ["### `%s`" % n, "", "    " + commands[n], ""]

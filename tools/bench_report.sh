@@ -3,13 +3,13 @@
 # writes docs/benchmarks.md: each benchmark's figures, the machine, the commands, and the
 # side-by-side ratios (incremental STN against full recomputation, cached against paper).
 #
-#   tools/bench_report.sh [BUILD_DIR] [--min-time SECONDS] [--timeout SECONDS] [--only NAME]
+#   tools/bench_report.sh [BUILD_DIR] [--min-time SECONDS] [--timeout SECONDS] [--only A,B,...]
 #
 # BUILD_DIR: default build-release (configured in Release here). --min-time (default 0.05) is
 # passed to every benchmark as --benchmark_min_time (benchmarks that fix their own time or
 # iterations keep them); --timeout (default 300) bounds each benchmark binary: one that runs
-# longer is reported as not finished. --only NAME runs only that binary (the report then
-# covers what the last runs left in BUILD_DIR/bench-json).
+# longer is reported as not finished. --only A,B runs only those binaries (the report then
+# covers what the last runs left in BUILD_DIR/bench-json, and names the ones never run).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-release"
@@ -28,7 +28,8 @@ while [ $# -gt 0 ]; do
 done
 cmake -G Ninja -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 mapfile -t targets < <(ninja -C "$build" -t targets all | sed -n 's/^\([A-Za-z0-9_]*_bench\): .*/\1/p' | grep -v '^cmake_' | sort -u)
-if [ -n "$only" ]; then targets=("$only"); fi
+all_targets=("${targets[@]}")
+if [ -n "$only" ]; then IFS=, read -r -a targets <<< "$only"; fi
 [ ${#targets[@]} -gt 0 ] || { echo "bench_report.sh: no *_bench targets in $build" >&2; exit 1; }
 cmake --build "$build" --target "${targets[@]}" -j2
 out="$build/bench-json"
@@ -50,5 +51,6 @@ for t in "${targets[@]}"; do
     echo "   (exit status $rc; timeout is $timeout_s s)"
   fi
 done
+printf '%s\n' "${all_targets[@]}" > "$out/ALL_TARGETS"
 /usr/bin/python3 "$root/tools/bench_report.py" "$out" "$root/docs/benchmarks.md" "$min_time" "$timeout_s"
 echo "wrote docs/benchmarks.md"
