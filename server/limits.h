@@ -3,7 +3,7 @@
 
 // Size and count limits on what a client may send: a hostile or broken client must not be able
 // to exhaust the server's memory or time. Refusals name the limit (RESOURCE_EXHAUSTED) or the
-// field (INVALID_ARGUMENT).
+// field (INVALID_ARGUMENT). docs/limits.md lists them for operators.
 
 #include <cstdint>
 
@@ -12,6 +12,25 @@ namespace sextant::server {
 struct MissionLimits {
   int64_t max_pddl_bytes = 1 << 20;  // each of domain_pddl and problem_pddl
   int32_t max_goals = 1000;          // goals a mission may hold (admitted or not)
+  // Strings a request carries: a goal literal or an observed fact, and every other name (goal
+  // names, PDDL file names, configuration strings such as tick_period).
+  int32_t max_literal_bytes = 4096;
+  int32_t max_name_bytes = 256;
+  // Observations in one ReportObservation request, and observations a mission holds queued for
+  // a later time (reported ahead of the clock, at most one tick period ahead).
+  int32_t max_observations_per_request = 1000;
+  int32_t max_pending_observations = 10000;
+  // Executive ticks one AdvanceClock may run (each tick runs the executive: a huge duration
+  // would hold the mission's thread for hours).
+  int64_t max_advance_ticks = 100000;
+  // Entries of config.goal_policies.
+  int32_t max_goal_policies = 1000;
+  // Planning budget of one goal edit (add / change / cancel) or one repair after a fact
+  // observation, per planner sub-search; a configuration's plan_time_limit_seconds lowers it
+  // for its mission (never raises it). The initial
+  // plan at mission creation has its own default (30 s): it is planned before the mission
+  // exists, so it delays no other request of that mission.
+  double edit_time_limit_seconds = 2.0;
 };
 
 }  // namespace sextant::server

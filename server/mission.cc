@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -42,6 +43,20 @@ absl::StatusOr<int> ParseClockTime(const std::string& text) {
   return h * 60 + m;
 }
 
+// A string field longer than `limit` bytes: INVALID_ARGUMENT naming it (before anything parses
+// it: a hostile client must not make the server copy megabytes into error messages).
+absl::Status CheckLength(const std::string& value, const std::string& field, int64_t limit) {
+  if (static_cast<int64_t>(value.size()) <= limit) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, ": ", value.size(), " bytes; at most ", limit, " are accepted"));
+}
+
+// The largest accelerated time scale (mission time units per wall second): beyond it the wall
+// clock's conversion to mission ticks would overflow.
+constexpr double kMaxTimeScale = 1e6;
+// The longest initial planning budget a configuration may ask for.
+constexpr double kMaxPlanTimeLimitSeconds = 3600;
+
 double UnitSeconds(v1::TimeUnit unit) {
   switch (unit) {
     case v1::MINUTE: return 60;
@@ -59,6 +74,43 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
                                                          std::shared_ptr<PlanReviser> reviser,
                                                          Publisher publish,
                                                          const MissionLimits& limits) {
+  // Sizes first: nothing is parsed or copied of a request over the limits.
+  if (static_cast<int64_t>(request.domain_pddl().size()) > limits.max_pddl_bytes) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("domain_pddl: ", request.domain_pddl().size(), " bytes; the limit is ",
+                     limits.max_pddl_bytes, " bytes (max_pddl_bytes)"));
+  }
+  if (static_cast<int64_t>(request.problem_pddl().size()) > limits.max_pddl_bytes) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("problem_pddl: ", request.problem_pddl().size(), " bytes; the limit is ",
+                     limits.max_pddl_bytes, " bytes (max_pddl_bytes)"));
+  }
+  for (const auto& [value, field, limit] :
+       {std::tuple<const std::string&, const char*, int64_t>{request.domain_name(), "domain_name",
+                                                             limits.max_literal_bytes},
+        {request.problem_name(), "problem_name", limits.max_literal_bytes},
+        {request.config().id(), "config.id", limits.max_name_bytes},
+        {request.config().policy_search(), "config.policy_search", limits.max_name_bytes},
+        {request.config().tick_period(), "config.tick_period", limits.max_name_bytes},
+        {request.config().start_clock_time(), "config.start_clock_time", limits.max_name_bytes},
+        {request.config().domain_file(), "config.domain_file", limits.max_literal_bytes},
+        {request.config().problem_file(), "config.problem_file", limits.max_literal_bytes}}) {
+    if (absl::Status st = CheckLength(value, field, limit); !st.ok()) return st;
+  }
+  if (request.config().goal_policies_size() > limits.max_goal_policies) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("config.goal_policies: ", request.config().goal_policies_size(),
+                     " entries; the limit is ", limits.max_goal_policies));
+  }
+  for (int i = 0; i < request.config().goal_policies_size(); ++i) {
+    if (absl::Status st =
+            CheckLength(request.config().goal_policies(i).literal(),
+                        absl::StrCat("config.goal_policies[", i, "].literal"),
+                        limits.max_literal_bytes);
+        !st.ok()) {
+      return st;
+    }
+  }
   auto m = std::unique_ptr<Mission>(new Mission());
   m->limits_ = limits;
   m->id_ = std::move(id);
@@ -89,8 +141,11 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
   if (!v1::TimeUnit_IsValid(config.time_unit())) {
     return absl::InvalidArgumentError("config.time_unit: unknown time unit");
   }
-  if (config.plan_time_limit_seconds() < 0) {
-    return absl::InvalidArgumentError("config.plan_time_limit_seconds: must not be negative");
+  if (!(config.plan_time_limit_seconds() >= 0) ||
+      config.plan_time_limit_seconds() > kMaxPlanTimeLimitSeconds) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("config.plan_time_limit_seconds: must be a number of seconds in [0, ",
+                     kMaxPlanTimeLimitSeconds, "]"));
   }
   if (!v1::Policy_IsValid(config.default_goal_policy())) {
     return absl::InvalidArgumentError("config.default_goal_policy: unknown policy");
@@ -112,6 +167,12 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
                                       : absl::StatusCode::kInvalidArgument;
     return absl::Status(code, task.status().message());
   }
+  if (const size_t goals = task->goal_pos.size() + task->goal_neg.size();
+      static_cast<int64_t>(goals) > limits.max_goals) {
+    return absl::ResourceExhaustedError(absl::StrCat("problem_pddl: ", goals,
+                                                     " goals; a mission holds at most ",
+                                                     limits.max_goals, " (max_goals)"));
+  }
   m->task_ = std::make_shared<const planner::Task>(std::move(*task));
   m->names_ = std::make_unique<planner::pddl::NameIndex>(*m->task_);
   const Time resolution = m->task_->resolution;
@@ -125,9 +186,10 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
 
   switch (config.clock().mode()) {
     case v1::ACCELERATED:
-      if (!(config.clock().time_scale() > 0) || !std::isfinite(config.clock().time_scale())) {
-        return absl::InvalidArgumentError(
-            "config.clock.time_scale: must be a positive number in ACCELERATED mode");
+      if (!(config.clock().time_scale() > 0) || !(config.clock().time_scale() <= kMaxTimeScale)) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "config.clock.time_scale: must be a positive number in ACCELERATED mode, at most ",
+            kMaxTimeScale));
       }
       m->clock_.mode = ClockSettings::Mode::kAccelerated;
       m->clock_.ticks_per_second = config.clock().time_scale() * static_cast<double>(resolution);
@@ -254,6 +316,15 @@ absl::Status Mission::AdvanceBy(Time duration) {
   if (duration <= 0) return absl::InvalidArgumentError("duration: must be positive");
   if (duration > stn::kMaxFinite / 2) return absl::InvalidArgumentError("duration: too large");
   const Time ticks = (duration + tick_period_ - 1) / tick_period_;
+  if (ticks > limits_.max_advance_ticks) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "duration: ", duration, " is ", ticks, " ticks of ", tick_period_,
+        "; one AdvanceClock runs at most ", limits_.max_advance_ticks, " ticks"));
+  }
+  if (now_ + ticks * tick_period_ > stn::kMaxFinite) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("duration: ", duration, " takes the clock past the largest mission time"));
+  }
   AdvanceTo(now_ + ticks * tick_period_);
   return absl::OkStatus();
 }
@@ -283,8 +354,14 @@ void Mission::RunRound(Time previous, bool clock_event) {
   v1::MissionEvent event;
   // Observations whose time has come, stamped inside (previous, now].
   while (!pending_.empty() && pending_.begin()->first <= now_) {
-    executive::Observation o = pending_.begin()->second;
+    Pending p = pending_.begin()->second;
     pending_.erase(pending_.begin());
+    if (p.is_fact) {
+      p.fact.time = std::clamp(p.fact.time, previous, now_);
+      ApplyFact(p.fact);
+      continue;
+    }
+    executive::Observation o = p.step;
     o.at = std::clamp(o.at, previous, now_);
     if (absl::Status st = executive_->Observe(o); !st.ok()) {
       event.Clear();
@@ -390,20 +467,81 @@ void Mission::FillGoal(const Goal& goal, v1::GoalInfo* info) const {
 
 absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request) {
   if (absl::Status st = RequireRunning(); !st.ok()) return st;
+  const int n = request.observations_size();
+  if (n > limits_.max_observations_per_request) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("observations: ", n, " in one request; the limit is ",
+                     limits_.max_observations_per_request, " (max_observations_per_request)"));
+  }
+  if (static_cast<int64_t>(pending_.size()) + n > limits_.max_pending_observations) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "observations: ", pending_.size(), " are already queued for a later time; the limit is ",
+        limits_.max_pending_observations, " (max_pending_observations)"));
+  }
   const Plan& plan = executive_->plan();
-  std::vector<executive::Observation> queued;
-  for (int i = 0; i < request.observations_size(); ++i) {
+  // What earlier observations (queued, or earlier in this request) say of a step: its start
+  // time once reported, and whether its end (or failure) is already reported.
+  struct Reported {
+    Time start = -1;
+    bool end = false;
+  };
+  std::map<planner::StepId, Reported> reported;
+  for (const auto& [t, p] : pending_) {
+    if (p.is_fact) continue;
+    Reported& r = reported[p.step.step];
+    if (p.step.kind == executive::ObservationKind::kStarted) {
+      r.start = p.step.at;
+    } else {
+      r.end = true;
+    }
+  }
+  // The latest time an observation may carry: one tick period ahead of the mission's time (a
+  // vehicle reports an end due before the next tick with its true time).
+  const Time horizon = now_ + tick_period_;
+  std::vector<Pending> queued;
+  for (int i = 0; i < n; ++i) {
     const v1::Observation& o = request.observations(i);
     const std::string field = absl::StrCat("observations[", i, "]");
-    executive::Observation e;
+    const Time at = o.has_at() ? o.at() : now_;
+    if (at < 0) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".at: ", at, " is negative"));
+    }
+    if (at > horizon) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, ".at: ", at, " is more than one tick period (", tick_period_,
+          ") ahead of the mission time ", now_, "; report it when it has happened"));
+    }
+    Pending p;
+    if (o.kind() == v1::OBSERVED_FACT) {
+      if (absl::Status st = CheckLength(o.fact(), field + ".fact", limits_.max_literal_bytes);
+          !st.ok()) {
+        return st;
+      }
+      if (o.fact().empty()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            field, ".fact: empty; a fact observation names the fact, e.g. \"(at auv1 vent1)\""));
+      }
+      // Unknown names are NOT_FOUND, syntax INVALID_ARGUMENT (as for goal literals).
+      absl::StatusOr<planner::pddl::GroundLiteral> lit =
+          names_->ParseLiteral(o.fact(), field + ".fact");
+      if (!lit.ok()) return lit.status();
+      if (reviser_ == nullptr) {
+        return absl::UnimplementedError(absl::StrCat(
+            field, ".kind: fact observations need the replanner (planner/replan), which this "
+                   "mission does not have"));
+      }
+      p.is_fact = true;
+      p.fact.time = at;
+      p.fact.fact = lit->fact;
+      p.fact.value = lit->positive;
+      queued.push_back(p);
+      continue;
+    }
+    executive::Observation& e = p.step;
     switch (o.kind()) {
       case v1::OBSERVED_STARTED: e.kind = executive::ObservationKind::kStarted; break;
       case v1::OBSERVED_ENDED: e.kind = executive::ObservationKind::kEnded; break;
       case v1::OBSERVED_FAILED: e.kind = executive::ObservationKind::kFailed; break;
-      case v1::OBSERVED_FACT:
-        return absl::UnimplementedError(absl::StrCat(
-            field, ".kind: fact observations need the replanner (planner/replan), which this "
-                   "build of sextantd does not have"));
       default:
         return absl::InvalidArgumentError(absl::StrCat(field, ".kind: unspecified or unknown"));
     }
@@ -412,21 +550,134 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
       return absl::NotFoundError(
           absl::StrCat(field, ".step: no step ", o.step(), " in plan version ", plan.version));
     }
-    if (plan.steps[o.step()].kind != StepKind::kAction) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ".step: step ", o.step(), " (", executive::Executive::StepLabel(plan, o.step()),
-          ") is not an action: only the vehicle's actions are observed"));
+    const Step& step = plan.steps[o.step()];
+    const std::string label = executive::Executive::StepLabel(plan, o.step());
+    if (step.kind != StepKind::kAction) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".step: step ", o.step(), " (", label,
+                                                     ") is not an action: only the vehicle's "
+                                                     "actions are observed"));
     }
     e.step = o.step();
-    e.at = o.has_at() ? o.at() : now_;
-    if (e.at < 0 || e.at > stn::kMaxFinite) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ".at: ", e.at, " is out of range"));
+    e.at = at;
+    Reported& r = reported[e.step];
+    const bool start_done = plan.stn.IsExecuted(step.start);
+    const bool end_done = plan.stn.IsExecuted(step.end);
+    if (e.kind == executive::ObservationKind::kStarted) {
+      // A repeat of what is known is a confirmation (a vehicle resending after a reconnect).
+      if (start_done && plan.stn.lb(step.start) != at) {
+        return absl::FailedPreconditionError(
+            absl::StrCat(field, ": step ", e.step, " (", label, ") already started at ",
+                         plan.stn.lb(step.start), ", not at ", at));
+      }
+      if (!start_done && r.start >= 0) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            field, ": step ", e.step, " (", label, ") is already reported started at ", r.start));
+      }
+      if (!start_done) r.start = at;
+    } else {
+      const Time start = start_done ? plan.stn.lb(step.start) : r.start;
+      if (start < 0) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            field, ".step: step ", e.step, " (", label, ") has not started; report its start "
+            "first"));
+      }
+      if (at < start) {
+        return absl::InvalidArgumentError(absl::StrCat(field, ".at: ", at, " is before the start ",
+                                                       start, " of step ", e.step, " (", label,
+                                                       ")"));
+      }
+      const bool confirmation = end_done && e.kind == executive::ObservationKind::kEnded &&
+                                plan.stn.lb(step.end) == at;
+      if (end_done && !confirmation) {
+        return absl::FailedPreconditionError(
+            absl::StrCat(field, ": step ", e.step, " (", label, ") already ended at ",
+                         plan.stn.lb(step.end)));
+      }
+      if (!end_done && r.end) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            field, ": step ", e.step, " (", label, ") already has its end or failure reported"));
+      }
+      if (step.status == planner::StepStatus::kFailed) {
+        return absl::FailedPreconditionError(
+            absl::StrCat(field, ": step ", e.step, " (", label, ") has already failed"));
+      }
+      r.end = true;
     }
-    queued.push_back(e);
+    queued.push_back(p);
   }
-  for (const executive::Observation& e : queued) pending_.emplace(std::max(e.at, now_), e);
+  for (const Pending& p : queued) {
+    pending_.emplace(std::max(p.is_fact ? p.fact.time : p.step.at, now_), p);
+  }
   ReactUntil(now_);  // what is due now is applied now, and decided on at once
   return static_cast<int>(queued.size());
+}
+
+void Mission::ApplyFact(planner::replan::FactObservation fact) {
+  const std::string literal = planner::FactToString(task_->facts[fact.fact]);
+  const std::string what =
+      absl::StrCat(fact.value ? literal : absl::StrCat("(not ", literal, ")"), " observed at ",
+                   fact.time);
+  absl::StatusOr<PlanRevision> revision =
+      reviser_->ObserveFact(executive_->plan(), fact, Context());
+  absl::Status st = revision.status();
+  if (revision.ok()) {
+    // The last observation of a fact is all later revisions need (it overrides the earlier
+    // ones from its time on, and revisions only plan from now on).
+    facts_.erase(std::remove_if(facts_.begin(), facts_.end(),
+                                [&](const planner::replan::FactObservation& f) {
+                                  return f.fact == fact.fact;
+                                }),
+                 facts_.end());
+    facts_.push_back(fact);
+    const std::string cause = absl::StrCat(what, ": ", revision->summary);
+    st = InstallRevision(std::move(*revision), cause);
+  }
+  if (!st.ok()) {
+    v1::MissionEvent event;
+    event.set_now(now_);
+    v1::ObservationApplied* a = event.mutable_observation();
+    a->mutable_observation()->set_kind(v1::OBSERVED_FACT);
+    a->mutable_observation()->set_fact(fact.value ? literal : absl::StrCat("(not ", literal, ")"));
+    a->mutable_observation()->set_at(fact.time);
+    a->set_ok(false);
+    a->set_error(S(st.message()));
+    publish_(event);
+  }
+}
+
+RevisionContext Mission::Context() const {
+  RevisionContext c;
+  c.now = now_;
+  c.facts = facts_;
+  // The operator's limit; a configuration may ask for less (never more: one mission's edit
+  // holds only that mission, but a client must not be able to hold it for minutes).
+  c.time_limit_seconds = limits_.edit_time_limit_seconds;
+  if (config_->plan_time_limit_seconds() > 0) {
+    c.time_limit_seconds = std::min(c.time_limit_seconds, config_->plan_time_limit_seconds());
+  }
+  return c;
+}
+
+absl::Status Mission::CheckWindow(const planner::TimeWindow& window,
+                                  const std::string& field) const {
+  if (window.latest < stn::kInfinity && window.latest - window.earliest < window.min_duration) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, ".min_duration: ", window.min_duration, " does not fit in the window [",
+        window.earliest, ", ", window.latest, "]"));
+  }
+  if (window.latest < stn::kInfinity && window.latest < now_) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".latest: ", window.latest,
+                                                   " is before the mission time ", now_));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Mission::CheckGoalCapacity() const {
+  const size_t goals = executive_->plan().goals.size();
+  if (static_cast<int64_t>(goals) < limits_.max_goals) return absl::OkStatus();
+  return absl::ResourceExhaustedError(absl::StrCat("mission ", id_, " already holds ", goals,
+                                                   " goals; the limit is ", limits_.max_goals,
+                                                   " (max_goals)"));
 }
 
 void Mission::FillPlan(v1::PlanInfo* out) {
@@ -470,6 +721,19 @@ absl::Status Mission::InstallRevision(PlanRevision revision, const std::string& 
 
 absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResponse* response) {
   if (absl::Status st = RequireRunning(); !st.ok()) return st;
+  if (absl::Status st = CheckLength(request.literal(), "literal", limits_.max_literal_bytes);
+      !st.ok()) {
+    return st;
+  }
+  if (absl::Status st = CheckLength(request.name(), "name", limits_.max_name_bytes); !st.ok()) {
+    return st;
+  }
+  if (request.literal().empty()) {
+    return absl::InvalidArgumentError("literal: empty; a goal is a literal, e.g. \"(sampled vent1)\"");
+  }
+  if (!request.dry_run()) {
+    if (absl::Status st = CheckGoalCapacity(); !st.ok()) return st;
+  }
   absl::StatusOr<planner::pddl::GroundLiteral> lit =
       names_->ParseLiteral(request.literal(), "literal");
   if (!lit.ok()) {
@@ -483,6 +747,7 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
   spec.fact = lit->fact;
   spec.positive = lit->positive;
   if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
+  if (absl::Status st = CheckWindow(spec.window, "window"); !st.ok()) return st;
   if (!v1::Policy_IsValid(request.policy())) {
     return absl::InvalidArgumentError("policy: unknown policy");
   }
@@ -495,7 +760,7 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
         "goal addition needs the replanner (planner/replan, issue 5), which this build of "
         "sextantd does not have; give the goal in the problem file at mission creation");
   }
-  absl::StatusOr<PlanRevision> revision = reviser_->AddGoal(executive_->plan(), spec, now_);
+  absl::StatusOr<PlanRevision> revision = reviser_->AddGoal(executive_->plan(), spec, Context());
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   if (revision->goal >= 0 && revision->goal < static_cast<int>(revision->plan.goals.size())) {
@@ -517,6 +782,7 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
   const Goal& g = plan.goals[request.goal_id()];
   GoalSpec spec{g.name, "", g.fact, g.positive, g.window, g.policy, request.priority()};
   if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
+  if (absl::Status st = CheckWindow(spec.window, "window"); !st.ok()) return st;
   if (!v1::Policy_IsValid(request.policy())) {
     return absl::InvalidArgumentError("policy: unknown policy");
   }
@@ -527,7 +793,7 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
         "sextantd does not have");
   }
   absl::StatusOr<PlanRevision> revision =
-      reviser_->ChangeGoal(plan, request.goal_id(), spec, now_);
+      reviser_->ChangeGoal(plan, request.goal_id(), spec, Context());
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
@@ -548,7 +814,7 @@ absl::Status Mission::CancelGoal(const v1::CancelGoalRequest& request,
         "sextantd does not have");
   }
   const std::string name = plan.goals[request.goal_id()].name;
-  absl::StatusOr<PlanRevision> revision = reviser_->CancelGoal(plan, request.goal_id(), now_);
+  absl::StatusOr<PlanRevision> revision = reviser_->CancelGoal(plan, request.goal_id(), Context());
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());

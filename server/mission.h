@@ -11,8 +11,16 @@
 // "reaction round" between ticks), so a step that must follow a reported end at once is
 // dispatched without waiting for the next tick: with a coarse tick (a minute) over a plan whose
 // steps are an epsilon apart, waiting for the tick would miss latest starts. Observations
-// stamped in the future wait until the clock reaches their time; those stamped before the
-// mission's current time are applied at the current time (the executive learnt of them then).
+// stamped in the future (at most one tick period ahead: a vehicle reports an end due before the
+// next tick with its true time) wait until the clock reaches their time; those stamped before
+// the mission's current time are applied at the current time (the executive learnt of them
+// then). Fact observations go to the replanner (PlanReviser::ObserveFact): the plan follows,
+// is repaired when a causal link broke, and goals that can no longer be met are failed.
+//
+// Every request is validated whole before anything changes: a refusal (INVALID_ARGUMENT or
+// NOT_FOUND naming the field, RESOURCE_EXHAUSTED naming the limit, FAILED_PRECONDITION for a
+// request the mission's state contradicts) leaves the mission exactly as it was. The rules are
+// in docs/limits.md.
 //
 // The generated protobuf types are only forward-declared here (compile time).
 
@@ -28,6 +36,7 @@
 #include "executive/executive.h"
 #include "planner/pddl/names.h"
 #include "planner/plan.h"
+#include "planner/replan/state.h"
 #include "server/limits.h"
 #include "server/plan_reviser.h"
 
@@ -100,8 +109,9 @@ class Mission {
   absl::Status AdvanceBy(Time duration);
 
   // Validates every observation (nothing is queued when one is bad: INVALID_ARGUMENT or
-  // NOT_FOUND naming observations[i]) and queues them; those due now are applied at once, in a
-  // reaction round. Returns how many were queued.
+  // NOT_FOUND naming observations[i], FAILED_PRECONDITION when the step's state contradicts it,
+  // RESOURCE_EXHAUSTED beyond the limits) and queues them; those due now are applied at once,
+  // in a reaction round. Returns how many were queued.
   absl::StatusOr<int> Observe(const v1::ReportObservationRequest& request);
 
   void FillPlan(v1::PlanInfo* plan);
@@ -114,6 +124,12 @@ class Mission {
 
   // EndMission: no more ticks; publishes the state change. FAILED_PRECONDITION when ended.
   absl::Status End();
+
+  const MissionLimits& limits() const { return limits_; }
+  // The facts observed so far: the last observation of each fact, in the order applied.
+  const std::vector<planner::replan::FactObservation>& observed_facts() const { return facts_; }
+  // Observations queued for a later time.
+  size_t pending_observations() const { return pending_.size(); }
 
  private:
   Mission() = default;
@@ -129,6 +145,19 @@ class Mission {
   void FillGoal(const planner::Goal& goal, v1::GoalInfo* info) const;
   absl::Status InstallRevision(PlanRevision revision, const std::string& cause);
   absl::Status RequireRunning() const;
+  // What a revision needs beyond the plan: now, the observed facts, the edit budget.
+  RevisionContext Context() const;
+  // Window checks beyond FromProto's: a window that cannot hold a min_duration, or whose
+  // deadline has passed. INVALID_ARGUMENT naming `field`.
+  absl::Status CheckWindow(const planner::TimeWindow& window, const std::string& field) const;
+  absl::Status CheckGoalCapacity() const;
+  // A queued observation: of a step (for the executive) or of a fact (for the replanner).
+  struct Pending {
+    bool is_fact = false;
+    executive::Observation step;
+    planner::replan::FactObservation fact;
+  };
+  void ApplyFact(planner::replan::FactObservation fact);
 
   std::string id_;
   std::unique_ptr<v1::MissionConfig> config_;
@@ -145,7 +174,8 @@ class Mission {
   bool completed_ = false;
   bool ended_ = false;
   // Observations waiting for their time, by time then arrival (determinism).
-  std::multimap<Time, executive::Observation> pending_;
+  std::multimap<Time, Pending> pending_;
+  std::vector<planner::replan::FactObservation> facts_;
   // Waits already reported, per timepoint: the latest time they were reported with.
   std::map<stn::TimepointId, Time> reported_waits_;
   std::vector<planner::GoalStatus> last_goal_status_;

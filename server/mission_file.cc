@@ -12,12 +12,31 @@
 namespace sextant::server {
 namespace {
 
-absl::StatusOr<std::string> ReadFile(const std::string& path, const std::string& what) {
+absl::StatusOr<std::string> ReadFile(const std::string& path, const std::string& what,
+                                     int64_t max_bytes) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    return absl::NotFoundError(absl::StrCat(what, ": cannot open ", path));
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    return absl::InvalidArgumentError(absl::StrCat(what, ": ", path, " is not a regular file"));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return absl::NotFoundError(absl::StrCat(what, ": cannot open ", path));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // Read in chunks, at most one byte more than allowed: a file growing while it is read is
+  // still bounded.
+  std::string text;
+  char chunk[1 << 16];
+  while (in && static_cast<int64_t>(text.size()) <= max_bytes) {
+    in.read(chunk, sizeof(chunk));
+    text.append(chunk, static_cast<size_t>(in.gcount()));
+  }
+  if (static_cast<int64_t>(text.size()) > max_bytes) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat(what, ": ", path, " is larger than ", max_bytes, " bytes"));
+  }
+  return text;
 }
 
 // Collects the parser's first error with its place.
@@ -37,17 +56,24 @@ class Collector : public google::protobuf::io::ErrorCollector {
 
 }  // namespace
 
-absl::Status LoadMissionFile(const std::string& path, v1::CreateMissionRequest* request) {
-  absl::StatusOr<std::string> text = ReadFile(path, "mission file");
-  if (!text.ok()) return text.status();
-  v1::MissionConfig config;
+absl::Status ParseMissionConfig(std::string_view text, const std::string& path,
+                                v1::MissionConfig* config) {
   Collector errors(path);
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(*text, &config)) {
+  if (!parser.ParseFromString(std::string(text), config)) {
     return absl::InvalidArgumentError(errors.first().empty() ? absl::StrCat(path, ": malformed")
                                                              : errors.first());
   }
+  return absl::OkStatus();
+}
+
+absl::Status LoadMissionFile(const std::string& path, v1::CreateMissionRequest* request,
+                             int64_t max_file_bytes) {
+  absl::StatusOr<std::string> text = ReadFile(path, "mission file", max_file_bytes);
+  if (!text.ok()) return text.status();
+  v1::MissionConfig config;
+  if (absl::Status st = ParseMissionConfig(*text, path, &config); !st.ok()) return st;
   if (config.domain_file().empty()) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": domain_file: missing"));
   }
@@ -57,10 +83,11 @@ absl::Status LoadMissionFile(const std::string& path, v1::CreateMissionRequest* 
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   const std::string domain = (dir / config.domain_file()).lexically_normal().string();
   const std::string problem = (dir / config.problem_file()).lexically_normal().string();
-  absl::StatusOr<std::string> domain_text = ReadFile(domain, absl::StrCat(path, ": domain_file"));
+  absl::StatusOr<std::string> domain_text =
+      ReadFile(domain, absl::StrCat(path, ": domain_file"), max_file_bytes);
   if (!domain_text.ok()) return domain_text.status();
   absl::StatusOr<std::string> problem_text =
-      ReadFile(problem, absl::StrCat(path, ": problem_file"));
+      ReadFile(problem, absl::StrCat(path, ": problem_file"), max_file_bytes);
   if (!problem_text.ok()) return problem_text.status();
   request->Clear();
   request->set_domain_pddl(*domain_text);

@@ -1,5 +1,6 @@
 #include "server/plan_reviser.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -13,45 +14,101 @@ namespace replan = planner::replan;
 // The mission editor of planner/replan on a copy of the executive's plan (executions and now
 // included): a committed edit is the new version; a refusal is FAILED_PRECONDITION with the
 // editor's reason. Nothing of the copy survives a refusal.
+//
+// The editor is built anew for every revision (the executive's plan moves on between them), so
+// the facts observed so far are given to it again first (RevisionContext::facts): the plan
+// already absorbed them, so this only records them for the state the editor plans from.
 class ReplanReviser final : public PlanReviser {
  public:
   absl::StatusOr<PlanRevision> AddGoal(const planner::Plan& current, const GoalSpec& goal,
                                        stn::Time now) override {
+    return AddGoal(current, goal, RevisionContext{now, {}, 0});
+  }
+  absl::StatusOr<PlanRevision> ChangeGoal(const planner::Plan& current, planner::GoalId goal,
+                                          const GoalSpec& spec, stn::Time now) override {
+    return ChangeGoal(current, goal, spec, RevisionContext{now, {}, 0});
+  }
+  absl::StatusOr<PlanRevision> CancelGoal(const planner::Plan& current, planner::GoalId goal,
+                                          stn::Time now) override {
+    return CancelGoal(current, goal, RevisionContext{now, {}, 0});
+  }
+
+  absl::StatusOr<PlanRevision> AddGoal(const planner::Plan& current, const GoalSpec& goal,
+                                       const RevisionContext& context) override {
     replan::Mission editor(current);
-    if (absl::Status st = Catch(editor, now); !st.ok()) return st;
+    if (absl::Status st = Catch(editor, context); !st.ok()) return st;
     replan::GoalSpec spec;
     spec.name = goal.name;
     spec.literal = goal.literal;
     spec.window = goal.window;
     spec.policy = goal.policy;
     spec.priority = goal.priority;
-    absl::StatusOr<replan::EditResult> r = editor.AddGoal(spec);
-    return Finish(editor, std::move(r));
+    absl::StatusOr<replan::EditResult> r = editor.AddGoal(spec, Options(context));
+    return Finish(current, editor, std::move(r));
   }
 
   absl::StatusOr<PlanRevision> ChangeGoal(const planner::Plan& current, planner::GoalId goal,
-                                          const GoalSpec& spec, stn::Time now) override {
+                                          const GoalSpec& spec,
+                                          const RevisionContext& context) override {
     replan::Mission editor(current);
-    if (absl::Status st = Catch(editor, now); !st.ok()) return st;
-    return Finish(editor, editor.ChangeGoal(goal, spec.window, spec.policy, spec.priority));
+    if (absl::Status st = Catch(editor, context); !st.ok()) return st;
+    return Finish(current, editor,
+                  editor.ChangeGoal(goal, spec.window, spec.policy, spec.priority,
+                                    Options(context)));
   }
 
   absl::StatusOr<PlanRevision> CancelGoal(const planner::Plan& current, planner::GoalId goal,
-                                          stn::Time now) override {
+                                          const RevisionContext& context) override {
     replan::Mission editor(current);
-    if (absl::Status st = Catch(editor, now); !st.ok()) return st;
-    return Finish(editor, editor.CancelGoal(goal));
+    if (absl::Status st = Catch(editor, context); !st.ok()) return st;
+    return Finish(current, editor, editor.CancelGoal(goal, Options(context)));
+  }
+
+  absl::StatusOr<PlanRevision> ObserveFact(const planner::Plan& current,
+                                           const replan::FactObservation& fact,
+                                           const RevisionContext& context) override {
+    replan::Mission editor(current);
+    if (absl::Status st = Catch(editor, context); !st.ok()) return st;
+    return Finish(current, editor,
+                  editor.ObserveFact(fact.fact, fact.value, EditorTime(fact.time, editor.now())));
   }
 
  private:
-  // The editor's now follows the mission's (the STN's now is that of the last tick).
-  static absl::Status Catch(replan::Mission& editor, stn::Time now) {
-    if (now <= editor.now()) return absl::OkStatus();
-    absl::StatusOr<replan::EditResult> r = editor.AdvanceTime(now);
-    return r.ok() ? absl::OkStatus() : r.status();
+  static replan::EditOptions Options(const RevisionContext& context) {
+    replan::EditOptions options;
+    if (context.time_limit_seconds > 0) {
+      options.splice.time_limit_seconds = context.time_limit_seconds;
+    }
+    return options;
   }
 
-  static absl::StatusOr<PlanRevision> Finish(replan::Mission& editor,
+  // The time a fact observed at `t` is given to the editor: one STN unit earlier. The editor
+  // plans from the state just before now (planner/replan/state.h CurrentExecutionState: the
+  // observations stamped strictly before now), so a fact seen at now itself would only count
+  // once time has moved on, and its repair would wait for an unrelated later edit. Happenings
+  // of the same time come before observations, so nothing the plan did at t - 1 overrides it.
+  // At the origin there is no earlier time: a fact observed at 0 counts from 1 on.
+  static stn::Time EditorTime(stn::Time t, stn::Time now) {
+    return std::max<stn::Time>(0, std::min(t, now) - 1);
+  }
+
+  // The editor's now follows the mission's (the STN's now is that of the last tick), and it
+  // learns the facts observed so far.
+  static absl::Status Catch(replan::Mission& editor, const RevisionContext& context) {
+    if (context.now > editor.now()) {
+      absl::StatusOr<replan::EditResult> r = editor.AdvanceTime(context.now);
+      if (!r.ok()) return r.status();
+    }
+    for (const replan::FactObservation& f : context.facts) {
+      absl::StatusOr<replan::EditResult> r =
+          editor.ObserveFact(f.fact, f.value, EditorTime(f.time, editor.now()));
+      if (!r.ok()) return r.status();
+    }
+    return absl::OkStatus();
+  }
+
+  static absl::StatusOr<PlanRevision> Finish(const planner::Plan& current,
+                                             replan::Mission& editor,
                                              absl::StatusOr<replan::EditResult> r) {
     if (!r.ok()) return r.status();
     if (r->outcome == replan::EditOutcome::kRefused) {
@@ -59,6 +116,7 @@ class ReplanReviser final : public PlanReviser {
     }
     PlanRevision revision;
     revision.goal = r->goal;
+    revision.failed = r->failed;
     revision.summary = absl::StrCat(replan::EditOutcomeName(r->outcome), " by ",
                                     replan::MethodName(r->method), ", +",
                                     r->changes.steps_added.size(), " steps, -",
@@ -67,7 +125,17 @@ class ReplanReviser final : public PlanReviser {
       absl::StrAppend(&revision.summary, ", dropped goals");
       for (planner::GoalId g : r->dropped) absl::StrAppend(&revision.summary, " ", g);
     }
+    if (!r->failed.empty()) {
+      absl::StrAppend(&revision.summary, ", failed goals");
+      for (planner::GoalId g : r->failed) absl::StrAppend(&revision.summary, " ", g);
+    }
+    if (r->outcome == replan::EditOutcome::kRepaired && !r->reason.empty()) {
+      absl::StrAppend(&revision.summary, " (", r->reason, ")");
+    }
     revision.plan = editor.plan();
+    // Catching up (time, earlier facts) commits versions of its own inside the editor: the
+    // mission sees one new version per revision.
+    revision.plan.version = current.version + 1;
     return revision;
   }
 };

@@ -8,9 +8,11 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "planner/plan.h"
+#include "planner/replan/state.h"
 
 namespace sextant::server {
 
@@ -24,10 +26,22 @@ struct GoalSpec {
   int32_t priority = 0;
 };
 
+// What every revision of a mission must take into account beyond its plan: the mission time,
+// the facts observed so far (the last observation of each fact, which overrides the plan's
+// prediction from its time on), and the planning budget.
+struct RevisionContext {
+  stn::Time now = 0;
+  std::vector<planner::replan::FactObservation> facts;
+  // Per planner sub-search (refinement cut, replanning of the rest, repair attempt); <= 0: the
+  // replanner's default.
+  double time_limit_seconds = 0;
+};
+
 struct PlanRevision {
   planner::Plan plan;          // version newer than the current one
   planner::GoalId goal = -1;   // the goal added or changed
   std::string summary;         // what changed, in words ("sample vent1: 3 steps after 13:00")
+  std::vector<planner::GoalId> failed;  // goals that can no longer be met (Goal::reason: why)
 };
 
 class PlanReviser {
@@ -41,6 +55,35 @@ class PlanReviser {
                                                   stn::Time now) = 0;
   virtual absl::StatusOr<PlanRevision> CancelGoal(const planner::Plan& current,
                                                   planner::GoalId goal, stn::Time now) = 0;
+
+  // The same with the mission's observed facts and budget (the mission layer calls these).
+  // The defaults ignore the facts and the budget.
+  virtual absl::StatusOr<PlanRevision> AddGoal(const planner::Plan& current, const GoalSpec& goal,
+                                               const RevisionContext& context) {
+    return AddGoal(current, goal, context.now);
+  }
+  virtual absl::StatusOr<PlanRevision> ChangeGoal(const planner::Plan& current,
+                                                  planner::GoalId goal, const GoalSpec& spec,
+                                                  const RevisionContext& context) {
+    return ChangeGoal(current, goal, spec, context.now);
+  }
+  virtual absl::StatusOr<PlanRevision> CancelGoal(const planner::Plan& current,
+                                                  planner::GoalId goal,
+                                                  const RevisionContext& context) {
+    return CancelGoal(current, goal, context.now);
+  }
+  // `fact` observed (at context.now, after context.facts): the plan follows; when the rest no
+  // longer validates (a broken causal link) it is repaired, and the goals that can no longer be
+  // met are failed (PlanRevision::failed). The revision's plan is the current one's next
+  // version even when nothing else changed. UNIMPLEMENTED by default.
+  virtual absl::StatusOr<PlanRevision> ObserveFact(const planner::Plan& current,
+                                                   const planner::replan::FactObservation& fact,
+                                                   const RevisionContext& context) {
+    (void)current;
+    (void)fact;
+    (void)context;
+    return absl::UnimplementedError("this replanner does not take fact observations");
+  }
 };
 
 // The replanner of planner/replan behind this interface, or null when this build has none.
