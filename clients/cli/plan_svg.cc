@@ -104,19 +104,20 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
     const int64_t c = std::clamp<int64_t>(t, 0, horizon);
     return kLabelWidth + static_cast<double>(c) * scale;
   };
-  // Presentation attributes inline (not only CSS classes): every SVG renderer draws them.
+  // Presentation attributes inline, solid colours (no CSS, no opacity): every SVG renderer
+  // draws them the same. The class names are for readers and tests.
   auto rect = [&](int64_t from, int64_t to, double y, double h, const std::string& cls,
                   const std::string& color) {
     const double x0 = x(from), x1 = std::max(x(to), x0 + 1.5);
     std::string paint;
-    if (cls == "window") paint = "fill=\"#000\" fill-opacity=\"0.07\"";
+    if (cls == "window") paint = "fill=\"#ececec\" stroke=\"none\"";
     if (cls == "earliest") paint = absl::StrCat("fill=\"none\" stroke=\"", color, "\" stroke-width=\"1.5\"");
     if (cls == "latest") {
       paint = absl::StrCat("fill=\"none\" stroke=\"", color, "\" stroke-dasharray=\"4 3\"");
     }
     if (cls == "executed") paint = absl::StrCat("fill=\"", color, "\"");
     if (cls == "goalwindow") {
-      paint = absl::StrCat("fill=\"", color, "\" fill-opacity=\"0.25\" stroke=\"", color, "\"");
+      paint = absl::StrCat("fill=\"#ddd5ec\" stroke=\"", color, "\"");
     }
     return absl::StrFormat(
         "<rect class=\"%s\" x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" %s/>", cls, x0,
@@ -127,19 +128,6 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" "
       "font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n",
       width, height, width, height);
-  absl::StrAppend(&out,
-                  "<style>\n"
-                  ".window{fill:#000;fill-opacity:0.07}\n"
-                  ".earliest{fill:none;stroke-width:1.5}\n"
-                  ".latest{fill:none;stroke-width:1;stroke-dasharray:4 3}\n"
-                  ".executed{stroke:none}\n"
-                  ".proactive .earliest,.proactive .latest{stroke:#2e8b57}.proactive .executed{fill:#2e8b57}\n"
-                  ".deferred .earliest,.deferred .latest{stroke:#e07b00}.deferred .executed{fill:#e07b00}\n"
-                  ".nopolicy .earliest,.nopolicy .latest{stroke:#777}.nopolicy .executed{fill:#777}\n"
-                  ".goalwindow{fill:#6a51a3;fill-opacity:0.25;stroke:#6a51a3}\n"
-                  ".achieved{fill:#6a51a3}\n"
-                  ".axis{stroke:#ccc}.now{stroke:#d62728;stroke-width:2}\n"
-                  "</style>\n");
   absl::StrAppend(&out, "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n");
   const std::string title =
       options.title.empty()
@@ -239,7 +227,7 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
       "<g class=\"legend\" font-size=\"11\">"
       "<rect x=\"10\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"#2e8b57\"/><text x=\"28\" y=\"%.1f\">P proactive (EARLIEST_START)</text>"
       "<rect x=\"210\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"#e07b00\"/><text x=\"228\" y=\"%.1f\">D deferred (LATEST_START)</text>"
-      "<rect x=\"400\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"#000\" fill-opacity=\"0.07\"/><text x=\"418\" y=\"%.1f\">may start (earliest..latest start)</text>"
+      "<rect x=\"400\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"#ececec\"/><text x=\"418\" y=\"%.1f\">may start (earliest..latest start)</text>"
       "<rect x=\"620\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"none\" stroke=\"#555\"/><text x=\"638\" y=\"%.1f\">at earliest</text>"
       "<rect x=\"720\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"none\" stroke=\"#555\" stroke-dasharray=\"4 3\"/><text x=\"738\" y=\"%.1f\">at latest</text>"
       "<rect x=\"810\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"#555\"/><text x=\"828\" y=\"%.1f\">executed</text>"

@@ -107,10 +107,12 @@ TEST(PlanSvg, DrawsExecutedPartsWindowsAndTheLatestTimes) {
   EXPECT_THAT(svg, HasSubstr(absl::StrFormat("<rect class=\"latest\" x=\"%.1f\"", X(595'000, horizon, 1100))));
   EXPECT_THAT(svg, HasSubstr("start 10:16..17:55"));
   EXPECT_THAT(svg, HasSubstr("deferred: LATEST_START from goal (at auv1 surface)"));
-  // Colours are inline (not only CSS), so every renderer shows them: proactive green, deferred
+  // Colours are inline attributes (no CSS), so every renderer shows them: proactive green, deferred
   // orange.
   EXPECT_THAT(svg, ::testing::MatchesRegex(".*<rect class=\"executed\" [^>]* fill=\"#2e8b57\"/>.*"));
   EXPECT_THAT(svg, ::testing::MatchesRegex(".*<rect class=\"latest\" [^>]* stroke=\"#e07b00\" stroke-dasharray=\"4 3\"/>.*"));
+  EXPECT_THAT(svg, Not(HasSubstr("<style>")));
+  EXPECT_THAT(svg, Not(HasSubstr("opacity")));
   // Now.
   EXPECT_THAT(svg, HasSubstr(absl::StrFormat("<line class=\"now\" x1=\"%.1f\"", X(90'000, horizon, 1100))));
   EXPECT_THAT(svg, HasSubstr(">now 09:30</text>"));
