@@ -1,0 +1,309 @@
+#include "tests/server/integration/harness.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "server/mission_file.h"
+
+namespace sextant::server::integration {
+
+std::string AuvPath(const std::string& name) {
+  return absl::StrCat(SEXTANT_EXAMPLES_DIR, "/auv/", name);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+v1::CreateMissionRequest SimulatedMission(const std::string& textproto, const std::string& id) {
+  v1::CreateMissionRequest request;
+  absl::Status st = LoadMissionFile(AuvPath(textproto), &request);
+  if (!st.ok()) {
+    // The tests then fail on the empty request with the reason in their output.
+    request.set_problem_name(std::string(st.message()));
+  }
+  request.mutable_config()->set_id(id);
+  request.mutable_config()->mutable_clock()->set_mode(v1::SIMULATED);
+  request.mutable_config()->mutable_clock()->set_time_scale(0);
+  return request;
+}
+
+ServerOptions LoopbackOptions() {
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  return options;
+}
+
+std::unique_ptr<v1::Sextant::Stub> NewStub(const std::string& address,
+                                           const grpc::ChannelArguments& args) {
+  // Its own connection (channels with equal arguments would otherwise share one).
+  grpc::ChannelArguments own = args;
+  own.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  return v1::Sextant::NewStub(
+      grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), own));
+}
+
+void SetDeadline(grpc::ClientContext* ctx, int seconds) {
+  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+}
+
+// ---- StreamRecorder ------------------------------------------------------------------------
+
+StreamRecorder::StreamRecorder(const std::string& address, const std::string& mission,
+                               int64_t from_sequence, const grpc::ChannelArguments& args)
+    : stub_(NewStub(address, args)) {
+  request_.set_mission_id(mission);
+  request_.set_from_sequence(from_sequence);
+  thread_ = std::thread([this] { ReadLoop(); });
+}
+
+StreamRecorder::~StreamRecorder() {
+  Cancel();
+  thread_.join();
+}
+
+void StreamRecorder::ReadLoop() {
+  std::unique_ptr<grpc::ClientReader<v1::MissionEvent>> reader = stub_->Watch(&ctx_, request_);
+  v1::MissionEvent e;
+  while (reader->Read(&e)) {
+    std::lock_guard<std::mutex> l(mu_);
+    events_.push_back(e);
+    cv_.notify_all();
+  }
+  grpc::Status st = reader->Finish();
+  std::lock_guard<std::mutex> l(mu_);
+  status_ = st;
+  done_ = true;
+  cv_.notify_all();
+}
+
+bool StreamRecorder::WaitFor(int64_t sequence, double seconds) {
+  std::unique_lock<std::mutex> l(mu_);
+  return cv_.wait_for(l, std::chrono::duration<double>(seconds), [&] {
+    return done_ || (!events_.empty() && events_.back().sequence() >= sequence);
+  }) && !events_.empty() && events_.back().sequence() >= sequence;
+}
+
+bool StreamRecorder::WaitDone(double seconds) {
+  std::unique_lock<std::mutex> l(mu_);
+  return cv_.wait_for(l, std::chrono::duration<double>(seconds), [&] { return done_; });
+}
+
+void StreamRecorder::Cancel() { ctx_.TryCancel(); }
+
+std::vector<v1::MissionEvent> StreamRecorder::events() const {
+  std::lock_guard<std::mutex> l(mu_);
+  return events_;
+}
+
+size_t StreamRecorder::size() const {
+  std::lock_guard<std::mutex> l(mu_);
+  return events_.size();
+}
+
+v1::MissionEvent StreamRecorder::at(size_t i) const {
+  std::lock_guard<std::mutex> l(mu_);
+  return events_.at(i);
+}
+
+int64_t StreamRecorder::last_sequence() const {
+  std::lock_guard<std::mutex> l(mu_);
+  return events_.empty() ? 0 : events_.back().sequence();
+}
+
+bool StreamRecorder::done() const {
+  std::lock_guard<std::mutex> l(mu_);
+  return done_;
+}
+
+grpc::Status StreamRecorder::status() const {
+  std::lock_guard<std::mutex> l(mu_);
+  return status_;
+}
+
+// ---- SimulatedVehicle ----------------------------------------------------------------------
+
+namespace {
+
+absl::Status FromGrpc(const grpc::Status& st, const std::string& what) {
+  if (st.ok()) return absl::OkStatus();
+  return absl::Status(static_cast<absl::StatusCode>(st.error_code()),
+                      absl::StrCat(what, ": ", st.error_message()));
+}
+
+}  // namespace
+
+absl::StatusOr<v1::MissionInfo> PublishedInfo(v1::Sextant::Stub* stub, const std::string& id) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ListMissionsResponse list;
+  if (grpc::Status st = stub->ListMissions(&ctx, v1::ListMissionsRequest(), &list); !st.ok()) {
+    return FromGrpc(st, "ListMissions");
+  }
+  for (const v1::MissionInfo& m : list.missions()) {
+    if (m.id() == id) return m;
+  }
+  return absl::NotFoundError(absl::StrCat("ListMissions: no mission ", id));
+}
+
+std::string Unfinished(v1::Sextant::Stub* stub, const std::string& id) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::GetPlanRequest r;
+  r.set_mission_id(id);
+  v1::GetPlanResponse resp;
+  if (grpc::Status st = stub->GetPlan(&ctx, r, &resp); !st.ok()) return st.error_message();
+  std::string out = absl::StrCat("plan version ", resp.plan().version(), " at ", resp.plan().now(), "\n");
+  for (const v1::StepInfo& s : resp.plan().steps()) {
+    if (s.status() == v1::FINISHED) continue;
+    absl::StrAppend(&out, "  step ", s.id(), " ", s.label(), " ", v1::StepStatus_Name(s.status()),
+                    " start [", s.start_lb(), ", ", s.start_ub(), "] end [", s.end_lb(), ", ",
+                    s.end_ub(), "] policy ", v1::Policy_Name(s.policy().policy()), "\n");
+  }
+  for (const v1::GoalInfo& g : resp.plan().goals()) {
+    absl::StrAppend(&out, "  goal ", g.id(), " ", g.literal(), " ", v1::GoalStatus_Name(g.status()),
+                    " ", g.reason(), "\n");
+  }
+  return out;
+}
+
+std::string CheckContiguous(const std::vector<v1::MissionEvent>& events, int64_t first) {
+  for (size_t i = 0; i < events.size(); ++i) {
+    const int64_t want = first + static_cast<int64_t>(i);
+    if (events[i].sequence() != want) {
+      return absl::StrCat("event ", i, " has sequence ", events[i].sequence(), ", expected ",
+                          want);
+    }
+  }
+  return "";
+}
+
+SimulatedVehicle::SimulatedVehicle(v1::Sextant::Stub* stub, std::string mission,
+                                   StreamRecorder* stream)
+    : stub_(stub), mission_(std::move(mission)), stream_(stream) {}
+
+absl::Status SimulatedVehicle::Init() {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::GetMissionRequest r;
+  r.set_mission_id(mission_);
+  v1::GetMissionResponse resp;
+  if (grpc::Status st = stub_->GetMission(&ctx, r, &resp); !st.ok()) {
+    return FromGrpc(st, "GetMission");
+  }
+  tick_period_ = std::max<int64_t>(1, resp.mission().tick_period());
+  now_ = resp.mission().now();
+  state_ = resp.mission().state();
+  return Barrier();
+}
+
+absl::Status SimulatedVehicle::Barrier() {
+  // GetMission runs on the mission's executor after every operation before it has finished
+  // (events published, snapshot updated); ListMissions then reads a snapshot that includes them.
+  {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    v1::GetMissionRequest r;
+    r.set_mission_id(mission_);
+    v1::GetMissionResponse resp;
+    if (grpc::Status st = stub_->GetMission(&ctx, r, &resp); !st.ok()) {
+      return FromGrpc(st, "GetMission");
+    }
+    now_ = resp.mission().now();
+    state_ = resp.mission().state();
+  }
+  absl::StatusOr<v1::MissionInfo> info = PublishedInfo(stub_, mission_);
+  if (!info.ok()) return info.status();
+  if (!stream_->WaitFor(info->last_sequence())) {
+    return absl::DeadlineExceededError(absl::StrCat(
+        "the dispatch stream did not deliver event ", info->last_sequence(), " (it has ",
+        stream_->last_sequence(), (stream_->done() ? "; stream ended: " : ""),
+        stream_->done() ? stream_->status().error_message() : "", ")"));
+  }
+  const size_t n = stream_->size();
+  for (; seen_ < n; ++seen_) Take(stream_->at(seen_));
+  return absl::OkStatus();
+}
+
+void SimulatedVehicle::Take(const v1::MissionEvent& e) {
+  if (!e.has_decision()) return;
+  const v1::DispatchDecision& d = e.decision();
+  if (d.action() != v1::DISPATCH || d.happening() != v1::START || d.max_duration() <= 0) return;
+  if (started_[d.step()]) return;
+  started_[d.step()] = true;
+  running_[d.step()] = Running{d.step(), d.at() + d.min_duration()};
+}
+
+absl::Status SimulatedVehicle::ReportDueEnds(bool* reported) {
+  std::vector<Running> due;
+  for (auto it = running_.begin(); it != running_.end();) {
+    if (it->second.end < now_ + tick_period_) {
+      due.push_back(it->second);
+      it = running_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  std::sort(due.begin(), due.end(), [](const Running& a, const Running& b) {
+    return a.end != b.end ? a.end < b.end : a.step < b.step;
+  });
+  *reported = !due.empty();
+  for (const Running& r : due) {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    v1::ReportObservationRequest req;
+    req.set_mission_id(mission_);
+    v1::Observation* o = req.add_observations();
+    o->set_kind(v1::OBSERVED_ENDED);
+    o->set_step(r.step);
+    o->set_at(r.end);
+    v1::ReportObservationResponse resp;
+    if (grpc::Status st = stub_->ReportObservation(&ctx, req, &resp); !st.ok()) {
+      return FromGrpc(st, absl::StrCat("ReportObservation of step ", r.step, " ended at ", r.end));
+    }
+    ++reports_;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status SimulatedVehicle::Sync() {
+  // An end applied at once may enable a step whose own end is due before the next tick.
+  for (int rounds = 0; rounds < 1000; ++rounds) {
+    if (absl::Status st = Barrier(); !st.ok()) return st;
+    if (state_ != v1::EXECUTING) return absl::OkStatus();
+    bool reported = false;
+    if (absl::Status st = ReportDueEnds(&reported); !st.ok()) return st;
+    if (!reported) return absl::OkStatus();
+  }
+  return absl::InternalError("the vehicle kept reporting ends within one tick");
+}
+
+absl::Status SimulatedVehicle::Step() {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::AdvanceClockRequest r;
+  r.set_mission_id(mission_);
+  r.set_duration(tick_period_);
+  v1::AdvanceClockResponse resp;
+  if (grpc::Status st = stub_->AdvanceClock(&ctx, r, &resp); !st.ok()) {
+    return FromGrpc(st, "AdvanceClock");
+  }
+  return Sync();
+}
+
+absl::Status SimulatedVehicle::RunUntil(int64_t until) {
+  if (absl::Status st = Sync(); !st.ok()) return st;
+  while (state_ == v1::EXECUTING && now_ < until) {
+    if (absl::Status st = Step(); !st.ok()) return st;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace sextant::server::integration
