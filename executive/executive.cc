@@ -403,7 +403,9 @@ absl::StatusOr<TickResult> Executive::Tick(const executive::Tick& tick) {
   // steps are still open (deferred without a deadline: "hold it until the end") hold now, at
   // the end. Their steps are closed and the goals recorded achieved; an open goal step stays
   // only when it waits on a failed step (it is then not in the frontier).
-  while (Done()) {
+  // Done() is asked once: closing a goal's start gives its end a finite latest time (now), and
+  // that end must be closed in the same pass.
+  for (bool closing = Done(); closing;) {
     std::vector<TimepointId> open;
     for (TimepointId t : frontier_) {
       const TimepointInfo& ti = info_[t];
@@ -412,7 +414,7 @@ absl::StatusOr<TickResult> Executive::Tick(const executive::Tick& tick) {
         open.push_back(t);
       }
     }
-    if (open.empty()) break;
+    closing = !open.empty();
     for (TimepointId t : open) {
       const stn::Bounds b = plan_.stn.bounds(t);
       Decision d;

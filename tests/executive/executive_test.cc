@@ -5,6 +5,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "executive/sim/plan_builder.h"
 #include "tests/executive/auv_fixtures.h"
 #include "tests/executive/test_mission.h"
 
@@ -150,6 +151,44 @@ TEST(Executive, DoneWhenOnlyUnboundedDeferredStepsRemain) {
   TestMission m(f.plan, "paper");
   m.RunUntil(kMissionEnd);
   EXPECT_TRUE(m.exec().Done());
+}
+
+TEST(Executive, GoalsHeldUntilTheEndAreAchievedWhenTheMissionCompletes) {
+  // The return to the surface is deferred without a deadline: its goal step stays open while
+  // anything else may still happen, and is closed (achieved) once nothing is left.
+  AuvPlan f = InitialPlan();
+  TestMission m(f.plan, "paper");
+  m.RunUntil(kMissionEnd);
+  ASSERT_TRUE(m.exec().Done());
+  EXPECT_TRUE(m.errors().empty());
+  for (const planner::Goal& g : m.exec().plan().goals) {
+    EXPECT_EQ(g.status, planner::GoalStatus::kAchieved) << g.name;
+  }
+}
+
+TEST(Executive, AGoalWithoutDeadlineIsClosedAtTheEndOfTheMission) {
+  // "Be at the surface", deferred and with no latest time (a problem file's goal): its step
+  // would wait for ever; once the dive back is done and nothing else is left, it is closed at
+  // the end of the mission and the goal is achieved, without errors or overdue reports.
+  sim::PlanBuilder b({{"at", {"auv", "vent1"}}}, kMissionEnd);
+  const auto surface = b.Fact("at", {"auv", "surface"});
+  const StepId go = b.Action("go", {"auv", "vent1", "surface"}, 60, 60).value();
+  ASSERT_TRUE(b.Link(b.initial(), Happening::kEnd, b.Fact("at", {"auv", "vent1"}), go,
+                     ConditionKind::kAtStart)
+                  .ok());
+  const planner::GoalId goal =
+      b.Goal("at-surface", surface, Policy::kLatestStart, planner::TimeWindow{}).value();
+  ASSERT_TRUE(b.Link(go, Happening::kEnd, surface, b.plan().goals[goal].step,
+                     ConditionKind::kGoal)
+                  .ok());
+  TestMission m(b.Build(), "paper");
+  m.RunUntil(kMissionEnd + 10);  // the dive back is deferred to its latest start (ends at 720)
+  EXPECT_TRUE(m.exec().Done());
+  EXPECT_TRUE(m.errors().empty());
+  EXPECT_EQ(m.exec().plan().goals[goal].status, planner::GoalStatus::kAchieved);
+  int closed = 0;
+  for (const Decision& d : m.decisions()) closed += d.reason == DecisionReason::kMissionEnd;
+  EXPECT_EQ(closed, 2);  // the goal step's start and end
 }
 
 TEST(Clock, SimulatedTicksAreEvenlySpaced) {
