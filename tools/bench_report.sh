@@ -46,7 +46,7 @@ for t in "${targets[@]}"; do
     mv "$out/$t.json.tmp" "$out/$t.json"
     rm -f "$out/$t.failed"
   else
-    echo "$rc" > "$out/$t.failed"
+    echo "$rc $timeout_s" > "$out/$t.failed"
     mv "$out/$t.json.tmp" "$out/$t.json.partial"
     echo "   (exit status $rc; timeout is $timeout_s s)"
   fi
