@@ -93,6 +93,21 @@ TimepointId Network::AddTimepoint(std::string_view name) {
   return t;
 }
 
+TimepointId Network::AddTimepoint(std::string_view name, Time expected) {
+  Impl& s = *impl_;
+  const TimepointId t = s.AddTimepoint(name);
+  if (IsFinite(expected)) {
+    // Any potential is feasible for a timepoint without edges, as long as it respects now:
+    // pot(t) >= pot(origin) + now. A schedule (plus a constant) is a feasible potential, so
+    // one close to the final schedule needs few repairs.
+    internal::Wide want = s.pot_[kOrigin] + internal::Wide{expected};
+    if (s.NowSet()) want = std::max(want, s.pot_[kOrigin] + internal::Wide{s.now_});
+    s.pot_[t] = want;  // the timepoint is new: undoing it drops its potential with it
+  }
+  s.EndOperation();
+  return t;
+}
+
 int32_t Network::num_timepoints() const { return impl_->n(); }
 
 const std::string& Network::name(TimepointId t) const {

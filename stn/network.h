@@ -95,6 +95,11 @@ class Network {
   // [now, +inf).) Undo retracts timepoint and constraint ids issued after the checkpoint; they
   // may be issued again.
   TimepointId AddTimepoint(std::string_view name = "");
+  // Added: the same, with the time it is expected at (a hint, not a constraint). It seeds the
+  // feasible potential kept inside, so that constraints that agree with the expectation (a
+  // planned schedule being entered) need no repair: entering an n-step plan whose timepoints
+  // start without hints repairs potentials along the chain for each link (quadratic).
+  TimepointId AddTimepoint(std::string_view name, Time expected);
   int32_t num_timepoints() const;
   const std::string& name(TimepointId t) const;
 

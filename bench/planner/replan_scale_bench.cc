@@ -149,7 +149,8 @@ void BM_Repair(benchmark::State& state) {
       state, "repair_ms", "repaired",
       [&] { mission = std::make_unique<Mission>(setup->plan); },
       [&] {
-        absl::StatusOr<EditResult> r = mission->ObserveFact(lost, false, mission->now());
+        // Seen lost just before now (an observation at now would count from now on only).
+        absl::StatusOr<EditResult> r = mission->ObserveFact(lost, false, mission->now() - 1);
         return r.ok() && r->outcome == EditOutcome::kRepaired && r->failed.empty();
       });
 }

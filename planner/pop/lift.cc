@@ -49,6 +49,17 @@ absl::Status LiftInto(Plan& plan, const CompiledTask& ct, const std::vector<Op>&
   std::vector<uint8_t> holds(nf, 0);
   for (FactId f : task.init) holds[f] = 1;
 
+  // The orderings between interfering happenings, as the search's path context derives them,
+  // and the earliest time of each happening (the hint each new step enters the STN with).
+  PathContext context(&ct, /*record_orderings=*/true);
+  for (size_t i = 0; i < happenings.size(); ++i) {
+    if (!context.Apply(happenings[i])) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "the timing of the sequence is inconsistent at happening ", i, " (",
+          ct.OpName(happenings[i]), ")"));
+    }
+  }
+
   auto link = [&](int32_t h, FactId f, bool positive, StepId consumer,
                   ConditionKind kind) -> absl::Status {
     if (holds[f] != (positive ? 1 : 0)) {
@@ -74,7 +85,7 @@ absl::Status LiftInto(Plan& plan, const CompiledTask& ct, const std::vector<Op>&
     } else switch (op.kind) {
       case OpKind::kStart: {
         if (op.index >= na) return absl::InvalidArgumentError("action index out of range");
-        absl::StatusOr<StepId> s = AddActionStep(plan, op.index);
+        absl::StatusOr<StepId> s = AddActionStep(plan, op.index, context.EarliestTime(h));
         if (!s.ok()) return s.status();
         where[i] = {*s, Happening::kStart};
         running[op.index] = *s;
@@ -165,15 +176,6 @@ absl::Status LiftInto(Plan& plan, const CompiledTask& ct, const std::vector<Op>&
     if (s >= 0) return absl::InvalidArgumentError("the sequence leaves a step running");
   }
 
-  // The orderings between interfering happenings, as the search's path context derives them.
-  PathContext context(&ct, /*record_orderings=*/true);
-  for (size_t i = 0; i < happenings.size(); ++i) {
-    if (!context.Apply(happenings[i])) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "the timing of the sequence is inconsistent at happening ", i, " (",
-          ct.OpName(happenings[i]), ")"));
-    }
-  }
   // Pairs already ordered by a causal link need nothing more.
   std::set<std::pair<stn::TimepointId, stn::TimepointId>> ordered;
   for (const CausalLink& l : plan.links) {
@@ -256,10 +258,16 @@ absl::Status LiftInto(Plan& plan, const CompiledTask& ct, const std::vector<Op>&
       }
     }
   }
+  // Latest link end first: each protection then tightens the upper bounds of the links before
+  // it once (in the other order each new one would tighten every earlier one again).
+  std::vector<LinkId> by_end;
+  for (const CausalLink& l : plan.links) by_end.push_back(l.id);
+  std::stable_sort(by_end.begin(), by_end.end(), [&](LinkId a, LinkId b) {
+    return plan.stn.lb(LinkEnd(plan, plan.links[a])) > plan.stn.lb(LinkEnd(plan, plan.links[b]));
+  });
   for (int32_t i = applied_tils; i < ct.num_tils(); ++i) {
     const StepId til = 1 + i;
-    const size_t num_links = plan.links.size();
-    for (size_t l = 0; l < num_links; ++l) {
+    for (LinkId l : by_end) {
       const CausalLink to_protect = plan.links[l];
       if (!to_protect.active) continue;
       if (!Threatens(plan, til, Happening::kStart, to_protect.fact, to_protect.positive)) {

@@ -69,7 +69,7 @@ std::string StepName(const Plan& plan, StepId step) {
   return "?";
 }
 
-absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action) {
+absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action, Time expected_start) {
   if (action < 0 || action >= static_cast<ActionId>(plan.task->actions.size())) {
     return absl::InvalidArgumentError(absl::StrCat("no action ", action, " in the task"));
   }
@@ -79,8 +79,11 @@ absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action) {
   s.kind = StepKind::kAction;
   s.action = action;
   const std::string name = ActionToString(a);
-  s.start = plan.stn.AddTimepoint(absl::StrCat("start ", name));
-  s.end = plan.stn.AddTimepoint(absl::StrCat("end ", name));
+  const bool hint = stn::IsFinite(expected_start);
+  s.start = plan.stn.AddTimepoint(absl::StrCat("start ", name),
+                                  hint ? expected_start : stn::kInfinity);
+  s.end = plan.stn.AddTimepoint(absl::StrCat("end ", name),
+                                hint ? expected_start + a.min_duration : stn::kInfinity);
   absl::StatusOr<stn::ConstraintId> c =
       plan.stn.AddConstraint(s.start, s.end, a.min_duration, a.max_duration,
                              absl::StrCat("duration of ", name));

@@ -23,7 +23,11 @@ Plan NewPlan(std::shared_ptr<const Task> task);
 stn::TimepointId TimepointOf(const Plan& plan, StepId step, Happening at);
 
 // A step for Task::actions[action]: start and end timepoints, min <= end - start <= max.
-absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action);
+// `expected_start`: when the caller expects it to start (a hint for the STN that makes entering
+// a whole planned schedule linear; kUnknownTime: none).
+inline constexpr Time kUnknownTime = -stn::kInfinity;
+absl::StatusOr<StepId> AddActionStep(Plan& plan, ActionId action,
+                                     Time expected_start = kUnknownTime);
 
 // Admits `goal` into the plan with a goal step (AddGoalStep). Sets goal.id, goal.step,
 // goal.status = kAdmitted. FAILED_PRECONDITION (plan unchanged) when the window cannot fit the

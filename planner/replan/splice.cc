@@ -410,7 +410,8 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
         break;
       }
       case StepKind::kAction: {
-        absl::StatusOr<StepId> id = pop::AddActionStep(plan, ps.action);
+        absl::StatusOr<StepId> id =
+            pop::AddActionStep(plan, ps.action, cut + sp.stn.lb(ps.start));
         if (!id.ok()) return id.status();
         smap[ps.id] = *id;
         map_tp(ps.start, plan.steps[*id].start);
@@ -470,7 +471,17 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     if (!l.ok()) return l.status();
     new_links.push_back(*l);
   }
-  for (const Ordering& o : sp.orderings) {
+  // Latest first (by the earlier end): each ordering then tightens the upper bounds before it
+  // once, instead of every later one tightening all the earlier ones again.
+  std::vector<const Ordering*> sub_orderings;
+  for (const Ordering& o : sp.orderings) sub_orderings.push_back(&o);
+  std::stable_sort(sub_orderings.begin(), sub_orderings.end(),
+                   [&](const Ordering* a, const Ordering* b) {
+                     return sp.stn.lb(sp.stn.constraint(a->constraint).from) >
+                            sp.stn.lb(sp.stn.constraint(b->constraint).from);
+                   });
+  for (const Ordering* op : sub_orderings) {
+    const Ordering& o = *op;
     if (!sp.stn.IsActive(o.constraint)) continue;
     const stn::Constraint& c = sp.stn.constraint(o.constraint);
     const stn::TimepointId from = tmap[c.from];

@@ -217,6 +217,31 @@ TEST(StnNetworkTest, ReleasedCheckpointsKeepTheChangesAndFreeTheTrail) {
   EXPECT_EQ(net.Undo(inner).code(), absl::StatusCode::kInvalidArgument);
 }
 
+TEST(StnNetworkTest, ExpectedTimesAreHintsOnly) {
+  // The same chain entered with and without (even wrong) expected times: the same bounds, the
+  // same refusals; only the work inside differs.
+  for (const Time skew : {Time{0}, Time{-7}, Time{1000}}) {
+    Network plain, hinted;
+    ASSERT_TRUE(hinted.AdvanceNow(3).ok());
+    ASSERT_TRUE(plain.AdvanceNow(3).ok());
+    std::vector<TimepointId> p = {kOrigin}, h = {kOrigin};
+    for (int i = 1; i <= 50; ++i) {
+      p.push_back(plain.AddTimepoint("t"));
+      h.push_back(hinted.AddTimepoint("t", 4 * i + skew));
+      ASSERT_TRUE(plain.AddConstraint(p[i - 1], p[i], 2, 6, "step").ok());
+      ASSERT_TRUE(hinted.AddConstraint(h[i - 1], h[i], 2, 6, "step").ok());
+    }
+    ASSERT_TRUE(plain.AddConstraint(kOrigin, p.back(), 0, 150, "deadline").ok());
+    ASSERT_TRUE(hinted.AddConstraint(kOrigin, h.back(), 0, 150, "deadline").ok());
+    EXPECT_EQ(AllBounds(hinted), AllBounds(plain)) << "skew " << skew;
+    EXPECT_EQ(plain.AddConstraint(kOrigin, p.back(), 0, 100, "too early").status().code(),
+              absl::StatusCode::kFailedPrecondition);
+    EXPECT_EQ(hinted.AddConstraint(kOrigin, h.back(), 0, 100, "too early").status().code(),
+              absl::StatusCode::kFailedPrecondition);
+    EXPECT_EQ(AllBounds(hinted), AllBounds(plain));
+  }
+}
+
 TEST(StnNetworkTest, CopiesAreIndependent) {
   Network net;
   const TimepointId a = net.AddTimepoint("a");
