@@ -318,8 +318,9 @@ def tables(data, out, scenario, missions):
             "between ticks are not counted. Goal insertion (the replanner) is not timed here. "
             "Executive errors: dispatches or observations the executive refused (`TickResult::"
             "errors`). Those inspected (in the AUV mission below) were the ends of zero-length goal steps, dispatched at the end "
-            "of the mission a tick after their starts, which the STN refuses (an executive "
-            "defect, reported; the goals themselves are met).",
+            "of the mission a tick after their starts, which the STN refuses (the goals themselves "
+            "are met). The executive closes them in the same pass since commit 659c555; the "
+            "figures here were drawn just before it: rerun `scripts/figures.sh` to refresh them.",
             "",
             "## The AUV mission: 'sample Vent1' added at %s" % clock(scenario["insert_at"],
                                                                     scenario["start_minutes"]),
