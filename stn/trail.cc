@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "stn/network_impl.h"
 
@@ -169,16 +170,32 @@ Network::Checkpoint Network::MakeCheckpoint() {
   return id;
 }
 
+namespace {
+
+// The live checkpoint `c`, or an INVALID_ARGUMENT naming the operation. Ids increase along the
+// stack, so the stack is sorted and a checkpoint is found by bisection.
+template <typename Marks>
+absl::StatusOr<typename Marks::iterator> FindCheckpoint(Marks& marks, Network::Checkpoint c,
+                                                        const char* op) {
+  auto it = std::lower_bound(marks.begin(), marks.end(), c,
+                             [](const auto& m, Network::Checkpoint x) { return m.id < x; });
+  if (it == marks.end() || it->id != c) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(op, ": unknown checkpoint ", c,
+                     " (never taken, released, or taken after a checkpoint that was since "
+                     "undone)"));
+  }
+  return it;
+}
+
+}  // namespace
+
 absl::Status Network::Undo(Checkpoint checkpoint) {
   auto& marks = impl_->checkpoints_;
-  // Ids increase along the stack, so the stack is sorted and a checkpoint is found by bisection.
-  auto it = std::lower_bound(marks.begin(), marks.end(), checkpoint,
-                             [](const Impl::CheckpointMark& m, Checkpoint c) { return m.id < c; });
-  if (it == marks.end() || it->id != checkpoint) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("Undo: unknown checkpoint ", checkpoint,
-                     " (never taken, or taken after a checkpoint that was since undone)"));
-  }
+  absl::StatusOr<std::vector<Impl::CheckpointMark>::iterator> found =
+      FindCheckpoint(marks, checkpoint, "Undo");
+  if (!found.ok()) return found.status();
+  const auto it = *found;
   impl_->Rewind(it->trail_pos);
   marks.erase(it + 1, marks.end());  // c stays valid: a search may undo to it again
   return absl::OkStatus();
@@ -186,13 +203,10 @@ absl::Status Network::Undo(Checkpoint checkpoint) {
 
 absl::Status Network::Release(Checkpoint checkpoint) {
   auto& marks = impl_->checkpoints_;
-  auto it = std::lower_bound(marks.begin(), marks.end(), checkpoint,
-                             [](const Impl::CheckpointMark& m, Checkpoint c) { return m.id < c; });
-  if (it == marks.end() || it->id != checkpoint) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("Release: unknown checkpoint ", checkpoint,
-                     " (never taken, already released, or invalidated by an earlier undo)"));
-  }
+  absl::StatusOr<std::vector<Impl::CheckpointMark>::iterator> found =
+      FindCheckpoint(marks, checkpoint, "Release");
+  if (!found.ok()) return found.status();
+  const auto it = *found;
   const bool oldest = it == marks.begin();
   marks.erase(it);
   auto& trail = impl_->trail_;
