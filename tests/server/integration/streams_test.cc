@@ -308,5 +308,24 @@ TEST_F(StreamsTest, StalledSubscriberIsDroppedWithoutBlockingOthersAndMayResume)
   }
 }
 
+// MissionInfo.last_sequence is "the sequence number of the last event published": a client
+// that reads it with GetMission may resume its stream from last_sequence + 1 without a gap.
+TEST_F(StreamsTest, GetMissionReportsTheLastPublishedSequence) {
+  v1::MissionInfo info;
+  ASSERT_TRUE(Create(SimulatedMission(kExperiment, "exp"), &info).ok());
+  StreamRecorder whole(address_, "exp", 1);
+  SimulatedVehicle vehicle(stub_.get(), "exp", &whole);
+  ASSERT_TRUE(vehicle.Init().ok());
+  ASSERT_TRUE(vehicle.RunUntil(20 * info.resolution()).ok());
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::GetMissionRequest r;
+  r.set_mission_id("exp");
+  v1::GetMissionResponse resp;
+  ASSERT_TRUE(stub_->GetMission(&ctx, r, &resp).ok());
+  EXPECT_GT(resp.mission().last_sequence(), 0);
+  EXPECT_EQ(resp.mission().last_sequence(), whole.last_sequence());
+}
+
 }  // namespace
 }  // namespace sextant::server::integration
