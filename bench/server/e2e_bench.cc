@@ -1,0 +1,193 @@
+// End to end on loopback, through the generated stubs and real TCP connections to an
+// in-process sextantd:
+//
+// - AddGoal -> revised plan seen by a subscriber: the paper's experiment at 11:30 (vehicle
+//   in transit, 4 goals), an operator adds "(sampled vent1)" (proactive); the time from sending
+//   the AddGoal RPC until another client's dispatch stream receives the PlanChanged event of the
+//   new plan version (the first event of the revised plan). Each iteration then cancels the
+//   goal (untimed) so that every iteration revises the same plan. Target: p99 < 5 ms.
+// - Observation throughput of one mission: a vehicle drives a mission from start to completion
+//   on simulated time as fast as the server answers, reporting every action end
+//   (ReportObservation, applied in a reaction round); items = observations.
+//
+//   build-rel/bench/server_e2e_bench --benchmark_counters_tabular=true
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "bench/server/loopback.h"
+#include "benchmark/benchmark.h"
+#include "server/server.h"
+
+namespace sextant::bench {
+namespace {
+
+constexpr int64_t kForever = INT64_MAX / 8;
+
+std::unique_ptr<server::SextantServer> StartServer(benchmark::State& state) {
+  server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.mission_limits.max_goals = 1 << 20;  // every iteration adds (and cancels) a goal
+  auto server = server::SextantServer::Start(options);
+  if (!server.ok()) {
+    state.SkipWithError(std::string(server.status().message()).c_str());
+    return nullptr;
+  }
+  return std::move(*server);
+}
+
+absl::Status Create(v1::Sextant::Stub* stub, const v1::CreateMissionRequest& request) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 120);
+  v1::CreateMissionResponse resp;
+  return FromGrpc(stub->CreateMission(&ctx, request, &resp), "CreateMission");
+}
+
+int64_t PublishedLastSequence(v1::Sextant::Stub* stub, const std::string& id) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ListMissionsResponse list;
+  if (!stub->ListMissions(&ctx, v1::ListMissionsRequest(), &list).ok()) return 0;
+  for (const v1::MissionInfo& m : list.missions()) {
+    if (m.id() == id) return m.last_sequence();
+  }
+  return 0;
+}
+
+void BM_AddGoalToRevisedPlanEvent(benchmark::State& state) {
+  std::unique_ptr<server::SextantServer> server = StartServer(state);
+  if (server == nullptr) return;
+  std::unique_ptr<v1::Sextant::Stub> operator_stub = NewStub(server->port());
+  std::unique_ptr<v1::Sextant::Stub> vehicle_stub = NewStub(server->port());
+  absl::StatusOr<v1::CreateMissionRequest> request =
+      MissionRequest("mission-12h-surface1300.textproto", "auv");
+  absl::Status st = request.ok() ? Create(operator_stub.get(), *request) : request.status();
+  PlanVehicle vehicle(vehicle_stub.get(), "auv");
+  if (st.ok()) st = vehicle.Init();
+  if (st.ok()) st = vehicle.RunUntil(210 * vehicle.resolution());  // 11:30
+  if (!st.ok()) {
+    state.SkipWithError(std::string(st.message()).c_str());
+    return;
+  }
+  // GetMission ran after every operation so far: the published snapshot is complete.
+  TimedSubscriber watcher(server->port(), "auv",
+                          PublishedLastSequence(operator_stub.get(), "auv") + 1);
+  std::vector<double> to_event, rpc;
+  size_t seen = 0;
+  for (auto _ : state) {
+    v1::AddGoalRequest add;
+    add.set_mission_id("auv");
+    add.set_literal("(sampled vent1)");
+    add.set_policy(v1::EARLIEST_START);
+    v1::AddGoalResponse added;
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    const Clock::time_point t0 = Clock::now();
+    grpc::Status rs = operator_stub->AddGoal(&ctx, add, &added);
+    const Clock::time_point t1 = Clock::now();
+    if (!rs.ok() || added.goal().status() != v1::ADMITTED) {
+      state.SkipWithError(absl::StrCat("AddGoal: ", rs.error_message(), added.goal().reason()).c_str());
+      return;
+    }
+    const int64_t version = added.plan_version();
+    const int64_t i = watcher.WaitFor(seen, [version](const v1::MissionEvent& e) {
+      return e.has_plan_changed() && e.plan_changed().version() == version;
+    });
+    if (i < 0) {
+      state.SkipWithError("the subscriber never saw the revised plan");
+      return;
+    }
+    const double latency = std::chrono::duration<double>(watcher.at(i).at - t0).count();
+    state.SetIterationTime(latency);
+    to_event.push_back(latency);
+    rpc.push_back(std::chrono::duration<double>(t1 - t0).count());
+    // Back to the same plan for the next iteration (untimed: manual time).
+    v1::CancelGoalRequest cancel;
+    cancel.set_mission_id("auv");
+    cancel.set_goal_id(added.goal().id());
+    v1::CancelGoalResponse cancelled;
+    grpc::ClientContext cctx;
+    SetDeadline(&cctx);
+    if (grpc::Status cs = operator_stub->CancelGoal(&cctx, cancel, &cancelled); !cs.ok()) {
+      state.SkipWithError(absl::StrCat("CancelGoal: ", cs.error_message()).c_str());
+      return;
+    }
+    const int64_t back = cancelled.plan_version();
+    const int64_t j = watcher.WaitFor(static_cast<size_t>(i) + 1, [back](const v1::MissionEvent& e) {
+      return e.has_plan_changed() && e.plan_changed().version() == back;
+    });
+    if (j < 0) {
+      state.SkipWithError("the subscriber never saw the cancellation");
+      return;
+    }
+    seen = static_cast<size_t>(j) + 1;
+  }
+  state.counters["p50_ms"] = Quantile(to_event, 0.5) * 1e3;
+  state.counters["p99_ms"] = Quantile(to_event, 0.99) * 1e3;
+  state.counters["max_ms"] = Quantile(to_event, 1.0) * 1e3;
+  state.counters["rpc_p50_ms"] = Quantile(rpc, 0.5) * 1e3;
+  state.counters["rpc_p99_ms"] = Quantile(rpc, 0.99) * 1e3;
+  watcher.Cancel();
+  server->Shutdown();
+}
+BENCHMARK(BM_AddGoalToRevisedPlanEvent)
+    ->UseManualTime()
+    ->Iterations(500)
+    ->Unit(benchmark::kMillisecond);
+
+// A mission driven from start to completion; items: observations applied.
+// Every goal proactive: the mission runs as fast as its actions allow.
+void DriveMission(benchmark::State& state, const std::string& domain, const std::string& problem) {
+  std::unique_ptr<server::SextantServer> server = StartServer(state);
+  if (server == nullptr) return;
+  std::unique_ptr<v1::Sextant::Stub> stub = NewStub(server->port());
+  std::vector<double> report_latency;
+  int64_t observations = 0, ticks = 0;
+  int n = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    v1::CreateMissionRequest request;
+    request.set_domain_pddl(ReadFile(AuvPath(domain)));
+    request.set_problem_pddl(ReadFile(AuvPath(problem)));
+    const std::string id = absl::StrCat("m", n++);
+    request.mutable_config()->set_id(id);
+    request.mutable_config()->mutable_clock()->set_mode(v1::SIMULATED);
+    request.mutable_config()->set_default_goal_policy(v1::EARLIEST_START);
+    absl::Status st = Create(stub.get(), request);
+    PlanVehicle vehicle(stub.get(), id);
+    if (st.ok()) st = vehicle.Init();
+    state.ResumeTiming();
+    if (st.ok()) st = vehicle.RunUntil(kForever, &report_latency);
+    if (!st.ok()) {
+      state.SkipWithError(std::string(st.message()).c_str());
+      return;
+    }
+    observations += vehicle.reported();
+    ticks += vehicle.now() / std::max<int64_t>(1, vehicle.resolution());
+  }
+  state.SetItemsProcessed(observations);
+  state.counters["obs_per_mission"] =
+      benchmark::Counter(static_cast<double>(observations) / static_cast<double>(n));
+  state.counters["ticks_per_mission"] =
+      benchmark::Counter(static_cast<double>(ticks) / static_cast<double>(n));
+  state.counters["report_p50_us"] = Quantile(report_latency, 0.5) * 1e6;
+  state.counters["report_p99_us"] = Quantile(report_latency, 0.99) * 1e6;
+  server->Shutdown();
+}
+
+void BM_ObservationThroughput_Experiment200(benchmark::State& state) {
+  DriveMission(state, "domain.pddl", "experiment-200.pddl");
+}
+BENCHMARK(BM_ObservationThroughput_Experiment200)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void BM_ObservationThroughput_W100G20(benchmark::State& state) {
+  DriveMission(state, "domain.pddl", "generated/auv-w100-g20.pddl");
+}
+BENCHMARK(BM_ObservationThroughput_W100G20)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace sextant::bench
+
+BENCHMARK_MAIN();
