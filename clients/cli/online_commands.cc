@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "clients/cli/online_format.h"
 #include "clients/cli/plan_svg.h"
+#include "clients/common/connection.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpcpp/grpcpp.h"
 #include "server/mission_file.h"
@@ -49,6 +50,8 @@ int ExitCodeOf(grpc::StatusCode code) {
     case grpc::UNAVAILABLE:
     case grpc::DEADLINE_EXCEEDED: return 5;
     case grpc::UNIMPLEMENTED: return 6;
+    case grpc::UNAUTHENTICATED:
+    case grpc::PERMISSION_DENIED: return 7;
     default: return 1;
   }
 }
@@ -80,9 +83,14 @@ std::string Json(const google::protobuf::Message& m) {
 
 class Client {
  public:
-  explicit Client(const Common& c)
-      : common_(c),
-        stub_(v1::Sextant::NewStub(grpc::CreateChannel(c.server, grpc::InsecureChannelCredentials()))) {}
+  // TLS and the bearer token come from SEXTANT_CA_CERT, SEXTANT_TOKEN / SEXTANT_TOKEN_FILE
+  // (clients/common/connection.h); every call then carries the token.
+  explicit Client(const Common& c) : common_(c) {
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+        clients::MakeChannelFromEnvironment(c.server);
+    if (!channel.ok()) FailInput(std::string(channel.status().message()));
+    stub_ = v1::Sextant::NewStub(*channel);
+  }
 
   template <typename Req, typename Resp>
   Resp Call(grpc::Status (v1::Sextant::Stub::*method)(grpc::ClientContext*, const Req&, Resp*),
