@@ -1,13 +1,18 @@
 // `sextant` as a process against an in-process sextantd on an ephemeral port: the online
 // subcommands' output and exit statuses.
 
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "server/server.h"
+#include "sextant/v1/sextant.pb.h"
 #include "tests/clients/cli/run_process.h"
 
 namespace sextant::cli {
@@ -42,6 +47,33 @@ class OnlineCliTest : public ::testing::Test {
     argv.push_back(address_);
     return RunProcess(argv);
   }
+
+  // The paper's experiment mission from its PDDL files and command-line flags, on a simulated
+  // clock (what examples/auv/mission-12h-surface1300.textproto says, but SIMULATED).
+  ProcessResult CreateAuv() {
+    return Run({"mission", "create", kAuv + "domain.pddl", kAuv + "mission-12h-surface1300.pddl",
+                "--id", "auv", "--clock", "simulated", "--start", "08:00", "--time-unit",
+                "minute", "--goal-policy", "(sampled vent2)=earliest", "--goal-policy",
+                "(at auv1 surface)=latest"});
+  }
+
+  // `plan show --json` read back into the API's message.
+  v1::PlanInfo PlanJson(const std::string& mission) {
+    ProcessResult r = Run({"plan", "show", mission, "--json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    v1::PlanInfo plan;
+    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &plan).ok()) << r.out;
+    return plan;
+  }
+
+  static int StepId(const v1::PlanInfo& plan, const std::string& label) {
+    for (const v1::StepInfo& s : plan.steps()) {
+      if (s.label() == label) return s.id();
+    }
+    return -1;
+  }
+
+  const std::string kAuv = SEXTANT_EXAMPLES_DIR "/auv/";
 
   ProcessResult CreateExperiment() {
     return Run({"mission", "create", "--config", SEXTANT_EXAMPLES_DIR "/auv/experiment-200.textproto"});
@@ -127,6 +159,192 @@ TEST_F(OnlineCliTest, ErrorsHaveMeaningfulExitStatuses) {
 
   r = RunProcess({SEXTANT_CLI_PATH, "mission", "list", "--server", "127.0.0.1:1", "--timeout", "2"});
   EXPECT_EQ(r.exit_code, 5);
+}
+
+// An operator's session on the paper's mission, every step through the CLI: create from PDDL
+// files and flags, show, advance the clock in human units, report an end, follow the stream up
+// to a clock time, add and cancel a goal, draw and export the plan, and check the export with the
+// offline validator.
+TEST_F(OnlineCliTest, OperatorSessionOnTheAuvMission) {
+  ProcessResult r = CreateAuv();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "auv\n");
+
+  r = Run({"mission", "show", "auv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("EXECUTING"));
+  EXPECT_THAT(r.out, HasSubstr("now 08:00"));
+  EXPECT_THAT(r.out, HasSubstr("SIMULATED"));
+  r = Run({"mission", "show", "auv", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  v1::MissionInfo info;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &info).ok()) << r.out;
+  EXPECT_EQ(info.id(), "auv");
+  EXPECT_EQ(info.config().start_clock_time(), "08:00");
+  EXPECT_EQ(info.goals_admitted(), 3);
+
+  // The first dive is proactive and started at 08:00; the plan table says so.
+  v1::PlanInfo plan = PlanJson("auv");
+  const int dive = StepId(plan, "(go auv1 surface vent1)");
+  ASSERT_GE(dive, 0);
+  r = Run({"plan", "show", "auv", "--width", "40"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("plan version"));
+  EXPECT_THAT(r.out, HasSubstr("(go auv1 surface vent1)"));
+  EXPECT_THAT(r.out, HasSubstr("started"));
+  EXPECT_THAT(r.out, HasSubstr("proactive"));
+  EXPECT_THAT(r.out, HasSubstr("P (go auv1 surface vent1)"));  // its timeline row
+
+  // One hour later the vehicle reports the dive's end at 09:00: the next leg goes at once.
+  r = Run({"clock", "advance", "auv", "1h"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("now 09:00 (tick 60)"));
+  r = Run({"observe", "auv", std::to_string(dive), "ended", "--at", "09:00"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("queued 1 observation(s)"));
+  plan = PlanJson("auv");
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.id() == dive) {
+      EXPECT_EQ(s.status(), v1::FINISHED);
+      EXPECT_EQ(s.ended_at(), 60 * info.resolution());
+    }
+  }
+  // The stream up to 09:01 (a watch stops at the first event at or after --until).
+  ASSERT_EQ(Run({"clock", "advance", "auv", "1m"}).exit_code, 0);
+  r = Run({"watch", "auv", "--from", "1", "--until", "09:01"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("08:00  DISPATCH start (go auv1 surface vent1)  [proactive]"));
+  EXPECT_THAT(r.out, HasSubstr("DISPATCH start (go auv1 vent1 vent2)  [proactive]"));
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("TICK")));  // ticks only with --ticks
+  r = Run({"watch", "auv", "--from", "1", "--until", "08:02", "--ticks", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int64_t expect_sequence = 1;
+  bool saw_tick = false;
+  for (absl::string_view line : absl::StrSplit(r.out, '\n', absl::SkipEmpty())) {
+    v1::MissionEvent e;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(std::string(line), &e).ok()) << line;
+    EXPECT_EQ(e.sequence(), expect_sequence++) << "--json with --ticks prints every event";
+    saw_tick = saw_tick || e.has_clock();
+  }
+  EXPECT_TRUE(saw_tick);
+
+  // 09:00: a goal added (proactive), listed, cancelled.
+  r = Run({"goal", "add", "auv", "(sampled vent1)", "--policy", "earliest"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("admitted: "));
+  EXPECT_THAT(r.out, HasSubstr("(sampled vent1) ADMITTED (proactive)"));
+  r = Run({"goal", "list", "auv", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int vent1 = -1;
+  for (absl::string_view line : absl::StrSplit(r.out, '\n', absl::SkipEmpty())) {
+    v1::GoalInfo g;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(std::string(line), &g).ok()) << line;
+    if (g.literal() == "(sampled vent1)") vent1 = g.id();
+  }
+  ASSERT_GE(vent1, 0);
+  r = Run({"plan", "dot", "auv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("(sample auv1 vent1)"));
+  EXPECT_THAT(r.out, HasSubstr("palegreen"));
+  EXPECT_THAT(r.out, HasSubstr("lightblue"));  // the deferred final return
+  EXPECT_THAT(r.out, HasSubstr("->"));
+  r = Run({"goal", "cancel", "auv", std::to_string(vent1)});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("(sampled vent1) DROPPED"));
+  r = Run({"goal", "list", "auv"});
+  EXPECT_THAT(r.out, HasSubstr("(sampled vent1) DROPPED"));
+
+  // The exported plan (executed times, then earliest times) is a valid plan of the problem.
+  r = Run({"plan", "export", "auv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("0.000: (go auv1 surface vent1) [60.000]"));
+  const std::string plan_file = ::testing::TempDir() + "/online_cli_auv.plan";
+  {
+    std::ofstream out(plan_file);
+    out << r.out;
+  }
+  r = RunProcess({SEXTANT_CLI_PATH, "validate", kAuv + "domain.pddl",
+                  kAuv + "mission-12h-surface1300.pddl", plan_file, "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("valid"));
+
+  r = Run({"mission", "end", "auv", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &info).ok()) << r.out;
+  EXPECT_EQ(info.state(), v1::ENDED);
+  // The stream of an ended mission replays and ends with success.
+  r = Run({"watch", "auv", "--from", "1"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("MISSION  ENDED"));
+}
+
+// Every kind of failure has its exit status and a message on standard error naming the cause:
+// 2 bad input, 3 not found, 4 refused or in the wrong state, 5 unreachable.
+TEST_F(OnlineCliTest, OnlineSubcommandsFailWithTheirExitStatuses) {
+  ASSERT_EQ(CreateAuv().exit_code, 0);
+  ASSERT_EQ(Run({"mission", "create", "--config", kAuv + "mission-12h.textproto"}).exit_code, 0);
+
+  ProcessResult r = Run({"observe", "auv", "999", "ended"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("observations[0].step"));
+  r = Run({"observe", "auv", "0", "finished"});  // not started/ended/failed
+  EXPECT_EQ(r.exit_code, 2);
+  r = Run({"observe", "auv", "1", "ended", "--at", "25:99"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--at"));
+
+  r = Run({"goal", "add", "auv", "(sampled vent1", "--policy", "earliest"});
+  EXPECT_EQ(r.exit_code, 2);
+  r = Run({"goal", "add", "auv", "(sampled vent1)", "--policy", "soonest"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--policy"));
+  r = Run({"goal", "add", "auv", "(sampled vent1)", "--earliest", "12:00", "--latest", "11:00"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("window"));
+  r = Run({"goal", "cancel", "auv", "42"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("goal_id"));
+  r = Run({"goal", "list", "nope"});
+  EXPECT_EQ(r.exit_code, 3);
+  r = Run({"plan", "show", "nope"});
+  EXPECT_EQ(r.exit_code, 3);
+  r = Run({"plan", "dot", "nope"});
+  EXPECT_EQ(r.exit_code, 3);
+  r = Run({"plan", "export", "nope"});
+  EXPECT_EQ(r.exit_code, 3);
+  r = Run({"watch", "nope"});
+  EXPECT_EQ(r.exit_code, 3);
+  r = Run({"watch", "auv", "--from", "100000"});  // beyond the next event
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("from_sequence"));
+
+  // The preloaded 12-hour mission runs on its own (accelerated) clock.
+  r = Run({"clock", "advance", "auv-12h", "1h"});
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_THAT(r.err, HasSubstr("SIMULATED"));
+  r = Run({"clock", "advance", "auv", "0s"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("duration"));
+
+  ASSERT_EQ(Run({"mission", "end", "auv"}).exit_code, 0);
+  r = Run({"mission", "end", "auv"});
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_THAT(r.err, HasSubstr("has ended"));
+  r = Run({"goal", "add", "auv", "(sampled vent1)"});
+  EXPECT_EQ(r.exit_code, 4);
+  r = Run({"clock", "advance", "auv", "1m"});
+  EXPECT_EQ(r.exit_code, 4);
+
+  r = Run({"mission", "create", kAuv + "domain.pddl", kAuv + "mission-12h-late.pddl", "--id", "late"});
+  EXPECT_EQ(r.exit_code, 4);  // no plan: FAILED_PRECONDITION
+  EXPECT_THAT(r.err, HasSubstr("no plan"));
+  r = Run({"mission", "create", kAuv + "domain.pddl", "/nonexistent.pddl"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("/nonexistent.pddl"));
+
+  r = RunProcess({SEXTANT_CLI_PATH, "watch", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("--from"));
 }
 
 }  // namespace
