@@ -224,16 +224,11 @@ TEST_F(MissionLifecycleTest, PaperExperimentWithVent1AddedAt1130RunsAsThePaperSa
   RunExperiment(719, /*to_completion=*/false);
 }
 
-// DISABLED: fails (executive bug, executive/executive.cc, closing goal steps at the mission end,
-// decision reason MISSION_END). At 20:00 (tick 720) the final (go auv1 vent1 surface) ends (the
-// vehicle's report stamped 720000 is applied in that tick); the goal steps of (at auv1 surface)
-// and (met-ship auv1) start at 720000 with their end bounded to [720000, 720000], but their end
-// is only dispatched a tick later, at 721000: "dispatching goal (at auv1 surface) (timepoint 17)
-// at 721000 failed: ... conflicts with the network (cycle sums to -1000)", then an OVERDUE event
-// for both goals at every tick; the mission never reaches COMPLETED and both goals stay
-// ADMITTED. Expected: the goal ends close in the same round (at 720000) and the mission
-// completes with all four goals ACHIEVED.
-TEST_F(MissionLifecycleTest, DISABLED_PaperExperimentCompletesWithEveryGoalAchieved) {
+// To the end: at 20:00 the goals held until the end, (at auv1 surface) and (met-ship auv1), are
+// closed in the same round as the final surfacing's end (decision reason MISSION_END) and the
+// mission completes with all four goals ACHIEVED (their ends used to be dispatched a tick late
+// and go overdue for ever).
+TEST_F(MissionLifecycleTest, PaperExperimentCompletesWithEveryGoalAchieved) {
   RunExperiment(750, /*to_completion=*/true);
 }
 
