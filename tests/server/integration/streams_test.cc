@@ -141,7 +141,11 @@ TEST_F(StreamsTest, ConcurrentClientsOnSeveralMissionsDoNotInterfere) {
 
   for (int i = 0; i < kMissions; ++i) {
     EXPECT_TRUE(vehicle_status[i].ok()) << "exp" << i << ": " << vehicle_status[i];
-    EXPECT_EQ(final_state[i], v1::EXECUTING) << "exp" << i << " before it was ended";
+    // Still executing, or completed once nothing is left that will ever be dispatched (the
+    // final recovery may be deferred without a latest start): never ENDED or failed before the
+    // test ended it.
+    EXPECT_TRUE(final_state[i] == v1::EXECUTING || final_state[i] == v1::COMPLETED)
+        << "exp" << i << " before it was ended: " << v1::MissionState_Name(final_state[i]);
     EXPECT_EQ(unexpected_codes[i], 0) << "exp" << i;
     EXPECT_GT(reads[i], 0) << "exp" << i;
   }
