@@ -74,7 +74,10 @@ void SerialExecutor::Run(std::shared_ptr<State> s) {
     if (s->timed.empty()) {
       s->cv.wait(l);
     } else {
-      s->cv.wait_until(l, s->timed.begin()->first.first);
+      // A copy: Stop() may free the map's node while we wait, and wait_until reads its
+      // deadline argument again on waking.
+      const Clock::time_point due = s->timed.begin()->first.first;
+      s->cv.wait_until(l, due);
     }
   }
   // Stopped: whatever is still queued (posted between Stop's swap and now: nothing) dies here.
