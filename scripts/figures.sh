@@ -43,6 +43,10 @@ shown() {
 policies="paper,cached,temporal,proactive,deferred"
 
 if [ "$plots_only" = 0 ]; then
+  # The commit measured, and which of the simulator's sources differed from it when it was
+  # built (the checkout may be shared with work in progress).
+  commit="$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  dirty="$(git -C "$root" status --porcelain --untracked-files=no -- stn planner executive examples 2>/dev/null | awk '{print $2}' | tr '\n' ' ')"
   cmake -G Ninja -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$build" --target sextant-mission-sim -j2
 
@@ -78,11 +82,13 @@ if [ "$plots_only" = 0 ]; then
 {"start_minutes": 480, "insert_at": 210, "horizon": 720, "rendezvous_window": [290, 310],
  "policies": ["${policies//,/\",\"}"],
  "description": "examples/auv/mission-12h-surface1300.pddl planned by the planner (minutes from 08:00; one executive tick per minute); the goal (sampled vent1), proactive, goes through the replanner at 11:30; goals named 'sampled' are proactive, the others deferred; reaction rounds between ticks.",
+ "commit": "$commit", "uncommitted": "${dirty% }",
  "command": "sextant-mission-sim $(shown "${scenario_args[@]}")"}
 EOF
   cat > "$data/missions.json" <<EOF
 {"missions": $missions, "policies": ["${policies//,/\",\"}"],
  "description": "examples/auv/experiment-200.pddl (the paper's experiment model: 200 ticks at 1 Hz, Ship and Waypoint1..10, Vent1 = Waypoint8, Vent2 = Waypoint10), with the recovery window closing at 201 so that the final goal has a deadline, planned by the planner; in every mission one proactive goal (sampled waypoint8) arrives at a random tick in the first half and goes through the replanner; the same arrivals for every policy (seed 1).",
+ "commit": "$commit", "uncommitted": "${dirty% }",
  "command": "sextant-mission-sim $(shown "${missions_args[@]/#$data/BUILD_DIR/figures-data}")"}
 EOF
 fi

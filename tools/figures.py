@@ -283,6 +283,31 @@ def cpu_model():
         pass
     return "unknown CPU"
 
+def measured_at(meta):
+    """Which commit the simulator was built from (and what differed from it, if anything)."""
+    text = "Measured at commit %s" % meta.get("commit", "unknown")
+    if meta.get("uncommitted"):
+        text += (" with uncommitted changes to %s" %
+                 ", ".join("`%s`" % f for f in meta["uncommitted"].split()))
+    return text + "."
+
+
+def errors_note(data):
+    """What the executive errors column says for this run: the total, and where any were."""
+    totals = {}
+    for name in ("missions-summary.csv", "scenario-summary.csv"):
+        for r in read_csv(os.path.join(data, name)):
+            totals[(name.split("-")[0], r["policy"])] = int(r["errors"])
+    text = ("Executive errors: dispatches or observations the executive refused "
+            "(`TickResult::errors`), summed over the missions. ")
+    bad = {k: v for k, v in totals.items() if v}
+    if not bad:
+        return text + "None in this run, under any policy, in either set-up."
+    return text + "This run had %s: see the simulator's output (`missions.txt`, " \
+        "`scenario.txt` in BUILD_DIR/figures-data) for which." % ", ".join(
+            "%d in the %s under `%s`" % (v, "simulated missions" if k[0] == "missions"
+                                          else "AUV mission", k[1]) for k, v in sorted(bad.items()))
+
 
 def tables(data, out, scenario, missions):
     text = ["# Simulated missions: outcome and evaluation time per policy", "",
@@ -306,6 +331,7 @@ def tables(data, out, scenario, missions):
             "shared with other builds): isolated ticks of tens of milliseconds are preemption, "
             "not evaluation; p50 and p90 are the better guide." % (cpu_model(), os.cpu_count(),
                                                                    os.getloadavg()[0]), "",
+            measured_at(missions), "",
             "## %d missions per policy, one goal arriving at a random time" % missions["missions"],
             "",
             missions["description"], "", "Command (from `examples/auv/`):", "",
@@ -315,13 +341,8 @@ def tables(data, out, scenario, missions):
             "Goals counted: the problem's goals (sample Waypoint10, be recovered at the ship "
             "after tick 200, be at the ship) plus the arriving one. Evaluation time: one call of "
             "`Executive::Tick` (Algorithm 1 with explanations) per 1 Hz tick; reaction rounds "
-            "between ticks are not counted. Goal insertion (the replanner) is not timed here. "
-            "Executive errors: dispatches or observations the executive refused (`TickResult::"
-            "errors`). Those inspected (in the AUV mission below) were the ends of zero-length goal steps, dispatched at the end "
-            "of the mission a tick after their starts, which the STN refuses (the goals themselves "
-            "are met). The executive closes them in the same pass since commit 659c555; the "
-            "figures here were drawn just before it: rerun `scripts/figures.sh` to refresh them.",
-            "",
+            "between ticks are not counted. Goal insertion (the replanner) is not timed here. " +
+            errors_note(data), "",
             "## The AUV mission: 'sample Vent1' added at %s" % clock(scenario["insert_at"],
                                                                     scenario["start_minutes"]),
             "", scenario["description"], "", "Command (from `examples/auv/`):", "",
