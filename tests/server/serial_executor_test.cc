@@ -73,6 +73,22 @@ TEST(SerialExecutorTest, StopDropsQueuedTasksAndRefusesNewOnes) {
   EXPECT_FALSE(ex->Post([] {}));
 }
 
+// The worker sleeps until the next timed task is due; Stop() drops that task meanwhile. The
+// wait must not read the dropped task's deadline afterwards (ASan caught it doing so).
+TEST(SerialExecutorTest, StopWhileWaitingForATimedTaskDropsItCleanly) {
+  auto ex = std::make_unique<SerialExecutor>();
+  auto dropped = std::make_shared<int>(0);
+  std::weak_ptr<int> watch = dropped;
+  ex->PostAt(SerialExecutor::Clock::now() + 1h, [dropped] { ++*dropped; });
+  dropped.reset();
+  std::this_thread::sleep_for(20ms);  // the worker is now waiting for that deadline
+  const auto t0 = SerialExecutor::Clock::now();
+  ex->Stop();
+  EXPECT_LT(SerialExecutor::Clock::now() - t0, 1min);  // did not wait for the hour
+  EXPECT_TRUE(watch.expired());
+  EXPECT_EQ(ex->pending(), 0u);
+}
+
 TEST(SerialExecutorTest, MayBeDestroyedByItsOwnTask) {
   auto ex = std::make_shared<std::unique_ptr<SerialExecutor>>(std::make_unique<SerialExecutor>());
   std::promise<void> done;
