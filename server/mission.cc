@@ -351,10 +351,23 @@ void Mission::React(Time t) {
 }
 
 void Mission::RunRound(Time previous, bool clock_event) {
-  v1::MissionEvent event;
+  for (bool more = true; more && running();) {
+    more = ApplyDueObservations(previous);
+    Decide(clock_event);
+    clock_event = false;
+  }
+}
+
+bool Mission::ApplyDueObservations(Time previous) {
+  bool steps_queued = false;
   // Observations whose time has come, stamped inside (previous, now].
   while (!pending_.empty() && pending_.begin()->first <= now_) {
-    Pending p = pending_.begin()->second;
+    const Pending& next = pending_.begin()->second;
+    const bool failure = !next.is_fact &&
+                         next.step.kind == executive::ObservationKind::kFailed &&
+                         reviser_ != nullptr;
+    if ((next.is_fact || failure) && steps_queued) return true;
+    Pending p = next;
     pending_.erase(pending_.begin());
     if (p.is_fact) {
       p.fact.time = std::clamp(p.fact.time, previous, now_);
@@ -363,16 +376,24 @@ void Mission::RunRound(Time previous, bool clock_event) {
     }
     executive::Observation o = p.step;
     o.at = std::clamp(o.at, previous, now_);
+    if (failure && ApplyStepFailure(o)) continue;
     if (absl::Status st = executive_->Observe(o); !st.ok()) {
-      event.Clear();
+      v1::MissionEvent event;
       event.set_now(now_);
       v1::ObservationApplied* a = event.mutable_observation();
       ToProto(o, a->mutable_observation());
       a->set_ok(false);
       a->set_error(S(st.message()));
       publish_(event);
+      continue;
     }
+    steps_queued = true;
   }
+  return false;
+}
+
+void Mission::Decide(bool clock_event) {
+  v1::MissionEvent event;
   absl::StatusOr<executive::TickResult> result = executive_->Tick({tick_, now_});
   if (clock_event) {
     event.Clear();
@@ -410,7 +431,17 @@ void Mission::RunRound(Time previous, bool clock_event) {
     event.mutable_observation()->set_error(S(st.message()));
     publish_(event);
   }
+  // An overdue timepoint is reported each round it is still open past its latest time: it is
+  // published once, when it becomes overdue, and again only when its latest time changed (a
+  // new plan version moved it) or it is overdue again after having been on time. Its eventual
+  // execution is not an overdue event: a dispatch decision or the step's reported end.
+  std::map<stn::TimepointId, Time> overdue_now;
   for (const stn::Network::Overdue& o : result->overdue) {
+    overdue_now[o.timepoint] = o.ub;
+    if (auto it = reported_overdue_.find(o.timepoint);
+        it != reported_overdue_.end() && it->second == o.ub) {
+      continue;
+    }
     event.Clear();
     event.set_now(now_);
     v1::Overdue* od = event.mutable_overdue();
@@ -424,6 +455,7 @@ void Mission::RunRound(Time previous, bool clock_event) {
     od->set_latest(o.ub);
     publish_(event);
   }
+  reported_overdue_ = std::move(overdue_now);
   PublishGoalChanges();
   if (executive_->Done()) {
     completed_ = true;
@@ -645,6 +677,31 @@ void Mission::ApplyFact(planner::replan::FactObservation fact) {
   }
 }
 
+bool Mission::ApplyStepFailure(const executive::Observation& failure) {
+  const std::string what =
+      absl::StrCat("step ", failure.step, " (",
+                   executive::Executive::StepLabel(executive_->plan(), failure.step),
+                   ") failed at ", failure.at);
+  absl::StatusOr<PlanRevision> revision =
+      reviser_->ObserveStepFailure(executive_->plan(), failure.step, failure.at, Context());
+  absl::Status st = revision.status();
+  if (revision.ok()) {
+    const std::string cause = absl::StrCat(what, ": ", revision->summary);
+    st = InstallRevision(std::move(*revision), cause);
+  }
+  if (st.ok()) return true;
+  v1::MissionEvent event;
+  event.set_now(now_);
+  v1::ObservationApplied* a = event.mutable_observation();
+  ToProto(failure, a->mutable_observation());
+  a->set_ok(false);
+  a->set_error(absl::StrCat(what, "; the step is marked failed, but the plan could not be "
+                                  "repaired: ",
+                            S(st.message())));
+  publish_(event);
+  return false;
+}
+
 RevisionContext Mission::Context() const {
   RevisionContext c;
   c.now = now_;
@@ -719,6 +776,12 @@ absl::Status Mission::InstallRevision(PlanRevision revision, const std::string& 
   return absl::OkStatus();
 }
 
+absl::Status Mission::InstallEdit(PlanRevision revision, const std::string& cause) {
+  if (absl::Status st = InstallRevision(std::move(revision), cause); !st.ok()) return st;
+  React(now_);
+  return absl::OkStatus();
+}
+
 absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResponse* response) {
   if (absl::Status st = RequireRunning(); !st.ok()) return st;
   if (absl::Status st = CheckLength(request.literal(), "literal", limits_.max_literal_bytes);
@@ -769,7 +832,7 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
   if (request.dry_run()) return absl::OkStatus();
   const std::string cause = absl::StrCat("goal ", spec.name, " added",
                                          revision->summary.empty() ? "" : ": ", revision->summary);
-  return InstallRevision(std::move(*revision), cause);
+  return InstallEdit(std::move(*revision), cause);
 }
 
 absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
@@ -798,7 +861,7 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
   response->set_plan_version(revision->plan.version);
   ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
   if (request.dry_run()) return absl::OkStatus();
-  return InstallRevision(std::move(*revision), absl::StrCat("goal ", g.name, " changed"));
+  return InstallEdit(std::move(*revision), absl::StrCat("goal ", g.name, " changed"));
 }
 
 absl::Status Mission::CancelGoal(const v1::CancelGoalRequest& request,
@@ -819,7 +882,7 @@ absl::Status Mission::CancelGoal(const v1::CancelGoalRequest& request,
   response->set_plan_version(revision->plan.version);
   ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
   if (request.dry_run()) return absl::OkStatus();
-  return InstallRevision(std::move(*revision), absl::StrCat("goal ", name, " cancelled"));
+  return InstallEdit(std::move(*revision), absl::StrCat("goal ", name, " cancelled"));
 }
 
 absl::Status Mission::End() {

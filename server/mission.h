@@ -14,8 +14,11 @@
 // stamped in the future (at most one tick period ahead: a vehicle reports an end due before the
 // next tick with its true time) wait until the clock reaches their time; those stamped before
 // the mission's current time are applied at the current time (the executive learnt of them
-// then). Fact observations go to the replanner (PlanReviser::ObserveFact): the plan follows,
-// is repaired when a causal link broke, and goals that can no longer be met are failed.
+// then). Fact observations and step failures go to the replanner (PlanReviser::ObserveFact,
+// ObserveStepFailure): the plan follows, is repaired when a causal link broke, and goals that
+// can no longer be met are failed. A goal edit that installs a new plan version is followed at
+// once by a decision round at the current time, so its plan event and the decisions it implies
+// come together. An overdue timepoint is published when it becomes overdue, not every round.
 //
 // Every request is validated whole before anything changes: a refusal (INVALID_ARGUMENT or
 // NOT_FOUND naming the field, RESOURCE_EXHAUSTED naming the limit, FAILED_PRECONDITION for a
@@ -139,6 +142,14 @@ class Mission {
   // Applies the queued observations due by now (stamped in (previous, now]; earlier ones at
   // `previous`), then runs the executive at (tick_, now_) and publishes what it decided.
   void RunRound(Time previous, bool clock_event);
+  // The first part of a round: applies the observations due by now, in order, and stops before
+  // one that goes to the replanner (a fact or a step failure) when step observations were
+  // already handed to the executive in this part (it applies them only when it decides, and
+  // the replanner must see them in its plan). True when it stopped there: the round decides
+  // and then applies the rest.
+  bool ApplyDueObservations(Time previous);
+  // The second part: runs the executive at (tick_, now_) and publishes what it decided.
+  void Decide(bool clock_event);
   void PublishNewPlan(const std::string& cause);
   void PublishGoalChanges();
   void PublishState(int state, const std::string& reason);
@@ -158,6 +169,14 @@ class Mission {
     planner::replan::FactObservation fact;
   };
   void ApplyFact(planner::replan::FactObservation fact);
+  // A step failure through the replanner (PlanReviser::ObserveStepFailure): the repaired plan
+  // is installed, goals that can no longer be met are failed. False when there is no revision
+  // (published as an observation error): the caller then gives the failure to the executive
+  // alone, so that nothing waits on the failed step.
+  bool ApplyStepFailure(const executive::Observation& failure);
+  // A goal edit's revision: installed, then the executive decides at once under it (a
+  // reaction round at now), so the decisions the new plan implies come with its event.
+  absl::Status InstallEdit(PlanRevision revision, const std::string& cause);
 
   std::string id_;
   std::unique_ptr<v1::MissionConfig> config_;
@@ -178,6 +197,8 @@ class Mission {
   std::vector<planner::replan::FactObservation> facts_;
   // Waits already reported, per timepoint: the latest time they were reported with.
   std::map<stn::TimepointId, Time> reported_waits_;
+  // Timepoints reported overdue and still overdue at the last round: their latest time then.
+  std::map<stn::TimepointId, Time> reported_overdue_;
   std::vector<planner::GoalStatus> last_goal_status_;
 };
 

@@ -73,6 +73,41 @@ class ReplanReviser final : public PlanReviser {
                   editor.ObserveFact(fact.fact, fact.value, EditorTime(fact.time, editor.now())));
   }
 
+  absl::StatusOr<PlanRevision> ObserveStepFailure(const planner::Plan& current,
+                                                  planner::StepId step, stn::Time at,
+                                                  const RevisionContext& context) override {
+    replan::Mission editor(current);
+    // The facts first, without moving time: the failure happened at `at`, which may be before
+    // the mission's now (an observation applied in a round after others), and the editor only
+    // executes a timepoint at or after its own now.
+    if (absl::Status st = LearnFacts(editor, context.facts); !st.ok()) return st;
+    absl::StatusOr<replan::EditResult> r =
+        editor.ObserveStep(step, replan::ObservationKind::kFailed, std::max(at, editor.now()));
+    if (!r.ok()) return r.status();
+    if (context.now > editor.now()) {
+      // Then up to now: a timepoint that became overdue meanwhile is repaired too.
+      absl::StatusOr<replan::EditResult> later = editor.AdvanceTime(context.now);
+      if (!later.ok()) return later.status();
+      for (planner::GoalId g : later->failed) {
+        if (std::find(r->failed.begin(), r->failed.end(), g) == r->failed.end()) {
+          r->failed.push_back(g);
+        }
+      }
+      if (later->outcome == replan::EditOutcome::kRepaired) {
+        if (r->outcome != replan::EditOutcome::kRepaired) r->reason = later->reason;
+        r->outcome = replan::EditOutcome::kRepaired;
+        r->method = later->method;
+      }
+      r->changes.steps_added.insert(r->changes.steps_added.end(),
+                                    later->changes.steps_added.begin(),
+                                    later->changes.steps_added.end());
+      r->changes.steps_removed.insert(r->changes.steps_removed.end(),
+                                      later->changes.steps_removed.begin(),
+                                      later->changes.steps_removed.end());
+    }
+    return Finish(current, editor, std::move(r));
+  }
+
  private:
   static replan::EditOptions Options(const RevisionContext& context) {
     replan::EditOptions options;
@@ -99,7 +134,12 @@ class ReplanReviser final : public PlanReviser {
       absl::StatusOr<replan::EditResult> r = editor.AdvanceTime(context.now);
       if (!r.ok()) return r.status();
     }
-    for (const replan::FactObservation& f : context.facts) {
+    return LearnFacts(editor, context.facts);
+  }
+
+  static absl::Status LearnFacts(replan::Mission& editor,
+                                 const std::vector<replan::FactObservation>& facts) {
+    for (const replan::FactObservation& f : facts) {
       absl::StatusOr<replan::EditResult> r =
           editor.ObserveFact(f.fact, f.value, EditorTime(f.time, editor.now()));
       if (!r.ok()) return r.status();

@@ -84,6 +84,21 @@ class PlanReviser {
     (void)context;
     return absl::UnimplementedError("this replanner does not take fact observations");
   }
+  // Action step `step` (started in `current`) observed failed at `at` (at or after the
+  // current plan's now; context.now at or after `at`): its effects at its end will not happen,
+  // so the causal links they supported are broken and the rest of the plan is repaired for
+  // every open goal; the goals that can no longer be met are failed (PlanRevision::failed,
+  // Goal::reason: why). The revision's plan is at context.now and marks the step failed.
+  // UNIMPLEMENTED by default.
+  virtual absl::StatusOr<PlanRevision> ObserveStepFailure(const planner::Plan& current,
+                                                          planner::StepId step, stn::Time at,
+                                                          const RevisionContext& context) {
+    (void)current;
+    (void)step;
+    (void)at;
+    (void)context;
+    return absl::UnimplementedError("this replanner does not take step failures");
+  }
 };
 
 // The replanner of planner/replan behind this interface, or null when this build has none.
