@@ -300,14 +300,18 @@ std::string MissionHost::InfoSnapshot() const {
   return info_;
 }
 
-void MissionHost::AfterOperation() {
+void MissionHost::RefreshInfo() {
+  if (mission_ == nullptr) return;
   v1::MissionInfo info;
   mission_->FillInfo(&info);
   info.set_last_sequence(log_.last_sequence());
-  {
-    std::lock_guard<std::mutex> l(info_mu_);
-    info_ = info.SerializeAsString();
-  }
+  std::string serialized = info.SerializeAsString();
+  std::lock_guard<std::mutex> l(info_mu_);
+  info_ = std::move(serialized);
+}
+
+void MissionHost::AfterOperation() {
+  RefreshInfo();
   if (!mission_->running() && !log_.closed()) log_.Close(absl::OkStatus(), /*discard=*/false);
 }
 

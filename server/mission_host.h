@@ -101,6 +101,9 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   // The mission's MissionInfo as of its last operation, serialized (empty while planning):
   // readable from any thread without waiting for the mission.
   std::string InfoSnapshot() const;
+  // On the mission's thread: takes the snapshot now (Run takes it after every operation; an
+  // input's answer takes it before it is sent, so that the client reads its own write).
+  void RefreshInfo();
   EventLog& log() { return log_; }
   size_t subscriber_queue() const { return queue_; }
   SerialExecutor& executor() { return executor_; }

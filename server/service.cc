@@ -379,13 +379,28 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   grpc::ServerUnaryReactor* GetMission(grpc::CallbackServerContext* context,
                                        const v1::GetMissionRequest* request,
                                        v1::GetMissionResponse* response) override {
-    return OnMission(context, "GetMission", request->mission_id(),
-                     [response](MissionHost& host, Mission& m) {
-                       m.FillInfo(response->mutable_mission());
-                       // Read on the mission's thread: the last event its operations published.
-                       response->mutable_mission()->set_last_sequence(host.log().last_sequence());
-                       return absl::OkStatus();
-                     });
+    // From the host's snapshot, as ListMissions: a mission that is replanning (its thread busy
+    // with a hard goal) still answers at once, with what it was after its last operation.
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+    if (absl::Status st = authorizer_->Check(*context, "GetMission"); !st.ok()) {
+      reactor->Finish(ToGrpc(st));
+      return reactor;
+    }
+    std::shared_ptr<MissionHost> host = Find(request->mission_id());
+    if (host == nullptr) {
+      reactor->Finish(ToGrpc(MissingMission(request->mission_id())));
+      return reactor;
+    }
+    const std::string info = host->InfoSnapshot();
+    v1::MissionInfo* m = response->mutable_mission();
+    if (info.empty()) {  // still planning its initial plan
+      m->set_id(host->id());
+      m->set_state(v1::PLANNING);
+    } else {
+      m->ParseFromString(info);
+    }
+    reactor->Finish(grpc::Status::OK);
+    return reactor;
   }
 
   grpc::ServerUnaryReactor* EndMission(grpc::CallbackServerContext* context,
@@ -528,7 +543,11 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                              method, request->SerializeAsString(), request_id);
                          if (!st.ok()) return st;
                        }
-                       return ApplyInput(m, method, *request, response);
+                       absl::Status st = ApplyInput(m, method, *request, response);
+                       // Before the answer: a client that reads the mission next (GetMission,
+                       // answered from the snapshot) sees what its input did.
+                       if (!dry_run) host.RefreshInfo();
+                       return st;
                      });
   }
 

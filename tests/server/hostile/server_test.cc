@@ -141,6 +141,71 @@ TEST_F(HostileServer, FactObservationsOverRpcChangeThePlan) {
   EXPECT_EQ(Plan("f").version(), version + 1);
 }
 
+// A transit reported failed over RPC (the vehicle left the ship and never arrived): the
+// replanner finds no repair, so every goal is FAILED with the failure as its reason; a
+// subscriber sees the new plan version with its cause and each goal's failure.
+TEST_F(HostileServer, AStepFailureOverRpcFailsTheGoalsWithWhy) {
+  Start(Options());
+  ASSERT_TRUE(Create(Experiment(/*proactive=*/true), "s").ok());
+  {
+    grpc::ClientContext ctx;
+    v1::AdvanceClockRequest r;
+    r.set_mission_id("s");
+    r.set_duration(5000);
+    v1::AdvanceClockResponse resp;
+    ASSERT_TRUE(stub_->AdvanceClock(&ctx, r, &resp).ok());
+  }
+  const v1::PlanInfo before = Plan("s");
+  int32_t transit = -1;
+  for (const v1::StepInfo& s : before.steps()) {
+    if (s.label() == "(go auv1 ship waypoint1)" && s.has_started_at()) transit = s.id();
+  }
+  ASSERT_GE(transit, 0);
+  const int64_t from = Get("s").last_sequence() + 1;
+  {
+    grpc::ClientContext ctx;
+    v1::ReportObservationRequest r;
+    r.set_mission_id("s");
+    v1::Observation* o = r.add_observations();
+    o->set_kind(v1::OBSERVED_FAILED);
+    o->set_step(transit);
+    v1::ReportObservationResponse resp;
+    ASSERT_TRUE(stub_->ReportObservation(&ctx, r, &resp).ok());
+  }
+  const v1::PlanInfo after = Plan("s");
+  EXPECT_EQ(after.version(), before.version() + 1);
+  for (const v1::GoalInfo& g : after.goals()) {
+    EXPECT_EQ(g.status(), v1::FAILED) << g.literal();
+    EXPECT_THAT(g.reason(), HasSubstr("(go auv1 ship waypoint1) failed at 5;")) << g.literal();
+  }
+  // The events since the report, up to the last one published.
+  const int64_t last = Get("s").last_sequence();
+  ASSERT_GE(last, from);
+  grpc::ClientContext ctx;
+  v1::WatchRequest w;
+  w.set_mission_id("s");
+  w.set_from_sequence(from);
+  auto reader = stub_->Watch(&ctx, w);
+  bool plan_changed = false;
+  int goals_failed = 0;
+  v1::MissionEvent e;
+  while (reader->Read(&e)) {
+    if (e.has_plan_changed()) {
+      plan_changed = true;
+      EXPECT_EQ(e.plan_changed().version(), after.version());
+      EXPECT_THAT(e.plan_changed().cause(), HasSubstr("failed at 5000: repaired"));
+    }
+    goals_failed += e.has_goal_status() && e.goal_status().goal().status() == v1::FAILED;
+    if (e.sequence() >= last) break;
+  }
+  ctx.TryCancel();
+  while (reader->Read(&e)) {
+  }
+  (void)reader->Finish();
+  EXPECT_TRUE(plan_changed);
+  EXPECT_EQ(goals_failed, after.goals_size());
+}
+
 // A goal that cannot be met together with the others ("be at Waypoint50 at the end" while "be
 // at the ship at the end" is admitted) over a 100-waypoint mission: the planner searches a
 // large state space until its budget runs out. Meanwhile the server answers, and another
@@ -180,8 +245,13 @@ TEST_F(HostileServer, AHardGoalDoesNotFreezeTheServer) {
     ASSERT_TRUE(stub_->AdvanceClock(&ctx, r, &resp).ok());
   }
   const v1::ListMissionsResponse list = List();  // answered from the missions' snapshots
+  // GetMission too: the replanning mission answers at once, with its plan before the goal.
+  const v1::MissionInfo big_info = Get("big");
   const bool replanning_meanwhile = !done;
   adder.join();
+  EXPECT_EQ(big_info.id(), "big");
+  EXPECT_EQ(big_info.plan_version(), before.version());
+  EXPECT_EQ(big_info.state(), v1::EXECUTING);
   EXPECT_TRUE(replanning_meanwhile) << "the goal was decided before the other mission moved";
   EXPECT_EQ(advanced, 5);
   EXPECT_EQ(Get("other").now(), other_now + 5 * 1000);
