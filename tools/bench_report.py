@@ -1,19 +1,24 @@
 #!/usr/bin/python3
 """Writes docs/benchmarks.md from the Google Benchmark JSON that tools/bench_report.sh collected.
 
-    tools/bench_report.py JSON_DIR OUT.md MIN_TIME TIMEOUT
+    tools/bench_report.py JSON_DIR OUT.md
 
-JSON_DIR holds NAME.json (or NAME.json.partial with NAME.failed when the run did not finish),
-NAME.cmd (the command). Standard library only.
+JSON_DIR holds one folder per benchmark target, with one set of files per run (runK.cmd: the
+command; runK.json, or runK.json.partial with runK.failed when the run did not finish;
+runK.meta: commit, uncommitted sources, budget, load, milliseconds), and ALL_TARGETS. Standard
+library only.
 """
 
+import csv
 import glob
 import json
 import os
 import platform
 import re
+import shlex
 import subprocess
 import sys
+import time
 
 UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
 
@@ -158,64 +163,340 @@ def ratios(index):
     return out
 
 
+# --- Issue targets -------------------------------------------------------------------------
+
+def find(index, pattern):
+    """The row whose name matches `pattern` in full (the first, in name order), or None."""
+    for name in sorted(index):
+        if re.fullmatch(pattern, name):
+            return index[name]
+    return None
+
+
+def counter(row, key):
+    return row["counters"].get(key) if row else None
+
+
+def fmt_ms(ms):
+    return fmt_ns(ms * 1e6) if ms is not None else "–"
+
+
+class Targets:
+    """One table row per target of an issue: what it asks, the measured figure, met or not."""
+
+    def __init__(self):
+        self.rows = []
+
+    def add(self, issue, target, bench, measured, met, note=""):
+        if met == "report":
+            verdict = "no target: reported"
+        else:
+            verdict = "not measured" if met is None else ("**met**" if met else "**not met**")
+        self.rows.append("| %s | %s | `%s` | %s | %s%s |" % (
+            issue, target, bench, measured, verdict, ("; " + note) if note else ""))
+
+    def check(self, issue, target, bench, value, limit, fmt, below=True, note=""):
+        """A figure that must be below (or at least) `limit`."""
+        if value is None:
+            self.add(issue, target, bench, "–", None, note)
+            return
+        met = value < limit if below else value >= limit
+        self.add(issue, target, bench, fmt(value), met, note)
+
+
+def targets(index, figures_summary):
+    """The issue-target table; figures_summary: the simulator summary CSV of scripts/figures.sh."""
+    t = Targets()
+    # Issue 2: the STN.
+    add10k = find(index, r"BM_Add/10000(/.*)?")
+    full10k = find(index, r"BM_FullRecompute/10000(/.*)?")
+    t.check("2", "STN add at 10k timepoints: median < 5 µs", "stn_bench BM_Add/10000",
+            counter(add10k, "median_us"), 5.0, lambda v: fmt_ns(v * 1e3))
+    ratio = full10k["real"] / add10k["real"] if add10k and full10k and add10k["real"] else None
+    t.check("2", "at 10k: ≥ 100× faster than full recomputation (Boost Bellman-Ford)",
+            "stn_bench BM_FullRecompute/10000", ratio, 100.0,
+            lambda v: "%s (full %s / mean add %s, real time)" % (
+                fmt_ratio(v), fmt_ns(full10k["real"]), fmt_ns(add10k["real"])),
+            below=False, note="against the mean add (the median is faster still)")
+    undo = {}
+    for name, r in index.items():
+        m = re.fullmatch(r"BM_Undo/(\d+)/(\d+)(/.*)?", name)
+        if m and counter(r, "per_add_undone_us"):
+            undo[(int(m.group(1)), int(m.group(2)))] = counter(r, "per_add_undone_us")
+    sizes = sorted({n for n, _ in undo})
+    if sizes and all((n, k) in undo for n in sizes for k in (16, 256)):
+        # Proportional to what it undoes: the cost per add undone does not grow with the number
+        # of adds undone (256 against 16, within 2×) nor follow the network's size (from the
+        # smallest to the largest network, less than a tenth of its growth).
+        flat = all(undo[(n, 256)] <= 2 * undo[(n, 16)] for n in sizes)
+        growth = undo[(sizes[-1], 256)] / undo[(sizes[0], 256)]
+        sub = growth < 0.1 * sizes[-1] / sizes[0]
+        t.add("2", "undo proportional to what it undoes (per add undone: 256 adds within 2× of "
+              "16 at each size; growth from %d to %d timepoints under a tenth of the network's)" % (
+                  sizes[0], sizes[-1]), "stn_bench BM_Undo",
+              "per add undone (1 / 16 / 256 adds): " + "; ".join(
+                  "%dk %s" % (n // 1000, " / ".join(fmt_ns(undo[(n, k)] * 1e3) if (n, k) in undo
+                                                    else "–" for k in (1, 16, 256)))
+                  for n in sizes), flat and sub)
+    else:
+        t.add("2", "undo proportional to what it undoes", "stn_bench BM_Undo", "–", None)
+    m1k, m100k = find(index, r"BM_Memory/1000(/.*)?"), find(index, r"BM_Memory/100000(/.*)?")
+    b1k, b100k = counter(m1k, "bytes_per_constraint"), counter(m100k, "bytes_per_constraint")
+    if b1k and b100k:
+        t.add("2", "memory linear in timepoints + constraints (bytes per constraint at 100k "
+              "within 1.5× of 1k)", "stn_bench BM_Memory",
+              "%.0f B per constraint at 100k (%.1f MB), %.0f at 1k" % (
+                  b100k, counter(m100k, "MB"), b1k), b100k <= 1.5 * b1k)
+    else:
+        t.add("2", "memory linear", "stn_bench BM_Memory", "–", None)
+    # Issue 4: planning time (CPU time: the planner is single-threaded; the machine is shared).
+    for pattern, target, limit_ms in (
+            (r"BM_ExperimentModel/improve:1", "the paper's experiment model < 10 ms", 10),
+            (r"BM_AuvMission/waypoints:100/goals:20/improve:1", "100 waypoints, 20 goals < 1 s", 1000),
+            (r"BM_AuvMission/waypoints:1000/goals:50/improve:1", "1000 waypoints, 50 goals < 10 s", 10000)):
+        r = find(index, pattern)
+        t.check("4", target, "pop_bench " + pattern, r["cpu"] / 1e6 if r else None, limit_ms,
+                lambda v, r=r: "%s CPU (%s real)" % (fmt_ms(v), fmt_ns(r["real"])))
+    # Issue 5: goal admission (p99 of wall time per admission, over 100 admissions).
+    paper = find(index, r"BM_AdmitGoal/0/0/0(/.*)?")
+    t.check("5", "the paper's mission admits a goal in < 5 ms at p99", "replan_bench BM_AdmitGoal/0/0/0",
+            counter(paper, "p99_ms"), 5.0,
+            lambda v: "p99 %s (p50 %s; %s)" % (fmt_ms(v), fmt_ms(counter(paper, "p50_ms")),
+                                                paper["label"]),
+            note="wall time")
+    big = find(index, r"BM_AdmitGoal/1000/50/0(/.*)?")
+    if big is not None:
+        t.check("5", "a 1000-step plan admits a goal in < 50 ms (p99)",
+                "replan_bench BM_AdmitGoal/1000/50/0", counter(big, "p99_ms"), 50.0,
+                lambda v: "p99 %s at %d steps (%s)" % (fmt_ms(v), counter(big, "steps"), big["label"]),
+                note="wall time; full pipeline")
+    else:
+        # Not run within the report's budget: the largest pipeline case that did run bounds it
+        # from below when it is already over the target (admission grows with the plan).
+        pipeline = []
+        for name, r in index.items():
+            m = re.fullmatch(r"BM_AdmitGoal/(\d+)/(\d+)/0(/.*)?", name)
+            if m and counter(r, "p99_ms") is not None:
+                pipeline.append((counter(r, "steps") or 0, r))
+        largest = max(pipeline, key=lambda x: x[0])[1] if pipeline else None
+        if largest is not None and counter(largest, "p99_ms") >= 50.0:
+            t.add("5", "a 1000-step plan admits a goal in < 50 ms (p99)",
+                  "replan_bench BM_AdmitGoal/1000/50/0",
+                  "not run (over the report's budget); a %d-step plan already takes p99 %s, "
+                  "p50 %s (%s)" % (counter(largest, "steps"), fmt_ms(counter(largest, "p99_ms")),
+                                   fmt_ms(counter(largest, "p50_ms")), largest["label"]),
+                  False, "inferred from the smaller plan; wall time")
+        else:
+            t.add("5", "a 1000-step plan admits a goal in < 50 ms (p99)",
+                  "replan_bench BM_AdmitGoal/1000/50/0", "not run (over the report's budget)", None)
+    rest = find(index, r"BM_ReplanRest/1000/50(/.*)?")
+    if rest:
+        t.add("5", "replanning the whole rest, 1000 waypoints (no target; docs/replanning.md)",
+              "replan_scale_bench BM_ReplanRest/1000/50",
+              "%s CPU median (%s wall) at %d steps" % (
+                  fmt_ms(counter(rest, "replan_ms")), fmt_ms(counter(rest, "replan_ms_wall")),
+                  counter(rest, "steps")), "report",
+              "admitted in %.0f%% of the runs" % (100 * (counter(rest, "admitted") or 0)))
+    # Issue 6: the executive (CPU time per operation).
+    cached = find(index, r"PolicyFor/cached/1000")
+    temporal = find(index, r"PolicyFor/temporal/1000")
+    t.check("6", "`cached` < 1 µs per decision at 1000 steps", "executive_bench PolicyFor/cached/1000",
+            cached["cpu"] if cached else None, 1000.0, lambda v: fmt_ns(v) + " CPU")
+    t.check("6", "`temporal` within 5× of `cached` (1000 steps)", "executive_bench PolicyFor/temporal/1000",
+            temporal["cpu"] / cached["cpu"] if temporal and cached and cached["cpu"] else None, 5.0,
+            lambda v: "%s (%s / %s CPU)" % (fmt_ratio(v), fmt_ns(temporal["cpu"]), fmt_ns(cached["cpu"])),
+            )
+    growth = []
+    for p in ("paper", "cached", "temporal", "proactive", "deferred"):
+        a, b = find(index, r"Tick/%s/1000/0" % p), find(index, r"Tick/%s/10000/0" % p)
+        if a and b and a["cpu"]:
+            growth.append((p, b["cpu"] / a["cpu"]))
+    if growth:
+        t.add("6", "per-tick time grows no faster than linear (1000 -> 10000 steps is 10×; "
+              "counted met up to 15×)", "executive_bench Tick/*/1000/0, Tick/*/10000/0",
+              ", ".join("%s %s" % (p, fmt_ratio(g)) for p, g in growth),
+              all(g <= 15 for _, g in growth), "CPU time")
+    else:
+        t.add("6", "per-tick time grows no faster than linear", "executive_bench Tick", "–", None)
+    mem = []
+    for p in ("cached", "temporal"):
+        a, b = find(index, r"Bind/%s/100" % p), find(index, r"Bind/%s/10000" % p)
+        if counter(a, "bytes_per_step") and counter(b, "bytes_per_step"):
+            mem.append((p, counter(a, "bytes_per_step"), counter(b, "bytes_per_step")))
+    if mem:
+        t.add("6", "the cached policies cost O(N) memory (bytes per step flat from 100 to 10000 "
+              "steps, within 1.5×)", "executive_bench Bind/*",
+              ", ".join("%s %.0f -> %.0f B/step" % m for m in mem),
+              all(b <= 1.5 * a for _, a, b in mem))
+    else:
+        t.add("6", "O(N) memory", "executive_bench Bind", "–", None)
+    # Issue 6: the paper's set-up, from the figures' last run in the same build dir.
+    sim = figures_summary
+    if os.path.exists(sim):
+        with open(sim, newline="") as f:
+            summary = list(csv.DictReader(f))
+        t.add("6", "the paper's figure on its own set-up: 90% of ticks under 0.2 ms (500 "
+              "missions, 1 Hz, one random goal)",
+              "sextant-mission-sim",
+              "; ".join("%s %.1f%% under 0.2 ms, p90 %s" % (
+                  r["policy"], 100 * float(r["under_200us"]), fmt_ns(float(r["p90_us"]) * 1e3))
+                  for r in summary),
+              all(float(r["under_200us"]) >= 0.9 for r in summary),
+              "from `scripts/figures.sh` (docs/figures/missions.md), run %s, not this report's run" % time.strftime(
+                  "%Y-%m-%d %H:%M UTC", time.gmtime(os.path.getmtime(sim))))
+    else:
+        t.add("6", "the paper's figure on its own set-up (90% of ticks under 0.2 ms)",
+              "sextant-mission-sim", "–", None, "run scripts/figures.sh with this build dir")
+    # Issue 7: the server on loopback.
+    e2e = find(index, r"BM_AddGoalToRevisedPlanEvent(/.*)?")
+    t.check("7", "AddGoal -> revised plan event at a subscriber, AUV mission: p99 < 5 ms",
+            "server_e2e_bench BM_AddGoalToRevisedPlanEvent", counter(e2e, "p99_ms"), 5.0,
+            lambda v: "p99 %s (p50 %s, max %s; the RPC alone p99 %s)" % (
+                fmt_ms(v), fmt_ms(counter(e2e, "p50_ms")), fmt_ms(counter(e2e, "max_ms")),
+                fmt_ms(counter(e2e, "rpc_p99_ms"))), note="wall time, %d goals" % (
+                    e2e["iterations"] if e2e else 0))
+    for arg, what in ((1, "100 paper missions run to the end (every history full)"),
+                      (0, "100 paper missions freshly created")):
+        r = find(index, r"BM_ResidentWith100Missions/run_to_end:%d(/.*)?" % arg)
+        t.check("7", "resident size with %s < 200 MB" % what,
+                "server_memory_bench BM_ResidentWith100Missions/run_to_end:%d" % arg,
+                counter(r, "rss_MB"), 200.0,
+                lambda v, r=r: "%.0f MB (empty server %.0f MB; %.0f kB per mission)" % (
+                    v, counter(r, "empty_server_MB") or 0, counter(r, "per_mission_kB") or 0))
+    obs = find(index, r"BM_ObservationThroughput_Experiment200(/.*)?")
+    if obs:
+        ips = obs["counters"].get("items_per_second")
+        t.add("7", "observation throughput per mission (no target)",
+              "server_e2e_bench BM_ObservationThroughput_Experiment200",
+              "%s observations/s (report p99 %s)" % ("%.0f" % ips if ips else "–",
+                                                     fmt_ns((counter(obs, "report_p99_us") or 0) * 1e3)),
+              "report")
+    # Issue 8: the journal (no numeric target in the issue).
+    app = find(index, r"BM_DurableAppend/64(/.*)?")
+    replay = find(index, r"BM_RestartReplay/600(/.*)?")
+    if app or replay:
+        parts = []
+        if app:
+            parts.append("durable append p50 %s, p99 %s" % (
+                fmt_ns((counter(app, "p50_us") or 0) * 1e3), fmt_ns((counter(app, "p99_us") or 0) * 1e3)))
+        if replay:
+            parts.append("restart replaying 600 inputs %s" % fmt_ns(replay["real"]))
+        t.add("8", "journal costs (the issue sets no time target)", "journal_bench",
+              "; ".join(parts), "report")
+    text = ["| issue | target | benchmark | measured in this report | verdict |",
+            "|---|---|---|---|---|"] + t.rows
+    met = sum(1 for r in t.rows if "| **met**" in r)
+    not_met = [r for r in t.rows if "**not met**" in r]
+    unmeasured = [r for r in t.rows if "| not measured" in r]
+    reported = sum(1 for r in t.rows if "| no target" in r)
+    return text, met, not_met, unmeasured, reported
+
+
+# --- The report -----------------------------------------------------------------------------
+
+def read_meta(path):
+    meta = {}
+    if os.path.exists(path):
+        for line in open(path):
+            key, _, value = line.strip().partition(" ")
+            meta[key] = value.strip()
+    return meta
+
+
 def main():
-    if len(sys.argv) != 5:
-        sys.exit("usage: tools/bench_report.py JSON_DIR OUT.md MIN_TIME TIMEOUT")
-    src, out_path, min_time, timeout = sys.argv[1:]
-    names = sorted({os.path.basename(p).split(".")[0] for p in glob.glob(os.path.join(src, "*.cmd"))})
-    all_rows, commands, failed, contexts = {}, {}, {}, {}
+    if len(sys.argv) != 3:
+        sys.exit("usage: tools/bench_report.py JSON_DIR OUT.md")
+    src, out_path = sys.argv[1:]
+    names = sorted(d for d in os.listdir(src) if os.path.isdir(os.path.join(src, d)))
+    all_rows, runs, contexts = {}, {}, {}
     for n in names:
-        path = os.path.join(src, n + ".json")
-        if not os.path.exists(path):
-            path += ".partial"
-        data = load(path) if os.path.exists(path) else {"benchmarks": []}
-        all_rows[n] = rows(data)
-        contexts[n] = data.get("context", {})
-        with open(os.path.join(src, n + ".cmd")) as f:
-            commands[n] = f.read().strip()
-        fpath = os.path.join(src, n + ".failed")
-        if os.path.exists(fpath):
-            failed[n] = open(fpath).read().strip()
+        all_rows[n], runs[n] = [], []
+        for cmd_path in sorted(glob.glob(os.path.join(src, n, "run*.cmd")),
+                               key=lambda p: int(re.search(r"run(\d+)", p).group(1))):
+            base = cmd_path[:-len(".cmd")]
+            path = base + ".json"
+            if not os.path.exists(path):
+                path += ".partial"
+            data = load(path) if os.path.exists(path) else {"benchmarks": []}
+            all_rows[n] += rows(data)
+            contexts.setdefault(n, data.get("context", {}))
+            # As a reader would type it: bash's %q escapes become single quotes.
+            shown = " ".join(shlex.quote(a) for a in shlex.split(open(cmd_path).read()))
+            run = {"cmd": shown, "meta": read_meta(base + ".meta"),
+                   "date": data.get("context", {}).get("date", ""), "failed": None}
+            if os.path.exists(base + ".failed"):
+                run["failed"] = open(base + ".failed").read().split()
+            runs[n].append(run)
     model, nproc, load_avg = machine()
-    build_type = next((c.get("library_build_type") for c in contexts.values() if c.get("library_build_type")), "")
+    build_type = next((c.get("library_build_type") for c in contexts.values()
+                       if c.get("library_build_type")), "")
+    all_runs = [r for n in names for r in runs[n]]
+    commits = sorted({r["meta"].get("commit", "?") for r in all_runs})
+    loads = [float(r["meta"][k].split()[0]) for r in all_runs for k in ("load_before", "load_after")
+             if r["meta"].get(k)]
+    dirty = sorted({f for r in all_runs for f in r["meta"].get("uncommitted", "").split()})
+    total_s = sum(int(r["meta"].get("milliseconds", 0)) for r in all_runs) / 1e3
+    dates = sorted(r["date"][:16] for r in all_runs if r["date"])
     text = ["# Benchmarks", "",
             "Generated by `tools/bench_report.sh` (`tools/bench_report.py`); do not edit by hand. "
             "Regenerate with `tools/bench_report.sh [BUILD_DIR]` (Release build; every `*_bench` "
-            "target under `bench/`).", "",
-            "## Machine", "",
+            "target under `bench/`, each with its own arguments and time budget: "
+            "`tools/bench_report.sh --list`).", "",
+            "## Machine and run", "",
             "| | |", "|---|---|",
             "| CPU | %s |" % model,
             "| cores (`nproc`) | %s |" % nproc,
-            "| load average when the report was written | %s |" % " ".join(load_avg),
+            "| load average (1 min) before and after each run | %s (min – max over the runs) |" % (
+                "%.2f – %.2f" % (min(loads), max(loads)) if loads else "?"),
+            "| load average (1, 5, 15 min) when the report was written | %s |" % " ".join(load_avg),
             "| kernel | %s |" % platform.release(),
-            "| runs | %s |" % ", ".join(sorted({c.get("date", "")[:16] for c in contexts.values() if c.get("date")})),
+            "| commit measured (`git rev-parse --short HEAD` at each run) | %s |" % ", ".join(commits),
+            "| sources differing from that commit when measured (the checkout is shared) | %s |" % (
+                ", ".join("`%s`" % f for f in dirty) if dirty else "none"),
+            "| runs | %s to %s, %d runs, %.0f s of benchmarks in all |" % (
+                dates[0] if dates else "?", dates[-1] if dates else "?", len(all_runs), total_s),
             "| Google Benchmark library (as Debian's package reports its build) | %s |" % (build_type or "?"),
-            "| `--benchmark_min_time` | as in each benchmark's command below (%s s in the last run; benchmarks that fix their own time or iterations keep them) |" % min_time,
             "",
             "The machine is shared: other builds ran at the same time, so absolute times and "
-            "especially tails are inflated; the ratios below compare figures measured in the "
-            "same run, side by side.", "",
-            "## Side-by-side ratios", ""]
-    text += ratios(by_name(all_rows)) or ["(no benchmark of the ratios ran)", ""]
+            "especially tails are inflated. Targets on single-threaded computation are judged on "
+            "CPU time; latency targets that the benchmark measures in wall time (percentiles of "
+            "admissions, of loopback RPCs) are judged on wall time, load included. The ratios "
+            "compare figures measured in the same run, side by side.", ""]
+    index = by_name(all_rows)
+    target_text, met, not_met, unmeasured, reported = targets(
+        index, os.path.join(os.path.dirname(os.path.abspath(src)), "figures-data",
+                            "missions-summary.csv"))
+    text += ["## Issue targets", "",
+             "Each target of the issues' benchmark sections, checked against the figures of this "
+             "report: %d met, %d not met, %d not measured here; %d figures without a target are "
+             "listed for reference." % (met, len(not_met), len(unmeasured), reported), ""] + \
+        target_text + [""]
+    text += ["## Side-by-side ratios", ""]
+    text += ratios(index) or ["(no benchmark of the ratios ran)", ""]
     all_path = os.path.join(src, "ALL_TARGETS")
     never = []
     if os.path.exists(all_path):
         never = [t for t in open(all_path).read().split() if t not in names]
     if never:
         text += ["## Not run in this report", "",
-                 "Benchmarks of the project that this report does not cover (not run: "
-                 "`tools/bench_report.sh --only` left them out): %s. Run "
-                 "`tools/bench_report.sh` without `--only` to include them." %
-                 ", ".join("`%s`" % t for t in never), ""]
+                 "Benchmarks of the project that this report does not cover (never run into "
+                 "this build's `bench-json`): %s. Run `tools/bench_report.sh` without `--only` "
+                 "to include them." % ", ".join("`%s`" % t for t in never), ""]
     text += ["## Every benchmark", ""]
     for n in names:
-        text += ["### `%s`" % n, "", "    " + commands[n], ""]
-        if contexts[n].get("date"):
-            text += ["Run %s." % contexts[n]["date"], ""]
-        if n in failed:
-            rc, _, limit = failed[n].partition(" ")
-            text += ["**Did not finish** (exit status %s; a status of 124 is the timeout of %s s): "
-                     "the rows below are those it completed." % (rc, limit or timeout), ""]
+        text += ["### `%s`" % n, ""]
+        for r in runs[n]:
+            meta = r["meta"]
+            text += ["    " + r["cmd"], ""]
+            took = int(meta.get("milliseconds", 0)) / 1e3
+            text += ["Run %s at commit %s; took %.0f s of a %s s budget; load average %s before, "
+                     "%s after." % (r["date"] or "?", meta.get("commit", "?"), took,
+                                    meta.get("budget", "?"), meta.get("load_before", "?"),
+                                    meta.get("load_after", "?")), ""]
+            if r["failed"]:
+                rc, limit = (r["failed"] + ["?", "?"])[:2]
+                text += ["**Did not finish** (exit status %s; a status of 124 is the budget of "
+                         "%s s running out): the rows below are those it completed." % (rc, limit), ""]
         if not all_rows[n]:
             text += ["(no results)", ""]
             continue
