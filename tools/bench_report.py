@@ -451,7 +451,7 @@ def main():
             "| load average (1, 5, 15 min) when the report was written | %s |" % " ".join(load_avg),
             "| kernel | %s |" % platform.release(),
             "| commit measured (`git rev-parse --short HEAD` at each run) | %s |" % ", ".join(commits),
-            "| sources differing from that commit when measured (the checkout is shared) | %s |" % (
+            "| sources differing from that commit when built (the checkout is shared; each run below names its own) | %s |" % (
                 ", ".join("`%s`" % f for f in dirty) if dirty else "none"),
             "| runs | %s to %s, %d runs, %.0f s of benchmarks in all |" % (
                 dates[0] if dates else "?", dates[-1] if dates else "?", len(all_runs), total_s),
@@ -493,6 +493,10 @@ def main():
                      "%s after." % (r["date"] or "?", meta.get("commit", "?"), took,
                                     meta.get("budget", "?"), meta.get("load_before", "?"),
                                     meta.get("load_after", "?")), ""]
+            if meta.get("uncommitted"):
+                text += ["Built with uncommitted changes to %s (the checkout is shared; the "
+                         "benchmark measured them as they were)." % ", ".join(
+                             "`%s`" % f for f in meta["uncommitted"].split()), ""]
             if r["failed"]:
                 rc, limit = (r["failed"] + ["?", "?"])[:2]
                 text += ["**Did not finish** (exit status %s; a status of 124 is the budget of "
