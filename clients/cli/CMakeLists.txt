@@ -23,6 +23,7 @@ add_executable(sextant
 )
 target_link_libraries(sextant PRIVATE sextant_pddl sextant_plan_io sextant_pop CLI11::CLI11
                                       sextant_proto sextant_mission_file sextant_cli_format
+                                      sextant_client_common
                                       absl::status absl::statusor absl::strings)
 target_include_directories(sextant PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(sextant PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -16,6 +16,7 @@
 #include "clients/cli/online_format.h"
 #include "clients/cli/plan_svg.h"
 #include "clients/common/connection.h"
+#include "clients/common/retry.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpcpp/grpcpp.h"
 #include "server/mission_file.h"
@@ -27,7 +28,8 @@ namespace {
 struct Common {
   std::string server = "127.0.0.1:50051";
   bool json = false;
-  double timeout = 60;  // seconds per call
+  double timeout = 60;  // seconds per attempt
+  int retries = 4;      // after the first attempt, on UNAVAILABLE / DEADLINE_EXCEEDED
 };
 
 void AddCommon(CLI::App* cmd, Common& c) {
@@ -35,7 +37,22 @@ void AddCommon(CLI::App* cmd, Common& c) {
       ->envname("SEXTANT_SERVER")
       ->capture_default_str();
   cmd->add_flag("--json", c.json, "print JSON (one object per line) instead of text");
-  cmd->add_option("--timeout", c.timeout, "seconds to wait for each call")->capture_default_str();
+  cmd->add_option("--timeout", c.timeout, "seconds to wait for each attempt of a call")
+      ->capture_default_str();
+  cmd->add_option("--retries", c.retries,
+                  "retries of a call that failed UNAVAILABLE or DEADLINE_EXCEEDED (with backoff; "
+                  "a mutating call is resent with the same request id, so never applied twice)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 20));
+}
+
+// --request-id of a mutating command: the idempotency key sent to sextantd. Given by the user,
+// the whole command can be rerun after a failure (a lost answer) without being applied twice.
+void AddRequestId(CLI::App* cmd, std::string& request_id) {
+  cmd->add_option("--request-id", request_id,
+                  "idempotency key of this input (default: a fresh one per command); rerunning "
+                  "with the same id after a failure never applies the input twice (exit 8 if "
+                  "it had been applied)");
 }
 
 int ExitCodeOf(grpc::StatusCode code) {
@@ -52,9 +69,12 @@ int ExitCodeOf(grpc::StatusCode code) {
     case grpc::UNIMPLEMENTED: return 6;
     case grpc::UNAUTHENTICATED:
     case grpc::PERMISSION_DENIED: return 7;
-    default: return 1;
+    default: return 1;  // kExitAlreadyApplied (8) is decided by the caller: see Client::Mutate
   }
 }
+
+// A mutating call whose request id sextantd had already taken: not applied again.
+constexpr int kExitAlreadyApplied = 8;
 
 [[noreturn]] void Exit(int code) {
   std::cout.flush();
@@ -93,15 +113,64 @@ class Client {
   }
 
   template <typename Req, typename Resp>
-  Resp Call(grpc::Status (v1::Sextant::Stub::*method)(grpc::ClientContext*, const Req&, Resp*),
-            const Req& request) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() +
-                     std::chrono::milliseconds(static_cast<int64_t>(common_.timeout * 1000)));
+  using Method = grpc::Status (v1::Sextant::Stub::*)(grpc::ClientContext*, const Req&, Resp*);
+
+  // A call that changes nothing: retried as it is (no request id needed).
+  template <typename Req, typename Resp>
+  Resp Call(Method<Req, Resp> method, const Req& request) {
     Resp response;
-    grpc::Status st = (stub_.get()->*method)(&ctx, request, &response);
-    if (!st.ok()) Fail(st, common_);
+    const clients::CallResult r = Attempt(method, request, &response, "", common_.retries);
+    if (!r.status.ok()) Fail(r.status, common_);
     return response;
+  }
+
+  // A mutating call: sent with `request_id` (a fresh one when empty) and retried with that same
+  // id, so that a retry after a lost answer is not applied twice. Exits 8 when the server had
+  // already taken the id (an earlier attempt, or an earlier command given the same id).
+  template <typename Req, typename Resp>
+  Resp Mutate(Method<Req, Resp> method, const Req& request, const std::string& request_id) {
+    std::string id = request_id;
+    if (id.empty()) {
+      id = clients::NewRequestId("cli-");
+    } else if (absl::Status st = clients::CheckRequestId(id); !st.ok()) {
+      FailInput(absl::StrCat("--request-id: ", std::string(st.message())));
+    }
+    Resp response;
+    const clients::CallResult r = Attempt(method, request, &response, id, common_.retries);
+    if (r.already_applied) {
+      std::cerr << "sextant: " << r.status.error_message() << "; "
+                << (r.attempts > 1 ? "taken by an earlier attempt whose answer was lost"
+                                   : "taken by an earlier command with this --request-id")
+                << " (its outcome: see list/show)\n";
+      Exit(kExitAlreadyApplied);
+    }
+    if (!r.status.ok()) FailUnsure(r, id);
+    return response;
+  }
+
+  // CreateMission: the server keys creation by the mission id, not by a request id. Retried
+  // only when the request names the mission (a retry without one could create a second
+  // mission); an ALREADY_EXISTS after a lost answer is most likely the first attempt's mission.
+  v1::CreateMissionResponse Create(const v1::CreateMissionRequest& request) {
+    const bool named = !request.config().id().empty();
+    v1::CreateMissionResponse response;
+    const clients::CallResult r = Attempt(&v1::Sextant::Stub::CreateMission, request, &response,
+                                          "", named ? common_.retries : 0);
+    if (r.status.ok()) return response;
+    if (r.attempts > 1 && r.status.error_code() == grpc::ALREADY_EXISTS) {
+      std::cerr << "sextant: " << r.status.error_message()
+                << " (after a lost answer: most likely created by this command's first attempt;"
+                   " check with `sextant mission show "
+                << request.config().id() << "`)\n";
+      Exit(ExitCodeOf(r.status.error_code()));
+    }
+    if (!named && clients::IsRetryable(r.status)) {
+      std::cerr << "sextant: " << r.status.error_message() << " (server " << common_.server
+                << "; not retried: without --id a retry could create a second mission; "
+                   "`sextant mission list` shows whether it was created)\n";
+      Exit(ExitCodeOf(r.status.error_code()));
+    }
+    Fail(r.status, common_);
   }
 
   v1::MissionInfo Mission(const std::string& id) {
@@ -113,6 +182,37 @@ class Client {
   v1::Sextant::Stub& stub() { return *stub_; }
 
  private:
+  template <typename Req, typename Resp>
+  clients::CallResult Attempt(Method<Req, Resp> method, const Req& request, Resp* response,
+                              const std::string& id, int retries) {
+    clients::RetryPolicy policy;
+    policy.attempts = retries + 1;
+    policy.timeout = std::chrono::milliseconds(static_cast<int64_t>(common_.timeout * 1000));
+    return clients::CallWithRetry(
+        policy, id,
+        [&](grpc::ClientContext* ctx) {
+          response->Clear();  // nothing of a failed attempt's partial answer
+          return (stub_.get()->*method)(ctx, request, response);
+        },
+        [&](int failed, const grpc::Status& st, std::chrono::milliseconds backoff) {
+          std::cerr << "sextant: " << st.error_message() << "; retrying in "
+                    << static_cast<double>(backoff.count()) / 1000 << " s (attempt "
+                    << failed + 1 << " of " << policy.attempts
+                    << (id.empty() ? std::string() : absl::StrCat(", request id ", id)) << ")\n";
+        });
+  }
+
+  // The retries ran out on UNAVAILABLE / DEADLINE_EXCEEDED: the input may or may not have been
+  // taken. Saying the id lets the operator rerun the command safely.
+  [[noreturn]] void FailUnsure(const clients::CallResult& r, const std::string& id) {
+    if (!clients::IsRetryable(r.status)) Fail(r.status, common_);
+    std::cerr << "sextant: " << r.status.error_message() << " (server " << common_.server
+              << "; " << r.attempts << (r.attempts == 1 ? " attempt" : " attempts")
+              << "; it may or may not have been applied: rerun with --request-id " << id
+              << " to retry without applying it twice)\n";
+    Exit(ExitCodeOf(r.status.error_code()));
+  }
+
   const Common& common_;
   std::unique_ptr<v1::Sextant::Stub> stub_;
 };
@@ -198,7 +298,7 @@ void MissionCreate(const MissionCreateArgs& a) {
     p->set_policy(ParsePolicy(gp.substr(eq + 1), "--goal-policy"));
   }
   Client client(a.c);
-  v1::CreateMissionResponse resp = client.Call(&v1::Sextant::Stub::CreateMission, req);
+  v1::CreateMissionResponse resp = client.Create(req);
   if (a.c.json) {
     std::cout << Json(resp.mission()) << "\n";
   } else {
@@ -262,6 +362,29 @@ v1::PlanInfo GetPlan(Client& client, const std::string& mission) {
   return client.Call(&v1::Sextant::Stub::GetPlan, r).plan();
 }
 
+// ---- goal add ----------------------------------------------------------------------------
+
+// The terms of a goal that `goal add` sets and `goal change` changes, as the operator types them.
+struct GoalTerms {
+  std::string earliest, latest, min_duration, policy, request_id;
+  bool dry_run = false;
+};
+
+void AddGoalTermOptions(CLI::App* cmd, GoalTerms& t, bool change) {
+  cmd->add_option("--earliest", t.earliest,
+                  change ? "new window start: clock time 11:30 or time from the origin 3h30m"
+                         : "window start: clock time 11:30 or time from the origin 3h30m");
+  cmd->add_option("--latest", t.latest,
+                  change ? "new window end; 'none' for unbounded" : "window end (default: unbounded)");
+  cmd->add_option("--min-duration", t.min_duration, "how long the fact must hold, e.g. 10m");
+  cmd->add_option("--policy", t.policy,
+                  change ? "earliest (proactive) or latest (deferred)"
+                         : "earliest (proactive), latest (deferred), none (default: the mission's)");
+  cmd->add_flag("--dry-run", t.dry_run,
+                change ? "replan and report, change nothing" : "plan it and report, change nothing");
+  AddRequestId(cmd, t.request_id);
+}
+
 }  // namespace
 
 void RegisterOnlineCommands(CLI::App& app) {
@@ -300,17 +423,19 @@ void RegisterOnlineCommands(CLI::App& app) {
   for (const char* name : {"show", "end"}) {
     auto c = std::make_shared<Common>();
     auto id = std::make_shared<std::string>();
+    auto request_id = std::make_shared<std::string>();
     const bool end = std::string(name) == "end";
     CLI::App* cmd = mission->add_subcommand(name, end ? "End a mission (no more ticks; streams end)" : "Show a mission");
     AddCommon(cmd, *c);
     cmd->add_option("MISSION", *id, "mission id")->required();
-    cmd->callback([c, id, end] {
+    if (end) AddRequestId(cmd, *request_id);
+    cmd->callback([c, id, request_id, end] {
       Client client(*c);
       v1::MissionInfo m;
       if (end) {
         v1::EndMissionRequest r;
         r.set_mission_id(*id);
-        m = client.Call(&v1::Sextant::Stub::EndMission, r).mission();
+        m = client.Mutate(&v1::Sextant::Stub::EndMission, r, *request_id).mission();
       } else {
         m = client.Mission(*id);
       }
@@ -324,9 +449,9 @@ void RegisterOnlineCommands(CLI::App& app) {
   {
     struct Args {
       Common c;
-      std::string mission, literal, name, earliest, latest, min_duration, policy;
+      GoalTerms t;
+      std::string mission, literal, name;
       int priority = 0;
-      bool dry_run = false;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = goal->add_subcommand("add", "Add a goal, e.g. goal add auv-experiment '(sampled vent1)' --policy earliest");
@@ -334,12 +459,8 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("MISSION", a->mission, "mission id")->required();
     cmd->add_option("LITERAL", a->literal, "the fact, e.g. '(sampled vent1)' or '(not (at auv1 vent2))'")->required();
     cmd->add_option("--name", a->name, "a name for the goal (default: the literal)");
-    cmd->add_option("--earliest", a->earliest, "window start: clock time 11:30 or time from the origin 3h30m");
-    cmd->add_option("--latest", a->latest, "window end (default: unbounded)");
-    cmd->add_option("--min-duration", a->min_duration, "how long the fact must hold, e.g. 10m");
-    cmd->add_option("--policy", a->policy, "earliest (proactive), latest (deferred), none (default: the mission's)");
+    AddGoalTermOptions(cmd, a->t, /*change=*/false);
     cmd->add_option("--priority", a->priority, "higher wins when goals cannot all be met");
-    cmd->add_flag("--dry-run", a->dry_run, "plan it and report, change nothing");
     cmd->callback([a] {
       Client client(a->c);
       const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
@@ -347,17 +468,17 @@ void RegisterOnlineCommands(CLI::App& app) {
       r.set_mission_id(a->mission);
       r.set_literal(a->literal);
       r.set_name(a->name);
-      if (!a->earliest.empty()) r.mutable_window()->set_earliest(TimeOrFail(clock, a->earliest, "--earliest", false));
-      if (!a->latest.empty()) r.mutable_window()->set_latest(TimeOrFail(clock, a->latest, "--latest", false));
-      if (!a->min_duration.empty()) r.mutable_window()->set_min_duration(TimeOrFail(clock, a->min_duration, "--min-duration", true));
-      r.set_policy(ParsePolicy(a->policy, "--policy"));
+      if (!a->t.earliest.empty()) r.mutable_window()->set_earliest(TimeOrFail(clock, a->t.earliest, "--earliest", false));
+      if (!a->t.latest.empty()) r.mutable_window()->set_latest(TimeOrFail(clock, a->t.latest, "--latest", false));
+      if (!a->t.min_duration.empty()) r.mutable_window()->set_min_duration(TimeOrFail(clock, a->t.min_duration, "--min-duration", true));
+      r.set_policy(ParsePolicy(a->t.policy, "--policy"));
       r.set_priority(a->priority);
-      r.set_dry_run(a->dry_run);
-      v1::AddGoalResponse resp = client.Call(&v1::Sextant::Stub::AddGoal, r);
+      r.set_dry_run(a->t.dry_run);
+      v1::AddGoalResponse resp = client.Mutate(&v1::Sextant::Stub::AddGoal, r, a->t.request_id);
       if (a->c.json) {
         std::cout << Json(resp) << "\n";
       } else {
-        std::cout << (a->dry_run ? "would admit: " : "admitted: ") << GoalLine(resp.goal(), clock)
+        std::cout << (a->t.dry_run ? "would admit: " : "admitted: ") << GoalLine(resp.goal(), clock)
                   << " (plan version " << resp.plan_version() << ")\n";
       }
     });
@@ -382,7 +503,7 @@ void RegisterOnlineCommands(CLI::App& app) {
   {
     struct Args {
       Common c;
-      std::string mission;
+      std::string mission, request_id;
       int goal = -1;
       bool dry_run = false;
     };
@@ -392,6 +513,7 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("MISSION", a->mission, "mission id")->required();
     cmd->add_option("GOAL", a->goal, "goal id (goal list)")->required();
     cmd->add_flag("--dry-run", a->dry_run, "report what would change, change nothing");
+    AddRequestId(cmd, a->request_id);
     cmd->callback([a] {
       Client client(a->c);
       const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
@@ -399,7 +521,7 @@ void RegisterOnlineCommands(CLI::App& app) {
       r.set_mission_id(a->mission);
       r.set_goal_id(a->goal);
       r.set_dry_run(a->dry_run);
-      v1::CancelGoalResponse resp = client.Call(&v1::Sextant::Stub::CancelGoal, r);
+      v1::CancelGoalResponse resp = client.Mutate(&v1::Sextant::Stub::CancelGoal, r, a->request_id);
       std::cout << (a->c.json ? Json(resp) : GoalLine(resp.goal(), clock)) << "\n";
     });
   }
@@ -502,7 +624,7 @@ void RegisterOnlineCommands(CLI::App& app) {
   {
     struct Args {
       Common c;
-      std::string mission, what, at;
+      std::string mission, what, at, request_id;
       int step = -1;
     };
     auto a = std::make_shared<Args>();
@@ -513,6 +635,7 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("WHAT", a->what, "started, ended or failed")->required()
         ->check(CLI::IsMember({"started", "ended", "failed"}));
     cmd->add_option("--at", a->at, "when (default: the mission's now): 11:30 or 3h30m from the origin");
+    AddRequestId(cmd, a->request_id);
     cmd->callback([a] {
       Client client(a->c);
       v1::ReportObservationRequest r;
@@ -524,7 +647,7 @@ void RegisterOnlineCommands(CLI::App& app) {
         const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
         o->set_at(TimeOrFail(clock, a->at, "--at", false));
       }
-      v1::ReportObservationResponse resp = client.Call(&v1::Sextant::Stub::ReportObservation, r);
+      v1::ReportObservationResponse resp = client.Mutate(&v1::Sextant::Stub::ReportObservation, r, a->request_id);
       std::cout << (a->c.json ? Json(resp) : absl::StrCat("queued ", resp.accepted(), " observation(s)")) << "\n";
     });
   }
@@ -535,20 +658,21 @@ void RegisterOnlineCommands(CLI::App& app) {
   {
     struct Args {
       Common c;
-      std::string mission, duration;
+      std::string mission, duration, request_id;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = clock->add_subcommand("advance", "Advance a SIMULATED mission's clock, e.g. clock advance m1 3h30m");
     AddCommon(cmd, a->c);
     cmd->add_option("MISSION", a->mission, "mission id")->required();
     cmd->add_option("DURATION", a->duration, "3h30m, 90s, or time units")->required();
+    AddRequestId(cmd, a->request_id);
     cmd->callback([a] {
       Client client(a->c);
       const MissionClock clk = MissionClock::Of(client.Mission(a->mission));
       v1::AdvanceClockRequest r;
       r.set_mission_id(a->mission);
       r.set_duration(TimeOrFail(clk, a->duration, "DURATION", true));
-      const v1::MissionInfo m = client.Call(&v1::Sextant::Stub::AdvanceClock, r).mission();
+      const v1::MissionInfo m = client.Mutate(&v1::Sextant::Stub::AdvanceClock, r, a->request_id).mission();
       std::cout << (a->c.json ? Json(m) : absl::StrCat("now ", clk.FormatTime(m.now()), " (tick ", m.tick(), ")")) << "\n";
     });
   }

@@ -6,7 +6,14 @@
 //
 // Exit statuses: 0 done; 1 other error; 2 bad input (usage, INVALID_ARGUMENT, OUT_OF_RANGE);
 // 3 not found (mission, goal, step, name); 4 refused (FAILED_PRECONDITION, ALREADY_EXISTS,
-// RESOURCE_EXHAUSTED); 5 server unavailable; 6 not implemented by the server.
+// RESOURCE_EXHAUSTED); 5 server unavailable (after the retries); 6 not implemented by the
+// server; 7 UNAUTHENTICATED / PERMISSION_DENIED; 8 already applied (the server had taken the
+// mutating call's request id before: an earlier attempt whose answer was lost, or an earlier
+// command given the same --request-id; not applied again).
+//
+// Calls that fail UNAVAILABLE or DEADLINE_EXCEEDED are retried (--retries, backoff 0.5 s
+// doubling to 4 s); a mutating call is resent with the same `sextant-request-id` metadata, so
+// sextantd never applies it twice (clients/common/retry.h, docs/journal.md).
 
 #include "CLI/CLI.hpp"
 

@@ -24,6 +24,7 @@
 #include "clients/cli/online_format.h"
 #include "clients/common/connection.h"
 #include "clients/common/connection_flags.h"
+#include "clients/common/retry.h"
 #include "grpcpp/grpcpp.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 
@@ -40,6 +41,7 @@ struct Options {
   std::vector<std::string> fail;  // fail the steps whose label contains one of these
   bool quiet = false;
   int max_reconnects = 50;
+  int report_attempts = 5;  // per observation, on UNAVAILABLE / DEADLINE_EXCEEDED
 };
 
 struct Running {
@@ -172,22 +174,33 @@ class Vehicle {
     o->set_kind(r.fail ? v1::OBSERVED_FAILED : v1::OBSERVED_ENDED);
     o->set_step(r.step);
     o->set_at(r.end);
-    for (int attempt = 0; attempt < 5; ++attempt) {
-      grpc::ClientContext ctx;
-      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
-      v1::ReportObservationResponse resp;
-      grpc::Status st = stub_->ReportObservation(&ctx, req, &resp);
-      if (st.ok()) {
-        Log(absl::StrCat(clock_.FormatTime(r.end), " vehicle: ", r.fail ? "FAILED " : "ended ",
-                         r.label));
-        return;
-      }
-      if (st.error_code() != grpc::UNAVAILABLE) {
-        Log(absl::StrCat("observation of ", r.label, " refused: ", st.error_message()));
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    // One request id for all the attempts of this report: a retry after a lost answer is
+    // answered "already applied" instead of reporting the end twice.
+    const std::string request_id = sextant::clients::NewRequestId("vehicle-");
+    sextant::clients::RetryPolicy policy;
+    policy.attempts = o_.report_attempts;
+    policy.first_backoff = std::chrono::milliseconds(200);
+    policy.timeout = std::chrono::seconds(5);
+    v1::ReportObservationResponse resp;
+    const sextant::clients::CallResult result = sextant::clients::CallWithRetry(
+        policy, request_id,
+        [&](grpc::ClientContext* ctx) { return stub_->ReportObservation(ctx, req, &resp); },
+        [&](int failed, const grpc::Status& st, std::chrono::milliseconds) {
+          Log(absl::StrCat("report of ", r.label, " failed (", st.error_message(),
+                           "); retrying with request id ", request_id, " (attempt ", failed + 1,
+                           " of ", policy.attempts, ")"));
+        });
+    if (result.status.ok() || result.already_applied) {
+      Log(absl::StrCat(clock_.FormatTime(r.end), " vehicle: ", r.fail ? "FAILED " : "ended ",
+                       r.label,
+                       result.already_applied ? " (taken by an earlier attempt; not reported twice)"
+                                              : ""));
+      return;
     }
+    Log(absl::StrCat("observation of ", r.label,
+                     sextant::clients::IsRetryable(result.status) ? " not delivered after "
+                                                                  : " refused after ",
+                     result.attempts, " attempt(s): ", result.status.error_message()));
   }
 
   void Log(const std::string& line) const {
@@ -222,6 +235,11 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", o.quiet, "print nothing");
   app.add_option("--max-reconnects", o.max_reconnects, "consecutive reconnection attempts")
       ->capture_default_str();
+  app.add_option("--report-attempts", o.report_attempts,
+                 "attempts per observation report on UNAVAILABLE / DEADLINE_EXCEEDED (each "
+                 "retry carries the same request id: never applied twice)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 50));
   CLI11_PARSE(app, argc, argv);
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = sextant::clients::MakeChannel(o.connection);
   if (!channel.ok()) {

@@ -9,3 +9,11 @@ if(TARGET sextant AND TARGET sextant_server)
   target_include_directories(sextant_online_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(sextant_online_cli_test sextant)
 endif()
+
+# clients/common/retry.h: the retry loop, and request ids against an in-process sextantd.
+if(TARGET sextant_server)
+  sextant_test(sextant_client_retry_test SOURCES retry_test.cc
+    DEPS sextant_client_common sextant_server sextant_mission_file sextant_proto absl::strings)
+  target_compile_definitions(sextant_client_retry_test PRIVATE
+    SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+endif()

@@ -66,6 +66,19 @@ class OnlineCliTest : public ::testing::Test {
     return plan;
   }
 
+  // `goal list --json` read back: every goal with `literal`.
+  std::vector<v1::GoalInfo> GoalsJson(const std::string& mission, const std::string& literal) {
+    ProcessResult r = Run({"goal", "list", mission, "--json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::vector<v1::GoalInfo> goals;
+    for (absl::string_view line : absl::StrSplit(r.out, '\n', absl::SkipEmpty())) {
+      v1::GoalInfo g;
+      EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(std::string(line), &g).ok()) << line;
+      if (g.literal() == literal) goals.push_back(g);
+    }
+    return goals;
+  }
+
   static int StepId(const v1::PlanInfo& plan, const std::string& label) {
     for (const v1::StepInfo& s : plan.steps()) {
       if (s.label() == label) return s.id();
@@ -157,8 +170,57 @@ TEST_F(OnlineCliTest, ErrorsHaveMeaningfulExitStatuses) {
   r = CreateExperiment();  // the id is taken
   EXPECT_EQ(r.exit_code, 4);
 
-  r = RunProcess({SEXTANT_CLI_PATH, "mission", "list", "--server", "127.0.0.1:1", "--timeout", "2"});
+  // Nothing listens: retried (--retries) with backoff, then 5.
+  r = RunProcess({SEXTANT_CLI_PATH, "mission", "list", "--server", "127.0.0.1:1", "--timeout", "2",
+                  "--retries", "1"});
   EXPECT_EQ(r.exit_code, 5);
+  EXPECT_THAT(r.err, HasSubstr("retrying in 0.5 s (attempt 2 of 2)"));
+}
+
+// A mutating command is sent with a request id; given with --request-id, rerunning the command
+// (after a lost answer) never applies it twice: the rerun exits 8 and changes nothing.
+TEST_F(OnlineCliTest, ARerunWithTheSameRequestIdIsNotAppliedTwice) {
+  ASSERT_EQ(CreateAuv().exit_code, 0);
+  ProcessResult r = Run({"goal", "add", "auv", "(sampled vent1)", "--request-id", "op-42"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("admitted: "));
+  r = Run({"goal", "add", "auv", "(sampled vent1)", "--request-id", "op-42"});
+  EXPECT_EQ(r.exit_code, 8);
+  EXPECT_THAT(r.err, HasSubstr("request id 'op-42' was already applied to mission auv"));
+  EXPECT_THAT(r.err, HasSubstr("taken by an earlier command with this --request-id"));
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(GoalsJson("auv", "(sampled vent1)").size(), 1u);
+
+  // Without --request-id every command is a new input (a fresh id each time).
+  ASSERT_EQ(Run({"clock", "advance", "auv", "30m"}).exit_code, 0);
+  r = Run({"clock", "advance", "auv", "30m", "--request-id", "tick-1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("now 09:00"));
+  r = Run({"clock", "advance", "auv", "30m", "--request-id", "tick-1"});
+  EXPECT_EQ(r.exit_code, 8);
+  r = Run({"mission", "show", "auv"});
+  EXPECT_THAT(r.out, HasSubstr("now 09:00"));  // advanced once
+
+  const int dive = StepId(PlanJson("auv"), "(go auv1 surface vent1)");
+  ASSERT_GE(dive, 0);
+  r = Run({"observe", "auv", std::to_string(dive), "ended", "--at", "09:00", "--request-id",
+           "dive-end"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run({"observe", "auv", std::to_string(dive), "ended", "--at", "09:00", "--request-id",
+           "dive-end"});
+  EXPECT_EQ(r.exit_code, 8);
+  EXPECT_THAT(r.err, HasSubstr("request id 'dive-end'"));
+
+  r = Run({"goal", "add", "auv", "(sampled vent2)", "--request-id", std::string(129, 'x')});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--request-id: 129 bytes; at most 128"));
+
+  // Unreachable: retried with the same id, then 5 with the id to rerun with.
+  r = RunProcess({SEXTANT_CLI_PATH, "observe", "auv", "1", "ended", "--server", "127.0.0.1:1",
+                  "--retries", "1"});
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_THAT(r.err, HasSubstr(", request id cli-"));
+  EXPECT_THAT(r.err, HasSubstr("it may or may not have been applied: rerun with --request-id cli-"));
 }
 
 // An operator's session on the paper's mission, every step through the CLI: create from PDDL
