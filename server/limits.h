@@ -25,12 +25,20 @@ struct MissionLimits {
   int64_t max_advance_ticks = 100000;
   // Entries of config.goal_policies.
   int32_t max_goal_policies = 1000;
-  // Planning budget of one goal edit (add / change / cancel) or one repair after a fact
-  // observation, per planner sub-search; a configuration's plan_time_limit_seconds lowers it
-  // for its mission (never raises it). The initial
-  // plan at mission creation has its own default (30 s): it is planned before the mission
-  // exists, so it delays no other request of that mission.
-  double edit_time_limit_seconds = 2.0;
+  // Planning budget of one goal edit (add / change / cancel), per planner sub-search (a
+  // refinement cut, a replanning of the rest, a repair attempt). The binding limit is a count
+  // of search nodes expanded, not wall time: the same request on the same mission then plans
+  // the same way however loaded the machine is, so an edit is not refused because the server
+  // is busy, and a journal replay reproduces the live outcome. Wall time is only a safety net
+  // far above what that count takes (docs/limits.md); a configuration's plan_time_limit_seconds
+  // lowers the net for its mission (never raises it), making that mission's edits
+  // wall-time-limited again if it is set low.
+  // Repairs after observations use the replanner's own budget (planner/replan SpliceOptions
+  // defaults: the same count, 2 s): its observation calls take no options. The initial plan at
+  // mission creation has its own default (30 s): it is planned before the mission exists, so
+  // it delays no other request of that mission.
+  int64_t edit_max_expansions = 20000;
+  double edit_time_limit_seconds = 30.0;
 };
 
 }  // namespace sextant::server

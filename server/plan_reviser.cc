@@ -114,6 +114,7 @@ class ReplanReviser final : public PlanReviser {
     if (context.time_limit_seconds > 0) {
       options.splice.time_limit_seconds = context.time_limit_seconds;
     }
+    if (context.max_expansions > 0) options.splice.max_expansions = context.max_expansions;
     return options;
   }
 

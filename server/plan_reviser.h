@@ -35,6 +35,9 @@ struct RevisionContext {
   // Per planner sub-search (refinement cut, replanning of the rest, repair attempt); <= 0: the
   // replanner's default.
   double time_limit_seconds = 0;
+  // Search nodes expanded per sub-search (the deterministic budget); <= 0: the replanner's
+  // default.
+  int64_t max_expansions = 0;
 };
 
 struct PlanRevision {

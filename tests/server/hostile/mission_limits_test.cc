@@ -220,5 +220,33 @@ TEST_F(HostileGoalLimit, GoalsBeyondTheLimitAreResourceExhausted) {
   ExpectRefused(Goal("(at auv1 waypoint5)"), absl::StatusCode::kResourceExhausted, "max_goals");
 }
 
+// The edit budget is a count of search nodes, not wall time: with one expansion per sub-search
+// and an hour of wall time, a goal that needs a search is refused, the same way every time;
+// with the default count it is admitted.
+TEST(HostileBudget, TheEditBudgetIsACountOfExpansionsNotWallTime) {
+  MissionLimits tiny;
+  tiny.edit_max_expansions = 1;
+  tiny.edit_time_limit_seconds = 3600;
+  v1::AddGoalRequest add;
+  add.set_literal("(sampled waypoint8)");
+  std::string first_reason;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Experiment(), tiny);
+    ASSERT_TRUE(m.ok()) << m.status();
+    const std::string before = (*m)->Fingerprint();
+    v1::AddGoalResponse response;
+    const absl::Status st = (**m)->AddGoal(add, &response);
+    EXPECT_EQ(st.code(), absl::StatusCode::kFailedPrecondition) << st;
+    EXPECT_EQ((*m)->Fingerprint(), before);
+    if (attempt == 0) first_reason = std::string(st.message());
+    EXPECT_EQ(std::string(st.message()), first_reason);  // deterministic
+  }
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Experiment());
+  ASSERT_TRUE(m.ok()) << m.status();
+  v1::AddGoalResponse response;
+  ASSERT_TRUE((**m)->AddGoal(add, &response).ok());
+  EXPECT_EQ(response.goal().status(), v1::ADMITTED);
+}
+
 }  // namespace
 }  // namespace sextant::server::hostile
