@@ -7,7 +7,9 @@
 #include <sstream>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +74,10 @@ int ExitCodeOf(grpc::StatusCode code) {
     default: return 1;  // kExitAlreadyApplied (8) is decided by the caller: see Client::Mutate
   }
 }
+
+// Goal windows as the server reports them: an unbounded end is a huge number (stn::kInfinity),
+// which a request must not carry (0 there means unbounded).
+constexpr int64_t kUnboundedFrom = std::numeric_limits<int64_t>::max() / 8;
 
 // A mutating call whose request id sextantd had already taken: not applied again.
 constexpr int kExitAlreadyApplied = 8;
@@ -362,7 +368,7 @@ v1::PlanInfo GetPlan(Client& client, const std::string& mission) {
   return client.Call(&v1::Sextant::Stub::GetPlan, r).plan();
 }
 
-// ---- goal add ----------------------------------------------------------------------------
+// ---- goal add / change -------------------------------------------------------------------
 
 // The terms of a goal that `goal add` sets and `goal change` changes, as the operator types them.
 struct GoalTerms {
@@ -383,6 +389,69 @@ void AddGoalTermOptions(CLI::App* cmd, GoalTerms& t, bool change) {
   cmd->add_flag("--dry-run", t.dry_run,
                 change ? "replan and report, change nothing" : "plan it and report, change nothing");
   AddRequestId(cmd, t.request_id);
+}
+
+struct GoalChangeArgs {
+  Common c;
+  GoalTerms t;
+  std::string mission;
+  int goal = -1;
+  std::optional<int> priority;
+};
+
+// ChangeGoal replaces the whole window and the priority: what the operator did not give is
+// taken from the goal as it is now (read just before), so that only the named fields change.
+void GoalChange(const GoalChangeArgs& a) {
+  if (a.t.earliest.empty() && a.t.latest.empty() && a.t.min_duration.empty() && a.t.policy.empty() &&
+      !a.priority.has_value()) {
+    FailInput("give what to change: --earliest, --latest, --min-duration, --policy or --priority");
+  }
+  Client client(a.c);
+  const MissionClock clock = MissionClock::Of(client.Mission(a.mission));
+  v1::ListGoalsRequest list;
+  list.set_mission_id(a.mission);
+  const v1::ListGoalsResponse goals = client.Call(&v1::Sextant::Stub::ListGoals, list);
+  const v1::GoalInfo* current = nullptr;
+  for (const v1::GoalInfo& g : goals.goals()) {
+    if (g.id() == a.goal) current = &g;
+  }
+  if (current == nullptr) {
+    std::cerr << "sextant: GOAL: no goal " << a.goal << " in mission " << a.mission
+              << " (see goal list)\n";
+    Exit(ExitCodeOf(grpc::NOT_FOUND));
+  }
+  v1::ChangeGoalRequest r;
+  r.set_mission_id(a.mission);
+  r.set_goal_id(a.goal);
+  v1::TimeWindow& w = *r.mutable_window();
+  w.set_earliest(a.t.earliest.empty() ? current->window().earliest()
+                                    : TimeOrFail(clock, a.t.earliest, "--earliest", false));
+  const std::string latest = absl::AsciiStrToLower(a.t.latest);
+  if (latest == "none" || latest == "inf") {
+    w.set_latest(0);  // unbounded in requests
+  } else if (!latest.empty()) {
+    w.set_latest(TimeOrFail(clock, a.t.latest, "--latest", false));
+  } else if (current->window().latest() < kUnboundedFrom) {
+    w.set_latest(current->window().latest());
+  }
+  w.set_min_duration(a.t.min_duration.empty()
+                         ? current->window().min_duration()
+                         : TimeOrFail(clock, a.t.min_duration, "--min-duration", true));
+  if (!a.t.policy.empty()) {
+    r.set_policy(ParsePolicy(a.t.policy, "--policy"));
+    if (r.policy() == v1::POLICY_UNSPECIFIED) {
+      FailInput("--policy: a goal's policy changes to earliest or latest");
+    }
+  }
+  r.set_priority(a.priority.value_or(current->priority()));
+  r.set_dry_run(a.t.dry_run);
+  const v1::ChangeGoalResponse resp = client.Mutate(&v1::Sextant::Stub::ChangeGoal, r, a.t.request_id);
+  if (a.c.json) {
+    std::cout << Json(resp) << "\n";
+  } else {
+    std::cout << (a.t.dry_run ? "would change: " : "changed: ") << GoalLine(resp.goal(), clock)
+              << " (plan version " << resp.plan_version() << ")\n";
+  }
 }
 
 }  // namespace
@@ -482,6 +551,17 @@ void RegisterOnlineCommands(CLI::App& app) {
                   << " (plan version " << resp.plan_version() << ")\n";
       }
     });
+  }
+  {
+    auto a = std::make_shared<GoalChangeArgs>();
+    CLI::App* cmd = goal->add_subcommand(
+        "change", "Change a goal's window, policy or priority, e.g. goal change auv 2 --latest 11:30");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("GOAL", a->goal, "goal id (goal list)")->required();
+    AddGoalTermOptions(cmd, a->t, /*change=*/true);
+    cmd->add_option("--priority", a->priority, "higher wins when goals cannot all be met");
+    cmd->callback([a] { GoalChange(*a); });
   }
   {
     auto c = std::make_shared<Common>();

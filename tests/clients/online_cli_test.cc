@@ -340,6 +340,88 @@ TEST_F(OnlineCliTest, OperatorSessionOnTheAuvMission) {
   EXPECT_THAT(r.out, HasSubstr("MISSION  ENDED"));
 }
 
+// `goal change` moves a goal's window, policy or priority in the flags' human units; what is
+// not given stays as it was; --dry-run changes nothing; failures exit as `goal add`'s do.
+TEST_F(OnlineCliTest, GoalChangeChangesOnlyWhatIsGiven) {
+  ASSERT_EQ(CreateAuv().exit_code, 0);
+  const int64_t minute = [&] {
+    ProcessResult show = Run({"mission", "show", "auv", "--json"});
+    v1::MissionInfo info;
+    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(show.out, &info).ok()) << show.out;
+    return info.resolution();
+  }();
+  ProcessResult r =
+      Run({"goal", "add", "auv", "(sampled vent1)", "--policy", "earliest", "--priority", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto goal = [&](const std::string& literal) {
+    std::vector<v1::GoalInfo> found = GoalsJson("auv", literal);
+    EXPECT_EQ(found.size(), 1u);
+    return found.empty() ? v1::GoalInfo() : found.front();
+  };
+  const v1::GoalInfo before = goal("(sampled vent1)");
+  ASSERT_EQ(before.literal(), "(sampled vent1)");
+  const std::string id = std::to_string(before.id());
+
+  r = Run({"goal", "change", "auv", id, "--latest", "11:30", "--dry-run"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("would change: "));
+  EXPECT_THAT(r.out, HasSubstr("11:30"));
+  EXPECT_EQ(goal("(sampled vent1)").window().latest(), before.window().latest());  // unchanged
+
+  r = Run({"goal", "change", "auv", id, "--latest", "11:30"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("changed: "));
+  EXPECT_THAT(r.out, HasSubstr("(plan version "));
+  v1::GoalInfo g = goal("(sampled vent1)");
+  EXPECT_EQ(g.window().latest(), (11 * 60 + 30 - 8 * 60) * minute);  // 11:30, origin 08:00
+  EXPECT_EQ(g.window().earliest(), before.window().earliest());
+  EXPECT_EQ(g.priority(), 3);
+  EXPECT_EQ(g.policy(), v1::EARLIEST_START);
+  EXPECT_EQ(g.status(), v1::ADMITTED);
+
+  r = Run({"goal", "change", "auv", id, "--policy", "latest", "--priority", "5", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  v1::ChangeGoalResponse changed;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &changed).ok()) << r.out;
+  EXPECT_EQ(changed.goal().policy(), v1::LATEST_START);
+  g = goal("(sampled vent1)");
+  EXPECT_EQ(g.priority(), 5);
+  EXPECT_EQ(g.window().latest(), (11 * 60 + 30 - 8 * 60) * minute);  // kept
+
+  r = Run({"goal", "change", "auv", id, "--latest", "none", "--min-duration", "3h30m"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  g = goal("(sampled vent1)");
+  EXPECT_EQ(g.window().min_duration(), 210 * minute);
+  EXPECT_GT(g.window().latest(), (int64_t{1} << 60));  // unbounded again
+
+  r = Run({"goal", "change", "auv", id, "--priority", "1", "--request-id", "chg-1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run({"goal", "change", "auv", id, "--priority", "1", "--request-id", "chg-1"});
+  EXPECT_EQ(r.exit_code, 8);
+
+  r = Run({"goal", "change", "auv", "42", "--latest", "11:30"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("no goal 42"));
+  r = Run({"goal", "change", "nope", "0", "--latest", "11:30"});
+  EXPECT_EQ(r.exit_code, 3);
+  r = Run({"goal", "change", "auv", id});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("give what to change"));
+  r = Run({"goal", "change", "auv", id, "--earliest", "12:00", "--latest", "11:00"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("window"));
+  r = Run({"goal", "change", "auv", id, "--latest", "25:99"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--latest"));
+  r = Run({"goal", "change", "auv", id, "--policy", "none"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--policy"));
+  ASSERT_EQ(Run({"mission", "end", "auv"}).exit_code, 0);
+  r = Run({"goal", "change", "auv", id, "--latest", "11:30"});
+  EXPECT_EQ(r.exit_code, 4);  // the mission has ended
+  EXPECT_THAT(r.err, HasSubstr("has ended"));
+}
+
 // Every kind of failure has its exit status and a message on standard error naming the cause:
 // 2 bad input, 3 not found, 4 refused or in the wrong state, 5 unreachable.
 TEST_F(OnlineCliTest, OnlineSubcommandsFailWithTheirExitStatuses) {
