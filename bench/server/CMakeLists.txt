@@ -3,12 +3,15 @@
 if(NOT TARGET sextant_server)
   return()
 endif()
+# The loopback scaffolding is shared with the tests (tests/support); built here too when the
+# tests are not.
+if(NOT TARGET sextant_test_support)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_BINARY_DIR}/bench/test_support)
+endif()
 sextant_library(sextant_bench_loopback
   SOURCES loopback.cc
-  DEPS sextant_server sextant_mission_file sextant_proto gRPC::grpc++ absl::status
+  DEPS sextant_test_support sextant_server sextant_proto gRPC::grpc++ absl::status
        absl::statusor absl::strings)
-target_compile_definitions(sextant_bench_loopback PRIVATE
-  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 sextant_benchmark(server_e2e_bench SOURCES e2e_bench.cc DEPS sextant_bench_loopback)
 sextant_benchmark(server_memory_bench SOURCES memory_bench.cc DEPS sextant_bench_loopback)

@@ -72,7 +72,7 @@ void BM_AddGoalToRevisedPlanEvent(benchmark::State& state) {
     return;
   }
   // GetMission ran after every operation so far: the published snapshot is complete.
-  TimedSubscriber watcher(server->port(), "auv",
+  TimedSubscriber watcher(test_support::LoopbackAddress(server->port()), "auv",
                           PublishedLastSequence(operator_stub.get(), "auv") + 1);
   std::vector<double> to_event, rpc;
   size_t seen = 0;
@@ -99,7 +99,7 @@ void BM_AddGoalToRevisedPlanEvent(benchmark::State& state) {
       state.SkipWithError("the subscriber never saw the revised plan");
       return;
     }
-    const double latency = std::chrono::duration<double>(watcher.at(i).at - t0).count();
+    const double latency = std::chrono::duration<double>(watcher.received(i) - t0).count();
     state.SetIterationTime(latency);
     to_event.push_back(latency);
     rpc.push_back(std::chrono::duration<double>(t1 - t0).count());

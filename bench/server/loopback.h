@@ -2,19 +2,15 @@
 #define SEXTANT_BENCH_SERVER_LOOPBACK_H_
 
 // What the server benchmarks and the load test share: an in-process sextantd on 127.0.0.1 with
-// an ephemeral port, missions from the example files, a subscriber that timestamps every event
-// it receives, a vehicle that drives a SIMULATED mission, percentiles and the process's
-// resident size. Clients use the generated stubs over real loopback TCP connections.
+// an ephemeral port, missions from the example files and a subscriber that timestamps every
+// event it receives (all from tests/support/loopback.h), a vehicle that drives a SIMULATED
+// mission, percentiles and the process's resident size. Clients use the generated stubs over
+// real loopback TCP connections.
 
-#include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -22,62 +18,36 @@
 #include "grpcpp/grpcpp.h"
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
+#include "tests/support/loopback.h"
 
 namespace sextant::bench {
 
-using Clock = std::chrono::steady_clock;
-
-// examples/auv/<name>.
-std::string AuvPath(const std::string& name);
-std::string ReadFile(const std::string& path);  // "" when unreadable
+// The shared loopback helpers (tests/support/loopback.h) under the names the benchmarks use.
+using test_support::AuvPath;
+using test_support::Clock;
+using test_support::FromGrpc;
+using test_support::ReadFile;
+using test_support::SetDeadline;
+// Reads one Watch stream on its own channel and thread; every event is kept with the time it
+// was received (received(i)).
+using TimedSubscriber = test_support::Subscriber;
 
 // The request examples/auv/<textproto> describes, with id `id` and a SIMULATED clock.
-absl::StatusOr<v1::CreateMissionRequest> MissionRequest(const std::string& textproto,
-                                                        const std::string& id);
+inline absl::StatusOr<v1::CreateMissionRequest> MissionRequest(const std::string& textproto,
+                                                               const std::string& id) {
+  return test_support::SimulatedMission(textproto, id);
+}
 
-std::unique_ptr<v1::Sextant::Stub> NewStub(int port);
-void SetDeadline(grpc::ClientContext* ctx, int seconds = 30);
-absl::Status FromGrpc(const grpc::Status& st, const std::string& what);
+// A stub to 127.0.0.1:<port> on a connection of its own: a separate client.
+inline std::unique_ptr<v1::Sextant::Stub> NewStub(int port) {
+  return test_support::NewStub(test_support::LoopbackAddress(port));
+}
 
 // Resident set size of this process, bytes (VmRSS of /proc/self/status); 0 if unreadable.
 int64_t ResidentBytes();
 
 // The q-quantile (0..1) of `values` (nearest rank); 0 for none. Sorts a copy.
 double Quantile(std::vector<double> values, double q);
-
-// Reads one Watch stream on its own channel and thread; every event is kept with the time it
-// was received.
-class TimedSubscriber {
- public:
-  struct Received {
-    v1::MissionEvent event;
-    Clock::time_point at;
-  };
-
-  TimedSubscriber(int port, const std::string& mission, int64_t from_sequence);
-  ~TimedSubscriber();  // cancels and joins
-
-  // Waits until `pred` holds for some event received at index >= `from`; returns its index,
-  // or -1 when the stream ended or `seconds` passed first.
-  int64_t WaitFor(size_t from, const std::function<bool(const v1::MissionEvent&)>& pred,
-                  double seconds = 30);
-  size_t size() const;
-  Received at(size_t i) const;
-  void Cancel();
-  bool WaitDone(double seconds = 30);
-  grpc::Status status() const;
-
- private:
-  std::unique_ptr<v1::Sextant::Stub> stub_;
-  grpc::ClientContext ctx_;
-  v1::WatchRequest request_;
-  mutable std::mutex mu_;
-  std::condition_variable cv_;
-  std::vector<Received> events_;
-  bool done_ = false;
-  grpc::Status status_;
-  std::thread thread_;
-};
 
 // Drives a SIMULATED mission one tick at a time from its plan, reporting each started action's
 // end stamped start + min_duration once that falls before the next tick (as

@@ -2,7 +2,7 @@ add_subdirectory(cli)
 # The online subcommands against an in-process sextantd.
 if(TARGET sextant AND TARGET sextant_server)
   sextant_test(sextant_online_cli_test SOURCES online_cli_test.cc cli/run_process.cc
-    DEPS sextant_server absl::strings)
+    DEPS sextant_test_support sextant_server absl::strings)
   target_compile_definitions(sextant_online_cli_test PRIVATE
     SEXTANT_CLI_PATH="$<TARGET_FILE:sextant>"
     SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
@@ -13,7 +13,5 @@ endif()
 # clients/common/retry.h: the retry loop, and request ids against an in-process sextantd.
 if(TARGET sextant_server)
   sextant_test(sextant_client_retry_test SOURCES retry_test.cc
-    DEPS sextant_client_common sextant_server sextant_mission_file sextant_proto absl::strings)
-  target_compile_definitions(sextant_client_retry_test PRIVATE
-    SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+    DEPS sextant_client_common sextant_test_support sextant_server sextant_proto absl::strings)
 endif()

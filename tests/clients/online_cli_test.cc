@@ -14,17 +14,10 @@
 #include "server/server.h"
 #include "sextant/v1/sextant.pb.h"
 #include "tests/clients/cli/run_process.h"
+#include "tests/support/loopback.h"
 
 namespace sextant::cli {
 namespace {
-
-// Options with only the address set (designated initializers would have to name every field).
-server::ServerOptions ListenOn(const std::string& address) {
-  server::ServerOptions options;
-  options.listen = address;
-  return options;
-}
-
 
 using ::testing::HasSubstr;
 using testing::ProcessResult;
@@ -33,10 +26,10 @@ using testing::RunProcess;
 class OnlineCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto server = server::SextantServer::Start(ListenOn("127.0.0.1:0"));
+    auto server = server::SextantServer::Start(test_support::ListenOn());
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = std::move(*server);
-    address_ = absl::StrCat("127.0.0.1:", server_->port());
+    address_ = test_support::LoopbackAddress(server_->port());
   }
   void TearDown() override { server_->Shutdown(); }
 

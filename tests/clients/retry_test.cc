@@ -9,13 +9,12 @@
 #include <utility>
 #include <vector>
 
-#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
-#include "server/mission_file.h"
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
+#include "tests/support/loopback.h"
 
 namespace sextant::clients {
 namespace {
@@ -116,22 +115,17 @@ TEST(RequestIdTest, FreshIdsAreDistinctAndValid) {
 class RetryAgainstServerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    server::ServerOptions options;
-    options.listen = "127.0.0.1:0";
-    auto server = server::SextantServer::Start(options);
+    auto server = server::SextantServer::Start(test_support::ListenOn());
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = std::move(*server);
-    stub_ = v1::Sextant::NewStub(grpc::CreateChannel(absl::StrCat("127.0.0.1:", server_->port()),
-                                                     grpc::InsecureChannelCredentials()));
-    v1::CreateMissionRequest create;
-    ASSERT_TRUE(server::LoadMissionFile(SEXTANT_EXAMPLES_DIR "/auv/experiment-200.textproto",
-                                        &create)
-                    .ok());
-    create.mutable_config()->set_id("m");
-    create.mutable_config()->mutable_clock()->set_mode(v1::SIMULATED);
+    stub_ = test_support::NewStub(test_support::LoopbackAddress(server_->port()));
+    absl::StatusOr<v1::CreateMissionRequest> create =
+        test_support::SimulatedMission("experiment-200.textproto", "m");
+    ASSERT_TRUE(create.ok()) << create.status();
     grpc::ClientContext ctx;
+    test_support::SetDeadline(&ctx);
     v1::CreateMissionResponse created;
-    ASSERT_TRUE(stub_->CreateMission(&ctx, create, &created).ok());
+    ASSERT_TRUE(stub_->CreateMission(&ctx, *create, &created).ok());
   }
   void TearDown() override { server_->Shutdown(); }
 

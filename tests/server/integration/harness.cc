@@ -2,143 +2,21 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
-#include <sstream>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "server/mission_file.h"
 
 namespace sextant::server::integration {
 
-std::string AuvPath(const std::string& name) {
-  return absl::StrCat(SEXTANT_EXAMPLES_DIR, "/auv/", name);
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 v1::CreateMissionRequest SimulatedMission(const std::string& textproto, const std::string& id) {
-  v1::CreateMissionRequest request;
-  absl::Status st = LoadMissionFile(AuvPath(textproto), &request);
-  if (!st.ok()) {
-    // The tests then fail on the empty request with the reason in their output.
-    request.set_problem_name(std::string(st.message()));
-  }
-  request.mutable_config()->set_id(id);
-  request.mutable_config()->mutable_clock()->set_mode(v1::SIMULATED);
-  request.mutable_config()->mutable_clock()->set_time_scale(0);
-  return request;
-}
-
-ServerOptions LoopbackOptions() {
-  ServerOptions options;
-  options.listen = "127.0.0.1:0";
-  return options;
-}
-
-std::unique_ptr<v1::Sextant::Stub> NewStub(const std::string& address,
-                                           const grpc::ChannelArguments& args) {
-  // Its own connection (channels with equal arguments would otherwise share one).
-  grpc::ChannelArguments own = args;
-  own.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-  return v1::Sextant::NewStub(
-      grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), own));
-}
-
-void SetDeadline(grpc::ClientContext* ctx, int seconds) {
-  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
-}
-
-// ---- StreamRecorder ------------------------------------------------------------------------
-
-StreamRecorder::StreamRecorder(const std::string& address, const std::string& mission,
-                               int64_t from_sequence, const grpc::ChannelArguments& args)
-    : stub_(NewStub(address, args)) {
-  request_.set_mission_id(mission);
-  request_.set_from_sequence(from_sequence);
-  thread_ = std::thread([this] { ReadLoop(); });
-}
-
-StreamRecorder::~StreamRecorder() {
-  Cancel();
-  thread_.join();
-}
-
-void StreamRecorder::ReadLoop() {
-  std::unique_ptr<grpc::ClientReader<v1::MissionEvent>> reader = stub_->Watch(&ctx_, request_);
-  v1::MissionEvent e;
-  while (reader->Read(&e)) {
-    std::lock_guard<std::mutex> l(mu_);
-    events_.push_back(e);
-    cv_.notify_all();
-  }
-  grpc::Status st = reader->Finish();
-  std::lock_guard<std::mutex> l(mu_);
-  status_ = st;
-  done_ = true;
-  cv_.notify_all();
-}
-
-bool StreamRecorder::WaitFor(int64_t sequence, double seconds) {
-  std::unique_lock<std::mutex> l(mu_);
-  return cv_.wait_for(l, std::chrono::duration<double>(seconds), [&] {
-    return done_ || (!events_.empty() && events_.back().sequence() >= sequence);
-  }) && !events_.empty() && events_.back().sequence() >= sequence;
-}
-
-bool StreamRecorder::WaitDone(double seconds) {
-  std::unique_lock<std::mutex> l(mu_);
-  return cv_.wait_for(l, std::chrono::duration<double>(seconds), [&] { return done_; });
-}
-
-void StreamRecorder::Cancel() { ctx_.TryCancel(); }
-
-std::vector<v1::MissionEvent> StreamRecorder::events() const {
-  std::lock_guard<std::mutex> l(mu_);
-  return events_;
-}
-
-size_t StreamRecorder::size() const {
-  std::lock_guard<std::mutex> l(mu_);
-  return events_.size();
-}
-
-v1::MissionEvent StreamRecorder::at(size_t i) const {
-  std::lock_guard<std::mutex> l(mu_);
-  return events_.at(i);
-}
-
-int64_t StreamRecorder::last_sequence() const {
-  std::lock_guard<std::mutex> l(mu_);
-  return events_.empty() ? 0 : events_.back().sequence();
-}
-
-bool StreamRecorder::done() const {
-  std::lock_guard<std::mutex> l(mu_);
-  return done_;
-}
-
-grpc::Status StreamRecorder::status() const {
-  std::lock_guard<std::mutex> l(mu_);
-  return status_;
+  absl::StatusOr<v1::CreateMissionRequest> request = test_support::SimulatedMission(textproto, id);
+  if (request.ok()) return *std::move(request);
+  v1::CreateMissionRequest empty;
+  empty.set_problem_name(std::string(request.status().message()));
+  return empty;
 }
 
 // ---- SimulatedVehicle ----------------------------------------------------------------------
-
-namespace {
-
-absl::Status FromGrpc(const grpc::Status& st, const std::string& what) {
-  if (st.ok()) return absl::OkStatus();
-  return absl::Status(static_cast<absl::StatusCode>(st.error_code()),
-                      absl::StrCat(what, ": ", st.error_message()));
-}
-
-}  // namespace
 
 absl::StatusOr<v1::MissionInfo> PublishedInfo(v1::Sextant::Stub* stub, const std::string& id) {
   grpc::ClientContext ctx;
@@ -190,17 +68,11 @@ SimulatedVehicle::SimulatedVehicle(v1::Sextant::Stub* stub, std::string mission,
     : stub_(stub), mission_(std::move(mission)), stream_(stream) {}
 
 absl::Status SimulatedVehicle::Init() {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  v1::GetMissionRequest r;
-  r.set_mission_id(mission_);
-  v1::GetMissionResponse resp;
-  if (grpc::Status st = stub_->GetMission(&ctx, r, &resp); !st.ok()) {
-    return FromGrpc(st, "GetMission");
-  }
-  tick_period_ = std::max<int64_t>(1, resp.mission().tick_period());
-  now_ = resp.mission().now();
-  state_ = resp.mission().state();
+  absl::StatusOr<v1::MissionInfo> mission = test_support::GetMission(stub_, mission_);
+  if (!mission.ok()) return mission.status();
+  tick_period_ = std::max<int64_t>(1, mission->tick_period());
+  now_ = mission->now();
+  state_ = mission->state();
   return Barrier();
 }
 
@@ -208,16 +80,10 @@ absl::Status SimulatedVehicle::Barrier() {
   // GetMission runs on the mission's executor after every operation before it has finished
   // (events published, snapshot updated); ListMissions then reads a snapshot that includes them.
   {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    v1::GetMissionRequest r;
-    r.set_mission_id(mission_);
-    v1::GetMissionResponse resp;
-    if (grpc::Status st = stub_->GetMission(&ctx, r, &resp); !st.ok()) {
-      return FromGrpc(st, "GetMission");
-    }
-    now_ = resp.mission().now();
-    state_ = resp.mission().state();
+    absl::StatusOr<v1::MissionInfo> mission = test_support::GetMission(stub_, mission_);
+    if (!mission.ok()) return mission.status();
+    now_ = mission->now();
+    state_ = mission->state();
   }
   absl::StatusOr<v1::MissionInfo> info = PublishedInfo(stub_, mission_);
   if (!info.ok()) return info.status();
@@ -286,15 +152,9 @@ absl::Status SimulatedVehicle::Sync() {
 }
 
 absl::Status SimulatedVehicle::Step() {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  v1::AdvanceClockRequest r;
-  r.set_mission_id(mission_);
-  r.set_duration(tick_period_);
-  v1::AdvanceClockResponse resp;
-  if (grpc::Status st = stub_->AdvanceClock(&ctx, r, &resp); !st.ok()) {
-    return FromGrpc(st, "AdvanceClock");
-  }
+  absl::StatusOr<v1::MissionInfo> advanced =
+      test_support::AdvanceClock(stub_, mission_, tick_period_);
+  if (!advanced.ok()) return advanced.status();
   return Sync();
 }
 

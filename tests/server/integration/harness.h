@@ -2,18 +2,15 @@
 #define SEXTANT_TESTS_SERVER_INTEGRATION_HARNESS_H_
 
 // What the integration tests share: an in-process sextantd on 127.0.0.1 with an ephemeral port,
-// missions from the example configuration files, a recorder that reads one dispatch stream on
-// its own connection and thread, and a simulated vehicle that drives a SIMULATED mission the
-// way sextant-vehicle-sim drives a live one. Everything goes through the generated client
-// stubs, as a real client would.
+// missions from the example configuration files and a recorder that reads one dispatch stream
+// on its own connection and thread (all from tests/support/loopback.h), and a simulated vehicle
+// that drives a SIMULATED mission the way sextant-vehicle-sim drives a live one. Everything goes
+// through the generated client stubs, as a real client would.
 
-#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -21,62 +18,27 @@
 #include "grpcpp/grpcpp.h"
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
+#include "tests/support/loopback.h"
 
 namespace sextant::server::integration {
 
-// examples/auv/<name>.
-std::string AuvPath(const std::string& name);
-std::string ReadFile(const std::string& path);
+// The shared loopback helpers (tests/support/loopback.h) under the names these tests use.
+using test_support::AuvPath;
+using test_support::FromGrpc;
+using test_support::NewStub;
+using test_support::ReadFile;
+using test_support::SetDeadline;
+// Reads one Watch stream on its own channel and thread and keeps every event.
+using StreamRecorder = test_support::Subscriber;
 
 // The request the configuration file describes (examples/auv/<textproto>), with id `id` and
-// its clock switched to SIMULATED so that runs are reproducible.
+// its clock switched to SIMULATED so that runs are reproducible. When the file cannot be
+// loaded the request is empty but for the reason in problem_name: the test then fails on it
+// with the reason in its output.
 v1::CreateMissionRequest SimulatedMission(const std::string& textproto, const std::string& id);
 
-// ServerOptions field by field (designated initializers would have to name every field).
-ServerOptions LoopbackOptions();
-
-// A fresh channel and stub to `address` (each its own connection: a separate client).
-std::unique_ptr<v1::Sextant::Stub> NewStub(const std::string& address,
-                                           const grpc::ChannelArguments& args = {});
-
-// A deadline a few seconds away: a call that does not come back is a hang, not a slow call.
-void SetDeadline(grpc::ClientContext* ctx, int seconds = 20);
-
-// Reads one Watch stream on its own channel and thread and keeps every event.
-class StreamRecorder {
- public:
-  StreamRecorder(const std::string& address, const std::string& mission, int64_t from_sequence,
-                 const grpc::ChannelArguments& args = {});
-  ~StreamRecorder();  // cancels the stream if still open and joins
-
-  // Blocks until an event with sequence >= `sequence` arrived (true), the stream ended or
-  // `seconds` passed (false).
-  bool WaitFor(int64_t sequence, double seconds = 20);
-  // Blocks until the stream ended (true) or `seconds` passed (false).
-  bool WaitDone(double seconds = 20);
-  void Cancel();
-
-  std::vector<v1::MissionEvent> events() const;
-  size_t size() const;
-  // The event at index i (copy: the reader appends concurrently).
-  v1::MissionEvent at(size_t i) const;
-  int64_t last_sequence() const;  // 0 when none
-  bool done() const;
-  grpc::Status status() const;  // meaningful once done()
-
- private:
-  void ReadLoop();
-
-  std::unique_ptr<v1::Sextant::Stub> stub_;
-  grpc::ClientContext ctx_;
-  v1::WatchRequest request_;
-  mutable std::mutex mu_;
-  std::condition_variable cv_;
-  std::vector<v1::MissionEvent> events_;
-  bool done_ = false;
-  grpc::Status status_;
-  std::thread thread_;
-};
+// 127.0.0.1 with an ephemeral port.
+inline ServerOptions LoopbackOptions() { return test_support::ListenOn(); }
 
 // Plays the vehicle on a SIMULATED mission, exactly as sextant-vehicle-sim does on a live one:
 // every dispatched action start begins the action at the decision's `at`; its end is reported
