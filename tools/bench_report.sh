@@ -8,11 +8,11 @@
 #
 # BUILD_DIR: default build-release (configured in Release here). Every benchmark runs with its
 # own arguments and time budget (the RUNS table below): the whole report takes about 8 minutes
-# of benchmarks on a shared 2-core machine (load average ~10), 19 at most (the budgets' sum,
-# --list), plus the builds; a run that exceeds its budget is stopped and reported as not finished, with the
-# rows it completed. --only A,B reruns only those benchmarks (the report
-# keeps the other benchmarks' last results from BUILD_DIR/bench-json, each with its own date
-# and commit). --list prints the runs and their budgets.
+# on a shared 2-core machine (load average ~10), 19 at most (the budgets' sum, --list), plus the
+# builds. A run that exceeds its budget is stopped and reported as not finished, with the rows
+# it completed. --only A,B reruns only those benchmarks (the report keeps the others' last
+# results from BUILD_DIR/bench-json, each with its own date and commit). --list prints the runs
+# and their budgets.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-release"
@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --only) only="$2"; shift 2 ;;
     --list) list=1; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     -*) echo "bench_report.sh: unknown option $1" >&2; exit 2 ;;
     *) build="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"; shift ;;
   esac
