@@ -5,12 +5,15 @@
 // unexecuted rest from the current state; EditOptions::refine = false), and the full pipeline.
 // Dry runs, so every iteration admits into the same plan. Reported per admission: p50, p99 and
 // max in ms, and the plan's size. The paper's experiment mission (12 h, 13:00 rendezvous, goal
-// "sample Vent1" at 11:30) is the first case.
+// "sample Vent1" at 11:30) is the first case. The first refusal of each case prints its
+// reason on stderr (a refinement that refuses is the expensive path: the pipeline then
+// replans the rest).
 //
 //   cmake --build build-replan-rel --target replan_bench && build-replan-rel/bench/replan_bench
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,6 +66,9 @@ void BM_AdmitGoal(benchmark::State& state) {
     const auto t1 = std::chrono::steady_clock::now();
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     if (r.ok() && r->outcome != EditOutcome::kRefused) ++admitted, method = r->method;
+    if (r.ok() && r->outcome == EditOutcome::kRefused && ms.size() == 1) {
+      std::fprintf(stderr, "[%d/%d/%d] refused: %s\n", n, goals, mode, r->reason.c_str());
+    }
     benchmark::DoNotOptimize(r);
   }
   {

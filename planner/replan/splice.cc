@@ -327,6 +327,25 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     const bool end_goal = g != nullptr && IsEndGoal(*g);
     if (p <= cut && (e > cut || end_goal)) (l.positive ? need_pos : need_neg)[l.fact] = 1;
   }
+  // Those facts become the sub-task's (end) goals, so that the sub-plan leaves them as it found
+  // them. But the search checks goals after every timed literal still to come (PDDL 2.2), and
+  // a fact whose last timed literal undoes it (the "mission open" that a timed literal closes
+  // at the horizon) would have to be achieved again after that timed literal: far more than
+  // the steps that need it ask for, and impossible in the AUV domain, so every sub-search
+  // exhausted its space or its budget and every splice failed. Those steps come before that
+  // timed literal (the plan is valid) and their links are protected against the sub-plan's
+  // steps below, so the fact is left out of the sub-task's goals (the spliced plan is then
+  // validated as a whole).
+  {
+    std::vector<int8_t> last_til(nf, 0);  // +1: the last one adds the fact, -1: deletes it
+    for (const TimedLiteral& til : task.timed_literals) {
+      if (til.time > cut) last_til[til.fact] = til.positive ? 1 : -1;
+    }
+    for (FactId f = 0; f < nf; ++f) {
+      if (last_til[f] < 0) need_pos[f] = 0;
+      if (last_til[f] > 0) need_neg[f] = 0;
+    }
+  }
   sub->goal_pos.clear();
   sub->goal_neg.clear();
   for (FactId f = 0; f < nf; ++f) {

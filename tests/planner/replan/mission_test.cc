@@ -1,10 +1,13 @@
 #include "planner/replan/mission.h"
 
+#include <memory>
 #include <string>
+#include <utility>
 
 #include "gtest/gtest.h"
 #include "planner/pddl/names.h"
 #include "planner/pop/plan_builder.h"
+#include "planner/pop/planner.h"
 #include "planner/replan/state.h"
 #include "tests/planner/replan/test_util.h"
 
@@ -244,6 +247,62 @@ TEST(MissionTest, FailedStepAndContradictingFactAreRepairedOrReported) {
 
 namespace sextant::planner::replan {
 namespace {
+
+// Refinement alone (no fallback) splices the new goal in, although a timed literal closes the
+// mission (deletes "mission open") at 20:00: the facts later steps need from before the cut
+// are kept by protecting their links, not demanded as goals of the sub-plan, which the search
+// must make hold after every timed literal still to come (impossible for "mission open", so
+// every cut was refused and admission fell back to replanning the whole rest). The set-up of
+// replan_bench's paper case: the first plan found (no makespan improvement), and only action
+// timepoints executed by 11:30 (the goals achieved by then not yet marked so), which keeps
+// the links into "mission open" of the steps after the cut in the plan.
+TEST(MissionTest, RefinementAloneSplicesDespiteATimedLiteralClosingTheMission) {
+  std::shared_ptr<const Task> task = LoadAuv("mission-12h-surface1300.pddl");
+  ASSERT_NE(task, nullptr);
+  pop::SolveOptions so;
+  so.search.improve_expansions = 0;
+  absl::StatusOr<pop::SolveResult> solved = pop::Solve(task, so);
+  ASSERT_TRUE(solved.ok()) << solved.status();
+  ASSERT_EQ(solved->outcome, pop::Outcome::kSolved) << solved->reason;
+  Plan plan = std::move(solved->plan);
+  const Time now = Min(plan, 210);
+  for (;;) {  // every action timepoint before now, earliest first, at its earliest time
+    stn::TimepointId best = -1;
+    StepId best_step = -1;
+    for (const Step& s : plan.steps) {
+      if (!s.active || s.kind != StepKind::kAction) continue;
+      for (stn::TimepointId t : {s.start, s.end}) {
+        if (plan.stn.IsExecuted(t) || (t == s.end && !plan.stn.IsExecuted(s.start))) continue;
+        if (plan.stn.lb(t) < now && (best < 0 || plan.stn.lb(t) < plan.stn.lb(best))) {
+          best = t, best_step = s.id;
+        }
+      }
+    }
+    if (best < 0) break;
+    ASSERT_TRUE(plan.stn.Execute(best, plan.stn.lb(best)).ok());
+    plan.steps[best_step].status =
+        best == plan.steps[best_step].start ? StepStatus::kStarted : StepStatus::kFinished;
+  }
+  ASSERT_TRUE(plan.stn.AdvanceNow(now).ok());
+  Mission m(std::move(plan));
+
+  EditOptions o;
+  o.replan = false;
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent1)"), o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->outcome, EditOutcome::kAdmitted) << r->reason;
+  EXPECT_EQ(r->method, Method::kSplice);
+  const Plan& p = m.plan();
+  const StepId sample = FindAction(p, "(sample auv1 vent1)");
+  ASSERT_GE(sample, 0);
+  // The new steps still end before the mission closes, in every schedule the STN allows.
+  for (const Step& s : p.steps) {
+    if (s.active && s.kind == StepKind::kAction) {
+      EXPECT_LT(p.stn.ub(s.end), Min(p, 720)) << pop::StepName(p, s.id);
+    }
+  }
+  EXPECT_EQ(CheckPlan(m), "");
+}
 
 TEST(MissionTest, FallbackReplanAloneAlsoAdmitsTheGoalAfterTheRendezvous) {
   Plan plan = testing::SolveOrDie(testing::LoadAuv("mission-12h-surface1300.pddl"));
