@@ -10,6 +10,11 @@ option(SEXTANT_SANITIZE "Build everything with ASan+UBSan" OFF)
 option(SEXTANT_WERROR "Treat warnings in Sextant's own code as errors" ON)
 option(SEXTANT_BUILD_TESTS "Build the tests" ON)
 option(SEXTANT_BUILD_BENCH "Build the benchmarks" ON)
+# Compiles each target's sources in batches (one compiler run per batch): the same headers
+# (gRPC, protobuf, Abseil, GoogleTest) are parsed and their inline code generated once per
+# batch instead of once per file. scripts/test.sh turns it on; editing one file then rebuilds
+# its batch, so it stays off by default for day-to-day work.
+option(SEXTANT_UNITY_BUILD "Compile sources in batches (faster full builds)" OFF)
 
 if(SEXTANT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -17,6 +22,14 @@ if(SEXTANT_SANITIZE)
   # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ (std::function in
   # std::regex) once the sanitizers instrument the code; the normal build keeps the warning.
   add_compile_options(-Wno-maybe-uninitialized)
+endif()
+
+if(SEXTANT_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+  # In a batch every source is an included file, and GCC then warns about lambdas capturing
+  # types of a source's anonymous namespace, which is fine in a .cc file.
+  add_compile_options(-Wno-subobject-linkage)
 endif()
 
 find_package(Threads REQUIRED)

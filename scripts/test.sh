@@ -5,7 +5,9 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 if [ "${SEXTANT_SANITIZE:-0}" = 1 ]; then
   build="$root/build-asan"
-  extra=(-DSEXTANT_BUILD_BENCH=OFF)  # benchmarks are not tests; skip them under the sanitizers
+  # Benchmarks are not tests: skip them under the sanitizers. -O1 with line tables only: the
+  # sanitizers' reports name file:line, and it compiles in about half the time of -O2 -g.
+  extra=(-DSEXTANT_BUILD_BENCH=OFF "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g1")
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 else

@@ -7,7 +7,8 @@ seconds="${1:-30}"
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${SEXTANT_FUZZ_BUILD:-$root/build-fuzz}"
-cmake -G Ninja -S "$here" -B "$build" -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -G Ninja -S "$here" -B "$build" -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Release \
+  "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -gline-tables-only" \
   -DSEXTANT_PDDL_FUZZ=ON >/dev/null
 cmake --build "$build" --target pddl_fuzz -j2
 # New inputs go to the first corpus directory: keep the checked-in seeds untouched.

@@ -8,7 +8,8 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${SEXTANT_FUZZ_SERVER_BUILD:-$root/build-fuzz-server}"
 cmake -G Ninja -S "$here" -B "$build" -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -gline-tables-only" \
+  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=8 >/dev/null
 cmake --build "$build" --target request_fuzz config_fuzz -j2
 # The generated protobuf code leaks its descriptor pool by design at exit; the targets
 # themselves are checked for leaks per input.

@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <utility>
 
+#include "absl/algorithm/container.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 
 namespace sextant::planner::pop {
 namespace {
-
-bool Contains(const std::vector<FactId>& v, FactId f) {
-  return std::find(v.begin(), v.end(), f) != v.end();
-}
 
 absl::Status CheckStep(const Plan& plan, StepId step) {
   if (step < 0 || step >= static_cast<StepId>(plan.steps.size()) || !plan.steps[step].active) {
@@ -213,7 +210,7 @@ bool Threatens(const Plan& plan, StepId step, Happening at, FactId fact, bool po
       const auto& add = at == Happening::kStart ? a.start_add : a.end_add;
       const auto& del = at == Happening::kStart ? a.start_del : a.end_del;
       // Add after delete: a happening that deletes and adds a fact leaves it true.
-      return positive ? Contains(del, fact) && !Contains(add, fact) : Contains(add, fact);
+      return positive ? absl::c_linear_search(del, fact) && !absl::c_linear_search(add, fact) : absl::c_linear_search(add, fact);
     }
   }
   return false;

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "absl/algorithm/container.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "planner/pop/compiled_task.h"
@@ -14,16 +15,13 @@
 namespace sextant::planner::pop {
 namespace {
 
-bool Contains(const std::vector<FactId>& v, FactId f) {
-  return std::find(v.begin(), v.end(), f) != v.end();
-}
 
 // Whether a step's happening makes (fact, positive) hold.
 bool Establishes(const Plan& plan, const Step& s, Happening at, FactId fact, bool positive) {
   const Task& t = *plan.task;
   switch (s.kind) {
     case StepKind::kInitial:
-      return Contains(t.init, fact) == positive;
+      return absl::c_linear_search(t.init, fact) == positive;
     case StepKind::kTimedLiteral: {
       const TimedLiteral& til = t.timed_literals[s.timed_literal];
       return til.fact == fact && til.positive == positive;
@@ -32,7 +30,7 @@ bool Establishes(const Plan& plan, const Step& s, Happening at, FactId fact, boo
       const GroundAction& a = t.actions[s.action];
       const auto& add = at == Happening::kStart ? a.start_add : a.end_add;
       const auto& del = at == Happening::kStart ? a.start_del : a.end_del;
-      return positive ? Contains(add, fact) : Contains(del, fact) && !Contains(add, fact);
+      return positive ? absl::c_linear_search(add, fact) : absl::c_linear_search(del, fact) && !absl::c_linear_search(add, fact);
     }
     case StepKind::kGoal:
       return false;

@@ -17,7 +17,7 @@ using ::testing::Not;
 using testing::ProcessResult;
 using testing::RunProcess;
 
-const std::string kExamples = SEXTANT_EXAMPLES_DIR;
+using testing::kExamples;
 
 std::string Ex(const std::string& relative) { return kExamples + "/" + relative; }
 

@@ -19,7 +19,7 @@ using ::testing::HasSubstr;
 using testing::ProcessResult;
 using testing::RunProcess;
 
-const std::string kExamples = SEXTANT_EXAMPLES_DIR;
+using testing::kExamples;
 constexpr char kPython[] = "/usr/bin/python3";
 
 std::string Slurp(const std::string& path) {

@@ -15,6 +15,11 @@ struct ProcessResult {
 // Runs `argv` (argv[0] is the program path) with no shell, waits, and captures both streams.
 ProcessResult RunProcess(const std::vector<std::string>& argv);
 
+#ifdef SEXTANT_EXAMPLES_DIR
+// The examples folder of the source tree.
+inline const std::string kExamples = SEXTANT_EXAMPLES_DIR;
+#endif
+
 }  // namespace sextant::cli::testing
 
 #endif  // SEXTANT_TESTS_CLIENTS_CLI_RUN_PROCESS_H_

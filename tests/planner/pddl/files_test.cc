@@ -3,6 +3,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "planner/pddl/load.h"
+#include "tests/planner/pddl/test_util.h"
 
 namespace sextant::planner::pddl {
 namespace {
@@ -10,7 +11,6 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-const std::string kData = SEXTANT_PDDL_TEST_DATA;
 
 TEST(PddlFiles, MissingFileIsNotFoundNamingThePath) {
   absl::StatusOr<Task> task = LoadTaskFromFiles(kData + "/no-such-domain.pddl", kData + "/messy-problem.pddl");

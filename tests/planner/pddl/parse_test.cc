@@ -15,7 +15,6 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-const std::string kData = SEXTANT_PDDL_TEST_DATA;
 
 std::vector<std::string> Names(const Task& task, const std::vector<FactId>& ids) {
   std::vector<std::string> out;

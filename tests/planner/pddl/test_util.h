@@ -10,6 +10,9 @@
 
 namespace sextant::planner::pddl {
 
+// The folder of the test PDDL files.
+inline const std::string kData = SEXTANT_PDDL_TEST_DATA;
+
 inline absl::StatusOr<Task> Load(std::string_view domain, std::string_view problem,
                                  const LoadOptions& options = {}, GroundStats* stats = nullptr) {
   return LoadTask(domain, "domain.pddl", problem, "problem.pddl", options, stats);

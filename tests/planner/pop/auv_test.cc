@@ -16,7 +16,7 @@ using testing::LoadExample;
 using testing::SolveChecked;
 
 // Minutes at the default resolution (1000 ticks per minute).
-constexpr Time kMinute = 1000;
+using testing::kMinute;
 
 std::string Actions(const Plan& plan) {
   std::string out;

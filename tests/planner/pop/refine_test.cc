@@ -19,7 +19,7 @@ using testing::LoadExample;
 using testing::SolveChecked;
 using testing::ValidationError;
 
-constexpr Time kMinute = 1000;
+using testing::kMinute;
 
 Plan SolvedPlan(const std::string& mission) {
   SolveResult r = SolveChecked(LoadExample("auv", mission));

@@ -10,6 +10,9 @@
 
 namespace sextant::planner::pop::testing {
 
+// The examples' time unit in STN units.
+inline constexpr stn::Time kMinute = 1000;
+
 // Loads examples/<dir>/<domain> and <problem> from the source tree; fails the test if it cannot.
 std::shared_ptr<const Task> LoadExample(const std::string& dir, const std::string& problem,
                                         const std::string& domain = "domain.pddl");

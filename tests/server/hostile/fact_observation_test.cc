@@ -13,7 +13,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr int64_t kSecond = 1000;
 
 class HostileFacts : public ::testing::Test {
  protected:

@@ -6,6 +6,7 @@
 // mission info, events, IPC export): equal fingerprints before and after a refusal mean the
 // refusal changed nothing.
 
+#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -18,6 +19,9 @@
 #include "sextant/v1/sextant.pb.h"
 
 namespace sextant::server::hostile {
+
+// STN units per PDDL time unit (the experiment's resolution).
+inline constexpr int64_t kSecond = 1000;
 
 inline std::string ReadExample(const std::string& name) {
   std::ifstream in(std::string(SEXTANT_EXAMPLES_DIR) + "/auv/" + name, std::ios::binary);

@@ -15,7 +15,6 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-constexpr int64_t kSecond = 1000;  // STN units per PDDL time unit (the experiment's resolution)
 
 TEST(HostileCreate, PddlLargerThanTheLimitIsResourceExhaustedNamingTheField) {
   MissionLimits limits;

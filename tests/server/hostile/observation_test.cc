@@ -14,7 +14,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr int64_t kSecond = 1000;
 
 class HostileObservations : public ::testing::Test {
  protected:

@@ -15,7 +15,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr int64_t kSecond = 1000;
 constexpr char kFirstTransit[] = "(go auv1 ship waypoint1)";
 
 const v1::GoalInfo* GoalOf(const v1::PlanInfo& plan, const std::string& literal) {
