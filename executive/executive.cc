@@ -254,6 +254,11 @@ void Executive::OnExecuted(TimepointId t, std::vector<TimepointId>* newly_enable
 }
 
 absl::Status Executive::ReplacePlan(planner::Plan plan) {
+  planner::Plan retired;
+  return ReplacePlan(std::move(plan), &retired);
+}
+
+absl::Status Executive::ReplacePlan(planner::Plan plan, planner::Plan* retired) {
   if (plan.version <= plan_.version) {
     return absl::InvalidArgumentError(absl::StrCat("plan version ", plan.version,
                                                    " is not newer than the current version ",
@@ -266,7 +271,7 @@ absl::Status Executive::ReplacePlan(planner::Plan plan) {
                      ", before the executive's now ", plan_.stn.now(),
                      "; a new version must be built on the executing plan"));
   }
-  plan_ = std::move(plan);
+  *retired = std::exchange(plan_, std::move(plan));
   Rebuild();  // roles, enabling and every search cache belong to the old version
   return absl::OkStatus();
 }

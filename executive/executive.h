@@ -131,6 +131,10 @@ class Executive {
   // A new plan version (from the replanner, built on plan()). INVALID_ARGUMENT when its version
   // is not newer or it is malformed; the current plan then stays. Every cache is rebuilt.
   absl::Status ReplacePlan(planner::Plan plan);
+  // The same; on success the previous plan is moved to *retired (not null) instead of being
+  // destroyed here, so that a caller on a latency path (a server answering a goal edit) can
+  // free it once its answer is out. On refusal *retired is left as it was.
+  absl::Status ReplacePlan(planner::Plan plan, planner::Plan* retired);
 
   // One tick of Algorithm 1. INVALID_ARGUMENT (nothing changed) when the tick's time is earlier
   // than the previous tick's.

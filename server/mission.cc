@@ -768,7 +768,9 @@ void Mission::ListGoals(v1::ListGoalsResponse* response) const {
 }
 
 absl::Status Mission::InstallRevision(PlanRevision revision, const std::string& cause) {
-  if (absl::Status st = executive_->ReplacePlan(std::move(revision.plan)); !st.ok()) {
+  // The replaced plan is kept until the host's ReleaseRetiredPlan, after the answer.
+  if (absl::Status st = executive_->ReplacePlan(std::move(revision.plan), &retired_plan_);
+      !st.ok()) {
     return absl::InternalError(
         absl::StrCat("the replanner's revision was refused by the executive: ", S(st.message())));
   }

@@ -128,6 +128,11 @@ class Mission {
   // EndMission: no more ticks; publishes the state change. FAILED_PRECONDITION when ended.
   absl::Status End();
 
+  // Frees the plan the last new version replaced. Installing a version keeps the old plan
+  // (freeing a large plan costs as much as building the new one) so that its event and the
+  // call's answer go out first; the host calls this after each operation.
+  void ReleaseRetiredPlan() { retired_plan_ = planner::Plan(); }
+
   const MissionLimits& limits() const { return limits_; }
   // The facts observed so far: the last observation of each fact, in the order applied.
   const std::vector<planner::replan::FactObservation>& observed_facts() const { return facts_; }
@@ -184,6 +189,8 @@ class Mission {
   std::shared_ptr<const planner::Task> task_;
   std::unique_ptr<planner::pddl::NameIndex> names_;
   std::unique_ptr<executive::Executive> executive_;
+  // The plan replaced by the last installed version, until ReleaseRetiredPlan.
+  planner::Plan retired_plan_;
   std::shared_ptr<PlanReviser> reviser_;
   Publisher publish_;
   MissionLimits limits_;

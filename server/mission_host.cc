@@ -311,6 +311,8 @@ void MissionHost::RefreshInfo() {
 }
 
 void MissionHost::AfterOperation() {
+  // The operation's answer and events are out: now the plan it replaced may be freed.
+  mission_->ReleaseRetiredPlan();
   RefreshInfo();
   if (!mission_->running() && !log_.closed()) log_.Close(absl::OkStatus(), /*discard=*/false);
 }

@@ -173,7 +173,9 @@ class ReplanReviser final : public PlanReviser {
     if (r->outcome == replan::EditOutcome::kRepaired && !r->reason.empty()) {
       absl::StrAppend(&revision.summary, " (", r->reason, ")");
     }
-    revision.plan = editor.plan();
+    // Moved out, not copied: the editor is done, and a copy of the plan (STN included) costs
+    // as much as the rest of a small edit.
+    revision.plan = std::move(editor).TakePlan();
     // Catching up (time, earlier facts) commits versions of its own inside the editor: the
     // mission sees one new version per revision.
     revision.plan.version = current.version + 1;

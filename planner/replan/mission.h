@@ -94,6 +94,9 @@ class Mission {
   explicit Mission(Plan plan);
 
   const Plan& plan() const { return plan_; }
+  // The plan, moved out of an editor that is done: a caller that installs the edited plan
+  // takes it without copying it (a copy costs as much as the rest of a small edit).
+  Plan TakePlan() && { return std::move(plan_); }
   Time now() const { return now_; }
   const std::vector<FactObservation>& observations() const { return observations_; }
 
