@@ -112,7 +112,7 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::MissionEvent> {
     {
       std::lock_guard<std::mutex> l(mu_);
       cancelled_ = true;
-      if (writing_ || finishing_) return;  // OnWriteDone(false) finishes
+      if (writing_ || finishing_) return;  // OnWriteDone finishes (Pump, when it was ok)
       finishing_ = true;
     }
     Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled"));
@@ -130,8 +130,15 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::MissionEvent> {
     bool finish = false;
     {
       std::lock_guard<std::mutex> l(mu_);
-      if (writing_ || finishing_ || cancelled_) return;
-      if (std::optional<Event> e = sub_->Pop()) {
+      if (writing_ || finishing_) return;
+      if (cancelled_) {
+        // Cancelled while a write was in flight, and that write still completed (OnWriteDone
+        // with ok): OnCancel left the finishing to it. Without this the stream never
+        // finishes and Server::Shutdown waits for it forever.
+        final_status = grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled");
+        finishing_ = true;
+        finish = true;
+      } else if (std::optional<Event> e = sub_->Pop()) {
         if (!current_.ParseFromString(*e->payload)) {
           spdlog::error("mission={} event {} does not parse", mission_, e->sequence);
         }

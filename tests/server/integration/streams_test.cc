@@ -4,6 +4,10 @@
 // other subscribers, and is dropped with a status that says where to resume.
 
 #include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <future>
 #include <memory>
 #include <string>
 #include <thread>
@@ -204,6 +208,37 @@ TEST_F(StreamsTest, ResumedStreamContinuesExactlyWhereItStopped) {
   ASSERT_EQ(joined.size(), reference.size());
   for (size_t k = 0; k < joined.size(); ++k) {
     EXPECT_EQ(joined[k].SerializeAsString(), reference[k].SerializeAsString()) << k;
+  }
+}
+
+// Subscribers that go away while the server is writing to them (each replays the history, so
+// writes go back to back) still end on the server's side: afterwards Shutdown, which waits for
+// every stream to end, finishes. A stream cancelled while its write was in flight used to end
+// only when that write failed; when the write still succeeded it never ended, and Shutdown
+// waited forever.
+TEST_F(StreamsTest, SubscribersCancelledWhileWritesAreInFlightDoNotHoldUpShutdown) {
+  v1::MissionInfo info;
+  ASSERT_TRUE(Create(SimulatedMission(kExperiment, "exp"), &info).ok());
+  StreamRecorder whole(address_, "exp", 1);
+  SimulatedVehicle vehicle(stub_.get(), "exp", &whole);
+  ASSERT_TRUE(vehicle.Init().ok());
+  ASSERT_TRUE(vehicle.RunUntil(50 * info.resolution()).ok());
+  ASSERT_GT(whole.last_sequence(), 20);
+  for (int i = 0; i < 40; ++i) {
+    StreamRecorder reader(address_, "exp", 1);
+    ASSERT_TRUE(reader.WaitFor(1 + i % 10));
+    reader.Cancel();
+    ASSERT_TRUE(reader.WaitDone());
+    EXPECT_EQ(reader.status().error_code(), grpc::CANCELLED);
+  }
+  whole.Cancel();
+  ASSERT_TRUE(whole.WaitDone());
+  std::future<void> shutdown =
+      std::async(std::launch::async, [this] { server_->Shutdown(/*deadline_seconds=*/2); });
+  if (shutdown.wait_for(std::chrono::seconds(60)) != std::future_status::ready) {
+    // The server cannot be torn down while its Shutdown is stuck: stop here, loudly.
+    std::fprintf(stderr, "Shutdown still waiting after 60 s: a cancelled stream never ended\n");
+    std::abort();
   }
 }
 
