@@ -360,13 +360,21 @@ void Mission::RunRound(Time previous, bool clock_event) {
 
 bool Mission::ApplyDueObservations(Time previous) {
   bool steps_queued = false;
+  // Starts handed to the executive in this part (it executes them only when it decides).
+  std::map<planner::StepId, Time> starts_queued;
   // Observations whose time has come, stamped inside (previous, now].
   while (!pending_.empty() && pending_.begin()->first <= now_) {
     const Pending& next = pending_.begin()->second;
     const bool failure = !next.is_fact &&
                          next.step.kind == executive::ObservationKind::kFailed &&
                          reviser_ != nullptr;
-    if ((next.is_fact || failure) && steps_queued) return true;
+    // An end the plan does not allow (the step took longer or shorter than planned) is the
+    // truth, not an error: it goes to the replanner, as a failure does.
+    const bool off_plan_end =
+        !next.is_fact && next.step.kind == executive::ObservationKind::kEnded &&
+        reviser_ != nullptr &&
+        EndOffPlan(next.step.step, std::clamp(next.step.at, previous, now_), starts_queued);
+    if ((next.is_fact || failure || off_plan_end) && steps_queued) return true;
     Pending p = next;
     pending_.erase(pending_.begin());
     if (p.is_fact) {
@@ -377,6 +385,11 @@ bool Mission::ApplyDueObservations(Time previous) {
     executive::Observation o = p.step;
     o.at = std::clamp(o.at, previous, now_);
     if (failure && ApplyStepFailure(o)) continue;
+    if (off_plan_end) {
+      ApplyOffPlanEnd(o);
+      continue;
+    }
+    if (o.kind == executive::ObservationKind::kStarted) starts_queued[o.step] = o.at;
     if (absl::Status st = executive_->Observe(o); !st.ok()) {
       v1::MissionEvent event;
       event.set_now(now_);
@@ -700,6 +713,60 @@ bool Mission::ApplyStepFailure(const executive::Observation& failure) {
                             S(st.message())));
   publish_(event);
   return false;
+}
+
+bool Mission::EndOffPlan(planner::StepId step, Time at,
+                         const std::map<planner::StepId, Time>& starts_queued) const {
+  const Plan& plan = executive_->plan();
+  if (step < 0 || step >= static_cast<planner::StepId>(plan.steps.size())) return false;
+  const Step& s = plan.steps[step];
+  // Not an action any more, or already ended (a confirmation, or a contradiction of what was
+  // executed): the executive's to answer, as before.
+  if (!s.active || s.kind != StepKind::kAction || plan.stn.IsExecuted(s.end)) return false;
+  if (plan.stn.IsExecuted(s.start)) {
+    // The executed network's bounds on the end: inside them, executing it there is
+    // consistent (the STN is kept minimal from the origin), so the executive takes it.
+    const stn::Bounds b = plan.stn.bounds(s.end);
+    return at < b.lb || at > b.ub;
+  }
+  // Started in this part of the round, not yet executed: the duration decides. An end the
+  // duration does not allow stops the part here (the caller), and is judged again against the
+  // executed start in the next part.
+  auto it = starts_queued.find(step);
+  if (it == starts_queued.end()) return false;  // never started: the executive refuses it
+  const planner::GroundAction& a = task_->actions[s.action];
+  const Time d = at - it->second;
+  return d < a.min_duration || d > a.max_duration;
+}
+
+void Mission::ApplyOffPlanEnd(const executive::Observation& end) {
+  const Plan& plan = executive_->plan();
+  const Step& s = plan.steps[end.step];
+  const planner::GroundAction& a = task_->actions[s.action];
+  const Time start = plan.stn.lb(s.start);
+  const std::string what = absl::StrCat(
+      "step ", end.step, " (", executive::Executive::StepLabel(plan, end.step), ") ended at ",
+      end.at, " after ", end.at - start,
+      a.min_duration == a.max_duration
+          ? absl::StrCat(" instead of ", a.min_duration)
+          : absl::StrCat(", outside its duration [", a.min_duration, ", ", a.max_duration, "]"));
+  absl::StatusOr<PlanRevision> revision =
+      reviser_->ObserveStepEnd(plan, end.step, end.at, Context());
+  absl::Status st = revision.status();
+  if (revision.ok()) {
+    const std::string cause = absl::StrCat(what, ": ", revision->summary);
+    st = InstallRevision(std::move(*revision), cause);
+  }
+  if (st.ok()) return;
+  // Not applied (the executive would refuse it too: it contradicts the plan): said once, and
+  // the plan is as it was.
+  v1::MissionEvent event;
+  event.set_now(now_);
+  v1::ObservationApplied* a_event = event.mutable_observation();
+  ToProto(end, a_event->mutable_observation());
+  a_event->set_ok(false);
+  a_event->set_error(absl::StrCat(what, "; the plan could not follow it: ", S(st.message())));
+  publish_(event);
 }
 
 RevisionContext Mission::Context() const {

@@ -14,11 +14,14 @@
 // stamped in the future (at most one tick period ahead: a vehicle reports an end due before the
 // next tick with its true time) wait until the clock reaches their time; those stamped before
 // the mission's current time are applied at the current time (the executive learnt of them
-// then). Fact observations and step failures go to the replanner (PlanReviser::ObserveFact,
-// ObserveStepFailure): the plan follows, is repaired when a causal link broke, and goals that
-// can no longer be met are failed. A goal edit that installs a new plan version is followed at
-// once by a decision round at the current time, so its plan event and the decisions it implies
-// come together. An overdue timepoint is published when it becomes overdue, not every round.
+// then). Fact observations, step failures and step ends the plan does not allow (a duration
+// that turned out longer or shorter) go to the replanner (PlanReviser::ObserveFact,
+// ObserveStepFailure, ObserveStepEnd): the plan follows, is repaired when a causal link broke
+// or a time no longer fits, and goals that can no longer be met are failed; an end the plan
+// allows goes to the executive alone (the fast path). A goal edit that installs a new plan
+// version is followed at once by a decision round at the current time, so its plan event and
+// the decisions it implies come together. An overdue timepoint is published when it becomes
+// overdue, not every round.
 //
 // Every request is validated whole before anything changes: a refusal (INVALID_ARGUMENT or
 // NOT_FOUND naming the field, RESOURCE_EXHAUSTED naming the limit, FAILED_PRECONDITION for a
@@ -179,6 +182,16 @@ class Mission {
   // (published as an observation error): the caller then gives the failure to the executive
   // alone, so that nothing waits on the failed step.
   bool ApplyStepFailure(const executive::Observation& failure);
+  // Whether an end of `step` at `at` is one the executive's plan does not allow (outside the
+  // executed network's bounds on the end; for a start handed to the executive in this part of
+  // the round, `starts_queued`, outside the action's duration): the step took longer or
+  // shorter than planned.
+  bool EndOffPlan(planner::StepId step, Time at,
+                  const std::map<planner::StepId, Time>& starts_queued) const;
+  // Such an end through the replanner (PlanReviser::ObserveStepEnd): the step is recorded
+  // ended at its time, the repaired plan installed, goals that can no longer be met failed.
+  // Without a revision it is published as an observation error and the plan stays as it was.
+  void ApplyOffPlanEnd(const executive::Observation& end);
   // A goal edit's revision: installed, then the executive decides at once under it (a
   // reaction round at now), so the decisions the new plan implies come with its event.
   absl::Status InstallEdit(PlanRevision revision, const std::string& cause);

@@ -70,23 +70,41 @@ class ReplanReviser final : public PlanReviser {
     replan::Mission editor(current);
     if (absl::Status st = Catch(editor, context); !st.ok()) return st;
     return Finish(current, editor,
-                  editor.ObserveFact(fact.fact, fact.value, EditorTime(fact.time, editor.now())));
+                  editor.ObserveFact(fact.fact, fact.value, EditorTime(fact.time, editor.now()),
+                                     Options(context)));
   }
 
   absl::StatusOr<PlanRevision> ObserveStepFailure(const planner::Plan& current,
                                                   planner::StepId step, stn::Time at,
                                                   const RevisionContext& context) override {
+    return ObserveStep(current, step, replan::ObservationKind::kFailed, at, context);
+  }
+
+  absl::StatusOr<PlanRevision> ObserveStepEnd(const planner::Plan& current, planner::StepId step,
+                                              stn::Time at,
+                                              const RevisionContext& context) override {
+    return ObserveStep(current, step, replan::ObservationKind::kEnded, at, context);
+  }
+
+ private:
+  // A step's failure or end at `at`, then time up to context.now; every repair this triggers
+  // runs under the mission's budget (Options), so a journal replay repairs as the live run did.
+  static absl::StatusOr<PlanRevision> ObserveStep(const planner::Plan& current,
+                                                  planner::StepId step,
+                                                  replan::ObservationKind kind, stn::Time at,
+                                                  const RevisionContext& context) {
     replan::Mission editor(current);
-    // The facts first, without moving time: the failure happened at `at`, which may be before
-    // the mission's now (an observation applied in a round after others), and the editor only
-    // executes a timepoint at or after its own now.
-    if (absl::Status st = LearnFacts(editor, context.facts); !st.ok()) return st;
+    const replan::EditOptions options = Options(context);
+    // The facts first, without moving time: the observation happened at `at`, which may be
+    // before the mission's now (an observation applied in a round after others), and the editor
+    // only executes a timepoint at or after its own now.
+    if (absl::Status st = LearnFacts(editor, context.facts, options); !st.ok()) return st;
     absl::StatusOr<replan::EditResult> r =
-        editor.ObserveStep(step, replan::ObservationKind::kFailed, std::max(at, editor.now()));
+        editor.ObserveStep(step, kind, std::max(at, editor.now()), options);
     if (!r.ok()) return r.status();
     if (context.now > editor.now()) {
       // Then up to now: a timepoint that became overdue meanwhile is repaired too.
-      absl::StatusOr<replan::EditResult> later = editor.AdvanceTime(context.now);
+      absl::StatusOr<replan::EditResult> later = editor.AdvanceTime(context.now, options);
       if (!later.ok()) return later.status();
       for (planner::GoalId g : later->failed) {
         if (std::find(r->failed.begin(), r->failed.end(), g) == r->failed.end()) {
@@ -108,7 +126,6 @@ class ReplanReviser final : public PlanReviser {
     return Finish(current, editor, std::move(r));
   }
 
- private:
   static replan::EditOptions Options(const RevisionContext& context) {
     replan::EditOptions options;
     if (context.time_limit_seconds > 0) {
@@ -130,19 +147,23 @@ class ReplanReviser final : public PlanReviser {
 
   // The editor's now follows the mission's (the STN's now is that of the last tick), and it
   // learns the facts observed so far.
+  // Repairs on the way (an overdue timepoint, an earlier fact that no longer fits) run under
+  // the mission's budget too.
   static absl::Status Catch(replan::Mission& editor, const RevisionContext& context) {
+    const replan::EditOptions options = Options(context);
     if (context.now > editor.now()) {
-      absl::StatusOr<replan::EditResult> r = editor.AdvanceTime(context.now);
+      absl::StatusOr<replan::EditResult> r = editor.AdvanceTime(context.now, options);
       if (!r.ok()) return r.status();
     }
-    return LearnFacts(editor, context.facts);
+    return LearnFacts(editor, context.facts, options);
   }
 
   static absl::Status LearnFacts(replan::Mission& editor,
-                                 const std::vector<replan::FactObservation>& facts) {
+                                 const std::vector<replan::FactObservation>& facts,
+                                 const replan::EditOptions& options) {
     for (const replan::FactObservation& f : facts) {
       absl::StatusOr<replan::EditResult> r =
-          editor.ObserveFact(f.fact, f.value, EditorTime(f.time, editor.now()));
+          editor.ObserveFact(f.fact, f.value, EditorTime(f.time, editor.now()), options);
       if (!r.ok()) return r.status();
     }
     return absl::OkStatus();

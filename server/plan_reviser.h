@@ -102,6 +102,21 @@ class PlanReviser {
     (void)context;
     return absl::UnimplementedError("this replanner does not take step failures");
   }
+  // Action step `step` (started in `current`) observed ended at `at` (as for
+  // ObserveStepFailure), at a time its planned duration does not allow: it took longer or
+  // shorter than planned. The step is recorded ended at `at` (its duration constraint gives
+  // way to the observation), and what no longer fits is repaired as after a failure; the goals
+  // that can no longer be met are failed (PlanRevision::failed, Goal::reason: why). The
+  // revision's plan is at context.now. UNIMPLEMENTED by default.
+  virtual absl::StatusOr<PlanRevision> ObserveStepEnd(const planner::Plan& current,
+                                                      planner::StepId step, stn::Time at,
+                                                      const RevisionContext& context) {
+    (void)current;
+    (void)step;
+    (void)at;
+    (void)context;
+    return absl::UnimplementedError("this replanner does not take step ends");
+  }
 };
 
 // The replanner of planner/replan behind this interface, or null when this build has none.

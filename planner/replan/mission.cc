@@ -507,7 +507,7 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   return absl::OkStatus();
 }
 
-absl::StatusOr<EditResult> Mission::AdvanceTime(Time now) {
+absl::StatusOr<EditResult> Mission::AdvanceTime(Time now, const EditOptions& options) {
   if (now < now_) {
     return absl::InvalidArgumentError(
         absl::StrCat("time cannot go back: now is ", now_, ", asked for ", now));
@@ -576,7 +576,7 @@ absl::StatusOr<EditResult> Mission::AdvanceTime(Time now) {
             ? absl::StrCat("at ", TimeText(now), " the plan no longer validates: ", Valid(trial))
             : absl::StrCat("at ", TimeText(now), " ", trial.stn.name((*overdue)[0].timepoint),
                            " is overdue (latest ", TimeText((*overdue)[0].ub), ")");
-    if (absl::Status s = Repair(trial, trigger, {}, result); !s.ok()) {
+    if (absl::Status s = Repair(trial, trigger, options, result); !s.ok()) {
       now_ = old_now;
       return s;
     }
@@ -586,13 +586,14 @@ absl::StatusOr<EditResult> Mission::AdvanceTime(Time now) {
   return result;
 }
 
-absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kind, Time at) {
+absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kind, Time at,
+                                                const EditOptions& options) {
   if (step < 0 || step >= static_cast<StepId>(plan_.steps.size()) || !plan_.steps[step].active ||
       plan_.steps[step].kind != StepKind::kAction) {
     return absl::InvalidArgumentError(absl::StrCat("step ", step, " is not an action in the plan"));
   }
   if (at > now_) {
-    absl::StatusOr<EditResult> adv = AdvanceTime(at);
+    absl::StatusOr<EditResult> adv = AdvanceTime(at, options);
     if (!adv.ok()) return adv.status();
   }
   Transaction tx(plan_);
@@ -664,26 +665,28 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
   if (kind == ObservationKind::kEnded) s.status = StepStatus::kFinished;
   if (!trigger.empty() || !Valid(trial).empty()) {
     if (trigger.empty()) trigger = absl::StrCat(name, " at ", TimeText(at), ": ", Valid(trial));
-    if (absl::Status r = Repair(trial, trigger, {}, result); !r.ok()) return r;
+    if (absl::Status r = Repair(trial, trigger, options, result); !r.ok()) return r;
     result.outcome = EditOutcome::kRepaired;
   }
   tx.Finish({}, result);
   return result;
 }
 
-absl::StatusOr<EditResult> Mission::ObserveFact(std::string_view literal, bool value, Time at) {
+absl::StatusOr<EditResult> Mission::ObserveFact(std::string_view literal, bool value, Time at,
+                                                const EditOptions& options) {
   pddl::NameIndex names(*plan_.task);
   absl::StatusOr<pddl::GroundLiteral> lit = names.ParseLiteral(literal, "<observation>");
   if (!lit.ok()) return lit.status();
-  return ObserveFact(lit->fact, lit->positive ? value : !value, at);
+  return ObserveFact(lit->fact, lit->positive ? value : !value, at, options);
 }
 
-absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at) {
+absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at,
+                                                const EditOptions& options) {
   if (fact < 0 || fact >= static_cast<FactId>(plan_.task->facts.size())) {
     return absl::InvalidArgumentError(absl::StrCat("no fact ", fact));
   }
   if (at > now_) {
-    absl::StatusOr<EditResult> adv = AdvanceTime(at);
+    absl::StatusOr<EditResult> adv = AdvanceTime(at, options);
     if (!adv.ok()) return adv.status();
   }
   const std::vector<FactObservation> saved = observations_;
@@ -696,7 +699,7 @@ absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at
     const std::string trigger =
         absl::StrCat(FactToString(trial.task->facts[fact]), " observed ",
                      value ? "true" : "false", " at ", TimeText(at), ": ", v);
-    if (absl::Status r = Repair(trial, trigger, {}, result); !r.ok()) {
+    if (absl::Status r = Repair(trial, trigger, options, result); !r.ok()) {
       observations_ = saved;
       return r;
     }
@@ -710,7 +713,7 @@ absl::StatusOr<Plan> InsertGoal(const Plan& current, const GoalSpec& goal, Time 
                                 const EditOptions& options) {
   Mission m(current);
   if (now > m.now()) {
-    absl::StatusOr<EditResult> adv = m.AdvanceTime(now);
+    absl::StatusOr<EditResult> adv = m.AdvanceTime(now, options);
     if (!adv.ok()) return adv.status();
   }
   absl::StatusOr<EditResult> r = m.AddGoal(goal, options);

@@ -107,13 +107,22 @@ class Mission {
   absl::StatusOr<EditResult> ChangeGoal(GoalId goal, const TimeWindow& window, Policy policy,
                                         int32_t priority, const EditOptions& options = {});
 
-  absl::StatusOr<EditResult> AdvanceTime(Time now);
+  // Time and observations: `options` bounds the repair they may trigger (options.splice: the
+  // search budget per sub-search; give a node budget and only a large wall limit where the
+  // outcome must not depend on machine load, e.g. a journal replay). They always commit:
+  // dry_run and return_proposed are ignored (the observation happened).
+  absl::StatusOr<EditResult> AdvanceTime(Time now, const EditOptions& options = {});
   // A step started / ended / failed at `at` (at <= now is applied as is; a later time advances
-  // now first).
-  absl::StatusOr<EditResult> ObserveStep(StepId step, ObservationKind kind, Time at);
+  // now first). An end at a time its duration does not allow (longer or shorter than planned)
+  // is taken as the truth: the step's duration constraint is dropped, its end executed at
+  // `at`, and the rest of the plan repaired (goals that can no longer be met: failed).
+  absl::StatusOr<EditResult> ObserveStep(StepId step, ObservationKind kind, Time at,
+                                         const EditOptions& options = {});
   // A fact seen true or false at `at`.
-  absl::StatusOr<EditResult> ObserveFact(std::string_view literal, bool value, Time at);
-  absl::StatusOr<EditResult> ObserveFact(FactId fact, bool value, Time at);
+  absl::StatusOr<EditResult> ObserveFact(std::string_view literal, bool value, Time at,
+                                         const EditOptions& options = {});
+  absl::StatusOr<EditResult> ObserveFact(FactId fact, bool value, Time at,
+                                         const EditOptions& options = {});
 
  private:
   // The admission pipeline for trial.goals[goal] (status admitted, no step yet).

@@ -242,6 +242,60 @@ TEST(MissionTest, FailedStepAndContradictingFactAreRepairedOrReported) {
   EXPECT_EQ(CheckPlan(m), "");
 }
 
+// Repairs after observations run under the budget given (not a default one), so a caller
+// that needs a deterministic outcome (journal replay) gets it. The ascent from Vent1 fails
+// with the vehicle seen back at Vent1: the repair must plan the ascent again, which takes more
+// than one search expansion. With a budget of one every open goal fails; with the default
+// (and the same call without options) the repair meets them.
+TEST(MissionTest, ObservationRepairsRunUnderTheBudgetGiven) {
+  EditOptions tiny;
+  tiny.splice.max_expansions = 1;
+  tiny.splice.time_limit_seconds = 1e6;  // the node budget alone decides
+  for (const bool small : {false, true}) {
+    SCOPED_TRACE(small ? "max_expansions 1" : "default budget");
+    const EditOptions options = small ? tiny : EditOptions{};
+    Mission m = PaperMissionAt1130();
+    const StepId back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+    ASSERT_GE(back, 0);
+    absl::StatusOr<EditResult> o =
+        m.ObserveFact("(at auv1 vent1)", true, Min(m.plan(), 220), options);
+    ASSERT_TRUE(o.ok()) << o.status();
+    absl::StatusOr<EditResult> f =
+        m.ObserveStep(back, ObservationKind::kFailed, Min(m.plan(), 221), options);
+    ASSERT_TRUE(f.ok()) << f.status();
+    EXPECT_EQ(f->outcome, EditOutcome::kRepaired);
+    EXPECT_EQ(CheckPlan(m), "");
+    if (small) {
+      EXPECT_FALSE(f->failed.empty());
+    } else {
+      EXPECT_TRUE(f->failed.empty()) << m.plan().goals[f->failed[0]].reason;
+    }
+  }
+}
+
+// An end later than the duration allows, observed before the plan noticed it running late:
+// the step is recorded ended then and the rest is repaired (the duration gives way).
+TEST(MissionTest, AnEndOutsideTheDurationIsTheTruthAndTriggersARepair) {
+  Mission m = PaperMissionAt1130();
+  const StepId back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+  ASSERT_GE(back, 0);
+  const Step& s = m.plan().steps[back];
+  ASSERT_TRUE(m.plan().stn.IsExecuted(s.start));
+  const Time start = m.plan().stn.lb(s.start);
+  const Time planned = m.plan().task->actions[s.action].max_duration;
+  // Half as long again, but before 13:00 (the rendezvous can still be met).
+  const Time end = start + planned + planned / 2;
+  ASSERT_LT(end, Min(m.plan(), 300));
+  absl::StatusOr<EditResult> e = m.ObserveStep(back, ObservationKind::kEnded, end);
+  ASSERT_TRUE(e.ok()) << e.status();
+  EXPECT_EQ(e->outcome, EditOutcome::kRepaired);
+  EXPECT_NE(e->reason.find("ended at"), std::string::npos) << e->reason;
+  EXPECT_TRUE(m.plan().stn.IsExecuted(m.plan().steps[back].end));
+  EXPECT_EQ(m.plan().stn.lb(m.plan().steps[back].end), end);
+  EXPECT_EQ(m.plan().steps[back].status, StepStatus::kFinished);
+  EXPECT_EQ(CheckPlan(m), "");
+}
+
 }  // namespace
 }  // namespace sextant::planner::replan
 

@@ -2,6 +2,9 @@
 // step supported are broken and the rest is repaired, and the goals that can no longer be met
 // are reported FAILED with why; each change is a new plan version, published. Also: an overdue
 // timepoint is published once, not every tick, and a goal edit's decisions come with its plan.
+// A step that ends at a time its duration does not allow (later or earlier than planned) goes
+// the same way; and the replanner's repairs after observations run under the mission's edit
+// budget (MissionLimits::edit_max_expansions), as goal edits do.
 
 #include <string>
 #include <vector>
@@ -42,10 +45,24 @@ v1::Observation Failed(int32_t step, int64_t at) {
   return o;
 }
 
+v1::Observation Ended(int32_t step, int64_t at) {
+  v1::Observation o = Failed(step, at);
+  o.set_kind(v1::OBSERVED_ENDED);
+  return o;
+}
+
+const v1::StepInfo* StepById(const v1::PlanInfo& plan, int32_t id) {
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.id() == id) return &s;
+  }
+  ADD_FAILURE() << "no step " << id;
+  return nullptr;
+}
+
 class StepFailure : public ::testing::Test {
  protected:
-  void Make(bool proactive) {
-    absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Experiment(proactive));
+  void Make(bool proactive, const MissionLimits& limits = {}) {
+    absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Experiment(proactive), limits);
     ASSERT_TRUE(m.ok()) << m.status();
     m_ = std::move(*m);
   }
@@ -227,6 +244,178 @@ TEST_F(StepFailure, AGoalEditsDecisionsComeWithItsPlan) {
   EXPECT_TRUE(plan_event);
   EXPECT_TRUE(dispatched);
   EXPECT_TRUE(Steps(m_->Plan(), kFirstTransit).at(0).has_started_at());
+}
+
+// The transit from the ship (15 s, dispatched at 0) ends half as long again as planned, at
+// 22.5 s (overdue since 15 s). The report is the truth, not an error: the step is recorded
+// ended then, the rest of the plan is repaired (a new version, its cause said), and each goal
+// is either still met or FAILED with why.
+TEST_F(StepFailure, AnEndHalfAgainLaterThanPlannedIsRepairedNotRefused) {
+  Make(/*proactive=*/true);
+  ASSERT_TRUE((*m_)->AdvanceBy(22 * kSecond).ok());
+  const v1::PlanInfo before = m_->Plan();
+  const std::vector<v1::StepInfo> transit = Steps(before, kFirstTransit);
+  ASSERT_EQ(transit.size(), 1u);
+  ASSERT_EQ(transit[0].started_at(), 0);
+  ASSERT_EQ(transit[0].min_duration(), 15 * kSecond);
+  ASSERT_EQ(transit[0].max_duration(), 15 * kSecond);
+  const size_t mark = m_->events.size();
+
+  ASSERT_TRUE(Report({Ended(transit[0].id(), 22 * kSecond + 500)}).ok());
+  EXPECT_EQ((*m_)->pending_observations(), 1u);  // half a tick ahead of the clock
+  ASSERT_TRUE((*m_)->AdvanceBy(kSecond).ok());
+
+  const v1::PlanInfo after = m_->Plan();
+  EXPECT_EQ(after.version(), before.version() + 1);
+  const v1::StepInfo* ended = StepById(after, transit[0].id());
+  ASSERT_NE(ended, nullptr);
+  EXPECT_EQ(ended->status(), v1::FINISHED);
+  EXPECT_EQ(ended->ended_at(), 22 * kSecond + 500);
+  for (const v1::GoalInfo& g : after.goals()) {
+    if (g.status() == v1::FAILED) {
+      EXPECT_THAT(g.reason(), HasSubstr("ended at")) << g.literal();
+    } else {
+      EXPECT_EQ(g.status(), v1::ADMITTED) << g.literal() << ": " << g.reason();
+    }
+  }
+  bool plan_event = false;
+  for (const v1::MissionEvent& e : Since(mark)) {
+    if (e.has_plan_changed()) {
+      plan_event = true;
+      EXPECT_EQ(e.plan_changed().version(), after.version());
+      EXPECT_THAT(e.plan_changed().cause(),
+                  HasSubstr("ended at 22500 after 22500 instead of 15000: "));
+      EXPECT_EQ(e.now(), 22 * kSecond + 500);
+    }
+    EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
+  }
+  EXPECT_TRUE(plan_event);
+  // The repaired plan goes on: nothing waits on the ended transit any more.
+  const size_t later = m_->events.size();
+  ASSERT_TRUE((*m_)->AdvanceBy(5 * kSecond).ok());
+  for (const v1::MissionEvent& e : Since(later)) {
+    EXPECT_FALSE(e.has_overdue() && e.overdue().step() == transit[0].id());
+  }
+}
+
+// The same transit ends early, after 10 s of its 15: recorded ended at 10 s, plan repaired.
+TEST_F(StepFailure, AnEarlyEndIsRecordedAndThePlanFollows) {
+  Make(/*proactive=*/true);
+  ASSERT_TRUE((*m_)->AdvanceBy(10 * kSecond).ok());
+  const v1::PlanInfo before = m_->Plan();
+  const int32_t step = Steps(before, kFirstTransit).at(0).id();
+  const size_t mark = m_->events.size();
+  ASSERT_TRUE(Report({Ended(step, 10 * kSecond)}).ok());
+  const v1::PlanInfo after = m_->Plan();
+  EXPECT_EQ(after.version(), before.version() + 1);
+  const v1::StepInfo* ended = StepById(after, step);
+  ASSERT_NE(ended, nullptr);
+  EXPECT_EQ(ended->ended_at(), 10 * kSecond);
+  bool plan_event = false;
+  for (const v1::MissionEvent& e : Since(mark)) {
+    plan_event |= e.has_plan_changed() &&
+                  e.plan_changed().cause().find("ended at 10000 after 10000 instead of 15000") !=
+                      std::string::npos;
+    EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
+  }
+  EXPECT_TRUE(plan_event);
+  for (const v1::GoalInfo& g : after.goals()) {
+    EXPECT_NE(g.status(), v1::FAILED) << g.literal() << ": " << g.reason();
+  }
+}
+
+// An end on time keeps the fast path: the executive takes it, no new plan version.
+TEST_F(StepFailure, AnEndOnTimeNeedsNoNewPlan) {
+  Make(/*proactive=*/true);
+  ASSERT_TRUE((*m_)->AdvanceBy(15 * kSecond).ok());
+  const v1::PlanInfo before = m_->Plan();
+  const int32_t step = Steps(before, kFirstTransit).at(0).id();
+  const size_t mark = m_->events.size();
+  ASSERT_TRUE(Report({Ended(step, 15 * kSecond)}).ok());
+  const v1::PlanInfo after = m_->Plan();
+  EXPECT_EQ(after.version(), before.version());
+  EXPECT_EQ(StepById(after, step)->ended_at(), 15 * kSecond);
+  for (const v1::MissionEvent& e : Since(mark)) {
+    EXPECT_FALSE(e.has_plan_changed()) << e.plan_changed().cause();
+    EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
+  }
+}
+
+// A start and a late end of the same deferred step in one request, both between two ticks:
+// the start goes to the executive first, then the end (3 s for a 15 s transit) to the
+// replanner, which sees the start in its plan.
+TEST_F(StepFailure, AStartAndAnEarlyEndInOneRoundAreAppliedInOrder) {
+  Make(/*proactive=*/false);
+  ASSERT_TRUE((*m_)->AdvanceBy(5 * kSecond).ok());
+  const v1::PlanInfo before = m_->Plan();
+  const int32_t step = Steps(before, kFirstTransit).at(0).id();
+  ASSERT_FALSE(StepById(before, step)->has_started_at());
+  v1::Observation started = Ended(step, 5 * kSecond + 200);
+  started.set_kind(v1::OBSERVED_STARTED);
+  const size_t mark = m_->events.size();
+  ASSERT_TRUE(Report({started, Ended(step, 5 * kSecond + 700)}).ok());
+  ASSERT_TRUE((*m_)->AdvanceBy(kSecond).ok());
+  for (const v1::MissionEvent& e : Since(mark)) {
+    EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
+  }
+  const v1::PlanInfo after = m_->Plan();
+  EXPECT_EQ(after.version(), before.version() + 1);
+  const v1::StepInfo* s = StepById(after, step);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->started_at(), 5 * kSecond + 200);
+  EXPECT_EQ(s->ended_at(), 5 * kSecond + 700);
+}
+
+// A request with a late end and a bad observation (the end of a step that never started) is
+// refused whole: nothing queued, nothing replanned, nothing published.
+TEST_F(StepFailure, ALateEndInABadRequestChangesNothing) {
+  Make(/*proactive=*/true);
+  ASSERT_TRUE((*m_)->AdvanceBy(22 * kSecond).ok());
+  const v1::PlanInfo plan = m_->Plan();
+  const int32_t step = Steps(plan, kFirstTransit).at(0).id();
+  int32_t unstarted = -1;
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.kind() == v1::ACTION && !s.has_started_at() && unstarted < 0) unstarted = s.id();
+  }
+  ASSERT_GE(unstarted, 0);
+  const std::string fingerprint = m_->Fingerprint();
+  const absl::Status st = Report({Ended(step, 22 * kSecond), Ended(unstarted, 22 * kSecond)});
+  EXPECT_EQ(st.code(), absl::StatusCode::kFailedPrecondition) << st;
+  EXPECT_THAT(std::string(st.message()), HasSubstr("observations[1]"));
+  EXPECT_EQ(m_->Fingerprint(), fingerprint);
+}
+
+// The replanner's repairs after observations run under the mission's node budget: the failed
+// transit with the vehicle back at the ship (replanned from there with the default budget,
+// above) cannot be replanned in one expansion, so with edit_max_expansions = 1 the sample,
+// which needs a new transit, fails.
+TEST_F(StepFailure, RepairsAfterObservationsRunUnderTheMissionsEditBudget) {
+  MissionLimits tiny;
+  tiny.edit_max_expansions = 1;
+  for (const bool small : {false, true}) {
+    SCOPED_TRACE(small ? "edit_max_expansions 1" : "default limits");
+    Make(/*proactive=*/true, small ? tiny : MissionLimits{});
+    ASSERT_TRUE((*m_)->AdvanceBy(5 * kSecond).ok());
+    const int32_t step = Steps(m_->Plan(), kFirstTransit).at(0).id();
+    v1::Observation back;
+    back.set_kind(v1::OBSERVED_FACT);
+    back.set_fact("(at auv1 ship)");
+    back.set_at(5 * kSecond);
+    ASSERT_TRUE(Report({back, Failed(step, 5 * kSecond)}).ok());
+    const v1::PlanInfo after = m_->Plan();
+    // The sample needs a new transit (a search); being back at the ship needs none.
+    EXPECT_EQ(Steps(after, kFirstTransit).size(), small ? 1u : 2u);
+    const v1::GoalInfo* sample = GoalOf(after, "(sampled waypoint10)");
+    ASSERT_NE(sample, nullptr);
+    EXPECT_EQ(sample->status(), small ? v1::FAILED : v1::ADMITTED) << sample->reason();
+    if (small) {
+      EXPECT_THAT(sample->reason(), HasSubstr("no repair can meet it"));
+      continue;
+    }
+    for (const v1::GoalInfo& g : after.goals()) {
+      EXPECT_EQ(g.status(), v1::ADMITTED) << g.literal() << ": " << g.reason();
+    }
+  }
 }
 
 }  // namespace
