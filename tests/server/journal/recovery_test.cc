@@ -214,5 +214,64 @@ TEST_F(RecoveryTest, SelfTickingClockResumesFromTheTimeItHadReached) {
   EXPECT_GT(s.mission.now(), resumed_at);  // and the clock runs on from there
 }
 
+// A step that ends half as long again as planned is repaired through the replanner (a new plan
+// version), under the mission's node budget, so the replay after a restart gives the same plan,
+// goals and events, as does the same run without a journal.
+TEST_F(RecoveryTest, ALateEndIsRepairedTheSameOnReplay) {
+  auto run = [&](bool journaled) {
+    EXPECT_TRUE(StartServer(journaled).ok());
+    EXPECT_TRUE(SendCreate(*stub_, CreateRequest("m")).ok());
+    State s;
+    EXPECT_TRUE(ReadState(*stub_, "m", &s).ok());
+    const v1::StepInfo* under_way = nullptr;
+    for (const v1::StepInfo& step : s.plan.steps()) {
+      if (step.kind() == v1::ACTION && step.has_started_at() && !step.has_ended_at() &&
+          step.min_duration() == step.max_duration() && step.min_duration() >= 2) {
+        under_way = &step;
+        break;
+      }
+    }
+    EXPECT_NE(under_way, nullptr);
+    if (under_way == nullptr) return int64_t{0};
+    const int64_t late = under_way->started_at() + under_way->max_duration() * 3 / 2;
+    Input advance;
+    auto clock = std::make_unique<v1::AdvanceClockRequest>();
+    clock->set_mission_id("m");
+    clock->set_duration(late - s.mission.now());
+    advance.method = "AdvanceClock";
+    advance.request = std::move(clock);
+    EXPECT_TRUE(Send(*stub_, advance, "late-clock").ok());
+    Input report;
+    auto obs = std::make_unique<v1::ReportObservationRequest>();
+    obs->set_mission_id("m");
+    v1::Observation* o = obs->add_observations();
+    o->set_kind(v1::OBSERVED_ENDED);
+    o->set_step(under_way->id());
+    o->set_at(late);
+    report.method = "ReportObservation";
+    report.request = std::move(obs);
+    EXPECT_TRUE(Send(*stub_, report, "late-end").ok());
+    return s.mission.plan_version();
+  };
+  const int64_t version = run(/*journaled=*/false);
+  const Final reference = Read();
+  EXPECT_EQ(reference.state.mission.plan_version(), version + 1);
+  bool repaired = false;
+  for (const std::string& bytes : reference.events) {
+    v1::MissionEvent e;
+    ASSERT_TRUE(e.ParseFromString(bytes));
+    repaired |= e.has_plan_changed() &&
+                e.plan_changed().cause().find(" ended at ") != std::string::npos;
+    EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
+  }
+  EXPECT_TRUE(repaired);
+
+  run(/*journaled=*/true);
+  const Final before = Read();
+  ExpectSame(reference, before);
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  ExpectSame(before, Read());
+}
+
 }  // namespace
 }  // namespace sextant::server::journal_test
