@@ -3,6 +3,7 @@
 
 #include "executive/policy_search.h"
 
+#include "absl/strings/str_cat.h"
 #include "executive/causal_graph.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -47,7 +48,7 @@ planner::Plan StructurePlan(int steps, const std::vector<std::pair<int, int>>& l
   for (const auto& [step, policy] : goal_steps) {
     planner::Goal g;
     g.id = static_cast<GoalId>(p.goals.size());
-    g.name = "g" + std::to_string(g.id);
+    g.name = absl::StrCat("g", g.id);
     g.policy = policy;
     g.step = step;
     p.steps[step].kind = planner::StepKind::kGoal;

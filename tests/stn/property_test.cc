@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "stn/network.h"
 #include "tests/stn/oracle.h"
 
@@ -65,7 +66,7 @@ class Runner {
   Time Scaled(int lo, int hi) { return scale_ * Uniform(lo, hi); }
 
   void AddTimepoint() {
-    ASSERT_EQ(net_.AddTimepoint("p" + std::to_string(model_.n)), model_.AddTimepoint());
+    ASSERT_EQ(net_.AddTimepoint(absl::StrCat("p", model_.n)), model_.AddTimepoint());
   }
 
   void AddConstraint() {
