@@ -129,6 +129,37 @@ PlanChanges DiffSince(const Snapshot& before, const std::vector<stn::Bounds>& bo
 
 }  // namespace
 
+// The node budget one edit shares among its sub-searches: each gets the per-search budget
+// capped by what is left, and every expansion made is charged. A count, not a clock: the same
+// edit on the same plan spends the same and ends the same way on any machine.
+class Mission::Budget {
+ public:
+  explicit Budget(int64_t total) : total_(total) {}
+  bool spent() const { return total_ > 0 && used_ >= total_; }
+  SpliceOptions For(const SpliceOptions& per_search) const {
+    SpliceOptions o = per_search;
+    if (total_ > 0) {
+      const int64_t left = std::max<int64_t>(0, total_ - used_);
+      o.max_expansions =
+          per_search.max_expansions < 0 ? left : std::min(per_search.max_expansions, left);
+    }
+    return o;
+  }
+  int64_t* counter() { return &used_; }
+  void Charge(int64_t n) { used_ += n; }
+  int64_t used() const { return used_; }
+  // "the planning budget ... was spent <stage> (... used)".
+  std::string SpentText(std::string_view stage) const {
+    return absl::StrCat("the planning budget of this edit (", total_,
+                        " search expansions in all) was spent ", std::string(stage), " (",
+                        used_, " used)");
+  }
+
+ private:
+  int64_t total_;
+  int64_t used_ = 0;
+};
+
 std::string EditOutcomeName(EditOutcome outcome) {
   switch (outcome) {
     case EditOutcome::kAdmitted:
@@ -175,16 +206,30 @@ std::string Mission::Valid(const Plan& plan) const {
 }
 
 absl::Status Mission::ReplanRest(Plan& trial, const std::vector<GoalId>& goals,
-                                 const SpliceOptions& options) const {
+                                 const SpliceOptions& options, Budget& budget) const {
+  if (budget.spent()) return absl::ResourceExhaustedError(budget.SpentText("before replanning"));
   if (absl::Status s = RemoveSteps(trial, UnexecutedRest(trial)); !s.ok()) return s;
   const std::vector<Time> cuts = QuiescentCuts(trial, now_);
   if (cuts.empty()) return absl::InternalError("no quiescent time after now");
-  return SpliceAt(trial, observations_, cuts.front(), goals, options);
+  return SpliceAt(trial, observations_, cuts.front(), goals, budget.For(options),
+                  budget.counter());
 }
 
-bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditResult& result) {
+bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, Budget& budget,
+                    EditResult& result) {
   std::string last;
   const auto t0 = std::chrono::steady_clock::now();
+  // Once the budget is spent no further alternative is tried: the goal is refused (the caller
+  // rolls the plan back), saying at which stage and what the last try ran into.
+  auto refuse_spent = [&](std::string_view stage) {
+    result.budget_spent = true;
+    result.reason = absl::StrCat("goal ", trial.goals[goal].name, " was not admitted: ",
+                                 budget.SpentText(stage),
+                                 "; nothing changed. Raise the edit's total budget or simplify "
+                                 "the goal to let it try further",
+                                 last.empty() ? "" : ". Last conflict: ", last);
+    return false;
+  };
   if (options.refine) {
     const Snapshot before_attach(trial);
     if (absl::Status s = AttachGoalStep(trial, goal); !s.ok()) {
@@ -205,9 +250,16 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
       Restore(trial, before_attach);
       int32_t tried = 0;
       for (Time cut : RankCuts(trial, QuiescentCuts(trial, now_), trial.goals[goal])) {
-        if (tried++ >= options.max_cuts) break;
+        if (tried >= options.max_cuts) break;
+        if (budget.spent()) {
+          result.refine_seconds = Since(t0);
+          return refuse_spent(absl::StrCat("while refining the plan (splicing; ", tried,
+                                           " cut(s) tried)"));
+        }
+        ++tried;
         const Snapshot before_splice(trial);
-        absl::Status sp = SpliceAt(trial, observations_, cut, {goal}, options.splice);
+        absl::Status sp = SpliceAt(trial, observations_, cut, {goal},
+                                   budget.For(options.splice), budget.counter());
         if (sp.ok()) {
           if (const std::string v = Valid(trial); v.empty()) {
             result.method = Method::kSplice;
@@ -224,6 +276,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
     }
   }
   result.refine_seconds = Since(t0);
+  if (budget.spent()) return refuse_spent("while refining the plan (splicing)");
   if (!options.replan) {
     result.reason = last;
     return false;
@@ -233,7 +286,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
   if (std::find(goals.begin(), goals.end(), goal) == goals.end()) goals.push_back(goal);
   {
     const Snapshot before(trial);
-    absl::Status s = ReplanRest(trial, goals, options.splice);
+    absl::Status s = ReplanRest(trial, goals, options.splice, budget);
     const std::string v = s.ok() ? Valid(trial) : std::string(s.message());
     if (s.ok() && v.empty()) {
       result.method = Method::kReplan;
@@ -242,6 +295,10 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
     }
     last = v;
     Restore(trial, before);
+  }
+  if (budget.spent()) {
+    result.replan_seconds = Since(t1);
+    return refuse_spent("while replanning the rest for every open goal");
   }
   // Oversubscription: displace lower-priority goals, the lowest (then the newest) first.
   const int32_t pri = trial.goals[goal].priority;
@@ -257,6 +314,11 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
   });
   std::vector<GoalId> dropped;
   for (GoalId d : lower) {
+    if (budget.spent()) {
+      result.replan_seconds = Since(t1);
+      return refuse_spent(absl::StrCat("while displacing lower-priority goals (", dropped.size(),
+                                       " of ", lower.size(), " displacement(s) tried)"));
+    }
     dropped.push_back(d);
     std::vector<GoalId> keep;
     for (GoalId g : goals) {
@@ -269,7 +331,7 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
                                            trial.goals[goal].name, " (priority ", pri, " > ",
                                            trial.goals[x].priority, ")");
     }
-    absl::Status s = ReplanRest(trial, keep, options.splice);
+    absl::Status s = ReplanRest(trial, keep, options.splice, budget);
     if (s.ok() && Valid(trial).empty()) {
       result.method = Method::kReplan;
       result.dropped = dropped;
@@ -279,12 +341,17 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, EditRe
     Restore(trial, before);
   }
   result.replan_seconds = Since(t1);
-  result.reason = RefusalReason(trial, goal, options, last);
+  if (budget.spent()) {
+    return refuse_spent(absl::StrCat("while displacing lower-priority goals (", dropped.size(),
+                                     " of ", lower.size(), " displacement(s) tried)"));
+  }
+  result.reason = RefusalReason(trial, goal, options, last, budget);
+  result.budget_spent = budget.spent();
   return false;
 }
 
 std::string Mission::RefusalReason(const Plan& trial, GoalId goal, const EditOptions& options,
-                                   const std::string& last) const {
+                                   const std::string& last, Budget& budget) const {
   const Goal& g = trial.goals[goal];
   const std::string window =
       absl::StrCat("[", TimeText(g.window.earliest), ", ", TimeText(g.window.latest), "]");
@@ -295,12 +362,19 @@ std::string Mission::RefusalReason(const Plan& trial, GoalId goal, const EditOpt
                           " cannot hold at or after now (", TimeText(now_), "): ", s.message());
     }
   }
+  // The diagnosis searches too; a budget spent before it ends leaves the reason unknown.
+  auto spent = [&](std::string_view stage) {
+    return absl::StrCat("goal ", g.name, " in ", window, " was not admitted: ",
+                        budget.SpentText(stage),
+                        " before the reason was found; nothing changed. Last conflict: ", last);
+  };
+  if (budget.spent()) return spent("before diagnosing the refusal");
   // Alone, from the current state, inside its window?
   Plan alone = trial;
   for (GoalId o : OpenGoals(alone)) {
     if (o != goal) alone.goals[o].status = GoalStatus::kDropped;
   }
-  if (ReplanRest(alone, {goal}, options.splice).ok()) {
+  if (ReplanRest(alone, {goal}, options.splice, budget).ok()) {
     std::vector<std::string> others;
     int32_t top = g.priority;
     for (GoalId o : OpenGoals(trial)) {
@@ -316,6 +390,7 @@ std::string Mission::RefusalReason(const Plan& trial, GoalId goal, const EditOpt
                         "widen its window, cancel one of those goals, or give it a priority above ",
                         top, " to displace them. Last conflict: ", last);
   }
+  if (budget.spent()) return spent("while diagnosing the refusal (planning the goal alone)");
   // Without its deadline: when could it be met at the earliest?
   Plan relaxed = trial;
   for (GoalId o : OpenGoals(relaxed)) {
@@ -323,12 +398,15 @@ std::string Mission::RefusalReason(const Plan& trial, GoalId goal, const EditOpt
   }
   relaxed.goals[goal].window.latest = stn::kInfinity;
   relaxed.goals[goal].window.earliest = std::max(g.window.earliest, now_);
-  if (ReplanRest(relaxed, {goal}, options.splice).ok()) {
+  if (ReplanRest(relaxed, {goal}, options.splice, budget).ok()) {
     const Time at = relaxed.stn.lb(relaxed.steps[relaxed.goals[goal].step].start);
     return absl::StrCat("goal ", g.name, " cannot be met by ", TimeText(g.window.latest),
                         ": from the current state (now ", TimeText(now_),
                         ") the earliest it can be achieved is ", TimeText(at),
                         "; move its deadline to ", TimeText(at), " or later");
+  }
+  if (budget.spent()) {
+    return spent("while diagnosing the refusal (planning the goal without its deadline)");
   }
   return absl::StrCat("goal ", g.name, " cannot be achieved from the current state (now ",
                       TimeText(now_), "): ", last);
@@ -360,7 +438,10 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
   trial.goals.push_back(g);
   EditResult result;
   result.goal = g.id;
-  if (!Admit(trial, g.id, options, result)) {
+  Budget budget(options.max_total_expansions);
+  const bool admitted = Admit(trial, g.id, options, budget, result);
+  result.expansions = budget.used();
+  if (!admitted) {
     Restore(plan_, start);
     result.outcome = EditOutcome::kRefused;
     result.committed = false;
@@ -405,7 +486,19 @@ absl::StatusOr<EditResult> Mission::CancelGoal(GoalId goal, const EditOptions& o
   if (const std::string v = Valid(trial); !v.empty()) {
     // What remains no longer validates (a removed step was holding a fact a later step needs
     // without a link): replan the rest for the goals that stay.
-    absl::Status s = ReplanRest(trial, OpenGoals(trial), options.splice);
+    Budget budget(options.max_total_expansions);
+    absl::Status s = ReplanRest(trial, OpenGoals(trial), options.splice, budget);
+    result.expansions = budget.used();
+    if (budget.spent() && (!s.ok() || !Valid(trial).empty())) {
+      // Rolled back by the transaction: the goal stays as it was.
+      result.outcome = EditOutcome::kRefused;
+      result.budget_spent = true;
+      result.reason = absl::StrCat("cancelling ", g.name, " needs the rest of the plan replanned (",
+                                   v, ") and ", budget.SpentText("while replanning it"),
+                                   "; nothing changed");
+      result.changes.version_before = result.changes.version_after = plan_.version;
+      return result;
+    }
     if (!s.ok() || !Valid(trial).empty()) {
       return absl::InternalError(absl::StrCat("cancelling ", g.name, " leaves an invalid plan: ", v));
     }
@@ -442,7 +535,10 @@ absl::StatusOr<EditResult> Mission::ChangeGoal(GoalId goal, const TimeWindow& wi
   ng.priority = priority;
   EditResult result;
   result.goal = goal;
-  if (!Admit(trial, goal, options, result)) {
+  Budget budget(options.max_total_expansions);
+  const bool admitted = Admit(trial, goal, options, budget, result);
+  result.expansions = budget.used();
+  if (!admitted) {
     result.outcome = EditOutcome::kRefused;
     result.changes.version_before = result.changes.version_after = plan_.version;
     return result;
@@ -461,15 +557,15 @@ absl::StatusOr<EditResult> Mission::ChangeGoal(GoalId goal, const TimeWindow& wi
 }
 
 absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const EditOptions& options,
-                             EditResult& result) const {
+                             Budget& budget, EditResult& result) const {
   result.reason = trigger;
   std::vector<GoalId> goals = OpenGoals(trial);
   std::stable_sort(goals.begin(), goals.end(), [&](GoalId a, GoalId b) {
     return trial.goals[a].priority > trial.goals[b].priority;
   });
-  {
+  if (!budget.spent()) {
     const Snapshot before(trial);
-    if (ReplanRest(trial, goals, options.splice).ok() && Valid(trial).empty()) {
+    if (ReplanRest(trial, goals, options.splice, budget).ok() && Valid(trial).empty()) {
       result.method = Method::kReplan;
       return absl::OkStatus();
     }
@@ -477,27 +573,47 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   }
   // Not all of them: keep goals greedily, highest priority first, each only if the rest can
   // still be planned with it; the others are failed, with the trigger as their reason.
-  std::vector<GoalId> kept, failed;
+  // Once the budget is spent the goals not yet tried (and the one whose try it cut short) are
+  // failed for that reason, not as unmeetable.
+  std::vector<GoalId> kept, failed, untried;
   for (GoalId g : goals) {
+    if (budget.spent()) {
+      failed.push_back(g);
+      untried.push_back(g);
+      continue;
+    }
     std::vector<GoalId> with = kept;
     with.push_back(g);
     const Snapshot before(trial);
     for (GoalId o : goals) {
       if (std::find(with.begin(), with.end(), o) == with.end()) trial.goals[o].status = GoalStatus::kFailed;
     }
-    if (ReplanRest(trial, with, options.splice).ok() && Valid(trial).empty()) {
+    if (ReplanRest(trial, with, options.splice, budget).ok() && Valid(trial).empty()) {
       kept = std::move(with);
     } else {
       failed.push_back(g);
+      if (budget.spent()) untried.push_back(g);
     }
     Restore(trial, before);
   }
   Plan& c = trial;
+  const std::string spent_text = budget.SpentText("during the repair");
   for (GoalId f : failed) {
     c.goals[f].status = GoalStatus::kFailed;
-    c.goals[f].reason = absl::StrCat(trigger, "; no repair can meet it any more");
+    const bool was_untried = std::find(untried.begin(), untried.end(), f) != untried.end();
+    c.goals[f].reason =
+        was_untried ? absl::StrCat(trigger, "; ", spent_text, " before a repair keeping it was found")
+                    : absl::StrCat(trigger, "; no repair can meet it any more");
   }
-  absl::Status s = ReplanRest(c, kept, options.splice);
+  if (!untried.empty()) {
+    result.budget_spent = true;
+    result.reason = absl::StrCat(trigger, "; ", spent_text);
+  }
+  // The observation happened, so a repair must commit: this re-runs the search that succeeded
+  // for `kept` (or plans no goal at all), outside the total budget but counted.
+  Budget replay(0);
+  absl::Status s = ReplanRest(c, kept, options.splice, replay);
+  budget.Charge(replay.used());
   if (!s.ok()) return absl::InternalError(absl::StrCat("no repair after: ", trigger, ": ", s.message()));
   if (const std::string v = Valid(c); !v.empty()) {
     return absl::InternalError(absl::StrCat("no valid repair after: ", trigger, ": ", v));
@@ -576,7 +692,10 @@ absl::StatusOr<EditResult> Mission::AdvanceTime(Time now, const EditOptions& opt
             ? absl::StrCat("at ", TimeText(now), " the plan no longer validates: ", Valid(trial))
             : absl::StrCat("at ", TimeText(now), " ", trial.stn.name((*overdue)[0].timepoint),
                            " is overdue (latest ", TimeText((*overdue)[0].ub), ")");
-    if (absl::Status s = Repair(trial, trigger, options, result); !s.ok()) {
+    Budget budget(options.max_total_expansions);
+    absl::Status s = Repair(trial, trigger, options, budget, result);
+    result.expansions = budget.used();
+    if (!s.ok()) {
       now_ = old_now;
       return s;
     }
@@ -592,9 +711,12 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
       plan_.steps[step].kind != StepKind::kAction) {
     return absl::InvalidArgumentError(absl::StrCat("step ", step, " is not an action in the plan"));
   }
+  // One observation, one budget: a repair on the way to `at` spends from it too.
+  Budget budget(options.max_total_expansions);
   if (at > now_) {
     absl::StatusOr<EditResult> adv = AdvanceTime(at, options);
     if (!adv.ok()) return adv.status();
+    budget.Charge(adv->expansions);
   }
   Transaction tx(plan_);
   Plan& trial = plan_;
@@ -665,9 +787,11 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
   if (kind == ObservationKind::kEnded) s.status = StepStatus::kFinished;
   if (!trigger.empty() || !Valid(trial).empty()) {
     if (trigger.empty()) trigger = absl::StrCat(name, " at ", TimeText(at), ": ", Valid(trial));
-    if (absl::Status r = Repair(trial, trigger, options, result); !r.ok()) return r;
+    absl::Status r = Repair(trial, trigger, options, budget, result);
+    if (!r.ok()) return r;
     result.outcome = EditOutcome::kRepaired;
   }
+  result.expansions = budget.used();
   tx.Finish({}, result);
   return result;
 }
@@ -685,9 +809,11 @@ absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at
   if (fact < 0 || fact >= static_cast<FactId>(plan_.task->facts.size())) {
     return absl::InvalidArgumentError(absl::StrCat("no fact ", fact));
   }
+  Budget budget(options.max_total_expansions);  // shared with a repair on the way to `at`
   if (at > now_) {
     absl::StatusOr<EditResult> adv = AdvanceTime(at, options);
     if (!adv.ok()) return adv.status();
+    budget.Charge(adv->expansions);
   }
   const std::vector<FactObservation> saved = observations_;
   observations_.push_back({at, fact, value});
@@ -699,12 +825,13 @@ absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at
     const std::string trigger =
         absl::StrCat(FactToString(trial.task->facts[fact]), " observed ",
                      value ? "true" : "false", " at ", TimeText(at), ": ", v);
-    if (absl::Status r = Repair(trial, trigger, options, result); !r.ok()) {
+    if (absl::Status r = Repair(trial, trigger, options, budget, result); !r.ok()) {
       observations_ = saved;
       return r;
     }
     result.outcome = EditOutcome::kRepaired;
   }
+  result.expansions = budget.used();
   tx.Finish({}, result);
   return result;
 }

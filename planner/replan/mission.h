@@ -75,6 +75,12 @@ struct EditResult {
   std::shared_ptr<const Plan> proposed;  // dry run: the plan it would commit
   double refine_seconds = 0;     // time in refinement (reuse + splice)
   double replan_seconds = 0;     // time in replanning the rest
+  // Search expansions made by all the sub-searches of this edit (splices, replans,
+  // displacement tries, the refusal's diagnosis, repair tries).
+  int64_t expansions = 0;
+  // EditOptions::max_total_expansions ran out before every alternative was tried: a refusal's
+  // reason (or a repair's failed goals) then says so and at which stage.
+  bool budget_spent = false;
 };
 
 struct EditOptions {
@@ -83,7 +89,15 @@ struct EditOptions {
   bool refine = true;   // try refinement first
   bool replan = true;   // fall back to replanning the rest
   int32_t max_cuts = 6; // refinement: cuts tried
-  SpliceOptions splice;
+  SpliceOptions splice;  // per sub-search
+  // The node budget of the whole edit, shared by all its sub-searches (each one gets
+  // min(splice.max_expansions, what is left)), so one edit costs at most this many expansions
+  // however many alternatives it tries. Once spent, the edit tries nothing more: an admission
+  // is refused saying so, a repair fails the goals it could not try. Deterministic (a node
+  // count, not time). <= 0: unlimited. Exception: a repair (which must commit: the observation
+  // happened) re-runs, once, the search of the goal set it settled on, which may exceed the
+  // total by that search (it already succeeded within the budget: same input, same plan).
+  int64_t max_total_expansions = 100000;  // 5x the default per-search budget
 };
 
 enum class ObservationKind { kStarted, kEnded, kFailed };
@@ -125,16 +139,20 @@ class Mission {
                                          const EditOptions& options = {});
 
  private:
+  // The expansions left to one edit (mission.cc).
+  class Budget;
   // The admission pipeline for trial.goals[goal] (status admitted, no step yet).
-  bool Admit(Plan& trial, GoalId goal, const EditOptions& options, EditResult& result);
+  bool Admit(Plan& trial, GoalId goal, const EditOptions& options, Budget& budget,
+             EditResult& result);
   // Replans the unexecuted rest of `trial` for `goals` (all else open is dropped from the try).
+  // RESOURCE_EXHAUSTED (nothing searched) when the budget is already spent.
   absl::Status ReplanRest(Plan& trial, const std::vector<GoalId>& goals,
-                          const SpliceOptions& options) const;
+                          const SpliceOptions& options, Budget& budget) const;
   // Replans the rest for every open goal, failing the lowest-priority ones until it works.
   absl::Status Repair(Plan& trial, const std::string& trigger, const EditOptions& options,
-                      EditResult& result) const;
+                      Budget& budget, EditResult& result) const;
   std::string RefusalReason(const Plan& trial, GoalId goal, const EditOptions& options,
-                            const std::string& last) const;
+                            const std::string& last, Budget& budget) const;
   std::string Valid(const Plan& plan) const;
   std::string TimeText(Time t) const;
 

@@ -290,7 +290,8 @@ std::vector<Time> RankCuts(const Plan& plan, const std::vector<Time>& cuts, cons
 }
 
 absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observations, Time cut,
-                      const std::vector<GoalId>& goals, const SpliceOptions& options) {
+                      const std::vector<GoalId>& goals, const SpliceOptions& options,
+                      int64_t* expanded) {
   const Task& task = *plan.task;
   const int32_t nf = static_cast<int32_t>(task.facts.size());
   std::vector<Time> sched(plan.stn.num_timepoints());
@@ -395,6 +396,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   so.window_goals = std::move(wgs);
   absl::StatusOr<pop::SolveResult> res = pop::Solve(sub, so);
   if (!res.ok()) return res.status();
+  if (expanded != nullptr) *expanded += res->stats.expanded;
   if (res->outcome != pop::Outcome::kSolved) {
     return absl::FailedPreconditionError(absl::StrCat(
         "no plan from the state at ", cut, " (", pop::OutcomeName(res->outcome), "): ",

@@ -45,9 +45,11 @@ std::vector<Time> RankCuts(const Plan& plan, const std::vector<Time>& cuts, cons
 
 // Plans from the state at `cut` for `goals` (entries of plan.goals without a goal step, given
 // steps here) and splices the sub-plan in. FAILED_PRECONDITION with the reason on failure (the
-// plan is then partly edited: discard it).
+// plan is then partly edited: discard it). `expanded` (optional): incremented by the search
+// expansions made (also on failure), so a caller can share one budget across several calls.
 absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observations, Time cut,
-                      const std::vector<GoalId>& goals, const SpliceOptions& options);
+                      const std::vector<GoalId>& goals, const SpliceOptions& options,
+                      int64_t* expanded = nullptr);
 
 // Deactivates the steps, their links, and every STN constraint on their timepoints. Executed
 // happenings are never removed: INVALID_ARGUMENT.

@@ -386,6 +386,90 @@ namespace sextant::planner::replan {
 namespace {
 
 // The shape the mission simulator's GoalInserter wants: plan + goal + now -> next version.
+// One edit's sub-searches (splices, the replan of the rest, the refusal's diagnosis) share
+// EditOptions::max_total_expansions. The goal of the test above cannot fit; with a total of
+// 3 expansions (of the 6 it needs) the edit stops early and says the budget was spent (and where), changing
+// nothing; with an ample total it reaches its normal, diagnosed refusal.
+TEST(MissionTest, TotalBudgetBoundsAnEditAndItsRefusalSaysItWasSpent) {
+  Mission m = PaperMissionAt1130();
+  const std::string dump = CanonicalDump(m.plan());
+  const int64_t v0 = m.plan().version;
+  TimeWindow w;
+  w.latest = Min(m.plan(), 240);
+  EditOptions tight;
+  tight.max_total_expansions = 3;
+  tight.splice.time_limit_seconds = 1e6;  // the node budgets alone decide
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent1)", w), tight);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->outcome, EditOutcome::kRefused);
+  EXPECT_FALSE(r->committed);
+  EXPECT_TRUE(r->budget_spent);
+  EXPECT_NE(r->reason.find("planning budget of this edit (3 search expansions in all) was spent"),
+            std::string::npos)
+      << r->reason;
+  EXPECT_NE(r->reason.find("while "), std::string::npos) << r->reason;  // the stage reached
+  EXPECT_GT(r->expansions, 0);
+  EXPECT_LE(r->expansions, 3);
+  EXPECT_EQ(CanonicalDump(m.plan()), dump);
+  EXPECT_EQ(m.plan().version, v0);
+
+  EditOptions ample = tight;
+  ample.max_total_expansions = 1000000;
+  absl::StatusOr<EditResult> a = m.AddGoal(Spec("(sampled vent1)", w), ample);
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(a->outcome, EditOutcome::kRefused);
+  EXPECT_FALSE(a->budget_spent);
+  EXPECT_NE(a->reason.find("cannot be met by 240"), std::string::npos) << a->reason;
+  EXPECT_EQ(a->reason.find("budget"), std::string::npos) << a->reason;
+  EXPECT_GT(a->expansions, 3) << "the tight budget must have cut the edit short";
+  EXPECT_EQ(CanonicalDump(m.plan()), dump);
+}
+
+// An ample total changes nothing: the same admission, the same plan, the same expansions as
+// with no total at all (0), and the count is reported.
+TEST(MissionTest, AmpleTotalBudgetGivesTheSameAdmissionAsNone) {
+  std::string dumps[2];
+  int64_t expansions[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    Mission m = PaperMissionAt1130();
+    EditOptions o;
+    o.max_total_expansions = i == 0 ? 0 : 1000000;
+    o.splice.time_limit_seconds = 1e6;
+    absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent1)"), o);
+    ASSERT_TRUE(r.ok()) << r.status();
+    ASSERT_EQ(r->outcome, EditOutcome::kAdmitted) << r->reason;
+    EXPECT_FALSE(r->budget_spent);
+    EXPECT_GT(r->expansions, 0);
+    dumps[i] = CanonicalDump(m.plan());
+    expansions[i] = r->expansions;
+  }
+  EXPECT_EQ(dumps[0], dumps[1]);
+  EXPECT_EQ(expansions[0], expansions[1]);
+}
+
+// A repair shares the total too: once spent, the goals not tried are failed saying so (the
+// observation is still applied and the plan valid), and the repair's result says it.
+TEST(MissionTest, ARepairThatSpendsTheTotalBudgetFailsTheGoalsItCouldNotTry) {
+  EditOptions tight;
+  tight.max_total_expansions = 1;
+  tight.splice.time_limit_seconds = 1e6;
+  Mission m = PaperMissionAt1130();
+  const StepId back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+  ASSERT_GE(back, 0);
+  absl::StatusOr<EditResult> o = m.ObserveFact("(at auv1 vent1)", true, Min(m.plan(), 220), tight);
+  ASSERT_TRUE(o.ok()) << o.status();
+  absl::StatusOr<EditResult> f =
+      m.ObserveStep(back, ObservationKind::kFailed, Min(m.plan(), 221), tight);
+  ASSERT_TRUE(f.ok()) << f.status();
+  EXPECT_EQ(f->outcome, EditOutcome::kRepaired);
+  EXPECT_TRUE(f->budget_spent);
+  EXPECT_NE(f->reason.find("planning budget"), std::string::npos) << f->reason;
+  ASSERT_FALSE(f->failed.empty());
+  EXPECT_NE(m.plan().goals[f->failed[0]].reason.find("planning budget"), std::string::npos)
+      << m.plan().goals[f->failed[0]].reason;
+  EXPECT_EQ(CheckPlan(m), "");
+}
+
 TEST(InsertGoalTest, ReturnsTheNextVersionOrTheRefusal) {
   Plan plan = testing::SolveOrDie(testing::LoadAuv("mission-12h-surface1300.pddl"));
   testing::ExecuteEarliestUntil(plan, 200 * plan.task->resolution);
