@@ -39,6 +39,14 @@ struct MissionLimits {
   // it delays no other request of that mission.
   int64_t edit_max_expansions = 20000;
   double edit_time_limit_seconds = 30.0;
+  // The node budget of one whole edit or observation repair, shared by all its sub-searches
+  // (each gets min(edit_max_expansions, what is left)): a goal that cannot be admitted tries
+  // refinement cuts, a replan, displacements and a diagnosis, so without it an edit could cost
+  // ~10x edit_max_expansions. Once spent the edit is refused saying the planning budget was
+  // spent (the mission unchanged); a repair fails the goals it could not try. The default
+  // matches planner/replan EditOptions::max_total_expansions (5x the per-search default).
+  // <= 0: unlimited.
+  int64_t edit_max_total_expansions = 100000;
 };
 
 }  // namespace sextant::server

@@ -776,6 +776,7 @@ RevisionContext Mission::Context() const {
   // The operator's limit; a configuration may ask for less (never more: one mission's edit
   // holds only that mission, but a client must not be able to hold it for minutes).
   c.max_expansions = limits_.edit_max_expansions;
+  c.max_total_expansions = limits_.edit_max_total_expansions;
   c.time_limit_seconds = limits_.edit_time_limit_seconds;
   if (config_->plan_time_limit_seconds() > 0) {
     c.time_limit_seconds = std::min(c.time_limit_seconds, config_->plan_time_limit_seconds());

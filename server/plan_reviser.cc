@@ -132,6 +132,7 @@ class ReplanReviser final : public PlanReviser {
       options.splice.time_limit_seconds = context.time_limit_seconds;
     }
     if (context.max_expansions > 0) options.splice.max_expansions = context.max_expansions;
+    options.max_total_expansions = context.max_total_expansions;
     return options;
   }
 

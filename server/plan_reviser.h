@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "planner/plan.h"
+#include "planner/replan/mission.h"
 #include "planner/replan/state.h"
 
 namespace sextant::server {
@@ -38,6 +39,9 @@ struct RevisionContext {
   // Search nodes expanded per sub-search (the deterministic budget); <= 0: the replanner's
   // default.
   int64_t max_expansions = 0;
+  // Search nodes expanded by all the sub-searches of one edit or repair together (as
+  // planner::replan::EditOptions::max_total_expansions); <= 0: unlimited.
+  int64_t max_total_expansions = planner::replan::EditOptions{}.max_total_expansions;
 };
 
 struct PlanRevision {

@@ -247,5 +247,26 @@ TEST(HostileBudget, TheEditBudgetIsACountOfExpansionsNotWallTime) {
   EXPECT_EQ(response.goal().status(), v1::ADMITTED);
 }
 
+// The total budget binds the whole edit, not each sub-search: with a generous per-search count
+// but one expansion in all, the same goal is refused saying the planning budget was spent, and
+// the mission is unchanged.
+TEST(HostileBudget, TheTotalEditBudgetBindsAllSubSearchesTogether) {
+  MissionLimits tiny;
+  tiny.edit_max_total_expansions = 1;
+  tiny.edit_time_limit_seconds = 3600;
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Experiment(), tiny);
+  ASSERT_TRUE(m.ok()) << m.status();
+  const std::string before = (*m)->Fingerprint();
+  v1::AddGoalRequest add;
+  add.set_literal("(sampled waypoint8)");
+  v1::AddGoalResponse response;
+  const absl::Status st = (**m)->AddGoal(add, &response);
+  EXPECT_EQ(st.code(), absl::StatusCode::kFailedPrecondition) << st;
+  EXPECT_NE(std::string(st.message()).find("planning budget of this edit (1 search expansions"),
+            std::string::npos)
+      << st;
+  EXPECT_EQ((*m)->Fingerprint(), before);
+}
+
 }  // namespace
 }  // namespace sextant::server::hostile
