@@ -129,6 +129,7 @@ void BM_ReplanRest(benchmark::State& state) {
   o.refine = false;
   o.splice.time_limit_seconds = 60;
   o.splice.max_expansions = 1 << 22;
+  o.max_total_expansions = 0;  // measures the replan itself: no total budget per edit either
   TimeEach(state, "replan_ms", "admitted", [] {}, [&] {
     absl::StatusOr<EditResult> r = mission.AddGoal(goal, o);
     return r.ok() && r->outcome != EditOutcome::kRefused;
