@@ -29,8 +29,10 @@ echo "== sextantd --mission examples/auv/mission-12h-surface1300.textproto (logs
 "$bin/sextantd" --listen "$SEXTANT_SERVER" \
   --mission "$root/examples/auv/mission-12h-surface1300.textproto" >"$logs/sextantd.log" 2>&1 &
 server_pid=$!
+# --retries 0: the CLI's own retries back off for seconds while sextantd is still starting, and
+# the mission's accelerated clock would run on without its vehicle meanwhile.
 for _ in $(seq 1 100); do
-  "$bin/sextant" mission show "$mission" >/dev/null 2>&1 && break
+  "$bin/sextant" mission show "$mission" --retries 0 >/dev/null 2>&1 && break
   kill -0 "$server_pid" 2>/dev/null || { cat "$logs/sextantd.log"; exit 1; }
   sleep 0.1
 done
