@@ -158,7 +158,8 @@ void Executive::Rebuild() {
           if (plan_.task != nullptr && s.action >= 0 &&
               s.action < static_cast<planner::ActionId>(plan_.task->actions.size())) {
             const planner::GroundAction& a = plan_.task->actions[s.action];
-            flexible = a.min_duration < a.max_duration;
+            // A contingent duration is nature's: its end is only observed.
+            flexible = a.min_duration < a.max_duration && !a.contingent;
           }
           ti.role = options_.end_control == EndControl::kControllableIfFlexible && flexible
                         ? TimepointRole::kControllable
@@ -226,10 +227,28 @@ void Executive::Rebuild() {
     if (pending_[t] == 0) frontier_.insert(t);
   }
   search_->Bind(&plan_);
+  if (options_.dynamic_control) {
+    limits_.Reset(plan_, options_.observation_delay >= 0 ? options_.observation_delay
+                                                         : options_.tick_period);
+  }
+}
+
+stn::Bounds Executive::Window(TimepointId t, DispatchLimits::Hold* hold) {
+  stn::Bounds b = plan_.stn.bounds(t);
+  if (!options_.dynamic_control || !limits_.has_links() || !limits_.Active(plan_)) return b;
+  b.lb = std::max(b.lb, limits_.Earliest(t));
+  b.ub = std::min(b.ub, limits_.Latest(t));
+  const DispatchLimits::Hold h = limits_.WaitOf(plan_, t);
+  if (h.until > b.lb) {
+    b.lb = h.until;
+    if (hold != nullptr) *hold = h;
+  }
+  return b;
 }
 
 void Executive::OnExecuted(TimepointId t, std::vector<TimepointId>* newly_enabled) {
   frontier_.erase(t);
+  limits_.Invalidate();
   const TimepointInfo& ti = info_[t];
   if (ti.step >= 0) {
     planner::Step& s = plan_.steps[ti.step];
@@ -386,7 +405,9 @@ absl::StatusOr<TickResult> Executive::Tick(const executive::Tick& tick) {
     for (size_t i = 0; i < result.decisions.size(); ++i) {
       Decision& w = result.decisions[i];
       if (w.action != DecisionAction::kWait || plan_.stn.IsExecuted(w.timepoint)) continue;
-      if (plan_.stn.ub(w.timepoint) >= stn::AddTime(tick.now, options_.tick_period)) continue;
+      if (Window(w.timepoint, nullptr).ub >= stn::AddTime(tick.now, options_.tick_period)) {
+        continue;
+      }
       const TimepointId t = w.timepoint;
       const size_t before = result.decisions.size();
       const size_t from = work.size();
@@ -455,14 +476,42 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
   if (net.IsExecuted(t)) return;
   const TimepointInfo& ti = info_[t];
   if (ti.role == TimepointRole::kContingent || ti.role == TimepointRole::kUnused) return;
-  const stn::Bounds b = net.bounds(t);
+  // The STN's bounds, or the narrower window of the dynamic execution strategy when the plan
+  // has contingent steps (its latest time leaves room for their longest durations; a wait
+  // holds it until a contingent end is seen).
+  DispatchLimits::Hold hold;
+  const stn::Bounds b = ti.role == TimepointRole::kScheduled ? net.bounds(t) : Window(t, &hold);
   // Possible before the next tick? Then it is decided now, and a dispatch happens at its
   // earliest time within this tick's period (max(now, lb)): with a coarse tick over a fine
   // plan resolution, waiting for the tick after lb could miss a latest time in between.
   const Time next_tick = stn::AddTime(tick.now, options_.tick_period);
-  if (b.lb >= next_tick) return;  // not yet: its earliest time is after this tick's period
-  const Time at = std::max(tick.now, b.lb);
   if (ti.step >= 0 && plan_.steps[ti.step].status == StepStatus::kFailed) return;
+  const bool held = hold.until > -stn::kInfinity && hold.until >= next_tick;
+  if (b.lb >= next_tick && !held) return;  // not yet: its earliest time is after this period
+  if (held && b.ub >= next_tick) {
+    // A wait of the strategy: not before the contingent end is seen (or its time is up).
+    Decision d;
+    d.tick = tick.index;
+    d.now = tick.now;
+    d.step = ti.step;
+    d.happening = ti.happening;
+    d.timepoint = t;
+    d.at = tick.now;
+    d.latest = b.ub;
+    d.action = DecisionAction::kWait;
+    d.reason = DecisionReason::kDeferred;
+    d.waits_for_step = info_[hold.contingent].step;
+    d.wait_until = hold.until;
+    d.policy = search_->PolicyFor(ti.step, ti.happening);
+    if (options_.explain) {
+      d.path = search_->ExplainPath(ti.step, ti.happening);
+      d.explanation = Explain(d);
+    }
+    result->decisions.push_back(std::move(d));
+    return;
+  }
+  // A deadline the strategy cannot wait past beats a wait (never in a controllable plan).
+  const Time at = std::max(tick.now, held ? net.lb(t) : b.lb);
 
   Decision d;
   d.tick = tick.index;
@@ -546,7 +595,20 @@ std::string Executive::Explain(const Decision& d) const {
     case DecisionReason::kLatestStartReached:
       return absl::StrCat(what, ": dispatch now, latest start reached (", d.latest, "); ", why);
     case DecisionReason::kDeferred:
-      return absl::StrCat(what, ": wait until ", stn::TimeToString(d.latest), "; ", why);
+      if (d.waits_for_step >= 0) {
+        return absl::StrCat(what, ": wait for the end of ", StepLabel(plan_, d.waits_for_step),
+                            d.wait_until < stn::kInfinity
+                                ? absl::StrCat(" or until ", d.wait_until)
+                                : std::string(),
+                            " (dynamic control: going earlier could break a constraint if it "
+                            "ends late); ",
+                            why);
+      }
+      return absl::StrCat(what, ": wait until ", stn::TimeToString(d.latest),
+                          d.latest < plan_.stn.ub(d.timepoint)
+                              ? " (leaving room for the longest contingent durations)"
+                              : "",
+                          "; ", why);
     case DecisionReason::kScheduled:
     case DecisionReason::kMissionEnd:
       break;

@@ -50,6 +50,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "executive/clock.h"
+#include "executive/dispatch_limits.h"
 #include "executive/policy_search.h"
 #include "planner/plan.h"
 #include "stn/network.h"
@@ -87,6 +88,10 @@ struct Decision {
   DecisionReason reason = DecisionReason::kDeferred;
   PolicyDecision policy;
   Time latest = stn::kInfinity;  // ub of the timepoint when decided
+  // Added: a wait of dynamic controllability: the timepoint may not happen before the
+  // contingent end of this step has been observed (or `wait_until` has passed); else -1.
+  StepId waits_for_step = -1;
+  Time wait_until = stn::kInfinity;
   std::vector<StepId> path;  // causal path to the goal the policy came from (when explaining)
   std::string explanation;   // readable (when explaining)
 };
@@ -108,6 +113,14 @@ struct ExecutiveOptions {
   Time tick_period = 1;
   bool explain = true;  // fill Decision::path and ::explanation
   EndControl end_control = EndControl::kControllableIfFlexible;
+  // Added. Plans with contingent steps (GroundAction::contingent) are dispatched by a dynamic
+  // execution strategy (executive/dispatch_limits.h): latest times leave room for the longest
+  // contingent durations, and waits hold timepoints until a contingent end is seen. False:
+  // the STN's bounds only, as if every duration were the planner's choice (for comparisons).
+  bool dynamic_control = true;
+  // How late a contingent end may be learnt: the vehicle's report reaches the executive at
+  // its next round. < 0: one tick period.
+  Time observation_delay = -1;
 };
 
 // How the executive treats a timepoint (per plan version).
@@ -149,6 +162,9 @@ class Executive {
   // step.
   bool Done();
 
+  // Added: the dynamic-control limits (empty for plans without contingent steps).
+  DispatchLimits& limits() { return limits_; }
+
   // "(go auv surface vent1)", "goal sample-vent2", "initial state", "timed literal 3".
   static std::string StepLabel(const planner::Plan& plan, StepId step);
 
@@ -160,6 +176,9 @@ class Executive {
   void Decide(TimepointId t, const executive::Tick& tick, TickResult* result,
               std::vector<TimepointId>* newly_enabled);
   std::string Explain(const Decision& d) const;
+  // The window the executive may use for t: the STN's bounds, narrowed by the dynamic-control
+  // limits when they apply (hold: the wait that raised the earliest time, if any).
+  stn::Bounds Window(TimepointId t, DispatchLimits::Hold* hold);
 
   struct TimepointInfo {
     StepId step = -1;
@@ -170,6 +189,7 @@ class Executive {
   planner::Plan plan_;
   std::unique_ptr<PolicySearch> search_;
   ExecutiveOptions options_;
+  DispatchLimits limits_;
   std::vector<TimepointInfo> info_;
   // Successor lists (CSR) of the "must not come after" relation, and open predecessor counts.
   std::vector<int32_t> succ_begin_;

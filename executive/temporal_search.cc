@@ -1,58 +1,89 @@
 #include "executive/temporal_search.h"
 
 #include <algorithm>
-#include <deque>
-
-#include "executive/causal_graph.h"
+#include <utility>
 
 namespace sextant::executive {
+
+namespace {
+
+stn::TimepointId HappeningOf(const planner::Step& s, Happening at) {
+  return at == Happening::kStart ? s.start : s.end;
+}
+
+// Where a causal link's STN constraint ends: the consumer's condition (as planner::pop and
+// sim::PlanBuilder build it).
+stn::TimepointId ConditionOf(const planner::Step& consumer, planner::ConditionKind condition) {
+  return condition == planner::ConditionKind::kAtEnd ? consumer.end : consumer.start;
+}
+
+}  // namespace
 
 void TemporalSearch::Bind(const planner::Plan* plan) {
   plan_ = plan;
   causal_.Bind(plan);
   early_.clear();
   owner_.clear();
+  follow_.clear();
   label_.clear();
   seen_stamp_.clear();
   stamp_ = 0;
   ticked_ = false;
   if (plan == nullptr) return;
 
-  const int32_t num_tp = plan->stn.num_timepoints();
+  const stn::Network& net = plan->stn;
+  const int32_t num_tp = net.num_timepoints();
+  const auto valid = [num_tp](stn::TimepointId t) { return t >= 0 && t < num_tp; };
   owner_.assign(static_cast<size_t>(num_tp), -1);
   for (const planner::Step& s : plan->steps) {
     if (!s.active) continue;
-    if (s.start >= 0 && s.start < num_tp && s.start != stn::kOrigin) owner_[s.start] = s.id;
-    if (s.end >= 0 && s.end < num_tp && s.end != stn::kOrigin) owner_[s.end] = s.id;
+    if (valid(s.start) && s.start != stn::kOrigin) owner_[s.start] = s.id;
+    if (valid(s.end) && s.end != stn::kOrigin) owner_[s.end] = s.id;
   }
   label_.assign(static_cast<size_t>(num_tp), -1);
   seen_stamp_.assign(static_cast<size_t>(num_tp), 0);
 
-  const CausalGraph graph(*plan);
-  const int32_t n = graph.num_steps();
-  const size_t words = (static_cast<size_t>(n) + 63) / 64;
+  // The constraints the walk follows. Orderings and the links that record their constraint are
+  // marked by id; links that do not (sim::PlanBuilder's) are found by their two timepoints, and a
+  // step's own constraints by both ends belonging to it: one pass over the constraints.
+  const int32_t num_c = net.num_constraint_ids();
+  follow_.assign(static_cast<size_t>(num_c), 0);
+  const auto mark = [&](stn::ConstraintId c) {
+    if (c >= 0 && c < num_c && net.IsActive(c)) follow_[c] = 1;
+  };
+  for (const planner::Ordering& o : plan->orderings) mark(o.constraint);
+  const StepId num_steps = static_cast<StepId>(plan->steps.size());
+  const auto active_step = [&](StepId s) {
+    return s >= 0 && s < num_steps && plan->steps[s].active;
+  };
+  std::vector<std::pair<stn::TimepointId, stn::TimepointId>> unnamed_links;
+  for (const planner::CausalLink& l : plan->links) {
+    if (!l.active || !active_step(l.producer) || !active_step(l.consumer)) continue;
+    if (l.constraint >= 0) {
+      mark(l.constraint);
+      continue;
+    }
+    unnamed_links.emplace_back(HappeningOf(plan->steps[l.producer], l.produced_at),
+                               ConditionOf(plan->steps[l.consumer], l.condition));
+  }
+  std::sort(unnamed_links.begin(), unnamed_links.end());
+  for (stn::ConstraintId c = 0; c < num_c; ++c) {
+    if (follow_[c] != 0 || !net.IsActive(c)) continue;
+    const stn::Constraint& k = net.constraint(c);
+    if (!valid(k.from) || !valid(k.to)) continue;
+    const bool own = owner_[k.from] >= 0 && owner_[k.from] == owner_[k.to];
+    if (own || std::binary_search(unnamed_links.begin(), unnamed_links.end(),
+                                  std::make_pair(k.from, k.to))) {
+      follow_[c] = 1;
+    }
+  }
+
   std::vector<std::pair<GoalId, StepId>> goals;
-  for (StepId s = 0; s < n; ++s) {
+  for (StepId s = 0; s < num_steps; ++s) {
     if (OwnPolicy(*plan, s) == Policy::kEarliestStart) goals.emplace_back(plan->steps[s].goal, s);
   }
   std::sort(goals.begin(), goals.end());
-  std::deque<StepId> queue;
-  for (const auto& [g, gs] : goals) {
-    EarlyGoal eg{g, gs, plan->steps[gs].start, std::vector<uint64_t>(words, 0)};
-    auto mark = [&eg](StepId s) { eg.ancestors[static_cast<size_t>(s) >> 6] |= uint64_t{1} << (s & 63); };
-    mark(gs);
-    queue.push_back(gs);
-    while (!queue.empty()) {
-      const StepId u = queue.front();
-      queue.pop_front();
-      ForEachTarget(graph.reverse(), u, [&](StepId v) {
-        if (IsAncestor(eg, v)) return;
-        mark(v);
-        queue.push_back(v);
-      });
-    }
-    early_.push_back(std::move(eg));
-  }
+  for (const auto& [g, gs] : goals) early_.push_back(EarlyGoal{g, gs, plan->steps[gs].start});
 }
 
 template <typename Visit>
@@ -70,6 +101,11 @@ void TemporalSearch::WalkTight(const EarlyGoal& g, Visit visit) {
     stack_.pop_back();
     for (const stn::Support& sup : net.LowerBoundSupport(t)) {
       const stn::TimepointId u = sup.other;
+      // Only the plan's own reasons for an order (links, orderings, durations) are a path.
+      if (sup.via.id < 0 || sup.via.id >= static_cast<stn::ConstraintId>(follow_.size()) ||
+          follow_[sup.via.id] == 0) {
+        continue;
+      }
       if (u == stn::kOrigin || u < 0 || u >= net.num_timepoints()) continue;
       if (seen_stamp_[u] == stamp_) continue;
       seen_stamp_[u] = stamp_;
@@ -87,16 +123,14 @@ void TemporalSearch::BeginTick() {
   for (size_t i = 0; i < early_.size(); ++i) {
     const EarlyGoal& g = early_[i];
     WalkTight(g, [&](stn::TimepointId t, stn::TimepointId /*parent*/) {
-      const StepId s = owner_[t];
-      if (label_[t] < 0 && s >= 0 && IsAncestor(g, s)) label_[t] = static_cast<int32_t>(i);
+      if (label_[t] < 0 && owner_[t] >= 0) label_[t] = static_cast<int32_t>(i);
       return true;
     });
   }
 }
 
 stn::TimepointId TemporalSearch::TimepointOf(StepId step, Happening at) const {
-  const planner::Step& s = plan_->steps[step];
-  return at == Happening::kStart ? s.start : s.end;
+  return HappeningOf(plan_->steps[step], at);
 }
 
 PolicyDecision TemporalSearch::PolicyFor(StepId step, Happening at) {
@@ -154,11 +188,10 @@ std::vector<StepId> TemporalSearch::ExplainPath(StepId step, Happening at) {
 }
 
 size_t TemporalSearch::MemoryBytes() const {
-  size_t bytes = sizeof(*this) + causal_.MemoryBytes() + owner_.capacity() * sizeof(StepId) +
-                 label_.capacity() * sizeof(int32_t) + seen_stamp_.capacity() * sizeof(int32_t) +
-                 stack_.capacity() * sizeof(stn::TimepointId);
-  for (const EarlyGoal& g : early_) bytes += sizeof(g) + g.ancestors.capacity() * sizeof(uint64_t);
-  return bytes;
+  return sizeof(*this) + causal_.MemoryBytes() + owner_.capacity() * sizeof(StepId) +
+         follow_.capacity() * sizeof(uint8_t) + label_.capacity() * sizeof(int32_t) +
+         seen_stamp_.capacity() * sizeof(int32_t) + stack_.capacity() * sizeof(stn::TimepointId) +
+         early_.capacity() * sizeof(EarlyGoal);
 }
 
 }  // namespace sextant::executive

@@ -4,30 +4,41 @@
 // "temporal": the temporal-aware refinement (the paper's future work, its Fig. 7).
 //
 // The rule. A timepoint X of a step S (its start, or its end when that is controllable) gets
-// EARLIEST_START from a goal G with policy EARLIEST_START exactly when both hold:
-//   (1) S reaches G's goal step along causal links (the paper's condition: cached, per version);
-//   (2) X lies on a tight path to G's goal-step START timepoint in the STN: following lower-bound
-//       supports (Network::LowerBoundSupport: constraint sides with lb(t) == lb(u) + w) backwards
-//       from G.start reaches X. Then G's earliest start waits on X: executing X later would make
-//       G later. The walk follows every tight constraint (causal links, durations, orderings
-//       from threat resolution), not only causal links, because any of them can carry the delay.
+// EARLIEST_START from a goal G with policy EARLIEST_START exactly when X lies on a tight path to
+// G's goal-step START timepoint along the plan's own constraints: following lower-bound supports
+// (Network::LowerBoundSupport: constraint sides with lb(t) == lb(u) + w) backwards from G.start
+// over
+//   - the constraint of an active causal link (producer happening -> consumer condition),
+//   - the constraint of one of the plan's orderings (plan.orderings: threat resolution, mutual
+//     exclusion), and
+//   - a constraint between two timepoints of the same step (its duration),
+// skipping executed timepoints and the origin, reaches X. Then G's earliest start waits on X:
+// executing X later would make G later (the design brief's rule). Orderings count as much as
+// causal links because either can carry the delay: the 13:00 rendezvous reaches the science after
+// it only through the threat ordering "rendezvous end before the next dive deletes (at surface)",
+// and requiring a causal path (the paper's condition, what this rule used to add) left that
+// guard, and so everything after it, to its latest start. Consequently a step may get EARLIEST
+// here that the paper's search gives LATEST_START (the guard: it leads causally only to an
+// operational goal).
 // Otherwise S gets what the paper would give it, except that a paper-EARLIEST answer becomes
 // LATEST_START with source kNotTight: the goal does not wait on it, so waiting costs nothing
 // and keeps the vehicle free for goals that have not arrived yet.
 //
 // Why G.start and why backwards: G's earliest achievement is lb(G.start); its supports name the
 // constraints that hold it where it is. A guard whose time comes from a window (the 13:00
-// surfacing: lb from the origin, not from the steps before it) is a support chain that ends at
-// the origin, so the walk stops there and the steps before the guard are not reached: they stay
-// deferred, while the steps after the guard, whose lbs hang off the guard, are reached.
-// As time passes, AdvanceNow raises lb of an unexecuted, deferred X to now; the moment
-// now + (X's path length to the guard) equals the guard's lb the path becomes tight, X is
-// reached, and it turns proactive: exactly when waiting longer would delay the goal.
+// surfacing: lb from the origin or a timed literal, not from the steps before it) is a support
+// chain that ends there, so the walk stops and the steps before the guard are not reached: they
+// stay deferred, while the guard and the steps after it, whose lbs hang off the window, are
+// reached and go as soon as they can. As time passes, AdvanceNow raises lb of an unexecuted,
+// deferred X to now; the moment now + (X's path length to the guard) equals the guard's lb the
+// path becomes tight, X is reached, and it turns proactive: exactly when waiting longer would
+// delay the goal, and not before (the guard then goes at its window's opening, so the vehicle
+// does not wait there).
 //
-// Cost: condition (1) is an O(N + E) pass per plan version (one reverse causal search per
-// EARLIEST goal, kept as a bit set over steps). Condition (2) changes with time, so BeginTick
-// walks the tight supports of every EARLIEST goal once per tick (linear in the tight part of the
-// plan); PolicyFor is then an O(1) lookup. Several goals: the lowest goal id that qualifies.
+// Cost: per plan version, one pass over the STN's constraints marks the ones the walk follows
+// (a byte per constraint id). The tight part changes with time, so BeginTick walks the tight
+// supports of every EARLIEST goal once per tick (linear in the tight part of the plan);
+// PolicyFor is then an O(1) lookup. Several goals: the lowest goal id that qualifies.
 
 #include <cstdint>
 #include <vector>
@@ -51,11 +62,7 @@ class TemporalSearch : public PolicySearch {
     GoalId goal;
     StepId step;
     stn::TimepointId start;
-    std::vector<uint64_t> ancestors;  // bit per step: reaches this goal step causally
   };
-  bool IsAncestor(const EarlyGoal& g, StepId s) const {
-    return (g.ancestors[static_cast<size_t>(s) >> 6] >> (s & 63)) & 1u;
-  }
   stn::TimepointId TimepointOf(StepId step, Happening at) const;
   // The tight walk from g.start; calls visit(timepoint, parent) for each timepoint reached.
   template <typename Visit>
@@ -65,6 +72,7 @@ class TemporalSearch : public PolicySearch {
   CachedSearch causal_;
   std::vector<EarlyGoal> early_;       // by goal id
   std::vector<StepId> owner_;          // timepoint -> step (-1: none)
+  std::vector<uint8_t> follow_;        // constraint id -> 1: a link, an ordering or a step's own
   std::vector<int32_t> label_;         // timepoint -> index into early_, or -1 (this tick)
   std::vector<int32_t> seen_stamp_;    // timepoint -> walk stamp
   int32_t stamp_ = 0;

@@ -104,6 +104,10 @@ struct Plan {
   std::vector<Goal> goals;        // indexed by GoalId
   std::vector<Ordering> orderings;
   int64_t version = 0;
+  // Added: how late the executive may learn a contingent end (its round period). Plans with
+  // contingent steps are kept dynamically controllable with each contingent duration widened
+  // by this much (planner/uncertainty.h).
+  Time observation_delay = 0;
 };
 
 }  // namespace sextant::planner

@@ -34,6 +34,11 @@ struct GroundAction {
   // Duration bounds in ticks, min <= max, min >= 0 (equal for (= ?duration e)).
   Time min_duration = 0;
   Time max_duration = 0;
+  // Added: nature, not the executive, picks the duration in [min_duration, max_duration] (a
+  // transit whose length depends on currents): the end is only observed. Plans must then be
+  // dynamically controllable for every duration in the bounds (stn/stnu.h); set from the
+  // mission's duration uncertainty (planner/uncertainty.h).
+  bool contingent = false;
 
   std::vector<FactId> start_pos, start_neg;  // at start conditions
   std::vector<FactId> over_pos, over_neg;    // over all conditions (open interval)

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "executive/policy_search.h"
+#include "planner/uncertainty.h"
 #include "planner/pddl/load.h"
 #include "planner/plan/ipc_plan.h"
 #include "planner/pop/planner.h"
@@ -173,6 +174,31 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
                                                      " goals; a mission holds at most ",
                                                      limits.max_goals, " (max_goals)"));
   }
+  // Durations nature picks: the task carries them, so that the planner searches them at their
+  // longest, the replanner keeps every plan dynamically controllable and the executive only
+  // observes their ends.
+  if (config.contingent_durations_size() > limits.max_goal_policies) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("config.contingent_durations: ", config.contingent_durations_size(),
+                     " entries; the limit is ", limits.max_goal_policies));
+  }
+  {
+    std::vector<planner::ContingentRule> rules;
+    for (int i = 0; i < config.contingent_durations_size(); ++i) {
+      const v1::ContingentDuration& c = config.contingent_durations(i);
+      planner::ContingentRule r;
+      r.where = absl::StrCat("config.contingent_durations[", i, "]");
+      if (absl::Status st = CheckLength(c.action(), r.where + ".action", limits.max_literal_bytes);
+          !st.ok()) {
+        return st;
+      }
+      r.action = c.action();
+      r.min_percent = c.min_percent();
+      r.max_percent = c.max_percent();
+      rules.push_back(std::move(r));
+    }
+    if (absl::Status st = planner::ApplyContingentRules(*task, rules); !st.ok()) return st;
+  }
   m->task_ = std::make_shared<const planner::Task>(std::move(*task));
   m->names_ = std::make_unique<planner::pddl::NameIndex>(*m->task_);
   const Time resolution = m->task_->resolution;
@@ -243,6 +269,15 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
         g.policy = FromProto(config.goal_policies(static_cast<int>(i)).policy());
       }
     }
+  }
+  // A contingent end is learnt at the next round at the latest: every plan of the mission is
+  // kept dynamically controllable with that delay. The initial plan too: a mission whose
+  // plan only fits when nature is kind is refused up front, with the step and the deadline.
+  plan.observation_delay = m->tick_period_;
+  if (const std::string dc = planner::DynamicControlProblem(plan); !dc.empty()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("no plan for ", problem_name, " meets its deadlines for every contingent "
+                     "duration: ", dc));
   }
   executive::ExecutiveOptions options;
   options.tick_period = m->tick_period_;

@@ -157,6 +157,7 @@ void ToProto(const Plan& plan, const Step& step, v1::StepInfo* out) {
     const planner::GroundAction& a = plan.task->actions[step.action];
     out->set_min_duration(a.min_duration);
     out->set_max_duration(a.max_duration);
+    out->set_contingent(a.contingent);
   }
   out->set_goal(step.kind == planner::StepKind::kGoal ? step.goal : -1);
 }
@@ -209,7 +210,9 @@ void ToProto(const Plan& plan, const executive::Decision& d, v1::DispatchDecisio
     const planner::GroundAction& a = plan.task->actions[plan.steps[d.step].action];
     out->set_min_duration(a.min_duration);
     out->set_max_duration(a.max_duration);
+    out->set_contingent(a.contingent);
   }
+  out->set_waits_for_step(d.waits_for_step);
 }
 
 void ToProto(const executive::Observation& o, v1::Observation* out) {

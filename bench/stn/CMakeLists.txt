@@ -1,2 +1,4 @@
 # The baseline is Boost.Graph's Bellman-Ford on the same constraints, in the same run.
 sextant_benchmark(stn_bench SOURCES stn_bench.cc plan_network.cc DEPS sextant_stn Boost::graph)
+# Dynamic controllability on the same plan-shaped networks, half of the steps contingent.
+sextant_benchmark(stnu_bench SOURCES stnu_bench.cc plan_network.cc DEPS sextant_stn Boost::graph)

@@ -1,6 +1,8 @@
 // sextant-vehicle-sim: a simulated vehicle bridge. Subscribes to a mission's dispatch stream,
-// "executes" each dispatched action for its planned duration (optionally a random duration
-// within the action's bounds, optionally failing chosen steps), and reports the ends back as
+// "executes" each dispatched action for a duration it draws (--durations: exactly as planned,
+// uniformly around it or the worst case; a contingent step's duration within its declared
+// bounds, any other's within --spread of its planned duration, both directions; optionally
+// failing chosen steps), and reports the ends back at their true times as
 // observations, following mission time through the stream's clock ticks. When the stream
 // drops it reconnects and resumes from its last sequence number. Exits 0 when the mission ends.
 //
@@ -11,6 +13,7 @@
 // dispatch stream and reports observations); see docs/security.md.
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -36,7 +39,11 @@ namespace v1 = sextant::v1;
 struct Options {
   sextant::clients::Connection connection;  // --server, --token, --ca-cert, ...
   std::string mission;
-  double noise = 0;
+  // exact: the planned duration (a contingent step: its shortest); uniform: a contingent step
+  // anywhere in [min, max], any other in [d (1 - spread), d (1 + spread)]; adversarial: the
+  // longest of those (the worst end for whatever deadline comes next).
+  std::string durations = "exact";
+  double spread = 0;
   uint64_t seed = 1;
   std::vector<std::string> fail;  // fail the steps whose label contains one of these
   bool quiet = false;
@@ -132,11 +139,7 @@ class Vehicle {
         e.decision().happening() == v1::START && e.decision().max_duration() > 0 &&
         running_.count(e.decision().step()) == 0) {
       const v1::DispatchDecision& d = e.decision();
-      int64_t duration = d.min_duration();
-      if (o_.noise > 0 && d.max_duration() > d.min_duration()) {
-        std::uniform_real_distribution<double> u(0, std::min(1.0, o_.noise));
-        duration += static_cast<int64_t>(u(rng_) * static_cast<double>(d.max_duration() - d.min_duration()));
-      }
+      const int64_t duration = Draw(d);
       // Timed from when the server executed the start, which may be an epsilon after this tick.
       Running r{d.step(), d.label(), d.at() + duration, false};
       for (const std::string& f : o_.fail) {
@@ -209,6 +212,23 @@ class Vehicle {
 
   Options o_;
   std::unique_ptr<v1::Sextant::Stub> stub_;
+  // The step's true duration, ticks (see Options::durations).
+  int64_t Draw(const v1::DispatchDecision& d) {
+    int64_t lo = d.min_duration(), hi = d.max_duration();
+    if (!d.contingent()) {
+      const double nominal = static_cast<double>(d.min_duration());
+      lo = static_cast<int64_t>(std::floor(nominal * (1 - o_.spread)));
+      hi = static_cast<int64_t>(std::ceil(nominal * (1 + o_.spread)));
+      lo = std::max<int64_t>(lo, 0);
+    }
+    if (o_.durations == "adversarial") return hi;
+    if (o_.durations == "uniform" && hi > lo) {
+      std::uniform_int_distribution<int64_t> u(lo, hi);
+      return u(rng_);
+    }
+    return d.min_duration();
+  }
+
   std::mt19937_64 rng_;
   MissionClock clock_;
   int64_t now_ = 0;
@@ -226,9 +246,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sextant::clients::AddConnectionOptions(&app, &o.connection);
   app.add_option("--mission", o.mission, "mission id")->required();
-  app.add_option("--noise", o.noise,
-                 "0..1: how far into an action's [min, max] duration range its actual duration "
-                 "may fall (random, from --seed)")
+  app.add_option("--durations", o.durations,
+                 "exact: as planned; uniform: a contingent step anywhere in its bounds, any other "
+                 "within --spread of its planned duration (both ways, from --seed); adversarial: "
+                 "the longest of those")
+      ->check(CLI::IsMember({"exact", "uniform", "adversarial"}))
+      ->capture_default_str();
+  app.add_option("--spread", o.spread,
+                 "0..1: how far a step that is not contingent may run from its planned duration "
+                 "(0.1: +-10%)")
+      ->check(CLI::Range(0.0, 1.0));
+  double noise = -1;
+  app.add_option("--noise", noise, "the same as --durations uniform --spread NOISE")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--seed", o.seed, "random seed")->capture_default_str();
   app.add_option("--fail", o.fail, "fail (half way) the steps whose label contains TEXT; repeatable");
@@ -241,6 +270,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 50));
   CLI11_PARSE(app, argc, argv);
+  if (noise >= 0) {
+    o.durations = "uniform";
+    o.spread = noise;
+  }
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = sextant::clients::MakeChannel(o.connection);
   if (!channel.ok()) {
     std::cerr << "sextant-vehicle-sim: " << channel.status().message() << "\n";

@@ -3,11 +3,15 @@ sextant_library(sextant_mission_sim
   SOURCES plan_builder.cc auv_plans.cc mission_sim.cc
   DEPS sextant_executive absl::flat_hash_map absl::status absl::statusor absl::strings absl::str_format)
 
+# Planner missions and the replanner's hooks (goal insertion, off-plan end repair): apart, so
+# that the simulator library itself does not link the planner.
+sextant_library(sextant_mission_sim_pddl
+  SOURCES pddl_mission.cc
+  DEPS sextant_mission_sim sextant_replan sextant_pop sextant_pddl sextant_task)
+
 find_package(CLI11 CONFIG QUIET)
 add_executable(sextant-mission-sim main.cc)
-# The program (not the library) plans PDDL missions and inserts goals through the replanner.
-target_link_libraries(sextant-mission-sim PRIVATE sextant_mission_sim sextant_replan sextant_pop
-                                                  sextant_pddl)
+target_link_libraries(sextant-mission-sim PRIVATE sextant_mission_sim_pddl)
 if(CLI11_FOUND)
   target_link_libraries(sextant-mission-sim PRIVATE CLI11::CLI11)
 endif()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "absl/strings/str_cat.h"
 
@@ -40,6 +41,18 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
     }
   }
   auto widen = [&](Time d) { return d + static_cast<Time>(std::ceil(spec.noise * d)); };
+  // Percent of a duration rounded outwards, as planner::ApplyContingentRules does it, so that a
+  // hand-built contingent chain declares the ranges a planner plan would (the 1e-9 absorbs
+  // binary fractions: 90% of 10 is 9).
+  const double spread = spec.contingent_spread;
+  auto scaled = [&](Time d, double percent, bool up) {
+    const double v = static_cast<double>(d) * percent / 100.0;
+    return static_cast<Time>(up ? std::ceil(v - 1e-9) : std::floor(v + 1e-9));
+  };
+  auto shortest = [&](Time d) { return spread > 0 ? scaled(d, 100 * (1 - spread), false) : d; };
+  auto longest = [&](Time d, Time otherwise) {
+    return spread > 0 ? scaled(d, 100 * (1 + spread), true) : otherwise;
+  };
   const int32_t far = vents.empty() ? spec.num_waypoints : vents.back().waypoint;
   PlanBuilder b({{"at", {"auv", "ship"}}}, spec.horizon);
   // Every action precedes the last go home: one deadline on it bounds them all (see
@@ -75,9 +88,10 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
     StepId last_user = -1;
     while (next_vent < vents.size() && vents[next_vent].waypoint == wp) {
       const std::string vent = WaypointName(wp);
-      auto s = b.Action("sample", {"auv", vent}, spec.survey,
-                        widen(spec.survey) + spec.survey_slack);
+      auto s = b.Action("sample", {"auv", vent}, shortest(spec.survey),
+                        longest(spec.survey, widen(spec.survey) + spec.survey_slack));
       if (!s.ok()) return s.status();
+      out.nominal_durations.push_back(spec.survey);
       if (auto st = link(arriving, Happening::kEnd, at(wp), *s, ConditionKind::kAtStart);
           !st.ok()) {
         return st;
@@ -101,9 +115,10 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
 
   int32_t here = 0;
   auto go = [&](int32_t to, std::vector<StepId>* list) -> absl::Status {
-    auto s = b.Action("go", {"auv", WaypointName(here), WaypointName(to)}, leg(here, to),
-                      widen(leg(here, to)));
+    auto s = b.Action("go", {"auv", WaypointName(here), WaypointName(to)},
+                      shortest(leg(here, to)), longest(leg(here, to), widen(leg(here, to))));
     if (!s.ok()) return s.status();
+    out.nominal_durations.push_back(leg(here, to));
     if (auto st = link(holder, holder_at, at(here), *s, ConditionKind::kAtStart); !st.ok()) {
       return st;
     }
@@ -154,6 +169,13 @@ absl::StatusOr<ChainPlan> BuildChainPlan(const ChainSpec& spec) {
   }
   out.final_goal = *g;
   out.plan = b.Build();
+  if (spread > 0) {
+    // Marked after the build: the builder makes no difference between the two, only the
+    // executive (which only observes a contingent end) and the DC check do.
+    auto task = std::make_shared<planner::Task>(*out.plan.task);
+    for (planner::GroundAction& a : task->actions) a.contingent = true;
+    out.plan.task = std::move(task);
+  }
   return out;
 }
 

@@ -26,6 +26,9 @@ struct ChainSpec {
   Time survey = 10;        // sample duration
   Time survey_slack = 0;   // sample may last up to survey + slack (a controllable end)
   double noise = 0;        // every duration d becomes [d, d + ceil(noise * d)]
+  // > 0: every action is contingent (nature picks its duration) in [d (1 - F), d (1 + F)],
+  // rounded outwards to whole ticks, F = contingent_spread (noise and survey_slack then unused).
+  double contingent_spread = 0;
   Time horizon = 200;      // actions end by it; the final goal (at ship) starts at or after it
   Policy final_policy = Policy::kLatestStart;
   std::vector<VentGoal> vents = {VentGoal{10, Policy::kEarliestStart}};
@@ -44,6 +47,9 @@ struct ChainPlan {
   std::vector<StepId> samples;   // one per vent goal, in waypoint order
   std::vector<GoalId> vent_goals;
   GoalId final_goal = -1;
+  // The duration each action was built from (by ActionId), before any widening: the
+  // simulated vehicle's nominal.
+  std::vector<Time> nominal_durations;
 };
 
 // "ship", "wp1" .. "wpN".

@@ -1,9 +1,12 @@
 // sextant-mission-sim: runs simulated AUV missions under each execution-policy search and
 // prints, per policy, the goals achieved / refused / not inserted / dropped, the mean makespan
-// and time in transit, and the distribution of per-tick evaluation time.
+// and time in transit, and the distribution of per-tick evaluation time; then, per model of
+// durations (today's fixed ones, contingent ones) and policy, what the vehicle's real
+// durations cost: goals lost that proactive achieves, missed deadlines, hung missions, off-plan
+// ends and their repairs.
 //
 // Default: the paper's set-up: 500 missions of the experiment model (200 ticks at 1 Hz), one
-// goal (sample Vent1 at Waypoint8) arriving at a random tick.
+// goal (sample Vent1 at Waypoint8) arriving at a random tick, exact durations.
 
 #include <cstdio>
 #include <fstream>
@@ -12,14 +15,12 @@
 #include <vector>
 
 #include "CLI/CLI.hpp"
-#include "absl/strings/str_join.h"
-#include "planner/pddl/load.h"
-#include "planner/pop/planner.h"
-#include "planner/replan/mission.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "executive/policy_search.h"
 #include "executive/sim/mission_sim.h"
+#include "executive/sim/pddl_mission.h"
+#include "planner/uncertainty.h"
 
 int main(int argc, char** argv) {
   using sextant::executive::sim::SimOptions;
@@ -31,8 +32,29 @@ int main(int argc, char** argv) {
   app.add_option("--missions", options.missions, "missions per policy")->check(CLI::PositiveNumber);
   app.add_option("--policies", policies, "comma-separated: paper,cached,temporal,proactive,deferred");
   app.add_option("--seed", options.seed, "random seed (arrival times, durations)");
-  app.add_option("--noise", options.noise, "fraction a duration may overrun (0: exact)")
-      ->check(CLI::Range(0.0, 10.0));
+  std::string durations = "exact";
+  app.add_option("--durations", durations,
+                 "the vehicle's durations: exact (as planned), uniform (a contingent action "
+                 "anywhere in its bounds, any other within --spread of its duration, both ways), "
+                 "adversarial (the longest of those)")
+      ->check(CLI::IsMember({"exact", "uniform", "adversarial"}));
+  app.add_option("--spread", options.spread,
+                 "0..1: how far a duration may run from the planned one (0.1: +-10%)")
+      ->check(CLI::Range(0.0, 0.99));
+  double noise = -1;
+  app.add_option("--noise", noise, "the same as --durations uniform --spread NOISE")
+      ->check(CLI::Range(0.0, 0.99));
+  std::string model = "today";
+  app.add_option("--model", model,
+                 "today: fixed durations (every deviation is an off-plan end, repaired); "
+                 "contingent: the durations --contingent names (default: every action within "
+                 "--spread) are contingent, the plan dispatched as an STNU; both: side by side")
+      ->check(CLI::IsMember({"today", "contingent", "both"}));
+  std::vector<std::string> contingent;
+  app.add_option("--contingent", contingent,
+                 "ACTION[:MIN%:MAX%]: the action's duration is contingent in that range of its "
+                 "duration (go:90:110; * for every action); repeatable; --model contingent")
+      ->type_name("RULE");
   app.add_option("--tick-period", options.tick_period, "ticks of mission time per executive tick")
       ->check(CLI::PositiveNumber);
   app.add_option("--waypoints", waypoints, "waypoints in the chain (the vent goal is at the last)")
@@ -69,6 +91,25 @@ int main(int argc, char** argv) {
   app.add_option("--summary-csv", summary_csv, "write the per-policy summary as CSV");
   CLI11_PARSE(app, argc, argv);
   options.explain = !no_explain;
+  if (noise >= 0) {
+    durations = "uniform";
+    options.spread = noise;
+  }
+  options.durations = *sextant::executive::sim::ParseDurations(durations);
+  std::vector<sextant::planner::ContingentRule> rules;
+  for (const std::string& text : contingent) {
+    auto rule = sextant::planner::ParseContingentRule(text);
+    if (!rule.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(rule.status().message()).c_str());
+      return 2;
+    }
+    rules.push_back(*std::move(rule));
+  }
+  if (!rules.empty() && model == "today") {
+    std::fprintf(stderr, "--contingent needs --model contingent or both\n");
+    return 2;
+  }
+  if (rules.empty()) rules = sextant::executive::sim::SpreadRules(options.spread);
   std::vector<std::pair<double, std::string>> scheduled;
   for (const std::string& spec : inserts) {
     std::vector<std::string> parts = absl::StrSplit(spec, absl::MaxSplits(':', 1));
@@ -119,96 +160,129 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  sextant::executive::sim::GoalInserter inserter;
+  namespace sim = sextant::executive::sim;
+  // One run per model, each with its own plan (and for the contingent one its own task).
+  struct Run {
+    std::string model;
+    SimOptions options;
+    sim::GoalInserter inserter;
+    std::string plan_note;  // what the plan is and whether it is dynamically controllable
+  };
+  std::vector<Run> runs;
+  std::vector<std::string> models = {model};
+  if (model == "both") models = {"today", "contingent"};
   std::string insertion = "no replanner (hand-built chain plans): arriving goals are not inserted";
   if (!domain.empty() || !problem.empty()) {
     if (domain.empty() || problem.empty()) {
       std::fprintf(stderr, "--domain and --problem go together\n");
       return 2;
     }
-    if (options.noise > 0) {
-      std::fprintf(stderr, "--noise applies to hand-built chain plans only\n");
-      return 2;
+    insertion =
+        "through the replanner (planner/replan InsertGoal) on the planner's plan; off-plan "
+        "ends repaired by the replanner (ObserveStep, AdvanceTime) as sextantd does";
+  } else if (!contingent.empty()) {
+    std::fprintf(stderr, "--contingent needs --domain and --problem (hand-built chains under "
+                         "--model contingent take every action within --spread)\n");
+    return 2;
+  }
+  for (const std::string& m : models) {
+    Run run{m, options, {}, ""};
+    run.options.model = m;
+    if (domain.empty()) {
+      if (m == "contingent") {
+        run.options.chain_contingent_spread = options.spread;
+        sim::ChainSpec spec = run.options.chain;
+        spec.contingent_spread = options.spread;
+        auto chain = sim::BuildChainPlan(spec);
+        if (!chain.ok()) {
+          std::fprintf(stderr, "%s\n", std::string(chain.status().message()).c_str());
+          return 1;
+        }
+        chain->plan.observation_delay = options.reaction_rounds ? 0 : options.tick_period;
+        const std::string dc = sextant::planner::DynamicControlProblem(chain->plan);
+        run.plan_note = dc.empty() ? "every action contingent within the spread; the plan is "
+                                     "dynamically controllable"
+                                   : "every action contingent within the spread; the plan is "
+                                     "NOT dynamically controllable: " + dc;
+      }
+      runs.push_back(std::move(run));
+      continue;
     }
-    auto task = sextant::planner::pddl::LoadTaskFromFiles(domain, problem);
-    if (!task.ok()) {
-      std::fprintf(stderr, "%s\n", std::string(task.status().message()).c_str());
+    const std::vector<sextant::planner::ContingentRule> none;
+    auto planned = sim::PlanPddlMission(domain, problem, m == "contingent" ? rules : none);
+    if (!planned.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(planned.status().message()).c_str());
       return 1;
-    }
-    auto shared = std::make_shared<const sextant::planner::Task>(*std::move(task));
-    auto solved = sextant::planner::pop::Solve(shared, {});
-    if (!solved.ok()) {
-      std::fprintf(stderr, "%s\n", std::string(solved.status().message()).c_str());
-      return 1;
-    }
-    if (solved->outcome != sextant::planner::pop::Outcome::kSolved) {
-      std::fprintf(stderr, "the planner found no plan: %s\n", solved->reason.c_str());
-      return 1;
-    }
-    sextant::planner::Plan plan = std::move(solved->plan);
-    // Science goals (sampled ...) are proactive, the operational ones deferred: the paper's
-    // set-up. Problem files carry no policies.
-    for (sextant::planner::Goal& g : plan.goals) {
-      const bool science = g.fact >= 0 && plan.task->facts[g.fact].predicate == "sampled";
-      g.policy = science ? sextant::planner::Policy::kEarliestStart
-                         : sextant::planner::Policy::kLatestStart;
     }
     // --horizon and --tick-period are in PDDL time units; the STN counts resolution ticks.
-    options.resolution = plan.task->resolution;
-    options.chain.horizon *= options.resolution;
-    options.tick_period *= options.resolution;
-    options.base_plan = std::make_shared<const sextant::planner::Plan>(std::move(plan));
-    inserter = [](const sextant::planner::Plan& current,
-                  const sextant::executive::sim::GoalRequest& g,
-                  sextant::stn::Time now) -> absl::StatusOr<sextant::planner::Plan> {
-      sextant::planner::replan::GoalSpec spec;
-      spec.name = g.name;
-      spec.literal = "(" + g.predicate + (g.args.empty() ? "" : " ") +
-                     absl::StrJoin(g.args, " ") + ")";
-      spec.window = g.window;
-      spec.policy = g.policy;
-      return sextant::planner::replan::InsertGoal(current, spec, now);
-    };
-    insertion = "through the replanner (planner/replan InsertGoal) on the planner's plan";
-  }
-  for (const auto& [at, where] : scheduled) {
-    sextant::executive::sim::GoalRequest g;
-    g.name = "sample-" + where;
-    g.predicate = "sampled";
-    g.args = {where};
-    g.policy = sextant::planner::Policy::kEarliestStart;
-    options.scheduled_goals.emplace_back(
-        static_cast<sextant::stn::Time>(at * static_cast<double>(options.resolution)), g);
-  }
-  auto write_mission = [&](std::string_view policy, int32_t mission,
-                           const sextant::executive::sim::MissionResult& r) {
-    namespace sim = sextant::executive::sim;
-    if (outputs[0].out) *outputs[0].out << sim::RoundsCsv(policy, mission, r, options.resolution);
-    if (outputs[1].out) {
-      *outputs[1].out << sim::TimelineCsv(policy, mission, r, options.resolution);
+    SimOptions& o = run.options;
+    o.resolution = planned->resolution;
+    o.chain.horizon *= o.resolution;
+    o.tick_period *= o.resolution;
+    o.nominal_durations = std::move(planned->nominal_durations);
+    // As the executive will learn ends (RunMission sets the same on each mission's copy).
+    planned->plan.observation_delay = o.reaction_rounds ? 0 : o.tick_period;
+    if (m == "contingent") {
+      const std::string dc = sextant::planner::DynamicControlProblem(planned->plan);
+      run.plan_note = dc.empty() ? "the planner's plan is dynamically controllable"
+                                 : "the planner's plan is NOT dynamically controllable: " + dc;
     }
-    if (outputs[2].out) *outputs[2].out << sim::GoalsCsv(policy, mission, r, options.resolution);
-  };
-  auto summaries = sextant::executive::sim::RunSimulation(options, names, inserter, write_mission);
-  if (!summaries.ok()) {
-    std::fprintf(stderr, "%s\n", std::string(summaries.status().message()).c_str());
-    return 1;
+    o.base_plan = std::make_shared<const sextant::planner::Plan>(std::move(planned->plan));
+    o.repair_end = sim::ReplanEndRepairer();
+    run.inserter = sim::ReplanGoalInserter();
+    runs.push_back(std::move(run));
   }
-  if (outputs[3].out) *outputs[3].out << sextant::executive::sim::FormatSummaryCsv(*summaries);
+  options.resolution = runs.front().options.resolution;
+  for (Run& run : runs) {
+    for (const auto& [at, where] : scheduled) {
+      sim::GoalRequest g;
+      g.name = "sample-" + where;
+      g.predicate = "sampled";
+      g.args = {where};
+      g.policy = sextant::planner::Policy::kEarliestStart;
+      run.options.scheduled_goals.emplace_back(
+          static_cast<sextant::stn::Time>(at * static_cast<double>(run.options.resolution)), g);
+    }
+  }
+  // CSV rows carry the policy; with two models it is "model/policy".
+  std::string prefix;
+  auto write_mission = [&](std::string_view policy, int32_t mission,
+                           const sim::MissionResult& r) {
+    const std::string name = prefix + std::string(policy);
+    if (outputs[0].out) *outputs[0].out << sim::RoundsCsv(name, mission, r, options.resolution);
+    if (outputs[1].out) {
+      *outputs[1].out << sim::TimelineCsv(name, mission, r, options.resolution);
+    }
+    if (outputs[2].out) *outputs[2].out << sim::GoalsCsv(name, mission, r, options.resolution);
+  };
+  std::printf("%d missions per policy, %lld ticks each at period %lld, %d arriving goal(s), "
+              "durations %s spread %.2f, seed %llu\n",
+              options.missions, static_cast<long long>(options.chain.horizon),
+              static_cast<long long>(options.tick_period), options.random_goals,
+              std::string(sim::DurationsName(options.durations)).c_str(), options.spread,
+              static_cast<unsigned long long>(options.seed));
+  std::printf("goal insertion: %s%s\n", insertion.c_str(),
+              options.reaction_rounds ? "; reaction rounds between ticks" : "");
+  std::vector<sim::PolicySummary> all;
+  for (Run& run : runs) {
+    prefix = runs.size() > 1 ? run.model + "/" : "";
+    auto summaries = sim::RunSimulation(run.options, names, run.inserter, write_mission);
+    if (!summaries.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(summaries.status().message()).c_str());
+      return 1;
+    }
+    std::printf("\nmodel %s%s%s\n", run.model.c_str(), run.plan_note.empty() ? "" : ": ",
+                run.plan_note.c_str());
+    std::printf("%s", sim::FormatSummary(*summaries).c_str());
+    all.insert(all.end(), summaries->begin(), summaries->end());
+  }
+  if (outputs[3].out) *outputs[3].out << sim::FormatSummaryCsv(all);
   for (Output& o : outputs) {
     if (o.out && !o.out->flush()) {
       std::fprintf(stderr, "cannot write %s\n", o.path->c_str());
       return 1;
     }
   }
-  std::printf("%d missions per policy, %lld ticks each at period %lld, %d arriving goal(s), "
-              "noise %.2f, seed %llu\n",
-              options.missions,
-              static_cast<long long>(options.chain.horizon / options.resolution),
-              static_cast<long long>(options.tick_period / options.resolution), options.random_goals, options.noise,
-              static_cast<unsigned long long>(options.seed));
-  std::printf("goal insertion: %s%s\n", insertion.c_str(),
-              options.reaction_rounds ? "; reaction rounds between ticks" : "");
-  std::printf("%s", sextant::executive::sim::FormatSummary(*summaries).c_str());
+  std::printf("\n%s", sim::FormatRobustness(all).c_str());
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -49,6 +50,36 @@ Time AchievedAt(const Plan& plan, const planner::Goal& g) {
     if (plan.stn.IsExecuted(t)) at = std::max(at, plan.stn.lb(t));
   }
   return at;
+}
+
+// The latest time the plan promises a goal by when it is admitted: its window's latest, or
+// sooner the latest time its producers may happen (a deadline the plan inherits from a timed
+// literal, e.g. "back before the mission closes"). A later achievement broke that promise.
+Time PromisedBy(const Plan& plan, const planner::Goal& g) {
+  Time latest = g.window.latest;
+  if (g.step < 0) return latest;
+  Time producers = -stn::kInfinity;
+  for (const planner::CausalLink& l : plan.links) {
+    if (!l.active || l.consumer != g.step) continue;
+    const planner::Step& p = plan.steps[l.producer];
+    const TimepointId t = l.produced_at == Happening::kStart ? p.start : p.end;
+    producers = std::max(producers, plan.stn.ub(t));
+  }
+  return producers > -stn::kInfinity ? std::min(latest, producers) : latest;
+}
+
+uint64_t Mix(uint64_t x) {  // splitmix64's finaliser
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// d * factor rounded outwards (down for the shortest, up for the longest), as
+// planner::ApplyContingentRules rounds its percentages: the 1e-9 absorbs binary fractions.
+Time ScaledOutwards(Time d, double percent, bool up) {
+  const double v = static_cast<double>(d) * percent / 100.0;
+  return static_cast<Time>(up ? std::ceil(v - 1e-9) : std::floor(v + 1e-9));
 }
 
 // A time in mission units, exactly (resolution is a power of ten for PDDL tasks, but any
@@ -102,31 +133,87 @@ std::string GoalsCsv(std::string_view policy, int32_t mission, const MissionResu
     absl::StrAppend(&out, CsvField(policy), ",", mission, ",", CsvField(x.name), ",",
                     x.arrived < 0 ? "" : Units(x.arrived, resolution), ",",
                     CsvField(x.admission), ",", x.achieved ? 1 : 0, ",",
-                    x.achieved_at < 0 ? "" : Units(x.achieved_at, resolution), "\n");
+                    x.achieved_at < 0 ? "" : Units(x.achieved_at, resolution), ",",
+                    x.failed ? 1 : 0, ",", x.missed_deadline ? 1 : 0, "\n");
   }
   return out;
+}
+
+absl::StatusOr<Durations> ParseDurations(std::string_view name) {
+  if (name == "exact") return Durations::kExact;
+  if (name == "uniform") return Durations::kUniform;
+  if (name == "adversarial") return Durations::kAdversarial;
+  return absl::InvalidArgumentError(
+      absl::StrCat("durations '", std::string(name), "': expected exact, uniform or adversarial"));
+}
+
+std::string_view DurationsName(Durations d) {
+  switch (d) {
+    case Durations::kExact:
+      return "exact";
+    case Durations::kUniform:
+      return "uniform";
+    case Durations::kAdversarial:
+      return "adversarial";
+  }
+  return "?";
+}
+
+double DrawUnit(uint64_t seed, int32_t mission, std::string_view label, int32_t occurrence) {
+  // FNV-1a of the label, then splitmix64 over the four keys: portable (no std::hash, no
+  // library distribution whose output may differ between standard libraries).
+  uint64_t h = 14695981039346656037ull;
+  for (char c : label) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  uint64_t x = Mix(seed + 0x9e3779b97f4a7c15ull);
+  x = Mix(x ^ static_cast<uint64_t>(static_cast<uint32_t>(mission)));
+  x = Mix(x ^ h);
+  x = Mix(x ^ static_cast<uint64_t>(static_cast<uint32_t>(occurrence)));
+  return static_cast<double>(x >> 11) * 0x1.0p-53;
+}
+
+Time DrawDuration(const planner::GroundAction& action, Time nominal, Durations durations,
+                  double spread, double unit) {
+  if (durations == Durations::kExact) return nominal;
+  Time lo = action.min_duration;
+  Time hi = action.max_duration;
+  if (!action.contingent) {
+    lo = ScaledOutwards(nominal, 100 * (1 - spread), /*up=*/false);
+    hi = ScaledOutwards(nominal, 100 * (1 + spread), /*up=*/true);
+  }
+  lo = std::max<Time>(0, lo);
+  hi = std::max(lo, hi);
+  if (durations == Durations::kAdversarial) return hi;
+  const Time span = hi - lo + 1;
+  return lo + std::min(span - 1, static_cast<Time>(unit * static_cast<double>(span)));
 }
 
 absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_view policy,
                                          int32_t mission, const GoalInserter& inserter) {
   std::mt19937_64 rng(options.seed * 1000003u + static_cast<uint64_t>(mission));
   ChainSpec spec = options.chain;
-  // Noise widens every action's duration range; the vehicle's actual durations vary within it.
-  spec.noise = options.noise;
+  spec.contingent_spread = options.chain_contingent_spread;
   Plan plan;
+  std::vector<Time> nominal = options.nominal_durations;
   if (options.base_plan != nullptr) {
     plan = *options.base_plan;
   } else {
     absl::StatusOr<ChainPlan> chain = BuildChainPlan(spec);
     if (!chain.ok()) return chain.status();
     plan = std::move(chain->plan);
+    if (nominal.empty()) nominal = std::move(chain->nominal_durations);
   }
 
   ExecutiveOptions eo;
   eo.tick_period = options.tick_period;
   eo.explain = options.explain;
-  eo.end_control = options.noise > 0 && options.base_plan == nullptr ? EndControl::kAllContingent
-                                     : EndControl::kControllableIfFlexible;
+  // With reaction rounds an end is applied, and decided on, at its own time; without them it
+  // is learnt at the next tick, up to a period late: the dispatch strategy (and the
+  // replanner's DC check, through the plan) must allow for that.
+  eo.observation_delay = options.reaction_rounds ? 0 : options.tick_period;
+  plan.observation_delay = eo.observation_delay;
   absl::StatusOr<std::unique_ptr<PolicySearch>> search = MakePolicySearch(policy);
   if (!search.ok()) return search.status();
   absl::StatusOr<std::unique_ptr<Executive>> exec =
@@ -157,34 +244,84 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
   std::stable_sort(arrivals.begin(), arrivals.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   r.goals_total = static_cast<int32_t>((*exec)->plan().goals.size() + arrivals.size());
-  if (options.record) {
-    for (const planner::Goal& g : (*exec)->plan().goals) r.goals.push_back(GoalRecord{g.name});
+  for (const planner::Goal& g : (*exec)->plan().goals) {
+    GoalRecord record{g.name};
+    record.latest = PromisedBy((*exec)->plan(), g);
+    r.goals.push_back(std::move(record));
   }
 
-  std::multimap<Time, StepId> running;  // action end times the vehicle will report
-  // An action ends at its drawn time, or at the plan's latest end for it if that comes first,
-  // or later if the plan's earliest end for it is later (an at-end condition not met yet):
-  // the simulated vehicle keeps within the plan (an STN is not dynamically controllable
-  // against overruns; that is the replanner's business, not the policy comparison's).
-  auto end_time_of = [&](Time drawn, StepId step) {
-    const Plan& cur = (*exec)->plan();
-    const stn::Bounds b = cur.stn.bounds(cur.steps[step].end);
-    return std::clamp(drawn, b.lb, b.ub);
+  // Actions under way whose end the vehicle will report, at its true time.
+  struct Running {
+    Time end = 0;
+    StepId step = -1;
+    planner::ActionId action = -1;
+    Time start = 0;
   };
-  // Reports every end due by `now` to the executive.
-  auto observe_due = [&](Time now) {
-    for (auto it = running.begin(); it != running.end();) {
-      const Time t = end_time_of(it->first, it->second);
-      if (t > now) {
-        ++it;
+  std::vector<Running> running;
+  absl::flat_hash_map<std::string, int32_t> occurrences;  // starts so far, by step label
+  // A new plan version may number steps anew: the actions under way are found again by what
+  // does not change (the action, its executed start, its end still open).
+  auto remap = [&] {
+    const Plan& p = (*exec)->plan();
+    for (Running& x : running) {
+      auto same = [&](StepId id) {
+        if (id < 0 || id >= static_cast<StepId>(p.steps.size())) return false;
+        const planner::Step& s = p.steps[id];
+        return s.active && s.kind == planner::StepKind::kAction && s.action == x.action &&
+               p.stn.IsExecuted(s.start) && p.stn.lb(s.start) == x.start &&
+               !p.stn.IsExecuted(s.end);
+      };
+      if (same(x.step)) continue;
+      for (const planner::Step& s : p.steps) {
+        if (same(s.id)) {
+          x.step = s.id;
+          break;
+        }
+      }
+    }
+  };
+  // Reports every end due by `now` to the executive, in time order: within the STN's bounds
+  // as an observation, outside them to the repairer (as sextantd's EndOffPlan does). True when
+  // it stopped at an off-plan end while observations were still queued: the caller runs a
+  // round first (the repair must start from a plan that holds them) and calls it again.
+  auto observe_due = [&](Time now) -> bool {
+    std::stable_sort(running.begin(), running.end(),
+                     [](const Running& a, const Running& b) { return a.end < b.end; });
+    bool queued = false;
+    while (!running.empty() && running.front().end <= now) {
+      const Running x = running.front();
+      const Plan& cur = (*exec)->plan();
+      const planner::Step& s = cur.steps[x.step];
+      const stn::Bounds b = cur.stn.bounds(s.end);
+      const bool off_plan = x.end < b.lb || x.end > b.ub;
+      if (off_plan && queued && options.repair_end) return true;
+      running.erase(running.begin());
+      if (!off_plan || !options.repair_end) {
+        if (off_plan) ++r.off_plan_ends;
+        if (auto st = (*exec)->Observe(Observation{x.step, ObservationKind::kEnded, x.end});
+            !st.ok()) {
+          ++r.errors;
+        }
+        queued = true;
         continue;
       }
-      if (auto st = (*exec)->Observe(Observation{it->second, ObservationKind::kEnded, t});
-          !st.ok()) {
+      ++r.off_plan_ends;
+      const planner::GroundAction& a = cur.task->actions[s.action];
+      const Time d = x.end - x.start;
+      if (d >= a.min_duration && d <= a.max_duration) ++r.off_plan_within_bounds;
+      absl::StatusOr<Plan> next = options.repair_end(cur, x.step, x.end, now);
+      absl::Status st = next.status();
+      if (next.ok()) st = (*exec)->ReplacePlan(*std::move(next));
+      if (!st.ok()) {
+        // Not applied, as sextantd leaves it: the plan stays as it was, without this end.
+        ++r.repair_failures;
         ++r.errors;
+        continue;
       }
-      it = running.erase(it);
+      ++r.repairs;
+      remap();
     }
+    return false;
   };
   // One decision round at `tick`: Algorithm 1, timed; starts the vehicle on what it dispatched.
   auto run_round = [&](const executive::Tick& tick, bool reaction,
@@ -216,11 +353,18 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
       if (d.step < 0 || d.happening != Happening::kStart) continue;
       const planner::Step& s = p.steps[d.step];
       if (s.kind != planner::StepKind::kAction || s.start == s.end) continue;
+      // A controllable end is the executive's to dispatch; the vehicle only runs the others.
       if ((*exec)->role(s.end) != TimepointRole::kContingent) continue;
       const planner::GroundAction& a = p.task->actions[s.action];
-      std::uniform_int_distribution<Time> dur(a.min_duration, a.max_duration);
-      const Time actual = options.noise > 0 ? dur(rng) : a.min_duration;
-      running.emplace(d.at + actual, d.step);
+      const std::string label = Executive::StepLabel(p, d.step);
+      const int32_t occurrence = occurrences[label]++;
+      const Time n = s.action < static_cast<planner::ActionId>(nominal.size())
+                         ? nominal[s.action]
+                         : a.min_duration;
+      const Time actual =
+          DrawDuration(a, n, options.durations, options.spread,
+                       DrawUnit(options.seed, mission, label, occurrence));
+      running.push_back(Running{d.at + actual, d.step, s.action, d.at});
     }
     if (options.record) {
       for (const planner::Step& s : p.steps) rec.plan_steps += s.active ? 1 : 0;
@@ -232,24 +376,39 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
   SimulatedClock clock(options.tick_period);
   size_t next_arrival = 0;
   const Time end_time = spec.horizon + options.tick_period;
+  // Past the horizon the rounds go on only while the executive still has something to do, up
+  // to the margin; a mission not done then is hung.
+  const Time hang_time =
+      spec.horizon +
+      std::max<Time>(options.tick_period,
+                     static_cast<Time>(std::ceil(options.hang_margin *
+                                                 static_cast<double>(spec.horizon))));
   int64_t last_index = 0;
   Time last_now = 0;
   for (;;) {
     const executive::Tick tick = clock.Next();
-    if (tick.now > end_time) break;
+    if (tick.now > end_time && (tick.now > hang_time || (*exec)->Done())) break;
     // Ends due strictly between the last round and this tick, each applied at its own time.
     while (options.reaction_rounds && tick.index > 0) {
       Time next = stn::kInfinity;
-      for (const auto& [drawn, step] : running) next = std::min(next, end_time_of(drawn, step));
+      for (const Running& x : running) next = std::min(next, x.end);
       if (next >= tick.now) break;
       const Time at = std::max(next, last_now);
-      observe_due(at);
+      while (observe_due(at)) {
+        if (absl::Status st = run_round({last_index, at}, /*reaction=*/true, 0); !st.ok()) {
+          return st;
+        }
+      }
       if (absl::Status st = run_round({last_index, at}, /*reaction=*/true, 0); !st.ok()) {
         return st;
       }
       last_now = at;
     }
-    observe_due(tick.now);
+    while (observe_due(tick.now)) {
+      if (absl::Status st = run_round({last_index, tick.now}, /*reaction=*/true, 0); !st.ok()) {
+        return st;
+      }
+    }
     int32_t arrived = 0;
     while (next_arrival < arrivals.size() && arrivals[next_arrival].first <= tick.now) {
       const GoalRequest& g = arrivals[next_arrival].second;
@@ -259,7 +418,7 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
       if (!inserter) {
         ++r.goals_not_inserted;
         record.admission = "not inserted";
-        if (options.record) r.goals.push_back(std::move(record));
+        r.goals.push_back(std::move(record));
         continue;
       }
       absl::StatusOr<Plan> next = inserter((*exec)->plan(), g, tick.now);
@@ -270,13 +429,20 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
         ++r.goals_refused;
         ++r.errors;
         record.admission = absl::StrCat("refused: ", st.message());
+      } else {
+        remap();
+        const Plan& p = (*exec)->plan();
+        for (const planner::Goal& pg : p.goals) {
+          if (pg.name == g.name) record.latest = PromisedBy(p, pg);
+        }
       }
-      if (options.record) r.goals.push_back(std::move(record));
+      r.goals.push_back(std::move(record));
     }
     if (absl::Status st = run_round(tick, /*reaction=*/false, arrived); !st.ok()) return st;
     last_index = tick.index;
     last_now = tick.now;
   }
+  r.hung = !(*exec)->Done();
 
   const Plan& p = (*exec)->plan();
   for (const planner::Goal& g : p.goals) {
@@ -293,6 +459,17 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
     r.makespan = std::max(r.makespan, end);
     if (p.task->actions[s.action].schema == "go") r.transit += end - p.stn.lb(s.start);
   }
+  for (GoalRecord& record : r.goals) {
+    for (const planner::Goal& g : p.goals) {
+      if (g.name != record.name) continue;
+      record.achieved = GoalHolds(p, g);
+      if (record.achieved) record.achieved_at = AchievedAt(p, g);
+      record.failed = g.status == planner::GoalStatus::kFailed;
+      const bool late = !record.achieved || record.achieved_at > record.latest;
+      record.missed_deadline = record.failed || (record.latest < stn::kInfinity && late);
+    }
+    r.goals_missed_deadline += record.missed_deadline ? 1 : 0;
+  }
   if (options.record) {
     for (const planner::Step& s : p.steps) {
       if (!s.active || s.kind != planner::StepKind::kAction) continue;
@@ -304,13 +481,6 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
     }
     std::stable_sort(r.timeline.begin(), r.timeline.end(),
                      [](const ExecutedStep& a, const ExecutedStep& b) { return a.start < b.start; });
-    for (GoalRecord& record : r.goals) {
-      for (const planner::Goal& g : p.goals) {
-        if (g.name != record.name) continue;
-        record.achieved = GoalHolds(p, g);
-        if (record.achieved) record.achieved_at = AchievedAt(p, g);
-      }
-    }
   }
   return r;
 }
@@ -319,18 +489,45 @@ absl::StatusOr<std::vector<PolicySummary>> RunSimulation(const SimOptions& optio
                                                          const std::vector<std::string>& policies,
                                                          const GoalInserter& inserter,
                                                          const MissionObserver& observer) {
+  auto run = [&](const std::string& policy, int32_t m) -> absl::StatusOr<MissionResult> {
+    absl::StatusOr<MissionResult> r = RunMission(options, policy, m, inserter);
+    if (!r.ok()) {
+      return absl::Status(r.status().code(), absl::StrCat("mission ", m, " under ", policy, ": ",
+                                                          r.status().message()));
+    }
+    return r;
+  };
+  // The reference: proactive on the same missions (the same durations). A goal it achieves
+  // that a policy loses was lost to the policy's dispatch, not to the mission.
+  std::vector<MissionResult> reference;
+  if (options.compare_proactive) {
+    reference.reserve(static_cast<size_t>(options.missions));
+    for (int32_t m = 0; m < options.missions; ++m) {
+      absl::StatusOr<MissionResult> r = run("proactive", m);
+      if (!r.ok()) return r.status();
+      reference.push_back(*std::move(r));
+    }
+  }
+  constexpr size_t kListed = 20;  // mission indices kept per list
+  auto note = [&](std::vector<int32_t>& list, int32_t m) {
+    if (list.size() < kListed) list.push_back(m);
+  };
   std::vector<PolicySummary> out;
   for (const std::string& policy : policies) {
     PolicySummary s;
     s.policy = policy;
+    s.model = options.model;
+    s.compared = options.compare_proactive;
     std::vector<double> ticks;
     double makespan = 0, transit = 0;
     for (int32_t m = 0; m < options.missions; ++m) {
-      absl::StatusOr<MissionResult> r = RunMission(options, policy, m, inserter);
-      if (!r.ok()) {
-        return absl::Status(r.status().code(), absl::StrCat("mission ", m, " under ", policy,
-                                                            ": ", r.status().message()));
+      absl::StatusOr<MissionResult> r;
+      if (options.compare_proactive && policy == "proactive") {
+        r = reference[static_cast<size_t>(m)];
+      } else {
+        r = run(policy, m);
       }
+      if (!r.ok()) return r.status();
       if (observer) observer(policy, m, *r);
       ++s.missions;
       s.reactions += r->reactions;
@@ -341,6 +538,28 @@ absl::StatusOr<std::vector<PolicySummary>> RunSimulation(const SimOptions& optio
       s.goals_dropped += r->goals_dropped;
       s.errors += r->errors;
       s.ticks += r->ticks;
+      s.goals_missed_deadline += r->goals_missed_deadline;
+      s.off_plan_ends += r->off_plan_ends;
+      s.off_plan_within_bounds += r->off_plan_within_bounds;
+      s.repairs += r->repairs;
+      s.repair_failures += r->repair_failures;
+      if (r->hung) {
+        ++s.hung;
+        note(s.hung_missions, m);
+      }
+      if (r->goals_missed_deadline > 0) note(s.missed_missions, m);
+      if (r->off_plan_within_bounds > 0) note(s.within_bounds_missions, m);
+      if (options.compare_proactive) {
+        int32_t lost = 0;
+        for (const GoalRecord& ref : reference[static_cast<size_t>(m)].goals) {
+          if (!ref.achieved) continue;
+          bool here = false;
+          for (const GoalRecord& g : r->goals) here = here || (g.name == ref.name && g.achieved);
+          lost += here ? 0 : 1;
+        }
+        s.goals_lost_vs_proactive += lost;
+        if (lost > 0) note(s.lost_missions, m);
+      }
       makespan += static_cast<double>(r->makespan);
       transit += static_cast<double>(r->transit);
       ticks.insert(ticks.end(), r->tick_us.begin(), r->tick_us.end());
@@ -362,18 +581,53 @@ absl::StatusOr<std::vector<PolicySummary>> RunSimulation(const SimOptions& optio
   return out;
 }
 
+std::string FormatRobustness(const std::vector<PolicySummary>& summaries) {
+  std::string out = absl::StrFormat("%-11s %-10s %8s %11s %11s %9s %6s %9s %10s %8s %8s %7s\n",
+                                    "model", "policy", "missions", "achieved", "lost-vs-pro",
+                                    "missed-dl", "hung", "off-plan", "in-bounds", "repairs",
+                                    "rep-fail", "errors");
+  for (const PolicySummary& s : summaries) {
+    absl::StrAppend(
+        &out, absl::StrFormat("%-11s %-10s %8d %5.0f/%-5.0f %11s %9d %6d %9d %10d %8d %8d %7d\n",
+                              s.model, s.policy, s.missions, s.goals_achieved, s.goals_total,
+                              s.compared ? absl::StrCat(s.goals_lost_vs_proactive) : "-",
+                              s.goals_missed_deadline, s.hung, s.off_plan_ends,
+                              s.off_plan_within_bounds, s.repairs, s.repair_failures, s.errors));
+  }
+  for (const PolicySummary& s : summaries) {
+    auto list = [&](const char* what, const std::vector<int32_t>& ms) {
+      if (ms.empty()) return;
+      absl::StrAppend(&out, s.model, "/", s.policy, ": ", what, " in mission",
+                      ms.size() > 1 ? "s " : " ", absl::StrJoin(ms, " "),
+                      ms.size() >= 20 ? " ..." : "", "\n");
+    };
+    list("hung", s.hung_missions);
+    list("goals lost that proactive achieves", s.lost_missions);
+    list("missed deadlines", s.missed_missions);
+    list("off-plan ends within declared bounds", s.within_bounds_missions);
+  }
+  return out;
+}
+
 std::string FormatSummaryCsv(const std::vector<PolicySummary>& summaries) {
   std::string out =
       "policy,missions,goals_total,achieved,refused,not_inserted,dropped,mean_makespan,"
-      "mean_transit,errors,ticks,reactions,p50_us,p90_us,p99_us,max_us,under_200us\n";
+      "mean_transit,errors,ticks,reactions,p50_us,p90_us,p99_us,max_us,under_200us,model,"
+      "lost_vs_proactive,missed_deadline,hung,off_plan_ends,off_plan_within_bounds,repairs,"
+      "repair_failures\n";
   for (const PolicySummary& s : summaries) {
     absl::StrAppend(&out, absl::StrFormat("%s,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.3f,%.3f,%d,%d,%d,"
-                                          "%.3f,%.3f,%.3f,%.3f,%.4f\n",
+                                          "%.3f,%.3f,%.3f,%.3f,%.4f,%s,%s,%d,%d,%d,%d,%d,%d\n",
                                           s.policy, s.missions, s.goals_total, s.goals_achieved,
                                           s.goals_refused, s.goals_not_inserted, s.goals_dropped,
                                           s.mean_makespan, s.mean_transit, s.errors, s.ticks,
                                           s.reactions, s.p50_us, s.p90_us, s.p99_us, s.max_us,
-                                          s.under_200us));
+                                          s.under_200us, s.model,
+                                          s.compared ? absl::StrCat(s.goals_lost_vs_proactive)
+                                                     : std::string(),
+                                          s.goals_missed_deadline, s.hung, s.off_plan_ends,
+                                          s.off_plan_within_bounds, s.repairs,
+                                          s.repair_failures));
   }
   return out;
 }

@@ -5,13 +5,18 @@
 // policy search, and reports what the paper cares about (goals achieved, refused or dropped,
 // makespan, time in transit) and the per-tick evaluation time of Algorithm 1.
 //
-// The vehicle: a dispatched action runs for its duration; with noise, the plan's actions have a
-// duration range [d, d + noise * d] and the vehicle draws the actual duration in it (every end
-// is then observed, EndControl::kAllContingent); without noise ends come after exactly d.
+// The vehicle: every dispatched action whose end the executive only observes runs for a
+// duration the vehicle draws (SimOptions::durations, DrawDuration): exactly the planner's, or
+// anywhere around it in both directions, or the longest. The draw is a function of (seed,
+// mission, step label, occurrence), so every policy, both models and every replan see the same
+// durations. Nothing keeps the vehicle within the plan: it reports the true end. An end the
+// plan's STN cannot take (outside its bounds) goes to the EndRepairer, as sextantd sends it to
+// the replanner; an end within them is observed.
 //
 // New goals during a mission go through a GoalInserter: the replanner's job (plan + goal ->
 // new plan version). Without one, arriving goals cannot be inserted and are counted as
-// not inserted; the missions then run their pre-built plans.
+// not inserted; the missions then run their pre-built plans. Neither hook is linked into this
+// library (it does not depend on the replanner): pddl_mission.h has the replanner's.
 
 #include <cstdint>
 #include <functional>
@@ -40,18 +45,56 @@ struct GoalRequest {
 using GoalInserter =
     std::function<absl::StatusOr<Plan>(const Plan& current, const GoalRequest& goal, Time now)>;
 
+// The replanner's repair of an end the plan cannot take: a new version of `current` (built on
+// it, version + 1) in which `step` ended at `at` and time has moved on to `now` (at <= now),
+// the rest repaired (goals that can no longer be met: failed). An error: not applied (the
+// mission then goes on without that end, as sextantd's does).
+using EndRepairer =
+    std::function<absl::StatusOr<Plan>(const Plan& current, StepId step, Time at, Time now)>;
+
+// How the vehicle's durations are drawn (nominal n: the planner's duration; spread F):
+//   kExact: n;
+//   kUniform: a contingent action anywhere in its declared [min, max]; any other action in
+//     [n (1 - F), n (1 + F)], rounded outwards to whole STN ticks (the range that
+//     ParseContingentRule's percentages give, so both models see the same durations);
+//   kAdversarial: the longest of those ranges (always the worst case for the deadlines that
+//     follow: every deadline here is an upper bound).
+// Integers drawn uniformly among the range's ticks.
+enum class Durations { kExact, kUniform, kAdversarial };
+absl::StatusOr<Durations> ParseDurations(std::string_view name);
+std::string_view DurationsName(Durations d);
+
+// The vehicle's duration for one occurrence of one action, a pure function of its arguments:
+// `unit` is the uniform draw in [0, 1) (DrawUnit), `nominal` the planner's duration.
+Time DrawDuration(const planner::GroundAction& action, Time nominal, Durations durations,
+                  double spread, double unit);
+// The uniform draw of the `occurrence`-th start (0-based) of the step labelled `label` in
+// mission `mission` under `seed`: independent of policy, plan version and step ids.
+double DrawUnit(uint64_t seed, int32_t mission, std::string_view label, int32_t occurrence);
+
 struct SimOptions {
   int32_t missions = 500;
   Time tick_period = 1;
   uint64_t seed = 1;
-  double noise = 0;             // fraction of each duration the vehicle may overrun
+  // The vehicle's durations: see Durations. spread: the fraction F.
+  Durations durations = Durations::kExact;
+  double spread = 0;
+  // A label for the reports: "today" (fixed durations: every deviation is an off-plan end) or
+  // "contingent" (the plan declares its uncertain durations and is dispatched as an STNU).
+  std::string model = "today";
+  // Hand-built chains under the contingent model: every action's duration d becomes
+  // contingent in [d (1 - F), d (1 + F)] (rounded outwards) with F = this; 0: fixed durations.
+  double chain_contingent_spread = 0;
   ChainSpec chain = ExperimentSpec();
   int32_t random_goals = 1;     // goals arriving per mission, at random ticks
   int32_t goal_waypoint = 8;    // where they ask to sample (Vent1); 0: a random waypoint
   bool explain = true;          // decisions carry explanations (part of the timed work)
   // When set, every mission runs this plan (e.g. the planner's plan for a PDDL mission) instead
-  // of a hand-built chain; chain.horizon is still the mission length and noise is not applied.
+  // of a hand-built chain; chain.horizon is still the mission length.
   std::shared_ptr<const Plan> base_plan;
+  // The planner's duration of each action of the plans' task (by ActionId) before contingent
+  // rules widened it: the vehicle's nominal. Empty: each action's min_duration.
+  std::vector<Time> nominal_durations;
   std::string location_prefix = "wp";  // arriving goals sample "<prefix><waypoint>"
   // STN ticks per mission time unit (a PDDL task's resolution). tick_period and chain.horizon
   // are in STN ticks; the summary reports makespan and transit in mission time units.
@@ -64,7 +107,16 @@ struct SimOptions {
   // learnt at the next tick (a deferred chain with no slack then misses its latest starts on
   // planner plans, whose happenings lie an epsilon apart, off the tick grid).
   bool reaction_rounds = false;
-  // Fill MissionResult::rounds, ::timeline and ::goals (what the figures are drawn from).
+  // Ends the STN cannot take go here (the replanner, in the program); unset: they are given to
+  // the executive, which refuses them (counted as errors).
+  EndRepairer repair_end;
+  // A mission still not Done() at horizon + max(tick_period, hang_margin * horizon) is hung:
+  // the rounds go on past the horizon only while the executive is not done, up to that time.
+  double hang_margin = 0.1;
+  // RunSimulation also runs `proactive` on every mission (the same durations) and counts, per
+  // policy, the goals proactive achieves that the policy loses.
+  bool compare_proactive = true;
+  // Fill MissionResult::rounds, ::timeline (what the figures are drawn from).
   bool record = false;
 };
 
@@ -98,6 +150,10 @@ struct GoalRecord {
   std::string admission = "admitted";
   bool achieved = false;
   Time achieved_at = -1;  // when its fact was established (the producer's time), when known
+  bool failed = false;    // the replanner failed it (it could no longer be met)
+  Time latest = stn::kInfinity;  // its window's latest time
+  // Failed, or not achieved by its latest (a goal with no latest misses none).
+  bool missed_deadline = false;
 };
 
 struct MissionResult {
@@ -113,14 +169,25 @@ struct MissionResult {
   int64_t errors = 0;              // executive errors (observations or dispatches refused)
   std::vector<double> tick_us;     // evaluation time of each tick (Executive::Tick), µs
   int64_t reactions = 0;           // reaction rounds (SimOptions::reaction_rounds)
+  // Ends the vehicle reported outside the STN's bounds for them (what the model did not
+  // foresee), and of those the ones within the action's declared duration [min, max] (a
+  // dynamically controllable dispatch should have none).
+  int32_t off_plan_ends = 0;
+  int32_t off_plan_within_bounds = 0;
+  int32_t repairs = 0;           // of those, repaired (EndRepairer, new plan version)
+  int32_t repair_failures = 0;   // the repairer said no: the end was not applied
+  int32_t goals_missed_deadline = 0;
+  bool hung = false;             // not Done() by the horizon plus the hang margin
+  // Every goal (the initial plan's, then the arrivals in order).
+  std::vector<GoalRecord> goals;
   // With SimOptions::record:
   std::vector<RoundRecord> rounds;
   std::vector<ExecutedStep> timeline;
-  std::vector<GoalRecord> goals;
 };
 
 struct PolicySummary {
   std::string policy;
+  std::string model;  // SimOptions::model
   int32_t missions = 0;
   double goals_achieved = 0;  // totals over the missions
   double goals_total = 0;
@@ -135,6 +202,18 @@ struct PolicySummary {
   Time resolution = 1;     // makespan and transit above are already divided by it
   double under_200us = 0;  // fraction of ticks under 0.2 ms (the paper's figure: 90%)
   int64_t reactions = 0;   // reaction rounds (not in the tick percentiles)
+  // Robustness (totals over the missions):
+  int64_t goals_lost_vs_proactive = 0;  // achieved by proactive in the same mission, not here
+  int64_t goals_missed_deadline = 0;
+  int64_t off_plan_ends = 0;
+  int64_t off_plan_within_bounds = 0;
+  int64_t repairs = 0;
+  int64_t repair_failures = 0;
+  int32_t hung = 0;                    // missions
+  bool compared = false;               // goals_lost_vs_proactive was measured
+  // Mission indices (the first few) of the missions that hung / lost a goal proactive achieved
+  // / missed a deadline / took an off-plan end within bounds: to rerun them alone.
+  std::vector<int32_t> hung_missions, lost_missions, missed_missions, within_bounds_missions;
 };
 
 // One mission under one policy. `mission` seeds the random arrivals and durations: the same
@@ -153,6 +232,10 @@ absl::StatusOr<std::vector<PolicySummary>> RunSimulation(const SimOptions& optio
                                                          const MissionObserver& observer = {});
 
 std::string FormatSummary(const std::vector<PolicySummary>& summaries);
+// The robustness table: per model and policy, goals achieved / total, lost that proactive
+// achieves, missed deadlines, hung missions, off-plan ends (within declared bounds), repairs,
+// errors; then the missions to look at.
+std::string FormatRobustness(const std::vector<PolicySummary>& summaries);
 // The same, as CSV with a header line (mission time units, µs).
 std::string FormatSummaryCsv(const std::vector<PolicySummary>& summaries);
 
@@ -163,7 +246,7 @@ inline constexpr char kRoundsCsvHeader[] =
     "plan_steps\n";
 inline constexpr char kTimelineCsvHeader[] = "policy,mission,label,schema,args,start,end\n";
 inline constexpr char kGoalsCsvHeader[] =
-    "policy,mission,goal,arrived,admission,achieved,achieved_at\n";
+    "policy,mission,goal,arrived,admission,achieved,achieved_at,failed,missed_deadline\n";
 std::string RoundsCsv(std::string_view policy, int32_t mission, const MissionResult& r,
                       Time resolution);
 std::string TimelineCsv(std::string_view policy, int32_t mission, const MissionResult& r,

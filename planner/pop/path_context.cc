@@ -76,8 +76,12 @@ bool PathContext::Apply(Op op) {
       break;
     case OpKind::kEnd: {
       const GroundAction& a = task.actions[op.index];
-      ok = stn_.AddConstraint(Node(running_start_[op.index]), node, a.min_duration,
-                              a.max_duration);
+      // A contingent duration is searched at its longest: the search then only finds
+      // sequences that still fit when nature takes the worst case, which is what a
+      // dynamically controllable plan of one vehicle needs (the plan itself keeps the whole
+      // range, and the replanner checks dynamic controllability on it).
+      ok = stn_.AddConstraint(Node(running_start_[op.index]), node,
+                              a.contingent ? a.max_duration : a.min_duration, a.max_duration);
       frame.runnable = op.index;
       break;
     }

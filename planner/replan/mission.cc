@@ -9,6 +9,7 @@
 #include "planner/pddl/names.h"
 #include "planner/plan/ipc_plan.h"
 #include "planner/pop/plan_builder.h"
+#include "planner/uncertainty.h"
 
 namespace sextant::planner::replan {
 namespace {
@@ -113,6 +114,10 @@ PlanChanges DiffSince(const Snapshot& before, const std::vector<stn::Bounds>& bo
     const bool was = s.id < static_cast<StepId>(before.steps.size()) && before.steps[s.id].active;
     if (s.active && !was) c.steps_added.push_back(s.id);
     if (!s.active && was) c.steps_removed.push_back(s.id);
+    if (s.active && was &&
+        (before.steps[s.id].start != s.start || before.steps[s.id].end != s.end)) {
+      c.steps_retimed.push_back(s.id);
+    }
   }
   for (const CausalLink& l : after.links) {
     const bool was = l.id < static_cast<LinkId>(before.links.size()) && before.links[l.id].active;
@@ -202,17 +207,25 @@ std::string Mission::TimeText(Time t) const {
 std::string Mission::Valid(const Plan& plan) const {
   absl::StatusOr<std::string> v = ValidateFromNow(plan, observations_, now_);
   if (!v.ok()) return std::string(v.status().message());
+  // A plan with contingent steps must also meet its constraints whatever their durations turn
+  // out to be: one that only fits the lucky case is not committed.
+  if (v->empty()) return DynamicControlProblem(plan);
   return *v;
 }
 
 absl::Status Mission::ReplanRest(Plan& trial, const std::vector<GoalId>& goals,
-                                 const SpliceOptions& options, Budget& budget) const {
+                                 const SpliceOptions& options, Budget& budget,
+                                 const std::vector<TakenOut>& taken_out) const {
   if (budget.spent()) return absl::ResourceExhaustedError(budget.SpentText("before replanning"));
-  if (absl::Status s = RemoveSteps(trial, UnexecutedRest(trial)); !s.ok()) return s;
+  const std::vector<StepId> rest = UnexecutedRest(trial);
+  // The new rest takes back the old steps it still has: a bridge keeps naming them by id.
+  std::vector<TakenOut> reusable = WithScheduledStarts(trial, rest);
+  reusable.insert(reusable.end(), taken_out.begin(), taken_out.end());
+  if (absl::Status s = RemoveSteps(trial, rest); !s.ok()) return s;
   const std::vector<Time> cuts = QuiescentCuts(trial, now_);
   if (cuts.empty()) return absl::InternalError("no quiescent time after now");
   return SpliceAt(trial, observations_, cuts.front(), goals, budget.For(options),
-                  budget.counter());
+                  budget.counter(), &reusable);
 }
 
 bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, Budget& budget,
@@ -480,14 +493,17 @@ absl::StatusOr<EditResult> Mission::CancelGoal(GoalId goal, const EditOptions& o
   }
   trial.goals[goal].status = GoalStatus::kDropped;
   trial.goals[goal].reason = "cancelled";
-  if (absl::Status s = RemoveSteps(trial, StepsServingNone(trial)); !s.ok()) return s;
+  const std::vector<StepId> serving_none = StepsServingNone(trial);
+  // A replan below may need some of them after all: it takes them back under their ids.
+  const std::vector<TakenOut> taken_out = WithScheduledStarts(trial, serving_none);
+  if (absl::Status s = RemoveSteps(trial, serving_none); !s.ok()) return s;
   EditResult result;
   result.goal = goal;
   if (const std::string v = Valid(trial); !v.empty()) {
     // What remains no longer validates (a removed step was holding a fact a later step needs
     // without a link): replan the rest for the goals that stay.
     Budget budget(options.max_total_expansions);
-    absl::Status s = ReplanRest(trial, OpenGoals(trial), options.splice, budget);
+    absl::Status s = ReplanRest(trial, OpenGoals(trial), options.splice, budget, taken_out);
     result.expansions = budget.used();
     if (budget.spent() && (!s.ok() || !Valid(trial).empty())) {
       // Rolled back by the transaction: the goal stays as it was.
@@ -557,7 +573,8 @@ absl::StatusOr<EditResult> Mission::ChangeGoal(GoalId goal, const TimeWindow& wi
 }
 
 absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const EditOptions& options,
-                             Budget& budget, EditResult& result) const {
+                             Budget& budget, EditResult& result,
+                             const std::vector<TakenOut>& taken_out) const {
   result.reason = trigger;
   std::vector<GoalId> goals = OpenGoals(trial);
   std::stable_sort(goals.begin(), goals.end(), [&](GoalId a, GoalId b) {
@@ -565,7 +582,8 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   });
   if (!budget.spent()) {
     const Snapshot before(trial);
-    if (ReplanRest(trial, goals, options.splice, budget).ok() && Valid(trial).empty()) {
+    if (ReplanRest(trial, goals, options.splice, budget, taken_out).ok() &&
+        Valid(trial).empty()) {
       result.method = Method::kReplan;
       return absl::OkStatus();
     }
@@ -588,7 +606,8 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
     for (GoalId o : goals) {
       if (std::find(with.begin(), with.end(), o) == with.end()) trial.goals[o].status = GoalStatus::kFailed;
     }
-    if (ReplanRest(trial, with, options.splice, budget).ok() && Valid(trial).empty()) {
+    if (ReplanRest(trial, with, options.splice, budget, taken_out).ok() &&
+        Valid(trial).empty()) {
       kept = std::move(with);
     } else {
       failed.push_back(g);
@@ -612,7 +631,7 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   // The observation happened, so a repair must commit: this re-runs the search that succeeded
   // for `kept` (or plans no goal at all), outside the total budget but counted.
   Budget replay(0);
-  absl::Status s = ReplanRest(c, kept, options.splice, replay);
+  absl::Status s = ReplanRest(c, kept, options.splice, replay, taken_out);
   budget.Charge(replay.used());
   if (!s.ok()) return absl::InternalError(absl::StrCat("no repair after: ", trigger, ": ", s.message()));
   if (const std::string v = Valid(c); !v.empty()) {
@@ -764,6 +783,7 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
     }
   }
   stn::Conflict conflict;
+  std::vector<TakenOut> taken_out;  // what the contradiction below takes out for the repair
   absl::Status ex = trial.stn.Execute(tp, at, &conflict);
   if (!ex.ok()) {
     // The observed time contradicts what is planned after it: take the unexecuted rest out
@@ -772,12 +792,38 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
     for (StepId r : UnexecutedRest(trial)) {
       if (r != step) rest.push_back(r);
     }
+    // The repair may take them back (keeping their ids): when they were due, from before.
+    taken_out = WithScheduledStarts(trial, rest);
     if (absl::Status rm = RemoveSteps(trial, rest); !rm.ok()) return rm;
     ex = trial.stn.Execute(tp, at, &conflict);
     if (!ex.ok()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "observation of ", name, " at ", TimeText(at),
-          " contradicts what has already been executed: ", conflict.message));
+      // Still contradicted: by what has already happened (a step that was still under way
+      // when a mission-close deadline passed). The vehicle's report is the truth and must be
+      // recorded, or the step stays "started" and the mission never ends: the constraints
+      // between this timepoint and executed ones give way (the causal links they enforced
+      // are broken, and the repair below fails the goals that needed them).
+      const std::string why = conflict.message;
+      for (stn::ConstraintId c = 0; c < trial.stn.num_constraint_ids(); ++c) {
+        if (!trial.stn.IsActive(c)) continue;
+        const stn::Constraint& k = trial.stn.constraint(c);
+        if (k.from != tp && k.to != tp) continue;
+        const stn::TimepointId other = k.from == tp ? k.to : k.from;
+        if (other == tp || !trial.stn.IsExecuted(other)) continue;
+        if (k.from == s.start && k.to == s.end) continue;  // the step's own duration: kept
+        (void)trial.stn.RemoveConstraint(c);
+        for (CausalLink& l : trial.links) {
+          if (l.active && l.constraint == c) l.active = false;
+        }
+      }
+      ex = trial.stn.Execute(tp, at, &conflict);
+      if (!ex.ok()) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "observation of ", name, " at ", TimeText(at),
+            " contradicts what has already been executed: ", conflict.message));
+      }
+      trigger = absl::StrCat(name, " observed at ", TimeText(at),
+                             " breaks what had already happened (", why,
+                             "); recorded as observed");
     }
     if (trigger.empty()) {
       trigger = absl::StrCat(name, " observed at ", TimeText(at), ": ", conflict.message);
@@ -787,7 +833,7 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
   if (kind == ObservationKind::kEnded) s.status = StepStatus::kFinished;
   if (!trigger.empty() || !Valid(trial).empty()) {
     if (trigger.empty()) trigger = absl::StrCat(name, " at ", TimeText(at), ": ", Valid(trial));
-    absl::Status r = Repair(trial, trigger, options, budget, result);
+    absl::Status r = Repair(trial, trigger, options, budget, result, taken_out);
     if (!r.ok()) return r;
     result.outcome = EditOutcome::kRepaired;
   }

@@ -58,7 +58,13 @@ struct BoundsChange {
 struct PlanChanges {
   int64_t version_before = 0;
   int64_t version_after = 0;
+  // A step keeps its id for its life (a bridge names steps by id): one that a replan of the
+  // rest took out and planned again (the same ground action) is in neither list.
   std::vector<StepId> steps_added, steps_removed;
+  // Steps in both versions that have new timepoints (planned again by a replan of the rest):
+  // their schedule is that of Plan::steps[id].start / end now, not of their old timepoints
+  // (which bounds_moved may list, unconstrained and unused).
+  std::vector<StepId> steps_retimed;
   std::vector<LinkId> links_added, links_removed;
   std::vector<BoundsChange> bounds_moved;  // timepoints of the old plan whose bounds changed
 };
@@ -145,12 +151,16 @@ class Mission {
   bool Admit(Plan& trial, GoalId goal, const EditOptions& options, Budget& budget,
              EditResult& result);
   // Replans the unexecuted rest of `trial` for `goals` (all else open is dropped from the try).
-  // RESOURCE_EXHAUSTED (nothing searched) when the budget is already spent.
+  // RESOURCE_EXHAUSTED (nothing searched) when the budget is already spent. The steps of the
+  // old rest that the new one still has keep their ids (SpliceAt's `reusable`), as may those
+  // in `taken_out`: steps this edit removed earlier.
   absl::Status ReplanRest(Plan& trial, const std::vector<GoalId>& goals,
-                          const SpliceOptions& options, Budget& budget) const;
+                          const SpliceOptions& options, Budget& budget,
+                          const std::vector<TakenOut>& taken_out = {}) const;
   // Replans the rest for every open goal, failing the lowest-priority ones until it works.
   absl::Status Repair(Plan& trial, const std::string& trigger, const EditOptions& options,
-                      Budget& budget, EditResult& result) const;
+                      Budget& budget, EditResult& result,
+                      const std::vector<TakenOut>& taken_out = {}) const;
   std::string RefusalReason(const Plan& trial, GoalId goal, const EditOptions& options,
                             const std::string& last, Budget& budget) const;
   std::string Valid(const Plan& plan) const;

@@ -128,7 +128,25 @@ void Touches(const Plan& plan, const Step& s, Happening at, std::vector<FactId>&
   }
 }
 
+// Moves the step just appended (the last one: nothing refers to its id yet but its goal) into
+// the inactive step `into`, which is active again under its old id with the new timepoints.
+StepId TakeBack(Plan& plan, StepId into) {
+  Step s = plan.steps.back();
+  plan.steps.pop_back();
+  s.id = into;
+  if (s.kind == StepKind::kGoal) plan.goals[s.goal].step = into;
+  plan.steps[into] = s;
+  return into;
+}
+
 }  // namespace
+
+std::vector<TakenOut> WithScheduledStarts(const Plan& plan, const std::vector<StepId>& steps) {
+  std::vector<TakenOut> out;
+  out.reserve(steps.size());
+  for (StepId id : steps) out.push_back({id, plan.stn.lb(plan.steps[id].start)});
+  return out;
+}
 
 bool IsEndGoal(const Goal& goal) { return goal.window.latest >= stn::kInfinity; }
 
@@ -291,7 +309,7 @@ std::vector<Time> RankCuts(const Plan& plan, const std::vector<Time>& cuts, cons
 
 absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observations, Time cut,
                       const std::vector<GoalId>& goals, const SpliceOptions& options,
-                      int64_t* expanded) {
+                      int64_t* expanded, const std::vector<TakenOut>* reusable) {
   const Task& task = *plan.task;
   const int32_t nf = static_cast<int32_t>(task.facts.size());
   std::vector<Time> sched(plan.stn.num_timepoints());
@@ -404,6 +422,52 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   }
   const Plan& sp = res->plan;
 
+  // The steps taken out that the sub-plan takes back: per ground action, the k-th sub-plan
+  // step by start time gets the k-th old one by scheduled time; a goal gets its old step.
+  // Each old step once (a caller may list one twice), and only while it is inactive.
+  std::vector<StepId> taken(sp.steps.size(), -1);
+  std::map<GoalId, StepId> old_goal_step;
+  if (reusable != nullptr && !reusable->empty()) {
+    std::vector<TakenOut> order = *reusable;
+    std::sort(order.begin(), order.end(), [](const TakenOut& a, const TakenOut& b) {
+      return a.start != b.start ? a.start < b.start : a.step < b.step;
+    });
+    std::map<ActionId, std::vector<StepId>> old_steps;
+    std::set<StepId> seen;
+    for (const TakenOut& t : order) {
+      if (t.step <= 0 || t.step >= static_cast<StepId>(plan.steps.size())) continue;
+      const Step& s = plan.steps[t.step];
+      if (s.active || !seen.insert(t.step).second) continue;
+      if (s.kind == StepKind::kAction) old_steps[s.action].push_back(t.step);
+      if (s.kind == StepKind::kGoal && s.goal >= 0) old_goal_step.emplace(s.goal, t.step);
+    }
+    if (!old_steps.empty()) {
+      std::vector<std::pair<Time, StepId>> by_start;
+      for (const Step& ps : sp.steps) {
+        if (ps.active && ps.kind == StepKind::kAction) {
+          by_start.push_back({sp.stn.lb(ps.start), ps.id});
+        }
+      }
+      std::sort(by_start.begin(), by_start.end());
+      std::map<ActionId, size_t> next;
+      for (const auto& [t, id] : by_start) {
+        auto it = old_steps.find(sp.steps[id].action);
+        if (it == old_steps.end()) continue;
+        size_t& k = next[it->first];
+        if (k < it->second.size()) taken[id] = it->second[k++];
+      }
+    }
+  }
+  // A goal step for gid, under its old id when it had one.
+  auto attach_goal = [&](GoalId gid) -> absl::Status {
+    if (absl::Status a = AttachGoalStep(plan, gid); !a.ok()) return a;
+    auto old = old_goal_step.find(gid);
+    if (old != old_goal_step.end() && !plan.steps[old->second].active) {
+      TakeBack(plan, old->second);
+    }
+    return absl::OkStatus();
+  };
+
   // Steps.
   std::vector<StepId> til_step(task.timed_literals.size(), -1);
   for (const Step& s : plan.steps) {
@@ -434,6 +498,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
         absl::StatusOr<StepId> id =
             pop::AddActionStep(plan, ps.action, cut + sp.stn.lb(ps.start));
         if (!id.ok()) return id.status();
+        if (taken[ps.id] >= 0) id = TakeBack(plan, taken[ps.id]);
         smap[ps.id] = *id;
         map_tp(ps.start, plan.steps[*id].start);
         map_tp(ps.end, plan.steps[*id].end);
@@ -448,12 +513,12 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
           if (e == end_goals.end()) break;
           for (GoalId gid : e->second) {
             if (plan.goals[gid].step >= 0) continue;
-            if (absl::Status a = AttachGoalStep(plan, gid); !a.ok()) return a;
+            if (absl::Status a = attach_goal(gid); !a.ok()) return a;
             restore_targets[ps.id].push_back(plan.goals[gid].step);
           }
           break;
         }
-        if (absl::Status s = AttachGoalStep(plan, it->second); !s.ok()) return s;
+        if (absl::Status s = attach_goal(it->second); !s.ok()) return s;
         const StepId m = plan.goals[it->second].step;
         smap[ps.id] = m;
         map_tp(ps.start, plan.steps[m].start);

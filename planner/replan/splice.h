@@ -43,13 +43,32 @@ std::vector<Time> QuiescentCuts(const Plan& plan, Time now);
 // sweep over the schedule; a heuristic only: every cut is still checked by SpliceAt.
 std::vector<Time> RankCuts(const Plan& plan, const std::vector<Time>& cuts, const Goal& goal);
 
+// A step that the current edit took out of the plan (RemoveSteps) to plan that part again,
+// with the time it was scheduled to start just before: the sub-plan that replaces it may take
+// it back (SpliceAt), so that a step which stays keeps its id (a vehicle bridge names steps by
+// id in what it reports).
+struct TakenOut {
+  StepId step = -1;
+  Time start = 0;
+};
+
+// `steps` with their scheduled starts; call it before removing them (their bounds go then).
+std::vector<TakenOut> WithScheduledStarts(const Plan& plan, const std::vector<StepId>& steps);
+
 // Plans from the state at `cut` for `goals` (entries of plan.goals without a goal step, given
 // steps here) and splices the sub-plan in. FAILED_PRECONDITION with the reason on failure (the
 // plan is then partly edited: discard it). `expanded` (optional): incremented by the search
 // expansions made (also on failure), so a caller can share one budget across several calls.
+// `reusable` (optional): steps taken out by this edit, still inactive. A sub-plan action step
+// takes back, instead of a new id, the first of them (in the order they were scheduled) for
+// the same ground action not yet taken, sub-plan steps taken in the order of their start (the
+// k-th step of an action in the new rest is the k-th one of the old rest); a goal's new step
+// takes back that goal's old one. A step taken back is active again with new timepoints (its
+// old ones stay unconstrained and unused) and its old links stay removed.
 absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observations, Time cut,
                       const std::vector<GoalId>& goals, const SpliceOptions& options,
-                      int64_t* expanded = nullptr);
+                      int64_t* expanded = nullptr,
+                      const std::vector<TakenOut>* reusable = nullptr);
 
 // Deactivates the steps, their links, and every STN constraint on their timepoints. Executed
 // happenings are never removed: INVALID_ARGUMENT.

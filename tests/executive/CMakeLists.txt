@@ -9,4 +9,20 @@ sextant_test(executive_test
     executive_test.cc
     policy_search_test.cc
     mission_sim_test.cc
+    dynamic_control_test.cc
   DEPS executive_test_fixtures sextant_mission_sim sextant_executive)
+
+# The temporal rule on planner-made plans: links the planner, the replanner and the PDDL loader,
+# which the other executive tests do without.
+sextant_test(executive_temporal_guard_test
+  SOURCES temporal_guard_test.cc
+  DEPS executive_test_fixtures sextant_mission_sim sextant_executive sextant_replan sextant_pop
+       sextant_pddl)
+target_compile_definitions(executive_temporal_guard_test PRIVATE
+                           SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The simulator on the paper's AUV mission with real durations, planned and repaired by the
+# planner and the replanner (docs/figures/robustness.md).
+sextant_test(robustness_test SOURCES robustness_test.cc DEPS sextant_mission_sim_pddl)
+target_compile_definitions(robustness_test PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

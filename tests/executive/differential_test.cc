@@ -100,9 +100,12 @@ TEST(Differential, EverySearchIsDeterministic) {
   }
 }
 
-TEST(Differential, TemporalIsNeverMoreProactiveThanPaperForTheSameState) {
-  // Same plan and same state: the temporal search only ever turns paper-EARLIEST answers into
-  // LATEST ones, never the reverse.
+TEST(Differential, TemporalIsMoreProactiveThanPaperOnlyWhereTheGoalWaitsOnIt) {
+  // Same plan and same state: the temporal search turns paper-EARLIEST answers into LATEST
+  // ones where the goal does not wait on the step; the reverse only for a step the goal's
+  // earliest time hangs on through an ordering rather than a causal link (a guard before the
+  // goal's path: issue 13), and then always as `tight`
+  // (temporal_guard_test checks that delaying such a step does delay the goal).
   for (uint64_t seed = 1; seed <= 100; ++seed) {
     std::mt19937_64 rng(seed);
     planner::Plan plan = RandomPlan(rng);
@@ -116,8 +119,8 @@ TEST(Differential, TemporalIsNeverMoreProactiveThanPaperForTheSameState) {
       for (Happening h : {Happening::kStart, Happening::kEnd}) {
         const PolicyDecision p = (*paper)->PolicyFor(s, h);
         const PolicyDecision t = (*temporal)->PolicyFor(s, h);
-        if (t.policy == Policy::kEarliestStart) {
-          EXPECT_EQ(p.policy, Policy::kEarliestStart) << "seed " << seed << " step " << s;
+        if (t.policy == Policy::kEarliestStart && p.policy != Policy::kEarliestStart) {
+          EXPECT_EQ(t.source, PolicySource::kTight) << "seed " << seed << " step " << s;
         }
       }
     }

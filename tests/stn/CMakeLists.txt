@@ -3,3 +3,6 @@ sextant_test(stn_test
   SOURCES network_test.cc removal_test.cc execution_test.cc queries_test.cc oracle.cc
           property_test.cc
   DEPS sextant_stn Boost::graph)
+# Dynamic controllability: hand cases, and random STNUs against an independent fixpoint of
+# Morris & Muscettola's reductions plus simulated executions.
+sextant_test(stnu_test SOURCES stnu_test.cc stnu_property_test.cc DEPS sextant_stn)

@@ -18,19 +18,9 @@ using testing::CheckPlan;
 using testing::ExecuteEarliestUntil;
 using testing::FindAction;
 using testing::LoadAuv;
+using testing::Min;
+using testing::PaperMissionAt1130;
 using testing::SolveOrDie;
-
-// Minutes to ticks in the 12-hour missions.
-Time Min(const Plan& p, double minutes) {
-  return static_cast<Time>(minutes * static_cast<double>(p.task->resolution));
-}
-
-// The paper's experiment at 11:30 (minute 210), executed as early as possible until then.
-Mission PaperMissionAt1130() {
-  Plan plan = SolveOrDie(LoadAuv("mission-12h-surface1300.pddl"));
-  ExecuteEarliestUntil(plan, Min(plan, 210));
-  return Mission(std::move(plan));
-}
 
 GoalSpec Spec(std::string literal, TimeWindow w = {}, int32_t priority = 0) {
   GoalSpec g;

@@ -81,6 +81,53 @@ class Checker {
   std::map<stn::TimepointId, Time> executed_;
 };
 
+// Step identity (issue 13: a bridge names steps by id). What a plan's steps were before an
+// operation: active, started, action.
+struct StepView {
+  bool active = false;
+  bool started = false;
+  ActionId action = -1;
+};
+std::vector<StepView> ViewSteps(const Plan& p) {
+  std::vector<StepView> out;
+  for (const Step& s : p.steps) {
+    out.push_back({s.active, s.active && p.stn.IsExecuted(s.start),
+                   s.kind == StepKind::kAction ? s.action : -1});
+  }
+  return out;
+}
+// "" when ids were kept: no removed id is active again, a started step stays with its action,
+// and (after a replan of the rest or a repair, `replanned`) each ground action keeps as many
+// of its not-yet-started steps' ids as it has steps in both plans.
+std::string IdentityProblem(const std::vector<StepView>& before, const Plan& after,
+                            bool replanned) {
+  std::map<ActionId, std::pair<int, int>> counts;  // old not started, new not started before
+  std::map<ActionId, int> kept;
+  for (const Step& s : after.steps) {
+    const bool existed = s.id < static_cast<StepId>(before.size());
+    if (existed && !before[s.id].active && s.active) {
+      return absl::StrCat("removed step ", s.id, " is active again");
+    }
+    if (existed && before[s.id].started && (!s.active || s.action != before[s.id].action)) {
+      return absl::StrCat("started step ", s.id, " lost its id");
+    }
+    if (s.kind != StepKind::kAction) continue;
+    const bool old_planned = existed && before[s.id].active && !before[s.id].started;
+    const bool new_planned = s.active && !(existed && before[s.id].started);
+    if (old_planned) ++counts[s.action].first;
+    if (new_planned) ++counts[s.action].second;
+    if (old_planned && new_planned) ++kept[s.action];
+  }
+  if (!replanned) return "";
+  for (const auto& [action, c] : counts) {
+    if (kept[action] != std::min(c.first, c.second)) {
+      return absl::StrCat(ActionToString(after.task->actions[action]), ": ", kept[action],
+                          " of ", std::min(c.first, c.second), " ids kept");
+    }
+  }
+  return "";
+}
+
 TEST(ReplanPropertyTest, RandomMissionsAndOperationsKeepThePlanValid) {
   const std::string base = std::string(SEXTANT_SOURCE_DIR) + "/examples/auv/";
   absl::StatusOr<std::string> domain = pddl::ReadTextFile(base + "domain.pddl");
@@ -121,8 +168,10 @@ TEST(ReplanPropertyTest, RandomMissionsAndOperationsKeepThePlanValid) {
         g.window = w;
         g.priority = uni(0, 3);
         const std::string dump = CanonicalDump(m.plan());
+        const std::vector<StepView> view = ViewSteps(m.plan());
         absl::StatusOr<EditResult> r = m.AddGoal(g);
         ASSERT_TRUE(r.ok()) << what << ": " << r.status();
+        EXPECT_EQ(IdentityProblem(view, m.plan(), r->method == Method::kReplan), "") << what;
         if (r->outcome == EditOutcome::kRefused) {
           ++refused;
           EXPECT_FALSE(r->reason.empty()) << what;
@@ -138,8 +187,10 @@ TEST(ReplanPropertyTest, RandomMissionsAndOperationsKeepThePlanValid) {
         const std::vector<GoalId> open = OpenGoals(m.plan());
         if (open.empty()) continue;
         const GoalId gid = open[uni(0, static_cast<int>(open.size()) - 1)];
+        const std::vector<StepView> view = ViewSteps(m.plan());
         absl::StatusOr<EditResult> r = m.CancelGoal(gid);
         ASSERT_TRUE(r.ok()) << what << ": " << r.status();
+        EXPECT_EQ(IdentityProblem(view, m.plan(), false), "") << what;
         EXPECT_EQ(m.plan().goals[gid].status, GoalStatus::kDropped) << what;
       } else {
         // Time passes; the vehicle does what is due, sometimes late.
@@ -159,17 +210,23 @@ TEST(ReplanPropertyTest, RandomMissionsAndOperationsKeepThePlanValid) {
           }
           if (best < 0) break;
           const Time delay = !start && uni(0, 4) == 0 ? res * uni(1, 20) : 0;
+          const std::vector<StepView> view = ViewSteps(m.plan());
           absl::StatusOr<EditResult> r = m.ObserveStep(
               best, start ? ObservationKind::kStarted : ObservationKind::kEnded,
               std::max(best_t + delay, m.now()));
           ASSERT_TRUE(r.ok()) << what << ": " << r.status();
+          EXPECT_EQ(IdentityProblem(view, m.plan(), r->outcome == EditOutcome::kRepaired), "")
+              << what;
           if (r->outcome == EditOutcome::kRepaired) ++repaired;
           checker.Check(m, what);
           if (best_t + delay > until) break;
         }
         if (until > m.now()) {
+          const std::vector<StepView> view = ViewSteps(m.plan());
           absl::StatusOr<EditResult> r = m.AdvanceTime(until);
           ASSERT_TRUE(r.ok()) << what << ": " << r.status();
+          EXPECT_EQ(IdentityProblem(view, m.plan(), r->outcome == EditOutcome::kRepaired), "")
+              << what;
           if (r->outcome == EditOutcome::kRepaired) ++repaired;
         }
       }

@@ -81,4 +81,14 @@ std::string CheckPlan(const Mission& m) {
   return *v;
 }
 
+Time Min(const Plan& p, double minutes) {
+  return static_cast<Time>(minutes * static_cast<double>(p.task->resolution));
+}
+
+Mission PaperMissionAt1130() {
+  Plan plan = SolveOrDie(LoadAuv("mission-12h-surface1300.pddl"));
+  ExecuteEarliestUntil(plan, Min(plan, 210));
+  return Mission(std::move(plan));
+}
+
 }  // namespace sextant::planner::replan::testing

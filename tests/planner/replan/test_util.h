@@ -18,6 +18,10 @@ Plan SolveOrDie(std::shared_ptr<const Task> task);
 // before `now`, in time order, then advances the STN's now: what an executive that acts as
 // early as possible would have done by then.
 void ExecuteEarliestUntil(Plan& plan, Time now);
+// Minutes to ticks in the 12-hour missions.
+Time Min(const Plan& p, double minutes);
+// The paper's experiment at 11:30 (minute 210), executed as early as possible until then.
+Mission PaperMissionAt1130();
 // The first active action step whose printed action is `text`, skipping `skip` matches.
 StepId FindAction(const Plan& plan, const std::string& text, int skip = 0);
 // Checks the invariants a committed plan must satisfy at `now`: every executed time kept as

@@ -1,0 +1,108 @@
+// Dynamic-controllability check (Morris 2014) on plan-shaped networks: bench/stn/plan_network.h's
+// chains with every other step's duration made contingent (half of the steps), from about 50
+// timepoints (the size of the paper's AUV mission) to 10000; once DC (deadlines loosened by the
+// worst case of the contingent steps) and once not DC (one chain's deadline made too tight for
+// its worst case, the STN itself still consistent). CPU time per check, with the targets
+// (50 timepoints < 1 ms, 2000 < 100 ms) reported as a counter.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "bench/stn/plan_network.h"
+#include "stn/network.h"
+#include "stn/stnu.h"
+
+namespace sextant::stn::bench {
+namespace {
+
+struct Stnu {
+  PlanNetwork plan;
+  std::vector<ContingentLink> links;
+  Network not_dc;  // the same plus one deadline its worst case cannot meet
+};
+
+void Die(const std::string& why) {
+  std::cerr << why << "\n";
+  std::abort();
+}
+
+std::unique_ptr<Stnu> MakeStnu(int32_t timepoints) {
+  auto s = std::make_unique<Stnu>();
+  s->plan = MakePlanNetwork(timepoints, 42);
+  PlanNetwork& p = s->plan;
+  // Constraint ids are issued in order from 0 and nothing was undone: index == id.
+  std::map<std::pair<TimepointId, TimepointId>, ConstraintId> by_ends;
+  for (size_t i = 0; i < p.constraints.size(); ++i) {
+    by_ends[{p.constraints[i].from, p.constraints[i].to}] = static_cast<ConstraintId>(i);
+  }
+  for (size_t i = 0; i < p.starts.size(); i += 2) {
+    const ConstraintId id = by_ends.at({p.starts[i], p.ends[i]});
+    const Constraint& c = p.net.constraint(id);
+    s->links.push_back({p.starts[i], p.ends[i], c.min, c.max, id, ""});
+  }
+  // The generator's deadlines leave 1000-2000 ticks over the shortest schedule, more than the
+  // contingent slack of a chain adds: check that it is DC as generated.
+  const absl::StatusOr<DcResult> dc = CheckDynamicControllability(p.net, s->links);
+  if (!dc.ok() || !dc->controllable) Die("plan network not DC: " + dc->message);
+  // Not DC: chain 0's last end must be done 1 tick after its earliest time (all durations at
+  // their minimum), which the STN accepts and the contingent steps' slack breaks. Chain 0 has
+  // no incoming cross links, so its own steps are its critical path.
+  s->not_dc = p.net;
+  const TimepointId last = p.ends[p.steps_per_chain - 1];
+  if (!s->not_dc.AddConstraint(kOrigin, last, -kInfinity, p.net.lb(last) + 1, "tight deadline")
+           .ok()) {
+    Die("tight deadline refused by the STN");
+  }
+  const absl::StatusOr<DcResult> bad = CheckDynamicControllability(s->not_dc, s->links);
+  if (!bad.ok() || bad->controllable) Die("tight network is DC");
+  return s;
+}
+
+Stnu& Get(int32_t timepoints) {
+  static auto* cache = new std::map<int32_t, std::unique_ptr<Stnu>>();
+  auto& slot = (*cache)[timepoints];
+  if (!slot) slot = MakeStnu(timepoints);
+  return *slot;
+}
+
+double TargetMs(int32_t timepoints) {
+  if (timepoints <= 50) return 1;
+  if (timepoints <= 2000) return 100;
+  return 0;  // no target stated
+}
+
+void Run(benchmark::State& state, bool dc) {
+  Stnu& s = Get(static_cast<int32_t>(state.range(0)));
+  const Network& net = dc ? s.plan.net : s.not_dc;
+  int64_t derived = 0, waits = 0;
+  for (auto _ : state) {
+    absl::StatusOr<DcResult> r = CheckDynamicControllability(net, s.links);
+    if (!r.ok() || r->controllable != dc) Die("unexpected verdict");
+    derived = r->derived_edges;
+    waits = static_cast<int64_t>(r->waits.size());
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["timepoints"] = net.num_timepoints();
+  state.counters["links"] = static_cast<double>(s.links.size());
+  state.counters["derived_edges"] = static_cast<double>(derived);
+  if (dc) state.counters["waits"] = static_cast<double>(waits);
+  if (TargetMs(state.range(0)) > 0) state.counters["target_ms"] = TargetMs(state.range(0));
+}
+
+void BM_DcCheck(benchmark::State& state) { Run(state, true); }
+void BM_DcCheckNotDc(benchmark::State& state) { Run(state, false); }
+
+BENCHMARK(BM_DcCheck)->Unit(benchmark::kMillisecond)->Arg(50)->Arg(100)->Arg(1000)->Arg(2000)
+    ->Arg(10000);
+BENCHMARK(BM_DcCheckNotDc)->Unit(benchmark::kMillisecond)->Arg(50)->Arg(100)->Arg(1000)
+    ->Arg(2000)->Arg(10000);
+
+}  // namespace
+}  // namespace sextant::stn::bench
+
+BENCHMARK_MAIN();

@@ -1,0 +1,67 @@
+#ifndef SEXTANT_EXECUTIVE_DISPATCH_LIMITS_H_
+#define SEXTANT_EXECUTIVE_DISPATCH_LIMITS_H_
+
+// The limits a dynamic execution strategy puts on each controllable timepoint of a plan with
+// contingent durations (stn/stnu.h): the latest time that still meets every requirement
+// whatever nature picks within the bounds (a deferred leg leaves room for the worst case of
+// what follows it), the earliest, and the waits (not before A + x unless contingent C has been
+// observed). Recomputed lazily, after each execution, from the executed plan: the check then
+// knows every duration observed so far, and what it allows only widens as ends come in early.
+//
+// Plans without contingent steps have no limits (the STN's bounds are the whole story).
+
+#include <string>
+#include <vector>
+
+#include "planner/plan.h"
+#include "stn/network.h"
+#include "stn/stnu.h"
+
+namespace sextant::executive {
+
+class DispatchLimits {
+ public:
+  // A new plan version: its contingent links. `observation_delay`: how late an end may be
+  // learnt (the executive's round), checked as part of each contingent duration.
+  void Reset(const planner::Plan& plan, stn::Time observation_delay);
+  // Something executed: the limits are recomputed before they are next read.
+  void Invalidate() { dirty_ = true; }
+
+  // Whether the limits apply: the plan has contingent steps and is dynamically controllable
+  // from where it stands (refreshed first). When it is not (an end came outside its bounds,
+  // or the plan was built without the check), the executive falls back on the STN's bounds
+  // and problem() says why.
+  bool Active(const planner::Plan& plan);
+  const std::string& problem() const { return problem_; }
+  bool has_links() const { return !links_.empty(); }
+
+  stn::Time Earliest(stn::TimepointId t) const;
+  stn::Time Latest(stn::TimepointId t) const;
+
+  // The wait that holds t at the latest: until when (kInfinity when the activation has not
+  // executed) and for which contingent end; until == -kInfinity when none holds.
+  struct Hold {
+    stn::Time until = -stn::kInfinity;
+    stn::TimepointId contingent = stn::kOrigin;
+  };
+  Hold WaitOf(const planner::Plan& plan, stn::TimepointId t) const;
+
+  int64_t checks() const { return checks_; }  // DC checks run (for tests and benchmarks)
+
+ private:
+  void Refresh(const planner::Plan& plan);
+
+  std::vector<stn::ContingentLink> links_;
+  stn::Time observation_delay_ = 0;
+  bool dirty_ = true;
+  bool controllable_ = false;
+  std::string problem_;
+  stn::DcResult result_;
+  // Waits by waiter: [wait_begin_[t], wait_begin_[t + 1]) in result_.waits (sorted by waiter).
+  std::vector<int32_t> wait_begin_;
+  int64_t checks_ = 0;
+};
+
+}  // namespace sextant::executive
+
+#endif  // SEXTANT_EXECUTIVE_DISPATCH_LIMITS_H_

@@ -1,0 +1,663 @@
+// Dynamic controllability of STNUs: Morris 2014's O(n^3) back-propagation over the labelled
+// distance graph, made iterative (an explicit stack of frames) so that the recursion along a
+// 10000-timepoint plan cannot overflow the call stack.
+
+#include "stn/stnu.h"
+
+#include <algorithm>
+#include <deque>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace sextant::stn {
+namespace {
+
+enum class Kind : uint8_t {
+  kRequirement,  // ref: constraint id (with side)
+  kLinkMax,      // ordinary A -> C, weight upper; ref: link
+  kLinkMin,      // ordinary C -> A, weight -lower; ref: link
+  kLowerCase,    // A_k -> C, weight lower, label c; ref: link
+  kUpperCase,    // C -> A_k, weight -upper, label C; ref: link
+  kClone,        // A <-> A_k, weight 0
+  kExecution,    // origin <-> t (side kMax: origin -> t); ref: t
+  kNow,          // t -> origin, weight -now; ref: t
+  kDerived,      // ref: the record of the path it stands for
+};
+
+struct Edge {
+  int32_t from;
+  int32_t to;
+  Time weight;
+  Kind kind;
+  Side side;
+  int32_t ref;
+};
+
+bool Labelled(Kind k) { return k == Kind::kLowerCase || k == Kind::kUpperCase; }
+
+// One step of a back-propagation path, kept for explanations: the edge taken from a node, then
+// the path of that edge's head in the same back-propagation (-1 when the head is the source).
+// Records are never overwritten, so a derived edge can be explained after its frame is gone.
+struct Record {
+  int32_t edge;
+  int32_t next;
+};
+
+// A node's state in the back-propagation that owns it (`call`). Nested back-propagations save
+// an ancestor's entry before reusing the slot and restore it when they end, so the arrays are
+// shared by all frames and never reset wholesale.
+struct Entry {
+  int64_t call = -1;
+  int32_t depth = -1;
+  int32_t pred = -1;      // edge from this node towards the source
+  int32_t rec = -1;       // record, once popped
+  Time dist = kInfinity;  // shortest distance to the source found so far
+  Time existing = kInfinity;  // best ordinary edge node -> source already in the graph
+};
+
+struct Frame {
+  int32_t source;
+  int64_t call;
+  int32_t upper_link;  // link k when the source is A_k (the clone of k's activation), else -1
+  int32_t resume;      // popped negative node whose back-propagation runs first, else -1
+  int32_t resume_rec;  // its record (the path from it to this frame's source)
+  size_t log_start;
+};
+
+struct HeapItem {
+  Time dist;
+  int32_t node;
+  bool operator>(const HeapItem& o) const { return dist > o.dist; }
+};
+
+class Checker {
+ public:
+  Checker(const Network& net, const std::vector<ContingentLink>& links, const DcOptions& options)
+      : net_(net), links_(links), options_(options), n_(net.num_timepoints()) {}
+
+  absl::StatusOr<DcResult> Run();
+
+ private:
+  absl::Status Validate() const;
+  // Builds the LO-graph; false (and result_ filled) when a link is already overdue.
+  bool Build();
+  void AddEdge(int32_t from, int32_t to, Time weight, Kind kind, Side side, int32_t ref) {
+    if (from == to) return;
+    edges_.push_back({from, to, weight, kind, side, ref});
+  }
+  void Index();
+  template <typename F>
+  void ForEachIn(int32_t v, F&& f) const {
+    for (int32_t i = in_start_[v]; i < in_start_[v + 1]; ++i) f(in_list_[i]);
+    for (int32_t e = in_head_[v]; e != -1; e = next_in_[e]) f(e);
+  }
+
+  bool Backprop(int32_t start);
+  Entry& Touch(int32_t v, int32_t depth, int64_t call);
+  void PushFrame(int32_t source);
+  void FinishFrame();
+  void Relax(int32_t depth, int32_t u);
+  void AddDerived(int32_t from, int32_t to, Time weight, int32_t rec);
+  void RecordNegative(const Frame& f, int32_t u, Time dist, int32_t rec);
+  void Fail(int32_t depth, int32_t u, int32_t rec);
+  void ExpandRecord(int32_t rec, std::vector<int32_t>* out, int64_t* budget) const;
+
+  bool ComputeBounds();
+  std::string Name(TimepointId t) const;
+  std::string LinkName(int32_t k) const;
+  std::string Describe(const Edge& e) const;
+
+  const Network& net_;
+  const std::vector<ContingentLink>& links_;
+  const DcOptions options_;
+  const int32_t n_;
+  int32_t num_nodes_ = 0;  // timepoints, then one clone A_k per link
+
+  std::vector<Time> eff_lower_, eff_upper_;
+  std::vector<bool> uncertain_;      // per link: contingent not executed (labelled edges)
+  std::vector<int32_t> contingent_of_;  // per timepoint: the link it ends, or -1
+  std::vector<bool> executed_;
+
+  std::vector<Edge> edges_;
+  int32_t static_edges_ = 0;
+  std::vector<int32_t> in_start_, in_list_;
+  std::vector<int32_t> in_head_, next_in_;  // derived non-negative edges, linked
+  std::vector<bool> negative_, terminated_, on_stack_;
+
+  std::vector<Entry> entries_;
+  std::vector<std::pair<int32_t, Entry>> log_;
+  std::vector<Frame> stack_;
+  std::vector<std::vector<HeapItem>> heaps_;  // one per depth, capacity kept
+  std::vector<Record> records_;
+  int64_t next_call_ = 0;
+
+  DcResult result_;
+};
+
+absl::Status Checker::Validate() const {
+  if (options_.reaction_delay < 0 || options_.reaction_delay > kMaxFinite) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("reaction_delay must be finite and >= 0, not ", options_.reaction_delay));
+  }
+  std::vector<int32_t> seen(n_, -1);
+  for (size_t k = 0; k < links_.size(); ++k) {
+    const ContingentLink& l = links_[k];
+    const std::string who = absl::StrCat("contingent link ", k, l.label.empty() ? "" : " '",
+                                         l.label, l.label.empty() ? "" : "'");
+    if (l.activation < 0 || l.activation >= n_ || l.contingent < 0 || l.contingent >= n_) {
+      return absl::InvalidArgumentError(absl::StrCat(who, ": unknown timepoint (",
+                                                     l.activation, " -> ", l.contingent, ")"));
+    }
+    if (l.activation == l.contingent) {
+      return absl::InvalidArgumentError(absl::StrCat(who, ": activation == contingent"));
+    }
+    if (l.contingent == kOrigin) {
+      return absl::InvalidArgumentError(absl::StrCat(who, ": the origin cannot be contingent"));
+    }
+    if (l.lower < 0 || l.lower > l.upper || l.upper > kMaxFinite) {
+      return absl::InvalidArgumentError(absl::StrCat(who, ": bounds [", TimeToString(l.lower),
+                                                     ", ", TimeToString(l.upper),
+                                                     "] must satisfy 0 <= lower <= upper < inf"));
+    }
+    if (seen[l.contingent] >= 0) {
+      return absl::InvalidArgumentError(absl::StrCat(who, ": ", Name(l.contingent),
+                                                     " is already contingent for link ",
+                                                     seen[l.contingent]));
+    }
+    seen[l.contingent] = static_cast<int32_t>(k);
+    if (net_.IsExecuted(l.contingent) && l.activation != kOrigin &&
+        !net_.IsExecuted(l.activation)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          who, ": contingent ", Name(l.contingent), " executed before its activation ",
+          Name(l.activation)));
+    }
+    if (l.constraint != -1) {
+      if (l.constraint < 0 || l.constraint >= net_.num_constraint_ids()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(who, ": unknown constraint ", l.constraint));
+      }
+      if (net_.IsActive(l.constraint)) {
+        const Constraint& c = net_.constraint(l.constraint);
+        if (c.from != l.activation || c.to != l.contingent) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              who, ": constraint ", l.constraint, " does not join its activation to its contingent"));
+        }
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+bool Checker::Build() {
+  const int32_t num_links = static_cast<int32_t>(links_.size());
+  num_nodes_ = n_ + num_links;
+  const Time now = net_.now();
+  const bool now_finite = IsFinite(now);
+  executed_.assign(n_, false);
+  executed_[kOrigin] = true;  // at 0, by definition: a link may be activated by the origin
+  for (TimepointId t = 1; t < n_; ++t) executed_[t] = net_.IsExecuted(t);
+  contingent_of_.assign(n_, -1);
+  std::vector<bool> link_constraint(net_.num_constraint_ids(), false);
+  for (int32_t k = 0; k < num_links; ++k) {
+    contingent_of_[links_[k].contingent] = k;
+    if (links_[k].constraint >= 0) link_constraint[links_[k].constraint] = true;
+  }
+  for (ConstraintId id = 0; id < net_.num_constraint_ids(); ++id) {
+    if (!net_.IsActive(id) || link_constraint[id]) continue;
+    const Constraint& c = net_.constraint(id);
+    if (c.max < kInfinity) AddEdge(c.from, c.to, c.max, Kind::kRequirement, Side::kMax, id);
+    if (c.min > -kInfinity) AddEdge(c.to, c.from, -c.min, Kind::kRequirement, Side::kMin, id);
+  }
+  for (TimepointId t = 1; t < n_; ++t) {
+    if (executed_[t]) {
+      const Time at = net_.lb(t);
+      AddEdge(kOrigin, t, at, Kind::kExecution, Side::kMax, t);
+      AddEdge(t, kOrigin, -at, Kind::kExecution, Side::kMin, t);
+    } else if (now_finite && contingent_of_[t] < 0) {
+      AddEdge(t, kOrigin, -now, Kind::kNow, Side::kMin, t);
+    }
+  }
+  eff_lower_.assign(num_links, 0);
+  eff_upper_.assign(num_links, 0);
+  uncertain_.assign(num_links, false);
+  for (int32_t k = 0; k < num_links; ++k) {
+    const ContingentLink& l = links_[k];
+    Time lower = l.lower, upper = l.upper;
+    if (!executed_[l.contingent]) {
+      uncertain_[k] = true;
+      upper = AddTime(upper, options_.reaction_delay);
+      if (executed_[l.activation] && now_finite) {
+        const Time activated = net_.lb(l.activation);
+        const Time elapsed = now - activated;
+        if (elapsed > upper) {
+          result_.controllable = false;
+          result_.links = {k};
+          result_.message = absl::StrCat(
+              "not dynamically controllable: ", LinkName(k), " is overdue: it ends at most ",
+              upper, " after ", Name(l.activation), " (executed at ", activated, "), i.e. by ",
+              activated + upper, ", and has not been observed by now (", now, ")");
+          return false;
+        }
+        lower = std::max(lower, elapsed);
+      }
+    }
+    eff_lower_[k] = lower;
+    eff_upper_[k] = upper;
+    AddEdge(l.activation, l.contingent, upper, Kind::kLinkMax, Side::kMax, k);
+    AddEdge(l.contingent, l.activation, -lower, Kind::kLinkMin, Side::kMin, k);
+    if (uncertain_[k]) {
+      const int32_t clone = n_ + k;
+      AddEdge(l.activation, clone, 0, Kind::kClone, Side::kMax, k);
+      AddEdge(clone, l.activation, 0, Kind::kClone, Side::kMin, k);
+      AddEdge(clone, l.contingent, lower, Kind::kLowerCase, Side::kMax, k);
+      AddEdge(l.contingent, clone, -upper, Kind::kUpperCase, Side::kMin, k);
+    }
+  }
+  return true;
+}
+
+// The static edges' in-lists in CSR form; derived edges are appended later as linked lists so
+// that adding one never moves the others.
+void Checker::Index() {
+  static_edges_ = static_cast<int32_t>(edges_.size());
+  in_start_.assign(num_nodes_ + 1, 0);
+  negative_.assign(num_nodes_, false);
+  for (const Edge& e : edges_) {
+    ++in_start_[e.to + 1];
+    if (e.weight < 0) negative_[e.to] = true;
+  }
+  for (int32_t v = 0; v < num_nodes_; ++v) in_start_[v + 1] += in_start_[v];
+  in_list_.resize(edges_.size());
+  std::vector<int32_t> in_pos(in_start_.begin(), in_start_.end() - 1);
+  for (int32_t i = 0; i < static_edges_; ++i) in_list_[in_pos[edges_[i].to]++] = i;
+  in_head_.assign(num_nodes_, -1);
+  next_in_.assign(edges_.size(), -1);
+  terminated_.assign(num_nodes_, false);
+  on_stack_.assign(num_nodes_, false);
+  entries_.assign(num_nodes_, Entry{});
+}
+
+Entry& Checker::Touch(int32_t v, int32_t depth, int64_t call) {
+  Entry& e = entries_[v];
+  if (e.call == call) return e;
+  if (e.depth >= 0 && e.depth < depth && stack_[e.depth].call == e.call) log_.push_back({v, e});
+  e = Entry{};
+  e.call = call;
+  e.depth = depth;
+  return e;
+}
+
+void Checker::PushFrame(int32_t source) {
+  const int32_t depth = static_cast<int32_t>(stack_.size());
+  const int64_t call = next_call_++;
+  stack_.push_back({source, call, source >= n_ ? source - n_ : -1, -1, -1, log_.size()});
+  if (static_cast<int32_t>(heaps_.size()) <= depth) heaps_.emplace_back();
+  std::vector<HeapItem>& heap = heaps_[depth];
+  heap.clear();
+  on_stack_[source] = true;
+  // Morris: the queue starts with the tails of the source's incoming edges. Non-negative ones
+  // would stop at once and only re-derive themselves; they are kept as `existing`, so that no
+  // derived edge duplicates an edge that is at least as tight.
+  ForEachIn(source, [&](int32_t ei) {
+    const Edge& ed = edges_[ei];
+    Entry& ev = Touch(ed.from, depth, call);
+    if (!Labelled(ed.kind)) ev.existing = std::min(ev.existing, ed.weight);
+    if (ed.weight >= 0 || ed.weight >= ev.dist) return;
+    ev.dist = ed.weight;
+    ev.pred = ei;
+    heap.push_back({ed.weight, ed.from});
+    std::push_heap(heap.begin(), heap.end(), std::greater<>());
+  });
+}
+
+void Checker::FinishFrame() {
+  const Frame& f = stack_.back();
+  terminated_[f.source] = true;
+  on_stack_[f.source] = false;
+  for (size_t i = log_.size(); i > f.log_start; --i) entries_[log_[i - 1].first] = log_[i - 1].second;
+  log_.resize(f.log_start);
+  heaps_[stack_.size() - 1].clear();
+  stack_.pop_back();
+}
+
+void Checker::Relax(int32_t depth, int32_t u) {
+  const int64_t call = stack_[depth].call;
+  const int32_t upper_link = stack_[depth].upper_link;
+  const Time du = entries_[u].dist;
+  std::vector<HeapItem>& heap = heaps_[depth];
+  ForEachIn(u, [&](int32_t ei) {
+    const Edge& ed = edges_[ei];
+    if (ed.weight < 0) return;
+    // Unsuitable: the path began with link k's upper-case edge; its own lower-case edge cannot
+    // follow (nature cannot make the same duration both short and long).
+    if (ed.kind == Kind::kLowerCase && ed.ref == upper_link) return;
+    Entry& ev = Touch(ed.from, depth, call);
+    if (ev.rec >= 0) return;
+    const Time nd = du + ed.weight;  // du < 0 and weight <= kMaxFinite: no overflow
+    if (nd >= ev.dist) return;
+    ev.dist = nd;
+    ev.pred = ei;
+    heap.push_back({nd, ed.from});
+    std::push_heap(heap.begin(), heap.end(), std::greater<>());
+  });
+}
+
+void Checker::AddDerived(int32_t from, int32_t to, Time weight, int32_t rec) {
+  const int32_t id = static_cast<int32_t>(edges_.size());
+  edges_.push_back({from, to, weight, Kind::kDerived, Side::kMax, rec});
+  next_in_.push_back(in_head_[to]);
+  in_head_[to] = id;
+  ++result_.derived_edges;
+}
+
+// A popped node with a negative distance is the end of a negative reduced edge u -> source.
+// Morris's check does not need it (it only adds the non-negative ones), but the bounds do: a
+// timepoint that must precede an unseen contingent end by some margin (lower-case reduction)
+// has a latest time only this edge gives. It is kept out of the graph the check walks (which
+// skips negative edges anyway); upper-case ones are waits, ordinary once delay <= lower.
+void Checker::RecordNegative(const Frame& f, int32_t u, Time dist, int32_t rec) {
+  if (f.upper_link < 0 || -dist <= eff_lower_[f.upper_link]) {
+    edges_.push_back({u, f.source, dist, Kind::kDerived, Side::kMax, rec});
+    next_in_.push_back(-1);  // not linked: the check never walks it
+    return;
+  }
+  if (u < n_ && contingent_of_[u] < 0 && !executed_[u]) {
+    // u >= A_k + (-dist) unless C_k has happened: a wait.
+    result_.waits.push_back({u, f.upper_link, -dist});
+  }
+}
+
+// Morris 2014's DCbackprop, from `start` and every back-propagation it needs first. Returns
+// false when a back-propagation reaches a node whose own back-propagation is in progress: the
+// frames in between close a semi-reducible negative cycle.
+bool Checker::Backprop(int32_t start) {
+  PushFrame(start);
+  while (!stack_.empty()) {
+    const int32_t depth = static_cast<int32_t>(stack_.size()) - 1;
+    if (stack_[depth].resume >= 0) {
+      const int32_t u = stack_[depth].resume;
+      stack_[depth].resume = -1;
+      Relax(depth, u);
+      continue;
+    }
+    std::vector<HeapItem>& heap = heaps_[depth];
+    if (heap.empty()) {
+      FinishFrame();
+      continue;
+    }
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const HeapItem item = heap.back();
+    heap.pop_back();
+    const Frame& f = stack_[depth];
+    Entry& e = entries_[item.node];
+    if (e.call != f.call || e.rec >= 0 || e.dist != item.dist) continue;  // stale
+    const Edge& pe = edges_[e.pred];
+    e.rec = static_cast<int32_t>(records_.size());
+    records_.push_back({e.pred, pe.to == f.source ? -1 : entries_[pe.to].rec});
+    const int32_t u = item.node;
+    if (e.dist >= 0) {
+      // The path is a moat from u: its reduction is the edge u -> source (an upper-case path
+      // of non-negative weight loses its label: it is >= -lower).
+      if (u != f.source && e.dist < e.existing) AddDerived(u, f.source, e.dist, e.rec);
+      continue;
+    }
+    if (u != f.source) RecordNegative(f, u, e.dist, e.rec);
+    if (negative_[u]) {
+      if (on_stack_[u]) {
+        Fail(depth, u, e.rec);
+        return false;
+      }
+      if (!terminated_[u]) {
+        stack_[depth].resume = u;
+        stack_[depth].resume_rec = e.rec;
+        PushFrame(u);
+        continue;
+      }
+    }
+    Relax(depth, u);
+  }
+  return true;
+}
+
+void Checker::ExpandRecord(int32_t rec, std::vector<int32_t>* out, int64_t* budget) const {
+  std::vector<int32_t> todo = {rec};
+  while (!todo.empty() && *budget > 0) {
+    const int32_t r = todo.back();
+    todo.pop_back();
+    if (r < 0) continue;
+    todo.push_back(records_[r].next);
+    const Edge& e = edges_[records_[r].edge];
+    if (e.kind == Kind::kDerived) {
+      todo.push_back(e.ref);  // explained first: it comes before the rest of the path
+    } else {
+      out->push_back(records_[r].edge);
+      --*budget;
+    }
+  }
+}
+
+std::string Checker::Name(TimepointId t) const {
+  const std::string& name = net_.name(t);
+  if (!name.empty()) return name;
+  return t == kOrigin ? std::string("origin") : absl::StrCat("t", t);
+}
+
+std::string Checker::LinkName(int32_t k) const {
+  const ContingentLink& l = links_[k];
+  if (!l.label.empty()) return l.label;
+  return absl::StrCat("the duration ", Name(l.activation), " -> ", Name(l.contingent));
+}
+
+std::string Checker::Describe(const Edge& e) const {
+  switch (e.kind) {
+    case Kind::kRequirement: {
+      const Constraint& c = net_.constraint(e.ref);
+      const std::string who =
+          c.label.empty() ? absl::StrCat("constraint ", e.ref) : absl::StrCat("'", c.label, "'");
+      return e.side == Side::kMax
+                 ? absl::StrCat(who, " (", Name(c.to), " - ", Name(c.from), " <= ", c.max, ")")
+                 : absl::StrCat(who, " (", Name(c.to), " - ", Name(c.from), " >= ", c.min, ")");
+    }
+    case Kind::kLinkMax:
+      return absl::StrCat(LinkName(e.ref), " ends at most ", eff_upper_[e.ref], " after ",
+                          Name(links_[e.ref].activation));
+    case Kind::kLinkMin:
+      return absl::StrCat(LinkName(e.ref), " ends at least ", eff_lower_[e.ref], " after ",
+                          Name(links_[e.ref].activation));
+    case Kind::kLowerCase:
+      return absl::StrCat("if ", LinkName(e.ref), " takes as little as ", eff_lower_[e.ref]);
+    case Kind::kUpperCase:
+      return absl::StrCat("if ", LinkName(e.ref), " takes up to ", eff_upper_[e.ref]);
+    case Kind::kExecution:
+      return absl::StrCat("the execution of ", Name(e.ref), " at ", net_.lb(e.ref));
+    case Kind::kNow:
+      return absl::StrCat("now (", Name(e.ref), " >= ", net_.now(), ")");
+    case Kind::kClone:
+    case Kind::kDerived:
+      break;
+  }
+  return "";
+}
+
+void Checker::Fail(int32_t depth, int32_t u, int32_t rec) {
+  // The cycle: u ~> source(depth) ~> source(depth - 1) ~> ... ~> source(i) == u.
+  std::vector<int32_t> cycle;
+  int64_t budget = 100000;  // derived edges share sub-paths: a full expansion may be huge
+  ExpandRecord(rec, &cycle, &budget);
+  for (int32_t j = depth - 1; j >= 0 && stack_[j + 1].source != u; --j) {
+    ExpandRecord(stack_[j].resume_rec, &cycle, &budget);
+  }
+  result_.controllable = false;
+  std::vector<bool> link_seen(links_.size(), false);
+  std::vector<std::string> ifs, musts, details;
+  for (const int32_t ei : cycle) {
+    const Edge& e = edges_[ei];
+    if (e.kind == Kind::kRequirement) {
+      const ConstraintSide side{e.ref, e.side};
+      if (std::find(result_.constraints.begin(), result_.constraints.end(), side) ==
+          result_.constraints.end()) {
+        result_.constraints.push_back(side);
+        const Constraint& c = net_.constraint(e.ref);
+        const std::string who = c.label.empty() ? absl::StrCat("constraint ", e.ref)
+                                                : absl::StrCat("'", c.label, "'");
+        musts.push_back(e.side == Side::kMax ? absl::StrCat(who, " (<= ", c.max, ")")
+                                             : absl::StrCat(who, " (>= ", c.min, ")"));
+      }
+    }
+    const bool link_edge = e.kind == Kind::kLinkMax || e.kind == Kind::kLinkMin ||
+                           e.kind == Kind::kLowerCase || e.kind == Kind::kUpperCase;
+    if (link_edge && !link_seen[e.ref]) {
+      link_seen[e.ref] = true;
+      result_.links.push_back(e.ref);
+    }
+    if (e.kind == Kind::kLowerCase || e.kind == Kind::kUpperCase) {
+      const ContingentLink& l = links_[e.ref];
+      ifs.push_back(absl::StrCat(
+          LinkName(e.ref), e.kind == Kind::kUpperCase ? " takes up to " : " takes as little as ",
+          e.kind == Kind::kUpperCase ? eff_upper_[e.ref] : eff_lower_[e.ref], " (bounds [",
+          l.lower, ", ", l.upper, "]",
+          options_.reaction_delay > 0 && e.kind == Kind::kUpperCase
+              ? absl::StrCat(" + reaction delay ", options_.reaction_delay)
+              : std::string(),
+          ")"));
+    }
+    std::string d = Describe(e);
+    if (!d.empty() && std::find(details.begin(), details.end(), d) == details.end()) {
+      details.push_back(std::move(d));
+    }
+  }
+  // A phrase may repeat (the same link long on two paths): keep the first.
+  std::vector<std::string> unique_ifs;
+  for (std::string& s : ifs) {
+    if (std::find(unique_ifs.begin(), unique_ifs.end(), s) == unique_ifs.end()) {
+      unique_ifs.push_back(std::move(s));
+    }
+  }
+  std::string head = "not dynamically controllable: ";
+  if (!unique_ifs.empty()) absl::StrAppend(&head, "if ", absl::StrJoin(unique_ifs, " and if "), ", ");
+  if (musts.empty()) {
+    absl::StrAppend(&head, "the network cannot be executed");
+  } else {
+    absl::StrAppend(&head, absl::StrJoin(musts, " and "),
+                    musts.size() == 1 ? " cannot be met" : " cannot all be met");
+  }
+  result_.message = absl::StrCat(head, ": ", absl::StrJoin(details, "; "));
+}
+
+// Shortest paths from and to the origin over the ordinary edges (requirements, links' bounds,
+// executions, now, clones, derived edges of both signs), queue-based Bellman-Ford: derived edges may
+// violate any potential known in advance, so Dijkstra has nothing to reweight with.
+bool Checker::ComputeBounds() {
+  std::vector<int32_t> out_start(num_nodes_ + 1, 0), in_start(num_nodes_ + 1, 0);
+  for (const Edge& e : edges_) {
+    if (Labelled(e.kind)) continue;
+    ++out_start[e.from + 1];
+    ++in_start[e.to + 1];
+  }
+  for (int32_t v = 0; v < num_nodes_; ++v) {
+    out_start[v + 1] += out_start[v];
+    in_start[v + 1] += in_start[v];
+  }
+  std::vector<int32_t> out_list(out_start.back()), in_list(in_start.back());
+  {
+    std::vector<int32_t> op(out_start.begin(), out_start.end() - 1);
+    std::vector<int32_t> ip(in_start.begin(), in_start.end() - 1);
+    for (int32_t i = 0; i < static_cast<int32_t>(edges_.size()); ++i) {
+      if (Labelled(edges_[i].kind)) continue;
+      out_list[op[edges_[i].from]++] = i;
+      in_list[ip[edges_[i].to]++] = i;
+    }
+  }
+  std::vector<Time> from(num_nodes_, kInfinity), to(num_nodes_, kInfinity);
+  std::vector<int32_t> relaxed(num_nodes_, 0);
+  std::vector<bool> queued(num_nodes_, false);
+  std::deque<int32_t> queue;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<Time>& d = pass == 0 ? from : to;
+    const std::vector<int32_t>& start = pass == 0 ? out_start : in_start;
+    const std::vector<int32_t>& list = pass == 0 ? out_list : in_list;
+    std::fill(relaxed.begin(), relaxed.end(), 0);
+    d[kOrigin] = 0;
+    queue.push_back(kOrigin);
+    queued[kOrigin] = true;
+    while (!queue.empty()) {
+      const int32_t v = queue.front();
+      queue.pop_front();
+      queued[v] = false;
+      if (++relaxed[v] > num_nodes_ + 1) return false;  // a negative cycle: a bug upstream
+      for (int32_t i = start[v]; i < start[v + 1]; ++i) {
+        const Edge& e = edges_[list[i]];
+        const int32_t w = pass == 0 ? e.to : e.from;
+        const Time nd = AddTime(d[v], e.weight);
+        if (nd >= d[w]) continue;
+        d[w] = nd;
+        if (!queued[w]) {
+          queued[w] = true;
+          queue.push_back(w);
+        }
+      }
+    }
+  }
+  result_.earliest.resize(n_);
+  result_.latest.resize(n_);
+  for (TimepointId t = 0; t < n_; ++t) {
+    result_.latest[t] = from[t];
+    result_.earliest[t] = NegateTime(to[t]);
+  }
+  return true;
+}
+
+absl::StatusOr<DcResult> Checker::Run() {
+  if (absl::Status s = Validate(); !s.ok()) return s;
+  if (!Build()) return result_;
+  Index();
+  records_.reserve(edges_.size());
+  for (int32_t v = 0; v < num_nodes_; ++v) {
+    if (negative_[v] && !terminated_[v] && !Backprop(v)) {
+      result_.waits.clear();
+      return result_;
+    }
+  }
+  if (!ComputeBounds()) {
+    return absl::InternalError("dynamic controllability check: derived edges are inconsistent");
+  }
+  // A wait is dropped where the ordinary bounds already imply it: the activation has executed
+  // and the waiter cannot be earlier than activation + delay anyway.
+  std::vector<Wait> waits;
+  for (const Wait& w : result_.waits) {
+    const TimepointId a = links_[w.link].activation;
+    if (executed_[a] && result_.earliest[w.waiter] >= AddTime(net_.lb(a), w.delay)) continue;
+    waits.push_back(w);
+  }
+  std::sort(waits.begin(), waits.end(), [](const Wait& x, const Wait& y) {
+    return std::pair(x.waiter, x.link) < std::pair(y.waiter, y.link);
+  });
+  // One back-propagation per link: (waiter, link) pairs are unique, but keep the largest delay
+  // should that ever change.
+  std::vector<Wait> unique;
+  for (const Wait& w : waits) {
+    if (!unique.empty() && unique.back().waiter == w.waiter && unique.back().link == w.link) {
+      unique.back().delay = std::max(unique.back().delay, w.delay);
+    } else {
+      unique.push_back(w);
+    }
+  }
+  result_.waits = std::move(unique);
+  return result_;
+}
+
+}  // namespace
+
+absl::StatusOr<DcResult> CheckDynamicControllability(const Network& net,
+                                                     const std::vector<ContingentLink>& links,
+                                                     const DcOptions& options) {
+  Checker checker(net, links, options);
+  return checker.Run();
+}
+
+}  // namespace sextant::stn

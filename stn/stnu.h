@@ -1,0 +1,88 @@
+#ifndef SEXTANT_STN_STNU_H_
+#define SEXTANT_STN_STNU_H_
+
+// Simple Temporal Networks with Uncertainty (STNU) on top of a Network: some durations are
+// contingent (nature chooses them within bounds; the executive only observes the end), and the
+// question is dynamic controllability (DC): is there a strategy that executes the controllable
+// timepoints, reacting to what it has observed so far, such that every requirement constraint
+// holds whatever the contingent durations turn out to be?
+//
+// The check is Morris's O(n^3) algorithm (Morris 2014, "Dynamic Controllability and
+// Dispatchability Relationships", CPAIOR) on the labelled distance graph of Morris & Muscettola
+// 2005. Semantics are the standard ones of those papers: reaction may be instantaneous (a
+// timepoint may execute at the very time a contingent end is observed), see docs/stn.md.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "stn/network.h"
+#include "stn/time.h"
+
+namespace sextant::stn {
+
+// Once `activation` executes, nature sets `contingent` somewhere in
+// [t(activation) + lower, t(activation) + upper]; the executive only observes it.
+// 0 <= lower <= upper < kInfinity.
+struct ContingentLink {
+  TimepointId activation = kOrigin;
+  TimepointId contingent = kOrigin;
+  Time lower = 0;
+  Time upper = 0;
+  // The network's own constraint for this duration, if any (its bounds are normally
+  // [lower, upper]); it is NOT a requirement: the link replaces it.
+  ConstraintId constraint = -1;
+  std::string label;  // "(go auv wp1 wp2)" for explanations
+};
+
+// `waiter` (controllable) must not execute before t(activation of links[link]) + delay while that
+// link's contingent timepoint has not executed (Morris's wait <C:-delay>).
+struct Wait {
+  TimepointId waiter = kOrigin;
+  int32_t link = -1;  // index into the links given
+  Time delay = 0;
+  friend bool operator==(const Wait&, const Wait&) = default;
+};
+
+struct DcOptions {
+  // Observation delay: a contingent end is learnt up to this long after it happens. Each link
+  // whose contingent has not executed is checked as if its upper bound were
+  // upper + reaction_delay.
+  Time reaction_delay = 0;
+};
+
+struct DcResult {
+  bool controllable = true;
+  // When not controllable: readable, naming the contingent links (label, bounds) and the
+  // requirement constraints (their labels) on the semi-reducible negative cycle.
+  std::string message;
+  std::vector<ConstraintSide> constraints;  // requirement constraint sides on the cycle
+  std::vector<int32_t> links;               // contingent links on the cycle (input indices)
+  // When controllable, per timepoint id (size num_timepoints): the bounds of the timepoint in
+  // the dispatchable network (original requirements + the edges the DC check derived), with
+  // executed timepoints pinned to their times and unexecuted ones >= now. For a controllable
+  // timepoint, `latest` is the latest time a DC strategy may execute it whatever the
+  // contingent durations turn out to be, `earliest` the earliest it may (waits aside).
+  std::vector<Time> earliest, latest;
+  std::vector<Wait> waits;    // sorted by (waiter, link)
+  int64_t derived_edges = 0;  // edges the check added (for the benchmarks)
+};
+
+// Checks the network's active constraints plus `links`. Executed timepoints are fixed at their
+// times; a link whose contingent has executed is an ordinary constraint; a link whose
+// activation has executed and whose contingent has not: nature's remaining choice is
+// [max(lower, now - t(a)), upper] (an end not yet seen by `now` cannot be earlier than now); if
+// now - t(a) > upper (+ reaction_delay) the link is overdue: not controllable.
+// INVALID_ARGUMENT for a malformed link (unknown timepoint, lower > upper, lower < 0, infinite
+// upper, contingent executed but activation not, a timepoint contingent for two links,
+// activation == contingent, the origin as contingent, a `constraint` that is unknown or does
+// not join activation to contingent) or a negative reaction_delay. The network is not
+// modified.
+absl::StatusOr<DcResult> CheckDynamicControllability(const Network& net,
+                                                     const std::vector<ContingentLink>& links,
+                                                     const DcOptions& options = {});
+
+}  // namespace sextant::stn
+
+#endif  // SEXTANT_STN_STNU_H_

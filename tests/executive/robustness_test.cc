@@ -1,0 +1,114 @@
+// The mission simulator on the paper's 12-hour AUV mission (examples/auv/mission-12h.pddl,
+// "sample Vent1" arriving at 11:30, reaction rounds, one tick a minute), planned by the
+// planner, with the vehicle's durations off the plan: what docs/figures/robustness.md
+// measures, on fewer missions.
+
+#include <string>
+#include <vector>
+
+#include "executive/sim/mission_sim.h"
+#include "executive/sim/pddl_mission.h"
+#include "gtest/gtest.h"
+#include "planner/uncertainty.h"
+
+namespace sextant::executive::sim {
+namespace {
+
+const std::string kAuv = std::string(SEXTANT_EXAMPLES_DIR) + "/auv/";
+
+// The paper's scenario under `model` ("today" or "contingent", every action within +-10%).
+SimOptions Scenario(const std::string& model, Durations durations, int32_t missions,
+                    bool reaction_rounds = true) {
+  auto planned = PlanPddlMission(
+      kAuv + "domain.pddl", kAuv + "mission-12h.pddl",
+      model == "contingent" ? SpreadRules(0.1) : std::vector<planner::ContingentRule>{});
+  EXPECT_TRUE(planned.ok()) << planned.status();
+  SimOptions o;
+  if (!planned.ok()) return o;
+  o.missions = missions;
+  o.model = model;
+  o.durations = durations;
+  o.spread = 0.1;
+  o.random_goals = 0;
+  o.reaction_rounds = reaction_rounds;
+  o.resolution = planned->resolution;
+  o.chain.horizon = 720 * o.resolution;
+  o.tick_period = o.resolution;
+  o.nominal_durations = planned->nominal_durations;
+  // As RunMission sets it on every mission's copy: how late the executive learns an end.
+  planned->plan.observation_delay = reaction_rounds ? 0 : o.tick_period;
+  o.base_plan = std::make_shared<const Plan>(std::move(planned->plan));
+  o.repair_end = ReplanEndRepairer();
+  GoalRequest g;
+  g.name = "sample-vent1";
+  g.predicate = "sampled";
+  g.args = {"vent1"};
+  g.policy = Policy::kEarliestStart;
+  o.scheduled_goals.emplace_back(210 * o.resolution, g);
+  return o;
+}
+
+TEST(Robustness, TodayOffPlanEndsAreRepairedByTheReplanner) {
+  SimOptions o = Scenario("today", Durations::kUniform, 5);
+  auto s = RunSimulation(o, {"paper", "proactive"}, ReplanGoalInserter());
+  ASSERT_TRUE(s.ok()) << s.status();
+  for (const PolicySummary& p : *s) {
+    SCOPED_TRACE(p.policy);
+    // Fixed durations: every end off its planned duration is off the plan, and the replanner
+    // takes it (no end within the declared bounds needs it: there are none but the nominal).
+    EXPECT_GT(p.off_plan_ends, 0);
+    EXPECT_EQ(p.repairs, p.off_plan_ends);
+    EXPECT_EQ(p.off_plan_within_bounds, 0);
+    EXPECT_EQ(p.hung, 0);
+  }
+}
+
+// ISSUE 13 TARGET (needs the contingent model end to end: the planner's DC plan, the
+// executive's dynamic execution strategy, the replanner's DC check). With every duration
+// contingent within +-10% and the vehicle drawing anywhere in those bounds, no policy loses a
+// goal that proactive achieves with the same durations, misses a deadline, hangs, or needs a
+// repair for an end within its bounds. If this fails, the executive (or planner) is at fault:
+// report it, do not weaken the test.
+TEST(Robustness, ContingentModelLosesNothingWithinItsBounds) {
+  for (Durations d : {Durations::kUniform, Durations::kAdversarial}) {
+    SimOptions o = Scenario("contingent", d, 25);
+    EXPECT_TRUE(planner::DynamicControlProblem(*o.base_plan).empty())
+        << planner::DynamicControlProblem(*o.base_plan);
+    auto s = RunSimulation(o, {"paper", "cached", "temporal", "proactive", "deferred"},
+                           ReplanGoalInserter());
+    ASSERT_TRUE(s.ok()) << s.status();
+    for (const PolicySummary& p : *s) {
+      SCOPED_TRACE(p.policy + " " + std::string(DurationsName(d)));
+      EXPECT_EQ(p.goals_lost_vs_proactive, 0);
+      EXPECT_EQ(p.goals_missed_deadline, 0);
+      EXPECT_EQ(p.hung, 0);
+      EXPECT_EQ(p.off_plan_within_bounds, 0);
+      EXPECT_EQ(p.off_plan_ends, 0);
+      EXPECT_EQ(p.errors, 0);
+      EXPECT_EQ(p.goals_achieved, 3 * 25);
+    }
+  }
+}
+
+// ISSUE 13 TARGET, with the observation delay: without reaction rounds an end is learnt at
+// the next tick (up to one minute late), which the model declares (Plan::observation_delay,
+// ExecutiveOptions::observation_delay); the same promises must hold.
+TEST(Robustness, ContingentModelWithAnObservationDelay) {
+  SimOptions o = Scenario("contingent", Durations::kUniform, 10, /*reaction_rounds=*/false);
+  EXPECT_TRUE(planner::DynamicControlProblem(*o.base_plan).empty())
+      << planner::DynamicControlProblem(*o.base_plan);
+  auto s = RunSimulation(o, {"paper", "cached", "temporal", "proactive", "deferred"},
+                         ReplanGoalInserter());
+  ASSERT_TRUE(s.ok()) << s.status();
+  for (const PolicySummary& p : *s) {
+    SCOPED_TRACE(p.policy);
+    EXPECT_EQ(p.goals_lost_vs_proactive, 0);
+    EXPECT_EQ(p.goals_missed_deadline, 0);
+    EXPECT_EQ(p.hung, 0);
+    EXPECT_EQ(p.off_plan_within_bounds, 0);
+    EXPECT_EQ(p.goals_achieved, 3 * 10);
+  }
+}
+
+}  // namespace
+}  // namespace sextant::executive::sim
