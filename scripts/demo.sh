@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# The demo: the paper's AUV scenario live. Builds (scripts/build.sh installs what is missing),
-# then runs sextantd with the experiment mission (sample Vent2, meet the ship at the surface
-# around 13:00, be back by 20:00) on accelerated simulated time (15 mission minutes per wall
-# second), the simulated vehicle, and the CLI adding "sample Vent1" at 11:30 mission time. It
-# prints the dispatch stream and the final timeline. About a minute of wall time after the build.
+# The demo: the paper's AUV scenario live, with durations that are never exact. Builds
+# (scripts/build.sh installs what is missing), then runs sextantd with the experiment mission
+# (sample Vent2, meet the ship at the surface around 13:00, be back by 20:00) whose transits
+# take 90%-110% and samples 90%-130% of nominal, picked by nature
+# (examples/auv/mission-12h-surface1300-contingent.textproto), on accelerated simulated time
+# (15 mission minutes per wall second); the simulated vehicle draws every duration within its
+# bounds; the CLI adds "sample Vent1" at 11:30 mission time. It prints the dispatch stream and
+# the final timeline. About a minute of wall time after the build.
 #
 #   scripts/demo.sh            # build dir: build/ (SEXTANT_BUILD_DIR to change it)
 #   SEXTANT_DEMO_NO_BUILD=1 scripts/demo.sh   # reuse an existing build
+#   SEXTANT_DEMO_DURATIONS=adversarial SEXTANT_DEMO_SEED=7 scripts/demo.sh   # the vehicle's draws
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${SEXTANT_BUILD_DIR:-$root/build}"
@@ -16,7 +20,7 @@ fi
 bin="$build/bin"
 port="${SEXTANT_DEMO_PORT:-50061}"
 export SEXTANT_SERVER="127.0.0.1:$port"
-mission=auv-experiment
+mission=auv-experiment-contingent
 logs="$(mktemp -d)"
 server_pid=""; vehicle_pid=""
 cleanup() {
@@ -25,9 +29,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
-echo "== sextantd --mission examples/auv/mission-12h-surface1300.textproto (logs: $logs/sextantd.log)"
+echo "== sextantd --mission examples/auv/mission-12h-surface1300-contingent.textproto (logs: $logs/sextantd.log)"
 "$bin/sextantd" --listen "$SEXTANT_SERVER" \
-  --mission "$root/examples/auv/mission-12h-surface1300.textproto" >"$logs/sextantd.log" 2>&1 &
+  --mission "$root/examples/auv/mission-12h-surface1300-contingent.textproto" >"$logs/sextantd.log" 2>&1 &
 server_pid=$!
 # --retries 0: the CLI's own retries back off for seconds while sextantd is still starting, and
 # the mission's accelerated clock would run on without its vehicle meanwhile.
@@ -42,7 +46,8 @@ echo "== the initial plan"
 "$bin/sextant" plan show "$mission" --width 60
 
 echo "== sextant-vehicle-sim (its lines start with 'vehicle |')"
-"$bin/sextant-vehicle-sim" --mission "$mission" 2>&1 | sed -u 's/^/    vehicle | /' &
+"$bin/sextant-vehicle-sim" --mission "$mission" --durations "${SEXTANT_DEMO_DURATIONS:-uniform}" \
+  --seed "${SEXTANT_DEMO_SEED:-1}" 2>&1 | sed -u 's/^/    vehicle | /' &
 vehicle_pid=$!
 
 echo "== the dispatch stream until 11:30 (sextant watch $mission --from 1 --until 11:30)"

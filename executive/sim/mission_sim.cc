@@ -431,10 +431,17 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
         record.admission = absl::StrCat("refused: ", st.message());
       } else {
         remap();
+        // An admission is a planned change: it may move what the goals already admitted are
+        // promised by (an at-end goal's achiever becomes the new last step), so every promise
+        // is read again from the new plan. Repairs do not: they follow what went wrong.
         const Plan& p = (*exec)->plan();
-        for (const planner::Goal& pg : p.goals) {
-          if (pg.name == g.name) record.latest = PromisedBy(p, pg);
+        r.goals.push_back(std::move(record));
+        for (GoalRecord& known : r.goals) {
+          for (const planner::Goal& pg : p.goals) {
+            if (pg.name == known.name) known.latest = PromisedBy(p, pg);
+          }
         }
+        continue;
       }
       r.goals.push_back(std::move(record));
     }

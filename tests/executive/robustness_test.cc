@@ -18,9 +18,10 @@ const std::string kAuv = std::string(SEXTANT_EXAMPLES_DIR) + "/auv/";
 
 // The paper's scenario under `model` ("today" or "contingent", every action within +-10%).
 SimOptions Scenario(const std::string& model, Durations durations, int32_t missions,
-                    bool reaction_rounds = true) {
+                    bool reaction_rounds = true,
+                    const std::string& problem = "mission-12h.pddl") {
   auto planned = PlanPddlMission(
-      kAuv + "domain.pddl", kAuv + "mission-12h.pddl",
+      kAuv + "domain.pddl", kAuv + problem,
       model == "contingent" ? SpreadRules(0.1) : std::vector<planner::ContingentRule>{});
   EXPECT_TRUE(planned.ok()) << planned.status();
   SimOptions o;
@@ -63,6 +64,19 @@ TEST(Robustness, TodayOffPlanEndsAreRepairedByTheReplanner) {
   }
 }
 
+TEST(Robustness, TodayLateReturnIsAMissedDeadline) {
+  // Every transit 10% long: paper defers the return to its latest start for the nominal
+  // transit, so the vehicle surfaces after the mission closed at 20:00; the replanner takes the
+  // late end, the goal holds, but later than the plan promised. Proactive has the slack.
+  SimOptions o = Scenario("today", Durations::kAdversarial, 3);
+  auto s = RunSimulation(o, {"paper", "proactive"}, ReplanGoalInserter());
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ((*s)[0].goals_achieved, 9);
+  EXPECT_EQ((*s)[0].goals_missed_deadline, 3);
+  EXPECT_GT((*s)[0].mean_makespan, 720);
+  EXPECT_EQ((*s)[1].goals_missed_deadline, 0);
+}
+
 // ISSUE 13 TARGET (needs the contingent model end to end: the planner's DC plan, the
 // executive's dynamic execution strategy, the replanner's DC check). With every duration
 // contingent within +-10% and the vehicle drawing anywhere in those bounds, no policy loses a
@@ -70,22 +84,26 @@ TEST(Robustness, TodayOffPlanEndsAreRepairedByTheReplanner) {
 // repair for an end within its bounds. If this fails, the executive (or planner) is at fault:
 // report it, do not weaken the test.
 TEST(Robustness, ContingentModelLosesNothingWithinItsBounds) {
-  for (Durations d : {Durations::kUniform, Durations::kAdversarial}) {
-    SimOptions o = Scenario("contingent", d, 25);
-    EXPECT_TRUE(planner::DynamicControlProblem(*o.base_plan).empty())
-        << planner::DynamicControlProblem(*o.base_plan);
-    auto s = RunSimulation(o, {"paper", "cached", "temporal", "proactive", "deferred"},
-                           ReplanGoalInserter());
-    ASSERT_TRUE(s.ok()) << s.status();
-    for (const PolicySummary& p : *s) {
-      SCOPED_TRACE(p.policy + " " + std::string(DurationsName(d)));
-      EXPECT_EQ(p.goals_lost_vs_proactive, 0);
-      EXPECT_EQ(p.goals_missed_deadline, 0);
-      EXPECT_EQ(p.hung, 0);
-      EXPECT_EQ(p.off_plan_within_bounds, 0);
-      EXPECT_EQ(p.off_plan_ends, 0);
-      EXPECT_EQ(p.errors, 0);
-      EXPECT_EQ(p.goals_achieved, 3 * 25);
+  // The 12-hour mission, and the same with the ship's rendezvous window at 13:00.
+  for (const std::string problem : {"mission-12h.pddl", "mission-12h-surface1300.pddl"}) {
+    for (Durations d : {Durations::kUniform, Durations::kAdversarial}) {
+      SimOptions o = Scenario("contingent", d, 25, /*reaction_rounds=*/true, problem);
+      const int32_t goals = static_cast<int32_t>(o.base_plan->goals.size()) + 1;
+      EXPECT_TRUE(planner::DynamicControlProblem(*o.base_plan).empty())
+          << planner::DynamicControlProblem(*o.base_plan);
+      auto s = RunSimulation(o, {"paper", "cached", "temporal", "proactive", "deferred"},
+                             ReplanGoalInserter());
+      ASSERT_TRUE(s.ok()) << s.status();
+      for (const PolicySummary& p : *s) {
+        SCOPED_TRACE(problem + " " + p.policy + " " + std::string(DurationsName(d)));
+        EXPECT_EQ(p.goals_lost_vs_proactive, 0);
+        EXPECT_EQ(p.goals_missed_deadline, 0);
+        EXPECT_EQ(p.hung, 0);
+        EXPECT_EQ(p.off_plan_within_bounds, 0);
+        EXPECT_EQ(p.off_plan_ends, 0);
+        EXPECT_EQ(p.errors, 0);
+        EXPECT_EQ(p.goals_achieved, goals * 25);
+      }
     }
   }
 }

@@ -1,0 +1,187 @@
+// The paper's experiment with durations that are never exact, through the server's mission
+// (what sextantd runs): the vehicle draws every duration within the declared bounds (uniformly,
+// or always the longest) and reports each end at its true time; "sample Vent1" arrives at
+// 11:30. With contingent durations every goal is achieved, no end is refused or repaired, the
+// vehicle is home by 20:00 and the mission completes. The same draws against today's model
+// (fixed durations, every deviation repaired after the fact) lose the return.
+
+#include <map>
+#include <random>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/server/hostile/fixture.h"
+
+namespace sextant::server::hostile {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr int64_t kMinute = 1000;  // STN units per mission minute
+
+v1::CreateMissionRequest Experiment12h(bool contingent) {
+  v1::CreateMissionRequest r;
+  r.set_domain_pddl(ReadExample("domain.pddl"));
+  r.set_problem_pddl(ReadExample("mission-12h-surface1300.pddl"));
+  v1::MissionConfig& c = *r.mutable_config();
+  c.mutable_clock()->set_mode(v1::SIMULATED);
+  c.set_policy_search("paper");
+  c.set_default_goal_policy(v1::POLICY_UNSPECIFIED);
+  v1::GoalPolicy* p = c.add_goal_policies();
+  p->set_literal("(sampled vent2)");
+  p->set_policy(v1::EARLIEST_START);
+  p = c.add_goal_policies();
+  p->set_literal("(at auv1 surface)");
+  p->set_policy(v1::LATEST_START);
+  if (contingent) {
+    v1::ContingentDuration* d = c.add_contingent_durations();
+    d->set_action("go");
+    d->set_min_percent(90);
+    d->set_max_percent(110);
+    d = c.add_contingent_durations();
+    d->set_action("sample");
+    d->set_min_percent(90);
+    d->set_max_percent(130);
+  }
+  return r;
+}
+
+struct Outcome {
+  std::map<std::string, int> goals;  // literal -> v1::GoalStatus
+  bool completed = false;
+  int refused_observations = 0;
+  int repairs = 0;  // plan versions caused by an observation
+  std::string log;
+};
+
+// Runs the mission to 21:00 as sextant-vehicle-sim does: starts are timed from the dispatch's
+// `at`, each end is reported (at its true time) before the tick that follows it.
+Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t seed, const std::string& policy) {
+  v1::CreateMissionRequest request = Experiment12h(contingent);
+  request.mutable_config()->set_policy_search(policy);
+  absl::StatusOr<std::unique_ptr<TestMission>> made = MakeMission(request);
+  EXPECT_TRUE(made.ok()) << made.status();
+  Outcome out;
+  if (!made.ok()) return out;
+  TestMission& m = **made;
+  std::mt19937_64 rng(seed);
+  std::multimap<int64_t, int> running;  // end time -> step
+  size_t seen = 0;
+  bool goal_added = false;
+  while (m->running() && m->now() <= 780 * kMinute) {
+    for (; seen < m.events.size(); ++seen) {
+      const v1::MissionEvent& e = m.events[seen];
+      if (e.has_observation() && !e.observation().ok()) {
+        ++out.refused_observations;
+        out.log += e.observation().error() + "\n";
+      }
+      if (e.has_plan_changed() && (e.plan_changed().cause().find("ended at") != std::string::npos ||
+                                   e.plan_changed().cause().find("observed") != std::string::npos)) {
+        ++out.repairs;
+        out.log += "repair: " + e.plan_changed().cause() + "\n";
+      }
+      if (!e.has_decision()) continue;
+      const v1::DispatchDecision& d = e.decision();
+      if (d.action() != v1::DISPATCH || d.happening() != v1::START || d.max_duration() <= 0) continue;
+      int64_t lo = d.min_duration(), hi = d.max_duration();
+      if (!d.contingent() && !contingent) {  // today's model: the same spread, fixed durations
+        lo = d.min_duration() * 9 / 10;
+        hi = d.min_duration() * (d.label().find("sample") != std::string::npos ? 13 : 11) / 10;
+      }
+      const int64_t dur = durations == "adversarial"
+                              ? hi
+                              : std::uniform_int_distribution<int64_t>(lo, hi)(rng);
+      running.emplace(d.at() + dur, d.step());
+    }
+    const int64_t next = m->next_tick_time();
+    v1::ReportObservationRequest report;
+    for (auto it = running.begin(); it != running.end() && it->first < next;) {
+      v1::Observation* o = report.add_observations();
+      o->set_kind(v1::OBSERVED_ENDED);
+      o->set_step(it->second);
+      o->set_at(it->first);
+      it = running.erase(it);
+    }
+    if (report.observations_size() > 0) {
+      absl::StatusOr<int> n = m->Observe(report);
+      EXPECT_TRUE(n.ok()) << n.status();
+    }
+    if (!goal_added && next > 210 * kMinute) {  // 11:30
+      goal_added = true;
+      v1::AddGoalRequest g;
+      g.set_literal("(sampled vent1)");
+      g.set_policy(v1::EARLIEST_START);
+      v1::AddGoalResponse resp;
+      absl::Status st = m->AddGoal(g, &resp);
+      out.log += "add vent1: " + std::string(st.message()) + "\n";
+    }
+    m->AdvanceTo(next);
+  }
+  out.completed = !m->running();
+  v1::ListGoalsResponse goals;
+  m->ListGoals(&goals);
+  for (const v1::GoalInfo& g : goals.goals()) {
+    out.goals[g.literal()] = g.status();
+    if (g.status() != v1::ACHIEVED) out.log += g.literal() + ": " + g.reason() + "\n";
+  }
+  return out;
+}
+
+TEST(ContingentMission, EveryGoalAchievedWhateverTheDurationsWithinTheirBounds) {
+  for (const std::string policy : {"paper", "temporal", "deferred"}) {
+    for (const std::string durations : {"uniform", "adversarial"}) {
+      for (uint64_t seed = 1; seed <= (durations == "uniform" ? 4u : 1u); ++seed) {
+        const Outcome o = RunMission12h(/*contingent=*/true, durations, seed, policy);
+        const std::string what = policy + " " + durations + " seed " + std::to_string(seed) +
+                                 "\n" + o.log;
+        EXPECT_TRUE(o.completed) << what;
+        EXPECT_EQ(o.refused_observations, 0) << what;
+        EXPECT_EQ(o.repairs, 0) << what;  // an end within its bounds needs no replan
+        ASSERT_EQ(o.goals.size(), 4u) << what;
+        for (const auto& [literal, status] : o.goals) {
+          EXPECT_EQ(status, v1::ACHIEVED) << literal << ": " << what;
+        }
+      }
+    }
+  }
+}
+
+TEST(ContingentMission, TodaysModelLosesTheReturnToTheSameDurations) {
+  // Fixed durations, the longest transits: the deferred return leaves at the latest start of
+  // the nominal transit and cannot be back by 20:00.
+  const Outcome o = RunMission12h(/*contingent=*/false, "adversarial", 1, "paper");
+  ASSERT_EQ(o.goals.count("(at auv1 surface)"), 1u);
+  EXPECT_NE(o.goals.at("(at auv1 surface)"), v1::ACHIEVED) << o.log;
+}
+
+TEST(ContingentMission, AMalformedDeclarationIsRefusedNamingItsField) {
+  v1::CreateMissionRequest r = Experiment12h(true);
+  r.mutable_config()->mutable_contingent_durations(1)->set_max_percent(90);
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(r);
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(m.status().message(),
+              HasSubstr("config.contingent_durations[1].max_percent: 90 is not in [100, 1000]"));
+  r = Experiment12h(true);
+  r.mutable_config()->mutable_contingent_durations(0)->set_action("swim");
+  m = MakeMission(r);
+  ASSERT_FALSE(m.ok());
+  EXPECT_THAT(m.status().message(),
+              HasSubstr("config.contingent_durations[0].action: no durative action 'swim'"));
+}
+
+TEST(ContingentMission, AMissionThatOnlyFitsWhenNatureIsKindIsRefusedUpFront) {
+  // Transits of up to 250% of nominal: the round trip to Vent2 and back no longer fits before
+  // 20:00 in the worst case, although it does nominally.
+  v1::CreateMissionRequest r = Experiment12h(true);
+  r.mutable_config()->mutable_contingent_durations(0)->set_max_percent(290);
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(r);
+  ASSERT_FALSE(m.ok());
+  // The planner searches contingent durations at their longest: it finds no plan at all.
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kFailedPrecondition) << m.status();
+  EXPECT_THAT(m.status().message(), HasSubstr("no plan for problem.pddl"));
+}
+
+}  // namespace
+}  // namespace sextant::server::hostile
