@@ -10,3 +10,8 @@ sextant_benchmark(replan_bench SOURCES replan_bench.cc
                   DEPS sextant_replan sextant_bench_chain_mission)
 sextant_benchmark(replan_scale_bench SOURCES replan_scale_bench.cc
                   DEPS sextant_replan sextant_bench_chain_mission)
+# Issue 13: dynamic controllability on planner plans and goal admission with it, against today's
+# model in the same run.
+sextant_benchmark(replan_dc_bench SOURCES replan_dc_bench.cc
+                  DEPS sextant_replan sextant_bench_chain_mission sextant_pop sextant_pddl sextant_task)
+target_compile_definitions(replan_dc_bench PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -68,6 +68,17 @@ Time PromisedBy(const Plan& plan, const planner::Goal& g) {
   return producers > -stn::kInfinity ? std::min(latest, producers) : latest;
 }
 
+// Whether a step linked into the goal's step has started (executing or done).
+bool ProducerStarted(const Plan& plan, const planner::Goal& g) {
+  if (g.step < 0) return false;
+  for (const planner::CausalLink& l : plan.links) {
+    if (l.active && l.consumer == g.step && plan.stn.IsExecuted(plan.steps[l.producer].start)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 uint64_t Mix(uint64_t x) {  // splitmix64's finaliser
   x += 0x9e3779b97f4a7c15ull;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -438,7 +449,11 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
         r.goals.push_back(std::move(record));
         for (GoalRecord& known : r.goals) {
           for (const planner::Goal& pg : p.goals) {
-            if (pg.name == known.name) known.latest = PromisedBy(p, pg);
+            // A producer already under way keeps its promise: its latest end is now its own
+            // duration, not a deadline.
+            if (pg.name == known.name && !ProducerStarted(p, pg)) {
+              known.latest = PromisedBy(p, pg);
+            }
           }
         }
         continue;

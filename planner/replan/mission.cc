@@ -803,12 +803,21 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
       // between this timepoint and executed ones give way (the causal links they enforced
       // are broken, and the repair below fails the goals that needed them).
       const std::string why = conflict.message;
+      // What has happened: executed timepoints, and timed literals whose time is past (the
+      // clock's, even when the editor has not executed them yet).
+      std::vector<bool> past(static_cast<size_t>(trial.stn.num_timepoints()), false);
+      for (const Step& st : trial.steps) {
+        if (st.active && st.kind == StepKind::kTimedLiteral &&
+            trial.task->timed_literals[st.timed_literal].time <= at) {
+          past[st.start] = true;
+        }
+      }
       for (stn::ConstraintId c = 0; c < trial.stn.num_constraint_ids(); ++c) {
         if (!trial.stn.IsActive(c)) continue;
         const stn::Constraint& k = trial.stn.constraint(c);
         if (k.from != tp && k.to != tp) continue;
         const stn::TimepointId other = k.from == tp ? k.to : k.from;
-        if (other == tp || !trial.stn.IsExecuted(other)) continue;
+        if (other == tp || !(trial.stn.IsExecuted(other) || past[other])) continue;
         if (k.from == s.start && k.to == s.end) continue;  // the step's own duration: kept
         (void)trial.stn.RemoveConstraint(c);
         for (CausalLink& l : trial.links) {
@@ -820,6 +829,14 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
         return absl::FailedPreconditionError(absl::StrCat(
             "observation of ", name, " at ", TimeText(at),
             " contradicts what has already been executed: ", conflict.message));
+      }
+      // The timed literals it ran past happened at their times.
+      for (const Step& st : trial.steps) {
+        if (!st.active || st.kind != StepKind::kTimedLiteral || !past[st.start] ||
+            trial.stn.IsExecuted(st.start)) {
+          continue;
+        }
+        (void)trial.stn.Execute(st.start, trial.task->timed_literals[st.timed_literal].time);
       }
       trigger = absl::StrCat(name, " observed at ", TimeText(at),
                              " breaks what had already happened (", why,

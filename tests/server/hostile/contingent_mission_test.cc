@@ -52,6 +52,7 @@ struct Outcome {
   bool completed = false;
   int refused_observations = 0;
   int repairs = 0;  // plan versions caused by an observation
+  int64_t home_at = -1;  // when the last transit to the surface ended
   std::string log;
 };
 
@@ -119,6 +120,12 @@ Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t se
     m->AdvanceTo(next);
   }
   out.completed = !m->running();
+  const v1::PlanInfo final_plan = m.Plan();
+  for (const v1::StepInfo& st : final_plan.steps()) {
+    if (st.label() == "(go auv1 vent1 surface)" && st.has_ended_at()) {
+      out.home_at = std::max(out.home_at, st.ended_at());
+    }
+  }
   v1::ListGoalsResponse goals;
   m->ListGoals(&goals);
   for (const v1::GoalInfo& g : goals.goals()) {
@@ -138,6 +145,8 @@ TEST(ContingentMission, EveryGoalAchievedWhateverTheDurationsWithinTheirBounds) 
         EXPECT_TRUE(o.completed) << what;
         EXPECT_EQ(o.refused_observations, 0) << what;
         EXPECT_EQ(o.repairs, 0) << what;  // an end within its bounds needs no replan
+        EXPECT_GT(o.home_at, 0) << what;
+        EXPECT_LE(o.home_at, 720 * kMinute) << what;  // home by 20:00
         ASSERT_EQ(o.goals.size(), 4u) << what;
         for (const auto& [literal, status] : o.goals) {
           EXPECT_EQ(status, v1::ACHIEVED) << literal << ": " << what;
@@ -147,12 +156,20 @@ TEST(ContingentMission, EveryGoalAchievedWhateverTheDurationsWithinTheirBounds) 
   }
 }
 
-TEST(ContingentMission, TodaysModelLosesTheReturnToTheSameDurations) {
-  // Fixed durations, the longest transits: the deferred return leaves at the latest start of
-  // the nominal transit and cannot be back by 20:00.
+TEST(ContingentMission, TodaysModelIsLateHomeWithTheSameDurations) {
+  // Fixed durations, the longest transits: every end is off-plan and repaired after the fact,
+  // the rendezvous is lost, and the deferred return leaves at the latest start of the nominal
+  // transit: it is back after the mission closed at 20:00.
   const Outcome o = RunMission12h(/*contingent=*/false, "adversarial", 1, "paper");
-  ASSERT_EQ(o.goals.count("(at auv1 surface)"), 1u);
-  EXPECT_NE(o.goals.at("(at auv1 surface)"), v1::ACHIEVED) << o.log;
+  EXPECT_GT(o.repairs, 0) << o.log;
+  EXPECT_GT(o.home_at, 720 * kMinute) << o.log;
+  ASSERT_EQ(o.goals.count("(met-ship auv1)"), 1u);
+  EXPECT_EQ(o.goals.at("(met-ship auv1)"), v1::FAILED) << o.log;
+  // That end came after a mission-close deadline: it is recorded at its true time, not
+  // refused, and the mission still ends (it used to stay EXECUTING with the step "started" and
+  // an OVERDUE for ever).
+  EXPECT_EQ(o.refused_observations, 0) << o.log;
+  EXPECT_TRUE(o.completed) << o.log;
 }
 
 TEST(ContingentMission, AMalformedDeclarationIsRefusedNamingItsField) {
