@@ -47,6 +47,10 @@ struct Goal {
   // A problem-file goal: the fact must hold at the end of the plan (its link is re-established
   // from the new last achiever when steps are added after it).
   bool at_end = false;
+  // Added: a safety goal (back at the surface): never displaced for another goal, kept first
+  // by a repair, and when its deadline can no longer be met, still pursued as soon as possible
+  // (its deadline dropped, reported in `reason` as late) rather than given up.
+  bool safety = false;
 };
 
 enum class StepKind {

@@ -86,6 +86,11 @@ absl::StatusOr<ContingentRule> ParseContingentRule(std::string_view view) {
 std::vector<stn::ContingentLink> ContingentLinks(const Plan& plan) {
   std::vector<stn::ContingentLink> links;
   if (plan.task == nullptr) return links;
+  // Most tasks have no contingent action: then there is nothing to look up (Valid() asks this
+  // for every plan the replanner tries).
+  bool any = false;
+  for (const GroundAction& a : plan.task->actions) any = any || a.contingent;
+  if (!any) return links;
   // The duration constraint of each step (start -> end), found in one pass: the link stands
   // for it (nature's range, not a requirement the executive must meet).
   absl::flat_hash_map<std::pair<stn::TimepointId, stn::TimepointId>, stn::ConstraintId> duration;

@@ -267,6 +267,7 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
     for (size_t i = 0; i < configured.size(); ++i) {
       if (configured[i].fact == g.fact && configured[i].positive == g.positive) {
         g.policy = FromProto(config.goal_policies(static_cast<int>(i)).policy());
+        g.safety = config.goal_policies(static_cast<int>(i)).safety();
       }
     }
   }
@@ -924,6 +925,7 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
                               ? config_->default_goal_policy()
                               : request.policy());
   spec.priority = request.priority();
+  spec.safety = request.safety();
   if (reviser_ == nullptr) {
     return absl::UnimplementedError(
         "goal addition needs the replanner (planner/replan, issue 5), which this build of "

@@ -43,6 +43,7 @@ class ReplanReviser final : public PlanReviser {
     spec.window = goal.window;
     spec.policy = goal.policy;
     spec.priority = goal.priority;
+    spec.safety = goal.safety;
     absl::StatusOr<replan::EditResult> r = editor.AddGoal(spec, Options(context));
     return Finish(current, editor, std::move(r));
   }

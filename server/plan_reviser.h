@@ -25,6 +25,7 @@ struct GoalSpec {
   planner::TimeWindow window;
   planner::Policy policy = planner::Policy::kNone;
   int32_t priority = 0;
+  bool safety = false;
 };
 
 // What every revision of a mission must take into account beyond its plan: the mission time,

@@ -125,6 +125,7 @@ void ToProto(const planner::Task& task, const planner::Goal& goal, v1::GoalInfo*
   out->mutable_window()->set_min_duration(goal.window.min_duration);
   out->set_policy(ToProto(goal.policy));
   out->set_priority(goal.priority);
+  out->set_safety(goal.safety);
   out->set_status(ToProto(goal.status));
   out->set_reason(goal.reason);
   out->set_step(goal.step);

@@ -160,6 +160,67 @@ def ratios(index):
                 fmt_ratio(t["cpu"] / c["cpu"] if c and t and c["cpu"] else None)))
         out += ["", "`Tick/.../0` and `/1`: without and with explanations."
                 " `PolicyFor`: one policy question for one step.", ""]
+    # Issue 13: contingent against today's model, same missions, same run.
+    dc = []
+    for name, r in sorted(index.items()):
+        m = re.fullmatch(r"BM_DcCheck/(\d+)/(\d+)/1/(\d)(/.*)?", name)
+        if m:
+            base = find(index, r"BM_DcCheck/%s/%s/0/%s(/.*)?" % (m.group(1), m.group(2), m.group(3)))
+            dc.append(("DC check", r, base, "cpu"))
+    for name, r in sorted(index.items()):
+        m = re.fullmatch(r"BM_AdmitGoalDc/(\d+)/(\d+)/(\d)/1(/.*)?", name)
+        if m:
+            base = find(index, r"BM_AdmitGoalDc/%s/%s/%s/0(/.*)?" % m.groups()[:3])
+            dc.append(("admission", r, base, "admit"))
+    order = {"DC check": 0, "admission": 1}
+    dc.sort(key=lambda x: (order[x[0]], counter(x[1], "steps") or 0, x[1]["name"]))
+    if dc:
+        out += ["### Contingent durations against today's model (`replan_dc_bench`)", "",
+                "The same mission planned twice: with the contingent rules (`go` 90-110%, "
+                "`sample` 90-130%, observation delay one minute) and with the domain's fixed "
+                "durations. DC check: `DynamicControlProblem` per call (today's plans have no "
+                "contingent links). Admission: 100 dry runs, wall percentiles and CPU p99.", "",
+                "| case | contingent | today | contingent / today |", "|---|---:|---:|---:|"]
+        for kind, r, base, how in dc:
+            if how == "cpu":
+                c, b = r["cpu"], base["cpu"] if base else None
+                text = lambda v, row: "%s CPU (%s real)" % (fmt_ns(v), fmt_ns(row["real"]))
+                out.append("| %s, %s | %s | %s | %s |" % (
+                    kind, r["label"].replace(" contingent", ""), text(c, r),
+                    text(b, base) if base else "–", fmt_ratio(c / b if b else None)))
+            else:
+                c, b = counter(r, "p99_ms"), counter(base, "p99_ms")
+                text = lambda row: "p50 %s, p99 %s (CPU p99 %s)" % (
+                    fmt_ms(counter(row, "p50_ms")), fmt_ms(counter(row, "p99_ms")),
+                    fmt_ms(counter(row, "cpu_p99_ms")))
+                out.append("| %s, %s | %s | %s | %s |" % (
+                    kind, r["label"].replace(" contingent", ""), text(r),
+                    text(base) if base else "–", fmt_ratio(c / b if b else None)))
+        out.append("")
+    run = []
+    for name, r in sorted(index.items()):
+        m = re.fullmatch(r"RunToEnd/(\w+)/(contingent|contingent_late)/(\w+)(/.*)?", name)
+        if m:
+            run.append((m.group(1), m.group(2), m.group(3), r,
+                        find(index, r"RunToEnd/%s/today/%s(/.*)?" % (m.group(1), m.group(3)))))
+    if run:
+        out += ["### Executive ticks, contingent against today's model (`dispatch_dc_bench`)", "",
+                "Whole missions tick by tick (ends at nominal durations). Mean per round, "
+                "CPU (wall); \"after an execution\": the rounds that recompute the DC limits; "
+                "first: binding the plan. `contingent`: reaction rounds, observation delay 0; "
+                "`contingent_late`: ends learnt at the next tick, delay one tick.", "",
+                "| mission | model | policy | tick, contingent | tick, today | ratio | after an execution, contingent | today | first tick, contingent | today | DC checks |",
+                "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        for mission, model, policy, r, base in run:
+            cell = lambda row, k: "%s (%s)" % (fmt_ns(counter(row, k + "_cpu_us") * 1e3),
+                                               fmt_ns(counter(row, k + "_us") * 1e3)) if row else "–"
+            ratio = (counter(r, "tick_cpu_us") / counter(base, "tick_cpu_us")
+                     if base and counter(base, "tick_cpu_us") else None)
+            out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %d |" % (
+                mission, model, policy, cell(r, "tick"), cell(base, "tick"), fmt_ratio(ratio),
+                cell(r, "event_tick"), cell(base, "event_tick"), cell(r, "first_tick"),
+                cell(base, "first_tick"), counter(r, "dc_checks") or 0))
+        out.append("")
     return out
 
 
@@ -383,6 +444,59 @@ def targets(index, figures_summary):
             parts.append("restart replaying 600 inputs %s" % fmt_ns(replay["real"]))
         t.add("8", "journal costs (the issue sets no time target)", "journal_bench",
               "; ".join(parts), "report")
+    # Issue 13: dynamic controllability on planner plans (CPU time per check), goal admission
+    # with it (wall time percentiles, as issue 5's), executive ticks on contingent plans.
+    for pattern, bench, target, limit_us in (
+            (r"BM_DcCheck/0/0/1/1(/.*)?", "replan_dc_bench BM_DcCheck/0/0/1/1",
+             "DC check of the paper mission (go 90-110%, sample 90-130%, observation delay one "
+             "minute) < 1 ms", 1000.0),
+            (r"BM_DcCheck/480/40/1/0(/.*)?", "replan_dc_bench BM_DcCheck/480/40/1/0",
+             "DC check of a 1000-step plan < 100 ms", 100000.0)):
+        r = find(index, pattern)
+        t.check("13", target, bench, r["cpu"] / 1e3 if r else None, limit_us,
+                lambda v, r=r: "%s CPU (%s real; %d contingent links, %d timepoints%s)" % (
+                    fmt_ns(v * 1e3), fmt_ns(r["real"]), counter(r, "links") or 0,
+                    counter(r, "timepoints") or 0,
+                    "" if counter(r, "controllable") else "; NOT controllable"),
+                note="CPU time; %s" % (r["label"] if r else ""))
+    adm = find(index, r"BM_AdmitGoalDc/0/0/0/1(/.*)?")
+    base = find(index, r"BM_AdmitGoalDc/0/0/0/0(/.*)?")
+    t.check("13", "goal admission with the DC check, paper mission: p99 < 5 ms",
+            "replan_dc_bench BM_AdmitGoalDc/0/0/0/1", counter(adm, "p99_ms"), 5.0,
+            lambda v: "p99 %s (p50 %s, CPU p99 %s); today's model in the same run: p99 %s "
+                      "(p50 %s, CPU p99 %s)" % (
+                          fmt_ms(v), fmt_ms(counter(adm, "p50_ms")),
+                          fmt_ms(counter(adm, "cpu_p99_ms")), fmt_ms(counter(base, "p99_ms")),
+                          fmt_ms(counter(base, "p50_ms")), fmt_ms(counter(base, "cpu_p99_ms"))),
+            note="wall time; %s, admitted in %.0f%% of the runs" % (
+                adm["label"] if adm else "", 100 * (counter(adm, "admitted") or 0)))
+    big = find(index, r"BM_AdmitGoalDc/1000/50/0/1(/.*)?")
+    big_base = find(index, r"BM_AdmitGoalDc/1000/50/0/0(/.*)?")
+    t.check("13", "issue 5's 1000-step admission target (p99 < 50 ms) with the DC check, "
+            "1000 waypoints / 50 goals", "replan_dc_bench BM_AdmitGoalDc/1000/50/0/1",
+            counter(big, "p99_ms"), 50.0,
+            lambda v: "p99 %s (p50 %s, CPU p99 %s) at %d steps; today's model in the same run: "
+                      "p99 %s (CPU p99 %s)" % (
+                          fmt_ms(v), fmt_ms(counter(big, "p50_ms")),
+                          fmt_ms(counter(big, "cpu_p99_ms")), counter(big, "steps") or 0,
+                          fmt_ms(counter(big_base, "p99_ms")),
+                          fmt_ms(counter(big_base, "cpu_p99_ms"))),
+            note="wall time; not an issue-13 target: issue 5's, on the contingent model")
+    ticks = []
+    for mission in ("paper", "chain1000"):
+        late = find(index, r"RunToEnd/%s/contingent_late/paper(/.*)?" % mission)
+        today = find(index, r"RunToEnd/%s/today/paper(/.*)?" % mission)
+        if late and today:
+            ticks.append("%s: mean tick %s vs %s CPU (%s), after an execution %s vs %s" % (
+                mission, fmt_ns(counter(late, "tick_cpu_us") * 1e3),
+                fmt_ns(counter(today, "tick_cpu_us") * 1e3),
+                fmt_ratio(counter(late, "tick_cpu_us") / counter(today, "tick_cpu_us")),
+                fmt_ns(counter(late, "event_tick_cpu_us") * 1e3),
+                fmt_ns(counter(today, "event_tick_cpu_us") * 1e3)))
+    if ticks:
+        t.add("13", "executive tick on contingent plans against today's (no target; the DC "
+              "recomputation after each execution)", "dispatch_dc_bench RunToEnd/*/paper",
+              "; ".join(ticks), "report", "policy `paper`, whole missions, contingent vs today")
     text = ["| issue | target | benchmark | measured in this report | verdict |",
             "|---|---|---|---|---|"] + t.rows
     met = sum(1 for r in t.rows if "| **met**" in r)

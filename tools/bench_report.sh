@@ -8,7 +8,7 @@
 #
 # BUILD_DIR: default build-release (configured in Release here). Every benchmark runs with its
 # own arguments and time budget (the RUNS table below): the whole report takes about 8 minutes
-# on a shared 2-core machine (load average ~10), 19 at most (the budgets' sum, --list), plus the
+# on a shared 2-core machine (load average ~10), 27 at most (the budgets' sum, --list), plus the
 # builds. A run that exceeds its budget is stopped and reported as not finished, with the rows
 # it completed. --only A,B reruns only those benchmarks (the report keeps the others' last
 # results from BUILD_DIR/bench-json, each with its own date and commit). --list prints the runs
@@ -54,6 +54,14 @@ RUNS=(
   "replan_bench|80|stn planner bench/planner|--benchmark_filter=BM_AdmitGoal/(0/0|10/[0-9]+|100/5/[02])/"
   # issues 4 and 5: STN memory per step, replanning the whole rest, repair.
   "replan_scale_bench|160|stn planner bench/planner|--benchmark_min_time=0.01"
+  # issue 13: the DC check on synthetic plan-shaped STNUs (50..10000 timepoints).
+  "stnu_bench|180|stn bench/stn|--benchmark_min_time=0.05"
+  # issue 13: the DC check on planner plans (the paper mission, a 1000-step chain) and goal
+  # admission with it (100 dry runs per case, fixed), today's model beside each.
+  "replan_dc_bench|150|stn planner bench/planner|--benchmark_min_time=0.2"
+  # issue 13: executive ticks on contingent plans (DC recomputed after each execution) against
+  # today's, whole missions; the 1000-step chains run once each (fixed in the benchmark).
+  "dispatch_dc_bench|120|stn planner executive bench/executive|--benchmark_min_time=0.2"
   # issue 8: durable append, restart replay (no time target in the issue).
   "journal_bench|60|stn planner executive server proto bench/server|--benchmark_min_time=0.05"
   # issue 7: AddGoal -> revised plan event on loopback, observation throughput.

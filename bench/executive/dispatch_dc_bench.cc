@@ -5,21 +5,28 @@
 //
 //   RunToEnd/<mission>/<model>/<policy>   one whole mission, tick by tick, from 08:00 (tick 0)
 //       until the executive is done: every end reported by the vehicle at its nominal
-//       duration (within the bounds of both models: no repair in either), one tick a minute,
-//       an end learnt at the next tick (observation delay one tick). Each tick is timed (wall
-//       and thread CPU); counters per tick, over every iteration:
-//         tick_us / tick_cpu_us           mean
-//         tick_p50_us, tick_p99_us, tick_max_us, tick_cpu_p99_us
-//         event_tick_us / event_tick_cpu_us   mean over the ticks after an execution (those
-//                                      that recompute the limits); quiet_tick_us the others
-//         ticks, event_ticks, dc_checks (per run)
-//     mission paper: examples/auv/mission-12h-surface1300.pddl planned by the planner; model
-//       today: the domain's fixed durations; contingent: every `go` 90%-110%, every `sample`
-//       90%-130% (examples/auv/mission-12h-surface1300-contingent.textproto), 1000 ticks a
-//       minute.
+//       duration (within the bounds of every model: no repair in any), one tick a minute.
+//       Every decision round is timed (wall and thread CPU); counters per round, over every
+//       iteration:
+//         tick_us / tick_cpu_us, tick_p50_us, tick_p99_us, tick_cpu_p99_us, tick_max_us
+//         first_tick_us / _cpu_us   the mission's first tick (binds the plan; the first DC
+//                                   check of the whole plan)
+//         event_tick_us / _cpu_us   the other rounds that follow an execution (a dispatch or
+//                                   an observed end: those recompute the limits)
+//         quiet_tick_us / _cpu_us   the rest
+//         ticks, event_ticks, reactions, dc_checks (per run); clock_cpu_us: what the timing
+//         itself adds to each CPU figure (the clock reads), not subtracted
+//     model today: the domain's fixed durations, ends between two ticks applied at their own
+//       time in a reaction round (without them today's plan loses the 13:00 rendezvous: an end
+//       learnt a minute late leaves its latest start behind); contingent: the same rounds, a
+//       DC strategy with observation delay 0; contingent_late: no reaction rounds, an end
+//       learnt at the next tick, observation delay one tick (1000 ticks).
+//     mission paper: examples/auv/mission-12h-surface1300.pddl planned by the planner;
+//       contingent: every `go` 90%-110%, every `sample` 90%-130%
+//       (examples/auv/mission-12h-surface1300-contingent.textproto), 1000 ticks a minute.
 //     mission chain1000: executive/sim/auv_plans.h's chain of about 1000 steps (ScaledSpec, 496
 //       waypoints, 2 vents), built by hand; contingent: every action within +-10%
-//       (ChainSpec::contingent_spread); one tick per time unit.
+//       (ChainSpec::contingent_spread); one tick per time unit (reaction rounds never happen).
 //
 //   cmake --build build-release-dc --target dispatch_dc_bench && build-release-dc/bench/dispatch_dc_bench
 
@@ -27,7 +34,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <utility>
@@ -87,40 +93,67 @@ double ThreadMicros() {
   return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
 }
 
+// What the timing itself adds to a tick's CPU figure (the thread CPU clock and the two wall
+// clock reads inside it): the median of empty measurements.
+double ClockOverheadMicros() {
+  std::vector<double> v;
+  for (int i = 0; i < 1001; ++i) {
+    const double c0 = ThreadMicros();
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = ThreadMicros();
+    benchmark::DoNotOptimize(t1 - t0);
+    v.push_back(c1 - c0);
+  }
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 struct TickTimes {
   std::vector<double> wall_us, cpu_us;
   std::vector<bool> event;  // the tick followed an execution
-  int64_t runs = 0, dc_checks = 0, unfinished = 0, errors = 0;
+  std::vector<bool> first;  // the mission's first tick (binds the plan, first DC check)
+  int64_t runs = 0, dc_checks = 0, unfinished = 0, errors = 0, reactions = 0;
 };
 
-// One mission from tick 0 until the executive is done (or `limit` ticks).
-absl::Status RunOnce(const MissionPlan& m, const char* policy, int64_t limit, TickTimes* out) {
+// One mission from tick 0 until the executive is done (or `limit` ticks). `reaction_rounds`:
+// an end that falls between two ticks is applied at its own time, in a decision round of its
+// own (timed like a tick), and the plan's observation delay is 0; else it is learnt at the next
+// tick, and the delay is one tick.
+absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rounds,
+                     int64_t limit, TickTimes* out) {
+  const Time delay = reaction_rounds ? 0 : m.period;
   ExecutiveOptions options;
   options.tick_period = m.period;
-  options.observation_delay = m.period;
+  options.observation_delay = delay;
   planner::Plan plan = m.plan;
-  plan.observation_delay = m.period;
+  plan.observation_delay = delay;
   auto search = MakePolicySearch(policy);
   if (!search.ok()) return search.status();
   auto exec = Executive::Create(std::move(plan), *std::move(search), options);
   if (!exec.ok()) return exec.status();
   SimulatedClock clock(m.period);
+  const size_t first_index = out->wall_us.size();
   std::vector<std::pair<Time, StepId>> running;  // (end, step)
   bool executed = true;                          // the first tick binds the limits
-  int64_t ticks = 0;
-  for (; ticks < limit && !(*exec)->Done(); ++ticks) {
-    const executive::Tick tick = clock.Next();
+  // Reports every end due by `now`; true if there was one.
+  auto observe_due = [&](Time now) {
+    bool any = false;
     for (auto it = running.begin(); it != running.end();) {
-      if (it->first <= tick.now) {
+      if (it->first <= now) {
         if (!(*exec)->Observe({it->second, ObservationKind::kEnded, it->first}).ok()) {
           ++out->errors;
         }
-        executed = true;
+        any = true;
         it = running.erase(it);
       } else {
         ++it;
       }
     }
+    return any;
+  };
+  // One decision round, timed; starts the vehicle on what it dispatched.
+  auto round = [&](const executive::Tick& tick) -> absl::Status {
     const double c0 = ThreadMicros();
     const auto t0 = std::chrono::steady_clock::now();
     absl::StatusOr<TickResult> r = (*exec)->Tick(tick);
@@ -130,6 +163,7 @@ absl::Status RunOnce(const MissionPlan& m, const char* policy, int64_t limit, Ti
     out->wall_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     out->cpu_us.push_back(c1 - c0);
     out->event.push_back(executed);
+    out->first.push_back(out->first.size() == first_index);
     out->errors += static_cast<int64_t>(r->errors.size());
     executed = false;
     const planner::Plan& p = (*exec)->plan();
@@ -145,6 +179,22 @@ absl::Status RunOnce(const MissionPlan& m, const char* policy, int64_t limit, Ti
                          : p.task->actions[s.action].min_duration;
       running.emplace_back(d.at + n, d.step);
     }
+    return absl::OkStatus();
+  };
+  executive::Tick last;
+  for (int64_t ticks = 0; ticks < limit && !(*exec)->Done(); ++ticks) {
+    const executive::Tick tick = clock.Next();
+    while (reaction_rounds && ticks > 0) {
+      Time next = stn::kInfinity;
+      for (const auto& [end, step] : running) next = std::min(next, end);
+      if (next >= tick.now) break;
+      executed = observe_due(next) || executed;
+      if (absl::Status st = round({last.index, std::max(next, last.now)}); !st.ok()) return st;
+      ++out->reactions;
+    }
+    executed = observe_due(tick.now) || executed;
+    if (absl::Status st = round(tick); !st.ok()) return st;
+    last = tick;
   }
   ++out->runs;
   out->dc_checks += (*exec)->limits().checks();
@@ -164,7 +214,8 @@ double Pct(std::vector<double> v, double q) {
   return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
 }
 
-void BM_RunToEnd(benchmark::State& state, bool chain, bool contingent, const char* policy) {
+void BM_RunToEnd(benchmark::State& state, bool chain, int model, const char* policy) {
+  const bool contingent = model != 0;
   const MissionPlan m = chain ? ChainMission(contingent) : PaperMission(contingent);
   if (!m.error.empty()) {
     state.SkipWithError(m.error.c_str());
@@ -172,13 +223,19 @@ void BM_RunToEnd(benchmark::State& state, bool chain, bool contingent, const cha
   }
   TickTimes times;
   for (auto _ : state) {
-    if (absl::Status st = RunOnce(m, policy, 1000000, &times); !st.ok()) {
+    const bool reaction_rounds = model != 2;
+    if (absl::Status st = RunOnce(m, policy, reaction_rounds, 100000, &times); !st.ok()) {
       state.SkipWithError(std::string(st.message()).c_str());
       return;
     }
   }
-  std::vector<double> event_wall, event_cpu, quiet_wall, quiet_cpu;
+  std::vector<double> event_wall, event_cpu, quiet_wall, quiet_cpu, first_wall, first_cpu;
   for (size_t i = 0; i < times.wall_us.size(); ++i) {
+    if (times.first[i]) {
+      first_wall.push_back(times.wall_us[i]);
+      first_cpu.push_back(times.cpu_us[i]);
+      continue;
+    }
     (times.event[i] ? event_wall : quiet_wall).push_back(times.wall_us[i]);
     (times.event[i] ? event_cpu : quiet_cpu).push_back(times.cpu_us[i]);
   }
@@ -189,6 +246,9 @@ void BM_RunToEnd(benchmark::State& state, bool chain, bool contingent, const cha
   state.counters["tick_p99_us"] = Pct(times.wall_us, 0.99);
   state.counters["tick_cpu_p99_us"] = Pct(times.cpu_us, 0.99);
   state.counters["tick_max_us"] = Pct(times.wall_us, 1.0);
+  state.counters["first_tick_us"] = Mean(first_wall);
+  state.counters["first_tick_cpu_us"] = Mean(first_cpu);
+  state.counters["clock_cpu_us"] = ClockOverheadMicros();
   state.counters["event_tick_us"] = Mean(event_wall);
   state.counters["event_tick_cpu_us"] = Mean(event_cpu);
   state.counters["quiet_tick_us"] = Mean(quiet_wall);
@@ -198,6 +258,7 @@ void BM_RunToEnd(benchmark::State& state, bool chain, bool contingent, const cha
   state.counters["dc_checks"] = static_cast<double>(times.dc_checks) / runs;
   state.counters["unfinished"] = static_cast<double>(times.unfinished);
   state.counters["errors"] = static_cast<double>(times.errors);
+  state.counters["reactions"] = static_cast<double>(times.reactions) / runs;
   int64_t steps = 0, contingent_steps = 0;
   for (const planner::Step& s : m.plan.steps) {
     if (!s.active || s.kind != planner::StepKind::kAction) continue;
@@ -209,20 +270,22 @@ void BM_RunToEnd(benchmark::State& state, bool chain, bool contingent, const cha
 }
 
 int Register() {
+  // today: fixed durations; contingent: with reaction rounds (delay 0); contingent_late: ends
+  // learnt at the next tick (delay one tick).
+  const char* const models[] = {"today", "contingent", "contingent_late"};
   for (const char* policy : {"paper", "temporal", "deferred"}) {
-    for (bool contingent : {false, true}) {
-      const char* model = contingent ? "contingent" : "today";
-      benchmark::RegisterBenchmark(absl::StrCat("RunToEnd/paper/", model, "/", policy).c_str(),
-                                   BM_RunToEnd, false, contingent, policy)
+    for (int model = 0; model < 3; ++model) {
+      benchmark::RegisterBenchmark(
+          absl::StrCat("RunToEnd/paper/", models[model], "/", policy).c_str(), BM_RunToEnd,
+          false, model, policy)
           ->Unit(benchmark::kMillisecond);
     }
   }
   for (const char* policy : {"paper", "temporal"}) {
-    for (bool contingent : {false, true}) {
-      const char* model = contingent ? "contingent" : "today";
+    for (int model : {0, 2}) {
       benchmark::RegisterBenchmark(
-          absl::StrCat("RunToEnd/chain1000/", model, "/", policy).c_str(), BM_RunToEnd, true,
-          contingent, policy)
+          absl::StrCat("RunToEnd/chain1000/", models[model], "/", policy).c_str(), BM_RunToEnd,
+          true, model, policy)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
     }

@@ -8,15 +8,16 @@
 //       planner::DynamicControlProblem(plan) (the plan's contingent links + the STNU check,
 //       stn/stnu.h), what the replanner's Valid() adds to every plan it commits. waypoints 0:
 //       the paper's mission (examples/auv/mission-12h-surface1300.pddl); else an AUV chain
-//       mission (bench/planner/chain_mission.h), 480 waypoints / 40 goals = 1000 action steps.
+//       mission (bench/planner/chain_mission.h): 480 waypoints / 40 goals = 1000 action steps;
+//       1000 / 50 = 2050 (replan_bench's largest).
 //       executed 0: the plan as planned; 1: executed as early as possible to 11:30 (the
 //       paper's) or a quarter of the makespan. Today's plans have no contingent links: the
 //       call returns at once (the baseline is what Valid() costs without it: nothing).
 //   BM_AdmitGoalDc/<waypoints>/<goals>/<mode>/<contingent>
 //       replan_bench's BM_AdmitGoal (dry runs, 100 per case; mode 0 pipeline, 1 refinement
 //       only, 2 replanning the rest only) on the same missions: the paper's "sample Vent1" at
-//       11:30, and the new vent of the 10-waypoint chains; with the contingent rules every
-//       trial plan is DC-checked before it is committed.
+//       11:30, and the new vent of replan_bench's chains (10, 100 and 1000 waypoints); with the
+//       contingent rules every trial plan is DC-checked before it is committed.
 //
 //   cmake --build build-release-dc --target replan_dc_bench && build-release-dc/bench/replan_dc_bench
 
@@ -138,7 +139,9 @@ void BM_DcCheck(benchmark::State& state) {
   state.counters["controllable"] = problem.empty() ? 1 : 0;
   state.counters["derived_edges"] = dc.ok() ? static_cast<double>(dc->derived_edges) : -1;
   state.counters["solve_s"] = m.solve_seconds;
-  if (!problem.empty()) std::fprintf(stderr, "[%s] not DC: %s\n", Name(n, goals).c_str(), problem.c_str());
+  if (!problem.empty()) {
+    std::fprintf(stderr, "[%s] not DC: %s\n", Name(n, goals).c_str(), problem.c_str());
+  }
   state.SetLabel(absl::StrCat(Name(n, goals), contingent ? " contingent" : " today",
                               state.range(3) != 0 ? " executed" : " as planned"));
 }
@@ -198,7 +201,7 @@ void BM_AdmitGoalDc(benchmark::State& state) {
 }
 
 void DcArgs(benchmark::internal::Benchmark* b) {
-  for (auto [n, g] : std::vector<std::pair<int, int>>{{0, 0}, {480, 40}}) {
+  for (auto [n, g] : std::vector<std::pair<int, int>>{{0, 0}, {480, 40}, {1000, 50}}) {
     for (int executed : {0, 1}) {
       for (int contingent : {0, 1}) b->Args({n, g, contingent, executed});
     }
@@ -209,14 +212,14 @@ void AdmitArgs(benchmark::internal::Benchmark* b) {
   for (int mode = 0; mode < 3; ++mode) {
     for (int contingent : {0, 1}) b->Args({0, 0, mode, contingent});
   }
-  for (auto [n, g] : std::vector<std::pair<int, int>>{{10, 1}, {10, 5}}) {
+  for (auto [n, g] : std::vector<std::pair<int, int>>{{10, 1}, {10, 5}, {100, 5}, {100, 20},
+                                                      {1000, 50}}) {
     for (int contingent : {0, 1}) b->Args({n, g, 0, contingent});
   }
 }
 
 BENCHMARK(BM_DcCheck)->Apply(DcArgs)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdmitGoalDc)->Apply(AdmitArgs)->Unit(benchmark::kMillisecond)->Iterations(100);
-
 }  // namespace
 }  // namespace sextant::planner::replan
 

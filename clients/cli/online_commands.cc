@@ -521,6 +521,7 @@ void RegisterOnlineCommands(CLI::App& app) {
       GoalTerms t;
       std::string mission, literal, name;
       int priority = 0;
+      bool safety = false;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = goal->add_subcommand("add", "Add a goal, e.g. goal add auv-experiment '(sampled vent1)' --policy earliest");
@@ -530,6 +531,9 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("--name", a->name, "a name for the goal (default: the literal)");
     AddGoalTermOptions(cmd, a->t, /*change=*/false);
     cmd->add_option("--priority", a->priority, "higher wins when goals cannot all be met");
+    cmd->add_flag("--safety", a->safety,
+                  "a safety goal: never displaced for another goal, and pursued late rather than "
+                  "failed when its deadline passes");
     cmd->callback([a] {
       Client client(a->c);
       const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
@@ -542,6 +546,7 @@ void RegisterOnlineCommands(CLI::App& app) {
       if (!a->t.min_duration.empty()) r.mutable_window()->set_min_duration(TimeOrFail(clock, a->t.min_duration, "--min-duration", true));
       r.set_policy(ParsePolicy(a->t.policy, "--policy"));
       r.set_priority(a->priority);
+      r.set_safety(a->safety);
       r.set_dry_run(a->t.dry_run);
       v1::AddGoalResponse resp = client.Mutate(&v1::Sextant::Stub::AddGoal, r, a->t.request_id);
       if (a->c.json) {

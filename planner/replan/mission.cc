@@ -317,7 +317,8 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, Budget
   const int32_t pri = trial.goals[goal].priority;
   std::vector<GoalId> lower;
   for (GoalId g : goals) {
-    if (g != goal && trial.goals[g].priority < pri) lower.push_back(g);
+    // A safety goal is never given up for another goal, whatever the priorities.
+    if (g != goal && !trial.goals[g].safety && trial.goals[g].priority < pri) lower.push_back(g);
   }
   std::stable_sort(lower.begin(), lower.end(), [&](GoalId a, GoalId b) {
     if (trial.goals[a].priority != trial.goals[b].priority) {
@@ -447,6 +448,7 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
   g.window = spec.window;
   g.policy = spec.policy;
   g.priority = spec.priority;
+  g.safety = spec.safety;
   g.status = GoalStatus::kAdmitted;
   trial.goals.push_back(g);
   EditResult result;
@@ -577,7 +579,9 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
                              const std::vector<TakenOut>& taken_out) const {
   result.reason = trigger;
   std::vector<GoalId> goals = OpenGoals(trial);
+  // Safety goals first (kept before any science), then by priority.
   std::stable_sort(goals.begin(), goals.end(), [&](GoalId a, GoalId b) {
+    if (trial.goals[a].safety != trial.goals[b].safety) return trial.goals[a].safety;
     return trial.goals[a].priority > trial.goals[b].priority;
   });
   if (!budget.spent()) {
@@ -593,7 +597,20 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   // still be planned with it; the others are failed, with the trigger as their reason.
   // Once the budget is spent the goals not yet tried (and the one whose try it cut short) are
   // failed for that reason, not as unmeetable.
+  // A safety goal that cannot be kept by its deadline is tried once more without it: late, but
+  // the vehicle still comes home (relaxed: goal -> the deadline it had).
   std::vector<GoalId> kept, failed, untried;
+  std::vector<std::pair<GoalId, Time>> relaxed;
+  auto keep_with = [&](const std::vector<GoalId>& with) {
+    const Snapshot before(trial);
+    for (GoalId o : goals) {
+      if (std::find(with.begin(), with.end(), o) == with.end()) trial.goals[o].status = GoalStatus::kFailed;
+    }
+    const bool ok = ReplanRest(trial, with, options.splice, budget, taken_out).ok() &&
+                    Valid(trial).empty();
+    Restore(trial, before);
+    return ok;
+  };
   for (GoalId g : goals) {
     if (budget.spent()) {
       failed.push_back(g);
@@ -602,20 +619,31 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
     }
     std::vector<GoalId> with = kept;
     with.push_back(g);
-    const Snapshot before(trial);
-    for (GoalId o : goals) {
-      if (std::find(with.begin(), with.end(), o) == with.end()) trial.goals[o].status = GoalStatus::kFailed;
-    }
-    if (ReplanRest(trial, with, options.splice, budget, taken_out).ok() &&
-        Valid(trial).empty()) {
+    if (keep_with(with)) {
       kept = std::move(with);
-    } else {
-      failed.push_back(g);
-      if (budget.spent()) untried.push_back(g);
+      continue;
     }
-    Restore(trial, before);
+    // (trial.goals is reassigned by each try's rollback: indexed, never held by reference.)
+    if (trial.goals[g].safety && trial.goals[g].window.latest < stn::kInfinity &&
+        !budget.spent()) {
+      const Time deadline = trial.goals[g].window.latest;
+      trial.goals[g].window.latest = stn::kInfinity;
+      if (keep_with(with)) {
+        kept = std::move(with);
+        relaxed.emplace_back(g, deadline);
+        continue;
+      }
+      trial.goals[g].window.latest = deadline;
+    }
+    failed.push_back(g);
+    if (budget.spent()) untried.push_back(g);
   }
   Plan& c = trial;
+  for (const auto& [g, deadline] : relaxed) {
+    c.goals[g].reason = absl::StrCat(trigger, "; a safety goal: it can no longer be met by ",
+                                     TimeText(deadline), ", so it is pursued as soon as possible "
+                                     "(late) instead");
+  }
   const std::string spent_text = budget.SpentText("during the repair");
   for (GoalId f : failed) {
     c.goals[f].status = GoalStatus::kFailed;

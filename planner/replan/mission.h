@@ -36,6 +36,7 @@ struct GoalSpec {
   TimeWindow window;    // ticks from the mission origin
   Policy policy = Policy::kEarliestStart;
   int32_t priority = 0;
+  bool safety = false;  // Goal::safety
 };
 
 enum class EditOutcome {

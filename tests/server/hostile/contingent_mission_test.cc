@@ -20,10 +20,11 @@ using ::testing::HasSubstr;
 
 constexpr int64_t kMinute = 1000;  // STN units per mission minute
 
-v1::CreateMissionRequest Experiment12h(bool contingent) {
+v1::CreateMissionRequest Experiment12h(bool contingent, bool safety = true,
+                                       const std::string& problem = "mission-12h-surface1300.pddl") {
   v1::CreateMissionRequest r;
   r.set_domain_pddl(ReadExample("domain.pddl"));
-  r.set_problem_pddl(ReadExample("mission-12h-surface1300.pddl"));
+  r.set_problem_pddl(ReadExample(problem));
   v1::MissionConfig& c = *r.mutable_config();
   c.mutable_clock()->set_mode(v1::SIMULATED);
   c.set_policy_search("paper");
@@ -34,6 +35,7 @@ v1::CreateMissionRequest Experiment12h(bool contingent) {
   p = c.add_goal_policies();
   p->set_literal("(at auv1 surface)");
   p->set_policy(v1::LATEST_START);
+  p->set_safety(safety);
   if (contingent) {
     v1::ContingentDuration* d = c.add_contingent_durations();
     d->set_action("go");
@@ -58,8 +60,10 @@ struct Outcome {
 
 // Runs the mission to 21:00 as sextant-vehicle-sim does: starts are timed from the dispatch's
 // `at`, each end is reported (at its true time) before the tick that follows it.
-Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t seed, const std::string& policy) {
-  v1::CreateMissionRequest request = Experiment12h(contingent);
+Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t seed,
+                      const std::string& policy, bool safety = true,
+                      const std::string& problem = "mission-12h-surface1300.pddl") {
+  v1::CreateMissionRequest request = Experiment12h(contingent, safety, problem);
   request.mutable_config()->set_policy_search(policy);
   absl::StatusOr<std::unique_ptr<TestMission>> made = MakeMission(request);
   EXPECT_TRUE(made.ok()) << made.status();
@@ -130,6 +134,7 @@ Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t se
   m->ListGoals(&goals);
   for (const v1::GoalInfo& g : goals.goals()) {
     out.goals[g.literal()] = g.status();
+    EXPECT_EQ(g.safety(), safety && g.literal() == "(at auv1 surface)") << g.literal();
     if (g.status() != v1::ACHIEVED) out.log += g.literal() + ": " + g.reason() + "\n";
   }
   return out;
