@@ -233,6 +233,14 @@ void Executive::Rebuild() {
   }
 }
 
+stn::Bounds Executive::DispatchWindow(TimepointId t) {
+  if (t < 0 || t >= plan_.stn.num_timepoints()) return stn::Bounds{};
+  if (plan_.stn.IsExecuted(t) || role(t) != TimepointRole::kControllable) {
+    return plan_.stn.bounds(t);
+  }
+  return Window(t, nullptr);
+}
+
 stn::Bounds Executive::Window(TimepointId t, DispatchLimits::Hold* hold) {
   stn::Bounds b = plan_.stn.bounds(t);
   if (!options_.dynamic_control || !limits_.has_links() || !limits_.Active(plan_)) return b;

@@ -164,6 +164,10 @@ class Executive {
 
   // Added: the dynamic-control limits (empty for plans without contingent steps).
   DispatchLimits& limits() { return limits_; }
+  // Added: the window the executive will use for an open controllable timepoint: the STN's
+  // bounds, narrowed by the dynamic-control strategy on plans with contingent steps (what a
+  // plan display should show as "room to defer"). Other timepoints: the STN's bounds.
+  stn::Bounds DispatchWindow(TimepointId t);
 
   // "(go auv surface vent1)", "goal sample-vent2", "initial state", "timed literal 3".
   static std::string StepLabel(const planner::Plan& plan, StepId step);

@@ -851,6 +851,13 @@ void Mission::FillPlan(v1::PlanInfo* out) {
     if (!s.active) continue;
     v1::StepInfo* info = out->add_steps();
     ToProto(plan, s, info);
+    // What the executive will do with them: on a plan with contingent steps the dynamic-control
+    // window (latest starts that leave room for the longest durations), not the STN's.
+    if (s.kind == StepKind::kAction && !plan.stn.IsExecuted(s.start)) {
+      const stn::Bounds w = executive_->DispatchWindow(s.start);
+      info->set_start_lb(w.lb);
+      info->set_start_ub(w.ub);
+    }
     if (s.kind == StepKind::kAction || s.kind == StepKind::kGoal) {
       const executive::PolicyDecision p = executive_->search().PolicyFor(s.id);
       ToProto(plan, p, executive_->search().ExplainPath(s.id), info->mutable_policy());

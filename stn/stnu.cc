@@ -75,6 +75,10 @@ struct HeapItem {
   bool operator>(const HeapItem& o) const { return dist > o.dist; }
 };
 
+struct Csr {  // a node's edges: list[start[v]] .. list[start[v + 1] - 1]
+  std::vector<int32_t> start, list;
+};
+
 class Checker {
  public:
   Checker(const Network& net, const std::vector<ContingentLink>& links, const DcOptions& options)
@@ -549,66 +553,144 @@ void Checker::Fail(int32_t depth, int32_t u, int32_t rec) {
   result_.message = absl::StrCat(head, ": ", absl::StrJoin(details, "; "));
 }
 
-// Shortest paths from and to the origin over the ordinary edges (requirements, links' bounds,
-// executions, now, clones, derived edges of both signs), queue-based Bellman-Ford: derived edges may
-// violate any potential known in advance, so Dijkstra has nothing to reweight with.
-bool Checker::ComputeBounds() {
-  std::vector<int32_t> out_start(num_nodes_ + 1, 0), in_start(num_nodes_ + 1, 0);
-  for (const Edge& e : edges_) {
-    if (Labelled(e.kind)) continue;
-    ++out_start[e.from + 1];
-    ++in_start[e.to + 1];
-  }
-  for (int32_t v = 0; v < num_nodes_; ++v) {
-    out_start[v + 1] += out_start[v];
-    in_start[v + 1] += in_start[v];
-  }
-  std::vector<int32_t> out_list(out_start.back()), in_list(in_start.back());
-  {
-    std::vector<int32_t> op(out_start.begin(), out_start.end() - 1);
-    std::vector<int32_t> ip(in_start.begin(), in_start.end() - 1);
-    for (int32_t i = 0; i < static_cast<int32_t>(edges_.size()); ++i) {
-      if (Labelled(edges_[i].kind)) continue;
-      out_list[op[edges_[i].from]++] = i;
-      in_list[ip[edges_[i].to]++] = i;
+// Shortest distances from the origin (kForward, along out-edges) or to it (along in-edges) over
+// the graph `g`, by Dijkstra on the reduced weights w(u, v) + pot(u) - pot(v) (Johnson): the key
+// of v is d(v) - pot(v) forward, d(v) + pot(v) backward. `pot` need not be feasible: a negative
+// reduced weight only makes a node be popped again (label-correcting), the distances are exact
+// whatever the potential; a feasible one pops each node once. 1: done; 0: a negative cycle;
+// -1: more than `budget` pops (d is then unusable). `hops` and `heap` are scratch.
+template <bool kForward>
+int PotentialDijkstra(const std::vector<Edge>& edges, const Csr& g, const std::vector<Time>& pot,
+                      int64_t budget, std::vector<Time>& d, std::vector<int32_t>& hops,
+                      std::vector<HeapItem>& heap) {
+  const int32_t num_nodes = static_cast<int32_t>(pot.size());
+  d.assign(num_nodes, kInfinity);
+  hops.assign(num_nodes, 0);
+  heap.clear();
+  // |d| <= kInfinity and |pot| <= kInfinity: no overflow.
+  auto key = [&pot](int32_t v, Time dv) { return kForward ? dv - pot[v] : dv + pot[v]; };
+  d[kOrigin] = 0;
+  heap.push_back({key(kOrigin, 0), kOrigin});
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const HeapItem item = heap.back();
+    heap.pop_back();
+    const int32_t v = item.node;
+    const Time dv = d[v];
+    if (item.dist != key(v, dv)) continue;  // stale
+    if (--budget < 0) return -1;
+    const int32_t hv = hops[v] + 1;
+    for (int32_t i = g.start[v], end = g.start[v + 1]; i < end; ++i) {
+      const Edge& e = edges[g.list[i]];
+      const int32_t w = kForward ? e.to : e.from;
+      const Time nd = AddTime(dv, e.weight);
+      if (nd >= d[w]) continue;
+      // The label's walk has hops[w] edges; one of num_nodes edges repeats a node, and as every
+      // label along it was a strict improvement, the cycle there is negative.
+      if (hv >= num_nodes) return 0;
+      hops[w] = hv;
+      d[w] = nd;
+      heap.push_back({key(w, nd), w});
+      std::push_heap(heap.begin(), heap.end(), std::greater<>());
     }
   }
-  std::vector<Time> from(num_nodes_, kInfinity), to(num_nodes_, kInfinity);
-  std::vector<int32_t> relaxed(num_nodes_, 0);
-  std::vector<bool> queued(num_nodes_, false);
+  return 1;
+}
+
+// The same distances by queue-based Bellman-Ford: the fallback. False on a negative cycle.
+bool BellmanFord(const std::vector<Edge>& edges, const Csr& g, bool forward,
+                 std::vector<Time>& d) {
+  const int32_t num_nodes = static_cast<int32_t>(g.start.size()) - 1;
+  d.assign(num_nodes, kInfinity);
+  std::vector<int32_t> relaxed(num_nodes, 0);
+  std::vector<bool> queued(num_nodes, false);
   std::deque<int32_t> queue;
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<Time>& d = pass == 0 ? from : to;
-    const std::vector<int32_t>& start = pass == 0 ? out_start : in_start;
-    const std::vector<int32_t>& list = pass == 0 ? out_list : in_list;
-    std::fill(relaxed.begin(), relaxed.end(), 0);
-    d[kOrigin] = 0;
-    queue.push_back(kOrigin);
-    queued[kOrigin] = true;
-    while (!queue.empty()) {
-      const int32_t v = queue.front();
-      queue.pop_front();
-      queued[v] = false;
-      if (++relaxed[v] > num_nodes_ + 1) return false;  // a negative cycle: a bug upstream
-      for (int32_t i = start[v]; i < start[v + 1]; ++i) {
-        const Edge& e = edges_[list[i]];
-        const int32_t w = pass == 0 ? e.to : e.from;
-        const Time nd = AddTime(d[v], e.weight);
-        if (nd >= d[w]) continue;
-        d[w] = nd;
-        if (!queued[w]) {
-          queued[w] = true;
-          queue.push_back(w);
-        }
+  d[kOrigin] = 0;
+  queue.push_back(kOrigin);
+  queued[kOrigin] = true;
+  while (!queue.empty()) {
+    const int32_t v = queue.front();
+    queue.pop_front();
+    queued[v] = false;
+    if (++relaxed[v] > num_nodes + 1) return false;
+    for (int32_t i = g.start[v]; i < g.start[v + 1]; ++i) {
+      const Edge& e = edges[g.list[i]];
+      const int32_t w = forward ? e.to : e.from;
+      const Time nd = AddTime(d[v], e.weight);
+      if (nd >= d[w]) continue;
+      d[w] = nd;
+      if (!queued[w]) {
+        queued[w] = true;
+        queue.push_back(w);
       }
     }
   }
-  result_.earliest.resize(n_);
-  result_.latest.resize(n_);
-  for (TimepointId t = 0; t < n_; ++t) {
-    result_.latest[t] = from[t];
-    result_.earliest[t] = NegateTime(to[t]);
+  return true;
+}
+
+// Shortest paths from and to the origin over the ordinary edges (requirements, links' bounds,
+// executions, now, clones, derived edges of both signs). Queue-based Bellman-Ford went
+// quadratic on plan chains (every timepoint first reached in one hop, then corrected once per
+// predecessor: ~800 pops per node on a 2050-step plan). Instead, Dijkstra with potentials. To
+// the origin first, with the network's own earliest times as the potential: a schedule of the
+// requirements, executions and now, and of the links' bounds (they only widen the network's
+// constraint, or narrow to what now already implies); derived edges may violate it, which the
+// label-correcting search absorbs (about one pop per node on planner plans). Its distances to
+// the origin, when all finite, are an exact potential for the pass from the origin. A pass that
+// exceeds its pop budget (a potential far off) is redone by Bellman-Ford: same distances.
+bool Checker::ComputeBounds() {
+  // start[v] counts up to the end of v's range, then back down to its beginning as the edges
+  // are placed, last first.
+  Csr out, in;
+  out.start.assign(num_nodes_ + 1, 0);
+  in.start.assign(num_nodes_ + 1, 0);
+  for (const Edge& e : edges_) {
+    if (Labelled(e.kind)) continue;
+    ++out.start[e.from];
+    ++in.start[e.to];
   }
+  for (int32_t v = 0; v < num_nodes_; ++v) {
+    out.start[v + 1] += out.start[v];
+    in.start[v + 1] += in.start[v];
+  }
+  out.list.resize(out.start[num_nodes_]);
+  in.list.resize(in.start[num_nodes_]);
+  for (int32_t i = static_cast<int32_t>(edges_.size()) - 1; i >= 0; --i) {
+    if (Labelled(edges_[i].kind)) continue;
+    out.list[--out.start[edges_[i].from]] = i;
+    in.list[--in.start[edges_[i].to]] = i;
+  }
+  // The network's earliest times (a timepoint without one: its latest, else 0); a clone at its
+  // activation's.
+  std::vector<Time> pot(num_nodes_, 0);
+  for (TimepointId t = 1; t < n_; ++t) {
+    const Bounds b = net_.bounds(t);
+    pot[t] = IsFinite(b.lb) ? b.lb : IsFinite(b.ub) ? b.ub : 0;
+  }
+  for (int32_t k = 0; k < static_cast<int32_t>(links_.size()); ++k) {
+    pot[n_ + k] = pot[links_[k].activation];
+  }
+  const int64_t budget =
+      4 * static_cast<int64_t>(num_nodes_) + static_cast<int64_t>(out.list.size()) + 64;
+  std::vector<Time> from, to;
+  std::vector<int32_t> hops;
+  std::vector<HeapItem> heap;
+  heap.reserve(2 * num_nodes_);
+  int r = PotentialDijkstra</*kForward=*/false>(edges_, in, pot, budget, to, hops, heap);
+  if (r == 0) return false;  // a negative cycle: a bug upstream
+  if (r < 0 && !BellmanFord(edges_, in, /*forward=*/false, to)) return false;
+  if (std::all_of(to.begin(), to.end(), [](Time x) { return IsFinite(x); })) {
+    // pot(v) - pot(u) = to(u) - to(v) <= w(u, v): feasible.
+    for (int32_t v = 0; v < num_nodes_; ++v) pot[v] = NegateTime(to[v]);
+  }
+  r = PotentialDijkstra</*kForward=*/true>(edges_, out, pot, budget, from, hops, heap);
+  if (r == 0) return false;
+  if (r < 0 && !BellmanFord(edges_, out, /*forward=*/true, from)) return false;
+  from.resize(n_);  // the clones' are not reported
+  to.resize(n_);
+  for (Time& x : to) x = NegateTime(x);
+  result_.latest = std::move(from);
+  result_.earliest = std::move(to);
   return true;
 }
 

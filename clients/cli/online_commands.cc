@@ -21,6 +21,7 @@
 #include "clients/common/retry.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpcpp/grpcpp.h"
+#include "planner/uncertainty.h"
 #include "server/mission_file.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 
@@ -245,6 +246,8 @@ struct MissionCreateArgs {
   std::string config, domain, problem, id, policy_search, tick, clock, start, unit, default_policy;
   double time_scale = 0;
   std::vector<std::string> goal_policies;
+  std::vector<std::string> contingent;    // ACTION or ACTION:MIN_PERCENT:MAX_PERCENT
+  std::vector<std::string> safety_goals;  // problem goals that are safety goals
 };
 
 std::string ReadFileOrFail(const std::string& path) {
@@ -302,6 +305,25 @@ void MissionCreate(const MissionCreateArgs& a) {
     v1::GoalPolicy* p = cfg.add_goal_policies();
     p->set_literal(gp.substr(0, eq));
     p->set_policy(ParsePolicy(gp.substr(eq + 1), "--goal-policy"));
+  }
+  for (const std::string& text : a.contingent) {
+    absl::StatusOr<planner::ContingentRule> r = planner::ParseContingentRule(text);
+    if (!r.ok()) FailInput(std::string(r.status().message()));
+    v1::ContingentDuration* d = cfg.add_contingent_durations();
+    d->set_action(r->action);
+    d->set_min_percent(r->min_percent);
+    d->set_max_percent(r->max_percent);
+  }
+  for (const std::string& literal : a.safety_goals) {
+    v1::GoalPolicy* p = nullptr;
+    for (v1::GoalPolicy& g : *cfg.mutable_goal_policies()) {
+      if (g.literal() == literal) p = &g;
+    }
+    if (p == nullptr) {
+      p = cfg.add_goal_policies();
+      p->set_literal(literal);
+    }
+    p->set_safety(true);
   }
   Client client(a.c);
   v1::CreateMissionResponse resp = client.Create(req);
@@ -477,6 +499,13 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("--time-unit", a->unit, "what one PDDL time unit is: second, minute, hour");
     cmd->add_option("--default-policy", a->default_policy, "policy of goals without one: earliest, latest, none");
     cmd->add_option("--goal-policy", a->goal_policies, "LITERAL=POLICY for a problem goal, e.g. '(sampled vent2)=earliest'");
+    cmd->add_option("--contingent", a->contingent,
+                    "ACTION[:MIN%:MAX%]: durations of ACTION ('*': every action) are nature's, "
+                    "e.g. go:90:110 (90%-110% of nominal); without percentages, the domain's "
+                    "duration bounds; repeatable");
+    cmd->add_option("--safety-goal", a->safety_goals,
+                    "LITERAL: a problem goal that is a safety goal (never displaced, pursued "
+                    "late rather than failed), e.g. '(at auv1 surface)'; repeatable");
     cmd->callback([a] { MissionCreate(*a); });
   }
   {
