@@ -496,16 +496,16 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
   if (ti.step >= 0 && plan_.steps[ti.step].status == StepStatus::kFailed) return;
   const bool held = hold.until > -stn::kInfinity && hold.until >= next_tick;
   if (b.lb >= next_tick && !held) return;  // not yet: its earliest time is after this period
+  Decision d;
+  d.tick = tick.index;
+  d.now = tick.now;
+  d.step = ti.step;
+  d.happening = ti.happening;
+  d.timepoint = t;
+  d.latest = b.ub;
   if (held && b.ub >= next_tick) {
     // A wait of the strategy: not before the contingent end is seen (or its time is up).
-    Decision d;
-    d.tick = tick.index;
-    d.now = tick.now;
-    d.step = ti.step;
-    d.happening = ti.happening;
-    d.timepoint = t;
     d.at = tick.now;
-    d.latest = b.ub;
     d.action = DecisionAction::kWait;
     d.reason = DecisionReason::kDeferred;
     d.waits_for_step = info_[hold.contingent].step;
@@ -520,15 +520,7 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
   }
   // A deadline the strategy cannot wait past beats a wait (never in a controllable plan).
   const Time at = std::max(tick.now, held ? net.lb(t) : b.lb);
-
-  Decision d;
-  d.tick = tick.index;
-  d.now = tick.now;
-  d.step = ti.step;
-  d.happening = ti.happening;
-  d.timepoint = t;
   d.at = at;
-  d.latest = b.ub;
   if (ti.role == TimepointRole::kScheduled) {
     d.action = DecisionAction::kDispatch;
     d.reason = DecisionReason::kScheduled;
