@@ -23,13 +23,9 @@ bool DispatchLimits::Active(const planner::Plan& plan) {
 
 void DispatchLimits::Refresh(const planner::Plan& plan) {
   dirty_ = false;
-  // Links whose end has been observed since the plan version was bound are facts now.
-  std::vector<stn::ContingentLink> open;
-  open.reserve(links_.size());
-  for (const stn::ContingentLink& l : links_) {
-    if (!plan.stn.IsExecuted(l.contingent)) open.push_back(l);
-  }
-  links_ = std::move(open);
+  // From the plan as it stands: ends observed since are facts now, and a step running past
+  // its bounds is checked as ending now (planner::ContingentLinks).
+  links_ = planner::ContingentLinks(plan);
   controllable_ = false;
   if (links_.empty()) return;
   ++checks_;

@@ -108,15 +108,18 @@ std::vector<stn::ContingentLink> ContingentLinks(const Plan& plan) {
     // An executed end is a fact, not a choice of nature any more (and may lie outside the
     // bounds: an end the replanner absorbed), so its link is left out.
     if (plan.stn.IsExecuted(s.end)) continue;
-    if (plan.stn.IsExecuted(s.start) && stn::IsFinite(plan.stn.now()) &&
-        plan.stn.now() - plan.stn.lb(s.start) > a.max_duration + plan.observation_delay) {
-      continue;
-    }
     stn::ContingentLink l;
     l.activation = s.start;
     l.contingent = s.end;
     l.lower = a.min_duration;
     l.upper = a.max_duration;
+    if (plan.stn.IsExecuted(s.start) && stn::IsFinite(plan.stn.now())) {
+      const Time ran = plan.stn.now() - plan.stn.lb(s.start);
+      // Running past its bounds: the model did not foresee it, and the end comes when it
+      // comes. It is checked as ending now (within the observation delay), as the STN
+      // follows a late end with now, so that what depends on it is planned from now on.
+      if (ran > a.max_duration + plan.observation_delay) l.lower = l.upper = ran;
+    }
     l.label = ActionToString(a);
     if (auto it = duration.find({s.start, s.end}); it != duration.end()) {
       const stn::Constraint& k = plan.stn.constraint(it->second);

@@ -42,8 +42,9 @@ absl::StatusOr<ContingentRule> ParseContingentRule(std::string_view text);
 // The contingent links of a plan: one per active action step whose action is contingent and
 // whose duration is not zero, (start, end, [min, max]), labelled with the action. Failed steps
 // are left out (their end will never be observed).
-// A step under way past its upper bound (plus the observation delay) is no contingent link
-// any more: the model did not foresee it, and the STN follows the late end as it comes.
+// A step under way past its upper bound (plus the observation delay) ran longer than the model
+// foresaw: its link says it ends now (lower = upper = how long it has run), so that the rest is
+// checked from now on, as the STN follows a late end.
 std::vector<stn::ContingentLink> ContingentLinks(const Plan& plan);
 
 // Empty when the plan has no contingent steps or is dynamically controllable from where it

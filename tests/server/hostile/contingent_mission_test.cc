@@ -5,6 +5,8 @@
 // vehicle is home by 20:00 and the mission completes. The same draws against today's model
 // (fixed durations, every deviation repaired after the fact) lose the return.
 
+#include <iostream>
+#include <functional>
 #include <map>
 #include <random>
 #include <string>
@@ -60,9 +62,20 @@ struct Outcome {
 
 // Runs the mission to 21:00 as sextant-vehicle-sim does: starts are timed from the dispatch's
 // `at`, each end is reported (at its true time) before the tick that follows it.
+// What happens at 11:30: by default "(sampled vent1)" is added, as in the paper.
+void AddVent1(TestMission& m, std::string* log) {
+  v1::AddGoalRequest g;
+  g.set_literal("(sampled vent1)");
+  g.set_policy(v1::EARLIEST_START);
+  v1::AddGoalResponse resp;
+  absl::Status st = m->AddGoal(g, &resp);
+  *log += "add vent1: " + std::string(st.message()) + "\n";
+}
+
 Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t seed,
                       const std::string& policy, bool safety = true,
-                      const std::string& problem = "mission-12h-surface1300.pddl") {
+                      const std::string& problem = "mission-12h-surface1300.pddl",
+                      const std::function<void(TestMission&, std::string*)>& at_1130 = AddVent1) {
   v1::CreateMissionRequest request = Experiment12h(contingent, safety, problem);
   request.mutable_config()->set_policy_search(policy);
   absl::StatusOr<std::unique_ptr<TestMission>> made = MakeMission(request);
@@ -114,12 +127,7 @@ Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t se
     }
     if (!goal_added && next > 210 * kMinute) {  // 11:30
       goal_added = true;
-      v1::AddGoalRequest g;
-      g.set_literal("(sampled vent1)");
-      g.set_policy(v1::EARLIEST_START);
-      v1::AddGoalResponse resp;
-      absl::Status st = m->AddGoal(g, &resp);
-      out.log += "add vent1: " + std::string(st.message()) + "\n";
+      at_1130(m, &out.log);
     }
     m->AdvanceTo(next);
   }
@@ -203,6 +211,53 @@ TEST(ContingentMission, AMissionThatOnlyFitsWhenNatureIsKindIsRefusedUpFront) {
   // The planner searches contingent durations at their longest: it finds no plan at all.
   EXPECT_EQ(m.status().code(), absl::StatusCode::kFailedPrecondition) << m.status();
   EXPECT_THAT(m.status().message(), HasSubstr("no plan for problem.pddl"));
+}
+
+}  // namespace
+}  // namespace sextant::server::hostile
+
+namespace sextant::server::hostile {
+namespace {
+
+TEST(ContingentMission, AGoalThatOnlyFitsNominallyIsRefusedWithTheReasonAndNothingChanges) {
+  // At 11:30, "sample Vent1 by 14:35": after the 13:00 rendezvous the nominal dive (60) and
+  // sample (11) end at 14:30, the longest (66, 14.3) after 14:39. Refused, dry run or not, with
+  // the reason, and the mission exactly as it was; "by 14:45" is admitted and met.
+  bool refused = false, admitted = false;
+  const Outcome o = RunMission12h(
+      true, "adversarial", 1, "paper", true, "mission-12h-surface1300.pddl",
+      [&](TestMission& m, std::string* log) {
+        v1::AddGoalRequest g;
+        g.set_literal("(sampled vent1)");
+        g.set_policy(v1::EARLIEST_START);
+        g.mutable_window()->set_latest(395 * kMinute);
+        for (const bool dry_run : {true, false}) {
+          const std::string before = m.Fingerprint();
+          g.set_dry_run(dry_run);
+          v1::AddGoalResponse resp;
+          const absl::Status st = m->AddGoal(g, &resp);
+          EXPECT_EQ(st.code(), absl::StatusCode::kFailedPrecondition) << st;
+          EXPECT_THAT(st.message(), HasSubstr("(sampled vent1)"));
+          refused = st.code() == absl::StatusCode::kFailedPrecondition;
+          if (dry_run) {
+            EXPECT_EQ(m.Fingerprint(), before);
+          }
+        }
+        g.set_dry_run(false);
+        g.mutable_window()->set_latest(405 * kMinute);
+        v1::AddGoalResponse resp;
+        const absl::Status st = m->AddGoal(g, &resp);
+        EXPECT_TRUE(st.ok()) << st;
+        admitted = st.ok();
+        *log += "add vent1 by 14:45: " + std::string(st.message()) + "\n";
+      });
+  EXPECT_TRUE(refused && admitted);
+  EXPECT_TRUE(o.completed) << o.log;
+  EXPECT_EQ(o.repairs, 0) << o.log;
+  for (const auto& [literal, status] : o.goals) {
+    if (literal == "(sampled vent1)" && status == v1::REFUSED) continue;  // the first try
+    EXPECT_EQ(status, v1::ACHIEVED) << literal << "\n" << o.log;
+  }
 }
 
 }  // namespace
