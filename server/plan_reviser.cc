@@ -123,6 +123,9 @@ class ReplanReviser final : public PlanReviser {
       r->changes.steps_removed.insert(r->changes.steps_removed.end(),
                                       later->changes.steps_removed.begin(),
                                       later->changes.steps_removed.end());
+      r->changes.steps_retimed.insert(r->changes.steps_retimed.end(),
+                                      later->changes.steps_retimed.begin(),
+                                      later->changes.steps_retimed.end());
     }
     return Finish(current, editor, std::move(r));
   }
