@@ -9,7 +9,7 @@ packages=(
   libabsl-dev libboost-graph-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libfmt-dev
   clang-14 libclang-rt-14-dev
-  libssl-dev openssl gnuplot-nox graphviz python3
+  libssl-dev openssl gnuplot-nox graphviz python3 python3-grpc-tools
 )
 
 missing=()

@@ -312,6 +312,7 @@ void Mission::FillInfo(v1::MissionInfo* info) const {
   info->set_tick(tick_);
   info->set_tick_period(tick_period_);
   info->set_plan_version(executive_->plan().version);
+  info->set_last_sequence(last_sequence_);
   int admitted = 0, achieved = 0;
   for (const Goal& g : executive_->plan().goals) {
     admitted += g.status == GoalStatus::kAdmitted ? 1 : 0;
@@ -433,7 +434,7 @@ bool Mission::ApplyDueObservations(Time previous) {
       ToProto(o, a->mutable_observation());
       a->set_ok(false);
       a->set_error(S(st.message()));
-      publish_(event);
+      Publish(event);
       continue;
     }
     steps_queued = true;
@@ -449,14 +450,14 @@ void Mission::Decide(bool clock_event) {
     event.set_now(now_);
     event.mutable_clock()->set_tick(tick_);
     event.mutable_clock()->set_now(now_);
-    publish_(event);
+    Publish(event);
   }
   if (!result.ok()) {
     event.Clear();
     event.set_now(now_);
     event.mutable_state()->set_state(v1::EXECUTING);
     event.mutable_state()->set_reason(absl::StrCat("tick failed: ", S(result.status().message())));
-    publish_(event);
+    Publish(event);
     return;
   }
   const Plan& plan = executive_->plan();
@@ -471,14 +472,14 @@ void Mission::Decide(bool clock_event) {
     event.Clear();
     event.set_now(now_);
     ToProto(plan, d, event.mutable_decision());
-    publish_(event);
+    Publish(event);
   }
   for (const absl::Status& st : result->errors) {
     event.Clear();
     event.set_now(now_);
     event.mutable_observation()->set_ok(false);
     event.mutable_observation()->set_error(S(st.message()));
-    publish_(event);
+    Publish(event);
   }
   // An overdue timepoint is reported each round it is still open past its latest time: it is
   // published once, when it becomes overdue, and again only when its latest time changed (a
@@ -502,7 +503,7 @@ void Mission::Decide(bool clock_event) {
       }
     }
     od->set_latest(o.ub);
-    publish_(event);
+    Publish(event);
   }
   reported_overdue_ = std::move(overdue_now);
   PublishGoalChanges();
@@ -517,7 +518,7 @@ void Mission::PublishNewPlan(const std::string& cause) {
   event.set_now(now_);
   event.mutable_plan_changed()->set_version(executive_->plan().version);
   event.mutable_plan_changed()->set_cause(cause);
-  publish_(event);
+  Publish(event);
   reported_waits_.clear();  // a new version: every wait is news again
 }
 
@@ -530,7 +531,7 @@ void Mission::PublishGoalChanges() {
     v1::MissionEvent event;
     event.set_now(now_);
     FillGoal(goals[i], event.mutable_goal_status()->mutable_goal());
-    publish_(event);
+    Publish(event);
   }
 }
 
@@ -539,7 +540,7 @@ void Mission::PublishState(int state, const std::string& reason) {
   event.set_now(now_);
   event.mutable_state()->set_state(static_cast<v1::MissionState>(state));
   event.mutable_state()->set_reason(reason);
-  publish_(event);
+  Publish(event);
 }
 
 void Mission::FillGoal(const Goal& goal, v1::GoalInfo* info) const {
@@ -722,7 +723,7 @@ void Mission::ApplyFact(planner::replan::FactObservation fact) {
     a->mutable_observation()->set_at(fact.time);
     a->set_ok(false);
     a->set_error(S(st.message()));
-    publish_(event);
+    Publish(event);
   }
 }
 
@@ -747,7 +748,7 @@ bool Mission::ApplyStepFailure(const executive::Observation& failure) {
   a->set_error(absl::StrCat(what, "; the step is marked failed, but the plan could not be "
                                   "repaired: ",
                             S(st.message())));
-  publish_(event);
+  Publish(event);
   return false;
 }
 
@@ -802,7 +803,7 @@ void Mission::ApplyOffPlanEnd(const executive::Observation& end) {
   ToProto(end, a_event->mutable_observation());
   a_event->set_ok(false);
   a_event->set_error(absl::StrCat(what, "; the plan could not follow it: ", S(st.message())));
-  publish_(event);
+  Publish(event);
 }
 
 RevisionContext Mission::Context() const {
@@ -842,11 +843,32 @@ absl::Status Mission::CheckGoalCapacity() const {
                                                    " (max_goals)"));
 }
 
-void Mission::FillPlan(v1::PlanInfo* out) {
-  const Plan& plan = executive_->plan();
+void Mission::Publish(v1::MissionEvent& event) {
+  const int64_t sequence = publish_(event);
+  if (sequence > 0) last_sequence_ = sequence;
+}
+
+void Mission::FillPlan(v1::PlanInfo* out) { FillPlan(*executive_, out); }
+
+absl::Status Mission::FillProposedPlan(Plan plan, v1::PlanInfo* out) const {
+  absl::StatusOr<std::unique_ptr<executive::PolicySearch>> search =
+      executive::MakePolicySearch(executive_->search().name());
+  if (!search.ok()) return absl::InternalError(search.status().message());
+  absl::StatusOr<std::unique_ptr<executive::Executive>> proposed =
+      executive::Executive::Create(std::move(plan), std::move(*search), executive_->options());
+  if (!proposed.ok()) {
+    return absl::InternalError(absl::StrCat("the dry run's plan was refused by the executive: ",
+                                            S(proposed.status().message())));
+  }
+  FillPlan(**proposed, out);
+  return absl::OkStatus();
+}
+
+void Mission::FillPlan(executive::Executive& executive, v1::PlanInfo* out) const {
+  const Plan& plan = executive.plan();
   out->set_version(plan.version);
   out->set_now(now_);
-  out->set_policy_search(S(executive_->search().name()));
+  out->set_policy_search(S(executive.search().name()));
   for (const Step& s : plan.steps) {
     if (!s.active) continue;
     v1::StepInfo* info = out->add_steps();
@@ -854,13 +876,13 @@ void Mission::FillPlan(v1::PlanInfo* out) {
     // What the executive will do with them: on a plan with contingent steps the dynamic-control
     // window (latest starts that leave room for the longest durations), not the STN's.
     if (s.kind == StepKind::kAction && !plan.stn.IsExecuted(s.start)) {
-      const stn::Bounds w = executive_->DispatchWindow(s.start);
+      const stn::Bounds w = executive.DispatchWindow(s.start);
       info->set_start_lb(w.lb);
       info->set_start_ub(w.ub);
     }
     if (s.kind == StepKind::kAction || s.kind == StepKind::kGoal) {
-      const executive::PolicyDecision p = executive_->search().PolicyFor(s.id);
-      ToProto(plan, p, executive_->search().ExplainPath(s.id), info->mutable_policy());
+      const executive::PolicyDecision p = executive.search().PolicyFor(s.id);
+      ToProto(plan, p, executive.search().ExplainPath(s.id), info->mutable_policy());
     }
   }
   for (const planner::CausalLink& l : plan.links) {
@@ -944,7 +966,9 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
   if (revision->goal >= 0 && revision->goal < static_cast<int>(revision->plan.goals.size())) {
     ToProto(*task_, revision->plan.goals[revision->goal], response->mutable_goal());
   }
-  if (request.dry_run()) return absl::OkStatus();
+  if (request.dry_run()) {
+    return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
+  }
   const std::string cause = absl::StrCat("goal ", spec.name, " added",
                                          revision->summary.empty() ? "" : ": ", revision->summary);
   return InstallEdit(std::move(*revision), cause);
@@ -975,7 +999,9 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
-  if (request.dry_run()) return absl::OkStatus();
+  if (request.dry_run()) {
+    return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
+  }
   return InstallEdit(std::move(*revision), absl::StrCat("goal ", g.name, " changed"));
 }
 
@@ -996,7 +1022,9 @@ absl::Status Mission::CancelGoal(const v1::CancelGoalRequest& request,
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
-  if (request.dry_run()) return absl::OkStatus();
+  if (request.dry_run()) {
+    return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
+  }
   return InstallEdit(std::move(*revision), absl::StrCat("goal ", name, " cancelled"));
 }
 

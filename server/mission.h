@@ -77,8 +77,9 @@ struct ClockSettings {
 
 class Mission {
  public:
-  // Receives each event (everything set but its sequence number) for publishing.
-  using Publisher = std::function<void(v1::MissionEvent& event)>;
+  // Receives each event (everything set but its sequence number) for publishing; returns the
+  // sequence number it was published with (0: not published, e.g. the stream has closed).
+  using Publisher = std::function<int64_t(v1::MissionEvent& event)>;
 
   // Parses, grounds and plans the request's problem, checks the configuration, builds the
   // executive and runs tick 0. INVALID_ARGUMENT naming the field or the PDDL file:line:col;
@@ -100,7 +101,11 @@ class Mission {
   bool running() const { return !completed_ && !ended_; }
   size_t MemoryBytes() const;
 
+  // The mission's MissionInfo, every field of it: the one function behind every response that
+  // carries one (GetMission, ListMissions, CreateMission, AdvanceClock, EndMission).
   void FillInfo(v1::MissionInfo* info) const;
+  // The sequence number of the last event published (0: none yet).
+  int64_t last_sequence() const { return last_sequence_; }
 
   // Runs, in time order, every tick due at or before `target` and a reaction round at the time
   // of every queued observation due at or before it (none when the mission is not running).
@@ -158,10 +163,18 @@ class Mission {
   bool ApplyDueObservations(Time previous);
   // The second part: runs the executive at (tick_, now_) and publishes what it decided.
   void Decide(bool clock_event);
+  // Hands `event` to the publisher and keeps its sequence number (MissionInfo.last_sequence).
+  void Publish(v1::MissionEvent& event);
   void PublishNewPlan(const std::string& cause);
   void PublishGoalChanges();
   void PublishState(int state, const std::string& reason);
   void FillGoal(const planner::Goal& goal, v1::GoalInfo* info) const;
+  // GetPlan's conversion of the plan `executive` runs (its dispatch windows and policies).
+  void FillPlan(executive::Executive& executive, v1::PlanInfo* out) const;
+  // A dry run's answer: `plan` (a revision not installed) converted as GetPlan converts the
+  // plan under execution, through an executive of its own with this mission's policy search
+  // and options (nothing of the mission's changes).
+  absl::Status FillProposedPlan(planner::Plan plan, v1::PlanInfo* out) const;
   absl::Status InstallRevision(PlanRevision revision, const std::string& cause);
   absl::Status RequireRunning() const;
   // What a revision needs beyond the plan: now, the observed facts, the edit budget.
@@ -206,6 +219,7 @@ class Mission {
   planner::Plan retired_plan_;
   std::shared_ptr<PlanReviser> reviser_;
   Publisher publish_;
+  int64_t last_sequence_ = 0;  // what publish_ last returned (not 0)
   MissionLimits limits_;
   Time tick_period_ = 1;
   int64_t tick_ = -1;

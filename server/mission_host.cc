@@ -84,7 +84,7 @@ absl::Status MissionHost::CreateMission(const v1::CreateMissionRequest& request,
       id_, request, std::move(reviser),
       [this](v1::MissionEvent& event) {
         event.clear_sequence();
-        log_.Publish(event.SerializeAsString());
+        return log_.Publish(event.SerializeAsString());
       },
       limits);
   if (!mission.ok()) return mission.status();
@@ -304,7 +304,6 @@ void MissionHost::RefreshInfo() {
   if (mission_ == nullptr) return;
   v1::MissionInfo info;
   mission_->FillInfo(&info);
-  info.set_last_sequence(log_.last_sequence());
   std::string serialized = info.SerializeAsString();
   std::lock_guard<std::mutex> l(info_mu_);
   info_ = std::move(serialized);

@@ -187,6 +187,17 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::MissionEvent> {
 constexpr char kRequestIdKey[] = "sextant-request-id";
 constexpr size_t kMaxRequestIdBytes = 128;
 
+// A mission's MissionInfo from its host's snapshot (Mission::FillInfo's, taken after its last
+// operation), or only its id and PLANNING while its initial plan is being made.
+void SnapshotInfo(const MissionHost& host, v1::MissionInfo* out) {
+  const std::string info = host.InfoSnapshot();
+  if (info.empty() || !out->ParseFromString(info)) {
+    out->Clear();
+    out->set_id(host.id());
+    out->set_state(v1::PLANNING);
+  }
+}
+
 bool ValidMissionId(const std::string& id) {
   static const std::regex kId("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
   return std::regex_match(id, kId);
@@ -349,7 +360,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
     }
     Create(*request, [call, response](const absl::Status& status,
                                       std::shared_ptr<MissionHost> host) {
-      if (status.ok()) response->mutable_mission()->ParseFromString(host->InfoSnapshot());
+      if (status.ok()) SnapshotInfo(*host, response->mutable_mission());
       call->Finish(status);
     });
     return reactor;
@@ -368,16 +379,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
       std::lock_guard<std::mutex> l(mu_);
       for (auto& [id, h] : missions_) hosts.push_back(h);
     }
-    for (auto& h : hosts) {
-      const std::string info = h->InfoSnapshot();
-      v1::MissionInfo* m = response->add_missions();
-      if (info.empty()) {
-        m->set_id(h->id());
-        m->set_state(v1::PLANNING);
-      } else {
-        m->ParseFromString(info);
-      }
-    }
+    for (auto& h : hosts) SnapshotInfo(*h, response->add_missions());
     grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     reactor->Finish(grpc::Status::OK);
     return reactor;
@@ -398,14 +400,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
       reactor->Finish(ToGrpc(MissingMission(request->mission_id())));
       return reactor;
     }
-    const std::string info = host->InfoSnapshot();
-    v1::MissionInfo* m = response->mutable_mission();
-    if (info.empty()) {  // still planning its initial plan
-      m->set_id(host->id());
-      m->set_state(v1::PLANNING);
-    } else {
-      m->ParseFromString(info);
-    }
+    SnapshotInfo(*host, response->mutable_mission());
     reactor->Finish(grpc::Status::OK);
     return reactor;
   }
@@ -656,6 +651,12 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
     impl->service->StopAll();
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen,
                                                " (address in use or not valid)"));
+  }
+  // Health by service name as well as the server's (""), the gRPC health convention: load
+  // balancers ask for "sextant.v1.Sextant". Server::Shutdown turns both NOT_SERVING.
+  if (grpc::HealthCheckServiceInterface* health = impl->server->GetHealthCheckService();
+      health != nullptr) {
+    health->SetServingStatus(v1::Sextant::service_full_name(), true);
   }
   spdlog::info("listening on {} (port {})", options.listen, impl->port);
   return std::unique_ptr<SextantServer>(new SextantServer(std::move(impl)));

@@ -154,7 +154,8 @@ def anchor(name):
     return name.lower()
 
 
-def type_of(field):
+def type_of(field, optional=False):
+    """`optional`: the field is alone in a oneof (presence, as proto3 `optional`)."""
     t = one(field, "type")
     if t in ("TYPE_MESSAGE", "TYPE_ENUM"):
         name = one(field, "type_name").split(".")[-1]
@@ -163,7 +164,7 @@ def type_of(field):
         base = SCALARS.get(t, t)
     if one(field, "label") == "LABEL_REPEATED":
         return "repeated " + base
-    if one(field, "proto3_optional") == "true":
+    if optional or one(field, "proto3_optional") == "true":
         return "optional " + base
     return base
 
@@ -231,12 +232,20 @@ def render(fds):
                 continue
             oneofs = [one(o, "name") for o in item.get("oneof_decl", [])]
             out += ["| field | type | # | description |", "|---|---|---:|---|"]
+            members = {}
+            for fld in fields:
+                idx = one(fld, "oneof_index")
+                if idx is not None:
+                    members[idx] = members.get(idx, 0) + 1
             for fi, fld in enumerate(fields):
                 desc = cell(doc((4, i, 2, fi)))
                 idx = one(fld, "oneof_index")
-                if idx is not None and one(fld, "proto3_optional") != "true":
+                # A one-field oneof is how this proto writes an optional field (older protoc
+                # refuse proto3 `optional`): shown as optional, not as a choice.
+                alone = idx is not None and members[idx] == 1
+                if idx is not None and not alone and one(fld, "proto3_optional") != "true":
                     desc = ("one of `%s`. " % oneofs[idx] + desc).strip()
-                out.append("| `%s` | %s | %d | %s |" % (one(fld, "name"), type_of(fld),
+                out.append("| `%s` | %s | %d | %s |" % (one(fld, "name"), type_of(fld, alone),
                                                         one(fld, "number"), desc))
         else:
             out += ["| value | # | description |", "|---|---:|---|"]

@@ -126,7 +126,7 @@ void BM_MissionMemoryBytes(benchmark::State& state) {
     int64_t events = 0;
     absl::StatusOr<std::unique_ptr<server::Mission>> mission = server::Mission::Create(
         "auv", *request, server::MakeDefaultPlanReviser(),
-        [&events](v1::MissionEvent&) { ++events; });
+        [&events](v1::MissionEvent&) { return ++events; });
     if (!mission.ok()) {
       state.SkipWithError(std::string(mission.status().message()).c_str());
       return;

@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   int64_t events = 0;
   absl::StatusOr<std::unique_ptr<sextant::server::Mission>> m = sextant::server::Mission::Create(
       "fuzz", request, sextant::server::MakeDefaultPlanReviser(),
-      [&events](v1::MissionEvent&) { ++events; }, limits);
+      [&events](v1::MissionEvent&) { return ++events; }, limits);
   if (!m.ok()) {
     Check(!m.status().message().empty());
     Check(events == 0);  // a refused mission published nothing

@@ -183,7 +183,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   int64_t events = 0;
   absl::StatusOr<std::unique_ptr<Mission>> created =
       Mission::Create("fuzz", request, sextant::server::MakeDefaultPlanReviser(),
-                      [&events](v1::MissionEvent&) { ++events; }, limits);
+                      [&events](v1::MissionEvent&) { return ++events; }, limits);
   Check(created.ok());
   Mission& m = **created;
   Bytes in(data, size);

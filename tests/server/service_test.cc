@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -12,6 +13,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/util/message_differencer.h"
+#include "grpcpp/generic/generic_stub.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "server/server.h"
@@ -95,13 +98,47 @@ class ServiceTest : public ::testing::Test {
     return resp.plan();
   }
 
-  grpc::Status Advance(const std::string& id, int64_t duration) {
+  grpc::Status Advance(const std::string& id, int64_t duration,
+                       v1::AdvanceClockResponse* response = nullptr) {
     grpc::ClientContext ctx;
     v1::AdvanceClockRequest r;
     r.set_mission_id(id);
     r.set_duration(duration);
     v1::AdvanceClockResponse resp;
-    return stub_->AdvanceClock(&ctx, r, &resp);
+    grpc::Status st = stub_->AdvanceClock(&ctx, r, &resp);
+    if (response != nullptr) *response = resp;
+    return st;
+  }
+
+  // grpc.health.v1.Health/Check for `service` through a generic stub (the health proto's two
+  // messages encoded by hand: HealthCheckRequest{string service = 1},
+  // HealthCheckResponse{ServingStatus status = 1}). The serving status (1: SERVING,
+  // 2: NOT_SERVING), or -1 when the call failed (*st says why).
+  int HealthCheck(const std::string& service, grpc::Status* st) {
+    std::string request;
+    if (!service.empty()) {
+      request.push_back('\x0a');
+      request.push_back(static_cast<char>(service.size()));  // short names only
+      request += service;
+    }
+    grpc::Slice slice(request);
+    grpc::ByteBuffer request_buffer(&slice, 1);
+    grpc::ByteBuffer response_buffer;
+    grpc::GenericStub generic(channel_);
+    grpc::ClientContext ctx;
+    std::promise<grpc::Status> done;
+    generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(),
+                      &request_buffer, &response_buffer,
+                      [&done](grpc::Status s) { done.set_value(std::move(s)); });
+    *st = done.get_future().get();
+    if (!st->ok()) return -1;
+    std::vector<grpc::Slice> slices;
+    if (!response_buffer.Dump(&slices).ok()) return -1;
+    std::string bytes;
+    for (const grpc::Slice& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+    if (bytes.empty()) return 0;  // UNKNOWN (the default value is not sent)
+    if (bytes.size() != 2 || bytes[0] != '\x08') return -1;
+    return bytes[1];
   }
 
   // Plays the vehicle: one tick at a time, reports each started action's end once its planned
@@ -261,6 +298,157 @@ TEST_F(ServiceTest, BadRequestsGetTheRightCodeAndChangeNothing) {
   v1::ListMissionsResponse list;
   ASSERT_TRUE(stub_->ListMissions(&ctx, v1::ListMissionsRequest(), &list).ok());
   EXPECT_EQ(list.missions_size(), 1);
+}
+
+// Issue 14, defect 4: every response that carries a MissionInfo carries all of it, the same as
+// GetMission's (AdvanceClock and EndMission used to leave last_sequence at 0).
+TEST_F(ServiceTest, EveryResponseCarriesTheWholeMissionInfo) {
+  using google::protobuf::util::MessageDifferencer;
+  v1::MissionInfo created;
+  ASSERT_TRUE(Create(Experiment("exp"), &created).ok());
+  EXPECT_GT(created.last_sequence(), 0);
+  EXPECT_TRUE(MessageDifferencer::Equals(created, Get("exp")))
+      << created.DebugString() << "\nGetMission: " << Get("exp").DebugString();
+
+  v1::AdvanceClockResponse advanced;
+  ASSERT_TRUE(Advance("exp", 30000, &advanced).ok());
+  const v1::MissionInfo after_advance = Get("exp");
+  EXPECT_GT(after_advance.last_sequence(), created.last_sequence());
+  EXPECT_EQ(advanced.mission().last_sequence(), after_advance.last_sequence());
+  EXPECT_TRUE(MessageDifferencer::Equals(advanced.mission(), after_advance))
+      << advanced.mission().DebugString() << "\nGetMission: " << after_advance.DebugString();
+
+  grpc::ClientContext ctx;
+  v1::EndMissionRequest end;
+  end.set_mission_id("exp");
+  v1::EndMissionResponse ended;
+  ASSERT_TRUE(stub_->EndMission(&ctx, end, &ended).ok());
+  const v1::MissionInfo after_end = Get("exp");
+  EXPECT_EQ(after_end.state(), v1::ENDED);
+  EXPECT_GT(after_end.last_sequence(), after_advance.last_sequence());  // the state event
+  EXPECT_EQ(ended.mission().last_sequence(), after_end.last_sequence());
+  EXPECT_TRUE(MessageDifferencer::Equals(ended.mission(), after_end))
+      << ended.mission().DebugString() << "\nGetMission: " << after_end.DebugString();
+
+  grpc::ClientContext list_ctx;
+  v1::ListMissionsResponse list;
+  ASSERT_TRUE(stub_->ListMissions(&list_ctx, v1::ListMissionsRequest(), &list).ok());
+  ASSERT_EQ(list.missions_size(), 1);
+  EXPECT_TRUE(MessageDifferencer::Equals(list.missions(0), after_end));
+}
+
+// The labels of a plan's active steps and its goals' literals and statuses, for comparing plans.
+std::vector<std::string> Outline(const v1::PlanInfo& plan) {
+  std::vector<std::string> out;
+  for (const v1::StepInfo& s : plan.steps()) out.push_back(absl::StrCat("step ", s.id(), " ", s.label()));
+  for (const v1::GoalInfo& g : plan.goals()) {
+    out.push_back(absl::StrCat("goal ", g.id(), " ", g.literal(), " ", v1::GoalStatus_Name(g.status()),
+                               " priority ", g.priority()));
+  }
+  return out;
+}
+
+// Issue 14, defect 5: a dry run answers with the plan it would be (AddGoal, and ChangeGoal /
+// CancelGoal alike), and changes nothing; committing the same edit gives that plan.
+TEST_F(ServiceTest, ADryRunAnswersWithThePlanItWouldBe) {
+  ASSERT_TRUE(Create(Experiment("exp")).ok());
+  ASSERT_TRUE(Advance("exp", 1000).ok());
+  const v1::PlanInfo before = Plan("exp");
+  const v1::MissionInfo info_before = Get("exp");
+
+  v1::AddGoalRequest add;
+  add.set_mission_id("exp");
+  add.set_literal("(sampled waypoint8)");
+  add.set_dry_run(true);
+  v1::AddGoalResponse would;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->AddGoal(&ctx, add, &would).ok());
+  }
+  ASSERT_EQ(would.goal().status(), v1::ADMITTED) << would.goal().reason();
+  EXPECT_GT(would.plan_version(), before.version());
+  EXPECT_EQ(would.plan().version(), would.plan_version());
+  EXPECT_EQ(would.plan().now(), before.now());
+  EXPECT_EQ(would.plan().policy_search(), before.policy_search());
+  EXPECT_GT(would.plan().steps_size(), before.steps_size());
+  EXPECT_GT(would.plan().links_size(), before.links_size());
+  ASSERT_EQ(would.plan().goals_size(), before.goals_size() + 1);
+  const v1::GoalInfo& new_goal = would.plan().goals(would.goal().id());
+  EXPECT_EQ(new_goal.literal(), "(sampled waypoint8)");
+  ASSERT_GE(new_goal.step(), 0);
+  bool goal_step = false;
+  for (const v1::StepInfo& s : would.plan().steps()) {
+    if (s.id() == new_goal.step()) {
+      goal_step = true;
+      EXPECT_EQ(s.kind(), v1::GOAL);
+      EXPECT_NE(s.policy().source(), v1::POLICY_SOURCE_UNSPECIFIED);  // converted as GetPlan does
+      EXPECT_LE(s.start_lb(), s.start_ub());
+    }
+  }
+  EXPECT_TRUE(goal_step) << "no goal step " << new_goal.step() << " in the dry run's plan";
+  // Nothing changed.
+  EXPECT_EQ(Plan("exp").SerializeAsString(), before.SerializeAsString());
+  EXPECT_EQ(Get("exp").last_sequence(), info_before.last_sequence());
+
+  // Committed: the plan the dry run showed.
+  add.set_dry_run(false);
+  v1::AddGoalResponse added;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->AddGoal(&ctx, add, &added).ok());
+  }
+  EXPECT_EQ(added.plan_version(), would.plan_version());
+  const v1::PlanInfo committed = Plan("exp");
+  EXPECT_EQ(committed.version(), would.plan().version());
+  EXPECT_EQ(Outline(committed), Outline(would.plan()));
+
+  // ChangeGoal's dry run: the plan with the goal changed; nothing changed.
+  v1::ChangeGoalRequest change;
+  change.set_mission_id("exp");
+  change.set_goal_id(added.goal().id());
+  change.set_priority(7);
+  change.set_dry_run(true);
+  v1::ChangeGoalResponse would_change;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->ChangeGoal(&ctx, change, &would_change).ok());
+  }
+  EXPECT_EQ(would_change.plan().version(), would_change.plan_version());
+  EXPECT_GT(would_change.plan().version(), committed.version());
+  ASSERT_GT(would_change.plan().goals_size(), added.goal().id());
+  EXPECT_EQ(would_change.plan().goals(added.goal().id()).priority(), 7);
+  EXPECT_GT(would_change.plan().steps_size(), 0);
+  EXPECT_EQ(Plan("exp").version(), committed.version());
+
+  // CancelGoal's dry run: the plan without the goal; nothing changed.
+  v1::CancelGoalRequest cancel;
+  cancel.set_mission_id("exp");
+  cancel.set_goal_id(added.goal().id());
+  cancel.set_dry_run(true);
+  v1::CancelGoalResponse would_cancel;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub_->CancelGoal(&ctx, cancel, &would_cancel).ok());
+  }
+  EXPECT_EQ(would_cancel.plan().version(), would_cancel.plan_version());
+  ASSERT_GT(would_cancel.plan().goals_size(), added.goal().id());
+  EXPECT_EQ(would_cancel.plan().goals(added.goal().id()).status(), would_cancel.goal().status());
+  EXPECT_LT(would_cancel.plan().steps_size(), committed.steps_size());
+  EXPECT_EQ(Plan("exp").version(), committed.version());
+
+  // A committed edit answers without a plan (GetPlan has it).
+  EXPECT_EQ(added.plan().steps_size(), 0);
+}
+
+// Issue 14, defect 6: the health service answers for the service by its name as for "", and
+// NOT_FOUND only for names it does not serve.
+TEST_F(ServiceTest, HealthAnswersForTheServiceByName) {
+  grpc::Status st;
+  EXPECT_EQ(HealthCheck("", &st), 1) << st.error_message();
+  EXPECT_EQ(HealthCheck("sextant.v1.Sextant", &st), 1)
+      << grpc::StatusCode(st.error_code()) << " " << st.error_message();
+  EXPECT_EQ(HealthCheck("no.such.Service", &st), -1);
+  EXPECT_EQ(st.error_code(), grpc::NOT_FOUND);
 }
 
 TEST_F(ServiceTest, SecondServerOnTheSamePortFails) {

@@ -17,3 +17,9 @@ sextant_test(sextant_plan_svg_test SOURCES plan_svg_test.cc DEPS sextant_cli_for
 add_test(NAME api_doc_up_to_date
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/api_doc.py --check
                  --protoc $<TARGET_FILE:protobuf::protoc>)
+
+# The proto must compile with every protoc a Debian 12 user has, not only the C++ build's:
+# python3-grpc-tools bundles a protoc of the 3.12 era, which refuses proto3 `optional` (issue 14).
+add_test(NAME proto_compiles_with_python_grpc_tools
+         COMMAND sh -c "out=$(mktemp -d) && /usr/bin/python3 -m grpc_tools.protoc -I proto -I /usr/share/grpc-proto --python_out=\"$out\" --grpc_python_out=\"$out\" proto/sextant/v1/sextant.proto; rc=$?; rm -rf \"$out\"; exit $rc"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -78,7 +78,11 @@ inline absl::StatusOr<std::unique_ptr<TestMission>> MakeMission(
   TestMission* raw = t.get();
   absl::StatusOr<std::unique_ptr<Mission>> m = Mission::Create(
       "m", request, MakeDefaultPlanReviser(),
-      [raw](v1::MissionEvent& e) { raw->events.push_back(e); }, limits);
+      [raw](v1::MissionEvent& e) {
+        raw->events.push_back(e);
+        return static_cast<int64_t>(raw->events.size());
+      },
+      limits);
   if (!m.ok()) return m.status();
   t->mission = std::move(*m);
   return t;
