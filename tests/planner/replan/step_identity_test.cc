@@ -124,6 +124,21 @@ TEST(StepIdentityTest, ALateEndKeepsTheIdOfTheStepStillToCome) {
   EXPECT_EQ(CheckPlan(m), "");
 }
 
+// The paper's experiment at 11:30 with "(sampled vent1)" admitted; *back: the step bringing
+// the vehicle up from Vent1 before the rendezvous (-1 if the plan has none).
+Mission PaperMissionWithVent1(StepId* back) {
+  Mission m = PaperMissionAt1130();
+  *back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+  GoalSpec vent1;
+  vent1.literal = "(sampled vent1)";
+  absl::StatusOr<EditResult> add = m.AddGoal(vent1);
+  EXPECT_TRUE(add.ok()) << add.status();
+  if (add.ok()) {
+    EXPECT_EQ(add->outcome, EditOutcome::kAdmitted) << add->reason;
+  }
+  return m;
+}
+
 // With Vent1 admitted at 11:30 the plan has four steps to come (rendezvous, descent, sample,
 // ascent). The rendezvous is met, the descent to Vent1 starts and, while it runs, the ship
 // reports that the meeting did not count: (met-ship auv1) is seen false at 13:30. The repair
@@ -132,14 +147,9 @@ TEST(StepIdentityTest, ALateEndKeepsTheIdOfTheStepStillToCome) {
 // the descent; the steps of the old rest that the new rest still holds keep theirs, and no id
 // removed before comes back.
 TEST(StepIdentityTest, ARepairAroundARunningStepKeepsItAndTheStepsThatStay) {
-  Mission m = PaperMissionAt1130();
-  const StepId back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+  StepId back = -1;
+  Mission m = PaperMissionWithVent1(&back);
   ASSERT_GE(back, 0);
-  GoalSpec vent1;
-  vent1.literal = "(sampled vent1)";
-  absl::StatusOr<EditResult> add = m.AddGoal(vent1);
-  ASSERT_TRUE(add.ok()) << add.status();
-  ASSERT_EQ(add->outcome, EditOutcome::kAdmitted) << add->reason;
   // Each step as planned, at its earliest time: the ascent, the rendezvous, the descent.
   auto on_time = [&](StepId id, ObservationKind kind) {
     const Step& s = m.plan().steps[id];
@@ -197,13 +207,9 @@ TEST(StepIdentityTest, ARepairAroundARunningStepKeepsItAndTheStepsThatStay) {
 // (removed, its goal failed), the sample and the ascent after it keep their ids, and the
 // descent (now under way) keeps its own.
 TEST(StepIdentityTest, AContradictingObservationKeepsTheIdsOfTheStepsThatStay) {
-  Mission m = PaperMissionAt1130();
-  const StepId back = FindAction(m.plan(), "(go auv1 vent1 surface)");
+  StepId back = -1;
+  Mission m = PaperMissionWithVent1(&back);
   ASSERT_GE(back, 0);
-  GoalSpec vent1;
-  vent1.literal = "(sampled vent1)";
-  absl::StatusOr<EditResult> add = m.AddGoal(vent1);
-  ASSERT_TRUE(add.ok() && add->outcome == EditOutcome::kAdmitted);
   const Step& b = m.plan().steps[back];
   absl::StatusOr<EditResult> up = m.ObserveStep(
       back, ObservationKind::kEnded,
