@@ -339,20 +339,20 @@ absl::Status Executive::Apply(const Observation& o) {
     if (plan_.stn.lb(t) == o.at) return absl::OkStatus();  // a confirmation of what we did
     return absl::FailedPreconditionError(
         absl::StrCat(what, " observed ", o.kind == ObservationKind::kStarted ? "started" : "ended",
-                     " at ", o.at, " but that timepoint was already executed at ",
-                     plan_.stn.lb(t)));
+                     " at ", T(o.at), " but that timepoint was already executed at ",
+                     T(plan_.stn.lb(t))));
   }
   if (o.kind == ObservationKind::kEnded && !plan_.stn.IsExecuted(s.start)) {
     // The vehicle's report of an end implies its start: record the start first, at the latest
     // time it can have had.
     return absl::FailedPreconditionError(
-        absl::StrCat(what, " observed ended at ", o.at, " but it was never started"));
+        absl::StrCat(what, " observed ended at ", T(o.at), " but it was never started"));
   }
   stn::Conflict conflict;
   if (absl::Status st = plan_.stn.Execute(t, o.at, &conflict); !st.ok()) {
     return absl::FailedPreconditionError(absl::StrCat(
         "observation: ", what, " ", o.kind == ObservationKind::kStarted ? "started" : "ended",
-        " at ", o.at, " contradicts the plan: ", st.message()));
+        " at ", T(o.at), " contradicts the plan: ", st.message()));
   }
   OnExecuted(t, nullptr);
   return absl::OkStatus();
@@ -381,7 +381,9 @@ absl::StatusOr<TickResult> Executive::Tick(const executive::Tick& tick) {
         o.step < static_cast<StepId>(plan_.steps.size())) {
       result.failed.push_back(o.step);
     }
-    if (absl::Status s = Apply(o); !s.ok()) result.errors.push_back(std::move(s));
+    absl::Status s = Apply(o);
+    if (!s.ok()) result.errors.push_back(s);
+    result.observations.push_back({o, std::move(s)});
   }
 
   // 2. Now.
@@ -543,7 +545,7 @@ void Executive::Decide(TimepointId t, const executive::Tick& tick, TickResult* r
     if (absl::Status s = net.Execute(t, at, &conflict); !s.ok()) {
       result->errors.push_back(absl::FailedPreconditionError(
           absl::StrCat("dispatching ", StepLabel(plan_, ti.step), " (timepoint ", t, ") at ",
-                       at, " failed: ", s.message())));
+                       T(at), " failed: ", s.message())));
       return;
     }
   }
@@ -593,18 +595,18 @@ std::string Executive::Explain(const Decision& d) const {
     case DecisionReason::kProactive:
       return absl::StrCat(what, ": dispatch now, ", why);
     case DecisionReason::kLatestStartReached:
-      return absl::StrCat(what, ": dispatch now, latest start reached (", d.latest, "); ", why);
+      return absl::StrCat(what, ": dispatch now, latest start reached (", T(d.latest), "); ", why);
     case DecisionReason::kDeferred:
       if (d.waits_for_step >= 0) {
         return absl::StrCat(what, ": wait for the end of ", StepLabel(plan_, d.waits_for_step),
                             d.wait_until < stn::kInfinity
-                                ? absl::StrCat(" or until ", d.wait_until)
+                                ? absl::StrCat(" or until ", T(d.wait_until))
                                 : std::string(),
                             " (dynamic control: going earlier could break a constraint if it "
                             "ends late); ",
                             why);
       }
-      return absl::StrCat(what, ": wait until ", stn::TimeToString(d.latest),
+      return absl::StrCat(what, ": wait until ", T(d.latest),
                           d.latest < plan_.stn.ub(d.timepoint)
                               ? " (leaving room for the longest contingent durations)"
                               : "",

@@ -65,6 +65,15 @@ struct Observation {
   StepId step = -1;
   ObservationKind kind = ObservationKind::kEnded;
   Time at = 0;
+  // The caller's name for it, given back in TickResult::observations (a server ties each
+  // report to its outcome event with it); -1: none.
+  int64_t tag = -1;
+};
+
+// What became of one observation applied in a tick.
+struct ObservationOutcome {
+  Observation observation;
+  absl::Status status;  // OK: applied (or a confirmation of what was executed)
 };
 
 enum class DecisionAction { kDispatch, kWait };
@@ -101,7 +110,10 @@ struct TickResult {
   std::vector<Decision> decisions;  // in decision order; dispatches and waits
   std::vector<stn::Network::Overdue> overdue;
   std::vector<StepId> failed;          // steps observed failed this tick
-  std::vector<absl::Status> errors;    // observations or executions that could not be applied
+  // Observations or executions that could not be applied: first those of `observations`
+  // (in their order), then the dispatches'.
+  std::vector<absl::Status> errors;
+  std::vector<ObservationOutcome> observations;  // every observation applied this tick
 };
 
 enum class EndControl {
@@ -180,6 +192,8 @@ class Executive {
   void Decide(TimepointId t, const executive::Tick& tick, TickResult* result,
               std::vector<TimepointId>* newly_enabled);
   std::string Explain(const Decision& d) const;
+  // A time as the plan's texts write it (planner/time_text.h).
+  std::string T(Time t) const { return planner::TimeTextOf(plan_).Time(t); }
   // The window the executive may use for t: the STN's bounds, narrowed by the dynamic-control
   // limits when they apply (hold: the wait that raised the earliest time, if any).
   stn::Bounds Window(TimepointId t, DispatchLimits::Hold* hold);

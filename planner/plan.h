@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "planner/task.h"
+#include "planner/time_text.h"
 #include "stn/network.h"
 
 namespace sextant::planner {
@@ -112,7 +113,16 @@ struct Plan {
   // contingent steps are kept dynamically controllable with each contingent duration widened
   // by this much (planner/uncertainty.h).
   Time observation_delay = 0;
+  // How the plan's reasons and explanations write times (the mission's clock when it has one).
+  TimeText time_text;
 };
+
+// The plan's TimeText with the resolution of its task (the one its times are in).
+inline TimeText TimeTextOf(const Plan& plan) {
+  TimeText t = plan.time_text;
+  if (plan.task != nullptr) t.resolution = plan.task->resolution;
+  return t;
+}
 
 }  // namespace sextant::planner
 

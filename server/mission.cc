@@ -7,6 +7,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "google/protobuf/duration.pb.h"
+#include "google/protobuf/timestamp.pb.h"
 #include "executive/policy_search.h"
 #include "planner/uncertainty.h"
 #include "planner/pddl/load.h"
@@ -56,9 +58,9 @@ absl::Status CheckLength(const std::string& value, const std::string& field, int
 // clock's conversion to mission ticks would overflow.
 constexpr double kMaxTimeScale = 1e6;
 // The longest initial planning budget a configuration may ask for.
-constexpr double kMaxPlanTimeLimitSeconds = 3600;
+constexpr int64_t kMaxPlanTimeLimitSeconds = 3600;
 
-double UnitSeconds(v1::TimeUnit unit) {
+int64_t UnitSeconds(v1::TimeUnit unit) {
   switch (unit) {
     case v1::MINUTE: return 60;
     case v1::HOUR: return 3600;
@@ -92,7 +94,6 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
         {request.problem_name(), "problem_name", limits.max_literal_bytes},
         {request.config().id(), "config.id", limits.max_name_bytes},
         {request.config().policy_search(), "config.policy_search", limits.max_name_bytes},
-        {request.config().tick_period(), "config.tick_period", limits.max_name_bytes},
         {request.config().start_clock_time(), "config.start_clock_time", limits.max_name_bytes},
         {request.config().domain_file(), "config.domain_file", limits.max_literal_bytes},
         {request.config().problem_file(), "config.problem_file", limits.max_literal_bytes}}) {
@@ -119,7 +120,6 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
   v1::MissionConfig& config = *m->config_;
   config.set_id(m->id_);
   if (config.policy_search().empty()) config.set_policy_search("paper");
-  if (config.tick_period().empty()) config.set_tick_period("1");
   if (config.subscriber_queue() < 0) {
     return absl::InvalidArgumentError("config.subscriber_queue: must not be negative");
   }
@@ -142,11 +142,18 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
   if (!v1::TimeUnit_IsValid(config.time_unit())) {
     return absl::InvalidArgumentError("config.time_unit: unknown time unit");
   }
-  if (!(config.plan_time_limit_seconds() >= 0) ||
-      config.plan_time_limit_seconds() > kMaxPlanTimeLimitSeconds) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("config.plan_time_limit_seconds: must be a number of seconds in [0, ",
-                     kMaxPlanTimeLimitSeconds, "]"));
+  if (config.has_plan_time_limit()) {
+    const google::protobuf::Duration& d = config.plan_time_limit();
+    if (d.seconds() < 0 || d.nanos() < 0 || d.nanos() >= 1'000'000'000 ||
+        d.seconds() > kMaxPlanTimeLimitSeconds ||
+        (d.seconds() == kMaxPlanTimeLimitSeconds && d.nanos() > 0) ||
+        (d.seconds() == 0 && d.nanos() == 0)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "config.plan_time_limit: must be more than 0 s and at most ", kMaxPlanTimeLimitSeconds,
+          " s (absent: 30 s)"));
+    }
+  } else {
+    config.mutable_plan_time_limit()->set_seconds(30);
   }
   if (!v1::Policy_IsValid(config.default_goal_policy())) {
     return absl::InvalidArgumentError("config.default_goal_policy: unknown policy");
@@ -202,13 +209,26 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
   m->task_ = std::make_shared<const planner::Task>(std::move(*task));
   m->names_ = std::make_unique<planner::pddl::NameIndex>(*m->task_);
   const Time resolution = m->task_->resolution;
-
-  absl::StatusOr<Time> period = planner::ParseTime(config.tick_period(), resolution);
-  if (!period.ok()) {
-    return Prefixed(absl::StatusCode::kInvalidArgument, "config.tick_period", period.status());
+  m->codec_ = TimeCodec(resolution, UnitSeconds(config.time_unit()));
+  m->text_.resolution = resolution;
+  m->text_.unit_seconds = UnitSeconds(config.time_unit());
+  if (!config.start_clock_time().empty()) {
+    m->text_.start_minutes = *ParseClockTime(config.start_clock_time());
   }
-  if (*period <= 0) return absl::InvalidArgumentError("config.tick_period: must be positive");
-  m->tick_period_ = *period;
+
+  Time period = resolution;  // absent: one PDDL time unit
+  if (config.has_tick_period()) {
+    absl::StatusOr<Time> p = m->codec_.Get(config.tick_period(), "config.tick_period");
+    if (!p.ok()) return p.status();
+    if (*p <= 0) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "config.tick_period: must be at least the mission's resolution (",
+          m->text_.Duration(1), ")"));
+    }
+    period = *p;
+  }
+  m->codec_.Put(period, config.mutable_tick_period());  // the period as kept
+  m->tick_period_ = period;
 
   switch (config.clock().mode()) {
     case v1::ACCELERATED:
@@ -253,7 +273,8 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
 
   planner::pop::SolveOptions solve;
   solve.search.time_limit_seconds =
-      config.plan_time_limit_seconds() > 0 ? config.plan_time_limit_seconds() : 30;
+      static_cast<double>(config.plan_time_limit().seconds()) +
+      config.plan_time_limit().nanos() / 1e9;
   absl::StatusOr<planner::pop::SolveResult> solved = planner::pop::Solve(m->task_, solve);
   if (!solved.ok()) return absl::InvalidArgumentError(solved.status().message());
   if (solved->outcome != planner::pop::Outcome::kSolved) {
@@ -275,6 +296,7 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
   // kept dynamically controllable with that delay. The initial plan too: a mission whose
   // plan only fits when nature is kind is refused up front, with the step and the deadline.
   plan.observation_delay = m->tick_period_;
+  plan.time_text = m->text_;
   if (const std::string dc = planner::DynamicControlProblem(plan); !dc.empty()) {
     return absl::FailedPreconditionError(
         absl::StrCat("no plan for ", problem_name, " meets its deadlines for every contingent "
@@ -307,19 +329,34 @@ void Mission::FillInfo(v1::MissionInfo* info) const {
   info->set_state(ended_ ? v1::ENDED : completed_ ? v1::COMPLETED : v1::EXECUTING);
   info->set_domain_name(task_->domain_name);
   info->set_problem_name(task_->problem_name);
-  info->set_resolution(task_->resolution);
-  info->set_now(now_);
+  codec_.Put(now_, info->mutable_now());
   info->set_tick(tick_);
-  info->set_tick_period(tick_period_);
+  codec_.Put(tick_period_, info->mutable_tick_period());
+  codec_.Put(1, info->mutable_time_resolution());
   info->set_plan_version(executive_->plan().version);
   info->set_last_sequence(last_sequence_);
-  int admitted = 0, achieved = 0;
+  v1::GoalCounts* c = info->mutable_goals();
   for (const Goal& g : executive_->plan().goals) {
-    admitted += g.status == GoalStatus::kAdmitted ? 1 : 0;
-    achieved += g.status == GoalStatus::kAchieved ? 1 : 0;
+    switch (g.status) {
+      case GoalStatus::kPending: c->set_pending(c->pending() + 1); break;
+      case GoalStatus::kAdmitted: c->set_admitted(c->admitted() + 1); break;
+      case GoalStatus::kAchieved: c->set_achieved(c->achieved() + 1); break;
+      case GoalStatus::kRefused: c->set_refused(c->refused() + 1); break;
+      case GoalStatus::kDropped: c->set_dropped(c->dropped() + 1); break;
+      case GoalStatus::kFailed: c->set_failed(c->failed() + 1); break;
+    }
   }
-  info->set_goals_admitted(admitted);
-  info->set_goals_achieved(achieved);
+  if (wall_origin_.has_value()) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        wall_origin_->time_since_epoch())
+                        .count();
+    info->mutable_origin_wall_time()->set_seconds(ns / 1'000'000'000);
+    info->mutable_origin_wall_time()->set_nanos(static_cast<int32_t>(ns % 1'000'000'000));
+  }
+}
+
+void Mission::SetWallOrigin(std::chrono::system_clock::time_point origin) {
+  wall_origin_ = origin;
 }
 
 void Mission::AdvanceTo(Time target) {
@@ -355,15 +392,25 @@ absl::Status Mission::AdvanceBy(Time duration) {
   const Time ticks = (duration + tick_period_ - 1) / tick_period_;
   if (ticks > limits_.max_advance_ticks) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "duration: ", duration, " is ", ticks, " ticks of ", tick_period_,
-        "; one AdvanceClock runs at most ", limits_.max_advance_ticks, " ticks"));
+        "duration: ", text_.Duration(duration), " is ", ticks, " rounds of ",
+        text_.Duration(tick_period_), "; one AdvanceClock runs at most ",
+        limits_.max_advance_ticks, " rounds (max_advance_ticks)"));
   }
   if (now_ + ticks * tick_period_ > stn::kMaxFinite) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("duration: ", duration, " takes the clock past the largest mission time"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "duration: ", text_.Duration(duration), " takes the clock past the largest mission time"));
   }
   AdvanceTo(now_ + ticks * tick_period_);
   return absl::OkStatus();
+}
+
+absl::Status Mission::AdvanceClock(const v1::AdvanceClockRequest& request) {
+  if (!request.has_duration()) {
+    return absl::InvalidArgumentError("duration: absent; how much mission time to advance");
+  }
+  absl::StatusOr<Time> d = codec_.Get(request.duration(), "duration", TimeCodec::Round::kUp);
+  if (!d.ok()) return d.status();
+  return AdvanceBy(*d);
 }
 
 absl::Status Mission::RequireRunning() const {
@@ -407,36 +454,41 @@ bool Mission::ApplyDueObservations(Time previous) {
                          reviser_ != nullptr;
     // An end the plan does not allow (the step took longer or shorter than planned) is the
     // truth, not an error: it goes to the replanner, as a failure does.
+    // Starts and ends are applied at their own time, also one before the last round (a start
+    // reported at its dispatch's `at` after the clock moved on): the STN says whether it can
+    // still be; facts and failures go to the replanner, which plans from the last round on.
     const bool off_plan_end =
         !next.is_fact && next.step.kind == executive::ObservationKind::kEnded &&
-        reviser_ != nullptr &&
-        EndOffPlan(next.step.step, std::clamp(next.step.at, previous, now_), starts_queued);
+        reviser_ != nullptr && EndOffPlan(next.step.step, next.step.at, starts_queued);
     if ((next.is_fact || failure || off_plan_end) && steps_queued) return true;
     Pending p = next;
     pending_.erase(pending_.begin());
     if (p.is_fact) {
       p.fact.time = std::clamp(p.fact.time, previous, now_);
-      ApplyFact(p.fact);
+      ApplyFact(p.fact, p.report);
       continue;
     }
     executive::Observation o = p.step;
-    o.at = std::clamp(o.at, previous, now_);
-    if (failure && ApplyStepFailure(o)) continue;
+    if (o.kind == executive::ObservationKind::kFailed) o.at = std::clamp(o.at, previous, now_);
+    if (failure) {
+      if (ApplyStepFailure(o, p.report)) continue;
+      // No repair (said in the event just published): the executive alone marks it failed.
+      o.tag = -1;
+      (void)executive_->Observe(o);
+      steps_queued = true;
+      continue;
+    }
     if (off_plan_end) {
-      ApplyOffPlanEnd(o);
+      ApplyOffPlanEnd(o, p.report);
       continue;
     }
     if (o.kind == executive::ObservationKind::kStarted) starts_queued[o.step] = o.at;
+    o.tag = next_tag_++;
     if (absl::Status st = executive_->Observe(o); !st.ok()) {
-      v1::MissionEvent event;
-      event.set_now(now_);
-      v1::ObservationApplied* a = event.mutable_observation();
-      ToProto(o, a->mutable_observation());
-      a->set_ok(false);
-      a->set_error(S(st.message()));
-      Publish(event);
+      PublishOutcome(o, p.report, st);
       continue;
     }
+    in_executive_[o.tag] = p.report;
     steps_queued = true;
   }
   return false;
@@ -447,18 +499,26 @@ void Mission::Decide(bool clock_event) {
   absl::StatusOr<executive::TickResult> result = executive_->Tick({tick_, now_});
   if (clock_event) {
     event.Clear();
-    event.set_now(now_);
     event.mutable_clock()->set_tick(tick_);
-    event.mutable_clock()->set_now(now_);
+    codec_.Put(now_, event.mutable_clock()->mutable_now());
     Publish(event);
   }
   if (!result.ok()) {
     event.Clear();
-    event.set_now(now_);
     event.mutable_state()->set_state(v1::EXECUTING);
     event.mutable_state()->set_reason(absl::StrCat("tick failed: ", S(result.status().message())));
     Publish(event);
     return;
+  }
+  // Every observation the executive applied: its one event, applied or refused. The first
+  // errors are theirs (TickResult::errors); the rest are the dispatches'.
+  size_t observation_errors = 0;
+  for (const executive::ObservationOutcome& o : result->observations) {
+    if (!o.status.ok()) ++observation_errors;
+    auto it = in_executive_.find(o.observation.tag);
+    if (it == in_executive_.end()) continue;
+    PublishOutcome(o.observation, it->second, o.status);
+    in_executive_.erase(it);
   }
   const Plan& plan = executive_->plan();
   for (const executive::Decision& d : result->decisions) {
@@ -470,15 +530,13 @@ void Mission::Decide(bool clock_event) {
       reported_waits_.erase(d.timepoint);
     }
     event.Clear();
-    event.set_now(now_);
-    ToProto(plan, d, event.mutable_decision());
+    ToProto(codec_, plan, d, event.mutable_decision());
     Publish(event);
   }
-  for (const absl::Status& st : result->errors) {
+  for (size_t i = observation_errors; i < result->errors.size(); ++i) {
     event.Clear();
-    event.set_now(now_);
     event.mutable_observation()->set_ok(false);
-    event.mutable_observation()->set_error(S(st.message()));
+    event.mutable_observation()->set_error(S(result->errors[i].message()));
     Publish(event);
   }
   // An overdue timepoint is reported each round it is still open past its latest time: it is
@@ -493,7 +551,6 @@ void Mission::Decide(bool clock_event) {
       continue;
     }
     event.Clear();
-    event.set_now(now_);
     v1::Overdue* od = event.mutable_overdue();
     od->set_step(-1);
     for (const Step& s : plan.steps) {
@@ -502,7 +559,7 @@ void Mission::Decide(bool clock_event) {
         od->set_label(executive::Executive::StepLabel(plan, s.id));
       }
     }
-    od->set_latest(o.ub);
+    codec_.Put(o.ub, od->mutable_latest());
     Publish(event);
   }
   reported_overdue_ = std::move(overdue_now);
@@ -515,7 +572,6 @@ void Mission::Decide(bool clock_event) {
 
 void Mission::PublishNewPlan(const std::string& cause) {
   v1::MissionEvent event;
-  event.set_now(now_);
   event.mutable_plan_changed()->set_version(executive_->plan().version);
   event.mutable_plan_changed()->set_cause(cause);
   Publish(event);
@@ -529,7 +585,6 @@ void Mission::PublishGoalChanges() {
     if (goals[i].status == last_goal_status_[i]) continue;
     last_goal_status_[i] = goals[i].status;
     v1::MissionEvent event;
-    event.set_now(now_);
     FillGoal(goals[i], event.mutable_goal_status()->mutable_goal());
     Publish(event);
   }
@@ -537,17 +592,37 @@ void Mission::PublishGoalChanges() {
 
 void Mission::PublishState(int state, const std::string& reason) {
   v1::MissionEvent event;
-  event.set_now(now_);
   event.mutable_state()->set_state(static_cast<v1::MissionState>(state));
   event.mutable_state()->set_reason(reason);
   Publish(event);
 }
 
 void Mission::FillGoal(const Goal& goal, v1::GoalInfo* info) const {
-  ToProto(*task_, goal, info);
+  ToProto(codec_, *task_, goal, info);
 }
 
-absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request) {
+void Mission::PublishOutcome(const executive::Observation& o, const Report& report,
+                             const absl::Status& status, bool duplicate) {
+  v1::Observation observation;
+  ToProto(codec_, o, &observation);
+  PublishOutcome(observation, report, status, duplicate);
+}
+
+void Mission::PublishOutcome(const v1::Observation& o, const Report& report,
+                             const absl::Status& status, bool duplicate) {
+  v1::MissionEvent event;
+  v1::ObservationApplied* a = event.mutable_observation();
+  *a->mutable_observation() = o;
+  a->set_ok(status.ok());
+  if (!status.ok()) a->set_error(S(status.message()));
+  a->set_request_id(report.request_id);
+  a->set_index(report.index);
+  a->set_duplicate(duplicate);
+  Publish(event);
+}
+
+absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request,
+                                     const std::string& request_id) {
   if (absl::Status st = RequireRunning(); !st.ok()) return st;
   const int n = request.observations_size();
   if (n > limits_.max_observations_per_request) {
@@ -562,10 +637,12 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
   }
   const Plan& plan = executive_->plan();
   // What earlier observations (queued, or earlier in this request) say of a step: its start
-  // time once reported, and whether its end (or failure) is already reported.
+  // time once reported, and its end (or failure) once reported.
   struct Reported {
     Time start = -1;
     bool end = false;
+    executive::ObservationKind end_kind = executive::ObservationKind::kEnded;
+    Time end_at = -1;
   };
   std::map<planner::StepId, Reported> reported;
   for (const auto& [t, p] : pending_) {
@@ -575,6 +652,8 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
       r.start = p.step.at;
     } else {
       r.end = true;
+      r.end_kind = p.step.kind;
+      r.end_at = p.step.at;
     }
   }
   // The latest time an observation may carry: one tick period ahead of the mission's time (a
@@ -584,16 +663,19 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
   for (int i = 0; i < n; ++i) {
     const v1::Observation& o = request.observations(i);
     const std::string field = absl::StrCat("observations[", i, "]");
-    const Time at = o.has_at() ? o.at() : now_;
-    if (at < 0) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ".at: ", at, " is negative"));
+    Time at = now_;
+    if (o.has_at()) {
+      absl::StatusOr<Time> t = codec_.Get(o.at(), field + ".at");
+      if (!t.ok()) return t.status();
+      at = *t;
     }
     if (at > horizon) {
       return absl::InvalidArgumentError(absl::StrCat(
-          field, ".at: ", at, " is more than one tick period (", tick_period_,
-          ") ahead of the mission time ", now_, "; report it when it has happened"));
+          field, ".at: ", T(at), " is more than one tick period (", text_.Duration(tick_period_),
+          ") ahead of the mission time ", T(now_), "; report it when it has happened"));
     }
     Pending p;
+    p.report = {request_id, i};
     if (o.kind() == v1::OBSERVED_FACT) {
       if (absl::Status st = CheckLength(o.fact(), field + ".fact", limits_.max_literal_bytes);
           !st.ok()) {
@@ -645,18 +727,35 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
     const bool start_done = plan.stn.IsExecuted(step.start);
     const bool end_done = plan.stn.IsExecuted(step.end);
     if (e.kind == executive::ObservationKind::kStarted) {
-      // A repeat of what is known is a confirmation (a vehicle resending after a reconnect).
-      if (start_done && plan.stn.lb(step.start) != at) {
+      // A repeat of what is known (recorded, or queued) is a duplicate: a vehicle resending
+      // after a reconnect. Acknowledged, and its event says so; nothing changes.
+      if ((start_done && plan.stn.lb(step.start) == at) || (!start_done && r.start == at)) {
+        p.duplicate = true;
+        queued.push_back(p);
+        continue;
+      }
+      if (start_done) {
         return absl::FailedPreconditionError(
             absl::StrCat(field, ": step ", e.step, " (", label, ") already started at ",
-                         plan.stn.lb(step.start), ", not at ", at));
+                         T(plan.stn.lb(step.start)), ", not at ", T(at)));
       }
-      if (!start_done && r.start >= 0) {
+      if (r.start >= 0) {
         return absl::FailedPreconditionError(absl::StrCat(
-            field, ": step ", e.step, " (", label, ") is already reported started at ", r.start));
+            field, ": step ", e.step, " (", label, ") is already reported started at ",
+            T(r.start), ", not at ", T(at)));
       }
-      if (!start_done) r.start = at;
+      r.start = at;
     } else {
+      const bool failed_already = step.status == planner::StepStatus::kFailed;
+      if ((e.kind == executive::ObservationKind::kEnded && end_done &&
+           plan.stn.lb(step.end) == at) ||
+          (e.kind == executive::ObservationKind::kFailed && failed_already) ||
+          (!end_done && r.end && r.end_kind == e.kind &&
+           (r.end_at == at || e.kind == executive::ObservationKind::kFailed))) {
+        p.duplicate = true;
+        queued.push_back(p);
+        continue;
+      }
       const Time start = start_done ? plan.stn.lb(step.start) : r.start;
       if (start < 0) {
         return absl::FailedPreconditionError(absl::StrCat(
@@ -664,41 +763,49 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
             "first"));
       }
       if (at < start) {
-        return absl::InvalidArgumentError(absl::StrCat(field, ".at: ", at, " is before the start ",
-                                                       start, " of step ", e.step, " (", label,
-                                                       ")"));
+        return absl::InvalidArgumentError(absl::StrCat(field, ".at: ", T(at),
+                                                       " is before the start ", T(start),
+                                                       " of step ", e.step, " (", label, ")"));
       }
-      const bool confirmation = end_done && e.kind == executive::ObservationKind::kEnded &&
-                                plan.stn.lb(step.end) == at;
-      if (end_done && !confirmation) {
+      if (end_done) {
         return absl::FailedPreconditionError(
             absl::StrCat(field, ": step ", e.step, " (", label, ") already ended at ",
-                         plan.stn.lb(step.end)));
+                         T(plan.stn.lb(step.end))));
       }
-      if (!end_done && r.end) {
+      if (r.end) {
         return absl::FailedPreconditionError(absl::StrCat(
-            field, ": step ", e.step, " (", label, ") already has its end or failure reported"));
+            field, ": step ", e.step, " (", label, ") already has its ",
+            r.end_kind == executive::ObservationKind::kFailed ? "failure" : "end",
+            " reported, at ", T(r.end_at)));
       }
-      if (step.status == planner::StepStatus::kFailed) {
+      if (failed_already) {
         return absl::FailedPreconditionError(
             absl::StrCat(field, ": step ", e.step, " (", label, ") has already failed"));
       }
       r.end = true;
+      r.end_kind = e.kind;
+      r.end_at = at;
     }
     queued.push_back(p);
   }
+  // Every observation is acknowledged now; each ends in one ObservationApplied event: the
+  // duplicates at once, the others when applied.
   for (const Pending& p : queued) {
+    if (p.duplicate) {
+      PublishOutcome(p.step, p.report, absl::OkStatus(), /*duplicate=*/true);
+      continue;
+    }
     pending_.emplace(std::max(p.is_fact ? p.fact.time : p.step.at, now_), p);
   }
   ReactUntil(now_);  // what is due now is applied now, and decided on at once
   return static_cast<int>(queued.size());
 }
 
-void Mission::ApplyFact(planner::replan::FactObservation fact) {
+void Mission::ApplyFact(planner::replan::FactObservation fact, const Report& report) {
   const std::string literal = planner::FactToString(task_->facts[fact.fact]);
   const std::string what =
       absl::StrCat(fact.value ? literal : absl::StrCat("(not ", literal, ")"), " observed at ",
-                   fact.time);
+                   T(fact.time));
   absl::StatusOr<PlanRevision> revision =
       reviser_->ObserveFact(executive_->plan(), fact, Context());
   absl::Status st = revision.status();
@@ -714,24 +821,18 @@ void Mission::ApplyFact(planner::replan::FactObservation fact) {
     const std::string cause = absl::StrCat(what, ": ", revision->summary);
     st = InstallRevision(std::move(*revision), cause);
   }
-  if (!st.ok()) {
-    v1::MissionEvent event;
-    event.set_now(now_);
-    v1::ObservationApplied* a = event.mutable_observation();
-    a->mutable_observation()->set_kind(v1::OBSERVED_FACT);
-    a->mutable_observation()->set_fact(fact.value ? literal : absl::StrCat("(not ", literal, ")"));
-    a->mutable_observation()->set_at(fact.time);
-    a->set_ok(false);
-    a->set_error(S(st.message()));
-    Publish(event);
-  }
+  v1::Observation o;
+  o.set_kind(v1::OBSERVED_FACT);
+  o.set_fact(fact.value ? literal : absl::StrCat("(not ", literal, ")"));
+  codec_.Put(fact.time, o.mutable_at());
+  PublishOutcome(o, report, st);
 }
 
-bool Mission::ApplyStepFailure(const executive::Observation& failure) {
+bool Mission::ApplyStepFailure(const executive::Observation& failure, const Report& report) {
   const std::string what =
       absl::StrCat("step ", failure.step, " (",
                    executive::Executive::StepLabel(executive_->plan(), failure.step),
-                   ") failed at ", failure.at);
+                   ") failed at ", T(failure.at));
   absl::StatusOr<PlanRevision> revision =
       reviser_->ObserveStepFailure(executive_->plan(), failure.step, failure.at, Context());
   absl::Status st = revision.status();
@@ -739,16 +840,14 @@ bool Mission::ApplyStepFailure(const executive::Observation& failure) {
     const std::string cause = absl::StrCat(what, ": ", revision->summary);
     st = InstallRevision(std::move(*revision), cause);
   }
-  if (st.ok()) return true;
-  v1::MissionEvent event;
-  event.set_now(now_);
-  v1::ObservationApplied* a = event.mutable_observation();
-  ToProto(failure, a->mutable_observation());
-  a->set_ok(false);
-  a->set_error(absl::StrCat(what, "; the step is marked failed, but the plan could not be "
-                                  "repaired: ",
-                            S(st.message())));
-  Publish(event);
+  if (st.ok()) {
+    PublishOutcome(failure, report, st);
+    return true;
+  }
+  PublishOutcome(failure, report,
+                 absl::FailedPreconditionError(absl::StrCat(
+                     what, "; the step is marked failed, but the plan could not be repaired: ",
+                     S(st.message()))));
   return false;
 }
 
@@ -776,17 +875,18 @@ bool Mission::EndOffPlan(planner::StepId step, Time at,
   return d < a.min_duration || d > a.max_duration;
 }
 
-void Mission::ApplyOffPlanEnd(const executive::Observation& end) {
+void Mission::ApplyOffPlanEnd(const executive::Observation& end, const Report& report) {
   const Plan& plan = executive_->plan();
   const Step& s = plan.steps[end.step];
   const planner::GroundAction& a = task_->actions[s.action];
   const Time start = plan.stn.lb(s.start);
   const std::string what = absl::StrCat(
       "step ", end.step, " (", executive::Executive::StepLabel(plan, end.step), ") ended at ",
-      end.at, " after ", end.at - start,
+      T(end.at), " after ", text_.Duration(end.at - start),
       a.min_duration == a.max_duration
-          ? absl::StrCat(" instead of ", a.min_duration)
-          : absl::StrCat(", outside its duration [", a.min_duration, ", ", a.max_duration, "]"));
+          ? absl::StrCat(" instead of ", text_.Duration(a.min_duration))
+          : absl::StrCat(", outside its duration [", text_.Duration(a.min_duration), ", ",
+                         text_.Duration(a.max_duration), "]"));
   absl::StatusOr<PlanRevision> revision =
       reviser_->ObserveStepEnd(plan, end.step, end.at, Context());
   absl::Status st = revision.status();
@@ -794,16 +894,12 @@ void Mission::ApplyOffPlanEnd(const executive::Observation& end) {
     const std::string cause = absl::StrCat(what, ": ", revision->summary);
     st = InstallRevision(std::move(*revision), cause);
   }
-  if (st.ok()) return;
   // Not applied (the executive would refuse it too: it contradicts the plan): said once, and
   // the plan is as it was.
-  v1::MissionEvent event;
-  event.set_now(now_);
-  v1::ObservationApplied* a_event = event.mutable_observation();
-  ToProto(end, a_event->mutable_observation());
-  a_event->set_ok(false);
-  a_event->set_error(absl::StrCat(what, "; the plan could not follow it: ", S(st.message())));
-  Publish(event);
+  PublishOutcome(end, report,
+                 st.ok() ? st
+                         : absl::FailedPreconditionError(absl::StrCat(
+                               what, "; the plan could not follow it: ", S(st.message()))));
 }
 
 RevisionContext Mission::Context() const {
@@ -815,9 +911,9 @@ RevisionContext Mission::Context() const {
   c.max_expansions = limits_.edit_max_expansions;
   c.max_total_expansions = limits_.edit_max_total_expansions;
   c.time_limit_seconds = limits_.edit_time_limit_seconds;
-  if (config_->plan_time_limit_seconds() > 0) {
-    c.time_limit_seconds = std::min(c.time_limit_seconds, config_->plan_time_limit_seconds());
-  }
+  c.time_limit_seconds =
+      std::min(c.time_limit_seconds, static_cast<double>(config_->plan_time_limit().seconds()) +
+                                         config_->plan_time_limit().nanos() / 1e9);
   return c;
 }
 
@@ -825,12 +921,12 @@ absl::Status Mission::CheckWindow(const planner::TimeWindow& window,
                                   const std::string& field) const {
   if (window.latest < stn::kInfinity && window.latest - window.earliest < window.min_duration) {
     return absl::InvalidArgumentError(absl::StrCat(
-        field, ".min_duration: ", window.min_duration, " does not fit in the window [",
-        window.earliest, ", ", window.latest, "]"));
+        field, ".min_duration: ", text_.Duration(window.min_duration),
+        " does not fit in the window [", T(window.earliest), ", ", T(window.latest), "]"));
   }
   if (window.latest < stn::kInfinity && window.latest < now_) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".latest: ", window.latest,
-                                                   " is before the mission time ", now_));
+    return absl::InvalidArgumentError(absl::StrCat(field, ".latest: ", T(window.latest),
+                                                   " is before the mission time ", T(now_)));
   }
   return absl::OkStatus();
 }
@@ -844,6 +940,7 @@ absl::Status Mission::CheckGoalCapacity() const {
 }
 
 void Mission::Publish(v1::MissionEvent& event) {
+  codec_.Put(now_, event.mutable_now());
   const int64_t sequence = publish_(event);
   if (sequence > 0) last_sequence_ = sequence;
 }
@@ -867,18 +964,19 @@ absl::Status Mission::FillProposedPlan(Plan plan, v1::PlanInfo* out) const {
 void Mission::FillPlan(executive::Executive& executive, v1::PlanInfo* out) const {
   const Plan& plan = executive.plan();
   out->set_version(plan.version);
-  out->set_now(now_);
+  codec_.Put(now_, out->mutable_now());
   out->set_policy_search(S(executive.search().name()));
   for (const Step& s : plan.steps) {
     if (!s.active) continue;
     v1::StepInfo* info = out->add_steps();
-    ToProto(plan, s, info);
+    ToProto(codec_, plan, s, info);
     // What the executive will do with them: on a plan with contingent steps the dynamic-control
     // window (latest starts that leave room for the longest durations), not the STN's.
     if (s.kind == StepKind::kAction && !plan.stn.IsExecuted(s.start)) {
       const stn::Bounds w = executive.DispatchWindow(s.start);
-      info->set_start_lb(w.lb);
-      info->set_start_ub(w.ub);
+      codec_.Put(std::max<Time>(0, w.lb), info->mutable_start_lb());
+      info->clear_start_ub();
+      if (w.ub < stn::kInfinity) codec_.Put(w.ub, info->mutable_start_ub());
     }
     if (s.kind == StepKind::kAction || s.kind == StepKind::kGoal) {
       const executive::PolicyDecision p = executive.search().PolicyFor(s.id);
@@ -945,7 +1043,9 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
   spec.literal = request.literal();
   spec.fact = lit->fact;
   spec.positive = lit->positive;
-  if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
+  if (absl::Status st = FromProto(codec_, request.window(), "window", &spec.window); !st.ok()) {
+    return st;
+  }
   if (absl::Status st = CheckWindow(spec.window, "window"); !st.ok()) return st;
   if (!v1::Policy_IsValid(request.policy())) {
     return absl::InvalidArgumentError("policy: unknown policy");
@@ -964,7 +1064,7 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   if (revision->goal >= 0 && revision->goal < static_cast<int>(revision->plan.goals.size())) {
-    ToProto(*task_, revision->plan.goals[revision->goal], response->mutable_goal());
+    ToProto(codec_, *task_, revision->plan.goals[revision->goal], response->mutable_goal());
   }
   if (request.dry_run()) {
     return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
@@ -983,7 +1083,9 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
   }
   const Goal& g = plan.goals[request.goal_id()];
   GoalSpec spec{g.name, "", g.fact, g.positive, g.window, g.policy, request.priority()};
-  if (absl::Status st = FromProto(request.window(), "window", &spec.window); !st.ok()) return st;
+  if (absl::Status st = FromProto(codec_, request.window(), "window", &spec.window); !st.ok()) {
+    return st;
+  }
   if (absl::Status st = CheckWindow(spec.window, "window"); !st.ok()) return st;
   if (!v1::Policy_IsValid(request.policy())) {
     return absl::InvalidArgumentError("policy: unknown policy");
@@ -998,7 +1100,7 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
       reviser_->ChangeGoal(plan, request.goal_id(), spec, Context());
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
-  ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
+  ToProto(codec_, *task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
   if (request.dry_run()) {
     return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
   }
@@ -1021,7 +1123,7 @@ absl::Status Mission::CancelGoal(const v1::CancelGoalRequest& request,
   absl::StatusOr<PlanRevision> revision = reviser_->CancelGoal(plan, request.goal_id(), Context());
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
-  ToProto(*task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
+  ToProto(codec_, *task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
   if (request.dry_run()) {
     return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
   }

@@ -30,10 +30,12 @@
 //
 // The generated protobuf types are only forward-declared here (compile time).
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +47,7 @@
 #include "planner/replan/state.h"
 #include "server/limits.h"
 #include "server/plan_reviser.h"
+#include "server/time_codec.h"
 
 namespace sextant::v1 {
 class AddGoalRequest;
@@ -61,6 +64,8 @@ class MissionEvent;
 class MissionInfo;
 class PlanInfo;
 class ReportObservationRequest;
+class AdvanceClockRequest;
+class Observation;
 }  // namespace sextant::v1
 
 namespace sextant::server {
@@ -118,12 +123,23 @@ class Mission {
   // AdvanceClock: the clock moves by `duration` (> 0), rounded up to whole tick periods.
   // FAILED_PRECONDITION unless the mission runs on simulated time and is running.
   absl::Status AdvanceBy(Time duration);
+  // The same from the API's request (its Duration rounded up to the resolution).
+  absl::Status AdvanceClock(const v1::AdvanceClockRequest& request);
+  // The wall-clock instant of the mission origin, for missions paced by the wall clock
+  // (MissionInfo.origin_wall_time); set by the host when it starts the clock.
+  void SetWallOrigin(std::chrono::system_clock::time_point origin);
+  // Mission time <-> the API's Durations, and times as texts write them.
+  const TimeCodec& codec() const { return codec_; }
+  const planner::TimeText& time_text() const { return text_; }
 
   // Validates every observation (nothing is queued when one is bad: INVALID_ARGUMENT or
   // NOT_FOUND naming observations[i], FAILED_PRECONDITION when the step's state contradicts it,
   // RESOURCE_EXHAUSTED beyond the limits) and queues them; those due now are applied at once,
-  // in a reaction round. Returns how many were queued.
-  absl::StatusOr<int> Observe(const v1::ReportObservationRequest& request);
+  // in a reaction round. A repeat of what is recorded or queued is a duplicate (acknowledged,
+  // changes nothing). Each observation acknowledged ends in exactly one ObservationApplied
+  // event carrying it, `request_id` and its index. Returns how many were acknowledged.
+  absl::StatusOr<int> Observe(const v1::ReportObservationRequest& request,
+                              const std::string& request_id = "");
 
   void FillPlan(v1::PlanInfo* plan);
   std::string ExportIpcPlan() const;
@@ -183,18 +199,31 @@ class Mission {
   // deadline has passed. INVALID_ARGUMENT naming `field`.
   absl::Status CheckWindow(const planner::TimeWindow& window, const std::string& field) const;
   absl::Status CheckGoalCapacity() const;
+  // Where an observation came from: the ReportObservation call's request id and its index.
+  struct Report {
+    std::string request_id;
+    int index = -1;
+  };
   // A queued observation: of a step (for the executive) or of a fact (for the replanner).
   struct Pending {
     bool is_fact = false;
+    bool duplicate = false;  // repeats what is recorded or queued: only its event
     executive::Observation step;
     planner::replan::FactObservation fact;
+    Report report;
   };
-  void ApplyFact(planner::replan::FactObservation fact);
+  // The one ObservationApplied event of a report.
+  void PublishOutcome(const executive::Observation& o, const Report& report,
+                      const absl::Status& status, bool duplicate = false);
+  void PublishOutcome(const v1::Observation& o, const Report& report,
+                      const absl::Status& status, bool duplicate = false);
+  std::string T(Time t) const { return text_.Time(t); }
+  void ApplyFact(planner::replan::FactObservation fact, const Report& report);
   // A step failure through the replanner (PlanReviser::ObserveStepFailure): the repaired plan
   // is installed, goals that can no longer be met are failed. False when there is no revision
   // (published as an observation error): the caller then gives the failure to the executive
   // alone, so that nothing waits on the failed step.
-  bool ApplyStepFailure(const executive::Observation& failure);
+  bool ApplyStepFailure(const executive::Observation& failure, const Report& report);
   // Whether an end of `step` at `at` is one the executive's plan does not allow (outside the
   // executed network's bounds on the end; for a start handed to the executive in this part of
   // the round, `starts_queued`, outside the action's duration): the step took longer or
@@ -204,7 +233,7 @@ class Mission {
   // Such an end through the replanner (PlanReviser::ObserveStepEnd): the step is recorded
   // ended at its time, the repaired plan installed, goals that can no longer be met failed.
   // Without a revision it is published as an observation error and the plan stays as it was.
-  void ApplyOffPlanEnd(const executive::Observation& end);
+  void ApplyOffPlanEnd(const executive::Observation& end, const Report& report);
   // A goal edit's revision: installed, then the executive decides at once under it (a
   // reaction round at now), so the decisions the new plan implies come with its event.
   absl::Status InstallEdit(PlanRevision revision, const std::string& cause);
@@ -212,6 +241,12 @@ class Mission {
   std::string id_;
   std::unique_ptr<v1::MissionConfig> config_;
   ClockSettings clock_;
+  TimeCodec codec_;
+  planner::TimeText text_;
+  std::optional<std::chrono::system_clock::time_point> wall_origin_;
+  // Observations handed to the executive, by tag, until their outcome is published.
+  std::map<int64_t, Report> in_executive_;
+  int64_t next_tag_ = 0;
   std::shared_ptr<const planner::Task> task_;
   std::unique_ptr<planner::pddl::NameIndex> names_;
   std::unique_ptr<executive::Executive> executive_;

@@ -12,7 +12,7 @@ namespace sextant::server {
 
 absl::Status ApplyInput(Mission& m, std::string_view method,
                         const google::protobuf::Message& request,
-                        google::protobuf::Message* response) {
+                        google::protobuf::Message* response, const std::string& request_id) {
   if (method == "AddGoal") {
     return m.AddGoal(static_cast<const v1::AddGoalRequest&>(request),
                      static_cast<v1::AddGoalResponse*>(response));
@@ -26,13 +26,14 @@ absl::Status ApplyInput(Mission& m, std::string_view method,
                         static_cast<v1::CancelGoalResponse*>(response));
   }
   if (method == "ReportObservation") {
-    absl::StatusOr<int> n = m.Observe(static_cast<const v1::ReportObservationRequest&>(request));
+    absl::StatusOr<int> n =
+        m.Observe(static_cast<const v1::ReportObservationRequest&>(request), request_id);
     if (!n.ok()) return n.status();
     static_cast<v1::ReportObservationResponse*>(response)->set_accepted(*n);
     return absl::OkStatus();
   }
   if (method == "AdvanceClock") {
-    absl::Status st = m.AdvanceBy(static_cast<const v1::AdvanceClockRequest&>(request).duration());
+    absl::Status st = m.AdvanceClock(static_cast<const v1::AdvanceClockRequest&>(request));
     if (st.ok()) m.FillInfo(static_cast<v1::AdvanceClockResponse*>(response)->mutable_mission());
     return st;
   }
@@ -201,7 +202,7 @@ absl::Status MissionHost::Replay(const journal::Record& r) {
   }
   // The outcome is the one the input had when it was taken (refusals included): the mission
   // is deterministic, and a refused input may still have left a trace (a refused goal).
-  (void)ApplyInput(*mission_, r.method, *request, response.get());
+  (void)ApplyInput(*mission_, r.method, *request, response.get(), r.request_id);
   return absl::OkStatus();
 }
 
@@ -251,6 +252,15 @@ bool MissionHost::AdvanceTo(stn::Time target) {
 void MissionHost::StartClock() {
   epoch_ = std::chrono::steady_clock::now();
   epoch_time_ = mission_->now();
+  if (mission_->clock().mode != ClockSettings::Mode::kSimulated) {
+    // The wall-clock instant mission time 0 corresponds to (MissionInfo.origin_wall_time).
+    const double seconds_since_origin =
+        static_cast<double>(epoch_time_) / mission_->clock().ticks_per_second;
+    mission_->SetWallOrigin(
+        std::chrono::system_clock::now() -
+        std::chrono::duration_cast<std::chrono::system_clock::duration>(
+            std::chrono::duration<double>(seconds_since_origin)));
+  }
   if (mission_->running() && mission_->clock().mode != ClockSettings::Mode::kSimulated) {
     ScheduleTick();
   }

@@ -46,10 +46,11 @@ namespace sextant::server {
 // The mutating inputs a mission takes, by RPC method name: "AddGoal", "ChangeGoal",
 // "CancelGoal", "ReportObservation", "AdvanceClock", "EndMission". The live service and the
 // replay of a journal both apply inputs through this one function, so they cannot differ.
-// `request` and `response` are the method's sextant.v1 messages.
+// `request` and `response` are the method's sextant.v1 messages; `request_id` is the call's
+// idempotency key (ObservationApplied events carry it).
 absl::Status ApplyInput(Mission& mission, std::string_view method,
                         const google::protobuf::Message& request,
-                        google::protobuf::Message* response);
+                        google::protobuf::Message* response, const std::string& request_id);
 // Empty request and response messages of a mutating method; null for any other name.
 std::unique_ptr<google::protobuf::Message> NewInputRequest(std::string_view method);
 std::unique_ptr<google::protobuf::Message> NewInputResponse(std::string_view method);

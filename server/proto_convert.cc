@@ -1,8 +1,11 @@
 #include "server/proto_convert.h"
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "executive/policy_search.h"
 #include "sextant/v1/sextant.pb.h"
+#include "stn/time.h"
 
 namespace sextant::server {
 namespace {
@@ -96,33 +99,46 @@ v1::Policy ToProto(planner::Policy policy) {
   return v1::POLICY_UNSPECIFIED;
 }
 
-absl::Status FromProto(const v1::TimeWindow& window, std::string_view field,
-                       planner::TimeWindow* out) {
+absl::Status FromProto(const TimeCodec& codec, const v1::TimeWindow& window,
+                       std::string_view field, planner::TimeWindow* out) {
   const std::string f(field);
-  if (window.earliest() < 0 || window.latest() < 0 || window.min_duration() < 0) {
-    return absl::InvalidArgumentError(absl::StrCat(f, ": times must not be negative"));
+  planner::TimeWindow w;
+  if (window.has_earliest()) {
+    absl::StatusOr<stn::Time> t =
+        codec.Get(window.earliest(), f + ".earliest", TimeCodec::Round::kUp);
+    if (!t.ok()) return t.status();
+    w.earliest = *t;
   }
-  if (window.earliest() > stn::kMaxFinite || window.latest() > stn::kMaxFinite ||
-      window.min_duration() > stn::kMaxFinite) {
-    return absl::InvalidArgumentError(absl::StrCat(f, ": a time is out of range"));
+  w.latest = stn::kInfinity;
+  if (window.has_latest()) {
+    absl::StatusOr<stn::Time> t =
+        codec.Get(window.latest(), f + ".latest", TimeCodec::Round::kDown);
+    if (!t.ok()) return t.status();
+    w.latest = *t;
   }
-  out->earliest = window.earliest();
-  out->latest = window.latest() == 0 ? stn::kInfinity : window.latest();
-  out->min_duration = window.min_duration();
-  if (out->earliest > out->latest) {
-    return absl::InvalidArgumentError(absl::StrCat(f, ": earliest ", out->earliest,
-                                                   " is after latest ", out->latest));
+  if (window.has_min_duration()) {
+    absl::StatusOr<stn::Time> t = codec.Get(window.min_duration(), f + ".min_duration");
+    if (!t.ok()) return t.status();
+    w.min_duration = *t;
   }
+  if (w.earliest > w.latest) {
+    const planner::TimeText text{codec.resolution(), codec.unit_seconds(), -1};
+    return absl::InvalidArgumentError(absl::StrCat(f, ".earliest: ", text.Time(w.earliest),
+                                                   " is after latest ", text.Time(w.latest)));
+  }
+  *out = w;
   return absl::OkStatus();
 }
 
-void ToProto(const planner::Task& task, const planner::Goal& goal, v1::GoalInfo* out) {
+void ToProto(const TimeCodec& codec, const planner::Task& task, const planner::Goal& goal,
+             v1::GoalInfo* out) {
   out->set_id(goal.id);
   out->set_name(goal.name);
   out->set_literal(Literal(task, goal.fact, goal.positive));
-  out->mutable_window()->set_earliest(goal.window.earliest);
-  out->mutable_window()->set_latest(goal.window.latest);
-  out->mutable_window()->set_min_duration(goal.window.min_duration);
+  v1::TimeWindow* w = out->mutable_window();
+  codec.Put(goal.window.earliest, w->mutable_earliest());
+  if (goal.window.latest < stn::kInfinity) codec.Put(goal.window.latest, w->mutable_latest());
+  codec.Put(goal.window.min_duration, w->mutable_min_duration());
   out->set_policy(ToProto(goal.policy));
   out->set_priority(goal.priority);
   out->set_safety(goal.safety);
@@ -131,7 +147,7 @@ void ToProto(const planner::Task& task, const planner::Goal& goal, v1::GoalInfo*
   out->set_step(goal.step);
 }
 
-void ToProto(const Plan& plan, const Step& step, v1::StepInfo* out) {
+void ToProto(const TimeCodec& codec, const Plan& plan, const Step& step, v1::StepInfo* out) {
   out->set_id(step.id);
   switch (step.kind) {
     case planner::StepKind::kInitial: out->set_kind(v1::INITIAL); break;
@@ -148,16 +164,16 @@ void ToProto(const Plan& plan, const Step& step, v1::StepInfo* out) {
   }
   const stn::Bounds s = plan.stn.bounds(step.start);
   const stn::Bounds e = plan.stn.bounds(step.end);
-  out->set_start_lb(s.lb);
-  out->set_start_ub(s.ub);
-  out->set_end_lb(e.lb);
-  out->set_end_ub(e.ub);
-  if (plan.stn.IsExecuted(step.start)) out->set_started_at(s.lb);
-  if (plan.stn.IsExecuted(step.end)) out->set_ended_at(e.lb);
+  codec.Put(std::max<stn::Time>(0, s.lb), out->mutable_start_lb());
+  if (s.ub < stn::kInfinity) codec.Put(s.ub, out->mutable_start_ub());
+  codec.Put(std::max<stn::Time>(0, e.lb), out->mutable_end_lb());
+  if (e.ub < stn::kInfinity) codec.Put(e.ub, out->mutable_end_ub());
+  if (plan.stn.IsExecuted(step.start)) codec.Put(s.lb, out->mutable_started_at());
+  if (plan.stn.IsExecuted(step.end)) codec.Put(e.lb, out->mutable_ended_at());
   if (step.kind == planner::StepKind::kAction && plan.task != nullptr) {
     const planner::GroundAction& a = plan.task->actions[step.action];
-    out->set_min_duration(a.min_duration);
-    out->set_max_duration(a.max_duration);
+    codec.Put(a.min_duration, out->mutable_min_duration());
+    if (a.max_duration < stn::kInfinity) codec.Put(a.max_duration, out->mutable_max_duration());
     out->set_contingent(a.contingent);
   }
   out->set_goal(step.kind == planner::StepKind::kGoal ? step.goal : -1);
@@ -187,9 +203,10 @@ void ToProto(const Plan& plan, const planner::CausalLink& link, v1::CausalLinkIn
   }
 }
 
-void ToProto(const Plan& plan, const executive::Decision& d, v1::DispatchDecision* out) {
+void ToProto(const TimeCodec& codec, const Plan& plan, const executive::Decision& d,
+             v1::DispatchDecision* out) {
   out->set_tick(d.tick);
-  out->set_now(d.now);
+  codec.Put(d.now, out->mutable_now());
   out->set_step(d.step);
   out->set_label(d.step >= 0 ? executive::Executive::StepLabel(plan, d.step) : "internal");
   out->set_happening(ToProto(d.happening));
@@ -205,25 +222,25 @@ void ToProto(const Plan& plan, const executive::Decision& d, v1::DispatchDecisio
   }
   ToProto(plan, d.policy, d.path, out->mutable_policy());
   if (!d.explanation.empty()) out->mutable_policy()->set_explanation(d.explanation);
-  out->set_latest(d.latest);
-  out->set_at(d.at);
+  if (d.latest < stn::kInfinity) codec.Put(d.latest, out->mutable_latest());
+  codec.Put(d.at, out->mutable_at());
   if (d.step >= 0 && plan.steps[d.step].kind == planner::StepKind::kAction && plan.task) {
     const planner::GroundAction& a = plan.task->actions[plan.steps[d.step].action];
-    out->set_min_duration(a.min_duration);
-    out->set_max_duration(a.max_duration);
+    codec.Put(a.min_duration, out->mutable_min_duration());
+    if (a.max_duration < stn::kInfinity) codec.Put(a.max_duration, out->mutable_max_duration());
     out->set_contingent(a.contingent);
   }
   out->set_waits_for_step(d.waits_for_step);
 }
 
-void ToProto(const executive::Observation& o, v1::Observation* out) {
+void ToProto(const TimeCodec& codec, const executive::Observation& o, v1::Observation* out) {
   switch (o.kind) {
     case executive::ObservationKind::kStarted: out->set_kind(v1::OBSERVED_STARTED); break;
     case executive::ObservationKind::kEnded: out->set_kind(v1::OBSERVED_ENDED); break;
     case executive::ObservationKind::kFailed: out->set_kind(v1::OBSERVED_FAILED); break;
   }
   out->set_step(o.step);
-  out->set_at(o.at);
+  codec.Put(o.at, out->mutable_at());
 }
 
 }  // namespace sextant::server

@@ -10,6 +10,7 @@
 #include "absl/status/status.h"
 #include "executive/executive.h"
 #include "planner/plan.h"
+#include "server/time_codec.h"
 
 namespace sextant::v1 {
 enum Policy : int;
@@ -27,19 +28,23 @@ namespace sextant::server {
 planner::Policy FromProto(v1::Policy policy);
 v1::Policy ToProto(planner::Policy policy);
 
-// A request window: latest 0 means unbounded; INVALID_ARGUMENT naming `field` when
-// earliest > latest or a value is negative.
-absl::Status FromProto(const v1::TimeWindow& window, std::string_view field,
-                       planner::TimeWindow* out);
+// A request window: latest absent means unbounded, bounds rounded inwards to the resolution;
+// INVALID_ARGUMENT naming `field`.earliest / .latest / .min_duration when a value is negative
+// or malformed, or earliest is after latest.
+absl::Status FromProto(const TimeCodec& codec, const v1::TimeWindow& window,
+                       std::string_view field, planner::TimeWindow* out);
 
-void ToProto(const planner::Task& task, const planner::Goal& goal, v1::GoalInfo* out);
-void ToProto(const planner::Plan& plan, const planner::Step& step, v1::StepInfo* out);
+void ToProto(const TimeCodec& codec, const planner::Task& task, const planner::Goal& goal,
+             v1::GoalInfo* out);
+void ToProto(const TimeCodec& codec, const planner::Plan& plan, const planner::Step& step,
+             v1::StepInfo* out);
 void ToProto(const planner::Plan& plan, const executive::PolicyDecision& policy,
              const std::vector<planner::StepId>& path, v1::PolicyInfo* out);
 void ToProto(const planner::Plan& plan, const planner::CausalLink& link, v1::CausalLinkInfo* out);
-void ToProto(const planner::Plan& plan, const executive::Decision& decision,
-             v1::DispatchDecision* out);
-void ToProto(const executive::Observation& observation, v1::Observation* out);
+void ToProto(const TimeCodec& codec, const planner::Plan& plan,
+             const executive::Decision& decision, v1::DispatchDecision* out);
+void ToProto(const TimeCodec& codec, const executive::Observation& observation,
+             v1::Observation* out);
 
 }  // namespace sextant::server
 

@@ -545,7 +545,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                              method, request->SerializeAsString(), request_id);
                          if (!st.ok()) return st;
                        }
-                       absl::Status st = ApplyInput(m, method, *request, response);
+                       absl::Status st = ApplyInput(m, method, *request, response, request_id);
                        // Before the answer: a client that reads the mission next (GetMission,
                        // answered from the snapshot) sees what its input did.
                        if (!dry_run) host.RefreshInfo();
@@ -560,8 +560,15 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                      [work = std::move(work)](MissionHost&, Mission& m) { return work(m); });
   }
 
-  static absl::Status MissingMission(const std::string& id) {
+  absl::Status MissingMission(const std::string& id) const {
     if (id.empty()) return absl::InvalidArgumentError("mission_id: empty");
+    // Longer than any id a mission can have: the client's mistake, not an unknown mission
+    // (and not echoed back).
+    if (static_cast<int64_t>(id.size()) > options_.mission_limits.max_name_bytes) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("mission_id: ", id.size(), " bytes; a mission id has at most ",
+                       options_.mission_limits.max_name_bytes));
+    }
     return absl::NotFoundError(absl::StrCat("mission_id: no mission '", id, "'"));
   }
 

@@ -38,6 +38,7 @@
 #include "absl/strings/str_cat.h"
 #include "bench/server/loopback.h"
 #include "server/server.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::bench {
 namespace {
@@ -127,7 +128,7 @@ void Subscribe(int port, const std::string& mission, double ticks_per_second, St
       out->last_sequence = e.sequence();
       out->hash = Fnv1a(out->hash, e.SerializeAsString());
       if (e.has_clock() && ticks_per_second > 0) {
-        const double offset = arrival - static_cast<double>(e.clock().now()) / ticks_per_second;
+        const double offset = arrival - static_cast<double>(Ns(e.clock().now())) / ticks_per_second;
         lag_base = std::min(lag_base, offset);
         raw_lag.push_back(offset);
       }
@@ -190,7 +191,8 @@ int Run(const Options& o) {
       std::fprintf(stderr, "load_test: CreateMission: %s\n", st.error_message().c_str());
       return 1;
     }
-    ticks_per_second = minutes_per_second * static_cast<double>(resp.mission().resolution());
+    // Mission nanoseconds per wall second.
+    ticks_per_second = minutes_per_second * 60e9;
   }
 
   Latencies lat;
@@ -231,12 +233,12 @@ int Run(const Options& o) {
       int64_t now = 0;
       const int64_t tick = static_cast<int64_t>(ticks_per_second / minutes_per_second);  // 1 min
       Subscribe(port, id, ticks_per_second, &vehicle_streams[m], [&](const v1::MissionEvent& e) {
-        now = std::max(now, e.now());
+        now = std::max(now, Ns(e.now()));
         if (e.has_decision() && e.decision().action() == v1::DISPATCH &&
-            e.decision().happening() == v1::START && e.decision().max_duration() > 0 &&
+            e.decision().happening() == v1::START && e.decision().has_min_duration() &&
             !started[e.decision().step()]) {
           started[e.decision().step()] = true;
-          running[e.decision().step()] = e.decision().at() + e.decision().min_duration();
+          running[e.decision().step()] = Ns(e.decision().at()) + Ns(e.decision().min_duration());
         }
         std::vector<std::pair<int64_t, int32_t>> due;
         for (auto it = running.begin(); it != running.end();) {
@@ -254,7 +256,7 @@ int Run(const Options& o) {
           v1::Observation* ob = req.add_observations();
           ob->set_kind(v1::OBSERVED_ENDED);
           ob->set_step(step);
-          ob->set_at(end);
+          *ob->mutable_at() = Nanos(end);
           v1::ReportObservationResponse resp;
           grpc::Status st = Timed(lat, "ReportObservation", &v1::Sextant::Stub::ReportObservation,
                                   stub.get(), req, &resp);

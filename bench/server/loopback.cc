@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::bench {
 
@@ -36,9 +37,9 @@ double Quantile(std::vector<double> values, double q) {
 absl::Status PlanVehicle::Init() {
   absl::StatusOr<v1::MissionInfo> mission = test_support::GetMission(stub_, mission_);
   if (!mission.ok()) return mission.status();
-  now_ = mission->now();
-  tick_period_ = std::max<int64_t>(1, mission->tick_period());
-  resolution_ = std::max<int64_t>(1, mission->resolution());
+  now_ = Ns(mission->now());
+  tick_period_ = std::max<int64_t>(1, Ns(mission->tick_period()));
+  resolution_ = NsPerUnit(*mission);
   state_ = mission->state();
   return absl::OkStatus();
 }
@@ -54,7 +55,7 @@ absl::Status PlanVehicle::ReportDue(std::vector<double>* latencies, bool* any) {
   for (const v1::StepInfo& s : resp.plan().steps()) {
     if (s.kind() != v1::ACTION || !s.has_started_at() || s.has_ended_at()) continue;
     if (reported_steps_[s.id()]) continue;
-    const int64_t end = s.started_at() + s.min_duration();
+    const int64_t end = Ns(s.started_at()) + Ns(s.min_duration());
     if (end < now_ + tick_period_) due.emplace_back(end, s.id());
   }
   std::sort(due.begin(), due.end());
@@ -66,7 +67,7 @@ absl::Status PlanVehicle::ReportDue(std::vector<double>* latencies, bool* any) {
     v1::Observation* o = req.add_observations();
     o->set_kind(v1::OBSERVED_ENDED);
     o->set_step(step);
-    o->set_at(end);
+    *o->mutable_at() = Nanos(end);
     grpc::ClientContext c;
     SetDeadline(&c);
     v1::ReportObservationResponse rr;
@@ -84,9 +85,9 @@ absl::Status PlanVehicle::ReportDue(std::vector<double>* latencies, bool* any) {
 absl::Status PlanVehicle::Step(std::vector<double>* report_latencies) {
   {
     absl::StatusOr<v1::MissionInfo> advanced =
-        test_support::AdvanceClock(stub_, mission_, tick_period_);
+        test_support::AdvanceClock(stub_, mission_, Nanos(tick_period_));
     if (!advanced.ok()) return advanced.status();
-    now_ = advanced->now();
+    now_ = Ns(advanced->now());
     state_ = advanced->state();
   }
   for (int round = 0; round < 100 && state_ == v1::EXECUTING; ++round) {

@@ -60,6 +60,8 @@ class PlanVehicle {
   // ReportObservation's round trip, seconds.
   absl::Status Step(std::vector<double>* report_latencies = nullptr);
   absl::Status RunUntil(int64_t until, std::vector<double>* report_latencies = nullptr);
+  // Times are nanoseconds since the mission origin; resolution() is nanoseconds per PDDL time
+  // unit (RunUntil(210 * resolution()) is time 210 of the problem).
   int64_t now() const { return now_; }
   int64_t resolution() const { return resolution_; }
   bool executing() const { return state_ == v1::EXECUTING; }

@@ -152,12 +152,15 @@ void BM_MissionMemoryBytes(benchmark::State& state) {
       for (const v1::StepInfo& s : plan.steps()) {
         if (reported.size() <= static_cast<size_t>(s.id())) reported.resize(s.id() + 1, false);
         if (s.kind() == v1::ACTION && s.has_started_at() && !s.has_ended_at() &&
-            !reported[s.id()] && s.started_at() + s.min_duration() < m.now() + res) {
+            !reported[s.id()] &&
+            *m.codec().Get(s.started_at(), "") + *m.codec().Get(s.min_duration(), "") <
+                m.now() + res) {
           reported[s.id()] = true;
           v1::Observation* o = obs.add_observations();
           o->set_kind(v1::OBSERVED_ENDED);
           o->set_step(s.id());
-          o->set_at(s.started_at() + s.min_duration());
+          m.codec().Put(*m.codec().Get(s.started_at(), "") + *m.codec().Get(s.min_duration(), ""),
+                        o->mutable_at());
         }
       }
       if (obs.observations_size() > 0) (void)m.Observe(obs);

@@ -11,7 +11,7 @@ endif()
 # A library of its own so that its tests need no server and no gRPC.
 sextant_library(sextant_cli_format
   SOURCES online_format.cc plan_svg.cc
-  DEPS sextant_proto absl::status absl::statusor absl::strings absl::str_format)
+  DEPS sextant_proto sextant_task absl::status absl::statusor absl::strings absl::str_format)
 
 add_executable(sextant
   main.cc

@@ -78,7 +78,6 @@ int ExitCodeOf(grpc::StatusCode code) {
 
 // Goal windows as the server reports them: an unbounded end is a huge number (stn::kInfinity),
 // which a request must not carry (0 there means unbounded).
-constexpr int64_t kUnboundedFrom = std::numeric_limits<int64_t>::max() / 8;
 
 // A mutating call whose request id sextantd had already taken: not applied again.
 constexpr int kExitAlreadyApplied = 8;
@@ -281,7 +280,12 @@ void MissionCreate(const MissionCreateArgs& a) {
   v1::MissionConfig& cfg = *req.mutable_config();
   if (!a.id.empty()) cfg.set_id(a.id);
   if (!a.policy_search.empty()) cfg.set_policy_search(a.policy_search);
-  if (!a.tick.empty()) cfg.set_tick_period(a.tick);
+  if (!a.tick.empty()) {
+    // Parsed in the mission's time unit (a plain number is time units, as the option says).
+    MissionClock unit;
+    unit.unit_seconds = cfg.time_unit() == v1::MINUTE ? 60 : cfg.time_unit() == v1::HOUR ? 3600 : 1;
+    *cfg.mutable_tick_period() = MissionClock::D(TimeOrFail(unit, a.tick, "--tick-period", true));
+  }
   if (!a.clock.empty()) {
     std::string m = absl::AsciiStrToLower(a.clock);
     if (m == "simulated") cfg.mutable_clock()->set_mode(v1::SIMULATED);
@@ -360,7 +364,7 @@ void Watch(const WatchArgs& a) {
     if (show) {
       std::cout << (a.c.json ? Json(e) : EventLine(e, clock)) << std::endl;
     }
-    if (until >= 0 && e.now() >= until) {
+    if (until >= 0 && MissionClock::Ns(e.now()) >= until) {
       ctx.TryCancel();
       while (reader->Read(&e)) {
       }
@@ -446,19 +450,21 @@ void GoalChange(const GoalChangeArgs& a) {
   r.set_mission_id(a.mission);
   r.set_goal_id(a.goal);
   v1::TimeWindow& w = *r.mutable_window();
-  w.set_earliest(a.t.earliest.empty() ? current->window().earliest()
-                                    : TimeOrFail(clock, a.t.earliest, "--earliest", false));
+  *w.mutable_earliest() =
+      a.t.earliest.empty() ? current->window().earliest()
+                           : MissionClock::D(TimeOrFail(clock, a.t.earliest, "--earliest", false));
   const std::string latest = absl::AsciiStrToLower(a.t.latest);
-  if (latest == "none" || latest == "inf") {
-    w.set_latest(0);  // unbounded in requests
+  if (latest == "none" || latest == "inf" || latest == "never") {
+    w.clear_latest();  // absent: unbounded
   } else if (!latest.empty()) {
-    w.set_latest(TimeOrFail(clock, a.t.latest, "--latest", false));
-  } else if (current->window().latest() < kUnboundedFrom) {
-    w.set_latest(current->window().latest());
+    *w.mutable_latest() = MissionClock::D(TimeOrFail(clock, a.t.latest, "--latest", false));
+  } else if (current->window().has_latest()) {
+    *w.mutable_latest() = current->window().latest();
   }
-  w.set_min_duration(a.t.min_duration.empty()
-                         ? current->window().min_duration()
-                         : TimeOrFail(clock, a.t.min_duration, "--min-duration", true));
+  *w.mutable_min_duration() =
+      a.t.min_duration.empty()
+          ? current->window().min_duration()
+          : MissionClock::D(TimeOrFail(clock, a.t.min_duration, "--min-duration", true));
   if (!a.t.policy.empty()) {
     r.set_policy(ParsePolicy(a.t.policy, "--policy"));
     if (r.policy() == v1::POLICY_UNSPECIFIED) {
@@ -473,6 +479,7 @@ void GoalChange(const GoalChangeArgs& a) {
   } else {
     std::cout << (a.t.dry_run ? "would change: " : "changed: ") << GoalLine(resp.goal(), clock)
               << " (plan version " << resp.plan_version() << ")\n";
+    if (a.t.dry_run) std::cout << "would be " << PlanTable(resp.plan(), clock);
   }
 }
 
@@ -492,7 +499,9 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("--config", a->config, "mission configuration (sextant.v1.MissionConfig, text format)");
     cmd->add_option("--id", a->id, "mission id (default: chosen by the server)");
     cmd->add_option("--policy-search", a->policy_search, "paper, cached, temporal, proactive, deferred");
-    cmd->add_option("--tick", a->tick, "tick period in PDDL time units (default 1)");
+    cmd->add_option("--tick-period,--tick", a->tick,
+                    "mission time between two executive rounds: 30s, 1m, or PDDL time units "
+                    "(default: one time unit)");
     cmd->add_option("--clock", a->clock, "simulated (default), accelerated, realtime");
     cmd->add_option("--time-scale", a->time_scale, "accelerated: mission time units per wall second");
     cmd->add_option("--start", a->start, "clock time of the mission origin, HH:MM");
@@ -570,9 +579,18 @@ void RegisterOnlineCommands(CLI::App& app) {
       r.set_mission_id(a->mission);
       r.set_literal(a->literal);
       r.set_name(a->name);
-      if (!a->t.earliest.empty()) r.mutable_window()->set_earliest(TimeOrFail(clock, a->t.earliest, "--earliest", false));
-      if (!a->t.latest.empty()) r.mutable_window()->set_latest(TimeOrFail(clock, a->t.latest, "--latest", false));
-      if (!a->t.min_duration.empty()) r.mutable_window()->set_min_duration(TimeOrFail(clock, a->t.min_duration, "--min-duration", true));
+      if (!a->t.earliest.empty()) {
+        *r.mutable_window()->mutable_earliest() =
+            MissionClock::D(TimeOrFail(clock, a->t.earliest, "--earliest", false));
+      }
+      if (!a->t.latest.empty()) {
+        *r.mutable_window()->mutable_latest() =
+            MissionClock::D(TimeOrFail(clock, a->t.latest, "--latest", false));
+      }
+      if (!a->t.min_duration.empty()) {
+        *r.mutable_window()->mutable_min_duration() =
+            MissionClock::D(TimeOrFail(clock, a->t.min_duration, "--min-duration", true));
+      }
       r.set_policy(ParsePolicy(a->t.policy, "--policy"));
       r.set_priority(a->priority);
       r.set_safety(a->safety);
@@ -583,6 +601,8 @@ void RegisterOnlineCommands(CLI::App& app) {
       } else {
         std::cout << (a->t.dry_run ? "would admit: " : "admitted: ") << GoalLine(resp.goal(), clock)
                   << " (plan version " << resp.plan_version() << ")\n";
+        // A dry run shows the plan it would make (nothing changed on the server).
+        if (a->t.dry_run) std::cout << "would be " << PlanTable(resp.plan(), clock);
       }
     });
   }
@@ -759,7 +779,7 @@ void RegisterOnlineCommands(CLI::App& app) {
       o->set_kind(a->what == "started" ? v1::OBSERVED_STARTED : a->what == "ended" ? v1::OBSERVED_ENDED : v1::OBSERVED_FAILED);
       if (!a->at.empty()) {
         const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
-        o->set_at(TimeOrFail(clock, a->at, "--at", false));
+        *o->mutable_at() = MissionClock::D(TimeOrFail(clock, a->at, "--at", false));
       }
       v1::ReportObservationResponse resp = client.Mutate(&v1::Sextant::Stub::ReportObservation, r, a->request_id);
       std::cout << (a->c.json ? Json(resp) : absl::StrCat("queued ", resp.accepted(), " observation(s)")) << "\n";
@@ -785,7 +805,7 @@ void RegisterOnlineCommands(CLI::App& app) {
       const MissionClock clk = MissionClock::Of(client.Mission(a->mission));
       v1::AdvanceClockRequest r;
       r.set_mission_id(a->mission);
-      r.set_duration(TimeOrFail(clk, a->duration, "DURATION", true));
+      *r.mutable_duration() = MissionClock::D(TimeOrFail(clk, a->duration, "DURATION", true));
       const v1::MissionInfo m = client.Mutate(&v1::Sextant::Stub::AdvanceClock, r, a->request_id).mission();
       std::cout << (a->c.json ? Json(m) : absl::StrCat("now ", clk.FormatTime(m.now()), " (tick ", m.tick(), ")")) << "\n";
     });

@@ -5,27 +5,40 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <utility>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_replace.h"
+#include "planner/time_text.h"
 
 namespace sextant::cli {
 namespace {
 
-constexpr int64_t kInfinity = std::numeric_limits<int64_t>::max() / 4;
+constexpr int64_t kNanosPerSecond = 1'000'000'000;
 
-bool Unbounded(int64_t t) { return t >= kInfinity / 2 || t <= -kInfinity / 2; }
+bool Unbounded(int64_t t) { return t >= MissionClock::kUnbounded / 2; }
 
 std::string Str(std::string_view s) { return std::string(s); }
+
+// Nanoseconds as planner::TimeText ticks: one "tick" per nanosecond.
+planner::TimeText TextOf(const MissionClock& c) {
+  return planner::TimeText{c.unit_seconds * kNanosPerSecond, c.unit_seconds, c.start_minutes};
+}
+
+absl::StatusOr<int64_t> SecondsToNs(double seconds, const std::string& t) {
+  if (!(seconds >= 0) || seconds > 1e12) {
+    return absl::InvalidArgumentError(absl::StrCat("'", t, "' is out of range"));
+  }
+  return static_cast<int64_t>(std::llround(seconds * 1e9));
+}
 
 }  // namespace
 
 MissionClock MissionClock::Of(const v1::MissionInfo& mission) {
   MissionClock c;
-  c.resolution = mission.resolution() > 0 ? mission.resolution() : 1000;
   switch (mission.config().time_unit()) {
     case v1::MINUTE: c.unit_seconds = 60; break;
     case v1::HOUR: c.unit_seconds = 3600; break;
@@ -38,6 +51,17 @@ MissionClock MissionClock::Of(const v1::MissionInfo& mission) {
   return c;
 }
 
+int64_t MissionClock::Ns(const google::protobuf::Duration& d) {
+  return d.seconds() * kNanosPerSecond + d.nanos();
+}
+
+google::protobuf::Duration MissionClock::D(int64_t ns) {
+  google::protobuf::Duration d;
+  d.set_seconds(ns / kNanosPerSecond);
+  d.set_nanos(static_cast<int32_t>(ns % kNanosPerSecond));
+  return d;
+}
+
 absl::StatusOr<int64_t> MissionClock::ParseDuration(std::string_view text) const {
   const std::string t = Str(text);
   if (t.empty()) return absl::InvalidArgumentError("empty duration");
@@ -48,11 +72,7 @@ absl::StatusOr<int64_t> MissionClock::ParseDuration(std::string_view text) const
     if (!absl::SimpleAtod(t, &units) || units < 0) {
       return absl::InvalidArgumentError(absl::StrCat("'", t, "' is not a duration (3h30m, 90s, or time units)"));
     }
-    const double ticks = units * static_cast<double>(resolution);
-    if (std::abs(ticks - std::round(ticks)) > 1e-6) {
-      return absl::InvalidArgumentError(absl::StrCat("'", t, "' is not a whole number of ticks"));
-    }
-    return static_cast<int64_t>(std::llround(ticks));
+    return SecondsToNs(units * static_cast<double>(unit_seconds), t);
   }
   // Numbers followed by d/h/m/s, e.g. 1h30m, 45s, 2d.
   double seconds = 0;
@@ -77,12 +97,7 @@ absl::StatusOr<int64_t> MissionClock::ParseDuration(std::string_view text) const
     }
     i = j + 1;
   }
-  const double ticks = seconds / unit_seconds * static_cast<double>(resolution);
-  if (std::abs(ticks - std::round(ticks)) > 1e-6) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("'", t, "' is not a whole number of mission ticks"));
-  }
-  return static_cast<int64_t>(std::llround(ticks));
+  return SecondsToNs(seconds, t);
 }
 
 absl::StatusOr<int64_t> MissionClock::ParseTime(std::string_view text) const {
@@ -98,34 +113,23 @@ absl::StatusOr<int64_t> MissionClock::ParseTime(std::string_view text) const {
     return absl::InvalidArgumentError(absl::StrCat(
         "'", t, "': the mission has no start clock time; give a time from its origin, e.g. 3h30m"));
   }
-  const double seconds = (h * 60 + m - start_minutes) * 60.0 + s;
+  const int64_t seconds = (h * 60 + m - start_minutes) * int64_t{60} + s;
   if (seconds < 0) {
     return absl::InvalidArgumentError(absl::StrCat("'", t, "' is before the mission start"));
   }
-  return static_cast<int64_t>(std::llround(seconds / unit_seconds * static_cast<double>(resolution)));
+  return seconds * kNanosPerSecond;
 }
 
-std::string MissionClock::FormatTime(int64_t ticks) const {
-  if (Unbounded(ticks)) return ticks > 0 ? "inf" : "-inf";
-  const double units = static_cast<double>(ticks) / static_cast<double>(resolution);
-  if (start_minutes < 0) return absl::StrFormat("t=%g", units);
-  const double seconds = units * unit_seconds + start_minutes * 60.0;
-  const int64_t whole = static_cast<int64_t>(std::floor(seconds + 1e-9));
-  const int64_t h = whole / 3600, m = (whole / 60) % 60, s = whole % 60;
-  if (s == 0) return absl::StrFormat("%02d:%02d", h, m);
-  return absl::StrFormat("%02d:%02d:%02d", h, m, s);
+std::string MissionClock::FormatTime(int64_t ns) const {
+  if (Unbounded(ns)) return "never";
+  // Whole seconds in tables and timelines (an epsilon after 10:16 reads "10:16"); the
+  // server's texts keep every digit.
+  return TextOf(*this).Time(ns / kNanosPerSecond * kNanosPerSecond);
 }
 
-std::string MissionClock::FormatDuration(int64_t ticks) const {
-  if (Unbounded(ticks)) return "inf";
-  const double seconds = static_cast<double>(ticks) / static_cast<double>(resolution) * unit_seconds;
-  const int64_t whole = static_cast<int64_t>(std::llround(seconds));
-  const int64_t h = whole / 3600, m = (whole / 60) % 60, s = whole % 60;
-  std::string out;
-  if (h > 0) absl::StrAppend(&out, h, "h");
-  if (m > 0 || (h > 0 && s > 0)) absl::StrAppend(&out, h > 0 ? absl::StrFormat("%02dm", m) : absl::StrCat(m, "m"));
-  if (s > 0 || out.empty()) absl::StrAppend(&out, s, "s");
-  return out;
+std::string MissionClock::FormatDuration(int64_t ns) const {
+  if (Unbounded(ns)) return "unbounded";
+  return TextOf(*this).Duration(ns);
 }
 
 std::string PolicyWord(v1::Policy policy) {
@@ -154,7 +158,8 @@ std::string EventLine(const v1::MissionEvent& e, const MissionClock& clock) {
         }
         return absl::StrCat(head, "DISPATCH ", what, "  [", why, "] ", d.policy().explanation());
       }
-      return absl::StrCat(head, "WAIT     ", what, " until ", clock.FormatTime(d.latest()), "  ",
+      return absl::StrCat(head, "WAIT     ", what, " until ",
+                          clock.FormatTime(MissionClock::UbNs(d.has_latest(), d.latest())), "  ",
                           d.policy().explanation());
     }
     case v1::MissionEvent::kPlanChanged:
@@ -165,8 +170,24 @@ std::string EventLine(const v1::MissionEvent& e, const MissionClock& clock) {
     case v1::MissionEvent::kClock:
       return absl::StrCat(head, "TICK     ", e.clock().tick());
     case v1::MissionEvent::kObservation:
-      return absl::StrCat(head, "OBSERVE  ", e.observation().ok() ? "applied" : "refused: ",
-                          e.observation().error());
+    {
+      const v1::ObservationApplied& o = e.observation();
+      std::string what;
+      if (o.has_observation()) {
+        const v1::Observation& r = o.observation();
+        switch (r.kind()) {
+          case v1::OBSERVED_STARTED: what = absl::StrCat("step ", r.step(), " started"); break;
+          case v1::OBSERVED_ENDED: what = absl::StrCat("step ", r.step(), " ended"); break;
+          case v1::OBSERVED_FAILED: what = absl::StrCat("step ", r.step(), " failed"); break;
+          default: what = r.fact(); break;
+        }
+        absl::StrAppend(&what, " at ", clock.FormatTime(r.at()), " ");
+      }
+      return absl::StrCat(head, "OBSERVE  ", what,
+                          o.ok() ? (o.duplicate() ? "duplicate (already recorded)" : "applied")
+                                 : "refused: ",
+                          o.error());
+    }
     case v1::MissionEvent::kOverdue:
       return absl::StrCat(head, "OVERDUE  ", e.overdue().label(), " (latest ",
                           clock.FormatTime(e.overdue().latest()), ")");
@@ -181,18 +202,27 @@ std::string EventLine(const v1::MissionEvent& e, const MissionClock& clock) {
 
 std::string MissionLine(const v1::MissionInfo& m) {
   const MissionClock clock = MissionClock::Of(m);
-  return absl::StrFormat("%-16s %-10s %-24s now %-8s plan v%d  goals %d admitted, %d achieved  %s %s",
-                         m.id(), v1::MissionState_Name(m.state()), m.problem_name(),
-                         clock.FormatTime(m.now()), m.plan_version(), m.goals_admitted(),
-                         m.goals_achieved(), v1::ClockMode_Name(m.config().clock().mode()),
+  const v1::GoalCounts& g = m.goals();
+  std::string goals = absl::StrCat(g.admitted(), " admitted, ", g.achieved(), " achieved");
+  for (const auto& [n, word] : {std::pair<int, const char*>{g.pending(), "pending"},
+                                {g.refused(), "refused"},
+                                {g.dropped(), "dropped"},
+                                {g.failed(), "failed"}}) {
+    if (n > 0) absl::StrAppend(&goals, ", ", n, " ", word);
+  }
+  return absl::StrFormat("%-16s %-10s %-24s now %-8s plan v%d  goals %s  %s %s", m.id(),
+                         v1::MissionState_Name(m.state()), m.problem_name(),
+                         clock.FormatTime(m.now()), m.plan_version(), goals,
+                         v1::ClockMode_Name(m.config().clock().mode()),
                          m.config().policy_search());
 }
 
 std::string GoalLine(const v1::GoalInfo& g, const MissionClock& clock) {
   std::string window;
-  if (g.window().earliest() > 0 || !Unbounded(g.window().latest())) {
-    window = absl::StrCat(" window [", clock.FormatTime(g.window().earliest()), ", ",
-                          clock.FormatTime(g.window().latest()), "]");
+  if (MissionClock::Ns(g.window().earliest()) > 0 || g.window().has_latest()) {
+    window = absl::StrCat(
+        " window [", clock.FormatTime(g.window().earliest()), ", ",
+        clock.FormatTime(MissionClock::UbNs(g.window().has_latest(), g.window().latest())), "]");
   }
   return absl::StrCat(g.id(), " ", g.literal(), " ", v1::GoalStatus_Name(g.status()), " (",
                       PolicyWord(g.policy()), g.priority() != 0 ? absl::StrCat(", priority ", g.priority()) : "",
@@ -214,8 +244,12 @@ std::string PlanTable(const v1::PlanInfo& plan, const MissionClock& clock) {
     absl::AsciiStrToLower(&status);
     absl::StrAppend(&out, absl::StrFormat("%-4d %-34s %-9s %-15s %-15s %-10s %s\n", s.id(),
                                           s.label(), status,
-                                          range(s.start_lb(), s.start_ub(), s.has_started_at()),
-                                          range(s.end_lb(), s.end_ub(), s.has_ended_at()),
+                                          range(MissionClock::Ns(s.start_lb()),
+                                                MissionClock::UbNs(s.has_start_ub(), s.start_ub()),
+                                                s.has_started_at()),
+                                          range(MissionClock::Ns(s.end_lb()),
+                                                MissionClock::UbNs(s.has_end_ub(), s.end_ub()),
+                                                s.has_ended_at()),
                                           PolicyWord(s.policy().policy()),
                                           s.policy().explanation()));
   }
@@ -226,11 +260,14 @@ std::string PlanTable(const v1::PlanInfo& plan, const MissionClock& clock) {
 
 std::string PlanGantt(const v1::PlanInfo& plan, const MissionClock& clock, int width) {
   width = std::max(width, 20);
+  using C = MissionClock;
   int64_t horizon = 1;
   for (const v1::StepInfo& s : plan.steps()) {
     if (s.kind() != v1::ACTION && s.kind() != v1::GOAL) continue;
-    horizon = std::max(horizon, s.end_lb());
-    if (!Unbounded(s.start_ub())) horizon = std::max(horizon, s.start_ub() + (s.end_lb() - s.start_lb()));
+    horizon = std::max(horizon, C::Ns(s.end_lb()));
+    if (s.has_start_ub()) {
+      horizon = std::max(horizon, C::Ns(s.start_ub()) + (C::Ns(s.end_lb()) - C::Ns(s.start_lb())));
+    }
   }
   auto col = [&](int64_t t) {
     return static_cast<int>(std::clamp<int64_t>(t * width / horizon, 0, width - 1));
@@ -242,13 +279,14 @@ std::string PlanGantt(const v1::PlanInfo& plan, const MissionClock& clock, int w
     if (s.kind() != v1::ACTION) continue;
     std::string row(width, ' ');
     const bool executed = s.has_started_at();
-    const int a = col(s.start_lb()), b = std::max(col(s.end_lb()), a);
+    const int a = col(C::Ns(s.start_lb())), b = std::max(col(C::Ns(s.end_lb())), a);
     for (int i = a; i <= b; ++i) row[i] = executed ? '#' : '=';
-    if (!executed && !Unbounded(s.start_ub()) && s.start_ub() > s.start_lb()) {
-      const int c = col(s.start_ub());
+    if (!executed && s.has_start_ub() && C::Ns(s.start_ub()) > C::Ns(s.start_lb())) {
+      const int c = col(C::Ns(s.start_ub()));
       for (int i = b + 1; i <= std::min(width - 1, c + (b - a)); ++i) row[i] = '.';
     }
-    row[col(plan.now())] = row[col(plan.now())] == ' ' ? '|' : row[col(plan.now())];
+    const int now = col(C::Ns(plan.now()));
+    row[now] = row[now] == ' ' ? '|' : row[now];
     const char mark = s.policy().policy() == v1::EARLIEST_START ? 'P' : 'D';
     absl::StrAppend(&out, absl::StrFormat("%c %-34s %s\n", mark, s.label().substr(0, 34), row));
   }

@@ -6,6 +6,7 @@
 // lines, plans as a table, a terminal Gantt chart and Graphviz. Protobuf messages only, no gRPC.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -14,23 +15,35 @@
 
 namespace sextant::cli {
 
-// How a mission measures time (from its MissionInfo).
+// How a mission measures time (from its MissionInfo). The API's times are Durations since the
+// mission origin; the CLI holds them as int64 nanoseconds (kUnbounded for an absent upper
+// bound) and prints them as every Sextant text does (planner/time_text.h).
 struct MissionClock {
-  int64_t resolution = 1000;     // ticks per PDDL time unit
-  double unit_seconds = 1;       // seconds per PDDL time unit
-  int start_minutes = -1;        // clock time of the origin, minutes after midnight; -1: none
+  static constexpr int64_t kUnbounded = std::numeric_limits<int64_t>::max() / 4;
+  int64_t unit_seconds = 1;  // seconds per PDDL time unit
+  int start_minutes = -1;    // clock time of the origin, minutes after midnight; -1: none
 
   static MissionClock Of(const v1::MissionInfo& mission);
+  static int64_t Ns(const google::protobuf::Duration& d);
+  // An upper bound: kUnbounded when absent.
+  static int64_t UbNs(bool has, const google::protobuf::Duration& d) {
+    return has ? Ns(d) : kUnbounded;
+  }
+  static google::protobuf::Duration D(int64_t ns);
   // "3h30m", "90s", "1h", "45m10s", or a plain decimal in the mission's time unit ("12.5"):
-  // mission ticks, exactly (INVALID_ARGUMENT when not a whole number of ticks).
+  // nanoseconds (the server keeps times to its resolution).
   absl::StatusOr<int64_t> ParseDuration(std::string_view text) const;
   // "11:30" (needs a start time; the next day's times are not guessed) or a duration from the
-  // origin ("3h30m"): mission ticks from the origin.
+  // origin ("3h30m"): nanoseconds from the origin.
   absl::StatusOr<int64_t> ParseTime(std::string_view text) const;
-  // "11:30" / "11:30:15" with a start time, else "t=210" (time units); "inf" for unbounded.
-  std::string FormatTime(int64_t ticks) const;
-  // "3h30m", "45s", "1h05m"; plain time units when the unit is not seconds-based.
-  std::string FormatDuration(int64_t ticks) const;
+  // "11:30" / "11:30:15" with a start time, else "+3:30:00"; "never" for unbounded.
+  std::string FormatTime(int64_t ns) const;
+  std::string FormatTime(const google::protobuf::Duration& d) const { return FormatTime(Ns(d)); }
+  // "3h30m", "45s", "1h05m".
+  std::string FormatDuration(int64_t ns) const;
+  std::string FormatDuration(const google::protobuf::Duration& d) const {
+    return FormatDuration(Ns(d));
+  }
 };
 
 std::string PolicyWord(v1::Policy policy);  // "proactive", "deferred", "none"

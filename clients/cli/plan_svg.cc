@@ -16,6 +16,9 @@ constexpr int64_t kUnbounded = std::numeric_limits<int64_t>::max() / 8;
 
 bool Finite(int64_t t) { return t < kUnbounded && t > -kUnbounded; }
 
+int64_t N(const google::protobuf::Duration& d) { return MissionClock::Ns(d); }
+int64_t U(bool has, const google::protobuf::Duration& d) { return MissionClock::UbNs(has, d); }
+
 std::string Xml(const std::string& s) {
   std::string out;
   out.reserve(s.size());
@@ -56,21 +59,21 @@ constexpr int kTop = 58;  // title and axis labels above the first row
 
 // Where the time axis ends: the latest finite time worth showing.
 int64_t Horizon(const v1::PlanInfo& plan) {
-  int64_t h = std::max<int64_t>(plan.now(), 1);
+  int64_t h = std::max<int64_t>(N(plan.now()), 1);
   for (const v1::StepInfo& s : plan.steps()) {
     if (s.kind() != v1::ACTION && s.kind() != v1::GOAL) continue;
-    for (int64_t t : {s.start_lb(), s.end_lb(), s.end_ub(), s.start_ub()}) {
+    for (int64_t t : {N(s.start_lb()), N(s.end_lb()), U(s.has_end_ub(), s.end_ub()), U(s.has_start_ub(), s.start_ub())}) {
       if (Finite(t)) h = std::max(h, t);
     }
-    if (s.has_ended_at()) h = std::max(h, s.ended_at());
+    if (s.has_ended_at()) h = std::max(h, N(s.ended_at()));
   }
   return h;
 }
 
 // Axis step: a round number of mission seconds giving about `target` labels.
 int64_t AxisStep(int64_t horizon, const MissionClock& clock, int target) {
-  const double ticks_per_second =
-      static_cast<double>(clock.resolution) / std::max(clock.unit_seconds, 1e-9);
+  (void)clock;
+  const double ticks_per_second = 1e9;  // the CLI's times are nanoseconds
   for (double seconds : {1.0, 2.0, 5.0, 10.0, 15.0, 30.0, 60.0, 120.0, 300.0, 600.0, 900.0,
                          1800.0, 3600.0, 7200.0, 10800.0, 21600.0, 43200.0, 86400.0}) {
     const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(seconds * ticks_per_second));
@@ -89,7 +92,7 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
     if (s.kind() == v1::GOAL) goals.push_back(&s);
   }
   // In the order they happen (executed times first), then by id: a stable reading order.
-  auto when = [](const v1::StepInfo* s) { return s->has_started_at() ? s->started_at() : s->start_lb(); };
+  auto when = [](const v1::StepInfo* s) { return s->has_started_at() ? N(s->started_at()) : N(s->start_lb()); };
   std::stable_sort(actions.begin(), actions.end(), [&](const v1::StepInfo* a, const v1::StepInfo* b) {
     return when(a) != when(b) ? when(a) < when(b) : a->id() < b->id();
   });
@@ -134,7 +137,7 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
           ? absl::StrCat("plan version ", plan.version(), " (", plan.policy_search().empty()
                                                                       ? "paper"
                                                                       : plan.policy_search(),
-                         "), now ", clock.FormatTime(plan.now()))
+                         "), now ", clock.FormatTime(N(plan.now())))
           : options.title;
   absl::StrAppend(&out, absl::StrFormat("<text x=\"10\" y=\"20\" font-size=\"15\" font-weight=\"bold\">%s</text>\n",
                                         Xml(title)));
@@ -155,12 +158,12 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
     const double bar_y = y + 5, bar_h = kRowHeight - 10;
     const std::string cls = PolicyClass(s->policy().policy());
     const std::string color = PolicyColor(s->policy().policy());
-    const int64_t duration = std::max<int64_t>(0, s->end_lb() - s->start_lb());
-    std::string tip = absl::StrCat(s->label(), "\nstart ", clock.FormatTime(s->start_lb()), "..",
-                                   clock.FormatTime(s->start_ub()), ", end ",
-                                   clock.FormatTime(s->end_lb()), "..", clock.FormatTime(s->end_ub()));
-    if (s->has_started_at()) absl::StrAppend(&tip, "\nstarted ", clock.FormatTime(s->started_at()));
-    if (s->has_ended_at()) absl::StrAppend(&tip, ", ended ", clock.FormatTime(s->ended_at()));
+    const int64_t duration = std::max<int64_t>(0, N(s->end_lb()) - N(s->start_lb()));
+    std::string tip = absl::StrCat(s->label(), "\nstart ", clock.FormatTime(N(s->start_lb())), "..",
+                                   clock.FormatTime(U(s->has_start_ub(), s->start_ub())), ", end ",
+                                   clock.FormatTime(N(s->end_lb())), "..", clock.FormatTime(U(s->has_end_ub(), s->end_ub())));
+    if (s->has_started_at()) absl::StrAppend(&tip, "\nstarted ", clock.FormatTime(N(s->started_at())));
+    if (s->has_ended_at()) absl::StrAppend(&tip, ", ended ", clock.FormatTime(N(s->ended_at())));
     absl::StrAppend(&tip, "\n", PolicyWord(s->policy().policy()));
     if (!s->policy().explanation().empty()) absl::StrAppend(&tip, ": ", s->policy().explanation());
     absl::StrAppend(&out, absl::StrFormat("<g class=\"step %s\" id=\"step-%d\"><title>%s</title>", cls,
@@ -171,20 +174,20 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
                                           Xml(s->label().substr(0, 40))));
     if (!s->has_started_at()) {
       // Not started: where it may start, where it is at the earliest, and at the latest.
-      const int64_t latest_start = Finite(s->start_ub()) ? s->start_ub() : horizon;
-      absl::StrAppend(&out, rect(s->start_lb(), latest_start, y + 2, kRowHeight - 4, "window", color));
-      absl::StrAppend(&out, rect(s->start_lb(), s->end_lb(), bar_y, bar_h, "earliest", color));
-      if (Finite(s->start_ub()) && s->start_ub() > s->start_lb()) {
-        absl::StrAppend(&out, rect(s->start_ub(), s->start_ub() + duration, bar_y, bar_h, "latest", color));
+      const int64_t latest_start = Finite(U(s->has_start_ub(), s->start_ub())) ? U(s->has_start_ub(), s->start_ub()) : horizon;
+      absl::StrAppend(&out, rect(N(s->start_lb()), latest_start, y + 2, kRowHeight - 4, "window", color));
+      absl::StrAppend(&out, rect(N(s->start_lb()), N(s->end_lb()), bar_y, bar_h, "earliest", color));
+      if (Finite(U(s->has_start_ub(), s->start_ub())) && U(s->has_start_ub(), s->start_ub()) > N(s->start_lb())) {
+        absl::StrAppend(&out, rect(U(s->has_start_ub(), s->start_ub()), U(s->has_start_ub(), s->start_ub()) + duration, bar_y, bar_h, "latest", color));
       }
     } else {
-      const int64_t end = s->has_ended_at() ? s->ended_at() : std::max(plan.now(), s->started_at());
-      absl::StrAppend(&out, rect(s->started_at(), end, bar_y, bar_h, "executed", color));
+      const int64_t end = s->has_ended_at() ? N(s->ended_at()) : std::max(N(plan.now()), N(s->started_at()));
+      absl::StrAppend(&out, rect(N(s->started_at()), end, bar_y, bar_h, "executed", color));
       if (!s->has_ended_at()) {
         // Running: it may end anywhere in [end_lb, end_ub].
-        const int64_t end_ub = Finite(s->end_ub()) ? s->end_ub() : horizon;
-        absl::StrAppend(&out, rect(s->end_lb(), end_ub, y + 2, kRowHeight - 4, "window", color));
-        absl::StrAppend(&out, rect(s->started_at(), s->end_lb(), bar_y, bar_h, "earliest", color));
+        const int64_t end_ub = Finite(U(s->has_end_ub(), s->end_ub())) ? U(s->has_end_ub(), s->end_ub()) : horizon;
+        absl::StrAppend(&out, rect(N(s->end_lb()), end_ub, y + 2, kRowHeight - 4, "window", color));
+        absl::StrAppend(&out, rect(N(s->started_at()), N(s->end_lb()), bar_y, bar_h, "earliest", color));
       }
     }
     absl::StrAppend(&out, "</g>\n");
@@ -192,9 +195,9 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
   }
   for (const v1::StepInfo* s : goals) {
     const double y = kTop + row * kRowHeight;
-    const int64_t until = Finite(s->end_ub()) ? s->end_ub() : horizon;
-    std::string tip = absl::StrCat(s->label(), "\nwithin ", clock.FormatTime(s->start_lb()), "..",
-                                   clock.FormatTime(s->end_ub()), "\n",
+    const int64_t until = Finite(U(s->has_end_ub(), s->end_ub())) ? U(s->has_end_ub(), s->end_ub()) : horizon;
+    std::string tip = absl::StrCat(s->label(), "\nwithin ", clock.FormatTime(N(s->start_lb())), "..",
+                                   clock.FormatTime(U(s->has_end_ub(), s->end_ub())), "\n",
                                    PolicyWord(s->policy().policy()));
     const bool achieved = s->status() == v1::FINISHED;
     if (achieved) absl::StrAppend(&tip, ", achieved");
@@ -202,10 +205,10 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
                                           Xml(tip)));
     absl::StrAppend(&out, absl::StrFormat("<text x=\"10\" y=\"%.1f\" fill=\"#6a51a3\">%s</text>", y + 16,
                                           Xml(s->label().substr(0, 42))));
-    absl::StrAppend(&out, rect(s->start_lb(), until, y + 7, kRowHeight - 14, "goalwindow", kGoalColor));
+    absl::StrAppend(&out, rect(N(s->start_lb()), until, y + 7, kRowHeight - 14, "goalwindow", kGoalColor));
     if (achieved && s->has_ended_at()) {
       absl::StrAppend(&out, absl::StrFormat("<circle class=\"achieved\" cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"#6a51a3\"/>",
-                                            x(s->ended_at()), y + kRowHeight / 2.0));
+                                            x(N(s->ended_at())), y + kRowHeight / 2.0));
     }
     absl::StrAppend(&out, "</g>\n");
     ++row;
@@ -219,8 +222,8 @@ std::string PlanSvg(const v1::PlanInfo& plan, const MissionClock& clock,
   absl::StrAppend(&out, absl::StrFormat(
                             "<line class=\"now\" x1=\"%.1f\" y1=\"%d\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#d62728\" stroke-width=\"2\"/>"
                             "<text x=\"%.1f\" y=\"%.1f\" fill=\"#d62728\" text-anchor=\"middle\">now %s</text>\n",
-                            x(plan.now()), kTop - 4, x(plan.now()), bottom, x(plan.now()), bottom + 14,
-                            Xml(clock.FormatTime(plan.now()))));
+                            x(N(plan.now())), kTop - 4, x(N(plan.now())), bottom, x(N(plan.now())), bottom + 14,
+                            Xml(clock.FormatTime(N(plan.now())))));
   // Legend.
   const double ly = bottom + 36;
   absl::StrAppend(&out, absl::StrFormat(

@@ -129,23 +129,26 @@ class Vehicle {
     grpc::Status st = stub_->GetMission(&ctx, r, &resp);
     if (!st.ok()) return st;
     clock_ = MissionClock::Of(resp.mission());
-    tick_period_ = std::max<int64_t>(1, resp.mission().tick_period());
+    tick_period_ = std::max<int64_t>(1, MissionClock::Ns(resp.mission().tick_period()));
+    resolution_ = std::max<int64_t>(1, MissionClock::Ns(resp.mission().time_resolution()));
     return grpc::Status::OK;
   }
 
   void Handle(const v1::MissionEvent& e) {
-    now_ = std::max(now_, e.now());
+    now_ = std::max(now_, MissionClock::Ns(e.now()));
+    // Action starts are the dispatches with a duration (min_duration is set for them alone).
     if (e.has_decision() && e.decision().action() == v1::DISPATCH &&
-        e.decision().happening() == v1::START && e.decision().max_duration() > 0 &&
+        e.decision().happening() == v1::START && e.decision().has_min_duration() &&
         running_.count(e.decision().step()) == 0) {
       const v1::DispatchDecision& d = e.decision();
       const int64_t duration = Draw(d);
+      const int64_t at = MissionClock::Ns(d.at());
       // Timed from when the server executed the start, which may be an epsilon after this tick.
-      Running r{d.step(), d.label(), d.at() + duration, false};
+      Running r{d.step(), d.label(), at + duration, false};
       for (const std::string& f : o_.fail) {
         if (!f.empty() && d.label().find(f) != std::string::npos) {
           r.fail = true;
-          r.end = d.at() + duration / 2;
+          r.end = at + duration / 2 / resolution_ * resolution_;
         }
       }
       Log(absl::StrCat(clock_.FormatTime(d.at()), " vehicle: start ", d.label(), " for ",
@@ -176,7 +179,7 @@ class Vehicle {
     v1::Observation* o = req.add_observations();
     o->set_kind(r.fail ? v1::OBSERVED_FAILED : v1::OBSERVED_ENDED);
     o->set_step(r.step);
-    o->set_at(r.end);
+    *o->mutable_at() = MissionClock::D(r.end);
     // One request id for all the attempts of this report: a retry after a lost answer is
     // answered "already applied" instead of reporting the end twice.
     const std::string request_id = sextant::clients::NewRequestId("vehicle-");
@@ -212,27 +215,31 @@ class Vehicle {
 
   Options o_;
   std::unique_ptr<v1::Sextant::Stub> stub_;
-  // The step's true duration, ticks (see Options::durations).
+  // The step's true duration, nanoseconds, a whole number of the mission's resolution (see
+  // Options::durations): drawn in resolution steps, so the same seed gives the same mission.
   int64_t Draw(const v1::DispatchDecision& d) {
-    int64_t lo = d.min_duration(), hi = d.max_duration();
+    const int64_t min = MissionClock::Ns(d.min_duration()) / resolution_;
+    int64_t lo = min;
+    int64_t hi = d.has_max_duration() ? MissionClock::Ns(d.max_duration()) / resolution_ : min;
     if (!d.contingent()) {
-      const double nominal = static_cast<double>(d.min_duration());
+      const double nominal = static_cast<double>(min);
       lo = static_cast<int64_t>(std::floor(nominal * (1 - o_.spread)));
       hi = static_cast<int64_t>(std::ceil(nominal * (1 + o_.spread)));
       lo = std::max<int64_t>(lo, 0);
     }
-    if (o_.durations == "adversarial") return hi;
+    if (o_.durations == "adversarial") return hi * resolution_;
     if (o_.durations == "uniform" && hi > lo) {
       std::uniform_int_distribution<int64_t> u(lo, hi);
-      return u(rng_);
+      return u(rng_) * resolution_;
     }
-    return d.min_duration();
+    return min * resolution_;
   }
 
   std::mt19937_64 rng_;
   MissionClock clock_;
   int64_t now_ = 0;
-  int64_t tick_period_ = 1;
+  int64_t tick_period_ = 1;  // nanoseconds, as every time here
+  int64_t resolution_ = 1;   // nanoseconds of one tick of the mission's resolution
   std::map<int32_t, Running> running_;
 };
 

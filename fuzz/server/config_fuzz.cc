@@ -27,8 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   request.set_domain_pddl(sextant::fuzz::Domain());
   request.set_problem_pddl(sextant::fuzz::Problem());
   // A configuration may ask for long planning: keep the fuzzer's inputs short.
-  if (request.config().plan_time_limit_seconds() > 1) {
-    request.mutable_config()->set_plan_time_limit_seconds(1);
+  if (request.config().plan_time_limit().seconds() >= 1) {
+    request.mutable_config()->mutable_plan_time_limit()->set_seconds(1);
+    request.mutable_config()->mutable_plan_time_limit()->set_nanos(0);
   }
   sextant::server::MissionLimits limits;
   limits.max_goal_policies = 16;
@@ -43,7 +44,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   v1::MissionInfo info;
   (*m)->FillInfo(&info);
-  Check(info.config().tick_period().empty() || info.tick_period() > 0);
+  // Every default is filled in: the period as kept, positive.
+  Check(info.config().has_tick_period() && info.tick_period().seconds() >= 0 &&
+        (info.tick_period().seconds() > 0 || info.tick_period().nanos() > 0));
+  Check(info.has_now() && info.has_time_resolution());
   Check(info.config().goal_policies_size() == request.config().goal_policies_size());
   Check(events > 0);
   return 0;

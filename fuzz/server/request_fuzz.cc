@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fuzz/server/mission_fixture.h"
+#include "google/protobuf/duration.pb.h"
 #include "server/plan_reviser.h"
 
 namespace {
@@ -60,19 +61,23 @@ std::string Literal(Bytes& in) {
   return in.Take(in.Byte() % 64);  // raw text
 }
 
-// A time near the mission's clock (most of the time) or any int64.
-int64_t Time(Bytes& in, int64_t now, int64_t period) {
+// A time near the mission's clock (most of the time) as the API writes it, or any Duration,
+// malformed ones (nanos out of range, signs that differ) included.
+void Time(Bytes& in, const sextant::server::Mission& m, int64_t now, int64_t period,
+          google::protobuf::Duration* d) {
   const uint8_t b = in.Byte();
-  if (b < 200) return now + (static_cast<int64_t>(b % 41) - 20) * period / 4;
-  if (b < 230) return static_cast<int64_t>(in.Byte()) * period;
-  return in.Int64();
+  if (b < 200) return m.codec().Put(now + (static_cast<int64_t>(b % 41) - 20) * period / 4, d);
+  if (b < 230) return m.codec().Put(static_cast<int64_t>(in.Byte()) * period, d);
+  d->set_seconds(in.Int64());
+  d->set_nanos(static_cast<int32_t>(in.Int64()));
 }
 
-void Window(Bytes& in, int64_t now, int64_t period, sextant::v1::TimeWindow* w) {
+void Window(Bytes& in, const sextant::server::Mission& m, int64_t now, int64_t period,
+            sextant::v1::TimeWindow* w) {
   const uint8_t mask = in.Byte();
-  if (mask & 1) w->set_earliest(Time(in, now, period));
-  if (mask & 2) w->set_latest(Time(in, now, period));
-  if (mask & 4) w->set_min_duration(Time(in, 0, period));
+  if (mask & 1) Time(in, m, now, period, w->mutable_earliest());
+  if (mask & 2) Time(in, m, now, period, w->mutable_latest());
+  if (mask & 4) Time(in, m, 0, period, w->mutable_min_duration());
 }
 
 // A request built from the bytes; returns its status.
@@ -85,7 +90,7 @@ absl::Status Apply(Bytes& in, sextant::server::Mission& m) {
       v1::AddGoalRequest r;
       r.set_literal(Literal(in));
       if (in.Byte() & 1) r.set_name(in.Take(in.Byte() % 16));
-      Window(in, now, period, r.mutable_window());
+      Window(in, m, now, period, r.mutable_window());
       r.set_policy(static_cast<v1::Policy>(in.Byte() % 5));
       r.set_priority(static_cast<int8_t>(in.Byte()));
       r.set_dry_run(in.Byte() & 1);
@@ -95,7 +100,7 @@ absl::Status Apply(Bytes& in, sextant::server::Mission& m) {
     case 1: {
       v1::ChangeGoalRequest r;
       r.set_goal_id(static_cast<int>(in.Byte() % 12) - 2);
-      Window(in, now, period, r.mutable_window());
+      Window(in, m, now, period, r.mutable_window());
       r.set_policy(static_cast<v1::Policy>(in.Byte() % 5));
       r.set_priority(static_cast<int8_t>(in.Byte()));
       r.set_dry_run(in.Byte() & 1);
@@ -116,7 +121,7 @@ absl::Status Apply(Bytes& in, sextant::server::Mission& m) {
         v1::Observation* o = r.add_observations();
         o->set_kind(static_cast<v1::ObservationKind>(in.Byte() % 6));
         o->set_step(static_cast<int>(in.Byte() % 40) - 2);
-        if (in.Byte() & 1) o->set_at(Time(in, now, period));
+        if (in.Byte() & 1) Time(in, m, now, period, o->mutable_at());
         if (o->kind() == v1::OBSERVED_FACT || (in.Byte() & 1)) o->set_fact(Literal(in));
       }
       absl::StatusOr<int> accepted = m.Observe(r);
@@ -149,7 +154,8 @@ absl::Status Apply(Bytes& in, sextant::server::Mission& m) {
           v1::Observation* o = r.add_observations();
           o->set_kind(in.Byte() < 230 ? v1::OBSERVED_ENDED : v1::OBSERVED_FAILED);
           o->set_step(s.id());
-          o->set_at(std::max(s.started_at() + s.min_duration(), plan.now()));
+          const int64_t end = *m.codec().Get(s.started_at(), "") + *m.codec().Get(s.min_duration(), "");
+          m.codec().Put(std::max(end, m.now()), o->mutable_at());
           break;
         }
       }

@@ -200,8 +200,7 @@ Mission::Mission(Plan plan) : plan_(std::move(plan)) {
 }
 
 std::string Mission::TimeText(Time t) const {
-  if (t >= stn::kInfinity) return "never";
-  return FormatTimeCompact(t, plan_.task->resolution);
+  return TimeTextOf(plan_).Time(t);
 }
 
 std::string Mission::Valid(const Plan& plan) const {

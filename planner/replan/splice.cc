@@ -394,8 +394,9 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     if (g.window.latest < stn::kInfinity) {
       if (g.window.latest < cut) {
         return absl::FailedPreconditionError(
-            absl::StrCat("the window of goal ", g.name, " closes at ", g.window.latest,
-                         ", before ", cut));
+            absl::StrCat("the window of goal ", g.name, " closes at ",
+                         TimeTextOf(plan).Time(g.window.latest), ", before ",
+                         TimeTextOf(plan).Time(cut)));
       }
       w.window.latest = g.window.latest - cut;
     }

@@ -129,6 +129,15 @@ absl::StatusOr<std::unique_ptr<Journal>> Journal::Open(const std::string& dir) {
       return fail(absl::StatusCode::kDataLoss,
                   absl::StrCat("has no valid schema version (", *version, ")"));
     }
+    if (*version < kSchemaVersion) {
+      // Version 1 journaled requests whose times were integer ticks; the API's times are now
+      // google.protobuf.Durations, and those payloads cannot be replayed as they were.
+      return fail(absl::StatusCode::kFailedPrecondition,
+                  absl::StrCat("was written by an older sextantd (schema version ", *version,
+                               ", API times in ticks); this one reads version ", kSchemaVersion,
+                               ": finish its missions with that sextantd, or start on a new "
+                               "--data-dir"));
+    }
   }
   // WAL: an append is one small sequential write; synchronous=FULL: fsync'd at every commit.
   absl::StatusOr<std::string> mode = QueryText(db, "PRAGMA journal_mode=WAL");

@@ -27,8 +27,9 @@ struct sqlite3;
 namespace sextant::server::journal {
 
 // Version of the tables this code writes (PRAGMA user_version); a journal with a higher one
-// comes from a newer sextantd and is refused.
-inline constexpr int kSchemaVersion = 1;
+// comes from a newer sextantd and is refused, as is version 1 (its requests' times were ticks,
+// before the API wrote every time as a google.protobuf.Duration).
+inline constexpr int kSchemaVersion = 2;
 // PRAGMA application_id of a Sextant journal ("SXTJ"): tells it apart from other SQLite files.
 inline constexpr int32_t kApplicationId = 0x5358544A;
 inline constexpr char kFileName[] = "journal.sqlite";

@@ -15,6 +15,7 @@
 #include "sextant/v1/sextant.pb.h"
 #include "tests/clients/cli/run_process.h"
 #include "tests/support/loopback.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::cli {
 namespace {
@@ -107,7 +108,7 @@ TEST_F(OnlineCliTest, CreateListShowAdvanceWatchExport) {
 
   r = Run({"clock", "advance", "experiment-200", "20s"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("now t=20"));
+  EXPECT_THAT(r.out, HasSubstr("now +0:00:20"));
 
   r = Run({"watch", "experiment-200", "--from", "1", "--until", "10s"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -236,7 +237,7 @@ TEST_F(OnlineCliTest, OperatorSessionOnTheAuvMission) {
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &info).ok()) << r.out;
   EXPECT_EQ(info.id(), "auv");
   EXPECT_EQ(info.config().start_clock_time(), "08:00");
-  EXPECT_EQ(info.goals_admitted(), 3);
+  EXPECT_EQ(info.goals().admitted(), 3);
 
   // The first dive is proactive and started at 08:00; the plan table says so.
   v1::PlanInfo plan = PlanJson("auv");
@@ -261,7 +262,7 @@ TEST_F(OnlineCliTest, OperatorSessionOnTheAuvMission) {
   for (const v1::StepInfo& s : plan.steps()) {
     if (s.id() == dive) {
       EXPECT_EQ(s.status(), v1::FINISHED);
-      EXPECT_EQ(s.ended_at(), 60 * info.resolution());
+      EXPECT_EQ(Ns(s.ended_at()), 60 * NsPerUnit(info));
     }
   }
   // The stream up to 09:01 (a watch stops at the first event at or after --until).
@@ -341,7 +342,7 @@ TEST_F(OnlineCliTest, GoalChangeChangesOnlyWhatIsGiven) {
     ProcessResult show = Run({"mission", "show", "auv", "--json"});
     v1::MissionInfo info;
     EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(show.out, &info).ok()) << show.out;
-    return info.resolution();
+    return NsPerUnit(info);
   }();
   ProcessResult r =
       Run({"goal", "add", "auv", "(sampled vent1)", "--policy", "earliest", "--priority", "3"});
@@ -366,8 +367,8 @@ TEST_F(OnlineCliTest, GoalChangeChangesOnlyWhatIsGiven) {
   EXPECT_THAT(r.out, HasSubstr("changed: "));
   EXPECT_THAT(r.out, HasSubstr("(plan version "));
   v1::GoalInfo g = goal("(sampled vent1)");
-  EXPECT_EQ(g.window().latest(), (11 * 60 + 30 - 8 * 60) * minute);  // 11:30, origin 08:00
-  EXPECT_EQ(g.window().earliest(), before.window().earliest());
+  EXPECT_EQ(Ns(g.window().latest()), (11 * 60 + 30 - 8 * 60) * minute);  // 11:30, origin 08:00
+  EXPECT_EQ(Ns(g.window().earliest()), Ns(before.window().earliest()));
   EXPECT_EQ(g.priority(), 3);
   EXPECT_EQ(g.policy(), v1::EARLIEST_START);
   EXPECT_EQ(g.status(), v1::ADMITTED);
@@ -379,13 +380,13 @@ TEST_F(OnlineCliTest, GoalChangeChangesOnlyWhatIsGiven) {
   EXPECT_EQ(changed.goal().policy(), v1::LATEST_START);
   g = goal("(sampled vent1)");
   EXPECT_EQ(g.priority(), 5);
-  EXPECT_EQ(g.window().latest(), (11 * 60 + 30 - 8 * 60) * minute);  // kept
+  EXPECT_EQ(Ns(g.window().latest()), (11 * 60 + 30 - 8 * 60) * minute);  // kept
 
   r = Run({"goal", "change", "auv", id, "--latest", "none", "--min-duration", "3h30m"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   g = goal("(sampled vent1)");
-  EXPECT_EQ(g.window().min_duration(), 210 * minute);
-  EXPECT_GT(g.window().latest(), (int64_t{1} << 60));  // unbounded again
+  EXPECT_EQ(Ns(g.window().min_duration()), 210 * minute);
+  EXPECT_FALSE(g.window().has_latest());  // unbounded again
 
   r = Run({"goal", "change", "auv", id, "--priority", "1", "--request-id", "chg-1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -19,6 +19,7 @@
 #include "gtest/gtest.h"
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server {
 namespace {
@@ -103,7 +104,7 @@ class ServiceTest : public ::testing::Test {
     grpc::ClientContext ctx;
     v1::AdvanceClockRequest r;
     r.set_mission_id(id);
-    r.set_duration(duration);
+    *r.mutable_duration() = Ms(duration);
     v1::AdvanceClockResponse resp;
     grpc::Status st = stub_->AdvanceClock(&ctx, r, &resp);
     if (response != nullptr) *response = resp;
@@ -148,17 +149,17 @@ class ServiceTest : public ::testing::Test {
     int ticks = 0;
     for (; ticks < max_ticks; ++ticks) {
       if (Get(id).state() == v1::COMPLETED) break;
-      EXPECT_TRUE(Advance(id, info.tick_period()).ok());
+      EXPECT_TRUE(Advance(id, Ms(info.tick_period())).ok());
       const v1::PlanInfo plan = Plan(id);
       v1::ReportObservationRequest obs;
       obs.set_mission_id(id);
       for (const v1::StepInfo& s : plan.steps()) {
         if (s.kind() == v1::ACTION && s.has_started_at() && !s.has_ended_at() &&
-            s.started_at() + s.min_duration() <= plan.now()) {
+            Ms(s.started_at()) + Ms(s.min_duration()) <= Ms(plan.now())) {
           v1::Observation* o = obs.add_observations();
           o->set_kind(v1::OBSERVED_ENDED);
           o->set_step(s.id());
-          o->set_at(s.started_at() + s.min_duration());
+          *o->mutable_at() = Ms(Ms(s.started_at()) + Ms(s.min_duration()));
         }
       }
       if (obs.observations_size() > 0) {
@@ -231,7 +232,7 @@ TEST_F(ServiceTest, BadRequestsGetTheRightCodeAndChangeNothing) {
   EXPECT_THAT(st.error_message(), HasSubstr("config.goal_policies[0].literal"));
 
   v1::CreateMissionRequest bad_tick = Experiment("bad");
-  bad_tick.mutable_config()->set_tick_period("0.0001");
+  bad_tick.mutable_config()->mutable_tick_period()->set_nanos(100'000);  // below the resolution
   st = Create(bad_tick);
   EXPECT_EQ(st.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_THAT(st.error_message(), HasSubstr("config.tick_period"));
@@ -382,7 +383,9 @@ TEST_F(ServiceTest, ADryRunAnswersWithThePlanItWouldBe) {
       goal_step = true;
       EXPECT_EQ(s.kind(), v1::GOAL);
       EXPECT_NE(s.policy().source(), v1::POLICY_SOURCE_UNSPECIFIED);  // converted as GetPlan does
-      EXPECT_LE(s.start_lb(), s.start_ub());
+      if (s.has_start_ub()) {
+        EXPECT_LE(s.start_lb(), s.start_ub());
+      }
     }
   }
   EXPECT_TRUE(goal_step) << "no goal step " << new_goal.step() << " in the dry run's plan";

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "server/mission_file.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::test_support {
 
@@ -69,12 +70,12 @@ absl::StatusOr<v1::MissionInfo> GetMission(v1::Sextant::Stub* stub, const std::s
 }
 
 absl::StatusOr<v1::MissionInfo> AdvanceClock(v1::Sextant::Stub* stub, const std::string& id,
-                                             int64_t duration) {
+                                             const google::protobuf::Duration& duration) {
   grpc::ClientContext ctx;
   SetDeadline(&ctx);
   v1::AdvanceClockRequest r;
   r.set_mission_id(id);
-  r.set_duration(duration);
+  *r.mutable_duration() = duration;
   v1::AdvanceClockResponse resp;
   if (grpc::Status st = stub->AdvanceClock(&ctx, r, &resp); !st.ok()) {
     return FromGrpc(st, "AdvanceClock");

@@ -27,6 +27,7 @@
 #include "grpcpp/grpcpp.h"
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::test_support {
 
@@ -63,7 +64,7 @@ absl::Status FromGrpc(const grpc::Status& st, const std::string& what);
 // the call's status naming the method.
 absl::StatusOr<v1::MissionInfo> GetMission(v1::Sextant::Stub* stub, const std::string& id);
 absl::StatusOr<v1::MissionInfo> AdvanceClock(v1::Sextant::Stub* stub, const std::string& id,
-                                             int64_t duration);
+                                             const google::protobuf::Duration& duration);
 
 // Reads one Watch stream on its own channel and thread and keeps every event with the time it
 // was received.

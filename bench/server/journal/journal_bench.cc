@@ -20,6 +20,7 @@
 #include "server/journal/journal.h"
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server {
 namespace {
@@ -119,7 +120,7 @@ void BM_RestartReplay(benchmark::State& state) {
       obs.set_mission_id("m");
       for (const v1::StepInfo& s : plan.plan().steps()) {
         if (s.kind() == v1::ACTION && s.has_started_at() && !s.has_ended_at() &&
-            s.started_at() + s.min_duration() <= plan.plan().now()) {
+            Ns(s.started_at()) + Ns(s.min_duration()) <= Ns(plan.plan().now())) {
           v1::Observation* o = obs.add_observations();
           o->set_kind(v1::OBSERVED_ENDED);
           o->set_step(s.id());
@@ -132,7 +133,7 @@ void BM_RestartReplay(benchmark::State& state) {
       }
       v1::AdvanceClockRequest advance;
       advance.set_mission_id("m");
-      advance.set_duration(1);
+      advance.mutable_duration()->set_nanos(1);  // rounded up: one round
       v1::AdvanceClockResponse resp;
       stub->AdvanceClock(&ctx, advance, &resp);
     }

@@ -20,11 +20,13 @@ constexpr int64_t kInf = std::numeric_limits<int64_t>::max() / 4;  // the server
 // Minutes from 08:00, 1000 ticks a minute, as the AUV missions.
 MissionClock AuvClock() {
   MissionClock c;
-  c.resolution = 1000;
   c.unit_seconds = 60;
   c.start_minutes = 8 * 60;
   return c;
 }
+
+// Ticks of that clock (60 ms each) as the API's Duration.
+google::protobuf::Duration T(int64_t ticks) { return MissionClock::D(ticks * 60'000'000); }
 
 v1::StepInfo* AddAction(v1::PlanInfo* p, int id, const std::string& label, int64_t start_lb,
                         int64_t start_ub, int64_t duration, v1::Policy policy) {
@@ -33,12 +35,12 @@ v1::StepInfo* AddAction(v1::PlanInfo* p, int id, const std::string& label, int64
   s->set_kind(v1::ACTION);
   s->set_label(label);
   s->set_status(v1::PLANNED);
-  s->set_start_lb(start_lb);
-  s->set_start_ub(start_ub);
-  s->set_end_lb(start_lb + duration);
-  s->set_end_ub(start_ub >= kInf / 2 ? kInf : start_ub + duration);
-  s->set_min_duration(duration);
-  s->set_max_duration(duration);
+  *s->mutable_start_lb() = T(start_lb);
+  if (start_ub < kInf / 2) *s->mutable_start_ub() = T(start_ub);
+  *s->mutable_end_lb() = T(start_lb + duration);
+  if (start_ub < kInf / 2) *s->mutable_end_ub() = T(start_ub + duration);
+  *s->mutable_min_duration() = T(duration);
+  *s->mutable_max_duration() = T(duration);
   s->mutable_policy()->set_policy(policy);
   return s;
 }
@@ -47,14 +49,14 @@ v1::StepInfo* AddAction(v1::PlanInfo* p, int id, const std::string& label, int64
 v1::PlanInfo AuvPlan() {
   v1::PlanInfo p;
   p.set_version(3);
-  p.set_now(90'000);
+  *p.mutable_now() = T(90'000);
   p.set_policy_search("paper");
   v1::StepInfo* go1 = AddAction(&p, 1, "(go auv1 surface vent1)", 0, 0, 60'000, v1::EARLIEST_START);
-  go1->set_started_at(0);
-  go1->set_ended_at(60'000);
+  *go1->mutable_started_at() = T(0);
+  *go1->mutable_ended_at() = T(60'000);
   go1->set_status(v1::FINISHED);
   v1::StepInfo* go2 = AddAction(&p, 2, "(go auv1 vent1 vent2)", 60'001, 60'001, 65'000, v1::EARLIEST_START);
-  go2->set_started_at(60'001);
+  *go2->mutable_started_at() = T(60'001);
   go2->set_status(v1::STARTED);
   AddAction(&p, 3, "(go auv1 vent2 vent1)", 136'003, 595'000, 65'000, v1::LATEST_START)
       ->mutable_policy()
@@ -63,10 +65,9 @@ v1::PlanInfo AuvPlan() {
   g->set_id(4);
   g->set_kind(v1::GOAL);
   g->set_label("goal (at auv1 surface)");
-  g->set_start_lb(261'004);
-  g->set_start_ub(720'000);
-  g->set_end_lb(261'004);
-  g->set_end_ub(kInf);
+  *g->mutable_start_lb() = T(261'004);
+  *g->mutable_start_ub() = T(720'000);
+  *g->mutable_end_lb() = T(261'004);
   g->mutable_policy()->set_policy(v1::LATEST_START);
   return p;
 }
@@ -126,7 +127,7 @@ TEST(PlanSvg, EscapesLabelsAndHandlesAnEmptyPlan) {
   EXPECT_THAT(svg, Not(HasSubstr("a<b")));
   EXPECT_THAT(svg, HasSubstr("<g class=\"step nopolicy\" id=\"step-1\">"));
   // No clock time: times from the origin.
-  EXPECT_THAT(svg, HasSubstr(">t=0</text>"));
+  EXPECT_THAT(svg, HasSubstr(">+0:00:00</text>"));
 
   const std::string empty = PlanSvg(v1::PlanInfo{}, AuvClock());
   EXPECT_THAT(empty, HasSubstr("no actions in the plan"));

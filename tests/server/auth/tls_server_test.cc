@@ -22,6 +22,7 @@
 #include "sextant/v1/sextant.grpc.pb.h"
 #include "tests/server/auth/log_capture.h"
 #include "tests/server/auth/test_pki.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server {
 namespace {
@@ -294,13 +295,13 @@ TEST_F(AuthServerTest, AMissionThroughTheRoles) {
     v1::CreateMissionResponse resp;
     grpc::Status st = op->CreateMission(&ctx, create, &resp);
     ASSERT_TRUE(st.ok()) << st.error_message();
-    tick = resp.mission().tick_period();
+    tick = Ms(resp.mission().tick_period());
     ASSERT_GT(tick, 0);
   }
   // The vehicle may not move the clock; the operator may (past the first action's 15 ticks).
   v1::AdvanceClockRequest advance;
   advance.set_mission_id("m1");
-  advance.set_duration(20 * tick);
+  *advance.mutable_duration() = Ms(20 * tick);
   {
     grpc::ClientContext ctx;
     v1::AdvanceClockResponse resp;
@@ -311,7 +312,7 @@ TEST_F(AuthServerTest, AMissionThroughTheRoles) {
     v1::AdvanceClockResponse resp;
     grpc::Status st = op->AdvanceClock(&ctx, advance, &resp);
     ASSERT_TRUE(st.ok()) << st.error_message();
-    EXPECT_EQ(resp.mission().now(), 20 * tick);
+    EXPECT_EQ(Ms(resp.mission().now()), 20 * tick);
   }
   // The viewer reads the plan: the first action has started.
   v1::GetPlanRequest get_plan;
@@ -325,11 +326,11 @@ TEST_F(AuthServerTest, AMissionThroughTheRoles) {
   observe.set_mission_id("m1");
   for (const v1::StepInfo& s : plan.plan().steps()) {
     if (s.kind() == v1::ACTION && s.has_started_at() && !s.has_ended_at() &&
-        s.started_at() + s.min_duration() <= plan.plan().now()) {
+        Ms(s.started_at()) + Ms(s.min_duration()) <= Ms(plan.plan().now())) {
       v1::Observation* o = observe.add_observations();
       o->set_kind(v1::OBSERVED_ENDED);
       o->set_step(s.id());
-      o->set_at(s.started_at() + s.min_duration());
+      *o->mutable_at() = Ms(Ms(s.started_at()) + Ms(s.min_duration()));
     }
   }
   ASSERT_GT(observe.observations_size(), 0) << plan.DebugString();

@@ -14,6 +14,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/hostile/fixture.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::hostile {
 namespace {
@@ -101,16 +102,16 @@ Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t se
       }
       if (!e.has_decision()) continue;
       const v1::DispatchDecision& d = e.decision();
-      if (d.action() != v1::DISPATCH || d.happening() != v1::START || d.max_duration() <= 0) continue;
-      int64_t lo = d.min_duration(), hi = d.max_duration();
+      if (d.action() != v1::DISPATCH || d.happening() != v1::START || !d.has_min_duration()) continue;
+      int64_t lo = Ms(d.min_duration()), hi = Ms(d.max_duration());
       if (!d.contingent() && !contingent) {  // today's model: the same spread, fixed durations
-        lo = d.min_duration() * 9 / 10;
-        hi = d.min_duration() * (d.label().find("sample") != std::string::npos ? 13 : 11) / 10;
+        lo = Ms(d.min_duration()) * 9 / 10;
+        hi = Ms(d.min_duration()) * (d.label().find("sample") != std::string::npos ? 13 : 11) / 10;
       }
       const int64_t dur = durations == "adversarial"
                               ? hi
                               : std::uniform_int_distribution<int64_t>(lo, hi)(rng);
-      running.emplace(d.at() + dur, d.step());
+      running.emplace(Ms(d.at()) + dur, d.step());
     }
     const int64_t next = m->next_tick_time();
     v1::ReportObservationRequest report;
@@ -118,7 +119,7 @@ Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t se
       v1::Observation* o = report.add_observations();
       o->set_kind(v1::OBSERVED_ENDED);
       o->set_step(it->second);
-      o->set_at(it->first);
+      *o->mutable_at() = Ms(it->first);
       it = running.erase(it);
     }
     if (report.observations_size() > 0) {
@@ -135,7 +136,7 @@ Outcome RunMission12h(bool contingent, const std::string& durations, uint64_t se
   const v1::PlanInfo final_plan = m.Plan();
   for (const v1::StepInfo& st : final_plan.steps()) {
     if (st.label() == "(go auv1 vent1 surface)" && st.has_ended_at()) {
-      out.home_at = std::max(out.home_at, st.ended_at());
+      out.home_at = std::max(out.home_at, Ms(st.ended_at()));
     }
   }
   v1::ListGoalsResponse goals;
@@ -230,7 +231,7 @@ TEST(ContingentMission, AGoalThatOnlyFitsNominallyIsRefusedWithTheReasonAndNothi
         v1::AddGoalRequest g;
         g.set_literal("(sampled vent1)");
         g.set_policy(v1::EARLIEST_START);
-        g.mutable_window()->set_latest(395 * kMinute);
+        *g.mutable_window()->mutable_latest() = Ms(395 * kMinute);
         for (const bool dry_run : {true, false}) {
           const std::string before = m.Fingerprint();
           g.set_dry_run(dry_run);
@@ -244,7 +245,7 @@ TEST(ContingentMission, AGoalThatOnlyFitsNominallyIsRefusedWithTheReasonAndNothi
           }
         }
         g.set_dry_run(false);
-        g.mutable_window()->set_latest(405 * kMinute);
+        *g.mutable_window()->mutable_latest() = Ms(405 * kMinute);
         v1::AddGoalResponse resp;
         const absl::Status st = m->AddGoal(g, &resp);
         EXPECT_TRUE(st.ok()) << st;

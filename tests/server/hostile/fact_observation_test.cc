@@ -7,6 +7,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/hostile/fixture.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::hostile {
 namespace {
@@ -31,7 +32,7 @@ class HostileFacts : public ::testing::Test {
     v1::Observation* o = r.add_observations();
     o->set_kind(v1::OBSERVED_FACT);
     o->set_fact(fact);
-    o->set_at(at);
+    *o->mutable_at() = Ms(at);
     absl::StatusOr<int> n = (*m_)->Observe(r);
     return n.status();
   }
@@ -75,7 +76,7 @@ TEST_F(HostileFacts, ABrokenCausalLinkIsRepairedFromWhatWasSeen) {
   ASSERT_TRUE(See("(not (at auv1 ship))", kNow).ok());
   const v1::PlanInfo plan = m_->Plan();
   EXPECT_EQ(plan.version(), version + 2);
-  EXPECT_THAT(LastPlanCause(), HasSubstr("(not (at auv1 ship)) observed at 5000: repaired"));
+  EXPECT_THAT(LastPlanCause(), HasSubstr("(not (at auv1 ship)) observed at +0:00:05: repaired"));
   EXPECT_THAT(Actions(), ::testing::Not(::testing::Contains("(go auv1 ship waypoint1)")));
   EXPECT_THAT(Actions(), ::testing::Contains("(go auv1 waypoint9 waypoint10)"));
   for (const v1::GoalInfo& g : plan.goals()) EXPECT_EQ(g.status(), v1::ADMITTED) << g.literal();

@@ -8,6 +8,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/hostile/fixture.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::hostile {
 namespace {
@@ -53,7 +54,12 @@ TEST(HostileCreate, OverlongStringsAndOutOfRangeNumbersNameTheirField) {
   };
   const Case cases[] = {
       {"config.tick_period",
-       [](v1::CreateMissionRequest& r) { r.mutable_config()->set_tick_period(std::string(300, '1')); }},
+       [](v1::CreateMissionRequest& r) { r.mutable_config()->mutable_tick_period()->set_seconds(-1); }},
+      {"config.tick_period",
+       [](v1::CreateMissionRequest& r) {
+         r.mutable_config()->mutable_tick_period()->set_seconds(1);
+         r.mutable_config()->mutable_tick_period()->set_nanos(-5);  // signs differ: malformed
+       }},
       {"config.policy_search",
        [](v1::CreateMissionRequest& r) { r.mutable_config()->set_policy_search(std::string(300, 'p')); }},
       {"domain_name", [](v1::CreateMissionRequest& r) { r.set_domain_name(std::string(5000, 'd')); }},
@@ -71,12 +77,12 @@ TEST(HostileCreate, OverlongStringsAndOutOfRangeNumbersNameTheirField) {
          r.mutable_config()->mutable_clock()->set_mode(v1::ACCELERATED);
          r.mutable_config()->mutable_clock()->set_time_scale(std::nan(""));
        }},
-      {"config.plan_time_limit_seconds",
+      {"config.plan_time_limit",
        [](v1::CreateMissionRequest& r) {
-         r.mutable_config()->set_plan_time_limit_seconds(std::numeric_limits<double>::infinity());
+         r.mutable_config()->mutable_plan_time_limit()->set_seconds(std::numeric_limits<int64_t>::max());
        }},
-      {"config.plan_time_limit_seconds",
-       [](v1::CreateMissionRequest& r) { r.mutable_config()->set_plan_time_limit_seconds(std::nan("")); }},
+      {"config.plan_time_limit",
+       [](v1::CreateMissionRequest& r) { r.mutable_config()->mutable_plan_time_limit()->set_nanos(-1); }},
   };
   for (const Case& c : cases) {
     v1::CreateMissionRequest r = Experiment();
@@ -136,23 +142,23 @@ TEST_F(HostileGoals, BadGoalsAreRefusedNamingTheFieldAndChangeNothing) {
   ExpectRefused(named, absl::StatusCode::kInvalidArgument, "name");
 
   v1::AddGoalRequest backwards = Goal("(sampled waypoint8)");
-  backwards.mutable_window()->set_earliest(100 * kSecond);
-  backwards.mutable_window()->set_latest(50 * kSecond);
+  *backwards.mutable_window()->mutable_earliest() = Ms(100 * kSecond);
+  *backwards.mutable_window()->mutable_latest() = Ms(50 * kSecond);
   ExpectRefused(backwards, absl::StatusCode::kInvalidArgument, "window");
 
   v1::AddGoalRequest too_short = Goal("(sampled waypoint8)");
-  too_short.mutable_window()->set_earliest(100 * kSecond);
-  too_short.mutable_window()->set_latest(110 * kSecond);
-  too_short.mutable_window()->set_min_duration(20 * kSecond);
+  *too_short.mutable_window()->mutable_earliest() = Ms(100 * kSecond);
+  *too_short.mutable_window()->mutable_latest() = Ms(110 * kSecond);
+  *too_short.mutable_window()->mutable_min_duration() = Ms(20 * kSecond);
   ExpectRefused(too_short, absl::StatusCode::kInvalidArgument, "window.min_duration");
 
   v1::AddGoalRequest negative = Goal("(sampled waypoint8)");
-  negative.mutable_window()->set_earliest(-5);
-  ExpectRefused(negative, absl::StatusCode::kInvalidArgument, "window");
+  negative.mutable_window()->mutable_earliest()->set_seconds(-5);
+  ExpectRefused(negative, absl::StatusCode::kInvalidArgument, "window.earliest: must not be negative");
 
   v1::AddGoalRequest huge = Goal("(sampled waypoint8)");
-  huge.mutable_window()->set_latest(std::numeric_limits<int64_t>::max());
-  ExpectRefused(huge, absl::StatusCode::kInvalidArgument, "window");
+  huge.mutable_window()->mutable_latest()->set_seconds(std::numeric_limits<int64_t>::max());
+  ExpectRefused(huge, absl::StatusCode::kInvalidArgument, "window.latest");
 
   v1::AddGoalRequest policy = Goal("(sampled waypoint8)");
   policy.set_policy(static_cast<v1::Policy>(77));
@@ -160,14 +166,14 @@ TEST_F(HostileGoals, BadGoalsAreRefusedNamingTheFieldAndChangeNothing) {
 
   // A deadline the vehicle cannot make: the replanner's refusal, with its reason.
   v1::AddGoalRequest early = Goal("(sampled waypoint8)");
-  early.mutable_window()->set_latest(5 * kSecond);
+  *early.mutable_window()->mutable_latest() = Ms(5 * kSecond);
   ExpectRefused(early, absl::StatusCode::kFailedPrecondition, "refused");
 }
 
 TEST_F(HostileGoals, DeadlineInThePastIsRefused) {
   ASSERT_TRUE((*m_)->AdvanceBy(30 * kSecond).ok());
   v1::AddGoalRequest past = Goal("(sampled waypoint8)");
-  past.mutable_window()->set_latest(20 * kSecond);
+  *past.mutable_window()->mutable_latest() = Ms(20 * kSecond);
   ExpectRefused(past, absl::StatusCode::kInvalidArgument, "window.latest");
 }
 
@@ -180,8 +186,8 @@ TEST_F(HostileGoals, ChangeAndCancelOfUnknownGoalsAreNotFound) {
   EXPECT_EQ(st.code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(st.message(), HasSubstr("goal_id"));
   change.set_goal_id(0);
-  change.mutable_window()->set_earliest(90 * kSecond);
-  change.mutable_window()->set_latest(80 * kSecond);
+  *change.mutable_window()->mutable_earliest() = Ms(90 * kSecond);
+  *change.mutable_window()->mutable_latest() = Ms(80 * kSecond);
   st = (*m_)->ChangeGoal(change, &change_response);
   EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(st.message(), HasSubstr("window"));

@@ -8,6 +8,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/hostile/fixture.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::hostile {
 namespace {
@@ -39,14 +40,14 @@ class HostileObservations : public ::testing::Test {
     v1::Observation o;
     o.set_kind(v1::OBSERVED_ENDED);
     o.set_step(step);
-    o.set_at(at);
+    *o.mutable_at() = Ms(at);
     return o;
   }
   static v1::Observation Fact(const std::string& literal, int64_t at) {
     v1::Observation o;
     o.set_kind(v1::OBSERVED_FACT);
     o.set_fact(literal);
-    o.set_at(at);
+    *o.mutable_at() = Ms(at);
     return o;
   }
 
@@ -77,7 +78,7 @@ TEST_F(HostileObservations, MalformedObservationsNameTheirField) {
   unknown_kind.set_kind(static_cast<v1::ObservationKind>(42));
   ExpectRefused(unknown_kind, absl::StatusCode::kInvalidArgument, "observations[1].kind");
   ExpectRefused(Ended(running_.id(), -1), absl::StatusCode::kInvalidArgument,
-                "observations[1].at: -1 is negative");
+                "observations[1].at: must not be negative");
   ExpectRefused(Fact("(at auv1 atlantis)", 0), absl::StatusCode::kNotFound,
                 "observations[1].fact");
   ExpectRefused(Fact("(at auv1", 0), absl::StatusCode::kInvalidArgument, "observations[1].fact");
@@ -89,7 +90,7 @@ TEST_F(HostileObservations, MalformedObservationsNameTheirField) {
 TEST_F(HostileObservations, TimesBeyondTheClockOrBeforeTheStepStartAreRefused) {
   // More than one tick period (1 s) ahead of the mission time (0).
   ExpectRefused(Ended(running_.id(), kSecond + 1), absl::StatusCode::kInvalidArgument,
-                "observations[1].at: 1001 is more than one tick period (1000) ahead");
+                "observations[1].at: +0:00:01.001 is more than one tick period (1s) ahead");
   ExpectRefused(Fact("(at auv1 waypoint3)", 500 * kSecond), absl::StatusCode::kInvalidArgument,
                 "observations[1].at");
   ASSERT_TRUE((*m_)->AdvanceBy(20 * kSecond).ok());
@@ -97,7 +98,7 @@ TEST_F(HostileObservations, TimesBeyondTheClockOrBeforeTheStepStartAreRefused) {
   const v1::PlanInfo plan = m_->Plan();
   int64_t started = -1;
   for (const v1::StepInfo& s : plan.steps()) {
-    if (s.id() == running_.id()) started = s.started_at();
+    if (s.id() == running_.id()) started = Ms(s.started_at());
   }
   ASSERT_GE(started, 0);
   v1::ReportObservationRequest r;
@@ -116,12 +117,12 @@ TEST_F(HostileObservations, EndBeforeTheStepsStartIsRefused) {
   v1::Observation* start = r.add_observations();
   start->set_kind(v1::OBSERVED_STARTED);
   start->set_step(idle_.id());
-  start->set_at(500);
+  *start->mutable_at() = Ms(500);
   *r.add_observations() = Ended(idle_.id(), 200);
   const std::string before = m_->Fingerprint();
   absl::StatusOr<int> n = (*m_)->Observe(r);
   EXPECT_EQ(n.status().code(), absl::StatusCode::kInvalidArgument) << n.status();
-  EXPECT_THAT(n.status().message(), HasSubstr("observations[1].at: 200 is before the start 500"));
+  EXPECT_THAT(n.status().message(), HasSubstr("observations[1].at: +0:00:00.2 is before the start +0:00:00.5"));
   EXPECT_EQ(m_->Fingerprint(), before);
 }
 
@@ -151,9 +152,18 @@ TEST_F(HostileObservations, AnEndOneTickAheadIsAcceptedAndAppliedAtItsTime) {
   ASSERT_TRUE(n.ok()) << n.status();
   EXPECT_EQ(*n, 1);
   EXPECT_EQ((*m_)->pending_observations(), 1u);
-  // Queued for a later time: a second report of the same end is refused, the queue unchanged.
-  std::string before = m_->Fingerprint();
+  // Queued for a later time: a second report of the same end is a duplicate (a resend after a
+  // reconnect): acknowledged, said so in its event, the queue unchanged.
   n = (*m_)->Observe(r);
+  ASSERT_TRUE(n.ok()) << n.status();
+  EXPECT_EQ((*m_)->pending_observations(), 1u);
+  ASSERT_TRUE(m_->events.back().has_observation());
+  EXPECT_TRUE(m_->events.back().observation().duplicate());
+  // Another time for the queued end is refused, the queue unchanged.
+  v1::ReportObservationRequest moved;
+  *moved.add_observations() = Ended(running_.id(), 14 * kSecond + 500);
+  std::string before = m_->Fingerprint();
+  n = (*m_)->Observe(moved);
   EXPECT_EQ(n.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(m_->Fingerprint(), before);
   ASSERT_TRUE((*m_)->AdvanceBy(kSecond).ok());
@@ -162,7 +172,7 @@ TEST_F(HostileObservations, AnEndOneTickAheadIsAcceptedAndAppliedAtItsTime) {
   for (const v1::StepInfo& s : plan.steps()) {
     if (s.id() == running_.id()) {
       ASSERT_TRUE(s.has_ended_at());
-      EXPECT_EQ(s.ended_at(), 15 * kSecond);
+      EXPECT_EQ(Ms(s.ended_at()), 15 * kSecond);
     }
   }
   // The same end again is a confirmation (a vehicle resending after a reconnect): accepted.
@@ -174,7 +184,7 @@ TEST_F(HostileObservations, AnEndOneTickAheadIsAcceptedAndAppliedAtItsTime) {
   before = m_->Fingerprint();
   n = (*m_)->Observe(other);
   EXPECT_EQ(n.status().code(), absl::StatusCode::kFailedPrecondition);
-  EXPECT_THAT(n.status().message(), HasSubstr("already ended at 15000"));
+  EXPECT_THAT(n.status().message(), HasSubstr("already ended at +0:00:15"));
   EXPECT_EQ(m_->Fingerprint(), before);
 }
 

@@ -14,6 +14,7 @@
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 #include "tests/server/hostile/fixture.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::hostile {
 namespace {
@@ -110,7 +111,7 @@ TEST_F(HostileServer, FactObservationsOverRpcChangeThePlan) {
     grpc::ClientContext ctx;
     v1::AdvanceClockRequest r;
     r.set_mission_id("f");
-    r.set_duration(5000);
+    *r.mutable_duration() = Ms(5000);
     v1::AdvanceClockResponse resp;
     ASSERT_TRUE(stub_->AdvanceClock(&ctx, r, &resp).ok());
   }
@@ -151,7 +152,7 @@ TEST_F(HostileServer, AStepFailureOverRpcFailsTheGoalsWithWhy) {
     grpc::ClientContext ctx;
     v1::AdvanceClockRequest r;
     r.set_mission_id("s");
-    r.set_duration(5000);
+    *r.mutable_duration() = Ms(5000);
     v1::AdvanceClockResponse resp;
     ASSERT_TRUE(stub_->AdvanceClock(&ctx, r, &resp).ok());
   }
@@ -176,7 +177,7 @@ TEST_F(HostileServer, AStepFailureOverRpcFailsTheGoalsWithWhy) {
   EXPECT_EQ(after.version(), before.version() + 1);
   for (const v1::GoalInfo& g : after.goals()) {
     EXPECT_EQ(g.status(), v1::FAILED) << g.literal();
-    EXPECT_THAT(g.reason(), HasSubstr("(go auv1 ship waypoint1) failed at 5;")) << g.literal();
+    EXPECT_THAT(g.reason(), HasSubstr("(go auv1 ship waypoint1) failed at +0:00:05;")) << g.literal();
   }
   // The events since the report, up to the last one published.
   const int64_t last = Get("s").last_sequence();
@@ -193,7 +194,7 @@ TEST_F(HostileServer, AStepFailureOverRpcFailsTheGoalsWithWhy) {
     if (e.has_plan_changed()) {
       plan_changed = true;
       EXPECT_EQ(e.plan_changed().version(), after.version());
-      EXPECT_THAT(e.plan_changed().cause(), HasSubstr("failed at 5000: repaired"));
+      EXPECT_THAT(e.plan_changed().cause(), HasSubstr("failed at +0:00:05: repaired"));
     }
     goals_failed += e.has_goal_status() && e.goal_status().goal().status() == v1::FAILED;
     if (e.sequence() >= last) break;
@@ -216,7 +217,7 @@ TEST_F(HostileServer, AHardGoalDoesNotFreezeTheServer) {
   big.set_problem_pddl(ReadExample("generated/auv-w100-g5.pddl"));
   big.set_problem_name("auv-w100-g5.pddl");
   big.mutable_config()->clear_goal_policies();
-  big.mutable_config()->set_plan_time_limit_seconds(1);  // per sub-search
+  big.mutable_config()->mutable_plan_time_limit()->set_seconds(1);  // per sub-search
   ASSERT_TRUE(Create(big, "big").ok());
   ASSERT_TRUE(Create(Experiment(), "other").ok());
   const v1::PlanInfo before = Plan("big");
@@ -234,13 +235,13 @@ TEST_F(HostileServer, AHardGoalDoesNotFreezeTheServer) {
   });
   // Let the AddGoal reach the mission's thread.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const int64_t other_now = Get("other").now();
+  const int64_t other_now = Ms(Get("other").now());
   int advanced = 0;
   for (; advanced < 5 && !done; ++advanced) {
     grpc::ClientContext ctx;
     v1::AdvanceClockRequest r;
     r.set_mission_id("other");
-    r.set_duration(1000);
+    *r.mutable_duration() = Ms(1000);
     v1::AdvanceClockResponse resp;
     ASSERT_TRUE(stub_->AdvanceClock(&ctx, r, &resp).ok());
   }
@@ -254,7 +255,7 @@ TEST_F(HostileServer, AHardGoalDoesNotFreezeTheServer) {
   EXPECT_EQ(big_info.state(), v1::EXECUTING);
   EXPECT_TRUE(replanning_meanwhile) << "the goal was decided before the other mission moved";
   EXPECT_EQ(advanced, 5);
-  EXPECT_EQ(Get("other").now(), other_now + 5 * 1000);
+  EXPECT_EQ(Ms(Get("other").now()), other_now + 5 * 1000);
   EXPECT_EQ(list.missions_size(), 2);
   EXPECT_EQ(add_status.error_code(), grpc::FAILED_PRECONDITION) << add_status.error_message();
   const v1::PlanInfo after = Plan("big");

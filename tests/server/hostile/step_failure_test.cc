@@ -12,6 +12,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/hostile/fixture.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::hostile {
 namespace {
@@ -41,7 +42,7 @@ v1::Observation Failed(int32_t step, int64_t at) {
   v1::Observation o;
   o.set_kind(v1::OBSERVED_FAILED);
   o.set_step(step);
-  o.set_at(at);
+  *o.mutable_at() = Ms(at);
   return o;
 }
 
@@ -104,7 +105,7 @@ TEST_F(StepFailure, ATransitThatFailsFailsTheGoalsThatNeededIt) {
   for (const v1::GoalInfo& goal : after.goals()) {
     const v1::GoalInfo* g = &goal;
     EXPECT_EQ(g->status(), v1::FAILED) << g->literal();
-    EXPECT_THAT(g->reason(), HasSubstr(std::string(kFirstTransit) + " failed at 5;"));
+    EXPECT_THAT(g->reason(), HasSubstr(std::string(kFirstTransit) + " failed at +0:00:05;"));
   }
   // Published: the new version with its cause, and each goal's failure.
   bool plan_event = false;
@@ -113,7 +114,7 @@ TEST_F(StepFailure, ATransitThatFailsFailsTheGoalsThatNeededIt) {
     if (e.has_plan_changed()) {
       plan_event = true;
       EXPECT_EQ(e.plan_changed().version(), after.version());
-      EXPECT_THAT(e.plan_changed().cause(), HasSubstr("failed at 5000: repaired"));
+      EXPECT_THAT(e.plan_changed().cause(), HasSubstr("failed at +0:00:05: repaired"));
     }
     goal_events += e.has_goal_status() && e.goal_status().goal().status() == v1::FAILED;
     // The failure went through the replanner: nothing was refused.
@@ -135,7 +136,7 @@ TEST_F(StepFailure, ATransitThatFailsIsReplacedByAnotherWhenTheVehicleIsStillRea
   v1::Observation back;
   back.set_kind(v1::OBSERVED_FACT);
   back.set_fact("(at auv1 ship)");
-  back.set_at(5 * kSecond);
+  *back.mutable_at() = Ms(5 * kSecond);
   ASSERT_TRUE(Report({back, Failed(transit[0].id(), 5 * kSecond)}).ok());
 
   const v1::PlanInfo after = m_->Plan();
@@ -155,7 +156,7 @@ TEST_F(StepFailure, ATransitThatFailsIsReplacedByAnotherWhenTheVehicleIsStillRea
   bool dispatched = false;
   for (const v1::MissionEvent& e : m_->events) {
     dispatched |= e.has_decision() && e.decision().step() == others[0] &&
-                  e.decision().action() == v1::DISPATCH && e.now() == 5 * kSecond;
+                  e.decision().action() == v1::DISPATCH && Ms(e.now()) == 5 * kSecond;
   }
   EXPECT_TRUE(dispatched);
 }
@@ -174,7 +175,7 @@ TEST_F(StepFailure, AStartAndAFailureInOneRoundAreAppliedInOrder) {
   v1::Observation started;
   started.set_kind(v1::OBSERVED_STARTED);
   started.set_step(transit[0].id());
-  started.set_at(5 * kSecond + 200);
+  *started.mutable_at() = Ms(5 * kSecond + 200);
   const size_t mark = m_->events.size();
   ASSERT_TRUE(Report({started, Failed(transit[0].id(), 5 * kSecond + 700)}).ok());
   EXPECT_EQ((*m_)->pending_observations(), 2u);  // both ahead of the clock
@@ -187,7 +188,7 @@ TEST_F(StepFailure, AStartAndAFailureInOneRoundAreAppliedInOrder) {
   for (const v1::StepInfo& s : after.steps()) {
     if (s.id() != transit[0].id()) continue;
     EXPECT_EQ(s.status(), v1::STEP_FAILED);
-    EXPECT_EQ(s.started_at(), 5 * kSecond + 200);
+    EXPECT_EQ(Ms(s.started_at()), 5 * kSecond + 200);
   }
   const v1::GoalInfo* sample = GoalOf(after, "(sampled waypoint10)");
   ASSERT_NE(sample, nullptr);
@@ -236,7 +237,7 @@ TEST_F(StepFailure, AGoalEditsDecisionsComeWithItsPlan) {
   ASSERT_TRUE(changed.ok()) << changed;
   bool plan_event = false, dispatched = false;
   for (const v1::MissionEvent& e : Since(mark)) {
-    EXPECT_EQ(e.now(), 5 * kSecond);
+    EXPECT_EQ(Ms(e.now()), 5 * kSecond);
     plan_event |= e.has_plan_changed();
     dispatched |= plan_event && e.has_decision() && e.decision().step() == step &&
                   e.decision().action() == v1::DISPATCH;
@@ -256,9 +257,9 @@ TEST_F(StepFailure, AnEndHalfAgainLaterThanPlannedIsRepairedNotRefused) {
   const v1::PlanInfo before = m_->Plan();
   const std::vector<v1::StepInfo> transit = Steps(before, kFirstTransit);
   ASSERT_EQ(transit.size(), 1u);
-  ASSERT_EQ(transit[0].started_at(), 0);
-  ASSERT_EQ(transit[0].min_duration(), 15 * kSecond);
-  ASSERT_EQ(transit[0].max_duration(), 15 * kSecond);
+  ASSERT_EQ(Ms(transit[0].started_at()), 0);
+  ASSERT_EQ(Ms(transit[0].min_duration()), 15 * kSecond);
+  ASSERT_EQ(Ms(transit[0].max_duration()), 15 * kSecond);
   const size_t mark = m_->events.size();
 
   ASSERT_TRUE(Report({Ended(transit[0].id(), 22 * kSecond + 500)}).ok());
@@ -270,7 +271,7 @@ TEST_F(StepFailure, AnEndHalfAgainLaterThanPlannedIsRepairedNotRefused) {
   const v1::StepInfo* ended = StepById(after, transit[0].id());
   ASSERT_NE(ended, nullptr);
   EXPECT_EQ(ended->status(), v1::FINISHED);
-  EXPECT_EQ(ended->ended_at(), 22 * kSecond + 500);
+  EXPECT_EQ(Ms(ended->ended_at()), 22 * kSecond + 500);
   for (const v1::GoalInfo& g : after.goals()) {
     if (g.status() == v1::FAILED) {
       EXPECT_THAT(g.reason(), HasSubstr("ended at")) << g.literal();
@@ -284,8 +285,8 @@ TEST_F(StepFailure, AnEndHalfAgainLaterThanPlannedIsRepairedNotRefused) {
       plan_event = true;
       EXPECT_EQ(e.plan_changed().version(), after.version());
       EXPECT_THAT(e.plan_changed().cause(),
-                  HasSubstr("ended at 22500 after 22500 instead of 15000: "));
-      EXPECT_EQ(e.now(), 22 * kSecond + 500);
+                  HasSubstr("ended at +0:00:22.5 after 22.5s instead of 15s: "));
+      EXPECT_EQ(Ms(e.now()), 22 * kSecond + 500);
     }
     EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
   }
@@ -310,11 +311,11 @@ TEST_F(StepFailure, AnEarlyEndIsRecordedAndThePlanFollows) {
   EXPECT_EQ(after.version(), before.version() + 1);
   const v1::StepInfo* ended = StepById(after, step);
   ASSERT_NE(ended, nullptr);
-  EXPECT_EQ(ended->ended_at(), 10 * kSecond);
+  EXPECT_EQ(Ms(ended->ended_at()), 10 * kSecond);
   bool plan_event = false;
   for (const v1::MissionEvent& e : Since(mark)) {
     plan_event |= e.has_plan_changed() &&
-                  e.plan_changed().cause().find("ended at 10000 after 10000 instead of 15000") !=
+                  e.plan_changed().cause().find("ended at +0:00:10 after 10s instead of 15s") !=
                       std::string::npos;
     EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
   }
@@ -334,7 +335,7 @@ TEST_F(StepFailure, AnEndOnTimeNeedsNoNewPlan) {
   ASSERT_TRUE(Report({Ended(step, 15 * kSecond)}).ok());
   const v1::PlanInfo after = m_->Plan();
   EXPECT_EQ(after.version(), before.version());
-  EXPECT_EQ(StepById(after, step)->ended_at(), 15 * kSecond);
+  EXPECT_EQ(Ms(StepById(after, step)->ended_at()), 15 * kSecond);
   for (const v1::MissionEvent& e : Since(mark)) {
     EXPECT_FALSE(e.has_plan_changed()) << e.plan_changed().cause();
     EXPECT_FALSE(e.has_observation() && !e.observation().ok()) << e.observation().error();
@@ -362,8 +363,8 @@ TEST_F(StepFailure, AStartAndAnEarlyEndInOneRoundAreAppliedInOrder) {
   EXPECT_EQ(after.version(), before.version() + 1);
   const v1::StepInfo* s = StepById(after, step);
   ASSERT_NE(s, nullptr);
-  EXPECT_EQ(s->started_at(), 5 * kSecond + 200);
-  EXPECT_EQ(s->ended_at(), 5 * kSecond + 700);
+  EXPECT_EQ(Ms(s->started_at()), 5 * kSecond + 200);
+  EXPECT_EQ(Ms(s->ended_at()), 5 * kSecond + 700);
 }
 
 // A request with a late end and a bad observation (the end of a step that never started) is
@@ -400,7 +401,7 @@ TEST_F(StepFailure, RepairsAfterObservationsRunUnderTheMissionsEditBudget) {
     v1::Observation back;
     back.set_kind(v1::OBSERVED_FACT);
     back.set_fact("(at auv1 ship)");
-    back.set_at(5 * kSecond);
+    *back.mutable_at() = Ms(5 * kSecond);
     ASSERT_TRUE(Report({back, Failed(step, 5 * kSecond)}).ok());
     const v1::PlanInfo after = m_->Plan();
     // The sample needs a new transit (a search); being back at the ship needs none.

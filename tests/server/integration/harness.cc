@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::integration {
 
@@ -38,12 +39,13 @@ std::string Unfinished(v1::Sextant::Stub* stub, const std::string& id) {
   r.set_mission_id(id);
   v1::GetPlanResponse resp;
   if (grpc::Status st = stub->GetPlan(&ctx, r, &resp); !st.ok()) return st.error_message();
-  std::string out = absl::StrCat("plan version ", resp.plan().version(), " at ", resp.plan().now(), "\n");
+  std::string out = absl::StrCat("plan version ", resp.plan().version(), " at ", Ns(resp.plan().now()), " ns\n");
   for (const v1::StepInfo& s : resp.plan().steps()) {
     if (s.status() == v1::FINISHED) continue;
     absl::StrAppend(&out, "  step ", s.id(), " ", s.label(), " ", v1::StepStatus_Name(s.status()),
-                    " start [", s.start_lb(), ", ", s.start_ub(), "] end [", s.end_lb(), ", ",
-                    s.end_ub(), "] policy ", v1::Policy_Name(s.policy().policy()), "\n");
+                    " start [", Ns(s.start_lb()), ", ", s.has_start_ub() ? Ns(s.start_ub()) : -1,
+                    "] end [", Ns(s.end_lb()), ", ", s.has_end_ub() ? Ns(s.end_ub()) : -1,
+                    "] ns policy ", v1::Policy_Name(s.policy().policy()), "\n");
   }
   for (const v1::GoalInfo& g : resp.plan().goals()) {
     absl::StrAppend(&out, "  goal ", g.id(), " ", g.literal(), " ", v1::GoalStatus_Name(g.status()),
@@ -70,8 +72,8 @@ SimulatedVehicle::SimulatedVehicle(v1::Sextant::Stub* stub, std::string mission,
 absl::Status SimulatedVehicle::Init() {
   absl::StatusOr<v1::MissionInfo> mission = test_support::GetMission(stub_, mission_);
   if (!mission.ok()) return mission.status();
-  tick_period_ = std::max<int64_t>(1, mission->tick_period());
-  now_ = mission->now();
+  tick_period_ = std::max<int64_t>(1, Ns(mission->tick_period()));
+  now_ = Ns(mission->now());
   state_ = mission->state();
   return Barrier();
 }
@@ -82,7 +84,7 @@ absl::Status SimulatedVehicle::Barrier() {
   {
     absl::StatusOr<v1::MissionInfo> mission = test_support::GetMission(stub_, mission_);
     if (!mission.ok()) return mission.status();
-    now_ = mission->now();
+    now_ = Ns(mission->now());
     state_ = mission->state();
   }
   absl::StatusOr<v1::MissionInfo> info = PublishedInfo(stub_, mission_);
@@ -101,10 +103,10 @@ absl::Status SimulatedVehicle::Barrier() {
 void SimulatedVehicle::Take(const v1::MissionEvent& e) {
   if (!e.has_decision()) return;
   const v1::DispatchDecision& d = e.decision();
-  if (d.action() != v1::DISPATCH || d.happening() != v1::START || d.max_duration() <= 0) return;
+  if (d.action() != v1::DISPATCH || d.happening() != v1::START || !d.has_min_duration()) return;
   if (started_[d.step()]) return;
   started_[d.step()] = true;
-  running_[d.step()] = Running{d.step(), d.at() + d.min_duration()};
+  running_[d.step()] = Running{d.step(), Ns(d.at()) + Ns(d.min_duration())};
 }
 
 absl::Status SimulatedVehicle::ReportDueEnds(bool* reported) {
@@ -129,7 +131,7 @@ absl::Status SimulatedVehicle::ReportDueEnds(bool* reported) {
     v1::Observation* o = req.add_observations();
     o->set_kind(v1::OBSERVED_ENDED);
     o->set_step(r.step);
-    o->set_at(r.end);
+    *o->mutable_at() = Nanos(r.end);
     v1::ReportObservationResponse resp;
     if (grpc::Status st = stub_->ReportObservation(&ctx, req, &resp); !st.ok()) {
       return FromGrpc(st, absl::StrCat("ReportObservation of step ", r.step, " ended at ", r.end));
@@ -153,7 +155,7 @@ absl::Status SimulatedVehicle::Sync() {
 
 absl::Status SimulatedVehicle::Step() {
   absl::StatusOr<v1::MissionInfo> advanced =
-      test_support::AdvanceClock(stub_, mission_, tick_period_);
+      test_support::AdvanceClock(stub_, mission_, Nanos(tick_period_));
   if (!advanced.ok()) return advanced.status();
   return Sync();
 }

@@ -16,6 +16,7 @@
 #include "planner/plan/plan_reader.h"
 #include "planner/plan/validator.h"
 #include "tests/server/integration/harness.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::integration {
 namespace {
@@ -70,9 +71,9 @@ void MissionLifecycleTest::RunExperiment(int64_t until_minutes, bool to_completi
     info = resp.mission();
   }
   ASSERT_EQ(info.state(), v1::EXECUTING);
-  const int64_t res = info.resolution();
+  const int64_t res = NsPerUnit(info);  // nanoseconds per PDDL time unit
   ASSERT_GT(res, 0);
-  ASSERT_EQ(info.tick_period(), res);  // one tick per mission minute
+  ASSERT_EQ(Ns(info.tick_period()), res);  // one tick per mission minute
 
   StreamRecorder stream(address_, "auv", 1);
   SimulatedVehicle vehicle(stub_.get(), "auv", &stream);
@@ -132,14 +133,14 @@ void MissionLifecycleTest::RunExperiment(int64_t until_minutes, bool to_completi
   for (const v1::MissionEvent& e : events) {
     EXPECT_FALSE(e.has_overdue()) << "#" << e.sequence() << " at " << e.now() << ": "
                                   << e.overdue().label() << " overdue (latest "
-                                  << e.overdue().latest() << ")";
+                                  << Ns(e.overdue().latest()) << " ns)";
     if (e.has_observation()) {
       EXPECT_TRUE(e.observation().ok()) << "#" << e.sequence() << ": " << e.observation().error();
     }
     if (e.has_plan_changed() && e.plan_changed().version() == added.plan_version()) {
       plan_changed = true;
       EXPECT_THAT(e.plan_changed().cause(), HasSubstr("(sampled vent1)"));
-      EXPECT_EQ(e.now(), Minutes(210, res));
+      EXPECT_EQ(Ns(e.now()), Minutes(210, res));
     }
     if (e.has_state() && e.state().state() == v1::COMPLETED) completed = true;
   }
@@ -175,7 +176,7 @@ void MissionLifecycleTest::RunExperiment(int64_t until_minutes, bool to_completi
     absl::StatusOr<planner::Task> task = planner::pddl::LoadTaskFromFiles(
         AuvPath("domain.pddl"), AuvPath("mission-12h-vent1.pddl"));
     ASSERT_TRUE(task.ok()) << task.status();
-    ASSERT_EQ(task->resolution, res);
+    ASSERT_EQ(task->resolution * Ns(info.time_resolution()), res);
     absl::StatusOr<planner::IpcPlan> plan =
         planner::ReadPlan(*task, exported.ipc_plan(), "exported");
     ASSERT_TRUE(plan.ok()) << plan.status() << "\n" << exported.ipc_plan();
@@ -193,22 +194,23 @@ void MissionLifecycleTest::RunExperiment(int64_t until_minutes, bool to_completi
   }
   const std::vector<v1::DispatchDecision> outbound =
       Decisions(events, "(go auv1 surface vent1)", v1::DISPATCH);
-  EXPECT_EQ(outbound.front().at(), 0) << "the first dive starts at 08:00";
+  EXPECT_EQ(Ns(outbound.front().at()), 0) << "the first dive starts at 08:00";
   // The new proactive goal's sampling goes as soon as it can.
   std::vector<v1::DispatchDecision> sample1 = Decisions(events, "(sample auv1 vent1)", v1::DISPATCH);
   ASSERT_EQ(sample1.size(), 1u);
   EXPECT_EQ(sample1[0].reason(), v1::PROACTIVE);
-  EXPECT_GE(sample1[0].at(), Minutes(210, res)) << "sampled before the goal was added";
+  EXPECT_GE(Ns(sample1[0].at()), Minutes(210, res)) << "sampled before the goal was added";
   // The final return to the surface (only "be at the surface by 20:00", deferred) waits at Vent1
   // and leaves at its latest start, 20:00 - 60 min = 19:00.
   std::vector<v1::DispatchDecision> home = Decisions(events, "(go auv1 vent1 surface)", v1::DISPATCH);
   ASSERT_FALSE(home.empty());
   const v1::DispatchDecision& last = home.back();
   EXPECT_EQ(last.reason(), v1::LATEST_START_REACHED);
-  EXPECT_LE(last.at(), last.latest());
-  EXPECT_GT(last.at(), last.latest() - res) << "dispatched more than a tick before its latest start";
-  EXPECT_GE(last.at(), Minutes(659, res));
-  EXPECT_LE(last.at(), Minutes(660, res));
+  EXPECT_LE(Ns(last.at()), Ns(last.latest()));
+  EXPECT_GT(Ns(last.at()), Ns(last.latest()) - res)
+      << "dispatched more than a tick before its latest start";
+  EXPECT_GE(Ns(last.at()), Minutes(659, res));
+  EXPECT_LE(Ns(last.at()), Minutes(660, res));
   bool waited = false;
   for (const v1::DispatchDecision& w : Decisions(events, "(go auv1 vent1 surface)", v1::WAIT)) {
     if (w.step() == last.step()) {

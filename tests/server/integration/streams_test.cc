@@ -17,6 +17,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/integration/harness.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::integration {
 namespace {
@@ -86,7 +87,7 @@ TEST_F(StreamsTest, ConcurrentClientsOnSeveralMissionsDoNotInterfere) {
     v1::MissionInfo info;
     grpc::Status st = Create(SimulatedMission(kExperiment, absl::StrCat("exp", i)), &info);
     ASSERT_TRUE(st.ok()) << st.error_message();
-    res = info.resolution();
+    res = NsPerUnit(info);
   }
   std::vector<std::unique_ptr<StreamRecorder>> streams;  // [3 * i]: the vehicle's
   for (int i = 0; i < kMissions; ++i) {
@@ -175,7 +176,7 @@ TEST_F(StreamsTest, ConcurrentClientsOnSeveralMissionsDoNotInterfere) {
 TEST_F(StreamsTest, ResumedStreamContinuesExactlyWhereItStopped) {
   v1::MissionInfo info;
   ASSERT_TRUE(Create(SimulatedMission(kExperiment, "exp"), &info).ok());
-  const int64_t res = info.resolution();
+  const int64_t res = NsPerUnit(info);
   StreamRecorder whole(address_, "exp", 1);
   SimulatedVehicle vehicle(stub_.get(), "exp", &whole);
   ASSERT_TRUE(vehicle.Init().ok());
@@ -222,7 +223,7 @@ TEST_F(StreamsTest, SubscribersCancelledWhileWritesAreInFlightDoNotHoldUpShutdow
   StreamRecorder whole(address_, "exp", 1);
   SimulatedVehicle vehicle(stub_.get(), "exp", &whole);
   ASSERT_TRUE(vehicle.Init().ok());
-  ASSERT_TRUE(vehicle.RunUntil(50 * info.resolution()).ok());
+  ASSERT_TRUE(vehicle.RunUntil(50 * NsPerUnit(info)).ok());
   ASSERT_GT(whole.last_sequence(), 20);
   for (int i = 0; i < 40; ++i) {
     StreamRecorder reader(address_, "exp", 1);
@@ -252,7 +253,7 @@ TEST_F(StreamsTest, ResumeBeyondTheHistoryNamesTheOldestKeptEvent) {
   StreamRecorder whole(address_, "exp", 1);
   SimulatedVehicle vehicle(stub_.get(), "exp", &whole);
   ASSERT_TRUE(vehicle.Init().ok());
-  ASSERT_TRUE(vehicle.RunUntil(40 * info.resolution()).ok());
+  ASSERT_TRUE(vehicle.RunUntil(40 * NsPerUnit(info)).ok());
   const int64_t last = whole.last_sequence();
   ASSERT_GT(last, 16);
 
@@ -295,7 +296,7 @@ TEST_F(StreamsTest, StalledSubscriberIsDroppedWithoutBlockingOthersAndMayResume)
   request.mutable_config()->set_subscriber_queue(4);
   v1::MissionInfo info;
   ASSERT_TRUE(Create(request, &info).ok());
-  const int64_t res = info.resolution();
+  const int64_t res = NsPerUnit(info);
 
   grpc::ChannelArguments small_window;
   small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
@@ -355,7 +356,7 @@ TEST_F(StreamsTest, GetMissionReportsTheLastPublishedSequence) {
   StreamRecorder whole(address_, "exp", 1);
   SimulatedVehicle vehicle(stub_.get(), "exp", &whole);
   ASSERT_TRUE(vehicle.Init().ok());
-  ASSERT_TRUE(vehicle.RunUntil(20 * info.resolution()).ok());
+  ASSERT_TRUE(vehicle.RunUntil(20 * NsPerUnit(info)).ok());
   grpc::ClientContext ctx;
   SetDeadline(&ctx);
   v1::GetMissionRequest r;

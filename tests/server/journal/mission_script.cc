@@ -1,4 +1,5 @@
 #include "tests/server/journal/mission_script.h"
+#include "tests/support/proto_time.h"
 
 #include <fstream>
 #include <sstream>
@@ -26,7 +27,7 @@ v1::CreateMissionRequest CreateRequest(const std::string& id) {
   v1::MissionConfig* c = r.mutable_config();
   c->set_id(id);
   c->set_policy_search("paper");
-  c->set_tick_period("1");
+  c->mutable_tick_period()->set_seconds(60);  // one minute, the time unit
   c->mutable_clock()->set_mode(v1::SIMULATED);
   c->set_time_unit(v1::MINUTE);
   c->set_default_goal_policy(v1::LATEST_START);
@@ -68,11 +69,11 @@ Input NextInput(int k, int length, const std::string& id, const v1::MissionInfo&
   obs->set_mission_id(id);
   for (const v1::StepInfo& s : plan.steps()) {
     if (s.kind() == v1::ACTION && s.has_started_at() && !s.has_ended_at() &&
-        s.started_at() + s.min_duration() <= plan.now()) {
+        Ns(s.started_at()) + Ns(s.min_duration()) <= Ns(plan.now())) {
       v1::Observation* o = obs->add_observations();
       o->set_kind(v1::OBSERVED_ENDED);
       o->set_step(s.id());
-      o->set_at(s.started_at() + s.min_duration());
+      *o->mutable_at() = Nanos(Ns(s.started_at()) + Ns(s.min_duration()));
     }
   }
   if (obs->observations_size() > 0) {
@@ -82,7 +83,8 @@ Input NextInput(int k, int length, const std::string& id, const v1::MissionInfo&
   }
   auto r = std::make_unique<v1::AdvanceClockRequest>();
   r->set_mission_id(id);
-  r->set_duration(k % 2 == 0 ? 7 : 11);  // uneven steps: ends land between them
+  // Uneven steps of 7 or 11 ticks (60 ms each): ends land between them.
+  *r->mutable_duration() = Nanos((k % 2 == 0 ? 7 : 11) * int64_t{60'000'000});
   in.method = "AdvanceClock";
   in.request = std::move(r);
   return in;

@@ -18,9 +18,13 @@
 #include "server/server.h"
 #include "tests/server/journal/client.h"
 #include "tests/server/journal/mission_script.h"
+#include "tests/support/proto_time.h"
 
 namespace sextant::server::journal_test {
 namespace {
+
+// The script's missions run in minutes at the default resolution: one tick is 60 ms.
+constexpr int64_t kTickNs = 60'000'000;
 
 using ::testing::HasSubstr;
 
@@ -114,7 +118,7 @@ TEST_F(RecoveryTest, RestartReplaysToTheSamePlanGoalsAndEvents) {
   ASSERT_EQ(before.state.mission.state(), v1::EXECUTING);
   ASSERT_GT(before.state.mission.plan_version(), 1);  // the added goal replanned
   ASSERT_GT(before.events.size(), 30u);
-  ASSERT_GT(before.state.mission.now(), 150);  // hours of the mission have passed
+  ASSERT_GT(Ns(before.state.mission.now()), 150 * kTickNs);  // hours of the mission have passed
 
   ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
   const Final after = Read();
@@ -204,14 +208,14 @@ TEST_F(RecoveryTest, SelfTickingClockResumesFromTheTimeItHadReached) {
   ASSERT_EQ(replayed.size(), first_run.size());
   for (size_t i = 0; i < first_run.size(); ++i) ASSERT_EQ(replayed[i], first_run[i]) << i + 1;
   ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
-  EXPECT_GT(s.mission.now(), 60);
+  EXPECT_GT(Ns(s.mission.now()), 60 * kTickNs);
   bool vent1 = false;
   for (const v1::GoalInfo& g : s.goals.goals()) vent1 = vent1 || g.literal() == "(sampled vent1)";
   EXPECT_TRUE(vent1);
-  const int64_t resumed_at = s.mission.now();
+  const int64_t resumed_at = Ns(s.mission.now());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
-  EXPECT_GT(s.mission.now(), resumed_at);  // and the clock runs on from there
+  EXPECT_GT(Ns(s.mission.now()), resumed_at);  // and the clock runs on from there
 }
 
 // A step that ends half as long again as planned is repaired through the replanner (a new plan
@@ -226,18 +230,20 @@ TEST_F(RecoveryTest, ALateEndIsRepairedTheSameOnReplay) {
     const v1::StepInfo* under_way = nullptr;
     for (const v1::StepInfo& step : s.plan.steps()) {
       if (step.kind() == v1::ACTION && step.has_started_at() && !step.has_ended_at() &&
-          step.min_duration() == step.max_duration() && step.min_duration() >= 2) {
+          Ns(step.min_duration()) == Ns(step.max_duration()) &&
+          Ns(step.min_duration()) >= 2 * kTickNs) {
         under_way = &step;
         break;
       }
     }
     EXPECT_NE(under_way, nullptr);
     if (under_way == nullptr) return int64_t{0};
-    const int64_t late = under_way->started_at() + under_way->max_duration() * 3 / 2;
+    const int64_t late =
+        Ns(under_way->started_at()) + Ns(under_way->max_duration()) / kTickNs * 3 / 2 * kTickNs;
     Input advance;
     auto clock = std::make_unique<v1::AdvanceClockRequest>();
     clock->set_mission_id("m");
-    clock->set_duration(late - s.mission.now());
+    *clock->mutable_duration() = Nanos(late - Ns(s.mission.now()));
     advance.method = "AdvanceClock";
     advance.request = std::move(clock);
     EXPECT_TRUE(Send(*stub_, advance, "late-clock").ok());
@@ -247,7 +253,7 @@ TEST_F(RecoveryTest, ALateEndIsRepairedTheSameOnReplay) {
     v1::Observation* o = obs->add_observations();
     o->set_kind(v1::OBSERVED_ENDED);
     o->set_step(under_way->id());
-    o->set_at(late);
+    *o->mutable_at() = Nanos(late);
     report.method = "ReportObservation";
     report.request = std::move(obs);
     EXPECT_TRUE(Send(*stub_, report, "late-end").ok());
