@@ -338,6 +338,33 @@ TEST_F(ServiceTest, EveryResponseCarriesTheWholeMissionInfo) {
   EXPECT_TRUE(MessageDifferencer::Equals(list.missions(0), after_end));
 }
 
+// One way to write time: the MissionInfo's times are Durations in the world's time (the
+// experiment runs in seconds), every default is filled in, goals are counted per status, and a
+// mission id no mission can have is the client's mistake, not NOT_FOUND echoing it.
+TEST_F(ServiceTest, MissionInfoSpeaksDurationsAndCountsGoalsByStatus) {
+  v1::MissionInfo created;
+  ASSERT_TRUE(Create(Experiment("exp"), &created).ok());
+  EXPECT_EQ(created.tick_period().seconds(), 1);  // absent in the request: one time unit
+  EXPECT_EQ(created.config().tick_period().seconds(), 1);
+  EXPECT_EQ(created.config().plan_time_limit().seconds(), 30);
+  EXPECT_EQ(created.time_resolution().nanos(), 1'000'000);  // 1/1000 of a second
+  EXPECT_FALSE(created.has_origin_wall_time()) << "a SIMULATED mission has no wall-clock origin";
+  EXPECT_EQ(created.goals().admitted(), 3);
+  v1::AdvanceClockResponse advanced;
+  ASSERT_TRUE(Advance("exp", 2500, &advanced).ok());  // rounded up to whole rounds of 1 s
+  EXPECT_EQ(advanced.mission().now().seconds(), 3);
+  EXPECT_EQ(advanced.mission().tick(), 3);
+
+  grpc::ClientContext ctx;
+  v1::GetMissionRequest r;
+  r.set_mission_id(std::string(5000, 'm'));
+  v1::GetMissionResponse resp;
+  const grpc::Status st = stub_->GetMission(&ctx, r, &resp);
+  EXPECT_EQ(st.error_code(), grpc::INVALID_ARGUMENT);
+  EXPECT_THAT(st.error_message(), HasSubstr("mission_id: 5000 bytes"));
+  EXPECT_LT(st.error_message().size(), 200u) << "the id is not echoed";
+}
+
 // The labels of a plan's active steps and its goals' literals and statuses, for comparing plans.
 std::vector<std::string> Outline(const v1::PlanInfo& plan) {
   std::vector<std::string> out;

@@ -139,6 +139,21 @@ TEST_F(JournalTest, NewerSchemaIsRefused) {
   EXPECT_THAT(std::string(j.status().message()), HasSubstr("newer sextantd (schema version 7"));
 }
 
+// Schema 1 journaled requests whose times were integer ticks: replaying them with Durations
+// would silently lose every time, so it is refused with what to do.
+TEST_F(JournalTest, ASchemaOneJournalIsRefusedWithWhatToDo) {
+  ASSERT_TRUE(Journal::Open(dir_).ok());
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file().c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "PRAGMA user_version=1", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(dir_);
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.status().code(), absl::StatusCode::kFailedPrecondition) << j.status();
+  EXPECT_THAT(std::string(j.status().message()), HasSubstr("older sextantd (schema version 1"));
+  EXPECT_THAT(std::string(j.status().message()), HasSubstr("--data-dir"));
+}
+
 TEST_F(JournalTest, OtherSqliteDatabaseIsRefused) {
   std::filesystem::create_directories(dir_);
   sqlite3* db = nullptr;
