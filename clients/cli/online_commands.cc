@@ -782,7 +782,9 @@ void RegisterOnlineCommands(CLI::App& app) {
         *o->mutable_at() = MissionClock::D(TimeOrFail(clock, a->at, "--at", false));
       }
       v1::ReportObservationResponse resp = client.Mutate(&v1::Sextant::Stub::ReportObservation, r, a->request_id);
-      std::cout << (a->c.json ? Json(resp) : absl::StrCat("queued ", resp.accepted(), " observation(s)")) << "\n";
+      std::cout << (a->c.json ? Json(resp) : absl::StrCat("acknowledged ", resp.accepted(),
+                                                   " observation(s); each ends in an OBSERVE "
+                                                   "event (sextant watch)")) << "\n";
     });
   }
 

@@ -181,12 +181,13 @@ std::string EventLine(const v1::MissionEvent& e, const MissionClock& clock) {
           case v1::OBSERVED_FAILED: what = absl::StrCat("step ", r.step(), " failed"); break;
           default: what = r.fact(); break;
         }
-        absl::StrAppend(&what, " at ", clock.FormatTime(r.at()), " ");
+        absl::StrAppend(&what, " at ", clock.FormatTime(r.at()));
       }
-      return absl::StrCat(head, "OBSERVE  ", what,
-                          o.ok() ? (o.duplicate() ? "duplicate (already recorded)" : "applied")
-                                 : "refused: ",
-                          o.error());
+      if (!o.request_id().empty()) absl::StrAppend(&what, " (request ", o.request_id(), ")");
+      const std::string status =
+          !o.ok() ? "refused" : o.duplicate() ? "duplicate (already recorded)" : "applied";
+      return absl::StrCat(head, "OBSERVE  ", status, what.empty() ? "" : ": ", what,
+                          o.error().empty() ? "" : ": ", o.error());
     }
     case v1::MissionEvent::kOverdue:
       return absl::StrCat(head, "OVERDUE  ", e.overdue().label(), " (latest ",

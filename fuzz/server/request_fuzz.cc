@@ -204,7 +204,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       Check(!st.message().empty());
       Check(sextant::fuzz::Fingerprint(m, events) == before);
     }
-    Check(info_after.now() >= info_before.now());
+    Check(*m.codec().Get(info_after.now(), "") >= *m.codec().Get(info_before.now(), ""));
     Check(info_after.plan_version() >= info_before.plan_version());
   }
   return 0;

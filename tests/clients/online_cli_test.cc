@@ -257,7 +257,7 @@ TEST_F(OnlineCliTest, OperatorSessionOnTheAuvMission) {
   EXPECT_THAT(r.out, HasSubstr("now 09:00 (tick 60)"));
   r = Run({"observe", "auv", std::to_string(dive), "ended", "--at", "09:00"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("queued 1 observation(s)"));
+  EXPECT_THAT(r.out, HasSubstr("acknowledged 1 observation(s)"));
   plan = PlanJson("auv");
   for (const v1::StepInfo& s : plan.steps()) {
     if (s.id() == dive) {
