@@ -863,7 +863,14 @@ bool Mission::EndOffPlan(planner::StepId step, Time at,
     // The executed network's bounds on the end: inside them, executing it there is
     // consistent (the STN is kept minimal from the origin), so the executive takes it.
     const stn::Bounds b = plan.stn.bounds(s.end);
-    return at < b.lb || at > b.ub;
+    if (at > b.ub) return true;
+    if (at >= b.lb) return false;
+    // Below a lower bound that is only "now" (a late report of an end that was on time): the
+    // executive drops that bound when it executes the end, so the duration decides.
+    if (!plan.stn.LowerBoundFromNow(s.end)) return true;
+    const planner::GroundAction& a = task_->actions[s.action];
+    const Time d = at - plan.stn.lb(s.start);
+    return d < a.min_duration || d > a.max_duration;
   }
   // Started in this part of the round, not yet executed: the duration decides. An end the
   // duration does not allow stops the part here (the caller), and is judged again against the

@@ -134,6 +134,51 @@ TEST_F(ObservationOutcomes, ALateReportIsAppliedAtItsOwnTimeWhenThePlanAllowsIt)
   EXPECT_EQ(Ms(out[0].observation().at()), 15 * kSecond);
 }
 
+// The same with a contingent transit (13.5 s - 16.5 s): at 16 s its end is not overdue, its
+// lower bound is the clock's; the true end at 15 s, reported after that round, is within its
+// bounds: applied at 15 s, no repair.
+TEST(ObservationOutcomesContingent, ALateEndWithinAContingentRangeIsAppliedWithNoRepair) {
+  v1::CreateMissionRequest request = Experiment();
+  v1::ContingentDuration* c = request.mutable_config()->add_contingent_durations();
+  c->set_action("go");
+  c->set_min_percent(90);
+  c->set_max_percent(110);
+  absl::StatusOr<std::unique_ptr<TestMission>> made = MakeMission(request);
+  ASSERT_TRUE(made.ok()) << made.status();
+  TestMission& m = **made;
+  int first = -1;
+  {
+    const v1::PlanInfo plan = m.Plan();
+    for (const v1::StepInfo& s : plan.steps()) {
+      if (s.kind() == v1::ACTION && s.has_started_at()) first = s.id();
+    }
+  }
+  ASSERT_GT(first, 0);
+  ASSERT_TRUE(m->AdvanceBy(16 * kSecond).ok());
+  const int64_t version = m.Plan().version();
+  v1::ReportObservationRequest r;
+  v1::Observation* o = r.add_observations();
+  o->set_kind(v1::OBSERVED_ENDED);
+  o->set_step(first);
+  *o->mutable_at() = Ms(15 * kSecond);
+  const size_t mark = m.events.size();
+  ASSERT_TRUE(m->Observe(r, "late").ok());
+  EXPECT_EQ(m.Plan().version(), version) << "an end within its range needs no repair";
+  int outcomes = 0;
+  for (size_t i = mark; i < m.events.size(); ++i) {
+    if (!m.events[i].has_observation()) continue;
+    ++outcomes;
+    EXPECT_TRUE(m.events[i].observation().ok()) << m.events[i].observation().error();
+  }
+  EXPECT_EQ(outcomes, 1);
+  const v1::PlanInfo plan = m.Plan();
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.id() == first) {
+      EXPECT_EQ(Ms(s.ended_at()), 15 * kSecond);
+    }
+  }
+}
+
 // Defect 3: every report ends in exactly one event naming it, applied or refused. Applied ones
 // used to be silent, and a refusal's echo was empty.
 TEST_F(ObservationOutcomes, EveryReportEndsInExactlyOneEventNamingIt) {
