@@ -3,3 +3,4 @@
 add_subdirectory(common)
 add_subdirectory(cli)
 add_subdirectory(vehicle_sim)
+add_subdirectory(python)

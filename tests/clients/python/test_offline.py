@@ -1,0 +1,375 @@
+"""sextant_client without a server: times, views, errors, connection settings, the retry and
+resume logic (on a fake stub), and build_stubs' error when protoc is missing."""
+
+import os
+import sys
+import tempfile
+import unittest
+from datetime import datetime, timedelta, timezone
+
+import grpc
+from google.protobuf.duration_pb2 import Duration
+
+import sextant_client as sc
+from sextant_client import pb
+from sextant_client import errors, times
+from sextant_client.config import Settings
+
+import support
+
+
+class FakeRpcError(grpc.RpcError):
+    def __init__(self, code, details=""):
+        super().__init__(details)
+        self._code, self._details = code, details
+
+    def code(self):
+        return self._code
+
+    def details(self):
+        return self._details
+
+
+class TimesTest(unittest.TestCase):
+    def test_timedelta_and_duration_round_trip(self):
+        for td in [timedelta(0), timedelta(hours=3, minutes=30), timedelta(microseconds=1),
+                   timedelta(seconds=-90, microseconds=-250), timedelta(days=2, microseconds=7)]:
+            self.assertEqual(times.from_duration(times.to_duration(td)), td)
+        d = times.to_duration(timedelta(hours=3, minutes=30))
+        self.assertEqual((d.seconds, d.nanos), (12600, 0))
+        d = times.to_duration(-timedelta(milliseconds=1500))
+        self.assertEqual((d.seconds, d.nanos), (-1, -500_000_000))  # one sign, as Duration wants
+
+    def test_nanoseconds_round_to_the_nearest_microsecond(self):
+        self.assertEqual(times.from_duration(Duration(
+            seconds=1, nanos=1_499)), timedelta(seconds=1, microseconds=1))
+        self.assertEqual(times.from_duration(Duration(
+            seconds=1, nanos=1_500)), timedelta(seconds=1, microseconds=2))
+
+    def test_absent_is_none(self):
+        w = pb.TimeWindow()
+        self.assertIsNone(times.get_duration(w, "latest"))
+        times.set_duration(w, "latest", timedelta(minutes=5))
+        self.assertEqual(times.get_duration(w, "latest"), timedelta(minutes=5))
+        times.set_duration(w, "latest", None)
+        self.assertFalse(w.HasField("latest"))
+        times.set_duration(w, "earliest", timedelta(0))  # zero is a time, not "absent"
+        self.assertTrue(w.HasField("earliest"))
+
+    def test_only_timedeltas_go_in(self):
+        with self.assertRaises(TypeError):
+            times.to_duration(90)
+
+    def test_clock_times(self):
+        self.assertEqual(times.parse_time("11:30", "08:00"), timedelta(hours=3, minutes=30))
+        self.assertEqual(times.parse_time("11:30:15", "08:00"), timedelta(hours=3, minutes=30, seconds=15))
+        self.assertEqual(times.parse_time("+3:30:00"), timedelta(hours=3, minutes=30))
+        self.assertEqual(times.parse_time("3h30m"), timedelta(hours=3, minutes=30))
+        self.assertEqual(times.parse_time("90s"), timedelta(seconds=90))
+        self.assertEqual(times.parse_time("1d"), timedelta(days=1))
+        for bad, clock in [("07:00", "08:00"), ("11:30", ""), ("soon", "08:00"), ("25:61", "08:00")]:
+            with self.assertRaises(ValueError, msg=bad):
+                times.parse_time(bad, clock)
+        self.assertEqual(times.format_time(timedelta(hours=3, minutes=30), "08:00"), "11:30")
+        self.assertEqual(times.format_time(timedelta(hours=3, minutes=30, seconds=5), "08:00"), "11:30:05")
+        self.assertEqual(times.format_time(timedelta(hours=3, minutes=30)), "+3:30:00")
+        self.assertEqual(times.format_time(timedelta(minutes=1, milliseconds=1)), "+0:01:00.001")
+        self.assertEqual(times.format_time(None), "inf")
+        self.assertEqual(times.format_duration(timedelta(minutes=65)), "1h05m")
+        self.assertEqual(times.format_duration(timedelta(minutes=11)), "11m")
+
+
+class ViewsTest(unittest.TestCase):
+    def test_durations_enums_and_absent_fields(self):
+        g = pb.GoalInfo(id=3, literal="(sampled vent1)", status=pb.ACHIEVED, policy=pb.EARLIEST_START)
+        g.window.earliest.seconds = 12600
+        v = sc.view(g)
+        self.assertIsInstance(v, sc.Goal)
+        self.assertIsInstance(v.window, sc.Window)
+        self.assertEqual(v.window.earliest, timedelta(hours=3, minutes=30))
+        self.assertIsNone(v.window.latest)  # unbounded
+        self.assertEqual(v.status, "ACHIEVED")
+        self.assertEqual(v.policy, "EARLIEST_START")
+        self.assertIs(v.raw, g)
+        with self.assertRaises(AttributeError):
+            v.status = "DROPPED"
+        with self.assertRaises(AttributeError):
+            v.no_such_field  # noqa: B018
+        self.assertIn("window=Window(earliest=datetime.timedelta(seconds=12600))", repr(v))
+
+    def test_events(self):
+        e = pb.MissionEvent(sequence=7)
+        e.now.seconds = 60
+        e.decision.step = 4
+        e.decision.action = pb.DISPATCH
+        e.decision.max_duration.seconds = 3600
+        v = sc.view(e)
+        self.assertIsInstance(v, sc.Event)
+        self.assertEqual(v.type, "decision")
+        self.assertEqual(v.payload, v.decision)
+        self.assertIsNone(v.clock)
+        self.assertEqual(v.decision.action, "DISPATCH")
+        self.assertEqual(v.decision.max_duration, timedelta(hours=1))
+        self.assertIsNone(v.decision.latest)
+
+    def test_missions_read_their_clock(self):
+        m = pb.MissionInfo(id="m1")
+        m.config.start_clock_time = "08:00"
+        m.origin_wall_time.seconds = 1_700_000_000
+        v = sc.view(m)
+        self.assertEqual(v.time("11:30"), timedelta(hours=3, minutes=30))
+        self.assertEqual(v.format_time(timedelta(hours=12)), "20:00")
+        self.assertEqual(v.origin_wall_time, datetime.fromtimestamp(1_700_000_000, timezone.utc))
+        self.assertIsNone(v.now)
+
+
+class ErrorsTest(unittest.TestCase):
+    def test_codes_become_exception_classes_with_the_field(self):
+        e = errors.error_from_rpc(
+            FakeRpcError(grpc.StatusCode.INVALID_ARGUMENT, "window.earliest: must not be negative"),
+            pb.AddGoalRequest())
+        self.assertIsInstance(e, sc.InvalidArgument)
+        self.assertIsInstance(e, sc.SextantError)
+        self.assertEqual(e.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertEqual(e.field, "window.earliest")
+        self.assertEqual(e.details, "window.earliest: must not be negative")
+        self.assertEqual(str(e), "INVALID_ARGUMENT: window.earliest: must not be negative")
+        for code, cls in [(grpc.StatusCode.NOT_FOUND, sc.NotFound),
+                          (grpc.StatusCode.FAILED_PRECONDITION, sc.FailedPrecondition),
+                          (grpc.StatusCode.OUT_OF_RANGE, sc.OutOfRange),
+                          (grpc.StatusCode.UNAVAILABLE, sc.Unavailable),
+                          (grpc.StatusCode.PERMISSION_DENIED, sc.PermissionDenied),
+                          (grpc.StatusCode.DATA_LOSS, sc.SextantError)]:
+            self.assertIs(type(errors.error_from_rpc(FakeRpcError(code, "x"))), cls)
+
+    def test_the_field_is_a_field_of_the_request(self):
+        report = pb.ReportObservationRequest.DESCRIPTOR
+        self.assertEqual(errors.field_of("observations[0].step: no step 7 in the plan", report),
+                         "observations[0].step")
+        self.assertEqual(errors.field_of("mission_id: no mission 'x'", report), "mission_id")
+        self.assertIsNone(errors.field_of("refused: the deadline cannot be met",
+                                          pb.AddGoalRequest.DESCRIPTOR))
+        self.assertIsNone(errors.field_of("domain.pddl:12:5: unknown predicate",
+                                          pb.CreateMissionRequest.DESCRIPTOR))
+        self.assertIsNone(errors.field_of("mission_id[0]: x", report))  # not repeated
+        self.assertEqual(errors.field_of("literal:1:10: unknown object 'vent9'",
+                                         pb.AddGoalRequest.DESCRIPTOR), "literal")
+        self.assertEqual(errors.field_of("config.tick_period: must be positive",
+                                         pb.CreateMissionRequest.DESCRIPTOR), "config.tick_period")
+        self.assertEqual(errors.field_of("mission m1: from_sequence: event 3 is too old",
+                                         pb.WatchRequest.DESCRIPTOR), "from_sequence")
+
+    def test_already_applied_names_this_request_id(self):
+        details = "request id 'py-1' was already applied to mission m1 (a retry: not applied again)"
+        e = errors.error_from_rpc(FakeRpcError(grpc.StatusCode.ALREADY_EXISTS, details),
+                                  request_id="py-1", attempts=2)
+        self.assertIsInstance(e, sc.AlreadyApplied)
+        self.assertIsInstance(e, sc.AlreadyExists)
+        self.assertEqual((e.request_id, e.attempts), ("py-1", 2))
+        other = errors.error_from_rpc(
+            FakeRpcError(grpc.StatusCode.ALREADY_EXISTS, "mission 'm1' already exists"),
+            request_id="py-1")
+        self.assertIs(type(other), sc.AlreadyExists)
+
+
+class SettingsTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(self.tmp.cleanup)
+
+    def file(self, name, text):
+        path = os.path.join(self.tmp.name, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_the_cli_environment_variables(self):
+        env = {"SEXTANT_SERVER": "10.0.0.5:50051", "SEXTANT_TOKEN": "t0k3n-from-the-environment",
+               "SEXTANT_CA_CERT": "/etc/sextant/ca.pem", "SEXTANT_TLS_SERVER_NAME": "sextant.ship"}
+        s = Settings.from_environment(env)
+        self.assertEqual((s.server, s.token, s.ca_cert, s.tls_server_name),
+                         ("10.0.0.5:50051", "t0k3n-from-the-environment", "/etc/sextant/ca.pem",
+                          "sextant.ship"))
+        self.assertTrue(s.tls)
+        self.assertEqual(Settings.from_environment({}).server, "127.0.0.1:50051")
+        self.assertEqual(Settings.from_environment({"SEXTANT_SERVER": ""}).server, "127.0.0.1:50051")
+
+    def test_arguments_win_over_the_environment(self):
+        env = {"SEXTANT_SERVER": "a:1", "SEXTANT_TOKEN_FILE": "/nonexistent", "SEXTANT_CA_CERT": "/x"}
+        s = Settings.resolve("b:2", token="given-token-0123456789", ca_cert="", environ=env)
+        self.assertEqual((s.server, s.token, s.token_file, s.ca_cert), ("b:2", "given-token-0123456789", "", ""))
+        self.assertEqual(s.resolve_token(), "given-token-0123456789")
+
+    def test_token_files(self):
+        s = Settings(token_file=self.file("t", "\n  \n  secret-token-0123456789  \nsecond\n"))
+        self.assertEqual(s.resolve_token(), "secret-token-0123456789")
+        for text, message in [("operator secret-token\n", "more than one word"), ("\n\n", "is empty")]:
+            with self.assertRaises(sc.ConfigurationError) as c:
+                Settings(token_file=self.file("bad", text)).resolve_token()
+            self.assertIn(message, str(c.exception))
+            self.assertNotIn("secret-token", str(c.exception))  # never the token
+        with self.assertRaises(sc.ConfigurationError) as c:
+            Settings(token_file="/nonexistent/token").resolve_token()
+        self.assertIn("'/nonexistent/token': cannot read", str(c.exception))
+        self.assertIn("SEXTANT_TOKEN_FILE", str(c.exception))
+        with self.assertRaises(sc.ConfigurationError) as c:
+            Settings.resolve(environ={"SEXTANT_TOKEN": "a" * 20, "SEXTANT_TOKEN_FILE": "/t"}).resolve_token()
+        self.assertIn("both given", str(c.exception))
+
+    def test_connect_checks_the_ca_certificate(self):
+        with self.assertRaises(sc.ConfigurationError) as c:
+            sc.connect("127.0.0.1:1", ca_cert=self.file("ca.pem", "not a certificate"), environ={})
+        self.assertIn("holds no PEM certificate", str(c.exception))
+        with self.assertRaises(sc.ConfigurationError):
+            sc.connect("127.0.0.1:1", ca_cert="/nonexistent/ca.pem", environ={})
+        sc.connect("127.0.0.1:1", environ={}).close()  # plaintext, lazily: no server needed
+
+
+class FakeStub:
+    """Answers with the queued outcomes (an exception or a value) and records the calls."""
+
+    def __init__(self, **outcomes):
+        self.outcomes = outcomes
+        self.calls = []
+
+    def __getattr__(self, method):
+        def call(request, timeout=None, metadata=()):
+            self.calls.append((method, request, dict(metadata)))
+            outcome = self.outcomes[method].pop(0)
+            if isinstance(outcome, BaseException):
+                raise outcome
+            return outcome(request) if callable(outcome) else outcome
+        return call
+
+
+class FakeStream:
+    def __init__(self, events, end=None):
+        self.events, self.end, self.cancelled = events, end, False
+
+    def __iter__(self):
+        for e in self.events:
+            yield e
+        if self.end is not None:
+            raise self.end
+
+    def cancel(self):
+        self.cancelled = True
+
+
+def events(*sequences):
+    return [pb.MissionEvent(sequence=s) for s in sequences]
+
+
+def offline_client(stub):
+    c = sc.Client(grpc.insecure_channel("127.0.0.1:1"), retries=3, first_backoff=0)
+    c.stub = stub
+    return c
+
+
+class RetryTest(unittest.TestCase):
+    def test_a_mutating_call_is_retried_with_the_same_request_id(self):
+        unavailable = FakeRpcError(grpc.StatusCode.UNAVAILABLE, "connection refused")
+        response = pb.AddGoalResponse(plan_version=4)
+        response.goal.id = 2
+        stub = FakeStub(AddGoal=[unavailable, unavailable, response])
+        goal = offline_client(stub).add_goal("m1", "(sampled vent1)", policy="earliest")
+        self.assertEqual((goal.id, goal.plan_version), (2, 4))
+        ids = [md.get(sc.REQUEST_ID_KEY) for _, _, md in stub.calls]
+        self.assertEqual(len(ids), 3)
+        self.assertTrue(ids[0] and ids[0] == ids[1] == ids[2], ids)
+        self.assertEqual(stub.calls[0][1].policy, pb.EARLIEST_START)
+
+    def test_a_verdict_is_not_retried(self):
+        stub = FakeStub(AddGoal=[FakeRpcError(grpc.StatusCode.FAILED_PRECONDITION, "refused: late")])
+        with self.assertRaises(sc.FailedPrecondition) as c:
+            offline_client(stub).add_goal("m1", "(sampled vent1)", request_id="mine-1")
+        self.assertEqual((len(stub.calls), c.exception.request_id), (1, "mine-1"))
+
+    def test_reads_carry_no_request_id_and_unnamed_missions_are_not_retried(self):
+        stub = FakeStub(GetMission=[pb.GetMissionResponse()],
+                        CreateMission=[FakeRpcError(grpc.StatusCode.UNAVAILABLE, "down")])
+        offline_client(stub).get_mission("m1")
+        self.assertNotIn(sc.REQUEST_ID_KEY, stub.calls[0][2])
+        with self.assertRaises(sc.Unavailable):
+            offline_client(stub).create_mission("(define)", "(define)")
+        self.assertEqual(len(stub.calls), 2)  # one attempt: a retry could create a second one
+
+    def test_bad_arguments_are_python_errors(self):
+        c = offline_client(FakeStub())
+        with self.assertRaises(ValueError):
+            c.add_goal("m1", "(sampled vent1)", policy="soonest")
+        with self.assertRaises(ValueError):
+            c.add_goal("m1", "(sampled vent1)", request_id="é")
+        with self.assertRaises(TypeError):
+            c.add_goal("m1", "(sampled vent1)", window=(90, None))
+        with self.assertRaises(ValueError):
+            sc.observation("began", step=1)
+
+    def test_reports_build_observations(self):
+        stub = FakeStub(ReportObservation=[pb.ReportObservationResponse(accepted=1)])
+        receipt = offline_client(stub).report_ended("m1", 7, at=timedelta(minutes=61))
+        o = stub.calls[0][1].observations[0]
+        self.assertEqual((o.kind, o.step, o.at.seconds), (pb.OBSERVED_ENDED, 7, 3660))
+        self.assertEqual(receipt.accepted, 1)
+        self.assertEqual(receipt.request_id, stub.calls[0][2][sc.REQUEST_ID_KEY])
+
+
+class WatchLogicTest(unittest.TestCase):
+    def test_it_resumes_from_the_next_sequence_without_duplicates(self):
+        streams = [FakeStream(events(1, 2, 3), FakeRpcError(grpc.StatusCode.UNAVAILABLE, "gone")),
+                   FakeStream(events(3, 4), FakeRpcError(grpc.StatusCode.RESOURCE_EXHAUSTED, "slow")),
+                   FakeStream(events(5), FakeRpcError(grpc.StatusCode.CANCELLED, "CANCELLED")),
+                   FakeStream(events(6))]
+        stub = FakeStub(Watch=streams)
+        retries = []
+        w = offline_client(stub).watch("m1", from_sequence=1, on_reconnect=lambda e, n, d: retries.append(e.code))
+        self.assertEqual([e.sequence for e in w], [1, 2, 3, 4, 5, 6])
+        self.assertEqual([r.from_sequence for _, r, _ in stub.calls], [1, 4, 5, 6])
+        self.assertTrue(all(s.cancelled for s in streams))
+        self.assertEqual(retries, [grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.RESOURCE_EXHAUSTED,
+                                   grpc.StatusCode.CANCELLED])
+        self.assertEqual((w.next_sequence, w.reconnects), (7, 3))
+
+    def test_it_gives_up_after_max_reconnects(self):
+        down = FakeRpcError(grpc.StatusCode.UNAVAILABLE, "connection refused")
+        stub = FakeStub(Watch=[FakeStream([], down)] * 4)
+        w = offline_client(stub).watch("m1", max_reconnects=3, max_backoff=0)
+        with self.assertRaises(sc.Unavailable):
+            list(w)
+        self.assertEqual(len(stub.calls), 4)
+
+    def test_out_of_range_raises_and_an_ended_stream_ends(self):
+        old = FakeRpcError(grpc.StatusCode.OUT_OF_RANGE,
+                           "mission m1: from_sequence: event 1 is too old to replay")
+        with self.assertRaises(sc.OutOfRange) as c:
+            list(offline_client(FakeStub(Watch=[FakeStream([], old)])).watch("m1"))
+        self.assertEqual(c.exception.field, "from_sequence")
+        ended = FakeRpcError(grpc.StatusCode.FAILED_PRECONDITION, "the stream has ended (OK)")
+        self.assertEqual(list(offline_client(FakeStub(Watch=[FakeStream([], ended)])).watch("m1")), [])
+
+    def test_from_now_on_is_resumable(self):
+        info = pb.GetMissionResponse()
+        info.mission.last_sequence = 41
+        stub = FakeStub(GetMission=[info], Watch=[FakeStream(events(42))])
+        self.assertEqual([e.sequence for e in offline_client(stub).watch("m1", from_sequence=0)], [42])
+        self.assertEqual(stub.calls[1][1].from_sequence, 42)
+
+
+class BuildStubsTest(unittest.TestCase):
+    def test_a_missing_protoc_is_named(self):
+        sys.path.insert(0, os.path.join(support.SOURCE_DIR, "clients", "python"))
+        try:
+            import build_stubs
+        finally:
+            sys.path.pop(0)
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaises(build_stubs.StubError) as c:
+                build_stubs.generate(tmp, protoc="/nonexistent/protoc")
+            self.assertIn("protobuf-compiler", str(c.exception))
+            with self.assertRaises(build_stubs.StubError) as c:
+                build_stubs.generate(tmp, proto_dir=tmp)
+            self.assertIn("SEXTANT_PROTO_DIR", str(c.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()
