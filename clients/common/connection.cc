@@ -113,6 +113,13 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const Connection& c) 
   if (!token.ok()) return token.status();
   std::shared_ptr<grpc::ChannelCredentials> credentials;
   grpc::ChannelArguments args;
+  // gRPC's defaults wait up to 20 s between reconnection attempts (and 30 s before resolving
+  // the name again): a vehicle bridge would sit seconds behind a sextantd that restarted. Retry
+  // the connection quickly and often instead (a loopback or ship LAN link).
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 200);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 200);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  args.SetInt(GRPC_ARG_DNS_MIN_TIME_BETWEEN_RESOLUTIONS_MS, 500);
   if (!c.ca_file.empty()) {
     absl::StatusOr<std::string> ca = ReadFile(c.ca_file, "CA certificate (--ca-cert / SEXTANT_CA_CERT)");
     if (!ca.ok()) return ca.status();
