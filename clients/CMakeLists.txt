@@ -3,4 +3,5 @@
 add_subdirectory(common)
 add_subdirectory(cli)
 add_subdirectory(vehicle_sim)
+add_subdirectory(web)
 add_subdirectory(python)

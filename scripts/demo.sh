@@ -11,6 +11,10 @@
 #   scripts/demo.sh            # build dir: build/ (SEXTANT_BUILD_DIR to change it)
 #   SEXTANT_DEMO_NO_BUILD=1 scripts/demo.sh   # reuse an existing build
 #   SEXTANT_DEMO_DURATIONS=adversarial SEXTANT_DEMO_SEED=7 scripts/demo.sh   # the vehicle's draws
+#   SEXTANT_DEMO_WEB_PORT=8080 scripts/demo.sh   # the web console's port (default: any free one)
+#   SEXTANT_DEMO_HOLD=1 scripts/demo.sh   # keep sextantd and the console up at the end, until Ctrl-C
+# The web console (sextant-web) runs next to sextantd for the whole demo: open the address it
+# prints ("console: http://127.0.0.1:PORT/") to watch the mission live (docs/web-console.md).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${SEXTANT_BUILD_DIR:-$root/build}"
@@ -22,9 +26,10 @@ port="${SEXTANT_DEMO_PORT:-50061}"
 export SEXTANT_SERVER="127.0.0.1:$port"
 mission=auv-experiment-contingent
 logs="$(mktemp -d)"
-server_pid=""; vehicle_pid=""
+server_pid=""; vehicle_pid=""; web_pid=""
 cleanup() {
   [ -n "$vehicle_pid" ] && kill "$vehicle_pid" 2>/dev/null || true
+  [ -n "$web_pid" ] && kill -TERM "$web_pid" 2>/dev/null && wait "$web_pid" 2>/dev/null || true
   [ -n "$server_pid" ] && kill -TERM "$server_pid" 2>/dev/null && wait "$server_pid" 2>/dev/null || true
 }
 trap cleanup EXIT
@@ -41,6 +46,24 @@ for _ in $(seq 1 100); do
   sleep 0.1
 done
 "$bin/sextant" mission show "$mission"
+
+# The web console, next to sextantd (loopback only; this demo's sextantd has no tokens).
+"$bin/sextant-web" --listen "127.0.0.1:${SEXTANT_DEMO_WEB_PORT:-0}" --server "$SEXTANT_SERVER" \
+  >"$logs/sextant-web.log" 2>&1 &
+web_pid=$!
+console=""
+for _ in $(seq 1 50); do
+  console=$(sed -n 's/^sextant-web listening on \(http:[^ ]*\).*/\1/p' "$logs/sextant-web.log")
+  [ -n "$console" ] && break
+  kill -0 "$web_pid" 2>/dev/null || break
+  sleep 0.1
+done
+if [ -n "$console" ]; then
+  echo "== console: $console (the web console; open it in a browser)"
+else
+  echo "== the web console did not start (see $logs/sextant-web.log); going on without it"
+  web_pid=""
+fi
 
 echo "== the initial plan"
 "$bin/sextant" plan show "$mission" --width 60
@@ -73,3 +96,7 @@ echo "== the final timeline"
 "$bin/sextant" goal list "$mission"
 echo "== the executed plan (IPC format)"
 "$bin/sextant" plan export "$mission"
+if [ "${SEXTANT_DEMO_HOLD:-0}" = 1 ] && [ -n "$console" ]; then
+  echo "== console: $console stays up with sextantd; Ctrl-C to stop"
+  wait "$web_pid" || true
+fi

@@ -11,6 +11,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   libssl-dev openssl gnuplot-nox graphviz python3 python3-grpc-tools
   python3-grpcio python3-protobuf python3-setuptools python3-wheel python3-venv
+  libcpp-httplib-dev chromium nodejs
 )
 
 missing=()
@@ -19,6 +20,11 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# npm for the browser test's pinned puppeteer-core: a machine with NodeSource's nodejs has it
+# already (and Debian's npm package conflicts with that nodejs); a stock Debian 12 needs npm.
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(npm)
+fi
 [ ${#missing[@]} -eq 0 ] && exit 0
 
 echo "setup: installing ${missing[*]}" >&2

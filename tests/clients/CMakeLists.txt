@@ -1,5 +1,6 @@
 add_subdirectory(cli)
 add_subdirectory(python)
+add_subdirectory(web)
 # The online subcommands against an in-process sextantd.
 if(TARGET sextant AND TARGET sextant_server)
   sextant_test(sextant_online_cli_test SOURCES online_cli_test.cc cli/run_process.cc

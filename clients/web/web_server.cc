@@ -1,0 +1,474 @@
+#include "clients/web/web_server.h"
+
+#include <chrono>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <string_view>
+#include <thread>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
+#include "clients/common/retry.h"
+#include "google/protobuf/util/json_util.h"
+#include "grpcpp/grpcpp.h"
+#include "httplib.h"
+#include "sextant/v1/sextant.grpc.pb.h"
+
+namespace sextant::web {
+namespace {
+
+constexpr char kJson[] = "application/json";
+
+std::string ToJson(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  std::string out;
+  if (!google::protobuf::util::MessageToJsonString(message, &out, options).ok()) return "{}";
+  return out;
+}
+
+std::string JsonString(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+const char* CodeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::OK: return "OK";
+    case grpc::CANCELLED: return "CANCELLED";
+    case grpc::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::NOT_FOUND: return "NOT_FOUND";
+    case grpc::ALREADY_EXISTS: return "ALREADY_EXISTS";
+    case grpc::PERMISSION_DENIED: return "PERMISSION_DENIED";
+    case grpc::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    case grpc::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::ABORTED: return "ABORTED";
+    case grpc::OUT_OF_RANGE: return "OUT_OF_RANGE";
+    case grpc::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::INTERNAL: return "INTERNAL";
+    case grpc::UNAVAILABLE: return "UNAVAILABLE";
+    case grpc::DATA_LOSS: return "DATA_LOSS";
+    default: return "UNKNOWN";
+  }
+}
+
+std::string ErrorJson(const std::string& code, const std::string& message) {
+  return absl::StrCat("{\"error\":{\"code\":", JsonString(code), ",\"message\":",
+                      JsonString(message), "}}");
+}
+
+void SetError(httplib::Response& res, int http_status, const std::string& code,
+              const std::string& message) {
+  res.status = http_status;
+  res.set_content(ErrorJson(code, message), kJson);
+}
+
+void SetGrpcError(httplib::Response& res, const grpc::Status& status) {
+  SetError(res, HttpStatusOf(status.error_code()), CodeName(status.error_code()),
+           status.error_message());
+}
+
+// The browser's bearer token ("" when the request carries none).
+std::string BearerOf(const httplib::Request& req) {
+  const std::string header = req.get_header_value("Authorization");
+  absl::string_view h = header;
+  if (!absl::ConsumePrefix(&h, "Bearer ")) return "";
+  return std::string(absl::StripAsciiWhitespace(h));
+}
+
+bool ParseHostPort(const std::string& listen, std::string* host, int* port) {
+  const size_t colon = listen.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  *host = listen.substr(0, colon);
+  if (host->size() > 2 && host->front() == '[' && host->back() == ']') {
+    *host = host->substr(1, host->size() - 2);
+  }
+  return absl::SimpleAtoi(listen.substr(colon + 1), port) && *port >= 0 && *port <= 65535;
+}
+
+// One Watch stream read on a thread of its own, its events queued for the HTTP response
+// (which must not block forever: it sends a keep-alive comment when nothing came for a while,
+// and so notices a browser that went away).
+struct EventPump {
+  grpc::ClientContext context;
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<std::string> chunks;  // SSE text, ready to send
+  bool finished = false;
+  std::thread reader;
+
+  ~EventPump() {
+    context.TryCancel();
+    if (reader.joinable()) reader.join();
+  }
+};
+
+}  // namespace
+
+int HttpStatusOf(int grpc_code) {
+  switch (static_cast<grpc::StatusCode>(grpc_code)) {
+    case grpc::OK: return 200;
+    case grpc::INVALID_ARGUMENT: return 400;
+    case grpc::OUT_OF_RANGE: return 400;
+    case grpc::NOT_FOUND: return 404;
+    case grpc::FAILED_PRECONDITION: return 409;
+    case grpc::ALREADY_EXISTS: return 409;
+    case grpc::ABORTED: return 409;
+    case grpc::PERMISSION_DENIED: return 403;
+    case grpc::UNAUTHENTICATED: return 401;
+    case grpc::RESOURCE_EXHAUSTED: return 429;
+    case grpc::UNIMPLEMENTED: return 501;
+    case grpc::UNAVAILABLE: return 503;
+    case grpc::DEADLINE_EXCEEDED: return 504;
+    default: return 500;
+  }
+}
+
+struct WebServer::Impl {
+  WebOptions options;
+  std::string host;
+  int port = 0;
+  httplib::Server http;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::Sextant::Stub> stub;
+  std::atomic<bool> stopping{false};
+
+  // A unary call with the browser's token, retried on UNAVAILABLE (writes with a request id,
+  // so that a retry is never applied twice).
+  grpc::Status Call(const httplib::Request& req, bool mutating,
+                    const std::function<grpc::Status(grpc::ClientContext*)>& call) {
+    clients::RetryPolicy policy;
+    policy.attempts = 3;
+    policy.first_backoff = std::chrono::milliseconds(200);
+    policy.timeout = std::chrono::milliseconds(30000);
+    const std::string token = BearerOf(req);
+    const std::string id = mutating ? clients::NewRequestId("web-") : "";
+    clients::CallResult r = clients::CallWithRetry(policy, id, [&](grpc::ClientContext* ctx) {
+      clients::Authorize(ctx, token);
+      return call(ctx);
+    });
+    if (r.already_applied) return grpc::Status::OK;
+    return r.status;
+  }
+
+  // Reads a JSON body into `message` (an empty body: the message's defaults).
+  static bool ParseBody(const httplib::Request& req, google::protobuf::Message* message,
+                        httplib::Response& res) {
+    if (req.body.empty()) return true;
+    google::protobuf::util::JsonParseOptions options;
+    const auto status = google::protobuf::util::JsonStringToMessage(req.body, message, options);
+    if (!status.ok()) {
+      SetError(res, 400, "INVALID_ARGUMENT",
+               absl::StrCat("request body: ", std::string(status.message())));
+      return false;
+    }
+    return true;
+  }
+
+  static bool ParseGoalId(const std::string& text, int32_t* id, httplib::Response& res) {
+    if (!absl::SimpleAtoi(text, id)) {
+      SetError(res, 400, "INVALID_ARGUMENT", absl::StrCat("goal id '", text, "' is not a number"));
+      return false;
+    }
+    return true;
+  }
+
+  void Reply(httplib::Response& res, const grpc::Status& status,
+             const google::protobuf::Message& message) {
+    if (!status.ok()) {
+      SetGrpcError(res, status);
+      return;
+    }
+    res.status = 200;
+    res.set_content(ToJson(message), kJson);
+  }
+
+  void Routes();
+  void ServeEvents(const httplib::Request& req, httplib::Response& res);
+};
+
+void WebServer::Impl::Routes() {
+  http.Get("/api/missions", [this](const httplib::Request& req, httplib::Response& res) {
+    v1::ListMissionsResponse response;
+    grpc::Status s = Call(req, false, [&](grpc::ClientContext* ctx) {
+      return stub->ListMissions(ctx, v1::ListMissionsRequest(), &response);
+    });
+    Reply(res, s, response);
+  });
+  http.Get(R"(/api/missions/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    v1::GetMissionRequest request;
+    request.set_mission_id(req.matches[1]);
+    v1::GetMissionResponse response;
+    grpc::Status s = Call(req, false, [&](grpc::ClientContext* ctx) {
+      return stub->GetMission(ctx, request, &response);
+    });
+    Reply(res, s, response);
+  });
+  http.Get(R"(/api/missions/([^/]+)/plan)", [this](const httplib::Request& req,
+                                                   httplib::Response& res) {
+    v1::GetPlanRequest request;
+    request.set_mission_id(req.matches[1]);
+    v1::GetPlanResponse response;
+    grpc::Status s = Call(req, false, [&](grpc::ClientContext* ctx) {
+      return stub->GetPlan(ctx, request, &response);
+    });
+    Reply(res, s, response);
+  });
+  http.Get(R"(/api/missions/([^/]+)/goals)", [this](const httplib::Request& req,
+                                                    httplib::Response& res) {
+    v1::ListGoalsRequest request;
+    request.set_mission_id(req.matches[1]);
+    v1::ListGoalsResponse response;
+    grpc::Status s = Call(req, false, [&](grpc::ClientContext* ctx) {
+      return stub->ListGoals(ctx, request, &response);
+    });
+    Reply(res, s, response);
+  });
+  http.Post(R"(/api/missions/([^/]+)/goals)", [this](const httplib::Request& req,
+                                                     httplib::Response& res) {
+    v1::AddGoalRequest request;
+    if (!ParseBody(req, &request, res)) return;
+    request.set_mission_id(req.matches[1]);
+    v1::AddGoalResponse response;
+    grpc::Status s = Call(req, !request.dry_run(), [&](grpc::ClientContext* ctx) {
+      return stub->AddGoal(ctx, request, &response);
+    });
+    Reply(res, s, response);
+  });
+  http.Post(R"(/api/missions/([^/]+)/goals/([^/]+)/change)",
+            [this](const httplib::Request& req, httplib::Response& res) {
+              v1::ChangeGoalRequest request;
+              if (!ParseBody(req, &request, res)) return;
+              int32_t goal = 0;
+              if (!ParseGoalId(req.matches[2], &goal, res)) return;
+              request.set_mission_id(req.matches[1]);
+              request.set_goal_id(goal);
+              v1::ChangeGoalResponse response;
+              grpc::Status s = Call(req, !request.dry_run(), [&](grpc::ClientContext* ctx) {
+                return stub->ChangeGoal(ctx, request, &response);
+              });
+              Reply(res, s, response);
+            });
+  http.Post(R"(/api/missions/([^/]+)/goals/([^/]+)/cancel)",
+            [this](const httplib::Request& req, httplib::Response& res) {
+              v1::CancelGoalRequest request;
+              if (!ParseBody(req, &request, res)) return;
+              int32_t goal = 0;
+              if (!ParseGoalId(req.matches[2], &goal, res)) return;
+              request.set_mission_id(req.matches[1]);
+              request.set_goal_id(goal);
+              v1::CancelGoalResponse response;
+              grpc::Status s = Call(req, !request.dry_run(), [&](grpc::ClientContext* ctx) {
+                return stub->CancelGoal(ctx, request, &response);
+              });
+              Reply(res, s, response);
+            });
+  // What the browser's token may do: reading is tried with ListMissions; editing with a dry-run
+  // AddGoal of an empty literal on no mission, which changes nothing: PERMISSION_DENIED means
+  // the role may not edit, any other refusal (the empty mission id) means it may.
+  http.Get("/api/whoami", [this](const httplib::Request& req, httplib::Response& res) {
+    v1::ListMissionsResponse missions;
+    grpc::Status read = Call(req, false, [&](grpc::ClientContext* ctx) {
+      return stub->ListMissions(ctx, v1::ListMissionsRequest(), &missions);
+    });
+    if (!read.ok()) {
+      SetGrpcError(res, read);
+      return;
+    }
+    v1::AddGoalRequest probe;
+    probe.set_dry_run(true);
+    v1::AddGoalResponse ignored;
+    grpc::Status write = Call(req, false, [&](grpc::ClientContext* ctx) {
+      return stub->AddGoal(ctx, probe, &ignored);
+    });
+    const bool can_edit = write.error_code() != grpc::PERMISSION_DENIED &&
+                          write.error_code() != grpc::UNAUTHENTICATED;
+    res.set_content(absl::StrCat("{\"canRead\":true,\"canEdit\":", can_edit ? "true" : "false",
+                                 ",\"tokenSent\":", BearerOf(req).empty() ? "false" : "true", "}"),
+                    kJson);
+  });
+  http.Get(R"(/api/missions/([^/]+)/events)", [this](const httplib::Request& req,
+                                                     httplib::Response& res) {
+    ServeEvents(req, res);
+  });
+}
+
+// GET /api/missions/{id}/events?from=N as Server-Sent Events: one `id: SEQUENCE` + `data: JSON`
+// per MissionEvent; a resuming client's Last-Event-ID header wins over `from` (it resumes after
+// the last event it got). A stream that ends sends `event: end` with the gRPC status.
+void WebServer::Impl::ServeEvents(const httplib::Request& req, httplib::Response& res) {
+  int64_t from = 0;
+  if (req.has_param("from") && !absl::SimpleAtoi(req.get_param_value("from"), &from)) {
+    SetError(res, 400, "INVALID_ARGUMENT", "from: not a number");
+    return;
+  }
+  if (const std::string last = req.get_header_value("Last-Event-ID"); !last.empty()) {
+    int64_t seq = 0;
+    if (absl::SimpleAtoi(last, &seq)) from = seq + 1;
+  }
+  auto pump = std::make_shared<EventPump>();
+  clients::Authorize(&pump->context, BearerOf(req));
+  v1::WatchRequest request;
+  request.set_mission_id(req.matches[1]);
+  request.set_from_sequence(from);
+  pump->reader = std::thread([this, pump_raw = pump.get(), request]() {
+    auto reader = stub->Watch(&pump_raw->context, request);
+    v1::MissionEvent event;
+    while (reader->Read(&event)) {
+      std::string chunk = absl::StrCat("id: ", event.sequence(), "\ndata: ", ToJson(event), "\n\n");
+      std::lock_guard<std::mutex> lock(pump_raw->mu);
+      pump_raw->chunks.push_back(std::move(chunk));
+      pump_raw->cv.notify_all();
+    }
+    const grpc::Status status = reader->Finish();
+    std::lock_guard<std::mutex> lock(pump_raw->mu);
+    pump_raw->chunks.push_back(absl::StrCat(
+        "event: end\ndata: ",
+        ErrorJson(CodeName(status.error_code()), status.error_message()), "\n\n"));
+    pump_raw->finished = true;
+    pump_raw->cv.notify_all();
+  });
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("X-Accel-Buffering", "no");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [this, pump](size_t offset, httplib::DataSink& sink) {
+        if (offset == 0) {
+          const std::string hello = "retry: 2000\n: sextant-web event stream\n\n";
+          if (!sink.write(hello.data(), hello.size())) return false;
+        }
+        std::deque<std::string> ready;
+        bool done = false;
+        {
+          std::unique_lock<std::mutex> lock(pump->mu);
+          pump->cv.wait_for(lock, std::chrono::seconds(1),
+                            [&] { return !pump->chunks.empty() || pump->finished; });
+          ready.swap(pump->chunks);
+          done = pump->finished;
+        }
+        if (stopping) return false;
+        if (ready.empty() && !done) {
+          // Nothing new: a comment every second keeps proxies open and tells a closed page.
+          static const std::string kKeepAlive = ":\n\n";
+          return sink.write(kKeepAlive.data(), kKeepAlive.size());
+        }
+        for (const std::string& chunk : ready) {
+          if (!sink.write(chunk.data(), chunk.size())) return false;
+        }
+        if (done) {
+          sink.done();
+        }
+        return true;
+      },
+      [pump](bool) { pump->context.TryCancel(); });
+}
+
+WebServer::WebServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+WebServer::~WebServer() { Stop(); }
+
+absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Create(const WebOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  if (impl->options.static_dir.empty()) impl->options.static_dir = SEXTANT_WEB_STATIC_DIR;
+  int port = 0;
+  if (!ParseHostPort(options.listen, &impl->host, &port)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--listen '", options.listen, "': expected host:port"));
+  }
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = clients::MakeChannel(options.connection);
+  if (!channel.ok()) return channel.status();
+  impl->channel = *channel;
+  impl->stub = v1::Sextant::NewStub(impl->channel);
+  // Each open event stream holds a worker: more than httplib's default of 8.
+  impl->http.new_task_queue = [] { return new httplib::ThreadPool(64); };
+  if (!impl->http.set_mount_point("/", impl->options.static_dir)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("static files: '", impl->options.static_dir, "' is not a directory"));
+  }
+  impl->http.set_file_extension_and_mimetype_mapping("js", "text/javascript");
+  impl->http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    res.set_header("X-Content-Type-Options", "nosniff");
+  });
+  // Requests from other web sites: a page elsewhere cannot read the token from this origin's
+  // sessionStorage, but it could POST a "simple" (text/plain) request, or reach 127.0.0.1
+  // through a DNS name it controls (DNS rebinding), and ride on --token when one is set. So
+  // writes must be JSON (a cross-site JSON POST needs a CORS preflight, which is never granted)
+  // and, on loopback, the Host header must name this server.
+  const bool loopback = impl->host == "127.0.0.1" || impl->host == "localhost" || impl->host == "::1";
+  impl->http.set_pre_routing_handler([loopback](const httplib::Request& req,
+                                                httplib::Response& res) {
+    if (loopback) {
+      // The host part only: a tunnel (ssh -L 9999:127.0.0.1:8080) may change the port.
+      const std::string host = req.get_header_value("Host");
+      std::string name = host.substr(0, host.rfind(':') == std::string::npos ||
+                                                host.back() == ']' ? host.size() : host.rfind(':'));
+      if (name != "127.0.0.1" && name != "localhost" && name != "[::1]") {
+        SetError(res, 403, "PERMISSION_DENIED",
+                 absl::StrCat("Host '", host, "' is not a loopback name (127.0.0.1, localhost, [::1])"));
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    if (req.method == "POST" &&
+        req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+      SetError(res, 415, "INVALID_ARGUMENT", "POST bodies must be application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  impl->Routes();
+  impl->http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.status == 404 && req.path.rfind("/api/", 0) == 0 && res.body.empty()) {
+      SetError(res, 404, "NOT_FOUND", absl::StrCat("no such API path: ", req.path));
+    }
+  });
+  if (port == 0) {
+    impl->port = impl->http.bind_to_any_port(impl->host);
+  } else {
+    impl->port = impl->http.bind_to_port(impl->host, port) ? port : -1;
+  }
+  if (impl->port <= 0) {
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen));
+  }
+  return std::unique_ptr<WebServer>(new WebServer(std::move(impl)));
+}
+
+int WebServer::port() const { return impl_->port; }
+const std::string& WebServer::host() const { return impl_->host; }
+
+bool WebServer::Run() { return impl_->http.listen_after_bind(); }
+
+void WebServer::Stop() {
+  if (impl_ == nullptr) return;
+  impl_->stopping = true;
+  impl_->http.stop();
+}
+
+}  // namespace sextant::web

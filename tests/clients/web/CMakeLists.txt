@@ -1,0 +1,36 @@
+# The web console in a real browser (console_test.js): headless Chromium from Debian driven by
+# puppeteer-core (pinned in package.json / package-lock.json), against a real sextantd and a
+# real sextant-web. `npm ci` runs once into the build directory (a CTest fixture; the browser
+# download is skipped: the test uses /usr/bin/chromium).
+# SEXTANT_WEB_SCREENSHOTS=docs/figures ctest -R sextant_web_browser saves the console-*.png figures.
+# The bridge against an in-process sextantd (no browser).
+if(TARGET sextant_web_server AND TARGET sextant_server)
+  sextant_test(sextant_web_server_test SOURCES web_server_test.cc
+    DEPS sextant_web_server sextant_test_support sextant_server)
+endif()
+
+if(NOT TARGET sextant-web OR NOT TARGET sextantd OR NOT TARGET sextant OR NOT TARGET sextant-vehicle-sim)
+  return()
+endif()
+find_program(SEXTANT_NODE node)
+find_program(SEXTANT_NPM npm)
+find_program(SEXTANT_CHROMIUM chromium)
+if(NOT SEXTANT_NODE OR NOT SEXTANT_NPM OR NOT SEXTANT_CHROMIUM)
+  message(STATUS "sextant-web browser test: node, npm or chromium missing (scripts/setup.sh installs them); not registered")
+  return()
+endif()
+
+set(npm_dir ${CMAKE_CURRENT_BINARY_DIR}/npm)
+configure_file(package.json ${npm_dir}/package.json COPYONLY)
+configure_file(package-lock.json ${npm_dir}/package-lock.json COPYONLY)
+# npm ci only when node_modules is missing or older than the lockfile.
+add_test(NAME sextant_web_npm_ci
+  COMMAND ${CMAKE_COMMAND} -DNPM=${SEXTANT_NPM} -DDIR=${npm_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/npm_ci.cmake)
+set_tests_properties(sextant_web_npm_ci PROPERTIES FIXTURES_SETUP sextant_web_npm TIMEOUT 300)
+
+add_test(NAME sextant_web_browser_test
+  COMMAND ${SEXTANT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/console_test.js)
+set_tests_properties(sextant_web_browser_test PROPERTIES
+  FIXTURES_REQUIRED sextant_web_npm
+  TIMEOUT 120
+  ENVIRONMENT "NODE_PATH=${npm_dir}/node_modules;SEXTANTD=$<TARGET_FILE:sextantd>;SEXTANT_CLI=$<TARGET_FILE:sextant>;SEXTANT_VEHICLE_SIM=$<TARGET_FILE:sextant-vehicle-sim>;SEXTANT_WEB=$<TARGET_FILE:sextant-web>;SEXTANT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;CHROMIUM=${SEXTANT_CHROMIUM}")

@@ -1,0 +1,349 @@
+// The web console in a real browser: headless Chromium (Debian's /usr/bin/chromium) driven by
+// puppeteer-core, against a real sextantd running the paper's 12-hour mission on a simulated
+// clock and a real sextant-web. The clock is advanced with the `sextant` CLI, never by the page.
+//
+// Environment (set by tests/clients/web/CMakeLists.txt):
+//   SEXTANTD, SEXTANT_CLI, SEXTANT_WEB   the binaries
+//   SEXTANT_EXAMPLES_DIR                 examples/
+//   CHROMIUM                             the browser (default /usr/bin/chromium)
+//   NODE_PATH                            where `npm ci` put puppeteer-core
+//   SEXTANT_WEB_SCREENSHOTS              a directory: save console-*.png there (docs/figures)
+'use strict';
+
+const assert = require('node:assert/strict');
+const { spawn, execFileSync } = require('node:child_process');
+const fs = require('node:fs');
+const os = require('node:os');
+const path = require('node:path');
+const http = require('node:http');
+const puppeteer = require('puppeteer-core');
+
+const OPERATOR = 'operator-token-0123456789abcdef';
+const VIEWER = 'viewer-token-0123456789abcdef';
+const VEHICLE = 'vehicle-token-0123456789abcdef';
+const MISSION = 'auv-12h';
+const started = Date.now();
+const children = [];
+
+function log(...args) {
+  console.log(`[${((Date.now() - started) / 1000).toFixed(1)}s]`, ...args);
+}
+
+function env(name, fallback) {
+  const v = process.env[name] || fallback;
+  if (!v) throw new Error(`${name} is not set`);
+  return v;
+}
+
+// Starts a program and resolves with the first match of `pattern` in its standard output.
+function startProcess(name, argv, pattern) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(argv[0], argv.slice(1), { stdio: ['ignore', 'pipe', 'pipe'] });
+    children.push(child);
+    let out = '', err = '';
+    const timer = setTimeout(() => reject(new Error(`${name} did not start: ${out}${err}`)), 20000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = pattern.exec(out);
+      if (m) { clearTimeout(timer); resolve(m); }
+    });
+    child.stderr.on('data', (d) => { err += d; if (process.env.VERBOSE) process.stderr.write(d); });
+    child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`${name} exited ${code}: ${out}${err}`)); });
+  });
+}
+
+function request(base, urlPath, { token, method = 'GET', body, headers = {} } = {}) {
+  return fetch(base + urlPath, {
+    method,
+    headers: Object.assign({ 'Content-Type': 'application/json' },
+                           token ? { Authorization: 'Bearer ' + token } : {}, headers),
+    body: body === undefined ? undefined : JSON.stringify(body),
+  });
+}
+
+// The first `count` event ids of an SSE response (read with node's http, then closed).
+function firstEventIds(base, urlPath, headers, count) {
+  return new Promise((resolve, reject) => {
+    const req = http.get(base + urlPath, { headers }, (res) => {
+      let text = '';
+      const ids = [];
+      res.on('data', (d) => {
+        text += d;
+        let m;
+        const re = /^id: (\d+)$/gm;
+        ids.length = 0;
+        while ((m = re.exec(text))) ids.push(parseInt(m[1], 10));
+        if (ids.length >= count) { req.destroy(); resolve({ status: res.statusCode, type: res.headers['content-type'], ids: ids.slice(0, count) }); }
+      });
+    });
+    req.on('error', (e) => { if (e.code !== 'ECONNRESET') reject(e); });
+    setTimeout(() => reject(new Error('no events')), 10000);
+  });
+}
+
+async function main() {
+  const sextantd = env('SEXTANTD'), cli = env('SEXTANT_CLI'), web = env('SEXTANT_WEB');
+  const examples = env('SEXTANT_EXAMPLES_DIR');
+  const shots = process.env.SEXTANT_WEB_SCREENSHOTS || '';
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'sextant-web-test-'));
+  fs.writeFileSync(path.join(tmp, 'tokens'),
+                   `operator ${OPERATOR}\nviewer ${VIEWER}\nvehicle ${VEHICLE}\n`, { mode: 0o600 });
+  // The paper's 12-hour mission, on a simulated clock (advanced only by the test).
+  const config = fs.readFileSync(path.join(examples, 'auv/mission-12h.textproto'), 'utf8')
+      .replace(/clock \{[^}]*\}/, 'clock { mode: SIMULATED }')
+      .replace(/domain_file: "[^"]*"/, `domain_file: "${path.join(examples, 'auv/domain.pddl')}"`)
+      .replace(/problem_file: "[^"]*"/, `problem_file: "${path.join(examples, 'auv/mission-12h.pddl')}"`);
+  fs.writeFileSync(path.join(tmp, 'mission.textproto'), config);
+
+  const [, grpcPort] = await startProcess('sextantd', [sextantd, '--listen', '127.0.0.1:0', '--mission',
+      path.join(tmp, 'mission.textproto'), '--token-file', path.join(tmp, 'tokens'), '--log-level', 'warn'],
+      /listening on port (\d+)/);
+  const server = `127.0.0.1:${grpcPort}`;
+  const [, base] = await startProcess('sextant-web', [web, '--listen', '127.0.0.1:0', '--server', server],
+                                      /listening on (http:\/\/[0-9.:]+)\//);
+  log('sextantd', server, 'sextant-web', base);
+  // The vehicle: executes each dispatched step for its planned duration and reports its end.
+  const vehicle = spawn(env('SEXTANT_VEHICLE_SIM'), ['--mission', MISSION, '--server', server, '--quiet'],
+                        { stdio: 'ignore', env: Object.assign({}, process.env, { SEXTANT_TOKEN: VEHICLE }) });
+  children.push(vehicle);
+  const advance = (duration) => execFileSync(cli, ['clock', 'advance', MISSION, duration, '--server', server],
+      { encoding: 'utf8', env: Object.assign({}, process.env, { SEXTANT_TOKEN: OPERATOR }) });
+  const getPlan = async () => (await (await request(base, `/api/missions/${MISSION}/plan`, { token: OPERATOR })).json()).plan;
+  const secs = (d) => (d === undefined ? null : parseFloat(d));
+  // Advances the simulated clock to `clock` ("11:30"; the mission starts at 08:00) with the
+  // CLI, in jumps from one time the plan says something happens (an end due, a start window
+  // opening or closing) to the next, one minute (one tick) at a time while something is due, so
+  // that the vehicle's reports land when they happen and the mission runs as in the paper.
+  let advances = 0;
+  const advanceTo = async (clock) => {
+    const [h, m] = clock.split(':').map(Number);
+    const target = ((h - 8) * 60 + m) * 60;
+    for (let guard = 0; guard < 200; ++guard) {
+      const p = await getPlan();
+      const now = secs(p.now);
+      if (now >= target) return;
+      let next = target, due = false;
+      for (const s of p.steps) {
+        if ((s.kind !== 'ACTION' && s.kind !== 'GOAL') || s.status === 'FINISHED') continue;
+        // An action whose end is due: its report lands, the next step is dispatched, a tick later.
+        if (s.kind === 'ACTION' && s.startedAt && secs(s.endLb) <= now) due = true;
+        const times = s.startedAt ? [s.endLb, s.endUb] : [s.startLb, s.startUb];
+        for (const t of times.map(secs)) {
+          if (t !== null && t > now && t < next) next = t;
+        }
+      }
+      const minutes = due ? 1 : Math.max(1, Math.ceil((next - now) / 60 - 1e-9));
+      ++advances;
+      advance(`${Math.min(minutes, Math.ceil((target - now) / 60))}m`);
+      await new Promise((r) => setTimeout(r, 100));  // the vehicle's reports
+    }
+    throw new Error(`the clock did not reach ${clock}`);
+  };
+
+  // --- The bridge itself: errors as HTTP statuses, tokens forwarded, SSE ids and resume.
+  let r = await request(base, '/api/missions');
+  assert.equal(r.status, 401, 'no token: sextantd says UNAUTHENTICATED');
+  assert.equal((await r.json()).error.code, 'UNAUTHENTICATED');
+  r = await request(base, '/api/missions/nope', { token: VIEWER });
+  assert.equal(r.status, 404);
+  r = await request(base, `/api/missions/${MISSION}/goals`, { token: VIEWER, method: 'POST',
+                                                              body: { literal: '(sampled vent1)' } });
+  assert.equal(r.status, 403, 'a viewer may not add goals');
+  assert.equal((await r.json()).error.code, 'PERMISSION_DENIED');
+  r = await request(base, `/api/missions/${MISSION}/goals`, { token: OPERATOR, method: 'POST',
+                                                              body: { literal: '(sampled nowhere)', dryRun: true } });
+  assert.equal(r.status, 404, 'an unknown name in a goal literal');
+  r = await request(base, `/api/missions/${MISSION}/goals`, { token: OPERATOR, method: 'POST', body: '{"literal": 5' });
+  assert.equal(r.status, 400);
+  const ev = await firstEventIds(base, `/api/missions/${MISSION}/events?from=1`, { Authorization: 'Bearer ' + VIEWER }, 2);
+  assert.equal(ev.status, 200);
+  assert.match(ev.type, /text\/event-stream/);
+  assert.deepEqual(ev.ids, [1, 2]);
+  const resumed = await firstEventIds(base, `/api/missions/${MISSION}/events?from=1`,
+                                      { Authorization: 'Bearer ' + VIEWER, 'Last-Event-ID': '2' }, 1);
+  assert.deepEqual(resumed.ids, [3], 'Last-Event-ID resumes after the last event seen');
+  log('bridge: statuses, SSE ids and resume ok');
+
+  // --- The browser.
+  const browser = await puppeteer.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--window-size=1500,1000'],
+    defaultViewport: { width: 1500, height: 1000 },
+  });
+  try {
+    const page = await browser.newPage();
+    const pageErrors = [];
+    page.on('pageerror', (e) => pageErrors.push(e.message));
+    await page.goto(base + '/', { waitUntil: 'load' });
+    // Without a token the page asks for one.
+    await page.waitForFunction(() => !document.getElementById('banner').hidden &&
+                                      /401/.test(document.getElementById('banner').textContent));
+    await page.type('#token', OPERATOR);
+    await page.click('#login-button');
+
+    // The mission list shows the mission with its state and clock.
+    await page.waitForSelector(`#missions tr[data-mission="${MISSION}"]`);
+    const missionRow = await page.$eval(`#missions tr[data-mission="${MISSION}"]`, (tr) => tr.textContent);
+    assert.match(missionRow, /EXECUTING/);
+    assert.match(missionRow, /08:00/);
+
+    // One timeline row per action step of the plan.
+    await page.waitForSelector('#timeline-svg');
+    let plan = await getPlan();
+    const actions = (p) => p.steps.filter((s) => s.kind === 'ACTION').length;
+    const rows = () => page.$$eval('#timeline-svg g.step', (g) => g.length);
+    await page.waitForFunction((n) => document.querySelectorAll('#timeline-svg g.step').length === n, {}, actions(plan));
+    assert.equal(await rows(), actions(plan));
+    assert.ok(await page.$('#timeline-svg g.step.proactive'), 'a proactive (green) step');
+    assert.ok(await page.$('#timeline-svg g.step.deferred'), 'a deferred (orange) step');
+    assert.ok(await page.$('#timeline-svg g.goal'), 'goal rows');
+    log('timeline:', actions(plan), 'action rows');
+
+    // The now line moves when the clock is advanced (by the CLI, not by the page).
+    const nowX = () => page.$eval('#timeline-svg line.now', (l) => parseFloat(l.getAttribute('x1')));
+    const x0 = await nowX();
+    await advanceTo('10:35');
+    await page.waitForFunction((x) => {
+      const l = document.querySelector('#timeline-svg line.now');
+      return l && parseFloat(l.getAttribute('x1')) > x + 1 && /10:35/.test(document.getElementById('mission-summary').textContent);
+    }, { timeout: 10000 }, x0);
+    assert.ok(await page.$('#timeline-svg rect.executed'), 'the executed part of a started step');
+    assert.ok((await page.$$('#events li')).length > 5, 'events listed');
+    if (shots) await page.screenshot({ path: path.join(shots, 'console-1035.png') });
+    log('now line moved', x0, '->', await nowX());
+
+    // Clicking a step shows its bounds, policy explanation and causal path.
+    const domClick = (selector) => page.$eval(selector, (e) => e.dispatchEvent(new MouseEvent('click', { bubbles: true })));
+    await domClick('#timeline-svg g.step.deferred text');
+    await page.waitForFunction(() => !document.getElementById('step-details').hidden);
+    const details = await page.$eval('#step-details', (d) => d.textContent);
+    assert.match(details, /start \d\d:\d\d/);
+    assert.match(details, /policy: deferred/);
+    assert.match(details, /causal path: /);
+    // ... and highlights it, and its causal path, in the causal graph.
+    const selected = await page.$eval('#timeline-svg g.selected-row', (g) => g.dataset.step);
+    assert.equal(await page.$eval('#graph-svg g.node.selected', (g) => g.dataset.step), selected);
+    assert.ok((await page.$$('#graph-svg g.edge.on-path')).length >= 1, 'the causal path in the graph');
+    assert.equal((await page.$$('#graph-svg g.node')).length, plan.steps.length, 'one graph node per step');
+
+    // The event filter.
+    await page.select('#event-kind', 'planChanged');
+    const visible = await page.$$eval('#events li:not(.hidden)', (l) => l.map((x) => x.textContent));
+    assert.ok(visible.length >= 1 && visible.every((t) => /PLAN/.test(t)), visible.join('\n'));
+    await page.select('#event-kind', 'noclock');
+
+    // 11:30: "(sampled vent1)", proactive, from the page: a dry-run preview first.
+    await advanceTo('11:30');
+    await page.waitForFunction(() => /11:30/.test(document.getElementById('mission-summary').textContent));
+    const before = await getPlan();
+    const beforeRows = await rows();
+    await page.type('#goal-literal', '(sampled vent1)');
+    await page.select('#goal-policy', 'EARLIEST_START');
+    await page.click('#goal-preview');
+    await page.waitForFunction(() => !document.getElementById('preview-bar').hidden);
+    await page.waitForSelector('#timeline-svg[data-preview="1"] g.preview-new');
+    assert.match(await page.$eval('#preview-text', (e) => e.textContent), /would be ADMITTED/);
+    assert.equal((await getPlan()).version, before.version, 'a dry run changes nothing');
+    if (shots) await page.screenshot({ path: path.join(shots, 'console-1130-preview.png') });
+    await page.click('#preview-commit');
+    await page.waitForFunction((v, n) => {
+      const svg = document.getElementById('timeline-svg');
+      return svg && svg.dataset.preview === '0' && parseInt(svg.dataset.version, 10) > v &&
+             svg.querySelectorAll('g.step').length > n;
+    }, { timeout: 10000 }, parseInt(before.version, 10), beforeRows);
+    plan = await getPlan();
+    assert.ok(parseInt(plan.version, 10) > parseInt(before.version, 10));
+    assert.equal(await rows(), actions(plan));
+    const labels = await page.$$eval('#timeline-svg g.step text', (t) => t.map((x) => x.textContent));
+    assert.ok(labels.some((l) => /sample auv1 vent1/.test(l)), labels.join('\n'));
+    await page.waitForFunction(() => [...document.querySelectorAll('#goals tr.goal-row')]
+        .some((tr) => /\(sampled vent1\)/.test(tr.textContent) && /ADMITTED/.test(tr.textContent)));
+    assert.match(await page.$eval('#goal-message', (e) => e.textContent), /ADMITTED \(plan version \d+\)/);
+    log('vent1 added: plan version', before.version, '->', plan.version, 'rows', beforeRows, '->', await rows());
+
+    // A goal that cannot be met is refused, and the page shows the reason.
+    await page.$eval('#goal-literal', (e) => { e.value = ''; });
+    await page.type('#goal-literal', '(at auv1 surface)');
+    await page.select('#goal-policy', 'EARLIEST_START');
+    await page.type('#goal-latest', '11:45');
+    await page.click('#goal-submit');
+    await page.waitForFunction(() => /Refused|REFUSED/.test(document.getElementById('goal-message').textContent));
+    const refusal = await page.$eval('#goal-message', (e) => e.textContent);
+    assert.match(refusal, /409|REFUSED/);
+    assert.ok(refusal.length > 30, refusal);
+    log('refusal shown:', refusal);
+    await page.$eval('#goal-latest', (e) => { e.value = ''; });
+
+    // Later in the mission, a step selected: the third screenshot.
+    await advanceTo('15:00');
+    await page.waitForFunction(() => /15:00/.test(document.getElementById('mission-summary').textContent));
+    await page.waitForFunction(() => [...document.querySelectorAll('#goals tr.goal-row')]
+        .some((tr) => /\(sampled vent1\)/.test(tr.textContent) && /ACHIEVED/.test(tr.textContent)), { timeout: 10000 });
+    await page.$$eval('#timeline-svg g.step.deferred text', (t) => {
+      if (t.length) t[t.length - 1].dispatchEvent(new MouseEvent('click', { bubbles: true }));
+    });
+    if (shots) await page.screenshot({ path: path.join(shots, 'console-1500.png') });
+
+    // Change a goal from the page (previewed, then committed): a deadline for the surfacing.
+    const v14 = parseInt((await getPlan()).version, 10);
+    await domClick('#goals tr.goal-row[data-goal="0"] button.goal-change');
+    await page.waitForFunction(() => /Change goal 0/.test(document.getElementById('goal-form-title').textContent));
+    await page.$eval('#goal-latest', (e) => { e.value = ''; });
+    await page.type('#goal-latest', '19:30');
+    await page.click('#goal-preview');
+    await page.waitForFunction(() => !document.getElementById('preview-bar').hidden);
+    await page.click('#preview-commit');
+    await page.waitForFunction(() => [...document.querySelectorAll('#goals tr.goal-row')]
+        .some((tr) => tr.dataset.goal === '0' && /08:00\.\.19:30/.test(tr.textContent)), { timeout: 10000 });
+    assert.ok(parseInt((await getPlan()).version, 10) > v14, 'the change made a new plan version');
+    assert.match(await page.$eval('#goal-form-title', (e) => e.textContent), /Add a goal/);
+    log('goal 0 changed from the page');
+
+    // Cancel a goal from the page: dropped, a new plan version.
+    const v15 = parseInt((await getPlan()).version, 10);
+    await domClick('#goals tr.goal-row[data-goal="0"] button.goal-cancel');
+    await page.waitForFunction(() => /DROPPED/.test(document.querySelector('#goals tr.goal-row[data-goal="0"]').textContent));
+    assert.ok(parseInt((await getPlan()).version, 10) > v15);
+    await page.waitForFunction((v) => parseInt(document.getElementById('timeline-svg').dataset.version, 10) > v, {}, v15);
+    log('goal 0 cancelled from the page');
+    assert.deepEqual(pageErrors, [], 'no script errors');
+
+    // A viewer: read-only; a write tried anyway is refused 403 and the form says so.
+    const context = await browser.createBrowserContext();
+    const viewer = await context.newPage();
+    await viewer.goto(base + '/', { waitUntil: 'load' });
+    await viewer.type('#token', VIEWER);
+    await viewer.click('#login-button');
+    await viewer.waitForSelector('#timeline-svg g.step');
+    await viewer.waitForFunction(() => document.body.classList.contains('readonly') &&
+                                       document.getElementById('goal-fieldset').disabled);
+    assert.match(await viewer.$eval('#goal-message', (e) => e.textContent), /Read-only/);
+    assert.equal(await viewer.$$eval('#goals button.goal-cancel', (b) => b.filter((x) => x.offsetParent).length), 0,
+                 'no visible cancel buttons');
+    // Force the form open and submit: sextantd refuses, 403.
+    await viewer.$eval('#goal-fieldset', (f) => { f.disabled = false; });
+    await viewer.type('#goal-literal', '(sampled vent1)');
+    const [response] = await Promise.all([
+      viewer.waitForResponse((res) => res.url().endsWith(`/api/missions/${MISSION}/goals`) && res.request().method() === 'POST'),
+      viewer.click('#goal-submit'),
+    ]);
+    assert.equal(response.status(), 403);
+    await viewer.waitForFunction(() => /403 PERMISSION_DENIED/.test(document.getElementById('goal-message').textContent));
+    assert.ok(await viewer.$eval('#goal-fieldset', (f) => f.disabled), 'the form is closed again');
+    log('viewer: read-only, write refused 403');
+    await context.close();
+  } finally {
+    await browser.close();
+  }
+  log('PASS;', advances, 'clock advances');
+}
+
+main().then(() => {
+  for (const c of children) c.kill('SIGTERM');
+  process.exit(0);
+}, (e) => {
+  console.error('FAIL:', e && e.stack ? e.stack : e);
+  for (const c of children) c.kill('SIGTERM');
+  process.exit(1);
+});
