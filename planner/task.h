@@ -71,8 +71,10 @@ struct Task {
   std::string domain_name;
   std::string problem_name;
 
-  // Ticks per PDDL time unit (e.g. 1000: 1 tick is 0.001 time units). Every duration and
-  // timed-literal time is an exact multiple of 1/resolution, or the front end refused it.
+  // Ticks per PDDL time unit (e.g. 1000: 1 tick is 0.001 time units; 3000 for durations in
+  // thirds). The PDDL front end chooses it so that every duration and timed-literal time is an
+  // exact multiple of 1/resolution, or says that it rounded them (planner/pddl/options.h). Not
+  // necessarily a power of ten: times in text go through planner/plan/ipc_plan.h's FormatTime.
   Time resolution = 1000;
   // Minimum separation in ticks between interfering happenings (PDDL 2.1 epsilon).
   Time epsilon = 1;

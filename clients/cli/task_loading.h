@@ -18,7 +18,7 @@ namespace sextant::cli {
 struct TaskArgs {
   std::string domain;
   std::string problem;
-  std::string resolution = "1000";  // ticks per PDDL time unit
+  std::string resolution = "auto";  // ticks per PDDL time unit, or "auto": chosen per task
   std::string epsilon = "0.001";    // in PDDL time units
   bool round_durations = false;
 };

@@ -1,12 +1,15 @@
 #include "planner/pddl/ground.h"
 
 #include <algorithm>
+#include <numeric>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
+#include "absl/numeric/int128.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "planner/pddl/duration_parser.h"
@@ -56,11 +59,54 @@ struct SchemaPlan {
   absl::flat_hash_set<std::vector<ObjectId>> seen;  // bindings done with (kept or dropped)
 };
 
+// A duration constraint of a ground action whose value is not a whole number of ticks at the
+// base resolution, kept exact until the resolution is chosen (automatic resolution only).
+struct DurationValue {
+  int32_t recorded = 0;    // index into Grounder::recorded_ (before BuildTask sorts it)
+  int32_t constraint = 0;  // index into Schema::duration
+  Rational value;
+};
+
 struct Recorded {
   int32_t schema = 0;
   std::vector<ObjectId> args;
+  // Ticks. With an automatic resolution, at kBaseResolution until ChooseResolution, from the
+  // constraints exact there; the others are in Grounder::inexact_values_.
   Time min = 0, max = 0;
 };
+
+// value * resolution in ticks, and whether that is exact; nullopt if beyond stn::kMaxFinite.
+// `mode`: how a value between two ticks is taken (0 nearest, -1 down, +1 up).
+struct Scaled {
+  Time ticks = 0;
+  bool exact = true;
+};
+std::optional<Scaled> Scale(const Rational& value, Time resolution, int mode) {
+  // Exact: integers, and decimals at a decimal resolution.
+  const Time factor = value.den() == 1 ? resolution : resolution % value.den() == 0 ? resolution / value.den() : 0;
+  if (factor != 0) {
+    Time ticks = 0;
+    if (__builtin_mul_overflow(value.num(), factor, &ticks) || ticks > stn::kMaxFinite || ticks < -stn::kMaxFinite) {
+      return std::nullopt;
+    }
+    return Scaled{ticks, true};
+  }
+  const absl::int128 num = static_cast<absl::int128>(value.num()) * resolution;
+  const absl::int128 den = value.den();
+  absl::int128 q = num / den;  // truncates towards zero
+  absl::int128 r = num % den;
+  if (r < 0) {  // floor
+    q -= 1;
+    r += den;
+  }
+  if (mode > 0 || (mode == 0 && 2 * r >= den)) q += 1;  // r != 0 here; halves up
+  if (q > stn::kMaxFinite || q < -stn::kMaxFinite) return std::nullopt;
+  return Scaled{static_cast<Time>(q), false};
+}
+
+int RoundingMode(DurationConstraint::Kind kind) {
+  return kind == DurationConstraint::Kind::kEq ? 0 : kind == DurationConstraint::Kind::kLe ? -1 : 1;
+}
 
 class Grounder {
  public:
@@ -68,9 +114,11 @@ class Grounder {
       : domain_(d), problem_(p), options_(o), stats_(*s) {}
 
   absl::StatusOr<Task> Run() {
-    if (options_.resolution <= 0 || options_.resolution > 1'000'000'000) {
+    automatic_ = !options_.resolution.has_value();
+    resolution_ = automatic_ ? kBaseResolution : *options_.resolution;
+    if (resolution_ <= 0 || resolution_ > 1'000'000'000) {
       return absl::InvalidArgumentError(absl::StrCat("time resolution must be in [1, 1e9] ticks per time unit, got ",
-                                                     options_.resolution));
+                                                     resolution_));
     }
     ClassifyPredicates();
     std::vector<char> has_value(domain_.functions.size(), 0);
@@ -137,6 +185,7 @@ class Grounder {
         }
       }
     }
+    if (automatic_) ChooseResolution();
     return BuildTask();
   }
 
@@ -189,16 +238,18 @@ class Grounder {
   }
 
   absl::StatusOr<Time> ToTicks(const Rational& value, const Location& loc, std::string_view what) {
-    std::optional<Rational> ticks = Mul(value, Rational(options_.resolution));
-    if (!ticks || Floor(*ticks) > stn::kMaxFinite) {
+    // With an automatic resolution (at least kBaseResolution), a time too large at the base is
+    // too large at any; whether it is a whole number of ticks is settled by ChooseResolution.
+    const std::optional<Scaled> ticks = Scale(value, resolution_, 0);
+    if (!ticks) {
       return ErrorAt(problem_.file, loc, absl::StrCat(std::string(what), " ", value.ToString(), " is too large"));
     }
-    if (!ticks->IsInteger()) {
+    if (!ticks->exact && !automatic_) {
       return ErrorAt(problem_.file, loc,
                      absl::StrCat(std::string(what), " ", value.ToString(), " is not a whole number of ticks at ",
-                                  options_.resolution, " ticks per time unit"));
+                                  resolution_, " ticks per time unit"));
     }
-    return ticks->num();
+    return ticks->ticks;
   }
 
   absl::Status GroundTimedLiterals() {
@@ -212,6 +263,7 @@ class Grounder {
         relations_[key[0]].Add(key.data() + 1);
       }
       tils_.push_back(TimedLiteral{*ticks, id, t.literal.positive});
+      til_times_.push_back(t.time);
     }
     return absl::OkStatus();
   }
@@ -460,52 +512,168 @@ class Grounder {
     }
   }
 
-  // Returns false if the ground action is not applicable; sets status_ on a hard error.
-  bool Durations(const Schema& s, Time* min, Time* max) {
-    *min = 0;
-    *max = stn::kInfinity;
-    for (const DurationConstraint& c : s.duration) {
-      const EvalResult r = Evaluate(c.expr, binding_, values_);
-      if (r.status == EvalStatus::kMissingValue) {
+  // Returns false if the ground action is not applicable; sets status_ on a hard error. Sets
+  // r->min / r->max in ticks; with an automatic resolution, at the base resolution, and the
+  // values that are not whole ticks there go to inexact_values_ for ChooseResolution.
+  bool Durations(const Schema& s, Recorded* r) {
+    r->min = 0;
+    r->max = stn::kInfinity;
+    const size_t first_value = inexact_values_.size();
+    const auto drop = [&] {  // forgets the inexact values of an action that is not kept
+      inexact_values_.resize(first_value);
+      return false;
+    };
+    for (size_t i = 0; i < s.duration.size(); ++i) {
+      const DurationConstraint& c = s.duration[i];
+      const EvalResult e = Evaluate(c.expr, binding_, values_);
+      if (e.status == EvalStatus::kMissingValue) {
         ++stats_.dropped_missing_function;
-        return false;
+        return drop();
       }
-      if (r.status != EvalStatus::kOk) {
+      if (e.status != EvalStatus::kOk) {
         ++stats_.dropped_invalid_duration;
-        return false;
+        return drop();
       }
-      if (r.value.IsNegative()) {
+      if (e.value.IsNegative()) {
         if (c.kind == DurationConstraint::Kind::kGe) continue;  // no lower bound beyond 0
         ++stats_.dropped_negative_duration;
-        return false;
+        return drop();
       }
-      std::optional<Rational> ticks = Mul(r.value, Rational(options_.resolution));
-      if (!ticks || Floor(*ticks) > stn::kMaxFinite) {
+      // Too large at the resolution (an automatic one is at least the base, so too large there
+      // is too large at any).
+      const std::optional<Scaled> ticks = Scale(e.value, resolution_, RoundingMode(c.kind));
+      if (!ticks) {
         ++stats_.dropped_invalid_duration;
-        return false;
+        return drop();
       }
-      Time t = ticks->num();
-      if (!ticks->IsInteger()) {
+      if (!ticks->exact) {
+        if (automatic_) {
+          inexact_values_.push_back(
+              DurationValue{static_cast<int32_t>(recorded_.size()), static_cast<int32_t>(i), e.value});
+          continue;
+        }
         if (options_.inexact_durations == InexactDuration::kRefuse) {
           status_ = ErrorAt(domain_.file, c.loc,
-                            absl::StrCat("duration of ", ActionText(s), " is ", r.value.ToString(),
-                                         " time units, not a whole number of ticks at ", options_.resolution,
+                            absl::StrCat("duration of ", ActionText(s), " is ", e.value.ToString(),
+                                         " time units, not a whole number of ticks at ", resolution_,
                                          " ticks per time unit (use a finer resolution or allow rounding)"));
           return false;
         }
         ++stats_.rounded_durations;
-        t = c.kind == DurationConstraint::Kind::kEq ? Round(*ticks)
-            : c.kind == DurationConstraint::Kind::kLe ? Floor(*ticks)
-                                                      : Ceil(*ticks);
       }
-      if (c.kind != DurationConstraint::Kind::kLe) *min = std::max(*min, t);
-      if (c.kind != DurationConstraint::Kind::kGe) *max = std::min(*max, t);
+      if (automatic_) max_base_ticks_ = std::max(max_base_ticks_, ticks->ticks);
+      if (c.kind != DurationConstraint::Kind::kLe) r->min = std::max(r->min, ticks->ticks);
+      if (c.kind != DurationConstraint::Kind::kGe) r->max = std::min(r->max, ticks->ticks);
     }
-    if (*min > *max) {
+    if (inexact_values_.size() > first_value ? !ExactlyNonEmpty(s, *r, first_value) : r->min > r->max) {
       ++stats_.dropped_invalid_duration;
-      return false;
+      return drop();
     }
     return true;
+  }
+
+  // Whether some duration satisfies every constraint of the current binding, exactly (its
+  // bounds in ticks at the base plus its inexact values).
+  bool ExactlyNonEmpty(const Schema& s, const Recorded& r, size_t first_value) {
+    std::optional<Rational> lo = Rational::Make(r.min, kBaseResolution);
+    std::optional<Rational> hi;
+    if (r.max != stn::kInfinity) hi = Rational::Make(r.max, kBaseResolution);
+    for (size_t k = first_value; k < inexact_values_.size(); ++k) {
+      const DurationValue& d = inexact_values_[k];
+      const DurationConstraint::Kind kind = s.duration[d.constraint].kind;
+      if (kind != DurationConstraint::Kind::kLe && (!lo || Less(*lo, d.value))) lo = d.value;
+      if (kind != DurationConstraint::Kind::kGe && (!hi || Less(d.value, *hi))) hi = d.value;
+    }
+    return !(lo && hi && Less(*hi, *lo));
+  }
+
+  // Automatic resolution: the smallest multiple of kBaseResolution at which every duration
+  // bound and timed-literal time is a whole number of ticks, if it is at most
+  // kMaxAutoResolution and keeps every value within kMaxAutoTicks; else a power of ten, with
+  // the values rounded. Then converts the recorded values to ticks.
+  void ChooseResolution() {
+    Time lcm = kBaseResolution;
+    bool exact = true;
+    // The largest value, rounded up, in time units.
+    int64_t magnitude = (max_base_ticks_ + kBaseResolution - 1) / kBaseResolution;
+    auto visit = [&](const Rational& v) {
+      magnitude = std::max(magnitude, Ceil(v));  // never negative here
+      const Time den = v.den();
+      if (!exact || lcm % den == 0) return;
+      const Time step = den / std::gcd(lcm, den);
+      if (lcm > kMaxAutoResolution / step) {
+        exact = false;
+      } else {
+        lcm *= step;
+      }
+    };
+    for (const DurationValue& d : inexact_values_) visit(d.value);
+    for (const Rational& t : til_times_) visit(t);
+    Time resolution = lcm;
+    const bool too_fine = !exact;  // the exact resolution exceeds kMaxAutoResolution
+    if (exact && lcm != kBaseResolution && magnitude > kMaxAutoTicks / lcm) exact = false;
+    if (!exact) {
+      resolution = kFallbackResolution;
+      while (resolution > kBaseResolution && magnitude > kMaxAutoTicks / resolution) resolution /= 10;
+    }
+    resolution_ = resolution;
+
+    // Convert. Every value fits: it fits at the base (checked when it was recorded), and a
+    // larger resolution keeps it within kMaxAutoTicks. Ticks at the base scale exactly: every
+    // resolution chosen is a multiple of it.
+    for (size_t i = 0; i < tils_.size(); ++i) {
+      const std::optional<Scaled> t = Scale(til_times_[i], resolution_, 0);
+      tils_[i].time = t->ticks;
+      if (!t->exact) ++stats_.rounded_timed_literals;
+    }
+    if (resolution_ != kBaseResolution || !inexact_values_.empty()) {  // else nothing to change
+      const Time factor = resolution_ / kBaseResolution;
+      size_t kept = 0;
+      size_t next_value = 0;  // inexact_values_ are in the order of recorded_
+      for (size_t i = 0; i < recorded_.size(); ++i) {
+        Recorded& r = recorded_[i];
+        r.min *= factor;
+        if (r.max != stn::kInfinity) r.max *= factor;
+        const Schema& s = domain_.schemas[r.schema];
+        for (; next_value < inexact_values_.size() && inexact_values_[next_value].recorded == static_cast<int32_t>(i);
+             ++next_value) {
+          const DurationValue& d = inexact_values_[next_value];
+          const DurationConstraint::Kind kind = s.duration[d.constraint].kind;
+          const std::optional<Scaled> t = Scale(d.value, resolution_, RoundingMode(kind));
+          if (!t->exact) ++stats_.rounded_durations;
+          if (kind != DurationConstraint::Kind::kLe) r.min = std::max(r.min, t->ticks);
+          if (kind != DurationConstraint::Kind::kGe) r.max = std::min(r.max, t->ticks);
+        }
+        if (r.min > r.max) {  // bounds rounded inwards past each other: no tick satisfies both
+          ++stats_.dropped_invalid_duration;
+          continue;
+        }
+        if (&recorded_[kept] != &r) recorded_[kept] = std::move(r);
+        ++kept;
+      }
+      recorded_.resize(kept);
+    }
+
+    if (!exact) {
+      stats_.resolution_note = absl::StrCat(
+          too_fine ? absl::StrCat("durations and timed-literal times would need more than ", kMaxAutoResolution,
+                                  " ticks per time unit to be exact")
+                   : absl::StrCat("at the ", lcm, " ticks per time unit that would make them exact, durations and ",
+                                  "timed-literal times up to ", magnitude, " would leave the safe time range"),
+          "; rounded to ", resolution_, " ticks per time unit: ", stats_.rounded_durations, " duration bounds and ",
+          stats_.rounded_timed_literals, " timed-literal times, each by at most ", FormatHalfTick(resolution_),
+          " time units");
+    } else if (resolution_ != kBaseResolution) {
+      stats_.resolution_note =
+          absl::StrCat("resolution ", resolution_, " ticks per time unit, so that every duration and timed-literal ",
+                       "time is a whole number of ticks (exact)");
+    }
+  }
+
+  // Half a tick at `resolution` in time units, exactly ("0.0000005").
+  static std::string FormatHalfTick(Time resolution) {
+    std::optional<Rational> half = Rational::Make(1, 2 * resolution);
+    return half ? half->ToString() : "?";
   }
 
   std::string ActionText(const Schema& s) const {
@@ -522,7 +690,7 @@ class Grounder {
       return;
     }
     Recorded r;
-    if (!Durations(s, &r.min, &r.max)) return;
+    if (!Durations(s, &r)) return;
     r.schema = current_;
     r.args = binding_;
     recorded_.push_back(std::move(r));
@@ -549,8 +717,10 @@ class Grounder {
     Task task;
     task.domain_name = domain_.name;
     task.problem_name = problem_.name;
-    task.resolution = options_.resolution;
-    task.epsilon = std::max<Time>(1, options_.resolution / 1000);
+    task.resolution = resolution_;
+    task.epsilon = std::max<Time>(1, resolution_ / 1000);
+    stats_.resolution = resolution_;
+    stats_.resolution_chosen = automatic_;
     task.minimize_total_time = problem_.minimize_total_time;
     for (const Object& o : problem_.objects) task.objects.push_back(o.name);
     for (size_t p = 0; p < domain_.predicates.size(); ++p) {
@@ -661,6 +831,12 @@ class Grounder {
   int64_t new_facts_ = 0;  // facts made reachable by actions so far
   std::vector<int32_t> init_, goal_pos_, goal_neg_;
   std::vector<TimedLiteral> tils_;
+  std::vector<Rational> til_times_;  // exact, parallel to tils_ (until BuildTask sorts them)
+  std::vector<DurationValue> inexact_values_;  // see Recorded
+  Time max_base_ticks_ = 0;  // the largest duration bound exact at the base, in its ticks
+
+  bool automatic_ = false;  // the resolution is chosen once every value is known
+  Time resolution_ = kBaseResolution;
 
   std::vector<SchemaPlan> plans_;        // full plans, by schema
   std::vector<SchemaPlan> start_plans_;  // start plans (start_only false: none needed)

@@ -13,7 +13,10 @@
 // it is kept as a ground action once all its positive conditions are reachable too. So memory
 // and time follow what is reachable, not the cross product of the parameter types.
 //
-// Durations are evaluated exactly and converted to integer ticks. A ground action whose
+// Durations are evaluated exactly and converted to integer ticks: at the caller's resolution,
+// or (LoadOptions::resolution unset) at one chosen once every duration and timed-literal time
+// is known, at which they are all whole ticks when that fits (planner/pddl/options.h). A ground
+// action whose
 // duration needs a function value that :init lacks, or evaluates to a negative, inconsistent or
 // undefined value, is not applicable: it is dropped and counted in GroundStats.
 

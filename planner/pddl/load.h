@@ -11,7 +11,9 @@
 // conditions, equality, typing with `either`, :constants, static numeric functions (with values
 // in :init, used in durations, "- number" declarations accepted), PDDL 2.2 timed initial
 // literals, conjunctive goals with negative literals, (:metric minimize (total-time)). Names are
-// case-insensitive (lower-cased).
+// case-insensitive (lower-cased). Durations and timed-literal times may be any rational value
+// (1/3, 86/9, 0.5297): the Task's resolution is chosen so that they are whole ticks
+// (LoadOptions, planner/pddl/options.h).
 //
 // Refused, with "file:line:col: unsupported feature: ..." (absl::StatusCode::kUnimplemented):
 // instantaneous :action (write it as a durative action), numeric effects (increase, decrease,

@@ -4,20 +4,38 @@
 // Options of the PDDL front end and the statistics it reports.
 
 #include <cstdint>
+#include <optional>
+#include <string>
 
 #include "stn/time.h"
 
 namespace sextant::planner::pddl {
 
-// What to do with a duration that is not a whole number of ticks (e.g. 10/3 time units).
+// With a fixed resolution (LoadOptions::resolution set): what to do with a duration that is not
+// a whole number of ticks (e.g. 10/3 time units).
 enum class InexactDuration {
   kRefuse,  // the load fails with an error naming the action, the value and the place
   kRound,   // (= ?duration e): nearest tick; (<= ...): floor; (>= ...): ceiling. Counted in stats.
 };
 
+// The resolution the front end chooses when none is given: the smallest multiple of
+// kBaseResolution (so that the PDDL epsilon 0.001 is a whole number of ticks, and a domain of
+// integer or millisecond durations gets 1000 exactly) at which every duration bound and every
+// timed-literal time is a whole number of ticks, if that is at most kMaxAutoResolution and keeps
+// every such value at most kMaxAutoTicks (far below stn::kMaxFinite, so that sums along a plan
+// of a million actions stay finite). Otherwise the values are rounded to kFallbackResolution
+// (or the largest power of ten down to kBaseResolution within kMaxAutoTicks), counted in
+// GroundStats and said in GroundStats::resolution_note; a load never fails on it.
+inline constexpr stn::Time kBaseResolution = 1000;
+inline constexpr stn::Time kMaxAutoResolution = 1'000'000'000;
+inline constexpr stn::Time kFallbackResolution = 1'000'000;
+inline constexpr stn::Time kMaxAutoTicks = stn::kMaxFinite >> 20;  // ~5.5e11 ticks
+
 struct LoadOptions {
-  // Ticks per PDDL time unit. 1000 makes the usual PDDL epsilon 0.001 exactly one tick.
-  stn::Time resolution = 1000;
+  // Ticks per PDDL time unit. Unset (the default): chosen per task as above. Set: exactly this
+  // (in [1, 1e9]); values that are not whole ticks then follow `inexact_durations` (durations)
+  // or are refused (timed-literal times).
+  std::optional<stn::Time> resolution;
   InexactDuration inexact_durations = InexactDuration::kRefuse;
   // Bounds that make hostile or accidental blow-ups fail with ResourceExhausted instead of
   // exhausting memory or time.
@@ -37,8 +55,14 @@ struct GroundStats {
   int64_t dropped_missing_function = 0;     // duration needs a function value :init lacks
   int64_t dropped_negative_duration = 0;    // computed duration < 0
   int64_t dropped_invalid_duration = 0;     // division by zero, overflow, min > max
-  int64_t rounded_durations = 0;     // with InexactDuration::kRound
+  int64_t rounded_durations = 0;     // duration bounds rounded to a tick (kRound, or the fallback)
+  int64_t rounded_timed_literals = 0;  // timed-literal times rounded (the fallback only)
   int64_t unreachable_goals = 0;     // goal facts no action can make true
+  // The resolution of the task (= Task::resolution), whether the front end chose it, and, when
+  // it is not the usual 1000 or values were rounded, one sentence saying why, for a NOTE.
+  stn::Time resolution = 0;
+  bool resolution_chosen = false;
+  std::string resolution_note;
   double parse_seconds = 0;
   double ground_seconds = 0;
 };

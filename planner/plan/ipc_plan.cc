@@ -5,6 +5,7 @@
 #include <numeric>
 #include <tuple>
 
+#include "absl/numeric/int128.h"
 #include "absl/strings/str_cat.h"
 
 namespace sextant::planner {
@@ -27,7 +28,14 @@ int ExactDecimals(Time resolution) {
   return std::max(twos, fives);
 }
 
-constexpr int kInexactDecimals = 18;
+// Decimals printed for a resolution without a terminating expansion: at least 6, and enough
+// that the rounding error is below a tenth of a tick (10^decimals >= 10 * resolution), so that
+// ParseTime recovers the tick from the text.
+int InexactDecimals(Time resolution) {
+  int digits = 0;
+  for (Time r = resolution; r > 0; r /= 10) ++digits;
+  return std::max(6, digits + 1);
+}
 
 }  // namespace
 
@@ -52,20 +60,32 @@ std::string FormatTime(Time ticks, Time resolution) {
   const uint64_t magnitude =
       negative ? uint64_t{0} - static_cast<uint64_t>(ticks) : static_cast<uint64_t>(ticks);
   const uint64_t res = static_cast<uint64_t>(resolution);
-  std::string out = negative ? "-" : "";
-  absl::StrAppend(&out, magnitude / res);
+  uint64_t whole = magnitude / res;
   int decimals = ExactDecimals(resolution);
-  if (decimals < 0) decimals = kInexactDecimals;
-  if (decimals == 0) return out;
-  out += '.';
+  const bool exact = decimals >= 0;
+  if (!exact) decimals = InexactDecimals(resolution);
   // Long division of the remainder; remainder < res <= INT64_MAX, so remainder * 10 fits.
+  std::string digits;
   uint64_t remainder = magnitude % res;
   for (int i = 0; i < decimals; ++i) {
     remainder *= 10;
-    out += static_cast<char>('0' + remainder / res);
+    digits += static_cast<char>('0' + remainder / res);
     remainder %= res;
   }
-  return out;
+  // Inexact: to the nearest last digit (halves up), carrying into the whole part.
+  if (!exact && remainder >= res - remainder) {
+    int i = decimals - 1;
+    for (; i >= 0 && digits[i] == '9'; --i) digits[i] = '0';
+    if (i >= 0) {
+      ++digits[i];
+    } else {
+      ++whole;
+    }
+  }
+  std::string out = negative && (whole != 0 || digits.find_first_not_of('0') != std::string::npos) ? "-" : "";
+  absl::StrAppend(&out, whole);
+  if (decimals == 0) return out;
+  return absl::StrCat(out, ".", digits);
 }
 
 std::string FormatTimeCompact(Time ticks, Time resolution) {
@@ -129,11 +149,19 @@ absl::StatusOr<Time> ParseTime(std::string_view text, Time resolution) {
   const Time g = std::gcd(frac_num, frac_den);
   const Time num = frac_num / g;
   const Time den = frac_den / g;
-  if (resolution % den != 0) {
+  Time ticks = 0;
+  if (resolution % den == 0) {
+    ticks = whole * resolution + num * (resolution / den);
+  } else if (ExactDecimals(resolution) < 0) {
+    // No decimal is exact at this resolution (FormatTime rounds): the nearest tick, halves up.
+    const absl::int128 scaled = static_cast<absl::int128>(num) * resolution;
+    const absl::int128 q = scaled / den;
+    const absl::int128 r = scaled % den;
+    ticks = whole * resolution + static_cast<Time>(q) + (2 * r >= den ? 1 : 0);
+  } else {
     return absl::InvalidArgumentError(absl::StrCat(
         "time ", shown, " is not a whole number of ticks at resolution 1/", resolution));
   }
-  const Time ticks = whole * resolution + num * (resolution / den);
   return negative ? -ticks : ticks;
 }
 

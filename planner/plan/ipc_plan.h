@@ -34,11 +34,13 @@ void SortPlan(IpcPlan& plan);
 // The latest end of any action (0 for the empty plan).
 Time Makespan(const IpcPlan& plan);
 
-// `ticks / resolution` as an exact decimal. A resolution whose only prime factors are 2 and 5
-// (1, 10, 1000, 8, ...) has a terminating expansion; every time is then printed with the same
-// number of decimals, the fewest that are exact for every multiple of 1/resolution (1000 ->
-// "12.001", "60.000"; 1 -> "60"). Other resolutions cannot be printed exactly in decimal:
-// they get 18 decimals, truncated (the front end only chooses powers of ten).
+// `ticks / resolution` as a decimal. A resolution whose only prime factors are 2 and 5
+// (1, 10, 1000, 8, ...) has a terminating expansion; every time is then printed exactly, with
+// the same number of decimals, the fewest that are exact for every multiple of 1/resolution
+// (1000 -> "12.001", "60.000"; 1 -> "60"). Other resolutions (3000 for durations in thirds)
+// cannot be printed exactly in decimal: times are rounded to the nearest of max(6, digits of
+// the resolution + 1) decimals (3000: 1000 ticks -> "0.333333"), an error below a tenth of a
+// tick and far below the 0.001 tolerance of plan validators; ParseTime reads the tick back.
 std::string FormatTime(Time ticks, Time resolution);
 
 // As FormatTime, without trailing zeros after the point ("12.5", "60"): for messages.
@@ -46,6 +48,8 @@ std::string FormatTimeCompact(Time ticks, Time resolution);
 
 // Parses a decimal ("12", "12.001", ".5", "+3.25") into ticks exactly. Errors (InvalidArgument)
 // name the text: not a number, or not a whole number of ticks at this resolution, or too large.
+// At a resolution without exact decimals (see FormatTime) a decimal that is not a whole number
+// of ticks is taken to the nearest tick, so that FormatTime's output reads back as its tick.
 absl::StatusOr<Time> ParseTime(std::string_view text, Time resolution);
 
 // One line per action, in the plan's order: "60.001: (go auv1 vent1 vent2) [65.000]\n".

@@ -233,7 +233,9 @@ TEST(PddlErrorsExtra, NegativeTimedLiteralTime) {
 
 TEST(PddlErrorsExtra, TimedLiteralNotAWholeTick) {
   const std::string problem = Replace(kProblem, "(:init (at a)", "(:init (at a) (at 0.0005 (at b))");
-  EXPECT_THAT(LoadError(kDomain, problem),
+  LoadOptions fixed;  // with no resolution given, 2000 ticks per unit are chosen instead
+  fixed.resolution = 1000;
+  EXPECT_THAT(LoadError(kDomain, problem, fixed),
               ::testing::StartsWith(absl::StrCat("problem.pddl:", LineColOf(problem, "(at 0.0005"),
                                                  ": time of timed initial literal 0.0005 is not a whole number of "
                                                  "ticks at 1000 ticks per time unit")));

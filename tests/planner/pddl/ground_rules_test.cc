@@ -169,11 +169,13 @@ TEST(PddlGroundRules, GroundActionsWithUndefinedDurationsAreDroppedAndCounted) {
   EXPECT_EQ(stats.unreachable_goals, 1);
 }
 
-TEST(PddlGroundRules, ComputedDurationThatIsNotAWholeTickIsRefusedWithItsPlace) {
+TEST(PddlGroundRules, ComputedDurationThatIsNotAWholeTickAtAFixedResolutionIsRefusedWithItsPlace) {
   const std::string problem = R"(
 (define (problem p) (:domain c) (:objects a b - t) (:init (at a) (= (rate) 3) (= (cost a b) 1))
   (:goal (went a b))))";
-  EXPECT_THAT(LoadError(kComputed, problem),
+  LoadOptions fixed;  // with no resolution given, 3000 ticks per unit are chosen instead
+  fixed.resolution = 1000;
+  EXPECT_THAT(LoadError(kComputed, problem, fixed),
               HasSubstr("domain.pddl:6:58: duration of (go a b) is 1/3 time units, not a whole number of ticks"));
 }
 

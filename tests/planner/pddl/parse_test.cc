@@ -136,13 +136,17 @@ TEST(PddlDuration, DecimalsAreExactAtTheResolution) {
   EXPECT_EQ(a->min_duration, 1);
 }
 
-TEST(PddlDuration, OneThirdIsRefusedUnlessRoundingOrAFitResolution) {
-  absl::StatusOr<GroundAction> a = OnlyAction("(= ?duration (/ 1 3))");
+TEST(PddlDuration, OneThirdAtAFixedResolutionIsRefusedUnlessRoundingOrAFitResolution) {
+  // (With no resolution given the front end chooses 3000: resolution_test.cc.)
+  LoadOptions fixed;
+  fixed.resolution = 1000;
+  absl::StatusOr<GroundAction> a = OnlyAction("(= ?duration (/ 1 3))", fixed);
   ASSERT_FALSE(a.ok());
   EXPECT_THAT(std::string(a.status().message()),
               HasSubstr("domain.pddl:4:48: duration of (a) is 1/3 time units, not a whole number of ticks at "
                         "1000 ticks per time unit"));
   LoadOptions round;
+  round.resolution = 1000;
   round.inexact_durations = InexactDuration::kRound;
   GroundStats stats;
   a = OnlyAction("(= ?duration (/ 2 3))", round, &stats);

@@ -19,8 +19,39 @@ TEST(FormatTimeTest, PrintsExactDecimalsForTheResolution) {
   EXPECT_EQ(FormatTime(60, 1), "60");
   EXPECT_EQ(FormatTime(1, 8), "0.125");
   EXPECT_EQ(FormatTime(123456789012345, 1000000), "123456789.012345");
-  // Not representable in decimal: 18 digits, truncated, never rounded to something shorter.
-  EXPECT_EQ(FormatTime(1, 3), "0.333333333333333333");
+}
+
+TEST(FormatTimeTest, ResolutionsWithoutExactDecimalsRoundToEnoughDigits) {
+  // max(6, digits of the resolution + 1) decimals, to the nearest: below a tenth of a tick.
+  EXPECT_EQ(FormatTime(1, 3), "0.333333");
+  EXPECT_EQ(FormatTime(2, 3), "0.666667");
+  EXPECT_EQ(FormatTime(1000, 3000), "0.333333");
+  EXPECT_EQ(FormatTime(2999, 3000), "0.999667");
+  EXPECT_EQ(FormatTime(3000, 3000), "1.000000");
+  EXPECT_EQ(FormatTime(-2000, 3000), "-0.666667");
+  EXPECT_EQ(FormatTime(1800000, 630000), "2.8571429");  // 20/7: 7 decimals at 630000
+  EXPECT_EQ(FormatTime(6020000 + 630, 630000), "9.5565556");  // 86/9 + 0.001
+  EXPECT_EQ(FormatTime(1, 999999937), "0.0000000010");
+  EXPECT_EQ(FormatTime(599, 999), "0.599600");  // 0.5995995996: carries through the nines
+  EXPECT_EQ(FormatTimeCompact(3000, 3000), "1");
+  EXPECT_EQ(FormatTimeCompact(1000, 3000), "0.333333");
+}
+
+TEST(ParseTimeTest, ReadsBackEveryTickPrintedAtResolutionsWithoutExactDecimals) {
+  for (Time resolution : {3, 7, 3000, 7000, 63000, 630000, 999999937}) {
+    for (Time ticks : {Time{0}, Time{1}, Time{2}, resolution - 1, resolution, resolution + 1, 12345 * resolution + 7,
+                       Time{86} * resolution / 9}) {
+      const std::string text = FormatTime(ticks, resolution);
+      absl::StatusOr<Time> back = ParseTime(text, resolution);
+      ASSERT_TRUE(back.ok()) << text << " " << back.status();
+      EXPECT_EQ(*back, ticks) << text << " at " << resolution;
+      EXPECT_EQ(ParseTime(FormatTimeCompact(ticks, resolution), resolution).value(), ticks);
+    }
+  }
+  // Any decimal is taken to the nearest tick there (none is exact): also other planners' texts.
+  EXPECT_EQ(ParseTime("0.3333", 3000).value(), 1000);
+  EXPECT_EQ(ParseTime("0.333", 3000).value(), 999);
+  EXPECT_EQ(ParseTime("-0.333333", 3000).value(), -1000);
 }
 
 TEST(FormatTimeTest, CompactDropsTrailingZeros) {

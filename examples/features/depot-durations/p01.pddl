@@ -1,0 +1,20 @@
+; Two depots and a distributor, two trucks (speeds 9 and 7), three hoists (powers 7, 9, 3),
+; three crates (weights 20, 35, 13).
+(define (problem depot-durations-p01)
+  (:domain depot-durations)
+  (:objects depot0 depot1 distributor0 - place truck0 truck1 - truck
+            hoist0 hoist1 hoist2 - hoist crate0 crate1 crate2 - crate)
+  (:init (at truck0 depot0) (at truck1 distributor0)
+         (at hoist0 depot0) (at hoist1 depot1) (at hoist2 distributor0)
+         (available hoist0) (available hoist1) (available hoist2)
+         (at crate0 depot0) (at crate1 depot0) (at crate2 distributor0)
+         (road depot0 depot1) (road depot1 depot0) (road depot0 distributor0)
+         (road distributor0 depot0) (road depot1 distributor0) (road distributor0 depot1)
+         (= (distance depot0 depot1) 86) (= (distance depot1 depot0) 86)
+         (= (distance depot0 distributor0) 41) (= (distance distributor0 depot0) 41)
+         (= (distance depot1 distributor0) 50) (= (distance distributor0 depot1) 50)
+         (= (speed truck0) 9) (= (speed truck1) 7)
+         (= (weight crate0) 20) (= (weight crate1) 35) (= (weight crate2) 13)
+         (= (power hoist0) 7) (= (power hoist1) 9) (= (power hoist2) 3))
+  (:goal (and (at crate0 depot1) (at crate1 distributor0) (at crate2 depot1)))
+  (:metric minimize (total-time)))

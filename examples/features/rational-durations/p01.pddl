@@ -1,0 +1,12 @@
+; Fill times 20/7, 86/9, 0.5297 and 1/3; the pump is free from 0.5 on (a timed literal).
+(define (problem rational-durations-p01)
+  (:domain rational-durations)
+  (:objects a b c d - tank)
+  (:init (empty a) (empty b) (empty c) (empty d)
+         (at 0.5 (pump-free))
+         (= (volume a) 20) (= (flow a) 7)
+         (= (volume b) 86) (= (flow b) 9)
+         (= (volume c) 0.5297) (= (flow c) 1)
+         (= (volume d) 1) (= (flow d) 3))
+  (:goal (and (checked a) (checked b) (checked c) (checked d)))
+  (:metric minimize (total-time)))
