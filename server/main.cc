@@ -2,6 +2,7 @@
 // paper's executive on their clocks, and streams dispatch decisions over gRPC (sextant.v1).
 //
 //   sextantd --listen 127.0.0.1:50051 --mission examples/auv/mission-12h.textproto
+//   sextantd --data-dir /var/lib/sextant --backup /backups/2026-12-19   # a copy, then exit
 //
 // SIGTERM / SIGINT: streams end first (UNAVAILABLE), then calls in flight finish, then exit 0.
 
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "CLI/CLI.hpp"
+#include "server/journal/journal.h"
 #include "server/server.h"
 #include "spdlog/spdlog.h"
 
@@ -39,6 +41,13 @@ int main(int argc, char** argv) {
                  "directory of the SQLite journal: every accepted input is written there before "
                  "it is acknowledged, and missions are rebuilt from it on start (default: none, "
                  "missions live in memory only)");
+  std::string backup;
+  app.add_option("--backup", backup,
+                 "write a consistent copy of the --data-dir journal (SQLite's online backup) to "
+                 "DEST/journal.sqlite and exit; DEST is then a data dir to start a server on. "
+                 "The data dir must not be in use: stop its server first")
+      ->type_name("DEST")
+      ->needs("--data-dir");
   app.add_option("--tls-cert", options.tls_cert_file, "TLS certificate chain (PEM) of the listener")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", options.tls_key_file, "TLS private key (PEM) of the listener")
@@ -65,6 +74,27 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l sextantd %v");
 
+  if (!backup.empty()) {
+    namespace journal = sextant::server::journal;
+    auto opened = journal::Journal::Open(options.data_dir, {.create = false});
+    if (!opened.ok()) {
+      spdlog::error("--backup: {}", std::string(opened.status().message()));
+      return 1;
+    }
+    for (const std::string& warning : (*opened)->warnings()) spdlog::warn("journal {}", warning);
+    absl::StatusOr<journal::BackupInfo> info = (*opened)->BackupTo(backup);
+    if (!info.ok()) {
+      spdlog::error("--backup: {}", std::string(info.status().message()));
+      return 1;
+    }
+    std::printf("backup of %s written to %s: %lld missions, %lld journaled inputs, %lld bytes; "
+                "sextantd --data-dir %s starts on it\n",
+                (*opened)->path().c_str(), info->path.c_str(),
+                static_cast<long long>(info->missions), static_cast<long long>(info->rows),
+                static_cast<long long>(info->bytes), backup.c_str());
+    return 0;
+  }
+
   // Every thread started from here on inherits the blocked signals; main waits for them.
   sigset_t signals;
   sigemptyset(&signals);
@@ -84,7 +114,6 @@ int main(int argc, char** argv) {
       (*server)->Shutdown();
       return 2;
     }
-    spdlog::info("mission={} preloaded from {}", *id, file);
   }
   std::printf("sextantd listening on port %d\n", (*server)->port());
   std::fflush(stdout);

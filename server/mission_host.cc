@@ -155,6 +155,10 @@ void MissionHost::Recover(std::vector<journal::Record> records,
       out.creation_failed = true;
       return fail(first, absl::StrCat("the creation fails on replay: ", st.ToString()));
     }
+    // Each record was one operation when it was taken, and after each operation a mission
+    // that stopped running closed its event stream: what it published after that (an
+    // EndMission of a completed mission) was never an event, and must not become one here.
+    self->CloseStreamIfDone();
     for (size_t i = 1; i < records.size(); ++i) {
       const journal::Record& r = records[i];
       if (r.seq != static_cast<int64_t>(i) + 1) {
@@ -168,13 +172,15 @@ void MissionHost::Recover(std::vector<journal::Record> records,
         return fail(r, std::string(st.message()));
       }
       if (!r.request_id.empty()) self->request_ids_.insert(r.request_id);
+      self->CloseStreamIfDone();
     }
     self->next_seq_ = static_cast<int64_t>(records.size()) + 1;
     out.inputs = records.size() - 1;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     self->AfterOperation();
+    // The clock waits for StartServing: mission time must not pass while no one can reach
+    // the mission (until the service serves it).
     done(out);
-    self->StartClock();
   });
   if (!posted) {
     RecoverOutcome out;
@@ -249,7 +255,20 @@ bool MissionHost::AdvanceTo(stn::Time target) {
   return true;
 }
 
+void MissionHost::StartServing() {
+  auto self = shared_from_this();
+  (void)executor_.Post([self] {
+    if (self->mission_ != nullptr && !self->clock_started_) self->StartClock();
+  });
+}
+
+void MissionHost::CloseStreamIfDone() {
+  mission_->ReleaseRetiredPlan();
+  if (!mission_->running() && !log_.closed()) log_.Close(absl::OkStatus(), /*discard=*/false);
+}
+
 void MissionHost::StartClock() {
+  clock_started_ = true;
   epoch_ = std::chrono::steady_clock::now();
   epoch_time_ = mission_->now();
   if (mission_->clock().mode != ClockSettings::Mode::kSimulated) {
@@ -291,7 +310,10 @@ std::chrono::steady_clock::time_point MissionHost::WallTimeOf(stn::Time t) const
 }
 
 void MissionHost::ReactToObservations() {
-  if (!mission_->running() || mission_->clock().mode == ClockSettings::Mode::kSimulated) return;
+  if (!clock_started_ || !mission_->running() ||
+      mission_->clock().mode == ClockSettings::Mode::kSimulated) {
+    return;
+  }
   // Mission::ReactUntil's bound, taken here so that the journaled step is the one applied.
   if (!AdvanceTo(std::min(WallNow(), mission_->next_tick_time() - 1))) return;
   const stn::Time next = mission_->next_observation_time();

@@ -16,7 +16,8 @@
 // the mission time that step reached). Mission is deterministic, so replaying those records in
 // order (Recover) rebuilds the same plan, plan version and event stream, with the same
 // sequence numbers. A self-ticking clock resumes after a restart from the mission time it had
-// reached, at its rate from the restart: the time the server was down is not mission time.
+// reached, at its rate from the moment the mission is served again (StartServing): the time
+// the server was down or still replaying is not mission time.
 //
 // No gRPC here: the gRPC service (service.cc) posts work with Run and answers from it.
 
@@ -70,9 +71,10 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
              std::function<void(const absl::Status&)> done, const MissionLimits& limits = {});
 
   // Rebuilds the mission from its journal records (records[0]: its creation) on its own
-  // thread, then calls `done` there. Errors name the mission and the record (a record that
-  // does not parse, a replay that reaches a different mission time than the one recorded).
-  // `creation_failed` is set when the creation itself failed to replay.
+  // thread, then calls `done` there. Its clock does not start: StartServing starts it. Errors
+  // name the mission and the record (a record that does not parse, a replay that reaches a
+  // different mission time than the one recorded). `creation_failed` is set when the creation
+  // itself failed to replay.
   struct RecoverOutcome {
     absl::Status status;
     bool creation_failed = false;
@@ -81,6 +83,10 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   };
   void Recover(std::vector<journal::Record> records, std::shared_ptr<PlanReviser> reviser,
                std::function<void(const RecoverOutcome&)> done, const MissionLimits& limits = {});
+
+  // After Recover: the mission is reachable by clients now; a self-ticking clock starts
+  // (from the mission time the replay reached, at its rate from now). Nothing once started.
+  void StartServing();
 
   // Runs `fn` on the mission's thread with the mission (null when its creation failed). False
   // when the host is stopped (fn is not run). After fn, a mission that stopped running closes
@@ -115,6 +121,9 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   absl::Status Replay(const journal::Record& record);
   // After creation or recovery: the clock's epoch is now, and a self-ticking clock starts.
   void StartClock();
+  // What AfterOperation does for the event stream: a mission that stopped running closes it
+  // (and the plan its last version replaced is freed). Replay calls it after every record.
+  void CloseStreamIfDone();
   void ScheduleTick();
   void Tick();
   void AfterOperation();
@@ -138,6 +147,7 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   std::string info_;
   // Touched only on the executor's thread:
   std::unique_ptr<Mission> mission_;
+  bool clock_started_ = false;  // StartClock ran: epoch_ is meaningful
   std::chrono::steady_clock::time_point epoch_;
   stn::Time epoch_time_ = 0;
   int64_t next_seq_ = 1;                // the journal sequence number of the next record

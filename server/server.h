@@ -49,7 +49,8 @@ class SextantServer {
 
   int port() const;
   // Creates the mission a configuration file describes (mission_file.h) and waits for its
-  // initial plan; returns its id.
+  // initial plan; returns its id. A mission of that id recovered from the journal is not
+  // created again (its id is returned). Logs which of the two it was, one line.
   absl::StatusOr<std::string> PreloadMission(const std::string& config_path);
   // Ends every stream (UNAVAILABLE), stops accepting calls, waits for the calls in flight
   // (at most `deadline_seconds`), stops the missions. Idempotent.

@@ -211,70 +211,82 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
               std::shared_ptr<journal::Journal> journal)
       : options_(options), authorizer_(std::move(authorizer)), journal_(std::move(journal)) {}
 
-  // Rebuilds every journaled mission by replay (each on its own thread, in parallel) and
-  // waits for all. A creation that fails again with nothing journaled after it was never
-  // acknowledged: it is dropped. Any other failure stops the start.
-  absl::Status Recover() {
+  // Before the port opens: reads the journal and registers every journaled mission as being
+  // recovered (calls for it are answered UNAVAILABLE with a retry hint until its replay is
+  // done, and its id is taken).
+  absl::Status PrepareRecovery() {
     if (journal_ == nullptr) return absl::OkStatus();
     absl::StatusOr<std::vector<journal::Record>> all = journal_->ReadAll();
     if (!all.ok()) return all.status();
-    std::vector<std::pair<std::string, std::vector<journal::Record>>> by_mission;
     std::map<std::string, size_t> index;
     for (journal::Record& r : *all) {
-      auto [it, added] = index.emplace(r.mission, by_mission.size());
-      if (added) by_mission.emplace_back(r.mission, std::vector<journal::Record>{});
-      by_mission[it->second].second.push_back(std::move(r));
+      auto [it, added] = index.emplace(r.mission, to_recover_.size());
+      if (added) to_recover_.emplace_back(r.mission, std::vector<journal::Record>{});
+      to_recover_[it->second].second.push_back(std::move(r));
     }
-    struct Pending {
-      std::string id;
-      size_t records;
-      std::shared_ptr<MissionHost> host;
-      std::promise<MissionHost::RecoverOutcome> outcome;
-    };
-    std::vector<std::unique_ptr<Pending>> pending;
-    for (auto& [id, records] : by_mission) {
+    std::lock_guard<std::mutex> l(mu_);
+    for (auto& [id, records] : to_recover_) {
       v1::CreateMissionRequest create;
       (void)create.ParseFromString(records.front().payload);  // a bad one: the host reports it
-      auto p = std::make_unique<Pending>();
-      p->id = id;
-      p->records = records.size();
-      p->host = NewHost(id, create);
-      {
-        std::lock_guard<std::mutex> l(mu_);
-        missions_[id] = p->host;
-      }
-      p->host->Recover(std::move(records), MakeDefaultPlanReviser(),
-                       [out = &p->outcome](const MissionHost::RecoverOutcome& o) {
-                         out->set_value(o);
-                       },
-                       options_.mission_limits);
-      pending.push_back(std::move(p));
+      missions_[id] = NewHost(id, create);
+      recovering_[id] = records.size() - 1;
     }
+    return absl::OkStatus();
+  }
+
+  // With the port open: rebuilds every mission PrepareRecovery registered by replay (each on
+  // its own thread, in parallel); each one is served, and its clock starts, as soon as its own
+  // replay is done. Waits for all. A creation that fails again with nothing journaled after it
+  // was never acknowledged: it is dropped. Any other failure stops the start.
+  absl::Status Recover() {
+    const auto started = std::chrono::steady_clock::now();
+    std::vector<std::pair<std::string, std::vector<journal::Record>>> work;
+    work.swap(to_recover_);
+    size_t pending = work.size();
     absl::Status first_error;
-    for (auto& p : pending) {
-      const MissionHost::RecoverOutcome o = p->outcome.get_future().get();
-      if (o.status.ok()) {
-        {
-          std::lock_guard<std::mutex> l(mu_);
-          recovered_.insert(p->id);
-        }
-        spdlog::info("mission={} recovered: {} inputs replayed in {:.3f} s, last sequence {}",
-                     p->id, o.inputs, o.seconds, p->host->log().last_sequence());
-        continue;
-      }
-      if (o.creation_failed && p->records == 1) {
-        spdlog::warn("mission={} dropped: its creation was never acknowledged and fails again "
-                     "({})", p->id, std::string(o.status.message()));
-        {
-          std::lock_guard<std::mutex> l(mu_);
-          missions_.erase(p->id);
-        }
-        if (absl::Status st = journal_->DeleteMission(p->id); !st.ok() && first_error.ok()) {
-          first_error = st;
-        }
-        continue;
-      }
-      if (first_error.ok()) first_error = o.status;
+    std::condition_variable done_cv;
+    for (auto& [mission, records] : work) {
+      std::shared_ptr<MissionHost> host = Find(mission);
+      const size_t count = records.size();
+      host->Recover(
+          std::move(records), MakeDefaultPlanReviser(),
+          [this, id = mission, count, h = host.get(), &pending, &first_error,
+           &done_cv](const MissionHost::RecoverOutcome& o) {
+            // On the mission's thread, in its replay's closure (the host is alive).
+            absl::Status error;
+            if (o.status.ok()) {
+              h->StartServing();  // queued before any call can reach it
+              spdlog::info("mission={} recovered: {} inputs replayed in {:.3f} s, last sequence "
+                           "{}; served",
+                           id, o.inputs, o.seconds, h->log().last_sequence());
+            } else if (o.creation_failed && count == 1) {
+              spdlog::warn("mission={} dropped: its creation was never acknowledged and fails "
+                           "again ({})",
+                           id, std::string(o.status.message()));
+              error = journal_->DeleteMission(id);
+            } else {
+              error = o.status;
+            }
+            std::lock_guard<std::mutex> l(mu_);
+            if (o.status.ok()) {
+              recovering_.erase(id);
+              recovered_.insert(id);
+            } else if (o.creation_failed && count == 1) {
+              recovering_.erase(id);
+              missions_.erase(id);
+            }
+            if (!error.ok() && first_error.ok()) first_error = error;
+            --pending;
+            done_cv.notify_all();
+          },
+          options_.mission_limits);
+    }
+    std::unique_lock<std::mutex> l(mu_);
+    done_cv.wait(l, [&] { return pending == 0; });
+    if (!work.empty() && first_error.ok()) {
+      spdlog::info("recovery: {} missions back in {:.3f} s", recovered_.size(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+                       .count());
     }
     return first_error;
   }
@@ -395,12 +407,12 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
       reactor->Finish(ToGrpc(st));
       return reactor;
     }
-    std::shared_ptr<MissionHost> host = Find(request->mission_id());
-    if (host == nullptr) {
-      reactor->Finish(ToGrpc(MissingMission(request->mission_id())));
+    absl::StatusOr<std::shared_ptr<MissionHost>> host = Served(*context, request->mission_id());
+    if (!host.ok()) {
+      reactor->Finish(ToGrpc(host.status()));
       return reactor;
     }
-    SnapshotInfo(*host, response->mutable_mission());
+    SnapshotInfo(**host, response->mutable_mission());
     reactor->Finish(grpc::Status::OK);
     return reactor;
   }
@@ -473,10 +485,9 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
     if (absl::Status st = authorizer_->Check(*context, "Watch"); !st.ok()) {
       return WatchReactor::Create(request->mission_id(), st);
     }
-    std::shared_ptr<MissionHost> host = Find(request->mission_id());
-    if (host == nullptr) {
-      return WatchReactor::Create(request->mission_id(), MissingMission(request->mission_id()));
-    }
+    absl::StatusOr<std::shared_ptr<MissionHost>> served = Served(*context, request->mission_id());
+    if (!served.ok()) return WatchReactor::Create(request->mission_id(), served.status());
+    std::shared_ptr<MissionHost> host = *std::move(served);
     bool stopping;
     {
       std::lock_guard<std::mutex> l(mu_);
@@ -506,6 +517,27 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
     std::lock_guard<std::mutex> l(mu_);
     auto it = missions_.find(id);
     return it == missions_.end() ? nullptr : it->second;
+  }
+
+  // The mission a call names, when it is served: NOT_FOUND (or INVALID_ARGUMENT) when there is
+  // none, UNAVAILABLE with a retry hint while it is still being replayed from the journal.
+  absl::StatusOr<std::shared_ptr<MissionHost>> Served(grpc::CallbackServerContext& context,
+                                                      const std::string& id) {
+    std::shared_ptr<MissionHost> host;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      if (auto r = recovering_.find(id); r != recovering_.end()) {
+        // gRPC's retry policy honours this (server pushback); people read the message.
+        context.AddTrailingMetadata("grpc-retry-pushback-ms", "200");
+        return absl::UnavailableError(absl::StrCat(
+            "mission ", id, " is being recovered from the journal (replaying its ", r->second,
+            " inputs); it is served as soon as that is done: retry in a moment"));
+      }
+      auto it = missions_.find(id);
+      if (it != missions_.end()) host = it->second;
+    }
+    if (host == nullptr) return MissingMission(id);
+    return host;
   }
 
  private:
@@ -582,11 +614,12 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
       call->Finish(st);
       return reactor;
     }
-    std::shared_ptr<MissionHost> host = Find(id);
-    if (host == nullptr) {
-      call->Finish(MissingMission(id));
+    absl::StatusOr<std::shared_ptr<MissionHost>> served = Served(*context, id);
+    if (!served.ok()) {
+      call->Finish(served.status());
       return reactor;
     }
+    std::shared_ptr<MissionHost> host = *std::move(served);
     // A plain pointer: the closure runs on the host's own executor, so the host is alive then
     // (a shared_ptr would tie the host to its own queue).
     host->Run([call, work = std::move(work), id, h = host.get()](Mission* m) {
@@ -608,6 +641,10 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   int64_t next_id_ = 0;
   bool stopping_ = false;
   std::set<std::string> recovered_;  // missions rebuilt from the journal
+  // Missions being replayed (not served yet), with the number of inputs to replay.
+  std::map<std::string, size_t> recovering_;
+  // PrepareRecovery's records, by mission in journal order, for Recover.
+  std::vector<std::pair<std::string, std::vector<journal::Record>>> to_recover_;
 };
 
 struct SextantServer::Impl {
@@ -634,13 +671,12 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
     if (!opened.ok()) return opened.status();
     journal = std::move(*opened);
     spdlog::info("journal {}", journal->path());
+    for (const std::string& warning : journal->warnings()) spdlog::warn("journal {}", warning);
   }
   impl->service = std::make_unique<ServiceImpl>(options, *std::move(authorizer), journal);
-  // Missions first: no call is served before every journaled mission is back as it was.
-  if (absl::Status st = impl->service->Recover(); !st.ok()) {
-    impl->service->StopAll();
-    return st;
-  }
+  // Every journaled mission is known (its id taken, calls for it answered UNAVAILABLE) before
+  // the port opens; each is served as soon as its own replay is done (Recover, below).
+  if (absl::Status st = impl->service->PrepareRecovery(); !st.ok()) return st;
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -660,12 +696,22 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
                                                " (address in use or not valid)"));
   }
   // Health by service name as well as the server's (""), the gRPC health convention: load
-  // balancers ask for "sextant.v1.Sextant". Server::Shutdown turns both NOT_SERVING.
-  if (grpc::HealthCheckServiceInterface* health = impl->server->GetHealthCheckService();
-      health != nullptr) {
-    health->SetServingStatus(v1::Sextant::service_full_name(), true);
-  }
+  // balancers ask for "sextant.v1.Sextant": NOT_SERVING until every journaled mission is back.
+  // Server::Shutdown turns both NOT_SERVING.
+  grpc::HealthCheckServiceInterface* health = impl->server->GetHealthCheckService();
+  if (health != nullptr) health->SetServingStatus(v1::Sextant::service_full_name(), false);
   spdlog::info("listening on {} (port {})", options.listen, impl->port);
+  // The replays, in parallel: each mission answers (and its clock starts) once its own is done;
+  // the start completes when all are. A replay that fails stops the start, as a journal that
+  // cannot be read does.
+  if (absl::Status st = impl->service->Recover(); !st.ok()) {
+    impl->service->CloseStreams();
+    impl->service->StopAll();
+    impl->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(1));
+    impl->server->Wait();
+    return st;
+  }
+  if (health != nullptr) health->SetServingStatus(v1::Sextant::service_full_name(), true);
   return std::unique_ptr<SextantServer>(new SextantServer(std::move(impl)));
 }
 
@@ -690,7 +736,10 @@ absl::StatusOr<std::string> SextantServer::PreloadMission(const std::string& con
       promise.set_value(status);
     }
   });
-  return result.get();
+  absl::StatusOr<std::string> id = result.get();
+  // One line per preload, the true one: this one, or "not preloaded again" above.
+  if (id.ok()) spdlog::info("mission={} preloaded from {}", *id, config_path);
+  return id;
 }
 
 void SextantServer::Shutdown(double deadline_seconds) {

@@ -487,41 +487,80 @@ absl::StatusOr<EditResult> Mission::CancelGoal(GoalId goal, const EditOptions& o
   if (GoalSettled(plan_, g)) {
     return absl::FailedPreconditionError(absl::StrCat("goal ", g.name, " is already achieved"));
   }
+  const std::string name = g.name;
   Transaction tx(plan_);
   Plan& trial = plan_;
+  // Whether the plan under execution validates before anything changes: one that does not (a
+  // failure the replanner could not repair left the rest of it waiting on an effect that will
+  // never come) is repaired below rather than blamed on the cancel.
+  const std::string before = Valid(trial);
+  const Snapshot as_it_was(trial);
+  auto drop = [&](Plan& p) {
+    p.goals[goal].status = GoalStatus::kDropped;
+    p.goals[goal].reason = "cancelled";
+  };
   if (g.step >= 0 && trial.steps[g.step].active) {
     if (absl::Status s = RemoveSteps(trial, {g.step}); !s.ok()) return s;
   }
-  trial.goals[goal].status = GoalStatus::kDropped;
-  trial.goals[goal].reason = "cancelled";
+  drop(trial);
+  const Snapshot goal_step_removed(trial);
   const std::vector<StepId> serving_none = StepsServingNone(trial);
   // A replan below may need some of them after all: it takes them back under their ids.
   const std::vector<TakenOut> taken_out = WithScheduledStarts(trial, serving_none);
   if (absl::Status s = RemoveSteps(trial, serving_none); !s.ok()) return s;
   EditResult result;
   result.goal = goal;
+  result.outcome = EditOutcome::kApplied;
   if (const std::string v = Valid(trial); !v.empty()) {
     // What remains no longer validates (a removed step was holding a fact a later step needs
     // without a link): replan the rest for the goals that stay.
     Budget budget(options.max_total_expansions);
     absl::Status s = ReplanRest(trial, OpenGoals(trial), options.splice, budget, taken_out);
     result.expansions = budget.used();
-    if (budget.spent() && (!s.ok() || !Valid(trial).empty())) {
+    if (s.ok() && Valid(trial).empty()) {
+      result.method = Method::kReplan;
+    } else if (budget.spent()) {
       // Rolled back by the transaction: the goal stays as it was.
       result.outcome = EditOutcome::kRefused;
       result.budget_spent = true;
-      result.reason = absl::StrCat("cancelling ", g.name, " needs the rest of the plan replanned (",
+      result.reason = absl::StrCat("cancelling ", name, " needs the rest of the plan replanned (",
                                    v, ") and ", budget.SpentText("while replanning it"),
                                    "; nothing changed");
       result.changes.version_before = result.changes.version_after = plan_.version;
       return result;
+    } else {
+      // The rest cannot be planned again without the steps that served only this goal: they
+      // stay (unused work, harmless), only the goal's own step goes.
+      Restore(trial, goal_step_removed);
+      result.method = Method::kNone;
+      if (const std::string kept = Valid(trial); !kept.empty()) {
+        // Still not valid: the plan did not validate before the cancel either, or what the goal's
+        // step held up mattered. Repaired as an observation's plan is: the goals the rest can no
+        // longer meet are failed (said with the reason), and the plan committed validates.
+        const std::string trigger =
+            before.empty()
+                ? absl::StrCat("cancelling ", name, " leaves the rest of the plan invalid (", kept,
+                               ")")
+                : absl::StrCat("the plan no longer validated before ", name, " was cancelled (",
+                               before, ")");
+        Budget repair_budget(options.max_total_expansions);
+        absl::Status r = Repair(trial, trigger, options, repair_budget, result);
+        result.expansions += repair_budget.used();
+        if (r.ok()) {
+          result.outcome = EditOutcome::kRepaired;
+        } else {
+          // Nothing commits a valid plan: the plan stays exactly as it was (as valid as it was),
+          // and the goal is dropped from it; its goal step stays, serving no admitted goal.
+          Restore(trial, as_it_was);
+          drop(trial);
+          result.method = Method::kNone;
+          result.failed.clear();
+          result.reason = absl::StrCat("cancelled; the plan is kept as it was (", trigger, ": ",
+                                       r.message(), ")");
+        }
+      }
     }
-    if (!s.ok() || !Valid(trial).empty()) {
-      return absl::InternalError(absl::StrCat("cancelling ", g.name, " leaves an invalid plan: ", v));
-    }
-    result.method = Method::kReplan;
   }
-  result.outcome = EditOutcome::kApplied;
   tx.Finish(options, result);
   return result;
 }

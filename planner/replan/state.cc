@@ -112,7 +112,20 @@ PlanState StateAt(const Plan& plan, const std::vector<FactObservation>& observat
 
 ExecutionState CurrentExecutionState(const Plan& plan,
                                      const std::vector<FactObservation>& observations, Time now) {
-  const PlanState ps = StateAt(plan, observations, now, /*inclusive=*/false);
+  PlanState ps = StateAt(plan, observations, now, /*inclusive=*/false);
+  // A step that failed at the moment it started (now) is not part of the rest of the plan (its
+  // duration and its end are not the action's): its start happened, so its start effects are
+  // part of the current state, and its end has none.
+  std::vector<FactId> add, del;
+  for (const Step& s : plan.steps) {
+    if (!s.active || s.kind != StepKind::kAction || s.status != StepStatus::kFailed ||
+        ScheduledTime(plan, s.start) < now) {
+      continue;
+    }
+    EffectsOf(plan, s, Happening::kStart, add, del);
+    for (FactId f : del) ps.holds[f] = 0;
+    for (FactId f : add) ps.holds[f] = 1;
+  }
   ExecutionState es;
   es.time = now;
   for (FactId f = 0; f < static_cast<FactId>(ps.holds.size()); ++f) {
@@ -129,7 +142,8 @@ ExecutionState CurrentExecutionState(const Plan& plan,
 IpcPlan RemainingPlan(const Plan& plan, Time now) {
   IpcPlan out;
   for (const Step& s : plan.steps) {
-    if (!s.active || s.kind != StepKind::kAction) continue;
+    // A failed step has started (and ended, failed): nothing of it remains to do.
+    if (!s.active || s.kind != StepKind::kAction || s.status == StepStatus::kFailed) continue;
     const Time start = ScheduledTime(plan, s.start);
     if (start < now) continue;
     out.actions.push_back({start, s.action, ScheduledTime(plan, s.end) - start});

@@ -47,12 +47,13 @@ PlanState StateAt(const Plan& plan, const std::vector<FactObservation>& observat
                   bool inclusive);
 
 // The validator's view of "now": the facts on the interval just before `now`, and the actions
-// that started before `now` and have not ended (their end at its scheduled time).
+// that started before `now` and have not ended (their end at its scheduled time). A step that
+// failed at `now`, the moment it started, counts with its start effects (and no end).
 ExecutionState CurrentExecutionState(const Plan& plan,
                                      const std::vector<FactObservation>& observations, Time now);
 
-// The part of the plan still to start at `now` (action steps whose start is not before now), at
-// its earliest schedule.
+// The part of the plan still to start at `now` (action steps whose start is not before now,
+// failed steps never), at its earliest schedule.
 IpcPlan RemainingPlan(const Plan& plan, Time now);
 
 // Validates the rest of the plan from the current state with the plan validator (its from-state

@@ -1,6 +1,7 @@
 # Tests of the server's journal and recovery: the SQLite journal itself, replay equality of an
 # in-process server restarted on the same data dir, and the crash test (the real sextantd killed
-# with SIGKILL at random moments; SEXTANT_CRASH_KILLS sets how many, default 10).
+# with SIGKILL at random moments; SEXTANT_CRASH_KILLS sets how many, default 10), and the startup
+# test (sextantd processes on data dirs).
 if(NOT TARGET sextant_server_journal)
   return()
 endif()
@@ -17,10 +18,19 @@ sextant_target_options(sextant_journal_test_client)
 
 sextant_test(server_recovery_test SOURCES recovery_test.cc
   DEPS sextant_server sextant_journal_test_client absl::strings)
+target_compile_definitions(server_recovery_test PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 if(TARGET sextantd)
   sextant_test(server_crash_test SOURCES crash_test.cc
     DEPS sextant_journal_test_client absl::strings)
   target_compile_definitions(server_crash_test PRIVATE SEXTANTD_PATH="$<TARGET_FILE:sextantd>")
   add_dependencies(server_crash_test sextantd)
+  # The real sextantd started and stopped on data dirs: two at once, --backup, a torn WAL,
+  # a restart with --mission.
+  sextant_test(server_startup_test SOURCES startup_test.cc
+    DEPS sextant_journal_test_client absl::strings)
+  target_compile_definitions(server_startup_test PRIVATE SEXTANTD_PATH="$<TARGET_FILE:sextantd>"
+    SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(server_startup_test sextantd)
 endif()

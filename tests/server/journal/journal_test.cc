@@ -2,10 +2,15 @@
 
 #include <sqlite3.h>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -173,6 +178,189 @@ TEST_F(JournalTest, SecondOpenOfTheSameDirIsRefusedWhileTheFirstHoldsIt) {
   ASSERT_FALSE(second.ok());
   EXPECT_EQ(second.status().code(), absl::StatusCode::kUnavailable) << second.status();
   EXPECT_THAT(std::string(second.status().message()), HasSubstr("in use by another process"));
+  // Naming the holder and where its lock is.
+  EXPECT_THAT(std::string(second.status().message()),
+              HasSubstr("pid " + std::to_string(::getpid())));
+  EXPECT_THAT(std::string(second.status().message()), HasSubstr(dir_ + "/journal.lock"));
+  // Released with the journal: the next one opens it.
+  first->reset();
+  EXPECT_TRUE(Journal::Open(dir_).ok());
+}
+
+// Two servers started at the same moment on a fresh data dir: before the data dir had a lock
+// of its own, both took SQLite's shared lock, both failed to upgrade it, and neither started.
+TEST_F(JournalTest, TwoOpensAtTheSameMomentOneWinsTheOtherNamesIt) {
+  for (int round = 0; round < 30; ++round) {
+    const std::string dir = dir_ + "/" + std::to_string(round);
+    absl::StatusOr<std::unique_ptr<Journal>> results[2] = {absl::UnknownError("not run"),
+                                                           absl::UnknownError("not run")};
+    std::atomic<int> ready{0};
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 2; ++i) {
+      threads.emplace_back([&, i] {
+        ++ready;
+        while (ready < 2) {
+        }
+        results[i] = Journal::Open(dir);
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    const int won = static_cast<int>(results[0].ok()) + static_cast<int>(results[1].ok());
+    ASSERT_EQ(won, 1) << "round " << round << ": " << results[0].status() << " / "
+                      << results[1].status();
+    const absl::Status& lost = results[0].ok() ? results[1].status() : results[0].status();
+    EXPECT_EQ(lost.code(), absl::StatusCode::kUnavailable) << lost;
+    EXPECT_THAT(std::string(lost.message()), HasSubstr("in use by another process"));
+    EXPECT_THAT(std::string(lost.message()), HasSubstr(dir + "/journal.lock"));
+    // The winner works.
+    Journal& winner = results[0].ok() ? **results[0] : **results[1];
+    EXPECT_TRUE(winner.Append(R("a", 1, "CreateMission", "x", 0)).ok());
+  }
+}
+
+// A copy of the journal's files taken while it is open: what a crash leaves on disk (the last
+// rows live in journal.sqlite-wal until a checkpoint).
+class WalTest : public JournalTest {
+ protected:
+  // Appends `rows` rows to a journal in dir_/live and copies its files to dir_/crash while it
+  // is still open; returns the copy's WAL size.
+  int64_t CrashImage(int rows) {
+    live_ = dir_ + "/live";
+    crash_ = dir_ + "/crash";
+    absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(live_);
+    EXPECT_TRUE(j.ok()) << j.status();
+    if (!j.ok()) return 0;
+    for (int i = 1; i <= rows; ++i) {
+      EXPECT_TRUE((*j)->Append(R("a", i, "AddGoal", std::string(100, 'g'), i)).ok());
+    }
+    std::filesystem::create_directories(crash_);
+    for (const char* name : {"journal.sqlite", "journal.sqlite-wal"}) {
+      std::filesystem::copy_file(live_ + "/" + name, crash_ + "/" + name);
+    }
+    return static_cast<int64_t>(std::filesystem::file_size(crash_ + "/journal.sqlite-wal"));
+  }
+  std::string live_;
+  std::string crash_;
+};
+
+TEST_F(WalTest, ACleanCrashImageHasEveryRowAndNoWarning) {
+  ASSERT_GT(CrashImage(5), 0);
+  const WalInspection wal = InspectWal(crash_ + "/journal.sqlite-wal");
+  EXPECT_TRUE(wal.header_valid);
+  EXPECT_GT(wal.frames_committed, 5);
+  EXPECT_EQ(wal.bytes_dropped, 0);
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(crash_);
+  ASSERT_TRUE(j.ok()) << j.status();
+  EXPECT_THAT((*j)->warnings(), ::testing::IsEmpty());
+  EXPECT_EQ((*j)->ReadAll()->size(), 5u);
+}
+
+TEST_F(WalTest, ATornLastFrameIsDroppedAndSaidSo) {
+  const int64_t size = CrashImage(5);
+  ASSERT_GT(size, 1000);
+  // The last frame cut off in the middle: the last row's transaction is incomplete.
+  std::filesystem::resize_file(crash_ + "/journal.sqlite-wal", static_cast<uintmax_t>(size - 1000));
+  const WalInspection wal = InspectWal(crash_ + "/journal.sqlite-wal");
+  EXPECT_TRUE(wal.header_valid);
+  EXPECT_GT(wal.bytes_dropped, 0);
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(crash_);
+  ASSERT_TRUE(j.ok()) << j.status();
+  ASSERT_EQ((*j)->warnings().size(), 1u);
+  const std::string& warning = (*j)->warnings()[0];
+  EXPECT_THAT(warning, HasSubstr(crash_ + "/journal.sqlite-wal"));
+  EXPECT_THAT(warning, HasSubstr(std::to_string(wal.bytes_dropped) + " bytes"));
+  EXPECT_THAT(warning, HasSubstr("damaged or cut off"));
+  EXPECT_EQ((*j)->ReadAll()->size(), 4u);  // the row of the torn transaction is gone
+}
+
+TEST_F(WalTest, AFlippedByteInTheLastFrameIsDroppedAndSaidSo) {
+  const int64_t size = CrashImage(5);
+  {
+    std::fstream f(crash_ + "/journal.sqlite-wal", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(size - 100));
+    char c = 0;
+    f.read(&c, 1);
+    c = static_cast<char>(c ^ 0x5a);
+    f.seekp(static_cast<std::streamoff>(size - 100));
+    f.write(&c, 1);
+  }
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(crash_);
+  ASSERT_TRUE(j.ok()) << j.status();
+  ASSERT_EQ((*j)->warnings().size(), 1u);
+  EXPECT_THAT((*j)->warnings()[0], HasSubstr("damaged or cut off"));
+  EXPECT_EQ((*j)->ReadAll()->size(), 4u);
+}
+
+TEST_F(WalTest, ADamagedHeaderLosesTheWholeWalAndSaysSo) {
+  CrashImage(5);
+  {
+    std::fstream f(crash_ + "/journal.sqlite-wal", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(20);
+    f.write("\x01\x02\x03\x04", 4);  // salt 2: the header's checksum no longer matches
+  }
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(crash_);
+  // Everything was in the WAL (no checkpoint yet): the journal is as if fresh.
+  ASSERT_TRUE(j.ok()) << j.status();
+  ASSERT_EQ((*j)->warnings().size(), 1u);
+  EXPECT_THAT((*j)->warnings()[0], HasSubstr("header is not valid"));
+  EXPECT_THAT((*j)->warnings()[0], HasSubstr(crash_ + "/journal.sqlite-wal"));
+}
+
+TEST_F(WalTest, FramesOfAnEarlierGenerationAreNotDamage) {
+  // Enough rows for a checkpoint to restart the log: its end holds frames of an older
+  // generation (an older salt), which SQLite skips: nothing is lost, nothing is said.
+  live_ = dir_ + "/live";
+  {
+    absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(live_);
+    ASSERT_TRUE(j.ok());
+    // 100 KB rows: SQLite checkpoints at 1000 pages (about 40 rows), and the next row restarts
+    // the log from its start, leaving the older frames after the new ones.
+    for (int i = 1; i <= 60; ++i) {
+      ASSERT_TRUE((*j)->Append(R("a", i, "AddGoal", std::string(100'000, 'g'), i)).ok());
+    }
+    std::filesystem::create_directories(dir_ + "/crash");
+    for (const char* name : {"journal.sqlite", "journal.sqlite-wal"}) {
+      std::filesystem::copy_file(live_ + "/" + name, dir_ + "/crash/" + name);
+    }
+  }
+  const WalInspection wal = InspectWal(dir_ + "/crash/journal.sqlite-wal");
+  EXPECT_TRUE(wal.header_valid);
+  // The older frames are there (4 KB pages: 4120-byte frames), and none is dropped.
+  EXPECT_GT(wal.file_bytes, 32 + wal.frames_committed * 4120);
+  EXPECT_EQ(wal.bytes_dropped, 0) << wal.dropped;
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(dir_ + "/crash");
+  ASSERT_TRUE(j.ok()) << j.status();
+  EXPECT_THAT((*j)->warnings(), ::testing::IsEmpty());
+  EXPECT_EQ((*j)->ReadAll()->size(), 60u);
+}
+
+TEST_F(JournalTest, BackupIsOneSelfContainedFileWithEveryRow) {
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(dir_ + "/live");
+  ASSERT_TRUE(j.ok());
+  for (int i = 1; i <= 20; ++i) {
+    ASSERT_TRUE((*j)->Append(R(i % 2 == 0 ? "a" : "b", (i + 1) / 2, "AddGoal", "x", i)).ok());
+  }
+  absl::StatusOr<BackupInfo> info = (*j)->BackupTo(dir_ + "/copy");
+  ASSERT_TRUE(info.ok()) << info.status();
+  EXPECT_EQ(info->path, dir_ + "/copy/journal.sqlite");
+  EXPECT_EQ(info->rows, 20);
+  EXPECT_EQ(info->missions, 2);
+  EXPECT_GT(info->bytes, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/copy/journal.sqlite-wal"));
+  // Not over an existing journal.
+  absl::StatusOr<BackupInfo> again = (*j)->BackupTo(dir_ + "/copy");
+  EXPECT_EQ(again.status().code(), absl::StatusCode::kAlreadyExists) << again.status();
+  j->reset();
+  // The copy alone (no WAL beside it) is the journal.
+  absl::StatusOr<std::unique_ptr<Journal>> copy = Journal::Open(dir_ + "/copy");
+  ASSERT_TRUE(copy.ok()) << copy.status();
+  EXPECT_EQ((*copy)->ReadAll()->size(), 20u);
+}
+
+TEST_F(JournalTest, OpeningWithoutCreateWantsAJournal) {
+  absl::StatusOr<std::unique_ptr<Journal>> j = Journal::Open(dir_, {.create = false});
+  EXPECT_EQ(j.status().code(), absl::StatusCode::kNotFound) << j.status();
+  EXPECT_FALSE(std::filesystem::exists(dir_));
 }
 
 TEST_F(JournalTest, UncreatableDirIsUnavailable) {

@@ -4,10 +4,16 @@
 // journal stops the start, a failed creation leaves nothing behind, a self-ticking clock
 // resumes where it was.
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -44,12 +50,12 @@ class RecoveryTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
   }
 
-  absl::Status StartServer(bool journaled) {
+  absl::Status StartServer(bool journaled, int port = 0) {
     stub_.reset();
     if (server_) server_->Shutdown();
     server_.reset();
     ServerOptions options;
-    options.listen = "127.0.0.1:0";
+    options.listen = absl::StrCat("127.0.0.1:", port);
     options.event_history = 100000;
     if (journaled) options.data_dir = dir_;
     absl::StatusOr<std::unique_ptr<SextantServer>> server = SextantServer::Start(options);
@@ -216,6 +222,164 @@ TEST_F(RecoveryTest, SelfTickingClockResumesFromTheTimeItHadReached) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
   EXPECT_GT(Ns(s.mission.now()), resumed_at);  // and the clock runs on from there
+}
+
+// A mission that completed and was then ended: its event stream closed at COMPLETED, so the
+// end published nothing live. The replay published it (one ENDED event more, a different last
+// sequence number): replay must give the same events, numbered the same.
+TEST_F(RecoveryTest, ACompletedThenEndedMissionReplaysToTheSameEvents) {
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  ASSERT_TRUE(SendCreate(*stub_, CreateRequest("m")).ok());
+  const size_t inputs = Drive(0, 3000).size();  // about 700: one round each
+  State s;
+  ASSERT_TRUE(ReadState(*stub_, "m", &s).ok());
+  ASSERT_EQ(s.mission.state(), v1::COMPLETED)
+      << inputs << " inputs, now " << Ns(s.mission.now()) / 60e9 << " min";
+  {
+    grpc::ClientContext ctx;
+    v1::EndMissionRequest end;
+    end.set_mission_id("m");
+    v1::EndMissionResponse response;
+    ASSERT_TRUE(stub_->EndMission(&ctx, end, &response).ok());
+    EXPECT_EQ(response.mission().state(), v1::ENDED);
+  }
+  const Final before = Read();
+  ASSERT_EQ(before.state.mission.state(), v1::ENDED);
+  auto ended_events = [](const Final& f) {
+    int n = 0;
+    for (const std::string& bytes : f.events) {
+      v1::MissionEvent e;
+      EXPECT_TRUE(e.ParseFromString(bytes));
+      n += e.has_state() && e.state().state() == v1::ENDED;
+    }
+    return n;
+  };
+  EXPECT_EQ(ended_events(before), 0);
+  for (int restart = 0; restart < 2; ++restart) {
+    ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+    const Final after = Read();
+    EXPECT_EQ(after.state.mission.last_sequence(), before.state.mission.last_sequence());
+    EXPECT_EQ(ended_events(after), 0);
+    ExpectSame(before, after);
+    // Nothing beyond the last event either: the stream ends there.
+    std::vector<std::string> beyond;
+    const int64_t last = before.state.mission.last_sequence();
+    EXPECT_FALSE(ReadEvents(*stub_, "m", 1, last + 1, &beyond).ok());
+    EXPECT_EQ(beyond.size(), before.events.size());
+  }
+}
+
+// A port no one listens on now (for a server whose address a client must know before Start
+// returns).
+int FreePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof(addr);
+  int port = 0;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
+    port = ntohs(addr.sin_port);
+  }
+  ::close(fd);
+  return port;
+}
+
+// While the server replays its journal, each mission is served as soon as its own replay is
+// done, and calls for one still replaying answer UNAVAILABLE with a retry hint. A self-ticking
+// mission's clock runs only while it is served: it once started at the end of its own replay,
+// ran on while the port was still closed for the other missions' replays, and the vehicle was
+// left behind by the time the server answered.
+TEST_F(RecoveryTest, EachMissionIsServedWhenItsReplayIsDoneAndItsClockStartsThen) {
+  ASSERT_TRUE(StartServer(/*journaled=*/true).ok());
+  // A mission whose replay takes a while (a few tenths of a second): its initial plan is 100
+  // waypoints and 50 goals.
+  v1::CreateMissionRequest slow = CreateRequest("slow");
+  {
+    std::ifstream in(SEXTANT_EXAMPLES_DIR "/auv/generated/auv-w100-g50.pddl");
+    std::ostringstream text;
+    text << in.rdbuf();
+    ASSERT_FALSE(text.str().empty());
+    slow.set_problem_pddl(text.str());
+    slow.set_problem_name("auv-w100-g50.pddl");
+    slow.mutable_config()->clear_goal_policies();
+  }
+  grpc::Status created = SendCreate(*stub_, slow);
+  ASSERT_TRUE(created.ok()) << created.error_message();
+  // Two mission hours a wall second, a round a mission minute.
+  constexpr double kMinutesPerSecond = 120;
+  constexpr double kNsPerWallSecond = kMinutesPerSecond * 60e9;
+  v1::CreateMissionRequest fast = CreateRequest("fast");
+  fast.mutable_config()->mutable_clock()->set_mode(v1::ACCELERATED);
+  fast.mutable_config()->mutable_clock()->set_time_scale(kMinutesPerSecond);
+  ASSERT_TRUE(SendCreate(*stub_, fast).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  State s;
+  const auto read_before = std::chrono::steady_clock::now();
+  ASSERT_TRUE(ReadState(*stub_, "fast", &s).ok());
+  const int64_t left_at = Ns(s.mission.now());
+  ASSERT_GT(left_at, 0);
+  stub_.reset();
+  server_->Shutdown();
+  const double down_lag =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - read_before).count();
+
+  // Restarted on a known port, asked from another thread while Start replays.
+  const int port = FreePort();
+  ASSERT_NE(port, 0);
+  // A channel of its own for every ask: a refused connection says the port was closed at that
+  // moment (a reused channel would refuse on for its reconnect backoff after the port opened).
+  auto ask = [&](const std::string& id, v1::GetMissionResponse* out) {
+    grpc::ChannelArguments args;
+    args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+    std::unique_ptr<v1::Sextant::Stub> early = v1::Sextant::NewStub(grpc::CreateCustomChannel(
+        absl::StrCat("127.0.0.1:", port), grpc::InsecureChannelCredentials(), args));
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+    v1::GetMissionRequest r;
+    r.set_mission_id(id);
+    return early->GetMission(&ctx, r, out);
+  };
+  const auto starting = std::chrono::steady_clock::now();
+  absl::Status started;
+  std::thread starter([&] { started = StartServer(/*journaled=*/true, port); });
+  // Not served before this: the start began, or an earlier ask was refused.
+  auto not_served_at = starting;
+  v1::GetMissionResponse answer;
+  grpc::Status st;
+  for (;;) {
+    const auto asked = std::chrono::steady_clock::now();
+    st = ask("fast", &answer);
+    if (st.ok() || std::chrono::steady_clock::now() - starting > std::chrono::seconds(30)) break;
+    not_served_at = asked;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const double unreachable_lag =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - not_served_at).count();
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  const int64_t resumed_at = Ns(answer.mission().now());
+  // The other one is still replaying: refused, saying to retry.
+  v1::GetMissionResponse other;
+  grpc::Status refused = ask("slow", &other);
+  starter.join();
+  ASSERT_TRUE(started.ok()) << started;
+  EXPECT_EQ(refused.error_code(), grpc::UNAVAILABLE) << refused.error_message();
+  EXPECT_THAT(refused.error_message(), HasSubstr("mission slow is being recovered"));
+  EXPECT_THAT(refused.error_message(), HasSubstr("retry"));
+  // Mission time may only have passed while the mission could be reached: before the shutdown
+  // (after our read) and since it is served; a round of slack either side.
+  const double allowed = kNsPerWallSecond * (down_lag + unreachable_lag + 0.02) + 2 * 60e9;
+  EXPECT_LE(static_cast<double>(resumed_at - left_at), allowed)
+      << "the mission ran " << (resumed_at - left_at) / 60e9 << " mission minutes ahead while "
+      << "no one could reach it; allowed " << allowed / 60e9;
+  // Once Start returns, every mission is served, and the clock runs on.
+  State after;
+  ASSERT_TRUE(ReadState(*stub_, "slow", &after).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(ReadState(*stub_, "fast", &after).ok());
+  EXPECT_GT(Ns(after.mission.now()), resumed_at);
 }
 
 // A step that ends half as long again as planned is repaired through the replanner (a new plan
