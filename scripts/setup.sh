@@ -12,6 +12,7 @@ packages=(
   libssl-dev openssl gnuplot-nox graphviz python3 python3-grpc-tools
   python3-grpcio python3-protobuf python3-setuptools python3-wheel python3-venv
   libcpp-httplib-dev chromium nodejs
+  postgresql-15 libpq-dev
 )
 
 missing=()

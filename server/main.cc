@@ -3,6 +3,7 @@
 //
 //   sextantd --listen 127.0.0.1:50051 --mission examples/auv/mission-12h.textproto
 //   sextantd --data-dir /var/lib/sextant --backup /backups/2026-12-19   # a copy, then exit
+//   sextantd --journal postgresql://sextant@db/sextant --listen 0.0.0.0:50051 ...  # active/standby
 //
 // SIGTERM / SIGINT: streams end first (UNAVAILABLE), then calls in flight finish, then exit 0.
 
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "CLI/CLI.hpp"
+#include "absl/time/time.h"
 #include "server/journal/journal.h"
 #include "server/server.h"
 #include "spdlog/spdlog.h"
@@ -41,6 +43,25 @@ int main(int argc, char** argv) {
                  "directory of the SQLite journal: every accepted input is written there before "
                  "it is acknowledged, and missions are rebuilt from it on start (default: none, "
                  "missions live in memory only)");
+  app.add_option("--journal", options.journal,
+                 "PostgreSQL journal shared by every sextantd of a fleet (a postgresql:// URL "
+                 "or a libpq conninfo): one server leads and serves, the others are standbys "
+                 "that take over when it dies (docs/operations.md); exclusive with --data-dir")
+      ->type_name("URL")
+      ->excludes("--data-dir");
+  app.add_option("--advertise", options.advertise,
+                 "with --journal: the address clients reach this server at, which standbys "
+                 "name as the leader's (default: --listen with the port it got)")
+      ->type_name("HOST:PORT")
+      ->needs("--journal");
+  std::string lease = "2s";
+  app.add_option("--lease", lease,
+                 "with --journal: how long the leader's lease lasts unrenewed (renewed every "
+                 "quarter of it). A killed leader is taken over at once; a paused or cut-off "
+                 "one after this: shorter is faster, longer rides out longer stalls")
+      ->type_name("DURATION")
+      ->capture_default_str()
+      ->needs("--journal");
   std::string backup;
   app.add_option("--backup", backup,
                  "write a consistent copy of the --data-dir journal (SQLite's online backup) to "
@@ -71,6 +92,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (absl::Duration d; !absl::ParseDuration(lease, &d) || d < absl::Milliseconds(100) ||
+                        d > absl::Minutes(10)) {
+    std::fprintf(stderr, "--lease: '%s' is not a duration between 100ms and 10m (e.g. 2s)\n",
+                 lease.c_str());
+    return 1;
+  } else {
+    options.lease = absl::ToChronoMilliseconds(d);
+  }
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l sextantd %v");
 

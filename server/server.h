@@ -10,6 +10,7 @@
 //   ...
 //   (*server)->Shutdown();  // ends streams first, then stops gRPC, then the missions
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +21,8 @@
 
 namespace sextant::server {
 
+class Authorizer;
+
 struct ServerOptions {
   std::string listen = "127.0.0.1:50051";  // host:port; port 0 picks a free one
   int max_missions = 1000;
@@ -29,6 +32,18 @@ struct ServerOptions {
   // Every accepted input is journaled (SQLite) under this directory and missions are rebuilt
   // from it on start; empty: missions live in memory only.
   std::string data_dir;
+  // Active/standby: a PostgreSQL journal (a postgresql:// URL or a libpq conninfo) shared by
+  // every sextantd of a fleet; exclusive with data_dir. One of them leads (holds the lease) and
+  // serves; the others are standbys (health NOT_SERVING, every call UNAVAILABLE naming the
+  // leader) until they take over: then they replay every mission and serve.
+  std::string journal;
+  // The address clients reach this server at, which standbys name as the leader's (default:
+  // `listen` with the port it got).
+  std::string advertise;
+  // How long a leader's lease lasts without renewal (renewed every quarter of it): a standby
+  // takes over a killed leader at once (its database session is gone), a paused or cut-off one
+  // after this.
+  std::chrono::milliseconds lease{2000};
   // TLS on the listener: PEM certificate chain and private key files (both or neither).
   std::string tls_cert_file;
   std::string tls_key_file;
@@ -48,9 +63,12 @@ class SextantServer {
   ~SextantServer();  // Shutdown()
 
   int port() const;
+  // False while this server is a standby (a PostgreSQL journal whose lease another holds).
+  bool leading() const;
   // Creates the mission a configuration file describes (mission_file.h) and waits for its
   // initial plan; returns its id. A mission of that id recovered from the journal is not
-  // created again (its id is returned). Logs which of the two it was, one line.
+  // created again (its id is returned). Logs which of the two it was, one line. A standby
+  // remembers the file and preloads it when it takes over (returns the file's id, or "").
   absl::StatusOr<std::string> PreloadMission(const std::string& config_path);
   // Ends every stream (UNAVAILABLE), stops accepting calls, waits for the calls in flight
   // (at most `deadline_seconds`), stops the missions. Idempotent.
@@ -62,6 +80,10 @@ class SextantServer {
 
  private:
   explicit SextantServer(std::unique_ptr<Impl> impl);
+  // Start with a PostgreSQL journal (options.journal): listens as a standby, then competes
+  // for the lease.
+  static absl::StatusOr<std::unique_ptr<SextantServer>> StartShared(
+      std::unique_ptr<Impl> impl, std::shared_ptr<const Authorizer> authorizer);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -8,6 +8,8 @@
 // reaction inline inside StartWrite/Finish, so no lock is ever held while calling them, and
 // OnDone never takes the event log's lock (it only detaches the subscription).
 
+#include <unistd.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <future>
@@ -31,6 +33,8 @@
 #include "server/auth/authorizer.h"
 #include "server/auth/credentials.h"
 #include "server/journal/journal.h"
+#include "server/journal/postgres_journal.h"
+#include "server/lease_keeper.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 #include "sextant/v1/sextant.pb.h"
 #include "spdlog/spdlog.h"
@@ -198,6 +202,9 @@ void SnapshotInfo(const MissionHost& host, v1::MissionInfo* out) {
   }
 }
 
+// Trailing metadata of a standby's refusals: the leader's address.
+constexpr char kLeaderKey[] = "sextant-leader";
+
 bool ValidMissionId(const std::string& id) {
   static const std::regex kId("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
   return std::regex_match(id, kId);
@@ -207,15 +214,88 @@ bool ValidMissionId(const std::string& id) {
 
 class ServiceImpl final : public v1::Sextant::CallbackService {
  public:
+  // `standby`: every call is refused (UNAVAILABLE naming the leader) until Lead.
   ServiceImpl(const ServerOptions& options, std::shared_ptr<const Authorizer> authorizer,
-              std::shared_ptr<journal::Journal> journal)
-      : options_(options), authorizer_(std::move(authorizer)), journal_(std::move(journal)) {}
+              std::shared_ptr<journal::Journal> journal, bool standby = false)
+      : options_(options),
+        authorizer_(std::move(authorizer)),
+        journal_(std::move(journal)),
+        standby_(standby) {}
+
+  // A standby's journal, opened once its port is known (it advertises it); before any
+  // PrepareRecovery and while every call is still refused.
+  void SetJournal(std::shared_ptr<journal::Journal> journal) { journal_ = std::move(journal); }
+  // Who leads, as the lease says now (a standby's refusals name it); set before serving.
+  void SetLeaderSource(std::function<std::string()> source, std::string self) {
+    std::lock_guard<std::mutex> l(mu_);
+    leader_source_ = std::move(source);
+    advertised_ = std::move(self);
+  }
+
+  // Active/standby. Refuse: from now on every call is refused, naming `leader` (the lease was
+  // lost, or this server is a standby). Lead: calls are served again (after PrepareRecovery
+  // registered the journaled missions: each answers UNAVAILABLE until its replay is done).
+  // StepDown: every mission stops and is forgotten (a later takeover replays them again).
+  void Refuse(const std::string& leader, const std::string& why = "") {
+    std::lock_guard<std::mutex> l(mu_);
+    standby_ = true;
+    leader_ = leader;
+    standby_why_ = why;
+  }
+  void Lead() {
+    std::lock_guard<std::mutex> l(mu_);
+    standby_ = false;
+  }
+  bool Leading() {
+    std::lock_guard<std::mutex> l(mu_);
+    return !standby_;
+  }
+  void StepDown(const std::string& leader) {
+    std::map<std::string, std::shared_ptr<MissionHost>> hosts;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      standby_ = true;
+      leader_ = leader;
+      hosts.swap(missions_);
+      recovering_.clear();
+      recovered_.clear();
+      to_recover_.clear();
+    }
+    const absl::Status why = absl::UnavailableError(absl::StrCat(
+        "this sextantd stepped down: the leader is now ",
+        leader.empty() ? std::string("another server") : leader));
+    for (auto& [id, h] : hosts) h->log().Close(why, /*discard=*/true);
+    for (auto& [id, h] : hosts) h->Stop(why);
+    spdlog::info("stepped down: {} missions stopped; standby", hosts.size());
+  }
+
+  // OK when this server serves; else UNAVAILABLE naming the leader (also in trailing metadata
+  // "sextant-leader", for clients that move to it).
+  absl::Status StandbyRefusal(grpc::CallbackServerContext& context) {
+    std::function<std::string()> source;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      source = leader_source_;
+    }
+    const std::string leader = source ? source() : std::string();
+    std::lock_guard<std::mutex> l(mu_);
+    if (!standby_) return absl::OkStatus();
+    // The lease's holder now, unless that is this server (lost, not yet stepped down).
+    if (!leader.empty() && leader != advertised_) leader_ = leader;
+    if (!leader_.empty()) context.AddTrailingMetadata(kLeaderKey, leader_);
+    context.AddTrailingMetadata("grpc-retry-pushback-ms", "500");
+    return absl::UnavailableError(absl::StrCat(
+        "this sextantd is a standby; the leader is at ",
+        leader_.empty() ? std::string("(not known yet)") : leader_,
+        standby_why_.empty() ? "" : absl::StrCat(" (", standby_why_, ")")));
+  }
 
   // Before the port opens: reads the journal and registers every journaled mission as being
   // recovered (calls for it are answered UNAVAILABLE with a retry hint until its replay is
   // done, and its id is taken).
   absl::Status PrepareRecovery() {
     if (journal_ == nullptr) return absl::OkStatus();
+    to_recover_.clear();
     absl::StatusOr<std::vector<journal::Record>> all = journal_->ReadAll();
     if (!all.ok()) return all.status();
     std::map<std::string, size_t> index;
@@ -370,6 +450,10 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
       call->Finish(st);
       return reactor;
     }
+    if (absl::Status st = StandbyRefusal(*context); !st.ok()) {
+      call->Finish(st);
+      return reactor;
+    }
     Create(*request, [call, response](const absl::Status& status,
                                       std::shared_ptr<MissionHost> host) {
       if (status.ok()) SnapshotInfo(*host, response->mutable_mission());
@@ -382,6 +466,11 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
                                          const v1::ListMissionsRequest* /*request*/,
                                          v1::ListMissionsResponse* response) override {
     if (absl::Status st = authorizer_->Check(*context, "ListMissions"); !st.ok()) {
+      grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+      reactor->Finish(ToGrpc(st));
+      return reactor;
+    }
+    if (absl::Status st = StandbyRefusal(*context); !st.ok()) {
       grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
       reactor->Finish(ToGrpc(st));
       return reactor;
@@ -523,6 +612,7 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
   // none, UNAVAILABLE with a retry hint while it is still being replayed from the journal.
   absl::StatusOr<std::shared_ptr<MissionHost>> Served(grpc::CallbackServerContext& context,
                                                       const std::string& id) {
+    if (absl::Status st = StandbyRefusal(context); !st.ok()) return st;
     std::shared_ptr<MissionHost> host;
     {
       std::lock_guard<std::mutex> l(mu_);
@@ -635,8 +725,13 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
 
   const ServerOptions options_;
   const std::shared_ptr<const Authorizer> authorizer_;
-  const std::shared_ptr<journal::Journal> journal_;  // null without a data dir
+  std::shared_ptr<journal::Journal> journal_;  // null without a data dir; set before use
   std::mutex mu_;
+  bool standby_;            // every call refused, naming leader_
+  std::string leader_;      // the leader's address as the lease names it
+  std::string standby_why_;  // what a refusal adds (a takeover that failed)
+  std::function<std::string()> leader_source_;
+  std::string advertised_;  // this server's own address in the lease
   std::map<std::string, std::shared_ptr<MissionHost>> missions_;
   int64_t next_id_ = 0;
   bool stopping_ = false;
@@ -651,6 +746,23 @@ struct SextantServer::Impl {
   std::unique_ptr<ServiceImpl> service;
   std::unique_ptr<grpc::Server> server;
   int port = 0;
+  grpc::HealthCheckServiceInterface* health = nullptr;
+  // Active/standby (a PostgreSQL journal); null otherwise.
+  std::shared_ptr<journal::PostgresJournal> shared_journal;
+  std::unique_ptr<LeaseKeeper> keeper;
+  std::mutex preload_mu;
+  std::vector<std::string> deferred_preloads;  // --mission files a standby preloads on takeover
+  ServerOptions options;
+
+  void SetServing(bool serving) {
+    if (health != nullptr) health->SetServingStatus(v1::Sextant::service_full_name(), serving);
+  }
+  // A standby that took the lease: registers every journaled mission, serves, replays them
+  // (each served as soon as its own replay is done), then preloads the deferred files.
+  absl::Status TakeOver();
+  absl::StatusOr<std::string> Preload(const std::string& config_path);
+  // Builds and starts the gRPC server on options.listen with `service`; sets port.
+  absl::Status Listen();
   std::mutex mu;
   std::condition_variable cv;
   bool shut_down = false;  // Shutdown has begun
@@ -665,40 +777,29 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
   auto impl = std::make_unique<Impl>();
   absl::StatusOr<std::shared_ptr<const Authorizer>> authorizer = Authorizer::FromOptions(options);
   if (!authorizer.ok()) return authorizer.status();
+  impl->options = options;
+  if (!options.journal.empty()) return StartShared(std::move(impl), *std::move(authorizer));
   std::shared_ptr<journal::Journal> journal;
   if (!options.data_dir.empty()) {
     absl::StatusOr<std::unique_ptr<journal::Journal>> opened = journal::Journal::Open(options.data_dir);
     if (!opened.ok()) return opened.status();
     journal = std::move(*opened);
-    spdlog::info("journal {}", journal->path());
+    spdlog::info("journal {}", journal->Describe());
     for (const std::string& warning : journal->warnings()) spdlog::warn("journal {}", warning);
   }
   impl->service = std::make_unique<ServiceImpl>(options, *std::move(authorizer), journal);
   // Every journaled mission is known (its id taken, calls for it answered UNAVAILABLE) before
   // the port opens; each is served as soon as its own replay is done (Recover, below).
   if (absl::Status st = impl->service->PrepareRecovery(); !st.ok()) return st;
-  grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  grpc::ServerBuilder builder;
-  // A second server on the same port must fail, not share the port with the first.
-  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
-      MakeServerCredentials(options);
-  if (!credentials.ok()) return credentials.status();
-  builder.AddListeningPort(options.listen, *credentials, &impl->port);
-  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
-  builder.RegisterService(impl->service.get());
-  impl->server = builder.BuildAndStart();
-  if (impl->server == nullptr || impl->port == 0) {
-    if (impl->server != nullptr) impl->server->Shutdown();
+  if (absl::Status st = impl->Listen(); !st.ok()) {
     impl->service->StopAll();
-    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen,
-                                               " (address in use or not valid)"));
+    return st;
   }
   // Health by service name as well as the server's (""), the gRPC health convention: load
   // balancers ask for "sextant.v1.Sextant": NOT_SERVING until every journaled mission is back.
   // Server::Shutdown turns both NOT_SERVING.
   grpc::HealthCheckServiceInterface* health = impl->server->GetHealthCheckService();
+  impl->health = health;
   if (health != nullptr) health->SetServingStatus(v1::Sextant::service_full_name(), false);
   spdlog::info("listening on {} (port {})", options.listen, impl->port);
   // The replays, in parallel: each mission answers (and its clock starts) once its own is done;
@@ -717,19 +818,161 @@ absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::Start(const Server
 
 int SextantServer::port() const { return impl_->port; }
 
+absl::Status SextantServer::Impl::Listen() {
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  // A second server on the same port must fail, not share the port with the first.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      MakeServerCredentials(options);
+  if (!credentials.ok()) return credentials.status();
+  builder.AddListeningPort(options.listen, *credentials, &port);
+  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  builder.RegisterService(service.get());
+  server = builder.BuildAndStart();
+  if (server == nullptr || port == 0) {
+    if (server != nullptr) server->Shutdown();
+    server.reset();
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen,
+                                               " (address in use or not valid)"));
+  }
+  return absl::OkStatus();
+}
+
+namespace {
+
+// The address standbys name for this server: --advertise, else the listening address with
+// the port it got (a wildcard host replaced by this machine's name).
+std::string AdvertisedAddress(const ServerOptions& options, int port) {
+  if (!options.advertise.empty()) return options.advertise;
+  std::string host = options.listen.substr(0, options.listen.rfind(':'));
+  if (host.empty() || host == "0.0.0.0" || host == "[::]" || host == "::") {
+    char name[256] = {};
+    host = gethostname(name, sizeof(name) - 1) == 0 ? std::string(name) : "localhost";
+  }
+  return absl::StrCat(host, ":", port);
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<SextantServer>> SextantServer::StartShared(
+    std::unique_ptr<Impl> impl, std::shared_ptr<const Authorizer> authorizer) {
+  const ServerOptions& options = impl->options;
+  if (!options.data_dir.empty()) {
+    return absl::InvalidArgumentError(
+        "--journal and --data-dir: a server has one journal (PostgreSQL or SQLite), not both");
+  }
+  // Listening first, as a standby refusing every call: the lease row carries the address
+  // clients reach this server at, which is known only once the port is bound.
+  impl->service = std::make_unique<ServiceImpl>(options, std::move(authorizer), nullptr,
+                                                /*standby=*/true);
+  impl->service->Refuse("");
+  if (absl::Status st = impl->Listen(); !st.ok()) return st;
+  impl->health = impl->server->GetHealthCheckService();
+  impl->SetServing(false);
+  auto fail = [&impl](absl::Status st) {
+    if (impl->keeper != nullptr) impl->keeper->Stop(/*release=*/true);
+    impl->service->CloseStreams();
+    impl->service->StopAll();
+    impl->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(1));
+    impl->server->Wait();
+    return st;
+  };
+  const std::string advertise = AdvertisedAddress(options, impl->port);
+  absl::StatusOr<std::unique_ptr<journal::PostgresJournal>> opened =
+      journal::PostgresJournal::Open({.conninfo = options.journal,
+                                      .advertise = advertise,
+                                      .lease = options.lease});
+  if (!opened.ok()) return fail(opened.status());
+  impl->shared_journal = std::move(*opened);
+  spdlog::info("journal {} (shared; lease {} ms); this server is {}",
+               impl->shared_journal->Describe(), options.lease.count(), advertise);
+  impl->service->SetJournal(impl->shared_journal);
+  Impl* raw = impl.get();
+  impl->keeper = std::make_unique<LeaseKeeper>(
+      impl->shared_journal, advertise, std::max(options.lease / 4, std::chrono::milliseconds(10)),
+      LeaseKeeper::Hooks{
+          .take_over = [raw] { (void)raw->TakeOver(); },
+          .refuse =
+              [raw](const std::string& leader) {
+                raw->SetServing(false);
+                raw->service->Refuse(leader);
+              },
+          .step_down = [raw](const std::string& leader) { raw->service->StepDown(leader); },
+      });
+  impl->service->SetLeaderSource([raw] { return raw->keeper->leader(); }, advertise);
+  spdlog::info("listening on {} (port {})", options.listen, impl->port);
+  // One attempt before Start returns, so that a server alone on its database serves at once
+  // (as with SQLite); the keeper renews while the replay runs.
+  const bool leads = impl->keeper->TryAcquireNow();
+  impl->keeper->Start();
+  if (leads) {
+    if (absl::Status st = impl->TakeOver(); !st.ok()) return fail(st);
+  }
+  return std::unique_ptr<SextantServer>(new SextantServer(std::move(impl)));
+}
+
+absl::Status SextantServer::Impl::TakeOver() {
+  const auto started = std::chrono::steady_clock::now();
+  absl::Status st = service->PrepareRecovery();
+  if (st.ok()) {
+    service->Lead();
+    st = service->Recover();
+  }
+  if (!st.ok()) {
+    // Serving a mission that cannot be replayed would serve a wrong one: this server keeps
+    // refusing, saying why, until an operator looks (another standby may succeed).
+    spdlog::error("takeover failed: {}", std::string(st.message()));
+    service->Refuse(keeper->leader(), absl::StrCat("its takeover failed: ", st.message()));
+    return st;
+  }
+  SetServing(true);
+  spdlog::info("took over: serving, {:.3f} s after taking the lease",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  std::vector<std::string> files;
+  {
+    std::lock_guard<std::mutex> l(preload_mu);
+    files.swap(deferred_preloads);
+  }
+  for (const std::string& file : files) {
+    if (absl::StatusOr<std::string> id = Preload(file); !id.ok()) {
+      spdlog::error("--mission {}: {}", file, std::string(id.status().message()));
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::string> SextantServer::PreloadMission(const std::string& config_path) {
+  if (impl_->keeper != nullptr && !leading()) {
+    v1::CreateMissionRequest request;
+    if (absl::Status st = LoadMissionFile(config_path, &request); !st.ok()) return st;
+    std::lock_guard<std::mutex> l(impl_->preload_mu);
+    impl_->deferred_preloads.push_back(config_path);
+    spdlog::info("{}: preloaded if this standby takes over (unless the journal holds it)",
+                 config_path);
+    return request.config().id();
+  }
+  return impl_->Preload(config_path);
+}
+
+bool SextantServer::leading() const {
+  return impl_->keeper == nullptr || (impl_->keeper->leading() && impl_->service->Leading());
+}
+
+absl::StatusOr<std::string> SextantServer::Impl::Preload(const std::string& config_path) {
   v1::CreateMissionRequest request;
   if (absl::Status st = LoadMissionFile(config_path, &request); !st.ok()) return st;
   // Restarted on a data dir that holds this mission: it came back from the journal, as it
   // was; preloading it anew would lose its history.
-  if (const std::string& id = request.config().id(); !id.empty() && impl_->service->Recovered(id)) {
+  if (const std::string& id = request.config().id(); !id.empty() && service->Recovered(id)) {
     spdlog::info("mission={} recovered from the journal; {} not preloaded again", id, config_path);
     return id;
   }
   std::promise<absl::StatusOr<std::string>> promise;
   std::future<absl::StatusOr<std::string>> result = promise.get_future();
-  impl_->service->Create(std::move(request), [&promise](const absl::Status& status,
-                                                        std::shared_ptr<MissionHost> host) {
+  service->Create(std::move(request), [&promise](const absl::Status& status,
+                                                 std::shared_ptr<MissionHost> host) {
     if (status.ok()) {
       promise.set_value(host->id());
     } else {
@@ -752,6 +995,8 @@ void SextantServer::Shutdown(double deadline_seconds) {
   // Streams first: an open stream would hold grpc::Server::Shutdown until its deadline.
   impl_->service->CloseStreams();
   impl_->service->StopAll();
+  // Nothing more is journaled: the lease ends now, so that a standby takes over at once.
+  if (impl_->keeper != nullptr) impl_->keeper->Stop(/*release=*/true);
   impl_->server->Shutdown(std::chrono::system_clock::now() +
                           std::chrono::milliseconds(static_cast<int64_t>(deadline_seconds * 1e3)));
   impl_->server->Wait();

@@ -1,40 +1,29 @@
 #ifndef SEXTANT_SERVER_JOURNAL_JOURNAL_H_
 #define SEXTANT_SERVER_JOURNAL_JOURNAL_H_
 
-// The durable journal of every input a mission took, in the order it took them: a SQLite
-// database (`<data dir>/journal.sqlite`, WAL mode, synchronous=FULL) with one row per input.
-// Append returns only once the row is on disk (fsync'd), so an input the server acknowledges
-// after appending survives a crash; missions are rebuilt by replaying their rows in order.
+// The durable journal of every input a mission took, in the order it took them, one record
+// per input; missions are rebuilt by replaying their records in order. Append returns only
+// once the record is durable (committed and on disk), so an input the server acknowledges after
+// appending survives a crash.
 //
-// The journal knows nothing of gRPC or protobuf: a row holds the method's name and the
-// serialized request as opaque bytes. Thread-safe: one connection behind a mutex (every
-// mission's thread appends; appends are short).
+// Two backends behind one interface (Journal): the embedded SQLite journal of a data dir
+// (sqlite_journal.h: one server per data dir, the default) and a PostgreSQL database shared by
+// the servers of a fleet, one of which leads (postgres_journal.h: a leadership lease, and a
+// fencing token every write checks). OpenJournal picks one from a command line's spec.
 //
-// A file that is not a journal, is damaged, or was written by a newer schema is refused by
-// Open with an error naming the file: the server must never start on a silently empty state.
-//
-// One server per data dir: Open takes an exclusive lock on `<data dir>/journal.lock` (flock,
-// released by the kernel when the process dies) before it touches the database, and writes
-// its pid there; a second Open fails at once naming the holder. Two servers started at the
-// same moment: exactly one wins.
-//
-// After a crash the last acknowledged rows may live only in `journal.sqlite-wal` (SQLite's
-// write-ahead log, folded into the main file at checkpoints): the two files together are the
-// journal. SQLite drops a WAL tail it cannot verify (a frame cut off by the crash, a damaged
-// frame, a transaction never committed); Open reads the WAL first and reports such a tail in
-// warnings() (the file, the bytes and frames dropped). BackupTo writes a consistent copy
-// (SQLite's online backup API) as one self-contained file.
+// The journal knows nothing of gRPC or protobuf: a record holds the method's name and the
+// serialized request as opaque bytes. Every backend is thread-safe (every mission's thread
+// appends).
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-
-struct sqlite3;
 
 namespace sextant::server::journal {
 
@@ -87,49 +76,78 @@ struct BackupInfo {
   int64_t bytes = 0;
 };
 
+class SqliteJournal;
+
+// How to open a PostgreSQL journal (PostgresJournal::Open, postgres_journal.h); declared here
+// so that OpenJournal can take them.
+struct PostgresOptions {
+  std::string conninfo;  // a postgresql:// URL or a libpq "key=value" conninfo
+  // This server's client-facing address, stored in the lease row: what a standby names as the
+  // leader.
+  std::string advertise;
+  std::chrono::milliseconds lease{2000};  // how long the lease lasts without a renewal
+};
+
+// The journal interface: the embedded SQLite journal of a data dir (SqliteJournal, the
+// default) or a PostgreSQL database shared by the servers of a fleet (PostgresJournal). Both
+// hold the same records and give them back in the same order, so the same replay rebuilds
+// missions from either.
 class Journal {
  public:
-  // Opens `dir`/journal.sqlite, creating the directory and an empty journal when missing.
-  // FAILED_PRECONDITION for a newer schema or a file that is not a Sextant journal, DATA_LOSS
-  // for a damaged one, UNAVAILABLE when it cannot be opened or created at all, or when another
-  // process holds the data dir (the message names it: pid, start time, lock file).
-  static absl::StatusOr<std::unique_ptr<Journal>> Open(const std::string& dir,
-                                                       const OpenOptions& options = {});
-  ~Journal();
+  // Opens the SQLite journal of `dir` (SqliteJournal::Open): `dir`/journal.sqlite, creating
+  // the directory and an empty journal when missing. FAILED_PRECONDITION for a newer schema or
+  // a file that is not a Sextant journal, DATA_LOSS for a damaged one, UNAVAILABLE when it
+  // cannot be opened or created at all, or when another process holds the data dir (the
+  // message names it: pid, start time, lock file).
+  static absl::StatusOr<std::unique_ptr<SqliteJournal>> Open(const std::string& dir,
+                                                             const OpenOptions& options = {});
+  virtual ~Journal() = default;
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
   // Durable on OK. ALREADY_EXISTS when (mission, seq) is taken (a bug in the caller's
-  // numbering); UNAVAILABLE on an I/O failure (disk full...): the input must then be refused.
-  absl::Status Append(const Record& record);
+  // numbering); UNAVAILABLE on an I/O failure (disk full, database unreachable...): the input
+  // must then be refused. A shared journal also refuses FAILED_PRECONDITION when this server
+  // does not hold the leadership (PostgresJournal).
+  virtual absl::Status Append(const Record& record) = 0;
   // Every record, in append order.
-  absl::StatusOr<std::vector<Record>> ReadAll() const;
+  virtual absl::StatusOr<std::vector<Record>> ReadAll() const = 0;
   // Forgets a mission (its creation failed before it was acknowledged).
-  absl::Status DeleteMission(const std::string& mission);
+  virtual absl::Status DeleteMission(const std::string& mission) = 0;
 
-  // Writes a consistent copy of the journal to `dest_dir`/journal.sqlite (the directory is
-  // created; ALREADY_EXISTS when it already holds a journal) with SQLite's online backup API:
-  // one self-contained file (rollback-journal mode, no -wal beside it), checked and fsync'd,
-  // that `sextantd --data-dir dest_dir` starts on.
-  absl::StatusOr<BackupInfo> BackupTo(const std::string& dest_dir) const;
+  // A consistent copy that a server can start on (SqliteJournal::BackupTo). Default:
+  // UNIMPLEMENTED (PostgreSQL has its own tools for that: pg_dump, base backups).
+  virtual absl::StatusOr<BackupInfo> BackupTo(const std::string& dest_dir) const;
 
-  const std::string& path() const { return path_; }
+  // What to call the journal in logs and errors: the file, or the database's URL or conninfo
+  // with any password removed.
+  virtual std::string Describe() const = 0;
   // What Open found worth an operator's attention but did not stop for (a WAL tail SQLite
   // dropped), one sentence each naming the file.
   const std::vector<std::string>& warnings() const { return warnings_; }
 
- private:
-  Journal(sqlite3* db, std::string path, int lock_fd)
-      : db_(db), path_(std::move(path)), lock_fd_(lock_fd) {}
-  absl::Status Error(const char* what) const;  // mu_ held
+ protected:
+  Journal() = default;
+  void AddWarning(std::string warning) { warnings_.push_back(std::move(warning)); }
 
-  mutable std::mutex mu_;
-  sqlite3* db_;
-  const std::string path_;
-  const int lock_fd_;  // the data dir's lock (journal.lock), held until destruction
+ private:
   std::vector<std::string> warnings_;
 };
 
+// Whether `spec` names a PostgreSQL database: a postgresql:// or postgres:// URL, or a libpq
+// conninfo ("host=... dbname=..."); anything else is a data dir.
+bool IsPostgresSpec(const std::string& spec);
+
+// Opens the journal `spec` names: a PostgreSQL database (PostgresJournal::Open with
+// `postgres`, its conninfo replaced by `spec`) or the SQLite journal of the data dir `spec`
+// (with `options`).
+absl::StatusOr<std::unique_ptr<Journal>> OpenJournal(const std::string& spec,
+                                                     const OpenOptions& options = {},
+                                                     const PostgresOptions& postgres = {});
+
 }  // namespace sextant::server::journal
+
+// Journal::Open returns the SQLite journal, whose path() callers use: its definition.
+#include "server/journal/sqlite_journal.h"  // IWYU pragma: export
 
 #endif  // SEXTANT_SERVER_JOURNAL_JOURNAL_H_

@@ -1,5 +1,12 @@
 # sextant_test_support: what the tests and benchmarks against an in-process sextantd share
 # (loopback.h: server options, example missions, stubs, a stream subscriber).
+# sextant_pg_cluster: a throwaway PostgreSQL cluster (pg_cluster.h), no gRPC; libpq is found by
+# server/journal.
+if(TARGET sextant_server_journal)
+  sextant_library(sextant_pg_cluster
+    SOURCES pg_cluster.cc
+    DEPS PkgConfig::LIBPQ absl::status absl::statusor absl::strings)
+endif()
 if(NOT TARGET sextant_server)
   return()
 endif()

@@ -1,4 +1,10 @@
 # The journal's costs: durable append latency (p50/p99) and restart (replay) time.
+# journal_backends_bench: the durable append on SQLite and on PostgreSQL in the same run (no
+# gRPC: the journal library and the test cluster only).
+if(TARGET sextant_server_journal AND TARGET sextant_pg_cluster)
+  sextant_benchmark(journal_backends_bench SOURCES journal_backends_bench.cc
+    DEPS sextant_server_journal sextant_pg_cluster absl::strings)
+endif()
 if(NOT TARGET sextant_server)
   return()
 endif()

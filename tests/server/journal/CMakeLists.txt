@@ -9,6 +9,18 @@ find_package(SQLite3 REQUIRED)
 sextant_test(server_journal_test SOURCES journal_test.cc
   DEPS sextant_server_journal SQLite::SQLite3)
 
+# The PostgreSQL journal against a throwaway cluster (label postgres): fails, never skips,
+# without the server (scripts/setup.sh installs it). One CTest entry for the whole binary: the
+# suite shares one cluster, and initdb costs seconds per process on a loaded machine.
+if(TARGET sextant_pg_cluster)
+  add_executable(server_postgres_journal_test postgres_journal_test.cc)
+  target_link_libraries(server_postgres_journal_test PRIVATE sextant_server_journal
+    sextant_pg_cluster GTest::gtest GTest::gmock GTest::gtest_main)
+  sextant_target_options(server_postgres_journal_test)
+  add_test(NAME server_postgres_journal_test COMMAND server_postgres_journal_test)
+  set_tests_properties(server_postgres_journal_test PROPERTIES LABELS postgres TIMEOUT 300)
+endif()
+
 add_library(sextant_journal_test_client STATIC mission_script.cc client.cc)
 target_link_libraries(sextant_journal_test_client PUBLIC sextant_proto gRPC::grpc++)
 target_include_directories(sextant_journal_test_client PUBLIC ${PROJECT_SOURCE_DIR})
@@ -33,4 +45,15 @@ if(TARGET sextantd)
   target_compile_definitions(server_startup_test PRIVATE SEXTANTD_PATH="$<TARGET_FILE:sextantd>"
     SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   add_dependencies(server_startup_test sextantd)
+  # Active/standby: sextantd processes on one PostgreSQL journal (a throwaway cluster): the
+  # leader killed 20 times (SEXTANT_FAILOVER_KILLS), a paused leader fenced, the database
+  # restarted under a leader. Label postgres; fails, never skips, without the server.
+  add_executable(server_failover_test failover_test.cc)
+  target_link_libraries(server_failover_test PRIVATE sextant_journal_test_client
+    sextant_pg_cluster absl::strings GTest::gtest GTest::gmock GTest::gtest_main)
+  sextant_target_options(server_failover_test)
+  target_compile_definitions(server_failover_test PRIVATE SEXTANTD_PATH="$<TARGET_FILE:sextantd>")
+  add_dependencies(server_failover_test sextantd)
+  gtest_discover_tests(server_failover_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS postgres TIMEOUT 600)
 endif()

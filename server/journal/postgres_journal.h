@@ -1,0 +1,153 @@
+#ifndef SEXTANT_SERVER_JOURNAL_POSTGRES_JOURNAL_H_
+#define SEXTANT_SERVER_JOURNAL_POSTGRES_JOURNAL_H_
+
+// The shared journal: a PostgreSQL database (libpq) that every sextantd of a fleet opens, one
+// of which leads. Tables (created when missing, in one transaction under an advisory lock):
+//   sextant_meta    (key, value): 'schema_version' = kSchemaVersion; a newer one is refused;
+//   sextant_inputs  (id bigserial, mission, seq, method, payload bytea, at, request_id),
+//                   UNIQUE (mission, seq): the records, read back in id (append) order;
+//   sextant_lease   one row (token, holder, address, locked, expires): the leadership.
+//
+// The lease. The database's clock (clock_timestamp()) is the only clock that decides it.
+// TryAcquire takes the row (token + 1, holder = this process, expires = now + lease) when it is
+// free, expired, or its holder's database session is gone; Renew pushes `expires` on while the
+// token and holder are still ours (also after the expiry when nobody took it: nothing else
+// wrote). "Session gone" is known at once for a killed leader: a leader holds the session-level
+// advisory lock kLeaderLockKey on its connection (and says so in `locked`); a standby whose
+// pg_try_advisory_lock succeeds while the row says `locked` knows that session ended and takes
+// over without waiting for the expiry. A leader that is only paused (SIGSTOP) keeps its
+// connection and its lock: there the standby waits for the expiry. A leader that took over by
+// expiry tries for the advisory lock at each Renew.
+//
+// Fencing. Append and DeleteMission are each ONE statement (so one transaction) that first
+// reads the lease row `WHERE token = mine AND holder = me AND expires > clock_timestamp() FOR
+// SHARE` (the row lock makes a standby's takeover wait until the write has committed) and
+// writes only if that found the row. A write that finds the lease taken by another is refused
+// FAILED_PRECONDITION ("fenced: the leadership passed to ADDR (token N)") and fenced() turns
+// true: the server must step down. An expired lease nobody took: UNAVAILABLE (renew, retry).
+// Before any acquisition, or after Release, writes are refused FAILED_PRECONDITION ("not the
+// leader"). Locally, without a round trip: when the database could not be reached since the
+// last confirmation of the lease and that confirmation is older than 3/4 of the lease, a write
+// is refused UNAVAILABLE, so a leader cut off from the database stops acknowledging before its
+// lease can expire. A lease that is only old (the process was paused, nobody renewed) is
+// confirmed again (a Renew) before the write.
+//
+// Durability: synchronous_commit is at least `on` for the session (a configured remote_apply
+// is kept); an acknowledged Append is committed (with a synchronous standby configured, on it
+// too: docs/journal.md). A lost connection is UNAVAILABLE (never OK) and the next call
+// reconnects (libpq's connect_timeout, 2 s) and takes the advisory lock again when leading.
+// Every statement has a deadline (kCallTimeout, kept on the client side too: a hung server or
+// network does not hang the caller) after which the connection is dropped and the call
+// answered UNAVAILABLE. An append that got no answer may have committed: Append then ends the
+// old session (pg_terminate_backend, waiting for it) and reads the row back on a new one: OK if
+// it is there (it is durable on the primary), UNAVAILABLE if not. When that cannot be told (the
+// database unreachable, the old session still running) the UNAVAILABLE says so: the row may be
+// there, and the caller must rebuild the mission from the journal before its next input.
+// Errors name the database (password removed) and PostgreSQL's message. Thread-safe: one
+// connection behind a mutex.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "server/journal/journal.h"
+
+namespace sextant::server::journal {
+
+// The session-level advisory lock a leader holds on its connection (classid/objid: "SXTL").
+inline constexpr int64_t kLeaderLockKey = 0x5358544C;
+// How long one call may take before the connection is dropped and it fails UNAVAILABLE.
+inline constexpr std::chrono::milliseconds kCallTimeout{1500};
+
+class PostgresJournal : public Journal {
+ public:
+  using Options = PostgresOptions;
+
+  // Connects and creates the tables when missing. FAILED_PRECONDITION for a newer schema,
+  // UNAVAILABLE when the database cannot be reached (the message names it, password removed),
+  // INVALID_ARGUMENT for a conninfo libpq cannot parse.
+  static absl::StatusOr<std::unique_ptr<PostgresJournal>> Open(const PostgresOptions& options);
+  // Closes the connection without releasing the lease: a crash does not release it either
+  // (the standby sees the session gone at once). Release first for a clean handover.
+  ~PostgresJournal() override;
+
+  absl::Status Append(const Record& record) override;
+  absl::StatusOr<std::vector<Record>> ReadAll() const override;
+  absl::Status DeleteMission(const std::string& mission) override;
+  std::string Describe() const override { return description_; }
+
+  struct Leadership {
+    bool leader = false;
+    int64_t token = 0;           // the lease's token (ours when leader)
+    std::string leader_address;  // the holder's advertise (ours when leader); empty when none
+  };
+  // Standby: takes the lease when it is free, expired, or its holder's session is gone; else
+  // says who holds it. A leader's call is a Renew. UNAVAILABLE when the database cannot be
+  // reached.
+  absl::StatusOr<Leadership> TryAcquire();
+  // Leader: extends the lease. leader=false (with the new holder) when it was lost, and then
+  // fenced() is true. A server that does not lead gets leader=false and the holder.
+  // UNAVAILABLE when the database cannot be reached.
+  absl::StatusOr<Leadership> Renew();
+  // Clean shutdown: the lease ends now (the token stays, so the next holder's is higher) and
+  // the advisory lock is let go, so that a standby takes over at once. Writes are refused
+  // from then on.
+  absl::Status Release();
+  // A write or a renewal found the lease taken by another server: step down.
+  bool fenced() const { return fenced_.load(); }
+  // An append got no answer and could not be read back: the journal may hold an input its
+  // mission never applied. Every write is refused until the server has rebuilt its missions
+  // from the journal (it steps down and takes over again) and calls Rebuilt.
+  bool needs_rebuild() const { return needs_rebuild_.load(); }
+  void Rebuilt() { needs_rebuild_ = false; }
+  // The lease's holder as last seen (ours when leading; empty when none or unknown).
+  std::string leader_address() const;
+  // Who this process is in the lease row (host:pid:random).
+  const std::string& holder() const { return holder_; }
+
+ private:
+  class Conn;
+  PostgresJournal(const PostgresOptions& options, std::string description, std::string holder);
+
+  struct LeaseRow;  // the lease row as read
+  // (Re)connects when there is no usable connection (and takes the advisory lock again when
+  // leading); mu_ held.
+  absl::Status EnsureConnected() const;
+  absl::StatusOr<Leadership> AcquireLocked();                     // mu_ held
+  absl::StatusOr<Leadership> RenewLocked();                       // mu_ held
+  absl::StatusOr<LeaseRow> ReadLeaseLocked(const char* doing) const;  // mu_ held
+  // The local checks before a write may go to the database (see the top); mu_ held.
+  absl::Status CheckLeadingLocked(const char* doing);
+  // A write whose statement found no lease row of ours: expired or fenced; mu_ held.
+  absl::Status WriteRefusedLocked(const char* doing);
+  // The lease was found taken by another: fenced, no longer leading; mu_ held.
+  void LostLocked(const std::string& address, int64_t token);
+  void UnlockAdvisoryLocked();  // mu_ held
+  // An append that got no answer: written or not, asked on a new session; mu_ held.
+  absl::Status ResolveLocked(const Record& record, int old_backend, const std::string& why);
+
+  const PostgresOptions options_;
+  const std::string description_;  // the conninfo, password removed
+  const std::string holder_;
+  mutable std::mutex mu_;
+  mutable std::unique_ptr<Conn> conn_;  // null while disconnected
+  // Leadership, as this process knows it (mu_).
+  int64_t token_ = 0;  // 0: not leading
+  mutable bool advisory_ = false;  // this connection holds kLeaderLockKey
+  std::chrono::steady_clock::time_point confirmed_;  // when the last confirmation was sent
+  mutable bool unreachable_ = false;  // the last round trip failed
+  std::string leader_address_;
+  std::string fenced_message_;  // why writes are refused once fenced
+  std::atomic<bool> fenced_{false};
+  std::atomic<bool> needs_rebuild_{false};
+};
+
+}  // namespace sextant::server::journal
+
+#endif  // SEXTANT_SERVER_JOURNAL_POSTGRES_JOURNAL_H_
