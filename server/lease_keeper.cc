@@ -1,10 +1,16 @@
 #include "server/lease_keeper.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "spdlog/spdlog.h"
 
 namespace sextant::server {
+namespace {
+
+constexpr std::chrono::milliseconds kStandbyPeriod{100};
+
+}  // namespace
 
 LeaseKeeper::LeaseKeeper(std::shared_ptr<journal::PostgresJournal> journal, std::string advertise,
                          std::chrono::milliseconds period, Hooks hooks)
@@ -137,7 +143,10 @@ void LeaseKeeper::Loop() {
                      leader_.empty() ? std::string("(unknown)") : leader_);
       }
     }
-    cv_.wait_for(l, period_, [this] { return stop_; });
+    // A standby asks more often than a leader renews: one cheap query a tenth of a second is
+    // what lets it take over a killed leader within about that.
+    cv_.wait_for(l, leading_ ? period_ : std::min(period_, kStandbyPeriod),
+                 [this] { return stop_; });
   }
 }
 

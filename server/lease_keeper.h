@@ -2,7 +2,7 @@
 #define SEXTANT_SERVER_LEASE_KEEPER_H_
 
 // Active/standby on a PostgreSQL journal: keeps this server's side of the leadership lease.
-// A standby tries to take the lease every `period`; once it has it, `take_over` runs on a
+// A standby tries to take the lease every `period` (at most 100 ms); once it has it, `take_over` runs on a
 // thread of its own (replaying every mission can take longer than a lease, and the lease must
 // be renewed meanwhile) while this keeper renews every `period`. A renewal that finds the lease
 // taken by another server, or a journal write that was fenced, makes this server step down:

@@ -12,3 +12,12 @@ sextant_benchmark(journal_bench SOURCES journal_bench.cc
   DEPS sextant_server sextant_server_journal sextant_proto absl::strings)
 target_compile_definitions(journal_bench PRIVATE
   SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# failover_bench: an acknowledged AddGoal through sextantd on SQLite and on PostgreSQL in one
+# run, and the takeover of a killed leader by its standby (real sextantd processes).
+if(TARGET sextant_pg_cluster AND TARGET sextantd)
+  sextant_benchmark(failover_bench SOURCES failover_bench.cc
+    DEPS sextant_server sextant_pg_cluster sextant_proto absl::strings)
+  target_compile_definitions(failover_bench PRIVATE
+    SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples" SEXTANTD_PATH="$<TARGET_FILE:sextantd>")
+  add_dependencies(failover_bench sextantd)
+endif()

@@ -1,0 +1,237 @@
+// Active/standby costs, on a throwaway PostgreSQL cluster (tests/support/pg_cluster.h):
+//
+// - BM_AcknowledgedAddGoal/0 (SQLite data dir) and /1 (PostgreSQL journal): the latency of an
+//   acknowledged AddGoal through an in-process sextantd on loopback (journaled, then planned),
+//   p50 and p99, side by side in one run. Each timed AddGoal is followed by an untimed
+//   CancelGoal of the same goal, so every round plans the same mission.
+// - BM_Takeover: two real sextantd processes on one PostgreSQL journal with the default lease;
+//   the leader is killed with SIGKILL and the time until the standby acknowledges an input is
+//   measured (a client that tries the standby every 10 ms); the killed one is started again as
+//   the new standby before the next round. p50 and max.
+//
+//   build/bench/failover_bench --benchmark_counters_tabular=true
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "benchmark/benchmark.h"
+#include "grpcpp/grpcpp.h"
+#include "server/server.h"
+#include "sextant/v1/sextant.grpc.pb.h"
+#include "tests/support/pg_cluster.h"
+
+namespace sextant::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+v1::CreateMissionRequest PaperMission() {
+  v1::CreateMissionRequest create;
+  const std::string auv = SEXTANT_EXAMPLES_DIR "/auv/";
+  create.set_domain_pddl(ReadFile(auv + "domain.pddl"));
+  create.set_problem_pddl(ReadFile(auv + "mission-12h.pddl"));
+  create.mutable_config()->set_id("m");
+  create.mutable_config()->mutable_clock()->set_mode(v1::SIMULATED);
+  return create;
+}
+
+std::unique_ptr<v1::Sextant::Stub> Connect(int port) {
+  return v1::Sextant::NewStub(grpc::CreateChannel(absl::StrCat("127.0.0.1:", port),
+                                                  grpc::InsecureChannelCredentials()));
+}
+
+test_support::PgCluster* Cluster() {
+  static std::unique_ptr<test_support::PgCluster> cluster = [] {
+    absl::StatusOr<std::unique_ptr<test_support::PgCluster>> c = test_support::PgCluster::Start();
+    if (!c.ok()) {
+      std::fprintf(stderr, "PostgreSQL: %s\n", std::string(c.status().message()).c_str());
+      return std::unique_ptr<test_support::PgCluster>();
+    }
+    return *std::move(c);
+  }();
+  return cluster.get();
+}
+
+void Percentiles(benchmark::State& state, std::vector<double> v, const char* unit, double scale) {
+  if (v.empty()) return;
+  std::sort(v.begin(), v.end());
+  state.counters[absl::StrCat("p50_", unit)] = v[v.size() / 2] * scale;
+  state.counters[absl::StrCat("p99_", unit)] = v[std::min(v.size() - 1, v.size() * 99 / 100)] * scale;
+  state.counters[absl::StrCat("max_", unit)] = v.back() * scale;
+}
+
+void BM_AcknowledgedAddGoal(benchmark::State& state) {
+  const bool postgres = state.range(0) == 1;
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           absl::StrCat("sextant_addgoal_bench_", ::getpid()))
+                              .string();
+  std::filesystem::remove_all(dir);
+  if (postgres) {
+    if (Cluster() == nullptr) return state.SkipWithError("no PostgreSQL (scripts/setup.sh)");
+    const std::string db = absl::StrCat("addgoal", ::getpid());
+    if (!Cluster()->CreateDatabase(db).ok()) return state.SkipWithError("createdb");
+    options.journal = Cluster()->url(db);
+  } else {
+    options.data_dir = dir;
+  }
+  auto server = SextantServer::Start(options);
+  if (!server.ok()) return state.SkipWithError(std::string(server.status().message()).c_str());
+  auto stub = Connect((*server)->port());
+  {
+    grpc::ClientContext ctx;
+    v1::CreateMissionResponse resp;
+    grpc::Status st = stub->CreateMission(&ctx, PaperMission(), &resp);
+    if (!st.ok()) return state.SkipWithError(st.error_message().c_str());
+  }
+  std::vector<double> seconds;
+  for (auto _ : state) {
+    v1::AddGoalRequest add;
+    add.set_mission_id("m");
+    add.set_literal("(sampled vent1)");
+    v1::AddGoalResponse added;
+    grpc::ClientContext ctx;
+    const auto t0 = Clock::now();
+    grpc::Status st = stub->AddGoal(&ctx, add, &added);
+    seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    if (!st.ok()) return state.SkipWithError(st.error_message().c_str());
+    state.PauseTiming();
+    v1::CancelGoalRequest cancel;
+    cancel.set_mission_id("m");
+    cancel.set_goal_id(added.goal().id());
+    v1::CancelGoalResponse cancelled;
+    grpc::ClientContext cctx;
+    st = stub->CancelGoal(&cctx, cancel, &cancelled);
+    state.ResumeTiming();
+    if (!st.ok()) return state.SkipWithError(st.error_message().c_str());
+  }
+  Percentiles(state, seconds, "ms", 1e3);
+  (*server)->Shutdown();
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_AcknowledgedAddGoal)->Arg(0)->Arg(1)->Iterations(300)->UseRealTime();
+
+// One sextantd process on the journal; its output in `log`.
+struct Process {
+  pid_t pid = 0;
+  int port = 0;
+};
+
+Process Spawn(const std::string& journal, const std::string& log) {
+  Process p;
+  p.pid = ::fork();
+  if (p.pid == 0) {
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out >= 0) {
+      ::dup2(out, 1);
+      ::dup2(out, 2);
+    }
+    ::execl(SEXTANTD_PATH, SEXTANTD_PATH, "--listen", "127.0.0.1:0", "--journal",
+            journal.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto give_up = Clock::now() + std::chrono::seconds(60);
+  while (Clock::now() < give_up) {
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find("sextantd listening on port ");
+    if (at != std::string::npos && text.find('\n', at) != std::string::npos) {
+      p.port = std::atoi(text.c_str() + at + 27);
+      return p;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return p;
+}
+
+void Kill(Process& p) {
+  if (p.pid <= 0) return;
+  ::kill(p.pid, SIGKILL);
+  ::waitpid(p.pid, nullptr, 0);
+  p = {};
+}
+
+grpc::Status Input(int port, const std::string& request_id) {
+  auto stub = Connect(port);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(500));
+  ctx.AddMetadata("sextant-request-id", request_id);
+  v1::AdvanceClockRequest r;
+  r.set_mission_id("m");
+  r.mutable_duration()->set_seconds(1);
+  v1::AdvanceClockResponse resp;
+  return stub->AdvanceClock(&ctx, r, &resp);
+}
+
+void BM_Takeover(benchmark::State& state) {
+  if (Cluster() == nullptr) return state.SkipWithError("no PostgreSQL (scripts/setup.sh)");
+  const std::string db = absl::StrCat("takeover", ::getpid());
+  if (!Cluster()->CreateDatabase(db).ok()) return state.SkipWithError("createdb");
+  const std::string journal = Cluster()->url(db);
+  const std::string base = (std::filesystem::temp_directory_path() /
+                            absl::StrCat("sextant_takeover_bench_", ::getpid()))
+                               .string();
+  std::filesystem::create_directories(base);
+  Process servers[2] = {Spawn(journal, base + "/a.log"), Spawn(journal, base + "/b.log")};
+  if (servers[0].port == 0 || servers[1].port == 0) return state.SkipWithError("sextantd");
+  {
+    auto stub = Connect(servers[0].port);
+    grpc::ClientContext ctx;
+    v1::CreateMissionResponse resp;
+    grpc::Status st = stub->CreateMission(&ctx, PaperMission(), &resp);
+    if (!st.ok()) return state.SkipWithError(st.error_message().c_str());
+  }
+  int leader = 0;
+  int round = 0;
+  std::vector<double> seconds;
+  for (auto _ : state) {
+    const int standby = 1 - leader;
+    Kill(servers[leader]);
+    const auto t0 = Clock::now();
+    const std::string id = absl::StrCat("round-", ++round);
+    grpc::Status st;
+    while (!(st = Input(servers[standby].port, id)).ok() &&
+           Clock::now() - t0 < std::chrono::seconds(30)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    if (!st.ok()) return state.SkipWithError(st.error_message().c_str());
+    state.PauseTiming();
+    servers[leader] = Spawn(journal, absl::StrCat(base, "/", round, ".log"));
+    leader = standby;
+    state.ResumeTiming();
+  }
+  Percentiles(state, seconds, "s", 1);
+  Kill(servers[0]);
+  Kill(servers[1]);
+  std::filesystem::remove_all(base);
+}
+BENCHMARK(BM_Takeover)->Iterations(10)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace sextant::server
+
+BENCHMARK_MAIN();
