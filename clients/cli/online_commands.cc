@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -19,6 +20,7 @@
 #include "clients/cli/plan_svg.h"
 #include "clients/common/connection.h"
 #include "clients/common/retry.h"
+#include "clients/common/server_set.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpcpp/grpcpp.h"
 #include "planner/uncertainty.h"
@@ -36,7 +38,9 @@ struct Common {
 };
 
 void AddCommon(CLI::App* cmd, Common& c) {
-  cmd->add_option("--server", c.server, "sextantd address host:port")
+  cmd->add_option("--server", c.server,
+                  "sextantd address host:port, or several, comma-separated (an active/standby "
+                  "group: calls go to the one that serves)")
       ->envname("SEXTANT_SERVER")
       ->capture_default_str();
   cmd->add_flag("--json", c.json, "print JSON (one object per line) instead of text");
@@ -44,7 +48,8 @@ void AddCommon(CLI::App* cmd, Common& c) {
       ->capture_default_str();
   cmd->add_option("--retries", c.retries,
                   "retries of a call that failed UNAVAILABLE or DEADLINE_EXCEEDED (with backoff; "
-                  "a mutating call is resent with the same request id, so never applied twice)")
+                  "a mutating call is resent with the same request id, so never applied twice; "
+                  "with several --server addresses a move to one that serves is free)")
       ->capture_default_str()
       ->check(CLI::Range(0, 20));
 }
@@ -111,11 +116,13 @@ class Client {
  public:
   // TLS and the bearer token come from SEXTANT_CA_CERT, SEXTANT_TOKEN / SEXTANT_TOKEN_FILE
   // (clients/common/connection.h); every call then carries the token.
+  // Several --server addresses: each call goes to the one that serves (clients/common/
+  // server_set.h), a retry to the one that took over, with the same request id.
   explicit Client(const Common& c) : common_(c) {
-    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-        clients::MakeChannelFromEnvironment(c.server);
-    if (!channel.ok()) FailInput(std::string(channel.status().message()));
-    stub_ = v1::Sextant::NewStub(*channel);
+    absl::StatusOr<std::unique_ptr<clients::ServerSet>> servers =
+        clients::MakeServerSetFromEnvironment(c.server);
+    if (!servers.ok()) FailInput(std::string(servers.status().message()));
+    servers_ = *std::move(servers);
   }
 
   template <typename Req, typename Resp>
@@ -185,7 +192,12 @@ class Client {
     return Call(&v1::Sextant::Stub::GetMission, r).mission();
   }
 
-  v1::Sextant::Stub& stub() { return *stub_; }
+  // A stub on the server to call now (chosen among several by their health).
+  std::unique_ptr<v1::Sextant::Stub> Stub() {
+    servers_->Choose();
+    return v1::Sextant::NewStub(servers_->Channel());
+  }
+  clients::ServerSet& servers() { return *servers_; }
 
  private:
   template <typename Req, typename Resp>
@@ -195,12 +207,19 @@ class Client {
     policy.attempts = retries + 1;
     policy.timeout = std::chrono::milliseconds(static_cast<int64_t>(common_.timeout * 1000));
     return clients::CallWithRetry(
-        policy, id,
-        [&](grpc::ClientContext* ctx) {
+        *servers_, policy, id,
+        [&](grpc::ClientContext* ctx, const std::shared_ptr<grpc::Channel>& channel) {
           response->Clear();  // nothing of a failed attempt's partial answer
-          return (stub_.get()->*method)(ctx, request, response);
+          std::unique_ptr<v1::Sextant::Stub> stub = v1::Sextant::NewStub(channel);
+          return (stub.get()->*method)(ctx, request, response);
         },
         [&](int failed, const grpc::Status& st, std::chrono::milliseconds backoff) {
+          const std::string with_id = id.empty() ? "" : absl::StrCat(" with request id ", id);
+          if (backoff.count() == 0) {  // moved to another server that serves
+            std::cerr << "sextant: " << st.error_message() << "; retrying on "
+                      << servers_->Address() << with_id << "\n";
+            return;
+          }
           std::cerr << "sextant: " << st.error_message() << "; retrying in "
                     << static_cast<double>(backoff.count()) / 1000 << " s (attempt "
                     << failed + 1 << " of " << policy.attempts
@@ -220,7 +239,7 @@ class Client {
   }
 
   const Common& common_;
-  std::unique_ptr<v1::Sextant::Stub> stub_;
+  std::unique_ptr<clients::ServerSet> servers_;
 };
 
 v1::Policy ParsePolicy(const std::string& text, const std::string& option) {
@@ -352,28 +371,58 @@ void Watch(const WatchArgs& a) {
   const v1::MissionInfo info = client.Mission(a.mission);
   const MissionClock clock = MissionClock::Of(info);
   const int64_t until = a.until.empty() ? -1 : TimeOrFail(clock, a.until, "--until", false);
-  grpc::ClientContext ctx;
-  v1::WatchRequest req;
-  req.set_mission_id(a.mission);
-  req.set_from_sequence(a.from);
-  std::unique_ptr<grpc::ClientReader<v1::MissionEvent>> reader = client.stub().Watch(&ctx, req);
-  v1::MissionEvent e;
-  while (reader->Read(&e)) {
-    const bool show = (a.ticks || e.event_case() != v1::MissionEvent::kClock) &&
-                      (a.waits || !(e.has_decision() && e.decision().action() == v1::WAIT));
-    if (show) {
-      std::cout << (a.c.json ? Json(e) : EventLine(e, clock)) << std::endl;
-    }
-    if (until >= 0 && MissionClock::Ns(e.now()) >= until) {
-      ctx.TryCancel();
-      while (reader->Read(&e)) {
+  clients::ServerSet& servers = client.servers();
+  const bool failover = servers.size() > 1;
+  // "From now on" made a definite number, so that a resume on another server neither skips nor
+  // repeats what this watch would have shown.
+  int64_t from = (failover && a.from == 0) ? info.last_sequence() + 1 : a.from;
+  // With several servers a stream that stops because its server does (killed, a standby after
+  // losing the lead, shutting down) resumes on the one that serves, from the next sequence
+  // number (the servers share one journal: the same numbers). Given up when no server has
+  // served the stream for --timeout seconds.
+  std::optional<std::chrono::steady_clock::time_point> failing_since;
+  std::chrono::milliseconds backoff(200);
+  while (true) {
+    grpc::ClientContext ctx;
+    v1::WatchRequest req;
+    req.set_mission_id(a.mission);
+    req.set_from_sequence(from);
+    std::unique_ptr<v1::Sextant::Stub> stub = client.Stub();
+    std::unique_ptr<grpc::ClientReader<v1::MissionEvent>> reader = stub->Watch(&ctx, req);
+    v1::MissionEvent e;
+    while (reader->Read(&e)) {
+      from = e.sequence() + 1;
+      failing_since.reset();
+      backoff = std::chrono::milliseconds(200);
+      const bool show = (a.ticks || e.event_case() != v1::MissionEvent::kClock) &&
+                        (a.waits || !(e.has_decision() && e.decision().action() == v1::WAIT));
+      if (show) {
+        std::cout << (a.c.json ? Json(e) : EventLine(e, clock)) << std::endl;
       }
-      (void)reader->Finish();
-      return;
+      if (until >= 0 && MissionClock::Ns(e.now()) >= until) {
+        ctx.TryCancel();
+        while (reader->Read(&e)) {
+        }
+        (void)reader->Finish();
+        return;
+      }
     }
+    grpc::Status st = reader->Finish();
+    if (st.ok()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!failing_since) failing_since = now;
+    const std::chrono::milliseconds patience(static_cast<int64_t>(a.c.timeout * 1000));
+    if (!failover || !clients::IsNotServing(st) || now - *failing_since > patience) {
+      Fail(st, a.c);
+    }
+    const std::string was = servers.Address();
+    if (!servers.MoveOn(st, ctx)) {
+      std::this_thread::sleep_for(backoff);
+      backoff = std::min<std::chrono::milliseconds>(backoff * 2, std::chrono::seconds(2));
+    }
+    std::cerr << "sextant: watch on " << was << ": " << st.error_message() << "; resuming from #"
+              << from << "\n";
   }
-  grpc::Status st = reader->Finish();
-  if (!st.ok()) Fail(st, a.c);
 }
 
 // ---- plan -------------------------------------------------------------------------------

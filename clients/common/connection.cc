@@ -109,6 +109,11 @@ absl::StatusOr<std::string> ResolveToken(const Connection& c) {
 }
 
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const Connection& c) {
+  if (c.server.find(',') != std::string::npos) {
+    // gRPC would take "a:1,b:2" as one (unresolvable) name and fail on every call.
+    return absl::InvalidArgumentError(absl::StrCat(
+        "server '", c.server, "' lists several addresses; this program takes one"));
+  }
   absl::StatusOr<std::string> token = ResolveToken(c);
   if (!token.ok()) return token.status();
   std::shared_ptr<grpc::ChannelCredentials> credentials;

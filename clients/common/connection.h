@@ -9,7 +9,9 @@
 //   auto stub = sextant::v1::Sextant::NewStub(*channel);  // every call carries the token
 //
 // Environment (flags of the same meaning take precedence where a program has them):
-//   SEXTANT_SERVER           host:port of sextantd
+//   SEXTANT_SERVER           host:port of sextantd, or several, comma-separated
+//                            ("hostA:50051,hostB:50051": an active/standby group; the client
+//                            calls the one that serves and moves on when it stops: server_set.h)
 //   SEXTANT_TOKEN            the bearer token
 //   SEXTANT_TOKEN_FILE       a file whose first non-blank line is the token (safer: a token in
 //                            the environment or on a command line is easier to leak)
@@ -28,11 +30,11 @@
 namespace sextant::clients {
 
 struct Connection {
-  std::string server = "127.0.0.1:50051";
+  std::string server = "127.0.0.1:50051";  // or "hostA:50051,hostB:50051" (ServerSet)
   std::string token;            // empty: no token is sent (unless token_file gives one)
   std::string token_file;       // read when `token` is empty
   std::string ca_file;          // non-empty: TLS, verifying the server against this CA
-  std::string tls_server_name;  // empty: the host of `server`
+  std::string tls_server_name;  // empty: the host of `server` (of each address of a list)
 
   // The defaults above, overridden by the SEXTANT_* environment variables that are set.
   static Connection FromEnvironment();
@@ -43,7 +45,8 @@ struct Connection {
 // given (which one was meant is not clear).
 absl::StatusOr<std::string> ResolveToken(const Connection& connection);
 
-// A channel to connection.server: TLS when ca_file is set, plaintext otherwise. When there is a
+// A channel to connection.server, which must be ONE address (INVALID_ARGUMENT for a list: a
+// list needs a ServerSet, server_set.h, one channel per address): TLS when ca_file is set, plaintext otherwise. When there is a
 // token, every call made on the channel carries "authorization: Bearer <token>" (a client
 // interceptor adds it unless the call's context already has an authorization entry), so callers
 // need not touch their ClientContexts. INVALID_ARGUMENT naming the file when the CA certificate

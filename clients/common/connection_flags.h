@@ -20,7 +20,8 @@ inline void AddConnectionOptions(CLI::App* app, Connection* c) {
                   "PEM certificate of the CA that signed sextantd's certificate: connect with TLS")
       ->envname("SEXTANT_CA_CERT");
   app->add_option("--tls-server-name", c->tls_server_name,
-                  "name to verify in sextantd's certificate (default: the host of --server)")
+                  "name to verify in sextantd's certificate (default: the host of each --server "
+                  "address)")
       ->envname("SEXTANT_TLS_SERVER_NAME");
 }
 

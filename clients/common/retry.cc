@@ -78,4 +78,45 @@ CallResult CallWithRetry(const RetryPolicy& policy, std::string_view request_id,
   }
 }
 
+CallResult CallWithRetry(ServerSet& servers, const RetryPolicy& policy, std::string_view request_id,
+                         const ServerAttempt& attempt, const RetryObserver& on_retry,
+                         const Sleeper& sleep) {
+  CallResult result;
+  std::chrono::milliseconds backoff = policy.first_backoff;
+  const int rounds = std::max(1, policy.attempts);
+  int round = 1;
+  size_t moves = 0;  // in this round
+  while (true) {
+    servers.Choose();
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + policy.timeout);
+    if (!request_id.empty()) context.AddMetadata(kRequestIdKey, std::string(request_id));
+    ++result.attempts;
+    result.status = attempt(&context, servers.Channel());
+    result.already_applied = IsAlreadyApplied(result.status, request_id);
+    const bool retryable =
+        IsRetryable(result.status) || (servers.size() > 1 && IsNotServing(result.status));
+    if (!retryable) return result;
+    // Moved or not, the next call goes to the server the set now names; but a call that may
+    // not be retried at all (policy.attempts 1: e.g. a CreateMission without an id, which a
+    // server that died after taking it could not recognize) is not made again elsewhere either.
+    const bool moved = servers.MoveOn(result.status, context);
+    if (moved && rounds > 1 && moves + 1 < servers.size()) {
+      ++moves;
+      if (on_retry) on_retry(result.attempts, result.status, std::chrono::milliseconds(0));
+      continue;
+    }
+    moves = 0;
+    if (round >= rounds) return result;
+    ++round;
+    if (on_retry) on_retry(result.attempts, result.status, backoff);
+    if (sleep) {
+      sleep(backoff);
+    } else {
+      servers.AwaitServing(backoff);  // cut short when a server serves (several addresses)
+    }
+    backoff = std::min(policy.max_backoff, backoff * 2);
+  }
+}
+
 }  // namespace sextant::clients

@@ -25,6 +25,8 @@
 #include <string_view>
 
 #include "absl/status/status.h"
+#include "clients/common/server_set.h"
+#include "grpcpp/channel.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/support/status.h"
 
@@ -81,6 +83,24 @@ using Sleeper = std::function<void(std::chrono::milliseconds)>;
 // that, ... up to max_backoff between attempts. `sleep` defaults to std::this_thread::sleep_for.
 CallResult CallWithRetry(const RetryPolicy& policy, std::string_view request_id,
                          const Attempt& attempt, const RetryObserver& on_retry = nullptr,
+                         const Sleeper& sleep = nullptr);
+
+// One attempt on the server a ServerSet chose: make the call on `channel` with `context`.
+using ServerAttempt = std::function<grpc::Status(grpc::ClientContext* context,
+                                                 const std::shared_ptr<grpc::Channel>& channel)>;
+
+// CallWithRetry across several sextantd (server_set.h): each attempt goes to the server the
+// set chose, with the SAME request id on every server (the servers share one journal, so the
+// one that takes over knows the ids the old one took: the input is applied once). A failure
+// that says its server does not serve (IsNotServing: also CANCELLED from a server shutting
+// down, when there are several addresses) moves the set on; when it moved to a server that
+// serves, the call is made again there at once (`on_retry` is told a zero backoff), else after
+// the backoff as above, cut short as soon as a server answers SERVING (ServerSet::AwaitServing;
+// not when `sleep` is given). policy.attempts counts the waits: moves within one round (at most one
+// per address) are free, but with policy.attempts 1 (no retry) the call is not made again
+// anywhere. With one address this is CallWithRetry itself.
+CallResult CallWithRetry(ServerSet& servers, const RetryPolicy& policy, std::string_view request_id,
+                         const ServerAttempt& attempt, const RetryObserver& on_retry = nullptr,
                          const Sleeper& sleep = nullptr);
 
 }  // namespace sextant::clients

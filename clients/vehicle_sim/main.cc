@@ -5,8 +5,12 @@
 // failing chosen steps), and reports the ends back at their true times as
 // observations, following mission time through the stream's clock ticks. When the stream
 // drops it reconnects and resumes from its last sequence number. Exits 0 when the mission ends.
+// Given several --server addresses (an active/standby group sharing one journal), it follows
+// the one that serves: the stream resumes there from the next sequence number and an
+// observation being reported is resent there with the same request id (applied once).
 //
 //   sextant-vehicle-sim --server 127.0.0.1:50051 --mission auv-experiment
+//   sextant-vehicle-sim --server shipA:50051,shipB:50051 --mission auv-experiment
 //   SEXTANT_TOKEN_FILE=vehicle.token SEXTANT_CA_CERT=ca.pem sextant-vehicle-sim --mission m1
 //
 // Against a server with tokens it needs a `vehicle` token (it reads the mission, watches the
@@ -28,6 +32,7 @@
 #include "clients/common/connection.h"
 #include "clients/common/connection_flags.h"
 #include "clients/common/retry.h"
+#include "clients/common/server_set.h"
 #include "grpcpp/grpcpp.h"
 #include "sextant/v1/sextant.grpc.pb.h"
 
@@ -60,14 +65,18 @@ struct Running {
 
 class Vehicle {
  public:
-  Vehicle(const Options& o, std::shared_ptr<grpc::Channel> channel)
-      : o_(o), stub_(v1::Sextant::NewStub(std::move(channel))), rng_(o.seed) {}
+  Vehicle(const Options& o, std::unique_ptr<sextant::clients::ServerSet> servers)
+      : o_(o), servers_(std::move(servers)), rng_(o.seed) {}
 
   int Run() {
     int reconnects = 0;
     int64_t next = 1;  // the whole stream from the start: tick 0's dispatches included
     while (true) {
       if (grpc::Status st = Refresh(); !st.ok()) {
+        // Another server serves (a standby named the leader, or the next in the list): at once.
+        if (servers_->MoveOn(st, *refresh_context_) && ++reconnects <= o_.max_reconnects) {
+          continue;
+        }
         // A refused token or role will not change by retrying.
         if (st.error_code() == grpc::UNAUTHENTICATED ||
             st.error_code() == grpc::PERMISSION_DENIED) {
@@ -75,7 +84,7 @@ class Vehicle {
           return 4;
         }
         if (reconnects == 0) {
-          Log(absl::StrCat("server ", o_.connection.server, " unreachable (", st.error_message(),
+          Log(absl::StrCat("server ", servers_->Address(), " unreachable (", st.error_message(),
                            "); retrying"));
         }
         if (++reconnects > o_.max_reconnects) return Log("giving up: server unreachable"), 5;
@@ -86,7 +95,7 @@ class Vehicle {
       v1::WatchRequest req;
       req.set_mission_id(o_.mission);
       req.set_from_sequence(next);
-      auto reader = stub_->Watch(&ctx, req);
+      auto reader = Stub().Watch(&ctx, req);
       v1::MissionEvent e;
       while (reader->Read(&e)) {
         next = e.sequence() + 1;
@@ -112,6 +121,10 @@ class Vehicle {
           break;
         default:
           Log(absl::StrCat("stream dropped (", st.error_message(), "); resuming from #", next));
+          if (servers_->MoveOn(st, ctx) && ++reconnects <= o_.max_reconnects) {
+            Log(absl::StrCat("moved to ", servers_->Address()));
+            continue;  // another server serves: resume there at once
+          }
           break;
       }
       if (++reconnects > o_.max_reconnects) return Log("giving up"), 5;
@@ -120,13 +133,24 @@ class Vehicle {
   }
 
  private:
+  // The stub of the server to call now (several --server addresses: the one that serves).
+  v1::Sextant::Stub& Stub() {
+    servers_->Choose();
+    if (stub_ == nullptr || stub_generation_ != servers_->generation()) {
+      stub_generation_ = servers_->generation();
+      stub_ = v1::Sextant::NewStub(servers_->Channel());
+    }
+    return *stub_;
+  }
+
   grpc::Status Refresh() {
-    grpc::ClientContext ctx;
+    refresh_context_ = std::make_unique<grpc::ClientContext>();  // one call per context
+    grpc::ClientContext& ctx = *refresh_context_;
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
     v1::GetMissionRequest r;
     r.set_mission_id(o_.mission);
     v1::GetMissionResponse resp;
-    grpc::Status st = stub_->GetMission(&ctx, r, &resp);
+    grpc::Status st = Stub().GetMission(&ctx, r, &resp);
     if (!st.ok()) return st;
     clock_ = MissionClock::Of(resp.mission());
     tick_period_ = std::max<int64_t>(1, MissionClock::Ns(resp.mission().tick_period()));
@@ -189,8 +213,10 @@ class Vehicle {
     policy.timeout = std::chrono::seconds(5);
     v1::ReportObservationResponse resp;
     const sextant::clients::CallResult result = sextant::clients::CallWithRetry(
-        policy, request_id,
-        [&](grpc::ClientContext* ctx) { return stub_->ReportObservation(ctx, req, &resp); },
+        *servers_, policy, request_id,
+        [&](grpc::ClientContext* ctx, const std::shared_ptr<grpc::Channel>& channel) {
+          return v1::Sextant::NewStub(channel)->ReportObservation(ctx, req, &resp);
+        },
         [&](int failed, const grpc::Status& st, std::chrono::milliseconds) {
           Log(absl::StrCat("report of ", r.label, " failed (", st.error_message(),
                            "); retrying with request id ", request_id, " (attempt ", failed + 1,
@@ -214,7 +240,10 @@ class Vehicle {
   }
 
   Options o_;
+  std::unique_ptr<sextant::clients::ServerSet> servers_;
   std::unique_ptr<v1::Sextant::Stub> stub_;
+  int stub_generation_ = -1;
+  std::unique_ptr<grpc::ClientContext> refresh_context_;  // the last GetMission's (its trailers)
   // The step's true duration, nanoseconds, a whole number of the mission's resolution (see
   // Options::durations): drawn in resolution steps, so the same seed gives the same mission.
   int64_t Draw(const v1::DispatchDecision& d) {
@@ -248,7 +277,9 @@ class Vehicle {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"sextant-vehicle-sim: a simulated vehicle bridge for a sextantd mission"};
-  app.add_option("--server", o.connection.server, "sextantd address")
+  app.add_option("--server", o.connection.server,
+                 "sextantd address host:port, or several, comma-separated (an active/standby "
+                 "group: the vehicle follows the one that serves)")
       ->envname("SEXTANT_SERVER")
       ->capture_default_str();
   sextant::clients::AddConnectionOptions(&app, &o.connection);
@@ -273,18 +304,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--report-attempts", o.report_attempts,
                  "attempts per observation report on UNAVAILABLE / DEADLINE_EXCEEDED (each "
-                 "retry carries the same request id: never applied twice)")
-      ->capture_default_str()
+                 "retry carries the same request id: never applied twice; default 5, 12 with "
+                 "several --server addresses, about 30 s: long enough for a standby to take over)")
       ->check(CLI::Range(1, 50));
   CLI11_PARSE(app, argc, argv);
   if (noise >= 0) {
     o.durations = "uniform";
     o.spread = noise;
   }
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = sextant::clients::MakeChannel(o.connection);
-  if (!channel.ok()) {
-    std::cerr << "sextant-vehicle-sim: " << channel.status().message() << "\n";
+  absl::StatusOr<std::unique_ptr<sextant::clients::ServerSet>> servers =
+      sextant::clients::ServerSet::Make(o.connection);
+  if (!servers.ok()) {
+    std::cerr << "sextant-vehicle-sim: " << servers.status().message() << "\n";
     return 2;
   }
-  return Vehicle(o, *std::move(channel)).Run();
+  // An observation undelivered when its attempts run out is lost, and the step it ends with it:
+  // across a takeover (the old leader dead, the standby replaying) the default 5 (about 3 s)
+  // may be too short.
+  if ((*servers)->size() > 1 && app.count("--report-attempts") == 0) o.report_attempts = 12;
+  return Vehicle(o, *std::move(servers)).Run();
 }

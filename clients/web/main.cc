@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
                  "host:port to serve HTTP on (port 0: any free port); loopback by default: the "
                  "console serves plain HTTP")
       ->capture_default_str();
-  app.add_option("--server", options.connection.server, "host:port of sextantd")
+  app.add_option("--server", options.connection.server,
+                 "host:port of sextantd, or several, comma-separated (an active/standby group: "
+                 "calls go to the one that serves)")
       ->envname("SEXTANT_SERVER")
       ->capture_default_str();
   app.add_option("--static-dir", options.static_dir,

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <deque>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string_view>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
 #include "clients/common/retry.h"
+#include "clients/common/server_set.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpcpp/grpcpp.h"
 #include "httplib.h"
@@ -152,13 +154,34 @@ int HttpStatusOf(int grpc_code) {
   }
 }
 
+// The stub of the sextantd that serves now: with several --server addresses (an active/standby
+// group, clients/common/server_set.h) it follows the set's current server. A stub per address,
+// kept: a call in progress on another thread may still be using the previous one.
+class CurrentStub {
+ public:
+  void Reset(std::unique_ptr<clients::ServerSet> servers) { servers_ = std::move(servers); }
+  clients::ServerSet& servers() { return *servers_; }
+  v1::Sextant::Stub* operator->() {
+    servers_->Choose();  // a probe only while no server is known to serve
+    const std::string address = servers_->Address();
+    std::lock_guard<std::mutex> lock(mu_);
+    std::unique_ptr<v1::Sextant::Stub>& stub = stubs_[address];
+    if (stub == nullptr) stub = v1::Sextant::NewStub(servers_->Channel());
+    return stub.get();
+  }
+
+ private:
+  std::unique_ptr<clients::ServerSet> servers_;
+  std::mutex mu_;
+  std::map<std::string, std::unique_ptr<v1::Sextant::Stub>> stubs_;
+};
+
 struct WebServer::Impl {
   WebOptions options;
   std::string host;
   int port = 0;
   httplib::Server http;
-  std::shared_ptr<grpc::Channel> channel;
-  std::unique_ptr<v1::Sextant::Stub> stub;
+  CurrentStub stub;
   std::atomic<bool> stopping{false};
 
   // A unary call with the browser's token, retried on UNAVAILABLE (writes with a request id,
@@ -171,10 +194,12 @@ struct WebServer::Impl {
     policy.timeout = std::chrono::milliseconds(30000);
     const std::string token = BearerOf(req);
     const std::string id = mutating ? clients::NewRequestId("web-") : "";
-    clients::CallResult r = clients::CallWithRetry(policy, id, [&](grpc::ClientContext* ctx) {
-      clients::Authorize(ctx, token);
-      return call(ctx);
-    });
+    clients::CallResult r = clients::CallWithRetry(
+        stub.servers(), policy, id,
+        [&](grpc::ClientContext* ctx, const std::shared_ptr<grpc::Channel>&) {
+          clients::Authorize(ctx, token);
+          return call(ctx);  // on `stub`, the server the set chose
+        });
     if (r.already_applied) return grpc::Status::OK;
     return r.status;
   }
@@ -349,6 +374,9 @@ void WebServer::Impl::ServeEvents(const httplib::Request& req, httplib::Response
       pump_raw->cv.notify_all();
     }
     const grpc::Status status = reader->Finish();
+    // Its server stopped serving (killed, a standby now): the browser's reconnection (with
+    // Last-Event-ID) goes to the one that serves.
+    if (!status.ok()) stub.servers().MoveOn(status, pump_raw->context);
     std::lock_guard<std::mutex> lock(pump_raw->mu);
     pump_raw->chunks.push_back(absl::StrCat(
         "event: end\ndata: ",
@@ -403,10 +431,10 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Create(const WebOptions& o
     return absl::InvalidArgumentError(
         absl::StrCat("--listen '", options.listen, "': expected host:port"));
   }
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = clients::MakeChannel(options.connection);
-  if (!channel.ok()) return channel.status();
-  impl->channel = *channel;
-  impl->stub = v1::Sextant::NewStub(impl->channel);
+  absl::StatusOr<std::unique_ptr<clients::ServerSet>> servers =
+      clients::ServerSet::Make(options.connection);
+  if (!servers.ok()) return servers.status();
+  impl->stub.Reset(*std::move(servers));
   // Each open event stream holds a worker: more than httplib's default of 8.
   impl->http.new_task_queue = [] { return new httplib::ThreadPool(64); };
   if (!impl->http.set_mount_point("/", impl->options.static_dir)) {

@@ -23,7 +23,8 @@ namespace sextant::web {
 struct WebOptions {
   std::string listen = "127.0.0.1:8080";  // host:port; port 0: any free port
   std::string static_dir;                 // empty: the source tree's clients/web/static
-  clients::Connection connection;         // how to reach sextantd (its token: the default)
+  clients::Connection connection;         // how to reach sextantd (its token: the default;
+                                          // server: one address or several, comma-separated)
 };
 
 // A gRPC status code as the HTTP status the bridge answers with.

@@ -1,4 +1,5 @@
 add_subdirectory(cli)
+add_subdirectory(common)
 add_subdirectory(python)
 add_subdirectory(web)
 # The online subcommands against an in-process sextantd.

@@ -12,6 +12,11 @@ where a time goes in, a string is read on the mission's clock ("11:30", "+3:30:0
 Answers are views (sextant_client.views) with the message as `.raw`; `client.stub` is the raw
 generated stub for anything else.
 
+Several servers ("hostA:50051,hostB:50051", or a list: an active/standby group sharing one
+journal): each call goes to the one that serves (sextant_client.servers), a retry to the one
+that took over with the same request id, and watch() resumes there from the next sequence
+number.
+
 Calls that change something (goals, observations, the clock, ending a mission) carry the
 metadata "sextant-request-id" (a fresh id per call, or `request_id=`) and, like the CLI's,
 are retried with the SAME id on UNAVAILABLE / DEADLINE_EXCEEDED (and CANCELLED, what a server
@@ -24,9 +29,8 @@ from __future__ import annotations
 
 import logging
 import os
-import time
 import uuid
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import timedelta
 from typing import (Any, Callable, Iterator, List, Mapping, Optional, Sequence, Tuple,
                     Union)
@@ -36,7 +40,8 @@ from google.protobuf import json_format, text_format
 
 from . import times
 from ._stubs import pb, pb_grpc
-from .config import Settings, make_channel
+from .config import Settings
+from .servers import Servers, parse_servers
 from .errors import NotFound, SextantError, Unavailable, error_from_rpc
 from .times import TimeLike
 from .views import Event, Goal, Mission, Plan, View
@@ -144,20 +149,28 @@ class Client:
     """A connection to sextantd. Made by connect(); also usable on any grpc.Channel.
 
     Args:
-        channel: the channel (connect() makes it from the Settings).
+        channel: the channel (connect() makes it from the Settings); or the server's address
+            "host:port", several ("hostA:50051,hostB:50051") or a list of them, connected as
+            connect() does (the SEXTANT_* environment gives the token and TLS).
         timeout: seconds each attempt of a call may take.
         retries: retries of a call that failed UNAVAILABLE, DEADLINE_EXCEEDED or CANCELLED
             (0: none).
         first_backoff, max_backoff: seconds before the first retry, doubled up to max_backoff.
     """
 
-    def __init__(self, channel: grpc.Channel, *, settings: Optional[Settings] = None,
-                 timeout: float = 60.0, retries: int = 4, first_backoff: float = 0.5,
-                 max_backoff: float = 4.0) -> None:
-        self.channel = channel
+    def __init__(self, channel: Union[grpc.Channel, str, Sequence[str]], *,
+                 settings: Optional[Settings] = None, timeout: float = 60.0, retries: int = 4,
+                 first_backoff: float = 0.5, max_backoff: float = 4.0) -> None:
+        if isinstance(channel, (str, list, tuple)):
+            address = ",".join(parse_servers(channel))
+            settings = replace(settings, server=address) if settings else Settings.resolve(address)
+            self.servers = Servers.from_settings(settings)
+        elif isinstance(channel, Servers):
+            self.servers = channel
+        else:
+            self.servers = Servers.of_channel(channel, settings.server if settings else "")
         self.settings = settings
-        #: The generated stub (sextant_client.pb_grpc.SextantStub) on the same channel.
-        self.stub = pb_grpc.SextantStub(channel)
+        self._stubs: dict = {}
         self.timeout = timeout
         self.retries = retries
         self.first_backoff = first_backoff
@@ -165,9 +178,27 @@ class Client:
 
     # -- the connection ------------------------------------------------------------------------
 
+    @property
+    def channel(self) -> grpc.Channel:
+        """The channel to the server called now (with several: the one that serves)."""
+        return self.servers.channel
+
+    @property
+    def stub(self) -> Any:
+        """The generated stub (sextant_client.pb_grpc.SextantStub) on `channel`."""
+        i = self.servers.current
+        if i not in self._stubs:
+            self._stubs[i] = pb_grpc.SextantStub(self.servers.channels[i])
+        return self._stubs[i]
+
+    @stub.setter
+    def stub(self, stub: Any) -> None:
+        """Replaces the stub of the current server (e.g. a test double of the generated one)."""
+        self._stubs[self.servers.current] = stub
+
     def close(self) -> None:
-        """Closes the channel (streams in progress end)."""
-        self.channel.close()
+        """Closes the channels (streams in progress end)."""
+        self.servers.close()
 
     def __enter__(self) -> "Client":
         return self
@@ -177,6 +208,7 @@ class Client:
 
     def wait_ready(self, timeout: float = 10.0) -> None:
         """Waits until the server accepts connections; Unavailable after `timeout` seconds."""
+        self.servers.choose()
         try:
             grpc.channel_ready_future(self.channel).result(timeout=timeout)
         except grpc.FutureTimeoutError:
@@ -186,7 +218,6 @@ class Client:
 
     def _call(self, method: str, request: Any, *, mutating: bool = False,
               request_id: Optional[str] = None, retry: bool = True) -> Any:
-        rpc = getattr(self.stub, method)
         rid = None
         if mutating:
             rid = new_request_id() if request_id is None else request_id
@@ -194,18 +225,35 @@ class Client:
         metadata = ((REQUEST_ID_KEY, rid),) if rid else ()
         attempts = 1 + (max(0, self.retries) if retry else 0)
         delay = self.first_backoff
-        for attempt in range(1, attempts + 1):
+        attempt = 0  # rounds: a move to another server that serves is free (once per address)
+        calls = moves = 0
+        while attempt < attempts:
+            attempt += 1
+            self.servers.choose()
             try:
-                return rpc(request, timeout=self.timeout, metadata=metadata)
+                calls += 1
+                return getattr(self.stub, method)(request, timeout=self.timeout,
+                                                  metadata=metadata)
             except grpc.RpcError as e:
-                if e.code() in _RETRYABLE and attempt < attempts:
+                retryable = e.code() in _RETRYABLE
+                # No retry at all (retries=0, or a CreateMission without an id): not on another
+                # server either, though the next call goes there.
+                moved = retryable and self.servers.move_on(e)
+                if moved and attempts > 1 and moves + 1 < len(self.servers):
+                    moves += 1
+                    attempt -= 1
+                    log.warning("%s: %s; retrying on %s%s", method, e.details(),
+                                self.servers.address, f" with request id {rid}" if rid else "")
+                    continue
+                moves = 0
+                if retryable and attempt < attempts:
                     log.warning("%s: %s; retrying in %.1f s (attempt %d of %d%s)", method,
                                 e.details(), delay, attempt + 1, attempts,
                                 f", request id {rid}" if rid else "")
-                    time.sleep(delay)
+                    self.servers.wait(delay)  # cut short when another server serves
                     delay = min(self.max_backoff, delay * 2)
                     continue
-                raise error_from_rpc(e, request, request_id=rid, attempts=attempt) from None
+                raise error_from_rpc(e, request, request_id=rid, attempts=calls) from None
         raise AssertionError("unreachable")
 
     def _times(self, mission: MissionRef, *values: Any) -> List[Optional[timedelta]]:
@@ -544,15 +592,17 @@ class Watch(Iterator[Event]):
         if self.next_sequence == 0:  # "from now on", made resumable: the next event's number
             self.next_sequence = self._client.get_mission(self.mission).last_sequence + 1
         failures = 0
+        moves = 0  # to another server that serves, since the last event or wait
         delay = 0.1
         while not self._closed:
             request = pb.WatchRequest(mission_id=self.mission, from_sequence=self.next_sequence)
+            self._client.servers.choose()
             self._call = self._client.stub.Watch(request)
             try:
                 for e in self._call:
                     if e.sequence < self.next_sequence:
                         continue  # never twice
-                    failures, delay = 0, 0.1
+                    failures, moves, delay = 0, 0, 0.1
                     self.next_sequence = e.sequence + 1
                     yield Event(e)
                 return  # OK: the mission completed or ended
@@ -563,6 +613,16 @@ class Watch(Iterator[Event]):
                 error = error_from_rpc(rpc_error, request, attempts=failures + 1)
                 if code not in _RESUMABLE or failures >= self._max_reconnects:
                     raise error from None
+                if moves + 1 < len(self._client.servers) and \
+                        self._client.servers.move_on(rpc_error):
+                    moves += 1
+                    # Another server serves (the one that took over: the same journal, the
+                    # same sequence numbers): resume there at once.
+                    self.reconnects += 1
+                    log.info("watch %s: %s; resuming from #%d on %s", self.mission,
+                             error.details, self.next_sequence, self._client.servers.address)
+                    continue
+                moves = 0
                 failures += 1
                 self.reconnects += 1
                 log.info("watch %s: %s; resuming from #%d in %.1f s (attempt %d of %d)",
@@ -570,13 +630,13 @@ class Watch(Iterator[Event]):
                          self._max_reconnects)
                 if self._on_reconnect is not None:
                     self._on_reconnect(error, failures, delay)
-                time.sleep(delay)
+                self._client.servers.wait(delay)
                 delay = min(self._max_backoff, delay * 2)
             finally:
                 self._call.cancel()
 
 
-def connect(address: Optional[str] = None, *, token: Optional[str] = None,
+def connect(address: Union[str, Sequence[str], None] = None, *, token: Optional[str] = None,
             token_file: Optional[str] = None, ca_cert: Optional[str] = None,
             tls_server_name: Optional[str] = None, timeout: float = 60.0, retries: int = 4,
             options: Sequence[Tuple[str, Any]] = (),
@@ -584,7 +644,9 @@ def connect(address: Optional[str] = None, *, token: Optional[str] = None,
     """A Client for sextantd, configured as the CLI is (sextant_client.config):
 
     Args:
-        address: "host:port"; None: $SEXTANT_SERVER, else 127.0.0.1:50051.
+        address: "host:port", several ("hostA:50051,hostB:50051": the client calls the one
+            that serves and moves on when it stops) or a list; None: $SEXTANT_SERVER, else
+            127.0.0.1:50051.
         token / token_file: the bearer token, or a file whose first line is it; None:
             $SEXTANT_TOKEN / $SEXTANT_TOKEN_FILE.
         ca_cert: PEM file of the CA of the server's certificate: TLS; None: $SEXTANT_CA_CERT
@@ -597,7 +659,9 @@ def connect(address: Optional[str] = None, *, token: Optional[str] = None,
     when the token file or CA certificate cannot be read, or both a token and a token file are
     given.
     """
+    if address is not None and not isinstance(address, str):
+        address = ",".join(parse_servers(address))
     settings = Settings.resolve(address, token=token, token_file=token_file, ca_cert=ca_cert,
                                 tls_server_name=tls_server_name, environ=environ)
-    return Client(make_channel(settings, options), settings=settings, timeout=timeout,
+    return Client(Servers.from_settings(settings, options), settings=settings, timeout=timeout,
                   retries=retries)

@@ -52,8 +52,10 @@ if(TARGET sextantd)
   target_link_libraries(server_failover_test PRIVATE sextant_journal_test_client
     sextant_pg_cluster absl::strings GTest::gtest GTest::gmock GTest::gtest_main)
   sextant_target_options(server_failover_test)
-  target_compile_definitions(server_failover_test PRIVATE SEXTANTD_PATH="$<TARGET_FILE:sextantd>")
-  add_dependencies(server_failover_test sextantd)
+  target_compile_definitions(server_failover_test PRIVATE SEXTANTD_PATH="$<TARGET_FILE:sextantd>"
+    SEXTANT_VEHICLE_SIM_PATH="$<TARGET_FILE:sextant-vehicle-sim>"
+    SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(server_failover_test sextantd sextant-vehicle-sim)
   gtest_discover_tests(server_failover_test DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS postgres TIMEOUT 600)
 endif()

@@ -1,7 +1,8 @@
 #ifndef SEXTANT_TESTS_SERVER_JOURNAL_DAEMON_H_
 #define SEXTANT_TESTS_SERVER_JOURNAL_DAEMON_H_
 
-// The real sextantd as a child process of a test (SEXTANTD_PATH), its output in a log file:
+// The real sextantd (SEXTANTD_PATH), or another program, as a child process of a test, its
+// output in a log file:
 // started (several at the same moment with Spawn + Go), awaited until it listens, signalled.
 
 #include <fcntl.h>
@@ -30,7 +31,10 @@ inline std::string Slurp(const std::string& path) {
 class Daemon {
  public:
   Daemon(std::vector<std::string> args, std::string log)
-      : args_(std::move(args)), log_(std::move(log)) {}
+      : Daemon(SEXTANTD_PATH, std::move(args), std::move(log)) {}
+  // Another program (a client) run the same way.
+  Daemon(std::string binary, std::vector<std::string> args, std::string log)
+      : binary_(std::move(binary)), args_(std::move(args)), log_(std::move(log)) {}
   ~Daemon() {
     if (pid_ > 0) {
       ::kill(pid_, SIGKILL);
@@ -56,10 +60,10 @@ class Daemon {
         ::dup2(out, 2);
       }
       std::vector<char*> argv;
-      argv.push_back(const_cast<char*>(SEXTANTD_PATH));
+      argv.push_back(binary_.data());
       for (std::string& a : args_) argv.push_back(a.data());
       argv.push_back(nullptr);
-      ::execv(SEXTANTD_PATH, argv.data());
+      ::execv(binary_.c_str(), argv.data());
       ::_exit(127);
     }
     ::close(fds[0]);
@@ -116,6 +120,7 @@ class Daemon {
   std::string log() const { return Slurp(log_); }
 
  private:
+  std::string binary_;
   std::vector<std::string> args_;
   const std::string log_;
   pid_t pid_ = 0;

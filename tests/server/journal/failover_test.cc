@@ -81,8 +81,12 @@ grpc::Status Probe(int port, int ms, std::string* leader_hint = nullptr) {
 // Two sextantd slots on one PostgreSQL journal; a slot's process can be killed and restarted.
 class Fleet {
  public:
-  Fleet(std::string base, std::string journal, std::string lease)
-      : base_(std::move(base)), journal_(std::move(journal)), lease_(std::move(lease)) {}
+  Fleet(std::string base, std::string journal, std::string lease,
+        std::vector<std::string> extra = {})
+      : base_(std::move(base)),
+        journal_(std::move(journal)),
+        lease_(std::move(lease)),
+        extra_(std::move(extra)) {}
 
   // Starts slot `i` (a new process, its own log); its port (0: it did not come up).
   int Start(int i) {
@@ -90,10 +94,11 @@ class Fleet {
     {
       std::lock_guard<std::mutex> l(mu_);
       Slot& s = slots_[i];
+      std::vector<std::string> args = {"--listen", "127.0.0.1:0", "--journal", journal_,
+                                       "--lease", lease_, "--event-history", "1000000"};
+      args.insert(args.end(), extra_.begin(), extra_.end());
       s.daemon = std::make_unique<Daemon>(
-          std::vector<std::string>{"--listen", "127.0.0.1:0", "--journal", journal_, "--lease",
-                                   lease_, "--event-history", "1000000"},
-          absl::StrCat(base_, "/server", i, "-", ++s.starts, ".log"));
+          std::move(args), absl::StrCat(base_, "/server", i, "-", ++s.starts, ".log"));
       d = s.daemon.get();
     }
     // Outside the lock (the slot's daemon is replaced only here, by one thread at a time).
@@ -176,6 +181,7 @@ class Fleet {
   const std::string base_;
   const std::string journal_;
   const std::string lease_;
+  const std::vector<std::string> extra_;
   std::mutex mu_;
   Slot slots_[2];
 };
@@ -532,6 +538,49 @@ TEST_F(FailoverTest, DatabaseRestartedUnderTheLeaderRefusesThenResumes) {
   ASSERT_TRUE(st.ok()) << st.error_message();
   EXPECT_EQ(r.plan.SerializeAsString(), s.plan.SerializeAsString());
   EXPECT_EQ(r.goals.SerializeAsString(), s.goals.SerializeAsString());
+}
+
+// The "done when": two sextantd and a PostgreSQL run the demo mission (the paper's
+// experiment with uncertain durations, ACCELERATED, preloaded with --mission by whichever
+// leads), driven by the vehicle simulator given both addresses; the leader is killed
+// mid-mission; the mission completes on the standby with every goal achieved.
+TEST_F(FailoverTest, TheDemoMissionCompletesOnTheStandbyWhenTheLeaderIsKilledMidMission) {
+  ASSERT_TRUE(cluster_->CreateDatabase("demo").ok());
+  const std::string config =
+      SEXTANT_EXAMPLES_DIR "/auv/mission-12h-surface1300-contingent.textproto";
+  const std::string id = "auv-experiment-contingent";
+  Fleet fleet(base_, cluster_->url("demo"), "2s", {"--mission", config});
+  ASSERT_NE(fleet.Start(0), 0) << fleet.log(0);
+  ASSERT_EQ(fleet.AwaitLeader(), 0) << fleet.log(0);
+  ASSERT_NE(fleet.Start(1), 0) << fleet.log(1);
+  const std::string servers =
+      absl::StrCat("127.0.0.1:", fleet.port(0), ",127.0.0.1:", fleet.port(1));
+  Daemon vehicle(SEXTANT_VEHICLE_SIM_PATH,
+                 {"--server", servers, "--mission", id, "--durations", "uniform", "--seed", "1"},
+                 base_ + "/vehicle.log");
+  vehicle.Spawn();
+  vehicle.Go();
+  // Mid-mission: some four hours in (15 mission minutes a second).
+  auto leader = Connect(fleet.port(0));
+  const auto give_up = Clock::now() + std::chrono::seconds(120);
+  for (;;) {
+    State s;
+    if (ReadState(*leader, id, &s).ok() && s.mission.now().seconds() >= 4 * 3600) break;
+    ASSERT_LT(Clock::now(), give_up) << vehicle.log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  fleet.Signal(0, SIGKILL);
+  // The vehicle goes on with the standby and ends when the mission does.
+  EXPECT_EQ(vehicle.Wait(), 0) << vehicle.log() << "\n" << fleet.log(1);
+  ASSERT_EQ(fleet.AwaitLeader(10), 1) << fleet.log(1);
+  State end;
+  ASSERT_TRUE(ReadState(*Connect(fleet.port(1)), id, &end).ok());
+  EXPECT_EQ(end.mission.state(), v1::COMPLETED) << end.mission.DebugString();
+  EXPECT_GT(end.mission.goals().achieved(), 0);
+  EXPECT_EQ(end.mission.goals().achieved(), end.goals.goals_size()) << end.goals.DebugString();
+  EXPECT_THAT(fleet.log(1), HasSubstr("took over"));
+  EXPECT_THAT(fleet.log(1), HasSubstr("recovered from the journal; " + config +
+                                      " not preloaded again"));
 }
 
 }  // namespace
