@@ -6,6 +6,7 @@
 
 #include "clients/cli/commands.h"
 #include "clients/cli/task_loading.h"
+#include "planner/pddl/variants.h"
 #include "planner/plan/ipc_plan.h"
 #include "planner/plan/plan_reader.h"
 #include "planner/plan/validator.h"
@@ -25,6 +26,11 @@ void RunValidate(const ValidateArgs& args) {
   if (!task.ok()) FailBadInput(task.status());
   absl::StatusOr<planner::IpcPlan> plan = planner::ReadPlanFile(*task, args.plan);
   if (!plan.ok()) FailBadInput(plan.status());
+  // A text plan names an ADL action, not the compiled variant it uses: choose it by execution.
+  std::vector<planner::pddl::PlannedAction> named;
+  for (const planner::TimedAction& a : plan->actions) named.push_back({a.start, a.duration, a.action});
+  const std::vector<planner::ActionId> chosen = planner::pddl::ChooseVariants(*task, named);
+  for (size_t i = 0; i < chosen.size(); ++i) plan->actions[i].action = chosen[i];
   absl::StatusOr<planner::ValidationReport> report = planner::ValidatePlan(*task, *plan);
   if (!report.ok()) FailBadInput(report.status());
 

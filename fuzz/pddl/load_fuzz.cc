@@ -58,8 +58,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                           &g.start_add, &g.start_del, &g.end_add, &g.end_del}) {
       valid(*v);
     }
+    // The variants of an ADL action share its name; the index finds the first of them.
     absl::StatusOr<ActionId> id = names.ParseAction(ActionToString(g));
-    Check(id.ok() && *id == static_cast<ActionId>(a));
+    Check(id.ok() && *id <= static_cast<ActionId>(a) && ActionToString(task->actions[*id]) == ActionToString(g));
   }
   return 0;
 }

@@ -37,11 +37,23 @@ struct TypeTable {
   bool SetIsSubtype(const TypeSet& t, const TypeSet& u) const;
   // Some type of `t` and some type of `u` are related (one is a subtype of the other).
   bool SetsOverlap(const TypeSet& t, const TypeSet& u) const;
-  std::string SetToString(const TypeSet& t) const;  // "truck", "(either truck plane)"
+  std::string SetToString(const TypeSet& t) const;
+  // An object with declared types `object_types` belongs to a type of `want`.
+  bool ObjectInType(const TypeSet& object_types, const TypeSet& want) const {
+    for (TypeId a : object_types) {
+      for (TypeId b : want) {
+        if (IsSubtype(a, b)) return true;
+      }
+    }
+    return false;
+  }  // "truck", "(either truck plane)"
 };
 
 struct Object {
   std::string name;
+  // Every type the object was declared with (sorted, unique): an object declared twice with
+  // different types, or with (either a b), belongs to each of them, as standard validators
+  // read it (TypeTable::ObjectInType).
   TypeSet types;
   Location loc;
 };
@@ -96,6 +108,37 @@ struct DurationConstraint {
 
 enum When { kAtStart = 0, kOverAll = 1, kAtEnd = 2 };
 
+// An ADL goal description in negation normal form: `not` has been pushed down to the literals
+// (and `imply` rewritten as `or`) by the parser, so only these connectives remain. Quantified
+// variables are numbered after the schema's parameters (Schema::quantified_types).
+struct Formula {
+  enum class Kind { kLiteral, kAnd, kOr, kForall, kExists };
+  Kind kind = Kind::kLiteral;
+  Literal literal;                 // kLiteral
+  std::vector<Formula> children;   // kAnd, kOr; kForall / kExists: the body alone
+  std::vector<int32_t> vars;       // kForall / kExists: the variables it binds
+  Location loc;
+};
+
+// A condition of a durative action that is not a plain literal, at the time it applies.
+struct TimedFormula {
+  When when = kAtStart;
+  Formula formula;
+};
+
+// A quantified or conditional effect. Literals carry their happening (0 at start, 1 at end);
+// a `when` carries its condition, each part at the time it is checked.
+struct EffectTree {
+  enum class Kind { kLiteral, kAnd, kForall, kWhen };
+  Kind kind = Kind::kLiteral;
+  int time = 0;                         // kLiteral: 0 at start, 1 at end
+  Literal literal;                      // kLiteral
+  std::vector<EffectTree> children;     // kAnd; kForall / kWhen: the body alone
+  std::vector<int32_t> vars;            // kForall
+  std::vector<TimedFormula> condition;  // kWhen: a conjunction
+  Location loc;
+};
+
 struct Schema {
   std::string name;
   std::vector<std::string> param_names;  // with the '?'
@@ -103,7 +146,15 @@ struct Schema {
   std::vector<DurationConstraint> duration;
   std::array<std::vector<Literal>, 3> conditions;  // indexed by When
   std::array<std::vector<Literal>, 2> effects;     // [0] at start, [1] at end
+  // ADL (empty for a STRIPS-like action, which then grounds exactly as without them): the
+  // conditions that are not plain literals, the quantified and conditional effects, and the
+  // types of the quantified variables (variable ids param_names.size(), ...).
+  std::vector<TimedFormula> formulas;
+  std::vector<EffectTree> effect_trees;
+  std::vector<TypeSet> quantified_types;
   Location loc;
+
+  bool HasAdl() const { return !formulas.empty() || !effect_trees.empty(); }
 };
 
 struct Domain {

@@ -141,7 +141,8 @@ absl::StatusOr<Term> ParseTerm(const Scope& scope, const SExpr& e) {
     if (scope.var_names == nullptr) {
       return ErrorAt(scope.file, e.loc, absl::StrCat("variable '", e.atom, "' where only objects are allowed"));
     }
-    for (size_t i = 0; i < scope.var_names->size(); ++i) {
+    // From the innermost: a quantified variable shadows a parameter of the same name.
+    for (size_t i = scope.var_names->size(); i-- > 0;) {
       if ((*scope.var_names)[i] == e.atom) {
         term.is_var = true;
         term.id = static_cast<int32_t>(i);
@@ -212,7 +213,7 @@ absl::StatusOr<Atom> ParseAtom(const Scope& scope, const SExpr& e) {
     // An object must belong to the declared type. A variable may be declared more generally
     // (the grounder then only binds objects of the predicate's type), but not with an
     // unrelated type, which is always a modelling mistake.
-    const bool ok = t->is_var ? types.SetsOverlap(have, want) : types.SetIsSubtype(have, want);
+    const bool ok = t->is_var ? types.SetsOverlap(have, want) : types.ObjectInType(have, want);
     if (!ok) {
       return ErrorAt(scope.file, e.items[i].loc,
                      absl::StrCat("type mismatch: argument ", i, " of '", head, "' must be of type ",

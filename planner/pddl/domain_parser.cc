@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "planner/pddl/adl_parser.h"
 #include "planner/pddl/check_common.h"
 #include "planner/pddl/duration_parser.h"
 #include "planner/pddl/sexpr.h"
@@ -154,13 +155,12 @@ class DomainChecker {
     for (TypedEntry& e : *entries) {
       auto it = domain_.constant_by_name.find(e.name);
       if (it != domain_.constant_by_name.end()) {
-        const Object& prev = domain_.constants[it->second];
-        if (prev.types != e.types) {
-          return ErrorAt(file_, e.loc, absl::StrCat("constant '", e.name, "' declared again with type ",
-                                                    domain_.types.SetToString(e.types), " (it is ",
-                                                    domain_.types.SetToString(prev.types), " at ",
-                                                    FormatLocation(file_, prev.loc), ")"));
-        }
+        // Declared once per type it has: it belongs to each (see Object::types).
+        TypeSet& types = domain_.constants[it->second].types;
+        types.insert(types.end(), e.types.begin(), e.types.end());
+        std::sort(types.begin(), types.end());
+        types.erase(std::unique(types.begin(), types.end()), types.end());
+        if (types.size() > 1 && types.front() == kObjectType) types.erase(types.begin());  // implied
         continue;
       }
       domain_.constant_by_name[e.name] = static_cast<ObjectId>(domain_.constants.size());
@@ -251,41 +251,33 @@ class DomainChecker {
       return ErrorAt(file_, e.loc, absl::StrCat("expected (at start ...), (over all ...) or (at end ...) in "
                                                 ":condition, found ", e.ToString()));
     }
-    return ParseCondition(scope, e.items[2], &s->conditions[when]);
+    absl::StatusOr<Formula> f = ParseFormula(scope, &vars_, e.items[2], true);
+    if (!f.ok()) return f.status();
+    AddCondition(static_cast<When>(when), std::move(*f), s);
+    return absl::OkStatus();
   }
 
-  absl::Status ParseEffect(const Scope& scope, const SExpr& e, std::vector<Literal>* out) {
-    if (!e.is_list) return ErrorAt(file_, e.loc, absl::StrCat("expected an effect, found '", e.atom, "'"));
-    if (e.items.empty()) return absl::OkStatus();
-    if (!e.items[0].IsAtom()) return ErrorAt(file_, e.loc, "expected an effect, found a list of lists");
-    const std::string& h = e.items[0].atom;
-    if (h == "and") {
-      for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParseEffect(scope, e.items[i], out));
-      return absl::OkStatus();
+  // The literals of the top-level conjunction stay plain conditions (grounded exactly as
+  // without ADL); every other conjunct is kept as a formula.
+  static void AddCondition(When when, Formula f, Schema* s) {
+    if (f.kind == Formula::Kind::kLiteral) {
+      s->conditions[when].push_back(std::move(f.literal));
+    } else if (f.kind == Formula::Kind::kAnd) {
+      for (Formula& c : f.children) AddCondition(when, std::move(c), s);
+    } else {
+      s->formulas.push_back(TimedFormula{when, std::move(f)});
     }
-    if (h == "when") return UnsupportedAt(file_, e.loc, "conditional effect (when ...)");
-    if (h == "forall") return UnsupportedAt(file_, e.loc, "quantified effect (forall ...)");
-    if (h == "increase" || h == "decrease" || h == "assign" || h == "scale-up" || h == "scale-down") {
-      return UnsupportedAt(file_, e.loc, absl::StrCat("numeric effect (", h, " ...): numeric fluents that change"));
+  }
+
+  // Likewise for effects: plain literals, and the quantified and conditional ones as trees.
+  static void AddEffect(EffectTree t, Schema* s) {
+    if (t.kind == EffectTree::Kind::kLiteral) {
+      s->effects[t.time].push_back(std::move(t.literal));
+    } else if (t.kind == EffectTree::Kind::kAnd) {
+      for (EffectTree& c : t.children) AddEffect(std::move(c), s);
+    } else {
+      s->effect_trees.push_back(std::move(t));
     }
-    if (h == "=") return ErrorAt(file_, e.loc, "equality cannot be an effect");
-    if ((h == "at" && e.items.size() == 3 && (e.items[1].IsAtom("start") || e.items[1].IsAtom("end")) &&
-         e.items[2].is_list) ||
-        (h == "over" && e.items.size() == 3)) {
-      return ErrorAt(file_, e.loc, absl::StrCat("nested timed effect ", e.ToString()));
-    }
-    bool positive = true;
-    const SExpr* atom_e = &e;
-    if (h == "not") {
-      if (e.items.size() != 2) return ErrorAt(file_, e.loc, "'not' takes exactly one argument");
-      positive = false;
-      atom_e = &e.items[1];
-      if (atom_e->HasHead("=")) return ErrorAt(file_, e.loc, "equality cannot be an effect");
-    }
-    absl::StatusOr<Atom> atom = ParseAtom(scope, *atom_e);
-    if (!atom.ok()) return atom.status();
-    out->push_back(Literal{std::move(*atom), positive});
-    return absl::OkStatus();
   }
 
   absl::Status ParseTimedEffects(const Scope& scope, const SExpr& e, Schema* s) {
@@ -295,21 +287,10 @@ class DomainChecker {
       for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParseTimedEffects(scope, e.items[i], s));
       return absl::OkStatus();
     }
-    if (e.items.size() == 3 && e.HasHead("at") && e.items[1].IsAtom("start")) {
-      return ParseEffect(scope, e.items[2], &s->effects[0]);
-    }
-    if (e.items.size() == 3 && e.HasHead("at") && e.items[1].IsAtom("end")) {
-      return ParseEffect(scope, e.items[2], &s->effects[1]);
-    }
-    if (e.HasHead("when")) return UnsupportedAt(file_, e.loc, "conditional effect (when ...)");
-    if (e.HasHead("forall")) return UnsupportedAt(file_, e.loc, "quantified effect (forall ...)");
-    if (e.HasHead("increase") || e.HasHead("decrease") || e.HasHead("assign") || e.HasHead("scale-up") ||
-        e.HasHead("scale-down")) {
-      return UnsupportedAt(file_, e.loc, absl::StrCat("numeric effect (", e.items[0].atom,
-                                                      " ...): numeric fluents that change"));
-    }
-    return ErrorAt(file_, e.loc, absl::StrCat("expected (at start ...) or (at end ...) in :effect, found ",
-                                              e.ToString()));
+    absl::StatusOr<EffectTree> t = ParseEffectTree(scope, &vars_, e, /*time=*/-1);
+    if (!t.ok()) return t.status();
+    AddEffect(std::move(*t), s);
+    return absl::OkStatus();
   }
 
   absl::Status ParseAction(const SExpr& a) {
@@ -366,14 +347,22 @@ class DomainChecker {
     scope.var_types = &s.param_types;
     if (fields[1] == nullptr) return ErrorAt(file_, a.loc, absl::StrCat("action '", s.name, "' has no :duration"));
     SEXTANT_PDDL_RETURN_IF_ERROR(ParseDurationConstraints(scope, *fields[1], &s.duration));
+    // Conditions and effects also see quantified variables, numbered after the parameters.
+    vars_.names = s.param_names;
+    vars_.types = s.param_types;
+    scope.var_names = &vars_.names;
+    scope.var_types = &vars_.types;
     if (fields[2] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseTimedConditions(scope, *fields[2], &s));
     if (fields[3] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseTimedEffects(scope, *fields[3], &s));
+    s.quantified_types.assign(vars_.types.begin() + static_cast<std::ptrdiff_t>(s.param_types.size()),
+                              vars_.types.end());
     domain_.schemas.push_back(std::move(s));
     return absl::OkStatus();
   }
 
   std::string_view file_;
   Domain domain_;
+  ActionVars vars_;  // of the action being checked
 };
 
 }  // namespace

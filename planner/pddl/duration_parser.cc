@@ -74,7 +74,7 @@ absl::StatusOr<NumExpr> ParseNumExpr(const Scope& scope, const SExpr& e) {
     if (!t.ok()) return t.status();
     const TypeSet have = TermTypes(scope, *t);
     const TypeSet& want = fn.params[i - 1];
-    const bool ok = t->is_var ? domain.types.SetsOverlap(have, want) : domain.types.SetIsSubtype(have, want);
+    const bool ok = t->is_var ? domain.types.SetsOverlap(have, want) : domain.types.ObjectInType(have, want);
     if (!ok) {
       return ErrorAt(scope.file, e.items[i].loc,
                      absl::StrCat("type mismatch: argument ", i, " of function '", h, "' must be of type ",

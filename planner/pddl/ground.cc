@@ -1,8 +1,10 @@
 #include "planner/pddl/ground.h"
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -12,6 +14,7 @@
 #include "absl/numeric/int128.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "planner/pddl/adl_ground.h"
 #include "planner/pddl/duration_parser.h"
 
 namespace sextant::planner::pddl {
@@ -160,10 +163,14 @@ class Grounder {
     }
     SEXTANT_PDDL_RETURN_IF_ERROR(GroundTimedLiterals());
     SEXTANT_PDDL_RETURN_IF_ERROR(GroundGoals());
+    adl_.resize(domain_.schemas.size());
+    adl_var_types_.resize(domain_.schemas.size());
     for (size_t s = 0; s < domain_.schemas.size(); ++s) {
       const Schema& schema = domain_.schemas[s];
       const bool adds_at_start =
-          std::any_of(schema.effects[0].begin(), schema.effects[0].end(), [](const Literal& l) { return l.positive; });
+          std::any_of(schema.effects[0].begin(), schema.effects[0].end(), [](const Literal& l) { return l.positive; }) ||
+          std::any_of(schema.effect_trees.begin(), schema.effect_trees.end(),
+                      [](const EffectTree& t) { return AddsAtStart(t); });
       plans_.push_back(MakePlan(schema, /*start_only=*/false));
       start_plans_.push_back(adds_at_start ? MakePlan(schema, /*start_only=*/true) : SchemaPlan());
     }
@@ -196,8 +203,67 @@ class Grounder {
       for (const auto& effects : s.effects) {
         for (const Literal& l : effects) is_static_[l.atom.predicate] = false;
       }
+      for (const EffectTree& t : s.effect_trees) MarkFluent(t);
     }
     for (const TimedLiteralAst& t : problem_.timed_literals) is_static_[t.literal.atom.predicate] = false;
+  }
+
+  void MarkFluent(const EffectTree& t) {
+    if (t.kind == EffectTree::Kind::kLiteral) is_static_[t.literal.atom.predicate] = false;
+    for (const EffectTree& c : t.children) MarkFluent(c);
+  }
+
+  static bool AddsAtStart(const EffectTree& t) {
+    if (t.kind == EffectTree::Kind::kLiteral) return t.literal.positive && t.time == 0;
+    return std::any_of(t.children.begin(), t.children.end(), [](const EffectTree& c) { return AddsAtStart(c); });
+  }
+
+  // The predicates of the positive literals of `f`: their growth can make it hold.
+  static void PositivePredicates(const Formula& f, std::vector<PredicateId>* out) {
+    if (f.kind == Formula::Kind::kLiteral) {
+      if (f.literal.positive && f.literal.atom.predicate != kEquality) out->push_back(f.literal.atom.predicate);
+      return;
+    }
+    for (const Formula& c : f.children) PositivePredicates(c, out);
+  }
+
+  // What the ADL compiler (adl_ground.h) needs to know of a literal under a binding.
+  LiteralValue Classify(const Literal& l, const std::vector<ObjectId>& binding) const {
+    const Key key = GroundKey(l.atom, binding);
+    LiteralValue v;
+    if (l.atom.predicate == kEquality || is_static_[l.atom.predicate]) {
+      const bool holds = l.atom.predicate == kEquality ? key[1] == key[2] : static_true_.contains(key);
+      v.kind = holds == l.positive ? LiteralValue::Kind::kTrue : LiteralValue::Kind::kFalse;
+      return v;
+    }
+    auto it = fact_id_.find(key);
+    if (it != fact_id_.end()) {
+      v.fact = it->second;
+      v.reachable = reachable_[it->second] != 0;
+    }
+    return v;
+  }
+
+  AdlGrounder& Adl(int32_t schema) {
+    std::unique_ptr<AdlGrounder>& g = adl_[schema];
+    if (g == nullptr) {
+      const Schema& s = domain_.schemas[schema];
+      std::vector<TypeSet>& types = adl_var_types_[schema];
+      types = s.param_types;
+      types.insert(types.end(), s.quantified_types.begin(), s.quantified_types.end());
+      g = std::make_unique<AdlGrounder>(
+          domain_.types, problem_.objects, types,
+          [this](const Literal& l, const std::vector<ObjectId>& b) { return Classify(l, b); },
+          options_.max_adl_alternatives, [this] { return Tick(); });
+    }
+    return *g;
+  }
+
+  // The binding extended with a slot per quantified variable.
+  std::vector<ObjectId> ExtendedBinding(const Schema& s, const std::vector<ObjectId>& binding) const {
+    std::vector<ObjectId> b = binding;
+    b.resize(s.param_names.size() + s.quantified_types.size(), -1);
+    return b;
   }
 
   static const NumExpr* FirstWithoutValue(const NumExpr& e, const std::vector<char>& has_value) {
@@ -305,7 +371,7 @@ class Grounder {
     for (size_t v = 0; v < n; ++v) {
       plan.in_domain[v].assign(problem_.objects.size(), 0);
       for (size_t o = 0; o < problem_.objects.size(); ++o) {
-        if (domain_.types.SetIsSubtype(problem_.objects[o].types, s.param_types[v])) {
+        if (domain_.types.ObjectInType(problem_.objects[o].types, s.param_types[v])) {
           plan.domain[v].push_back(static_cast<ObjectId>(o));
           plan.in_domain[v][o] = 1;
         }
@@ -327,10 +393,19 @@ class Grounder {
         }
       }
     }
+    // Formulas are checked once a binding is complete (full plans only): a fact they need may
+    // enable more bindings when it becomes reachable.
+    if (!start_only) {
+      for (const TimedFormula& f : s.formulas) PositivePredicates(f.formula, &plan.watched);
+      plan.watched.erase(std::remove_if(plan.watched.begin(), plan.watched.end(),
+                                        [&](PredicateId p) { return is_static_[p]; }),
+                         plan.watched.end());
+    }
     // A start plan binds only the variables its join or its at-start additions mention; the
     // others may take any value (an over-approximation, which relaxed reachability allows).
-    std::vector<char> relevant(n, start_only ? 0 : 1);
-    if (start_only) {
+    // Quantified and conditional effects may mention any parameter.
+    std::vector<char> relevant(n, start_only && s.effect_trees.empty() ? 0 : 1);
+    if (start_only && s.effect_trees.empty()) {
       for (const Literal* l : joinable) {
         for (const Term& t : l->atom.args) {
           if (t.is_var) relevant[t.id] = 1;
@@ -684,9 +759,18 @@ class Grounder {
 
   void Finish(SchemaPlan& plan) {
     const Schema& s = domain_.schemas[current_];
+    if (!plan.start_only && !s.formulas.empty() && !plan.seen.contains(binding_)) {
+      // Not yet: a later round, with more facts reachable, tries the binding again.
+      std::vector<ObjectId> b = ExtendedBinding(s, binding_);
+      AdlGrounder& adl = Adl(current_);
+      for (const TimedFormula& f : s.formulas) {
+        if (!adl.RelaxedHolds(f.formula, &b) || !status_.ok()) return;
+      }
+    }
     if (!plan.seen.insert(binding_).second) return;
     if (plan.start_only) {
       MarkReachable(s.effects[0]);
+      MarkTreeAdds(s, 0);
       return;
     }
     Recorded r;
@@ -699,6 +783,26 @@ class Grounder {
                                                           options_.max_ground_actions, " ground actions"));
     }
     for (const auto& effects : s.effects) MarkReachable(effects);
+    MarkTreeAdds(s, -1);
+  }
+
+  void MarkTreeAdds(const Schema& s, int time) {
+    if (s.effect_trees.empty()) return;
+    std::vector<ObjectId> b = ExtendedBinding(s, binding_);
+    for (const EffectTree& t : s.effect_trees) {
+      Adl(current_).VisitAdds(t, time, &b, [&](const Literal& l, const std::vector<ObjectId>& full) {
+        MarkFact(GroundKey(l.atom, full));
+      });
+    }
+  }
+
+  void MarkFact(const Key& key) {
+    const int32_t id = Intern(key);
+    if (!reachable_[id]) {
+      reachable_[id] = 1;
+      relations_[fact_key_[id][0]].Add(fact_key_[id].data() + 1);
+      ++new_facts_;
+    }
   }
 
   void MarkReachable(const std::vector<Literal>& effects) {
@@ -770,6 +874,11 @@ class Grounder {
     task.actions.reserve(recorded_.size());
     for (const Recorded& r : recorded_) {
       const Schema& s = domain_.schemas[r.schema];
+      if (s.HasAdl()) {
+        SEXTANT_PDDL_RETURN_IF_ERROR(EmitAdl(r, remap, &task.actions));
+        if (!status_.ok()) return status_;  // the step budget ran out while expanding
+        continue;
+      }
       GroundAction g;
       g.schema = s.name;
       for (ObjectId o : r.args) g.args.push_back(problem_.objects[o].name);
@@ -813,6 +922,161 @@ class Grounder {
     return task;
   }
 
+  // A ground action of an ADL schema, compiled into the variants the Task can represent: one
+  // per alternative of the disjunctive normal form of its conditions, times, for each group of
+  // conditional effects under one condition that is not decided statically, a variant where
+  // the condition holds (its effects happen) and one where its negation does. Variants that
+  // require p and (not p) at one time are left out, identical ones merged.
+  absl::Status EmitAdl(const Recorded& r, const std::vector<FactId>& remap, std::vector<GroundAction>* out) {
+    const Schema& s = domain_.schemas[r.schema];
+    struct Variant {
+      Conjunction cond;
+      std::vector<GroundLit> effects;  // sorted, unique
+    };
+    // The variants of one step, without duplicates (kept in the order first made).
+    struct Variants {
+      std::vector<Variant> list;
+      std::set<std::pair<Conjunction, std::vector<GroundLit>>> seen;
+      bool Add(const Conjunction& cond, const std::vector<GroundLit>& effects, const std::vector<GroundLit>& more,
+               int64_t max) {
+        std::vector<GroundLit> all = effects;
+        all.insert(all.end(), more.begin(), more.end());
+        std::sort(all.begin(), all.end());
+        all.erase(std::unique(all.begin(), all.end()), all.end());
+        if (!seen.emplace(cond, all).second) return true;
+        list.push_back(Variant{cond, std::move(all)});
+        return static_cast<int64_t>(list.size()) <= max;
+      }
+    };
+    Variant base;
+    for (int w = 0; w < 3; ++w) {
+      for (const Literal& l : s.conditions[w]) {
+        if (IsStatic(l.atom.predicate)) continue;  // checked while grounding
+        auto it = fact_id_.find(GroundKey(l.atom, r.args));
+        if (it == fact_id_.end() || !reachable_[it->second]) {
+          if (l.positive) return absl::InternalError("grounder kept an action with an unreachable condition");
+          continue;
+        }
+        base.cond.push_back(GroundLit{w, it->second, l.positive});
+      }
+    }
+    std::sort(base.cond.begin(), base.cond.end());
+    Conjunction consistent;
+    if (!MergeConjunctions(base.cond, {}, &consistent)) {
+      ++stats_.adl_dropped;
+      return absl::OkStatus();
+    }
+    base.cond = std::move(consistent);
+    for (int k = 0; k < 2; ++k) {
+      for (const Literal& l : s.effects[k]) {
+        auto it = fact_id_.find(GroundKey(l.atom, r.args));
+        if (it == fact_id_.end() || !reachable_[it->second]) continue;
+        base.effects.push_back(GroundLit{k, it->second, l.positive});
+      }
+    }
+    std::string text = absl::StrCat("(", s.name);
+    for (ObjectId o : r.args) absl::StrAppend(&text, " ", problem_.objects[o].name);
+    text += ")";
+    const int64_t limit = options_.max_adl_alternatives;
+    auto fail = [&](const absl::Status& why) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat(FormatLocation(domain_.file, s.loc), ": compiling the ADL of ", text, ": ", why.message(),
+                       " (the limit is LoadOptions::max_adl_alternatives variants per ground action)"));
+    };
+    auto too_many = [&] {
+      return fail(absl::ResourceExhaustedError(absl::StrCat("more than ", limit, " variants")));
+    };
+    AdlGrounder& adl = Adl(r.schema);
+    std::vector<ObjectId> b = ExtendedBinding(s, r.args);
+    std::vector<Variant> variants = {std::move(base)};
+    Conjunction merged;
+    for (const TimedFormula& f : s.formulas) {
+      absl::StatusOr<Dnf> d = adl.ToDnf(f.formula, f.when, &b);
+      if (!d.ok()) return fail(d.status());
+      Variants next;
+      for (const Variant& v : variants) {
+        for (const Conjunction& c : *d) {
+          if (!MergeConjunctions(v.cond, c, &merged)) continue;
+          if (!next.Add(merged, v.effects, {}, limit)) return too_many();
+        }
+      }
+      variants = std::move(next.list);
+    }
+    std::vector<ConditionalEffect> effects;
+    for (const EffectTree& t : s.effect_trees) {
+      if (variants.empty()) break;
+      const absl::Status st = adl.Expand(t, &b, &effects);
+      if (!st.ok()) return fail(st);
+    }
+    for (const ConditionalEffect& ce : effects) {
+      if (variants.empty()) break;
+      if ((ce.condition.size() == 1 && ce.condition[0].empty()) || DeletesItsOwnCondition(ce)) {  // unconditional
+        for (Variant& v : variants) v.effects.insert(v.effects.end(), ce.effects.begin(), ce.effects.end());
+        continue;
+      }
+      absl::StatusOr<Dnf> negated = adl.Not(ce.condition);
+      if (!negated.ok()) return fail(negated.status());
+      Variants next;
+      for (const Variant& v : variants) {
+        for (const Conjunction& c : ce.condition) {
+          if (!MergeConjunctions(v.cond, c, &merged)) continue;
+          if (!next.Add(merged, v.effects, ce.effects, limit)) return too_many();
+        }
+        for (const Conjunction& c : *negated) {
+          if (!MergeConjunctions(v.cond, c, &merged)) continue;
+          if (!next.Add(merged, v.effects, {}, limit)) return too_many();
+        }
+      }
+      variants = std::move(next.list);
+    }
+    if (variants.empty()) {
+      ++stats_.adl_dropped;
+      return absl::OkStatus();
+    }
+    const size_t first = out->size();
+    for (const Variant& v : variants) {
+      GroundAction g;
+      g.schema = s.name;
+      for (ObjectId o : r.args) g.args.push_back(problem_.objects[o].name);
+      g.min_duration = r.min;
+      g.max_duration = r.max;
+      std::vector<FactId>* pos[3] = {&g.start_pos, &g.over_pos, &g.end_pos};
+      std::vector<FactId>* neg[3] = {&g.start_neg, &g.over_neg, &g.end_neg};
+      for (const GroundLit& l : v.cond) (l.positive ? pos[l.when] : neg[l.when])->push_back(remap[l.fact]);
+      std::vector<FactId>* add[2] = {&g.start_add, &g.end_add};
+      std::vector<FactId>* del[2] = {&g.start_del, &g.end_del};
+      for (const GroundLit& l : v.effects) (l.positive ? add[l.when] : del[l.when])->push_back(remap[l.fact]);
+      for (std::vector<FactId>* f : {&g.start_pos, &g.start_neg, &g.over_pos, &g.over_neg, &g.end_pos, &g.end_neg,
+                                     &g.start_add, &g.start_del, &g.end_add, &g.end_del}) {
+        std::sort(f->begin(), f->end());
+        f->erase(std::unique(f->begin(), f->end()), f->end());
+      }
+      const bool duplicate = std::any_of(out->begin() + static_cast<std::ptrdiff_t>(first), out->end(),
+                                         [&](const GroundAction& o) { return SameAction(o, g); });
+      if (!duplicate) out->push_back(std::move(g));
+    }
+    stats_.adl_variants += static_cast<int64_t>(out->size() - first) - 1;
+    return absl::OkStatus();
+  }
+
+  // (when p (not p)) at one happening: deleting p when it is false changes nothing, so the
+  // effect is unconditional and the action needs no split. A common idiom ("delete if true").
+  static bool DeletesItsOwnCondition(const ConditionalEffect& ce) {
+    if (ce.condition.size() != 1 || ce.condition[0].size() != 1) return false;
+    const GroundLit& c = ce.condition[0][0];
+    const int time = c.when == kAtStart ? 0 : c.when == kAtEnd ? 1 : -1;
+    if (!c.positive || time < 0) return false;
+    return std::all_of(ce.effects.begin(), ce.effects.end(),
+                       [&](const GroundLit& e) { return !e.positive && e.fact == c.fact && e.when == time; });
+  }
+
+  static bool SameAction(const GroundAction& a, const GroundAction& b) {
+    return a.start_pos == b.start_pos && a.start_neg == b.start_neg && a.over_pos == b.over_pos &&
+           a.over_neg == b.over_neg && a.end_pos == b.end_pos && a.end_neg == b.end_neg &&
+           a.start_add == b.start_add && a.start_del == b.start_del && a.end_add == b.end_add &&
+           a.end_del == b.end_del;
+  }
+
   static constexpr int kMaxArgs = 256;
 
   const Domain& domain_;
@@ -843,6 +1107,8 @@ class Grounder {
   int32_t current_ = 0;
   std::vector<ObjectId> binding_;
   std::vector<Recorded> recorded_;
+  std::vector<std::unique_ptr<AdlGrounder>> adl_;  // by schema, made when first needed
+  std::vector<std::vector<TypeSet>> adl_var_types_;  // by schema: parameters, then quantified
 };
 
 }  // namespace

@@ -29,8 +29,8 @@ absl::Status UnsupportedAt(std::string_view file, Location loc, std::string_view
   return absl::UnimplementedError(
       absl::StrCat(FormatLocation(file, loc), ": unsupported feature: ",
                    absl::string_view(feature.data(), feature.size()),
-                   " (Sextant reads PDDL 2.1 durative actions with PDDL 2.2 timed initial "
-                   "literals and static numeric functions)"));
+                   " (Sextant reads PDDL 2.1 durative actions with ADL conditions and effects, "
+                   "PDDL 2.2 timed initial literals and static numeric functions)"));
 }
 
 void Lexer::Advance() {

@@ -54,7 +54,9 @@ NameIndex::NameIndex(const Task& task) {
     facts_[KeyOf(task.facts[i].predicate, task.facts[i].args)] = static_cast<FactId>(i);
   }
   for (size_t i = 0; i < task.actions.size(); ++i) {
-    actions_[KeyOf(task.actions[i].schema, task.actions[i].args)] = static_cast<ActionId>(i);
+    // The variants of an ADL action share its name: the first one stands for it, as in
+    // planner/plan/plan_reader.h (planner/pddl/variants.h picks the one a plan uses).
+    actions_.try_emplace(KeyOf(task.actions[i].schema, task.actions[i].args), static_cast<ActionId>(i));
   }
   for (const PredicateInfo& p : task.predicates) predicates_[p.name] = p;
   for (const SchemaInfo& s : task.schemas) schema_arity_[s.name] = s.arity;

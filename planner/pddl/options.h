@@ -42,6 +42,10 @@ struct LoadOptions {
   int64_t max_ground_actions = 5'000'000;
   int64_t max_facts = 5'000'000;
   int64_t max_binding_steps = 200'000'000;  // candidate bindings tried by the grounder
+  // ADL compilation (planner/pddl/README.md): at most this many alternatives in the
+  // disjunctive normal form of a ground action's conditions, and at most this many variants
+  // of one ground action (disjuncts x combinations of conditional effects).
+  int64_t max_adl_alternatives = 256;
 };
 
 struct GroundStats {
@@ -58,6 +62,8 @@ struct GroundStats {
   int64_t rounded_durations = 0;     // duration bounds rounded to a tick (kRound, or the fallback)
   int64_t rounded_timed_literals = 0;  // timed-literal times rounded (the fallback only)
   int64_t unreachable_goals = 0;     // goal facts no action can make true
+  int64_t adl_variants = 0;  // ground actions added by splitting ADL actions into variants
+  int64_t adl_dropped = 0;   // ground ADL actions none of whose variants can ever apply
   // The resolution of the task (= Task::resolution), whether the front end chose it, and, when
   // it is not the usual 1000 or values were rounded, one sentence saying why, for a NOTE.
   stn::Time resolution = 0;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "planner/pddl/adl_parser.h"
 #include "planner/pddl/check_common.h"
 #include "planner/pddl/sexpr.h"
 
@@ -82,20 +83,23 @@ class ProblemChecker {
     for (TypedEntry& e : *entries) {
       auto it = problem_.object_by_name.find(e.name);
       if (it != problem_.object_by_name.end()) {
-        // Real problems repeat the domain's constants in :objects; that is fine as long as the
-        // types agree.
-        const Object& prev = problem_.objects[it->second];
-        if (prev.types != e.types) {
-          return ErrorAt(file_, e.loc, absl::StrCat("object '", e.name, "' declared again with type ",
-                                                    domain_.types.SetToString(e.types), " (it is ",
-                                                    domain_.types.SetToString(prev.types), ")"));
-        }
+        // Real problems repeat the domain's constants in :objects, and some declare an object
+        // once per type it has (`kiln0 - kiln8` and `kiln0 - kiln20`): it then belongs to
+        // each type, as standard validators read it.
+        MergeTypes(&problem_.objects[it->second].types, e.types);
         continue;
       }
       problem_.object_by_name[e.name] = static_cast<ObjectId>(problem_.objects.size());
       problem_.objects.push_back(Object{std::move(e.name), std::move(e.types), e.loc});
     }
     return absl::OkStatus();
+  }
+
+  static void MergeTypes(TypeSet* into, const TypeSet& more) {
+    into->insert(into->end(), more.begin(), more.end());
+    std::sort(into->begin(), into->end());
+    into->erase(std::unique(into->begin(), into->end()), into->end());
+    if (into->size() > 1 && into->front() == kObjectType) into->erase(into->begin());  // implied
   }
 
   absl::Status ParseFunctionValue(const SExpr& e) {
@@ -122,7 +126,7 @@ class ProblemChecker {
       absl::StatusOr<Term> t = ParseTerm(scope_, f.items[i + 1]);
       if (!t.ok()) return t.status();
       const TypeSet& have = problem_.objects[t->id].types;
-      if (!domain_.types.SetIsSubtype(have, fn.params[i])) {
+      if (!domain_.types.ObjectInType(have, fn.params[i])) {
         return ErrorAt(file_, f.items[i + 1].loc,
                        absl::StrCat("type mismatch: argument ", i + 1, " of function '", fn.name,
                                     "' must be of type ", domain_.types.SetToString(fn.params[i]), ", but '",
@@ -208,8 +212,63 @@ class ProblemChecker {
 
   absl::Status ParseGoal(const SExpr& section) {
     if (section.items.size() != 2) return ErrorAt(file_, section.loc, "expected (:goal CONDITION)");
-    return ParseCondition(scope_, section.items[1], &problem_.goals);
+    if (!HasForall(section.items[1])) return ParseCondition(scope_, section.items[1], &problem_.goals);
+    // A universally quantified goal: expanded over the objects into the conjunction.
+    ActionVars vars;
+    Scope scope = scope_;
+    scope.var_names = &vars.names;
+    scope.var_types = &vars.types;
+    absl::StatusOr<Formula> f = ParseFormula(scope, &vars, section.items[1], true);
+    if (!f.ok()) return f.status();
+    std::vector<ObjectId> binding(vars.names.size(), -1);
+    return FlattenGoal(*f, vars.types, &binding);
   }
+
+  static bool HasForall(const SExpr& e) {
+    if (e.HasHead("forall")) return true;
+    return std::any_of(e.items.begin(), e.items.end(), [](const SExpr& c) { return c.is_list && HasForall(c); });
+  }
+
+  absl::Status FlattenGoal(const Formula& f, const std::vector<TypeSet>& types, std::vector<ObjectId>* binding) {
+    switch (f.kind) {
+      case Formula::Kind::kLiteral: {
+        Literal l = f.literal;
+        for (Term& t : l.atom.args) {
+          if (t.is_var) t = Term{false, (*binding)[t.id]};
+        }
+        if (problem_.goals.size() >= kMaxGoals) {
+          return ErrorAt(file_, f.loc, absl::StrCat("the goal expands to more than ", kMaxGoals, " literals"));
+        }
+        problem_.goals.push_back(std::move(l));
+        return absl::OkStatus();
+      }
+      case Formula::Kind::kAnd:
+        for (const Formula& c : f.children) SEXTANT_PDDL_RETURN_IF_ERROR(FlattenGoal(c, types, binding));
+        return absl::OkStatus();
+      case Formula::Kind::kForall:
+        return FlattenForall(f, 0, types, binding);
+      case Formula::Kind::kOr:
+        return UnsupportedAt(file_, f.loc, "disjunctive goal (or, imply, or not of a conjunction)");
+      case Formula::Kind::kExists:
+        return UnsupportedAt(file_, f.loc, "existential goal (exists, or not of a forall)");
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status FlattenForall(const Formula& f, size_t i, const std::vector<TypeSet>& types,
+                             std::vector<ObjectId>* binding) {
+    if (i == f.vars.size()) return FlattenGoal(f.children[0], types, binding);
+    const int32_t v = f.vars[i];
+    for (size_t o = 0; o < problem_.objects.size(); ++o) {
+      if (!domain_.types.ObjectInType(problem_.objects[o].types, types[v])) continue;
+      (*binding)[v] = static_cast<ObjectId>(o);
+      SEXTANT_PDDL_RETURN_IF_ERROR(FlattenForall(f, i + 1, types, binding));
+    }
+    (*binding)[v] = -1;
+    return absl::OkStatus();
+  }
+
+  static constexpr size_t kMaxGoals = 1'000'000;
 
   absl::Status ParseMetric(const SExpr& section) {
     if (section.items.size() == 3 && section.items[1].IsAtom("minimize") &&

@@ -1,0 +1,265 @@
+#include "planner/pddl/adl_ground.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace sextant::planner::pddl {
+namespace {
+
+absl::Status TooMany(int64_t limit) {
+  return absl::ResourceExhaustedError(
+      absl::StrCat("more than ", limit, " alternatives in disjunctive normal form"));
+}
+
+void Normalize(Dnf* d) {
+  std::sort(d->begin(), d->end());
+  d->erase(std::unique(d->begin(), d->end()), d->end());
+}
+
+}  // namespace
+
+bool MergeConjunctions(const Conjunction& a, const Conjunction& b, Conjunction* out) {
+  out->clear();
+  out->reserve(a.size() + b.size());
+  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(*out));
+  out->erase(std::unique(out->begin(), out->end()), out->end());
+  // Sorted by (when, fact, positive): p and (not p) at one time are neighbours.
+  for (size_t i = 1; i < out->size(); ++i) {
+    if ((*out)[i].when == (*out)[i - 1].when && (*out)[i].fact == (*out)[i - 1].fact) return false;
+  }
+  return true;
+}
+
+AdlGrounder::AdlGrounder(const TypeTable& types, const std::vector<Object>& objects,
+                         const std::vector<TypeSet>& var_types, LiteralOracle oracle, int64_t max_alternatives,
+                         std::function<bool()> tick)
+    : types_(types), objects_(objects), var_types_(var_types), oracle_(std::move(oracle)),
+      max_alternatives_(max_alternatives), tick_(std::move(tick)) {}
+
+bool AdlGrounder::ForEachAssignment(const std::vector<int32_t>& vars, size_t i, std::vector<ObjectId>* binding,
+                                    const std::function<bool()>& body) {
+  if (i == vars.size()) return body();
+  const int32_t v = vars[i];
+  bool go_on = true;
+  for (size_t o = 0; o < objects_.size() && go_on; ++o) {
+    if (!types_.ObjectInType(objects_[o].types, var_types_[v])) continue;
+    if (!tick_()) {
+      go_on = false;
+      break;
+    }
+    (*binding)[v] = static_cast<ObjectId>(o);
+    go_on = ForEachAssignment(vars, i + 1, binding, body);
+  }
+  (*binding)[v] = -1;
+  return go_on;
+}
+
+bool AdlGrounder::Holds(const Formula& f, Mode mode, std::vector<ObjectId>* binding) {
+  switch (f.kind) {
+    case Formula::Kind::kLiteral: {
+      const LiteralValue v = oracle_(f.literal, *binding);
+      if (v.kind != LiteralValue::Kind::kFluent) return v.kind == LiteralValue::Kind::kTrue;
+      return mode == Mode::kOptimistic || !f.literal.positive || v.reachable;
+    }
+    case Formula::Kind::kAnd:
+      for (const Formula& c : f.children) {
+        if (!Holds(c, mode, binding)) return false;
+      }
+      return true;
+    case Formula::Kind::kOr:
+      for (const Formula& c : f.children) {
+        if (Holds(c, mode, binding)) return true;
+      }
+      return false;
+    case Formula::Kind::kForall:
+      return ForEachAssignment(f.vars, 0, binding, [&] { return Holds(f.children[0], mode, binding); });
+    case Formula::Kind::kExists:
+      return !ForEachAssignment(f.vars, 0, binding, [&] { return !Holds(f.children[0], mode, binding); });
+  }
+  return false;
+}
+
+bool AdlGrounder::RelaxedHolds(const Formula& f, std::vector<ObjectId>* binding) {
+  return Holds(f, Mode::kRelaxed, binding);
+}
+
+void AdlGrounder::VisitAdds(const EffectTree& t, int time, std::vector<ObjectId>* binding,
+                            const std::function<void(const Literal&, const std::vector<ObjectId>&)>& visit) {
+  switch (t.kind) {
+    case EffectTree::Kind::kLiteral:
+      if (t.literal.positive && (time < 0 || t.time == time)) visit(t.literal, *binding);
+      return;
+    case EffectTree::Kind::kAnd:
+      for (const EffectTree& c : t.children) VisitAdds(c, time, binding, visit);
+      return;
+    case EffectTree::Kind::kForall:
+      ForEachAssignment(t.vars, 0, binding, [&] {
+        VisitAdds(t.children[0], time, binding, visit);
+        return true;
+      });
+      return;
+    case EffectTree::Kind::kWhen:
+      // Optimistic: a condition on fluents may come true later, and reachability must not miss
+      // what the effect adds then. Static parts decide exactly.
+      for (const TimedFormula& c : t.condition) {
+        if (!Holds(c.formula, Mode::kOptimistic, binding)) return;
+      }
+      VisitAdds(t.children[0], time, binding, visit);
+      return;
+  }
+}
+
+absl::StatusOr<Dnf> AdlGrounder::And(const Dnf& a, const Dnf& b) const {
+  Dnf out;
+  Conjunction merged;
+  for (const Conjunction& x : a) {
+    for (const Conjunction& y : b) {
+      if (!MergeConjunctions(x, y, &merged)) continue;
+      out.push_back(merged);
+      if (static_cast<int64_t>(out.size()) > max_alternatives_) {
+        Normalize(&out);
+        if (static_cast<int64_t>(out.size()) > max_alternatives_) return TooMany(max_alternatives_);
+      }
+    }
+  }
+  Normalize(&out);
+  return out;
+}
+
+absl::StatusOr<Dnf> AdlGrounder::Not(const Dnf& d) const {
+  // not (C1 or C2 ...) = (not C1) and (not C2) ..., each (not Ci) a disjunction of negated
+  // literals.
+  Dnf out = {{}};
+  for (const Conjunction& c : d) {
+    Dnf negated;
+    for (const GroundLit& l : c) negated.push_back({GroundLit{l.when, l.fact, !l.positive}});
+    absl::StatusOr<Dnf> next = And(out, negated);
+    if (!next.ok()) return next.status();
+    out = std::move(*next);
+    if (out.empty()) break;
+  }
+  return out;
+}
+
+absl::StatusOr<Dnf> AdlGrounder::ToDnf(const Formula& f, When when, std::vector<ObjectId>* binding) {
+  switch (f.kind) {
+    case Formula::Kind::kLiteral: {
+      const LiteralValue v = oracle_(f.literal, *binding);
+      if (v.kind == LiteralValue::Kind::kTrue) return Dnf{{}};
+      if (v.kind == LiteralValue::Kind::kFalse) return Dnf{};
+      // A fact that never becomes true: a positive literal never holds, a negative one always.
+      if (v.fact < 0 || !v.reachable) return f.literal.positive ? Dnf{} : Dnf{{}};
+      return Dnf{{GroundLit{when, v.fact, f.literal.positive}}};
+    }
+    case Formula::Kind::kAnd:
+    case Formula::Kind::kForall: {
+      Dnf out = {{}};
+      absl::Status status;
+      auto conjoin = [&](const Formula& c) {
+        absl::StatusOr<Dnf> d = ToDnf(c, when, binding);
+        if (d.ok()) d = And(out, *d);
+        if (!d.ok()) {
+          status = d.status();
+          return false;
+        }
+        out = std::move(*d);
+        return !out.empty();  // false: the whole conjunction is false
+      };
+      if (f.kind == Formula::Kind::kAnd) {
+        for (const Formula& c : f.children) {
+          if (!conjoin(c)) break;
+        }
+      } else {
+        ForEachAssignment(f.vars, 0, binding, [&] { return conjoin(f.children[0]); });
+      }
+      if (!status.ok()) return status;
+      return out;
+    }
+    case Formula::Kind::kOr:
+    case Formula::Kind::kExists: {
+      Dnf out;
+      absl::Status status;
+      auto disjoin = [&](const Formula& c) {
+        absl::StatusOr<Dnf> d = ToDnf(c, when, binding);
+        if (!d.ok()) {
+          status = d.status();
+          return false;
+        }
+        out.insert(out.end(), d->begin(), d->end());
+        Normalize(&out);
+        if (static_cast<int64_t>(out.size()) > max_alternatives_) {
+          status = TooMany(max_alternatives_);
+          return false;
+        }
+        return !(out.size() == 1 && out[0].empty());  // true already
+      };
+      if (f.kind == Formula::Kind::kOr) {
+        for (const Formula& c : f.children) {
+          if (!disjoin(c)) break;
+        }
+      } else {
+        ForEachAssignment(f.vars, 0, binding, [&] { return disjoin(f.children[0]); });
+      }
+      if (!status.ok()) return status;
+      // A disjunct that is already true makes the others redundant.
+      for (const Conjunction& c : out) {
+        if (c.empty()) return Dnf{{}};
+      }
+      return out;
+    }
+  }
+  return Dnf{};
+}
+
+absl::Status AdlGrounder::Expand(const EffectTree& t, std::vector<ObjectId>* binding,
+                                 std::vector<ConditionalEffect>* out) {
+  return ExpandUnder(t, Dnf{{}}, binding, out);
+}
+
+absl::Status AdlGrounder::ExpandUnder(const EffectTree& t, const Dnf& condition, std::vector<ObjectId>* binding,
+                                      std::vector<ConditionalEffect>* out) {
+  switch (t.kind) {
+    case EffectTree::Kind::kLiteral: {
+      const LiteralValue v = oracle_(t.literal, *binding);
+      if (v.kind != LiteralValue::Kind::kFluent || v.fact < 0 || !v.reachable) return absl::OkStatus();
+      auto it = std::find_if(out->begin(), out->end(),
+                             [&](const ConditionalEffect& e) { return e.condition == condition; });
+      if (it == out->end()) {
+        out->push_back(ConditionalEffect{condition, {}});
+        it = out->end() - 1;
+      }
+      it->effects.push_back(GroundLit{t.time, v.fact, t.literal.positive});
+      return absl::OkStatus();
+    }
+    case EffectTree::Kind::kAnd:
+      for (const EffectTree& c : t.children) {
+        absl::Status s = ExpandUnder(c, condition, binding, out);
+        if (!s.ok()) return s;
+      }
+      return absl::OkStatus();
+    case EffectTree::Kind::kForall: {
+      absl::Status status;
+      ForEachAssignment(t.vars, 0, binding, [&] {
+        status = ExpandUnder(t.children[0], condition, binding, out);
+        return status.ok();
+      });
+      return status;
+    }
+    case EffectTree::Kind::kWhen: {
+      Dnf c = condition;
+      for (const TimedFormula& part : t.condition) {
+        absl::StatusOr<Dnf> d = ToDnf(part.formula, part.when, binding);
+        if (d.ok()) d = And(c, *d);
+        if (!d.ok()) return d.status();
+        c = std::move(*d);
+        if (c.empty()) return absl::OkStatus();  // never applies
+      }
+      return ExpandUnder(t.children[0], c, binding, out);
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace sextant::planner::pddl

@@ -1,0 +1,213 @@
+#include "tests/planner/pddl/adl_simulator.h"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+
+namespace sextant::planner::pddl::testing {
+namespace {
+
+using Key = std::vector<int32_t>;  // {predicate, objects...}
+
+struct Pending {  // one effect literal of a running action, with the conditions still to check
+  int time = 0;
+  Literal literal;
+  std::vector<ObjectId> binding;
+  std::vector<const TimedFormula*> conditions;
+};
+
+struct Running {
+  const Schema* schema = nullptr;
+  std::vector<ObjectId> binding;  // parameters, then a slot per quantified variable
+  std::vector<Pending> pending;
+  std::string name;
+  Time start = 0, end = 0;
+};
+
+class Simulator {
+ public:
+  Simulator(const Domain& d, const Problem& p) : domain_(d), problem_(p) {
+    for (const Atom& a : p.init) state_.insert(KeyOf(a, {}));
+  }
+
+  std::string Run(const std::vector<NamedStep>& plan) {
+    std::vector<Running> running;
+    for (const NamedStep& step : plan) {
+      Running r;
+      r.name = absl::StrCat("(", step.schema);
+      for (const std::string& a : step.args) absl::StrAppend(&r.name, " ", a);
+      r.name += ")";
+      for (const Schema& s : domain_.schemas) {
+        if (s.name == step.schema) r.schema = &s;
+      }
+      if (r.schema == nullptr || r.schema->param_names.size() != step.args.size()) return "unknown " + r.name;
+      for (const std::string& a : step.args) {
+        auto it = problem_.object_by_name.find(a);
+        if (it == problem_.object_by_name.end()) return "unknown object in " + r.name;
+        r.binding.push_back(it->second);
+      }
+      r.binding.resize(r.schema->param_names.size() + r.schema->quantified_types.size(), -1);
+      r.start = step.start;
+      r.end = step.start + step.duration;
+      running.push_back(std::move(r));
+    }
+    std::set<Time> times;
+    for (const Running& r : running) {
+      times.insert(r.start);
+      times.insert(r.end);
+    }
+    for (Time t : times) {
+      // Conditions of every happening at t, on the state before them.
+      for (Running& r : running) {
+        const bool starts = r.start == t, ends = r.end == t;
+        if (starts && !Holds(r, kAtStart)) return absl::StrCat(r.name, ": at-start condition fails at ", t);
+        if (ends && !Holds(r, kAtEnd)) return absl::StrCat(r.name, ": at-end condition fails at ", t);
+        if (starts) Collect(r);
+        if (starts) DecideConditions(r, kAtStart);
+        if (ends) DecideConditions(r, kAtEnd);
+      }
+      std::vector<Key> adds, dels;
+      for (Running& r : running) {
+        for (int k = 0; k < 2; ++k) {
+          if ((k == 0 ? r.start : r.end) != t) continue;
+          for (const Literal& l : r.schema->effects[k]) (l.positive ? adds : dels).push_back(KeyOf(l.atom, r.binding));
+          for (const Pending& p : r.pending) {
+            if (p.time == k && p.conditions.empty()) (p.literal.positive ? adds : dels).push_back(KeyOf(p.literal.atom, p.binding));
+          }
+        }
+      }
+      for (const Key& k : dels) state_.erase(k);
+      for (const Key& k : adds) state_.insert(k);
+      for (Running& r : running) {
+        if (r.start <= t && t < r.end && !Holds(r, kOverAll)) {
+          return absl::StrCat(r.name, ": over-all condition fails after ", t);
+        }
+      }
+    }
+    for (const Literal& g : problem_.goals) {
+      if (state_.contains(KeyOf(g.atom, {})) != g.positive) return "goal fails at the end";
+    }
+    return "";
+  }
+
+ private:
+  Key KeyOf(const Atom& a, const std::vector<ObjectId>& binding) const {
+    Key key = {a.predicate};
+    for (const Term& t : a.args) key.push_back(t.is_var ? binding[t.id] : t.id);
+    return key;
+  }
+
+  bool LiteralHolds(const Literal& l, const std::vector<ObjectId>& binding) const {
+    const Key key = KeyOf(l.atom, binding);
+    const bool truth = l.atom.predicate == kEquality ? key[1] == key[2] : state_.contains(key);
+    return truth == l.positive;
+  }
+
+  const TypeSet& VarType(const Schema& s, int32_t v) const {
+    return v < static_cast<int32_t>(s.param_types.size()) ? s.param_types[v] : s.quantified_types[v - s.param_types.size()];
+  }
+
+  // Calls body for each assignment of `vars`; stops (returning false) when body returns false.
+  bool ForAll(const Schema& s, const std::vector<int32_t>& vars, size_t i, std::vector<ObjectId>& b,
+              const std::function<bool()>& body) const {
+    if (i == vars.size()) return body();
+    for (size_t o = 0; o < problem_.objects.size(); ++o) {
+      if (!domain_.types.ObjectInType(problem_.objects[o].types, VarType(s, vars[i]))) continue;
+      b[vars[i]] = static_cast<ObjectId>(o);
+      if (!ForAll(s, vars, i + 1, b, body)) return false;
+    }
+    return true;
+  }
+
+  bool Eval(const Schema& s, const Formula& f, std::vector<ObjectId>& b) const {
+    switch (f.kind) {
+      case Formula::Kind::kLiteral:
+        return LiteralHolds(f.literal, b);
+      case Formula::Kind::kAnd:
+        return std::all_of(f.children.begin(), f.children.end(), [&](const Formula& c) { return Eval(s, c, b); });
+      case Formula::Kind::kOr:
+        return std::any_of(f.children.begin(), f.children.end(), [&](const Formula& c) { return Eval(s, c, b); });
+      case Formula::Kind::kForall:
+        return ForAll(s, f.vars, 0, b, [&] { return Eval(s, f.children[0], b); });
+      case Formula::Kind::kExists:
+        return !ForAll(s, f.vars, 0, b, [&] { return !Eval(s, f.children[0], b); });
+    }
+    return false;
+  }
+
+  bool Holds(Running& r, When when) const {
+    for (const Literal& l : r.schema->conditions[when]) {
+      if (!LiteralHolds(l, r.binding)) return false;
+    }
+    for (const TimedFormula& f : r.schema->formulas) {
+      if (f.when == when && !Eval(*r.schema, f.formula, r.binding)) return false;
+    }
+    return true;
+  }
+
+  // The effect literals of the action's trees, each with the conditions that guard it.
+  void Collect(Running& r) {
+    std::vector<const TimedFormula*> conditions;
+    std::function<void(const EffectTree&)> walk = [&](const EffectTree& t) {
+      switch (t.kind) {
+        case EffectTree::Kind::kLiteral:
+          r.pending.push_back(Pending{t.time, t.literal, r.binding, conditions});
+          return;
+        case EffectTree::Kind::kAnd:
+          for (const EffectTree& c : t.children) walk(c);
+          return;
+        case EffectTree::Kind::kForall:
+          ForAll(*r.schema, t.vars, 0, r.binding, [&] {
+            walk(t.children[0]);
+            return true;
+          });
+          return;
+        case EffectTree::Kind::kWhen: {
+          const size_t before = conditions.size();
+          for (const TimedFormula& c : t.condition) conditions.push_back(&c);
+          walk(t.children[0]);
+          conditions.resize(before);
+          return;
+        }
+      }
+    };
+    for (const EffectTree& t : r.schema->effect_trees) walk(t);
+  }
+
+  // Checks the conditions due at `when` on the current state: an effect whose condition fails
+  // is dropped.
+  void DecideConditions(Running& r, When when) {
+    std::vector<Pending> kept;
+    for (Pending& p : r.pending) {
+      bool ok = true;
+      std::vector<const TimedFormula*> rest;
+      for (const TimedFormula* c : p.conditions) {
+        if (c->when != when) {
+          rest.push_back(c);
+        } else if (!Eval(*r.schema, c->formula, p.binding)) {
+          ok = false;
+        }
+      }
+      if (!ok) continue;
+      p.conditions = std::move(rest);
+      kept.push_back(std::move(p));
+    }
+    r.pending = std::move(kept);
+  }
+
+  const Domain& domain_;
+  const Problem& problem_;
+  std::set<Key> state_;
+};
+
+}  // namespace
+
+std::string SimulateAdlPlan(const Domain& domain, const Problem& problem, const std::vector<NamedStep>& plan) {
+  Simulator sim(domain, problem);
+  return sim.Run(plan);
+}
+
+}  // namespace sextant::planner::pddl::testing

@@ -1,0 +1,32 @@
+#ifndef SEXTANT_TESTS_PLANNER_PDDL_ADL_SIMULATOR_H_
+#define SEXTANT_TESTS_PLANNER_PDDL_ADL_SIMULATOR_H_
+
+// An independent check of a temporal plan against the lifted ADL semantics (not the ground
+// Task the front end compiles): actions are read by name only, formulas are evaluated
+// directly on the state (quantifiers over the problem's objects), conditional effects are
+// decided at their happenings. Happenings at one time are simultaneous: all their conditions
+// are checked on the state before them, then deletes and adds apply (adds win). Over-all
+// conditions are checked after every happening inside the action's interval, goals at the end.
+// Timed initial literals are not simulated (the ADL examples have none).
+
+#include <string>
+#include <vector>
+
+#include "planner/pddl/ast.h"
+#include "planner/task.h"
+
+namespace sextant::planner::pddl::testing {
+
+struct NamedStep {
+  Time start = 0;
+  Time duration = 0;
+  std::string schema;
+  std::vector<std::string> args;
+};
+
+// "" if the plan is valid, else what fails first and when.
+std::string SimulateAdlPlan(const Domain& domain, const Problem& problem, const std::vector<NamedStep>& plan);
+
+}  // namespace sextant::planner::pddl::testing
+
+#endif  // SEXTANT_TESTS_PLANNER_PDDL_ADL_SIMULATOR_H_
