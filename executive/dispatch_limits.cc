@@ -87,4 +87,34 @@ DispatchLimits::Hold DispatchLimits::WaitOf(const planner::Plan& plan,
   return hold;
 }
 
+DispatchLimits::State DispatchLimits::ExportState() const {
+  State s;
+  s.links = links_;
+  s.observation_delay = observation_delay_;
+  s.dirty = dirty_;
+  s.controllable = controllable_;
+  s.problem = problem_;
+  s.earliest = result_.earliest;
+  s.latest = result_.latest;
+  s.waits = result_.waits;
+  s.wait_begin = wait_begin_;
+  s.checks = checks_;
+  return s;
+}
+
+void DispatchLimits::ImportState(State s) {
+  links_ = std::move(s.links);
+  observation_delay_ = s.observation_delay;
+  dirty_ = s.dirty;
+  controllable_ = s.controllable;
+  problem_ = std::move(s.problem);
+  result_ = stn::DcResult{};
+  result_.controllable = controllable_;
+  result_.earliest = std::move(s.earliest);
+  result_.latest = std::move(s.latest);
+  result_.waits = std::move(s.waits);
+  wait_begin_ = std::move(s.wait_begin);
+  checks_ = s.checks;
+}
+
 }  // namespace sextant::executive

@@ -48,6 +48,23 @@ class DispatchLimits {
 
   int64_t checks() const { return checks_; }  // DC checks run (for tests and benchmarks)
 
+  // Snapshots: the limits as they are, including a result computed before later clock steps
+  // (Active refreshes only after an execution or a new plan, not when now moves): a limits
+  // object refreshed on the restored plan could answer differently from the live one.
+  struct State {
+    std::vector<stn::ContingentLink> links;
+    stn::Time observation_delay = 0;
+    bool dirty = true;
+    bool controllable = false;
+    std::string problem;
+    std::vector<stn::Time> earliest, latest;
+    std::vector<stn::Wait> waits;
+    std::vector<int32_t> wait_begin;
+    int64_t checks = 0;
+  };
+  State ExportState() const;
+  void ImportState(State state);
+
  private:
   void Refresh(const planner::Plan& plan);
 

@@ -116,6 +116,56 @@ Executive::Executive(planner::Plan plan, std::unique_ptr<PolicySearch> search,
   Rebuild();
 }
 
+ExecutiveState Executive::ExportState() const {
+  ExecutiveState s;
+  s.pending = pending_;
+  s.frontier.assign(frontier_.begin(), frontier_.end());
+  s.queue = queue_;
+  s.last_tick = last_tick_;
+  s.last_now = last_now_;
+  s.search = search_->ExportState();
+  s.limits = limits_.ExportState();
+  return s;
+}
+
+absl::StatusOr<std::unique_ptr<Executive>> Executive::Restore(
+    planner::Plan plan, std::unique_ptr<PolicySearch> search, ExecutiveOptions options,
+    ExecutiveState state) {
+  absl::StatusOr<std::unique_ptr<Executive>> e =
+      Create(std::move(plan), std::move(search), options);
+  if (!e.ok()) return e.status();
+  Executive& x = **e;
+  const int32_t num_tp = x.plan_.stn.num_timepoints();
+  if (state.pending.size() != static_cast<size_t>(num_tp)) {
+    return absl::InvalidArgumentError(absl::StrCat("executive state: ", state.pending.size(),
+                                                   " pending counts for ", num_tp,
+                                                   " timepoints"));
+  }
+  for (TimepointId t : state.frontier) {
+    if (t <= stn::kOrigin || t >= num_tp) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("executive state: frontier timepoint ", t, " of ", num_tp));
+    }
+  }
+  for (const Observation& o : state.queue) {
+    if (o.step < 0 || o.step >= static_cast<StepId>(x.plan_.steps.size())) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("executive state: queued observation of unknown step ", o.step));
+    }
+  }
+  if (!x.search_->ImportState(state.search)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "executive state: the ", std::string(x.search_->name()), " search's state does not fit the plan"));
+  }
+  x.pending_ = std::move(state.pending);
+  x.frontier_ = std::set<TimepointId>(state.frontier.begin(), state.frontier.end());
+  x.queue_ = std::move(state.queue);
+  x.last_tick_ = state.last_tick;
+  x.last_now_ = state.last_now;
+  x.limits_.ImportState(std::move(state.limits));
+  return e;
+}
+
 TimepointRole Executive::role(TimepointId t) const {
   if (t < 0 || t >= static_cast<TimepointId>(info_.size())) return TimepointRole::kUnused;
   return info_[t].role;

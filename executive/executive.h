@@ -138,6 +138,19 @@ struct ExecutiveOptions {
 // How the executive treats a timepoint (per plan version).
 enum class TimepointRole { kControllable, kContingent, kScheduled, kUnused };
 
+// The executive's state beyond its plan (which carries executions, statuses and the STN), for
+// snapshots: restored over a plan equal to the live one, the executive decides as the live one
+// would. Roles and successor lists are derived from the plan (Rebuild) and not part of it.
+struct ExecutiveState {
+  std::vector<int32_t> pending;       // per timepoint: predecessors not yet executed
+  std::vector<TimepointId> frontier;  // ascending
+  std::vector<Observation> queue;     // observations not yet applied
+  int64_t last_tick = -1;
+  Time last_now = -stn::kInfinity;
+  std::vector<int32_t> search;        // PolicySearch::ExportState
+  DispatchLimits::State limits;
+};
+
 class Executive {
  public:
   // Takes its own copy of the plan: it executes timepoints in that copy's STN and records step
@@ -164,6 +177,14 @@ class Executive {
   // One tick of Algorithm 1. INVALID_ARGUMENT (nothing changed) when the tick's time is earlier
   // than the previous tick's.
   absl::StatusOr<TickResult> Tick(const executive::Tick& tick);
+
+  // Snapshots (ExecutiveState). Restore is Create over `plan` (the plan as exported, with its
+  // version) followed by the state; INVALID_ARGUMENT when the state does not fit the plan.
+  ExecutiveState ExportState() const;
+  static absl::StatusOr<std::unique_ptr<Executive>> Restore(planner::Plan plan,
+                                                            std::unique_ptr<PolicySearch> search,
+                                                            ExecutiveOptions options,
+                                                            ExecutiveState state);
 
   const planner::Plan& plan() const { return plan_; }
   PolicySearch& search() { return *search_; }

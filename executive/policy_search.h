@@ -77,6 +77,14 @@ class PolicySearch {
 
   // Bytes held for the bound plan (the cost of caching, for the benchmarks).
   virtual size_t MemoryBytes() const = 0;
+
+  // Snapshots: what a search keeps from one question to the next that its answers depend on
+  // beyond Bind(plan) (TemporalSearch: the tight labels of the last tick, taken from the bounds
+  // as they were then). Caches that only save time are not part of it: a search rebuilt by
+  // Bind answers the same. Empty for searches that keep nothing (the default).
+  virtual std::vector<int32_t> ExportState() const { return {}; }
+  // After Bind: restores ExportState's output. False when it does not fit the bound plan.
+  virtual bool ImportState(const std::vector<int32_t>& state) { return state.empty(); }
 };
 
 // "paper" | "cached" | "temporal" | "proactive" | "deferred"; INVALID_ARGUMENT naming the

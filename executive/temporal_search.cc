@@ -194,4 +194,22 @@ size_t TemporalSearch::MemoryBytes() const {
          early_.capacity() * sizeof(EarlyGoal);
 }
 
+std::vector<int32_t> TemporalSearch::ExportState() const {
+  std::vector<int32_t> out;
+  out.reserve(label_.size() + 1);
+  out.push_back(ticked_ ? 1 : 0);
+  out.insert(out.end(), label_.begin(), label_.end());
+  return out;
+}
+
+bool TemporalSearch::ImportState(const std::vector<int32_t>& state) {
+  if (state.empty() || state.size() != label_.size() + 1) return false;
+  for (size_t i = 1; i < state.size(); ++i) {
+    if (state[i] < -1 || state[i] >= static_cast<int32_t>(early_.size())) return false;
+  }
+  ticked_ = state[0] != 0;
+  label_.assign(state.begin() + 1, state.end());
+  return true;
+}
+
 }  // namespace sextant::executive

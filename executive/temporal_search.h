@@ -56,6 +56,9 @@ class TemporalSearch : public PolicySearch {
   PolicyDecision PolicyFor(StepId step, Happening at) override;
   std::vector<StepId> ExplainPath(StepId step, Happening at) override;
   size_t MemoryBytes() const override;
+  // The labels of the last tick (and whether one ran), as the live search answers with them.
+  std::vector<int32_t> ExportState() const override;
+  bool ImportState(const std::vector<int32_t>& state) override;
 
  private:
   struct EarlyGoal {

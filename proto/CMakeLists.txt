@@ -2,7 +2,7 @@
 # `sextant_proto`. protoc runs through an explicit command (CMake's protobuf_generate derives
 # output paths awkwardly on this CMake): outputs land in ${CMAKE_CURRENT_BINARY_DIR}, so that
 # includes read "sextant/v1/sextant.pb.h".
-set(SEXTANT_PROTOS sextant/v1/sextant.proto)
+set(SEXTANT_PROTOS sextant/v1/sextant.proto sextant/v1/snapshot.proto)
 set(SEXTANT_PROTO_SRCS)
 foreach(proto ${SEXTANT_PROTOS})
   get_filename_component(dir ${proto} DIRECTORY)
@@ -23,6 +23,9 @@ foreach(proto ${SEXTANT_PROTOS})
 endforeach()
 
 add_library(sextant_proto STATIC ${SEXTANT_PROTO_SRCS})
+# Generated files each define the same file-scope tables (schemas, file_default_instances):
+# they cannot share a unity batch.
+set_target_properties(sextant_proto PROPERTIES UNITY_BUILD OFF)
 # SYSTEM: generated code is not held to our warning flags.
 target_include_directories(sextant_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(sextant_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)

@@ -165,6 +165,32 @@ size_t EventLog::subscribers() const {
   return n;
 }
 
+std::vector<Event> EventLog::History() const {
+  std::lock_guard<std::mutex> l(mu_);
+  return std::vector<Event>(events_.begin(), events_.end());
+}
+
+absl::Status EventLog::Restore(std::vector<Event> events, int64_t last_sequence) {
+  std::lock_guard<std::mutex> l(mu_);
+  if (closed_ || !subscriptions_.empty()) {
+    return absl::FailedPreconditionError("event log: restored only before any subscriber");
+  }
+  for (size_t i = 0; i < events.size(); ++i) {
+    const int64_t want = last_sequence - static_cast<int64_t>(events.size() - 1 - i);
+    if (events[i].sequence != want || want < 1 || events[i].payload == nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "event log: event ", i, " has sequence ", events[i].sequence, ", expected ", want));
+    }
+  }
+  if (last_sequence < 0) {
+    return absl::InvalidArgumentError("event log: negative last sequence");
+  }
+  const size_t skip = events.size() > history_ ? events.size() - history_ : 0;
+  events_.assign(events.begin() + static_cast<std::ptrdiff_t>(skip), events.end());
+  last_sequence_ = last_sequence;
+  return absl::OkStatus();
+}
+
 void EventLog::PruneLocked() {
   subscriptions_.erase(
       std::remove_if(subscriptions_.begin(), subscriptions_.end(),

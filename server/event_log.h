@@ -103,6 +103,14 @@ class EventLog {
   bool closed() const;
   size_t subscribers() const;  // live (not detached, not ended) subscriptions
 
+  // Mission snapshots (server/snapshot.h): the kept events, oldest first; and a log refilled
+  // with them as a replay would have left it (the last `history` of them kept), numbering on
+  // after `last_sequence`. Restore only before any subscriber and before Close:
+  // FAILED_PRECONDITION otherwise; INVALID_ARGUMENT when the events are not consecutive or do
+  // not end at last_sequence.
+  std::vector<Event> History() const;
+  absl::Status Restore(std::vector<Event> events, int64_t last_sequence);
+
  private:
   void PruneLocked();
 

@@ -47,6 +47,13 @@ struct MissionLimits {
   // matches planner/replan EditOptions::max_total_expansions (5x the per-search default).
   // <= 0: unlimited.
   int64_t edit_max_total_expansions = 100000;
+  // Mission snapshots (server/snapshot.h): with a journal, the mission's whole state is
+  // journaled after every this many journaled records (inputs and clock steps), and a restart
+  // replays only the records after the last snapshot. 100: a restart then replays at most 100
+  // records per mission, whatever the mission's length, while a snapshot (15 to 105 KB on the
+  // paper's mission, most of it the event history and the STN) costs the input that triggers
+  // it about one more journaled append, 1 in 100 times (docs/journal.md#snapshots). <= 0: none.
+  int64_t snapshot_every_records = 100;
 };
 
 }  // namespace sextant::server

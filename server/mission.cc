@@ -72,11 +72,10 @@ int64_t UnitSeconds(v1::TimeUnit unit) {
 
 Mission::~Mission() = default;
 
-absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
-                                                         const v1::CreateMissionRequest& request,
-                                                         std::shared_ptr<PlanReviser> reviser,
-                                                         Publisher publish,
-                                                         const MissionLimits& limits) {
+absl::StatusOr<std::unique_ptr<Mission>> Mission::Prepare(
+    std::string id, const v1::CreateMissionRequest& request, const MissionLimits& limits,
+    std::unique_ptr<executive::PolicySearch>* search_out,
+    std::vector<planner::pddl::GroundLiteral>* configured_out) {
   // Sizes first: nothing is parsed or copied of a request over the limits.
   if (static_cast<int64_t>(request.domain_pddl().size()) > limits.max_pddl_bytes) {
     return absl::ResourceExhaustedError(
@@ -270,6 +269,25 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
     }
     configured.push_back(*lit);
   }
+  *search_out = std::move(*search);
+  *configured_out = std::move(configured);
+  return m;
+}
+
+absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
+                                                         const v1::CreateMissionRequest& request,
+                                                         std::shared_ptr<PlanReviser> reviser,
+                                                         Publisher publish,
+                                                         const MissionLimits& limits) {
+  std::unique_ptr<executive::PolicySearch> search;
+  std::vector<planner::pddl::GroundLiteral> configured;
+  absl::StatusOr<std::unique_ptr<Mission>> prepared =
+      Prepare(std::move(id), request, limits, &search, &configured);
+  if (!prepared.ok()) return prepared.status();
+  std::unique_ptr<Mission> m = std::move(*prepared);
+  const v1::MissionConfig& config = *m->config_;
+  const std::string problem_name =
+      request.problem_name().empty() ? "problem.pddl" : request.problem_name();
 
   planner::pop::SolveOptions solve;
   solve.search.time_limit_seconds =
@@ -302,11 +320,8 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
         absl::StrCat("no plan for ", problem_name, " meets its deadlines for every contingent "
                      "duration: ", dc));
   }
-  executive::ExecutiveOptions options;
-  options.tick_period = m->tick_period_;
-  options.explain = true;
   absl::StatusOr<std::unique_ptr<executive::Executive>> exec =
-      executive::Executive::Create(std::move(plan), std::move(*search), options);
+      executive::Executive::Create(std::move(plan), std::move(search), m->ExecutiveOptionsOf());
   if (!exec.ok()) return absl::InternalError(exec.status().message());
   m->executive_ = std::move(*exec);
   m->reviser_ = std::move(reviser);
@@ -317,6 +332,13 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
   m->PublishState(v1::EXECUTING, "initial plan ready");
   m->RunTick();
   return m;
+}
+
+executive::ExecutiveOptions Mission::ExecutiveOptionsOf() const {
+  executive::ExecutiveOptions options;
+  options.tick_period = tick_period_;
+  options.explain = true;
+  return options;
 }
 
 size_t Mission::MemoryBytes() const {

@@ -68,6 +68,10 @@ class AdvanceClockRequest;
 class Observation;
 }  // namespace sextant::v1
 
+namespace sextant::snapshot::v1 {
+class Mission;
+}  // namespace sextant::snapshot::v1
+
 namespace sextant::server {
 
 using stn::Time;
@@ -96,6 +100,20 @@ class Mission {
                                                          Publisher publish,
                                                          const MissionLimits& limits = {});
   ~Mission();
+
+  // Snapshots (server/snapshot.h). ExportState writes everything a replay of the mission's
+  // inputs would have rebuilt (plan, executive, queues, clock, reported waits...; not the
+  // configuration or task, which the creation request gives). Restore rebuilds a mission from
+  // its creation request and such a state without planning and without publishing anything:
+  // it then behaves exactly as the mission that exported it. INVALID_ARGUMENT when the state
+  // does not fit the request's task (a damaged or foreign snapshot).
+  void ExportState(snapshot::v1::Mission* out) const;
+  static absl::StatusOr<std::unique_ptr<Mission>> Restore(std::string id,
+                                                          const v1::CreateMissionRequest& request,
+                                                          std::shared_ptr<PlanReviser> reviser,
+                                                          Publisher publish,
+                                                          const MissionLimits& limits,
+                                                          const snapshot::v1::Mission& state);
 
   const std::string& id() const { return id_; }
   const v1::MissionConfig& config() const { return *config_; }
@@ -165,6 +183,14 @@ class Mission {
 
  private:
   Mission() = default;
+  // Create's first part, shared with Restore: checks the request and its configuration,
+  // loads the task and sets the clock; returns the policy search and the configured goal
+  // literals for the initial plan.
+  static absl::StatusOr<std::unique_ptr<Mission>> Prepare(
+      std::string id, const v1::CreateMissionRequest& request, const MissionLimits& limits,
+      std::unique_ptr<executive::PolicySearch>* search,
+      std::vector<planner::pddl::GroundLiteral>* configured);
+  executive::ExecutiveOptions ExecutiveOptionsOf() const;
   void RunTick();
   // Moves now to `t` (now <= t < next tick) and runs a decision round there.
   void React(Time t);

@@ -6,6 +6,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "sextant/v1/sextant.pb.h"
+#include "sextant/v1/snapshot.pb.h"
+#include "server/snapshot.h"
 #include "spdlog/spdlog.h"
 
 namespace sextant::server {
@@ -111,6 +113,7 @@ void MissionHost::Start(v1::CreateMissionRequest request, std::shared_ptr<PlanRe
       }
     }
     self->next_seq_ = 2;
+    self->snapshot_every_ = limits.snapshot_every_records;
     if (absl::Status st = self->CreateMission(request, reviser, limits); !st.ok()) {
       if (self->journal_ != nullptr) {
         if (absl::Status del = self->journal_->DeleteMission(self->id_); !del.ok()) {
@@ -151,31 +154,62 @@ void MissionHost::Recover(std::vector<journal::Record> records,
         !request.ParseFromString(first.payload)) {
       return fail(first, "the first record is not a valid mission creation");
     }
-    if (absl::Status st = self->CreateMission(request, reviser, limits); !st.ok()) {
-      out.creation_failed = true;
-      return fail(first, absl::StrCat("the creation fails on replay: ", st.ToString()));
+    // The per-mission sequence is checked whole first: snapshots are numbered in it too, and
+    // a gap before the snapshot used would otherwise go unnoticed.
+    for (size_t i = 1; i < records.size(); ++i) {
+      if (records[i].seq != static_cast<int64_t>(i) + 1) {
+        return fail(records[i], absl::StrCat("out of sequence (expected ", i + 1, ")"));
+      }
+    }
+    self->snapshot_every_ = limits.snapshot_every_records;
+    // The last snapshot that is valid; without one, the whole history from the creation.
+    size_t start = 1;
+    for (size_t k = records.size(); k-- > 1;) {
+      if (records[k].method != kSnapshotMethod) continue;
+      std::string why;
+      if (self->RestoreFrom(records, k, request, reviser, limits, &why)) {
+        start = k + 1;
+        out.snapshot_seq = records[k].seq;
+        self->last_snapshot_seq_ = records[k].seq;
+        break;
+      }
+      spdlog::warn("mission={} snapshot at record {} not used ({}): replaying from an earlier "
+                   "one or from the creation",
+                   self->id_, records[k].seq, why);
+      out.skipped_snapshots.push_back(absl::StrCat("record ", records[k].seq, ": ", why));
+    }
+    if (start == 1) {
+      if (absl::Status st = self->CreateMission(request, reviser, limits); !st.ok()) {
+        out.creation_failed = true;
+        return fail(first, absl::StrCat("the creation fails on replay: ", st.ToString()));
+      }
     }
     // Each record was one operation when it was taken, and after each operation a mission
     // that stopped running closed its event stream: what it published after that (an
     // EndMission of a completed mission) was never an event, and must not become one here.
     self->CloseStreamIfDone();
-    for (size_t i = 1; i < records.size(); ++i) {
+    // Idempotency keys: those of every record (the snapshot's list also holds them; the
+    // records before a snapshot are still in the journal).
+    for (const journal::Record& r : records) {
+      if (!r.request_id.empty()) self->request_ids_.insert(r.request_id);
+    }
+    for (size_t i = start; i < records.size(); ++i) {
       const journal::Record& r = records[i];
-      if (r.seq != static_cast<int64_t>(i) + 1) {
-        return fail(r, absl::StrCat("out of sequence (expected ", i + 1, ")"));
-      }
       if (r.at != self->mission_->now()) {
         return fail(r, absl::StrCat("the replay diverged: recorded at mission time ", r.at,
                                     ", replayed at ", self->mission_->now()));
       }
+      if (r.method == kSnapshotMethod) {
+        self->last_snapshot_seq_ = r.seq;  // a snapshot not used: its state is the replay's
+        continue;
+      }
       if (absl::Status st = self->Replay(r); !st.ok()) {
         return fail(r, std::string(st.message()));
       }
-      if (!r.request_id.empty()) self->request_ids_.insert(r.request_id);
+      ++out.inputs;
       self->CloseStreamIfDone();
     }
     self->next_seq_ = static_cast<int64_t>(records.size()) + 1;
-    out.inputs = records.size() - 1;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     self->AfterOperation();
     // The clock waits for StartServing: mission time must not pass while no one can reach
@@ -187,6 +221,76 @@ void MissionHost::Recover(std::vector<journal::Record> records,
     out.status = absl::UnavailableError("the server is shutting down");
     done(out);
   }
+}
+
+bool MissionHost::RestoreFrom(const std::vector<journal::Record>& records, size_t k,
+                              const v1::CreateMissionRequest& request,
+                              const std::shared_ptr<PlanReviser>& reviser,
+                              const MissionLimits& limits, std::string* why) {
+  const journal::Record& r = records[k];
+  absl::StatusOr<std::unique_ptr<snapshot::v1::SnapshotBody>> body = UnwrapSnapshot(r.payload);
+  if (!body.ok()) {
+    *why = std::string(body.status().message());
+    return false;
+  }
+  absl::StatusOr<std::unique_ptr<Mission>> mission = Mission::Restore(
+      id_, request, reviser,
+      [this](v1::MissionEvent& event) {
+        event.clear_sequence();
+        return log_.Publish(event.SerializeAsString());
+      },
+      limits, (*body)->mission());
+  if (!mission.ok()) {
+    *why = std::string(mission.status().message());
+    return false;
+  }
+  if ((*mission)->now() != r.at) {
+    *why = absl::StrCat("it is at mission time ", (*mission)->now(), ", its record at ", r.at);
+    return false;
+  }
+  std::vector<Event> events;
+  events.reserve(static_cast<size_t>((*body)->events_size()));
+  for (const snapshot::v1::Event& e : (*body)->events()) {
+    events.push_back({e.sequence(), std::make_shared<const std::string>(e.payload())});
+  }
+  if ((*mission)->last_sequence() > (*body)->last_event_sequence()) {
+    *why = "its mission published events beyond its event history";
+    return false;
+  }
+  // Validates before it changes anything: on a refusal the log is as it was.
+  if (absl::Status st = log_.Restore(std::move(events), (*body)->last_event_sequence());
+      !st.ok()) {
+    *why = std::string(st.message());
+    return false;
+  }
+  mission_ = std::move(*mission);
+  for (const std::string& id : (*body)->request_ids()) request_ids_.insert(id);
+  return true;
+}
+
+void MissionHost::MaybeSnapshot() {
+  if (journal_ == nullptr || mission_ == nullptr || snapshot_every_ <= 0 ||
+      next_seq_ - 1 - last_snapshot_seq_ < snapshot_every_) {
+    return;
+  }
+  snapshot::v1::SnapshotBody body;
+  mission_->ExportState(body.mutable_mission());
+  for (const Event& e : log_.History()) {
+    snapshot::v1::Event* out = body.add_events();
+    out->set_sequence(e.sequence);
+    out->set_payload(*e.payload);
+  }
+  body.set_last_event_sequence(log_.last_sequence());
+  for (const std::string& id : request_ids_) body.add_request_ids(id);  // a set: sorted
+  absl::Status st = journal_->Append(
+      {id_, next_seq_, kSnapshotMethod, WrapSnapshot(body), mission_->now(), ""});
+  if (!st.ok()) {
+    spdlog::warn("mission={} snapshot not journaled (tried again after the next operation): {}",
+                 id_, std::string(st.message()));
+    return;
+  }
+  last_snapshot_seq_ = next_seq_;
+  ++next_seq_;
 }
 
 absl::Status MissionHost::Replay(const journal::Record& r) {
@@ -346,6 +450,7 @@ void MissionHost::AfterOperation() {
   mission_->ReleaseRetiredPlan();
   RefreshInfo();
   if (!mission_->running() && !log_.closed()) log_.Close(absl::OkStatus(), /*discard=*/false);
+  MaybeSnapshot();
 }
 
 void MissionHost::ScheduleTick() {

@@ -71,15 +71,21 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
              std::function<void(const absl::Status&)> done, const MissionLimits& limits = {});
 
   // Rebuilds the mission from its journal records (records[0]: its creation) on its own
-  // thread, then calls `done` there. Its clock does not start: StartServing starts it. Errors
+  // thread, then calls `done` there. It starts from the last snapshot record that is valid
+  // (server/snapshot.h) and replays only the records after it; without one (a journal written
+  // before snapshots, or every snapshot damaged) from the creation. Its clock does not start: StartServing starts it. Errors
   // name the mission and the record (a record that does not parse, a replay that reaches a
   // different mission time than the one recorded). `creation_failed` is set when the creation
   // itself failed to replay.
   struct RecoverOutcome {
     absl::Status status;
     bool creation_failed = false;
-    size_t inputs = 0;  // records replayed after the creation
+    size_t inputs = 0;  // records replayed after the creation or the snapshot used
     double seconds = 0;  // wall time of the replay
+    int64_t snapshot_seq = 0;  // the snapshot the replay started from (0: the creation)
+    // Snapshots skipped (damaged, an unknown format, not fitting the mission), with why: each
+    // is logged as a warning, and the replay fell back to an earlier one or the creation.
+    std::vector<std::string> skipped_snapshots;
   };
   void Recover(std::vector<journal::Record> records, std::shared_ptr<PlanReviser> reviser,
                std::function<void(const RecoverOutcome&)> done, const MissionLimits& limits = {});
@@ -127,6 +133,17 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   void ScheduleTick();
   void Tick();
   void AfterOperation();
+  // With a journal: journals a snapshot of the mission when limits.snapshot_every_records
+  // records were journaled since the last one (or the creation). After an operation only, when
+  // everything journaled so far has been applied. A snapshot that cannot be journaled is
+  // logged and tried again after the next operation: it is never needed for correctness.
+  void MaybeSnapshot();
+  // Recover's start: the mission restored from the snapshot record records[k]; false (with
+  // the reason in *why) when that snapshot cannot be used.
+  bool RestoreFrom(const std::vector<journal::Record>& records, size_t k,
+                   const v1::CreateMissionRequest& request,
+                   const std::shared_ptr<PlanReviser>& reviser, const MissionLimits& limits,
+                   std::string* why);
   // Journals and takes a clock step to `target` (nothing when it would change nothing).
   // False when the journal could not be written (the step is not taken).
   bool AdvanceTo(stn::Time target);
@@ -152,6 +169,8 @@ class MissionHost : public std::enable_shared_from_this<MissionHost> {
   stn::Time epoch_time_ = 0;
   int64_t next_seq_ = 1;                // the journal sequence number of the next record
   std::set<std::string> request_ids_;  // idempotency keys of the inputs applied
+  int64_t snapshot_every_ = 0;         // MissionLimits::snapshot_every_records
+  int64_t last_snapshot_seq_ = 1;      // the last snapshot record's seq (1: the creation)
   // Declared last: destroyed (and joined) first, while the members above still exist.
   SerialExecutor executor_;
 };

@@ -336,9 +336,17 @@ class ServiceImpl final : public v1::Sextant::CallbackService {
             absl::Status error;
             if (o.status.ok()) {
               h->StartServing();  // queued before any call can reach it
-              spdlog::info("mission={} recovered: {} inputs replayed in {:.3f} s, last sequence "
-                           "{}; served",
-                           id, o.inputs, o.seconds, h->log().last_sequence());
+              for (const std::string& why : o.skipped_snapshots) {
+                spdlog::warn("mission={} snapshot skipped: {}", id, why);
+              }
+              spdlog::info("mission={} recovered: {} inputs replayed {} in {:.3f} s, last "
+                           "sequence {}; served",
+                           id, o.inputs,
+                           o.snapshot_seq > 0
+                               ? absl::StrCat("after the snapshot at journal record ",
+                                              o.snapshot_seq)
+                               : std::string("from the creation"),
+                           o.seconds, h->log().last_sequence());
             } else if (o.creation_failed && count == 1) {
               spdlog::warn("mission={} dropped: its creation was never acknowledged and fails "
                            "again ({})",

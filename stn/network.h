@@ -24,6 +24,8 @@
 
 namespace sextant::stn {
 
+struct NetworkState;  // stn/network_state.h
+
 using TimepointId = int32_t;
 using ConstraintId = int32_t;
 
@@ -179,6 +181,14 @@ class Network {
 
   // Bytes held by this network (for the memory benchmarks).
   size_t MemoryBytes() const;
+
+  // The whole state as plain data (stn/network_state.h), and a network rebuilt from it that
+  // behaves exactly as this one (the same bounds, supports, explanations and tie-breaks).
+  // ExportState between operations (no live checkpoint): FAILED_PRECONDITION otherwise.
+  // FromState checks the state's shape (sizes, edge and timepoint references) and refuses an
+  // inconsistent one with INVALID_ARGUMENT naming what is wrong.
+  absl::StatusOr<NetworkState> ExportState() const;
+  static absl::StatusOr<Network> FromState(const NetworkState& state);
 
  private:
   struct Impl;

@@ -33,7 +33,8 @@ add_subdirectory(${SEXTANT_ROOT}/executive executive)
 # The mission layer of server/ (its CMakeLists also builds the gRPC service and sextantd).
 sextant_library(sextant_server_mission_fuzz
   SOURCES ${SEXTANT_ROOT}/server/time_codec.cc ${SEXTANT_ROOT}/server/proto_convert.cc
-          ${SEXTANT_ROOT}/server/mission.cc
+          ${SEXTANT_ROOT}/server/mission.cc ${SEXTANT_ROOT}/server/mission_snapshot.cc
+          ${SEXTANT_ROOT}/server/snapshot.cc
           ${SEXTANT_ROOT}/server/plan_reviser.cc ${SEXTANT_ROOT}/server/mission_file.cc
   DEPS sextant_proto sextant_executive sextant_pddl sextant_pop sextant_plan_io sextant_replan
        absl::status absl::statusor absl::strings absl::int128)

@@ -13,3 +13,8 @@ target_compile_definitions(server_service_test PRIVATE
 foreach(dir journal hostile integration auth)
   add_subdirectory(${dir})
 endforeach()
+# Mission snapshots: snapshot + tail equals full replay and the live mission (issue 16).
+sextant_test(server_snapshot_test SOURCES snapshot/snapshot_test.cc
+  DEPS sextant_server sextant_proto)
+target_compile_definitions(server_snapshot_test PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
