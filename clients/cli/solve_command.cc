@@ -1,6 +1,7 @@
 // sextant solve DOMAIN PROBLEM: the offline planner. The plan (IPC format, exact times, the
 // earliest schedule of the partial-order plan) goes to stdout; statistics go to stderr.
 
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -26,6 +27,8 @@ struct SolveArgs {
 };
 
 void RunSolve(const SolveArgs& args) {
+  // --time-limit bounds the whole run: the search gets what parsing and grounding left.
+  const auto begin = std::chrono::steady_clock::now();
   planner::pddl::GroundStats ground_stats;
   absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &ground_stats);
   if (!task.ok()) FailBadInput(task.status());
@@ -33,6 +36,9 @@ void RunSolve(const SolveArgs& args) {
   auto shared = std::make_shared<const planner::Task>(std::move(*task));
   planner::pop::SolveOptions options;
   options.search.time_limit_seconds = args.time_limit;
+  options.search.deadline =
+      begin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                  std::chrono::duration<double>(args.time_limit));
   options.search.max_expansions = args.max_expansions;
   absl::StatusOr<planner::pop::SolveResult> result = planner::pop::Solve(shared, options);
   if (!result.ok()) FailBadInput(result.status());
@@ -84,7 +90,8 @@ void RegisterSolveCommand(CLI::App& app) {
       "Exit status: 0 solved, 2 bad input, 3 unsolvable (a goal is unreachable or the\n"
       "search space is exhausted), 4 budget exhausted (--time-limit, --max-expansions)");
   AddTaskArgs(*cmd, args->task);
-  cmd->add_option("--time-limit", args->time_limit, "search time limit in seconds")
+  cmd->add_option("--time-limit", args->time_limit,
+                  "time limit in seconds for the whole run (parsing, grounding, search)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--max-expansions", args->max_expansions,

@@ -11,6 +11,45 @@ PathContext::PathContext(const CompiledTask* task, bool record_orderings)
   for (FactId f : task->task().init) init_kind_[f] = kAdd;
   running_start_.assign(task->num_runnables(), -1);
   touch_.assign(task->num_facts(), kNone);
+  til_deletes_.resize(task->num_facts());
+  til_adds_.resize(task->num_facts());
+  for (int32_t i = 0; i < task->num_tils(); ++i) {
+    const TimedLiteral& til = task->task().timed_literals[i];
+    (til.positive ? til_adds_ : til_deletes_)[til.fact].push_back(i);
+  }
+}
+
+Time PathContext::ComingTil(FactId fact, bool adds) const {
+  const std::vector<int32_t>& tils = (adds ? til_adds_ : til_deletes_)[fact];
+  auto it = std::lower_bound(tils.begin(), tils.end(), tils_applied_);
+  return it == tils.end() ? stn::kInfinity : task_->task().timed_literals[*it].time;
+}
+
+// A happening h that reads f (or not f), before the timed literal k that deletes (adds) f has
+// been applied, happens before k's time c in every plan through this path: either k is
+// applied later, and then k is ordered after h (they interfere: PathContext orders them,
+// directly or through the touches of f in between), or the plan ends before the timed
+// literals still to come (Search's goal test), so before c. In ticks: t(h) <= c - 1. The same
+// holds for the end of an action with f as an over-all condition (k cannot happen while it
+// runs: its invariant), so its start is at most c - 1 minus its shortest duration. Adding
+// these bounds now prunes, at the start, what would otherwise only fail when k is applied:
+// a window closing before an observation can end, however many happenings later.
+bool PathContext::BoundByComingTils(Op op, int32_t node) {
+  if (op.kind == OpKind::kTimedLiteral || task_->num_tils() == 0) return true;
+  const Snap& s = task_->snap(op);
+  Time latest = stn::kInfinity;
+  for (FactId f : s.read_pos) latest = std::min(latest, ComingTil(f, /*adds=*/false));
+  for (FactId f : s.read_neg) latest = std::min(latest, ComingTil(f, /*adds=*/true));
+  if (op.kind == OpKind::kStart && (!s.inv_pos.empty() || !s.inv_neg.empty())) {
+    const GroundAction& a = task_->task().actions[op.index];
+    const Time shortest = a.contingent ? a.max_duration : a.min_duration;
+    Time until = stn::kInfinity;
+    for (FactId f : s.inv_pos) until = std::min(until, ComingTil(f, /*adds=*/false));
+    for (FactId f : s.inv_neg) until = std::min(until, ComingTil(f, /*adds=*/true));
+    if (stn::IsFinite(until)) latest = std::min(latest, until - shortest);
+  }
+  if (!stn::IsFinite(latest)) return true;
+  return stn_.AddConstraint(0, node, -stn::kInfinity, latest - 1);
 }
 
 Time PathContext::Makespan() const {
@@ -67,6 +106,7 @@ bool PathContext::Apply(Op op) {
   Frame frame{stn_.GetMark(), group_trail_.size(), orderings_.size(), -1, -1};
   stn_.AddNode();
   ops_.push_back(op);
+  if (op.kind == OpKind::kTimedLiteral) ++tils_applied_;
   const int32_t node = Node(h);
   bool ok = true;
   const int32_t na = task_->num_actions();
@@ -110,6 +150,7 @@ bool PathContext::Apply(Op op) {
     running_start_[frame.runnable] = starts ? h : -1;
   }
   frames_.push_back(frame);
+  if (ok) ok = BoundByComingTils(op, node);
   if (!ok) {
     Undo();
     return false;
@@ -158,6 +199,7 @@ void PathContext::Undo() {
   orderings_.resize(frame.orderings);
   if (frame.runnable >= 0) running_start_[frame.runnable] = frame.old_start;
   stn_.Undo(frame.stn);
+  if (ops_.back().kind == OpKind::kTimedLiteral) --tils_applied_;
   ops_.pop_back();
 }
 

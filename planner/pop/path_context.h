@@ -75,6 +75,11 @@ class PathContext {
     int32_t group;   // for a new group: the old top of `fact`
   };
 
+  // Deadlines the coming timed literals imply (see Apply): false when they cannot be met.
+  bool BoundByComingTils(Op op, int32_t node);
+  // Time of the first timed literal not yet applied that deletes (`adds` false) or adds
+  // `fact`; kInfinity if none.
+  Time ComingTil(FactId fact, bool adds) const;
   // Orders happening h after the conflicting earlier touches of `fact`.
   bool Touch(FactId fact, uint8_t kind, int32_t h);
   bool Order(int32_t before, int32_t h, FactId fact);
@@ -96,6 +101,9 @@ class PathContext {
   // that each pair gets one edge.
   std::vector<int64_t> ordered_stamp_;
   int64_t apply_count_ = 0;
+  // Per fact: indices of the timed literals that delete / add it, increasing.
+  std::vector<std::vector<int32_t>> til_deletes_, til_adds_;
+  int32_t tils_applied_ = 0;  // timed literals among ops_ (they happen in order)
 };
 
 }  // namespace sextant::planner::pop

@@ -21,6 +21,8 @@ bool PathStn::AddEdge(int32_t from, int32_t to, Time weight) {
   edges_.push_back({from, to, weight});
   out_[from].push_back(static_cast<int32_t>(edges_.size()) - 1);
   if (lb_[from] + weight <= lb_[to]) return true;
+  // An upper bound (an edge into the origin) that the lower bounds already exceed.
+  if (to == 0) return false;
   // Incremental longest-path propagation from `to`. The network was consistent before, so
   // any positive cycle contains the new edge and therefore raises `from`; the origin is fixed
   // at 0, so raising it is a cycle through the origin.

@@ -1,5 +1,7 @@
 #include "planner/pop/planner.h"
 
+#include <algorithm>
+#include <chrono>
 #include <utility>
 
 #include "planner/pop/lift.h"
@@ -22,10 +24,20 @@ std::string OutcomeName(Outcome outcome) {
 }
 
 absl::StatusOr<SolveResult> Solve(std::shared_ptr<const Task> task, const SolveOptions& options) {
+  // The time limit covers compiling the task and setting up the search too: on a large task
+  // (hundreds of thousands of ground actions) they take a noticeable part of a second.
+  SearchOptions search_options = options.search;
+  if (search_options.time_limit_seconds >= 0) {
+    search_options.deadline = std::min(
+        search_options.deadline,
+        std::chrono::steady_clock::now() +
+            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                std::chrono::duration<double>(search_options.time_limit_seconds)));
+  }
   absl::StatusOr<std::shared_ptr<const CompiledTask>> ct =
       CompiledTask::Create(std::move(task), options.window_goals);
   if (!ct.ok()) return ct.status();
-  absl::StatusOr<std::unique_ptr<Search>> search = Search::Create(*ct, options.search);
+  absl::StatusOr<std::unique_ptr<Search>> search = Search::Create(*ct, search_options);
   if (!search.ok()) return search.status();
   const SearchStatus status = (*search)->Run();
   SolveResult result;

@@ -7,49 +7,61 @@ namespace sextant::planner::pop {
 RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
   num_world_facts_ = task->num_facts();
   num_rfacts_ = num_world_facts_ + task->num_runnables();
+  num_snaps_ = task->num_ops();
   const int32_t na = task->num_actions();
-  snaps_.resize(task->num_ops());
-  for (int32_t id = 0; id < task->num_ops(); ++id) {
+  pre_off_.reserve(num_snaps_ + 1);
+  eff_off_.reserve(num_snaps_ + 1);
+  pre_off_.push_back(0);
+  eff_off_.push_back(0);
+  std::vector<int32_t> pre, eff;
+  for (int32_t id = 0; id < num_snaps_; ++id) {
     const Op op = task->OpAt(id);
     const Snap& s = task->snap(id);
-    RSnap& r = snaps_[id];
-    r.op_id = id;
-    r.pre = s.read_pos;  // relaxed: negative conditions hold
-    r.eff = s.add;
+    pre = s.read_pos;  // relaxed: negative conditions hold
+    eff = s.add;
     switch (op.kind) {
       case OpKind::kStart:
-        r.eff.push_back(RunFact(op.index));
+        eff.push_back(RunFact(op.index));
         break;
       case OpKind::kEnd:
-        r.pre.push_back(RunFact(op.index));
+        pre.push_back(RunFact(op.index));
         break;
       case OpKind::kGoalStart:
-        r.eff.push_back(RunFact(na + op.index));
+        eff.push_back(RunFact(na + op.index));
         break;
       case OpKind::kGoalEnd:
-        r.pre.push_back(RunFact(na + op.index));
+        pre.push_back(RunFact(na + op.index));
         break;
       case OpKind::kTimedLiteral:
         break;
     }
-    std::sort(r.pre.begin(), r.pre.end());
-    r.pre.erase(std::unique(r.pre.begin(), r.pre.end()), r.pre.end());
+    std::sort(pre.begin(), pre.end());
+    pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
+    pre_.insert(pre_.end(), pre.begin(), pre.end());
+    eff_.insert(eff_.end(), eff.begin(), eff.end());
+    pre_off_.push_back(static_cast<int32_t>(pre_.size()));
+    eff_off_.push_back(static_cast<int32_t>(eff_.size()));
+    pre_count_.push_back(static_cast<int32_t>(pre.size()));
+    if (pre.empty()) no_pre_.push_back(id);
   }
-  users_.resize(num_rfacts_);
-  for (int32_t id = 0; id < task->num_ops(); ++id) {
-    for (int32_t f : snaps_[id].pre) users_[f].push_back(id);
+  // users_ by counting sort: for each fact, its users in increasing snap id.
+  users_off_.assign(num_rfacts_ + 1, 0);
+  for (int32_t f : pre_) ++users_off_[f + 1];
+  for (int32_t f = 0; f < num_rfacts_; ++f) users_off_[f + 1] += users_off_[f];
+  users_.resize(pre_.size());
+  std::vector<int32_t> fill(users_off_.begin(), users_off_.end() - 1);
+  for (int32_t id = 0; id < num_snaps_; ++id) {
+    for (const int32_t* p = PreBegin(id); p != PreEnd(id); ++p) users_[fill[*p]++] = id;
   }
   goals_ = task->task().goal_pos;
   for (int32_t g = 0; g < task->num_window_goals(); ++g) goals_.push_back(task->done_fact(g));
-  for (int32_t id = 0; id < task->num_ops(); ++id) {
-    if (snaps_[id].pre.empty()) no_pre_.push_back(id);
-  }
-  level_.resize(num_rfacts_);
+  constexpr int32_t kUnreached = INT32_MAX;
+  level_.assign(num_rfacts_, kUnreached);
   achiever_.resize(num_rfacts_);
   marked_.assign(num_rfacts_, 0);
-  counter_.resize(snaps_.size());
-  snap_level_.resize(snaps_.size());
-  selected_.assign(snaps_.size(), 0);
+  counter_.resize(num_snaps_);
+  snap_level_.assign(num_snaps_, kUnreached);
+  selected_.assign(num_snaps_, 0);
 }
 
 RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& facts,
@@ -57,6 +69,8 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
                                                 int32_t next_til) {
   Result result;
   constexpr int32_t kUnreached = INT32_MAX;
+  // Plain fills: cheaper than tracking what the last call touched, since an evaluation
+  // reaches most facts and snaps anyway.
   std::fill(level_.begin(), level_.end(), kUnreached);
   std::fill(snap_level_.begin(), snap_level_.end(), kUnreached);
   const int32_t na = task_->num_actions();
@@ -88,9 +102,7 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
     end_targets.push_back(id);
     if (selected_[id]++ == 0) ++open_targets;
   }
-  for (size_t id = 0; id < snaps_.size(); ++id) {
-    counter_[id] = static_cast<int32_t>(snaps_[id].pre.size());
-  }
+  std::copy(pre_count_.begin(), pre_count_.end(), counter_.begin());
   next_layer_.clear();
   auto fire = [&](int32_t id, int32_t lvl) {
     if (id >= til_base && id < til_base + task_->num_tils() && id - til_base < next_til) {
@@ -101,7 +113,10 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
       selected_[id] = 0;
       --open_targets;
     }
-    for (int32_t f : snaps_[id].eff) {
+    // Bounds and bases in locals: the stores below (int32 too) could alias them.
+    const int32_t* eff = eff_.data();
+    for (int32_t k = eff_off_[id], end = eff_off_[id + 1]; k < end; ++k) {
+      const int32_t f = eff[k];
       if (level_[f] == kUnreached) {
         level_[f] = lvl + 1;
         achiever_[f] = id;
@@ -116,9 +131,13 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
   for (int32_t id : no_pre_) fire(id, 0);
   int32_t lvl = 0;
   while (open_targets > 0) {
+    const int32_t* users = users_.data();
+    const int32_t* users_off = users_off_.data();
+    int32_t* counter = counter_.data();
     for (int32_t f : layer_) {
-      for (int32_t id : users_[f]) {
-        if (--counter_[id] == 0) fire(id, lvl);
+      for (int32_t k = users_off[f], end = users_off[f + 1]; k < end; ++k) {
+        const int32_t id = users[k];
+        if (--counter[id] == 0) fire(id, lvl);
       }
     }
     if (open_targets == 0 || next_layer_.empty()) break;
@@ -154,7 +173,7 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
     selected_[id] = 1;
     touched_snaps_.push_back(id);
     ++count;
-    for (int32_t p : snaps_[id].pre) want_fact(p);
+    for (const int32_t *p = PreBegin(id), *end = PreEnd(id); p != end; ++p) want_fact(*p);
   };
   for (int32_t g : goals_) want_fact(g);
   for (int32_t id : end_targets) select(id);

@@ -33,18 +33,21 @@ class RelaxedPlanner {
                   int32_t next_til);
 
  private:
-  struct RSnap {
-    std::vector<int32_t> pre;
-    std::vector<int32_t> eff;
-    int32_t op_id;
-  };
   int32_t RunFact(int32_t runnable) const { return num_world_facts_ + runnable; }
+  // Snap `id`'s relaxed conditions / effects, and the snaps that have fact `f` as a condition.
+  // Flat (offset + data) arrays: an evaluation on a large task (hundreds of thousands of
+  // snaps) touches every reachable snap, so the layout is what its speed depends on.
+  const int32_t* PreBegin(int32_t id) const { return pre_.data() + pre_off_[id]; }
+  const int32_t* PreEnd(int32_t id) const { return pre_.data() + pre_off_[id + 1]; }
 
   const CompiledTask* task_;
   int32_t num_world_facts_;  // task facts + done facts
   int32_t num_rfacts_;
-  std::vector<RSnap> snaps_;                  // indexed by op id
-  std::vector<std::vector<int32_t>> users_;   // relaxed fact -> snaps with it as a condition
+  int32_t num_snaps_;
+  std::vector<int32_t> pre_off_, pre_;        // relaxed conditions, sorted, per snap
+  std::vector<int32_t> eff_off_, eff_;        // relaxed effects per snap
+  std::vector<int32_t> users_off_, users_;    // relaxed fact -> snaps with it as a condition
+  std::vector<int32_t> pre_count_;            // number of relaxed conditions per snap
   std::vector<int32_t> goals_;                // relaxed goal facts (task goals, goals done)
   std::vector<int32_t> no_pre_;               // snaps without conditions
   // Scratch. marked_ and selected_ are kept all-zero between calls (they are cleared by what

@@ -73,7 +73,9 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
       options_(options),
       context_(task_.get()),
       relaxed_(task_.get()),
-      words_((task_->num_facts() + 63) / 64 + 1) {}
+      words_((task_->num_facts() + 63) / 64 + 1),
+      deferred_(options_.deferred_evaluation_actions >= 0 &&
+                task_->num_actions() >= options_.deferred_evaluation_actions) {}
 
 uint64_t Search::Hash(const std::vector<uint64_t>& facts, const std::vector<int32_t>& running,
                       int32_t next_til) const {
@@ -206,7 +208,8 @@ void Search::Initialize() {
   }
   stats_.initial_h = stats_.best_h = r.h;
   const uint64_t root_hash = Hash(facts, root_running_, root_til_);
-  Node root{-1, Op{}, 0, r.h, root_til_, context_.Makespan(), root_hash, root_running_, {}};
+  Node root{-1, Op{}, 0, r.h, root_til_, context_.Makespan(), root_hash,
+            /*evaluated=*/true, root_running_, {}};
   for (Op op : r.helpful) root.helpful.push_back(task_->OpId(op));
   nodes_.push_back(std::move(root));
   pool_.insert(pool_.end(), facts.begin(), facts.end());
@@ -234,6 +237,15 @@ SearchStatus Search::Step(int64_t expansions) {
     return stats_.seconds +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
+  deadline_ = options_.deadline;
+  if (options_.time_limit_seconds >= 0) {
+    deadline_ = std::min(deadline_, begin + std::chrono::duration_cast<
+                                                std::chrono::steady_clock::duration>(
+                                                std::chrono::duration<double>(std::max(
+                                                    0.0, options_.time_limit_seconds -
+                                                             stats_.seconds))));
+  }
+  has_deadline_ = deadline_ != std::chrono::steady_clock::time_point::max();
   if (!initialized_) Initialize();
   // Stopping with a plan in hand (while improving it) is success.
   auto stop = [&](SearchStatus status, std::string reason) {
@@ -254,8 +266,7 @@ SearchStatus Search::Step(int64_t expansions) {
            absl::StrCat("expansion budget of ", options_.max_expansions, " used up"));
       break;
     }
-    if (options_.time_limit_seconds >= 0 && (i & 15) == 0 &&
-        elapsed() > options_.time_limit_seconds) {
+    if (has_deadline_ && (i & 15) == 0 && std::chrono::steady_clock::now() > deadline_) {
       stop(SearchStatus::kBudgetExhausted,
            absl::StrCat("time limit of ", options_.time_limit_seconds, " s reached"));
       break;
@@ -302,10 +313,49 @@ SearchStatus Search::Step(int64_t expansions) {
     ++stats_.expanded;
     if (!merge_duplicates_) ++stats_.complete_expanded;
     SwitchTo(node);
+    if (!nodes_[node].evaluated && !EvaluateDeferred(node)) continue;
     Expand(node);
+    if (cancelled_) {
+      stop(SearchStatus::kCancelled, "cancelled");
+    } else if (out_of_time_) {
+      stop(SearchStatus::kBudgetExhausted,
+           absl::StrCat("time limit of ", options_.time_limit_seconds, " s reached"));
+    }
   }
   stats_.seconds = elapsed();
   return status_;
+}
+
+bool Search::EvaluateDeferred(int32_t node) {
+  Node& n = nodes_[node];
+  n.evaluated = true;
+  const std::vector<uint64_t> facts(FactsOf(node), FactsOf(node) + words_);
+  RelaxedPlanner::Result r = relaxed_.Evaluate(facts, n.running, n.next_til);
+  ++stats_.evaluated;
+  if (r.h == kDeadEnd) {
+    ++stats_.dead_ends;
+    return false;
+  }
+  n.h = r.h;
+  for (Op h : r.helpful) n.helpful.push_back(task_->OpId(h));
+  if (r.h < stats_.best_h) {
+    stats_.best_h = r.h;
+    boost_ += 1000;
+  }
+  return true;
+}
+
+bool Search::ShouldStop() {
+  if (out_of_time_ || cancelled_) return true;
+  // Every 4th successor: a clock read is cheap next to an evaluation, but not free on a task
+  // whose evaluations take microseconds.
+  if ((++stop_checks_ & 3) != 0) return false;
+  if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
+    cancelled_ = true;
+  } else if (has_deadline_ && std::chrono::steady_clock::now() > deadline_) {
+    out_of_time_ = true;
+  }
+  return out_of_time_ || cancelled_;
 }
 
 bool Search::RevisitsAncestor(int32_t parent, const std::vector<uint64_t>& facts,
@@ -397,10 +447,16 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     ++stats_.duplicates;
     return;
   }
+  if (ShouldStop()) return;
   // The heuristic first: a dead end (often a timed literal that closes the mission) is dropped
   // before its orderings are computed.
-  RelaxedPlanner::Result r = relaxed_.Evaluate(scratch_facts_, running, next_til);
-  ++stats_.evaluated;
+  RelaxedPlanner::Result r;
+  if (deferred_) {
+    r.h = nodes_[parent].h;  // its own estimate when it is expanded
+  } else {
+    r = relaxed_.Evaluate(scratch_facts_, running, next_til);
+    ++stats_.evaluated;
+  }
   if (r.h == kDeadEnd) {
     ++stats_.dead_ends;
     return;
@@ -448,7 +504,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
   }
   if (merge_duplicates_) seen_[hash].push_back(id);
   Node child{parent, op, nodes_[parent].depth + 1, r.h, next_til, makespan, hash,
-             std::move(running), {}};
+             /*evaluated=*/!deferred_, std::move(running), {}};
   nodes_.push_back(std::move(child));
   pool_.insert(pool_.end(), scratch_facts_.begin(), scratch_facts_.begin() + words_);
   expanded_.push_back(0);
@@ -479,7 +535,7 @@ void Search::Expand(int32_t node) {
     return std::binary_search(helpful.begin(), helpful.end(), task_->OpId(op));
   };
   auto try_op = [&](Op op, std::vector<int32_t> child_running, int32_t child_til, int32_t skip) {
-    if (status_ != SearchStatus::kRunning) return;
+    if (status_ != SearchStatus::kRunning || out_of_time_ || cancelled_) return;
     const Snap& s = task_->snap(op);
     if (!AllHold(facts.data(), s.pre_pos, s.pre_neg)) return;
     scratch_facts_ = facts;

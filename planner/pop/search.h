@@ -41,7 +41,10 @@ std::string SearchStatusName(SearchStatus status);
 
 struct SearchOptions {
   int64_t max_expansions = -1;      // < 0: unbounded
-  double time_limit_seconds = -1;   // < 0: unbounded
+  double time_limit_seconds = -1;   // < 0: unbounded; counted from the first Step
+  // An absolute deadline as well (the earlier of the two stops the search): lets a caller
+  // count the time spent before the search (parsing, grounding, compiling) in its limit.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   const std::atomic<bool>* cancel = nullptr;  // set to true to stop at the next check
   // After the first plan, keep searching this many more expansions for one that finishes
   // earlier (pruning by makespan). < 0: as many as the first plan took, at least 1000; 0: stop
@@ -54,6 +57,12 @@ struct SearchOptions {
   // too, the outcome is proven kUnsolvable, else kBudgetExhausted. < 0: max(100000, 4 x the
   // expansions before).
   int64_t complete_expansions = -1;
+  // On tasks with at least this many ground actions, successors are evaluated when they are
+  // expanded, not when they are generated (deferred evaluation, as Fast Downward's lazy
+  // search): they enter the queues with their parent's estimate. One relaxed exploration of
+  // a large task costs milliseconds and an expansion generates hundreds of successors, so
+  // evaluating them all made such tasks expand a state every few seconds. < 0: never.
+  int64_t deferred_evaluation_actions = 40000;
 };
 
 struct SearchStats {
@@ -107,6 +116,7 @@ class Search {
     int32_t next_til;
     Time makespan;  // latest earliest time on the path (a tie-breaker)
     uint64_t hash;  // of the state (facts, running, next timed literal)
+    bool evaluated;  // h and helpful are its own (else its parent's h, deferred evaluation)
     std::vector<int32_t> running;  // sorted runnable ids
     std::vector<int32_t> helpful;  // sorted op ids
   };
@@ -148,6 +158,14 @@ class Search {
                         const std::vector<int32_t>& running, int32_t next_til,
                         uint64_t hash) const;
   bool BeforeNextTil(int32_t next_til) const;
+  // Whether the time limit has passed or the cancellation token is set, checked between
+  // successors too: on a large task one expansion evaluates hundreds of successors, so a
+  // check between expansions alone overshoots the limit by seconds. Sets out_of_time_ /
+  // cancelled_ so that the expansion stops and Step reports why.
+  bool ShouldStop();
+  // Deferred evaluation: computes a node's own h and helpful actions before its expansion.
+  // False when it is a dead end.
+  bool EvaluateDeferred(int32_t node);
   const uint64_t* FactsOf(int32_t node) const { return &pool_[size_t(node) * words_]; }
 
   std::shared_ptr<const CompiledTask> task_;
@@ -172,12 +190,18 @@ class Search {
   bool has_solution_ = false;
   int64_t improve_limit_ = 0;
   std::chrono::steady_clock::time_point step_begin_;
+  std::chrono::steady_clock::time_point deadline_;  // of the current Step (time limit)
+  bool has_deadline_ = false;
+  bool out_of_time_ = false;
+  bool cancelled_ = false;
+  int64_t stop_checks_ = 0;
   bool initialized_ = false;
   std::vector<uint64_t> root_facts_;
   std::vector<int32_t> root_running_;
   int32_t root_til_ = 0;
   int32_t prefix_size_ = 0;
   bool merge_duplicates_ = true;  // false in the complete search
+  bool deferred_ = false;         // deferred evaluation (large tasks)
   int64_t complete_limit_ = 0;    // total expansions at which the complete search gives up
 };
 

@@ -38,5 +38,19 @@ TEST(PathStnTest, RefusesCycles) {
   EXPECT_EQ(stn.lb(a), 6);
 }
 
+// An upper bound added after the lower bounds already exceed it (an edge straight into the
+// origin): inconsistent, and the origin stays at 0.
+TEST(PathStnTest, RefusesAnUpperBoundBelowTheEarliestTime) {
+  PathStn stn;
+  const int32_t a = stn.AddNode();
+  ASSERT_TRUE(stn.AddConstraint(0, a, 10, stn::kInfinity));  // a >= 10
+  const PathStn::Mark mark = stn.GetMark();
+  EXPECT_FALSE(stn.AddConstraint(0, a, -stn::kInfinity, 9));  // a <= 9
+  stn.Undo(mark);
+  EXPECT_EQ(stn.lb(0), 0);
+  EXPECT_EQ(stn.lb(a), 10);
+  EXPECT_TRUE(stn.AddConstraint(0, a, -stn::kInfinity, 10));
+}
+
 }  // namespace
 }  // namespace sextant::planner::pop

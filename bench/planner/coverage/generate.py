@@ -1,0 +1,334 @@
+#!/usr/bin/env python3
+"""Writes the coverage benchmark's PDDL domains and problems (issue 15, section 3).
+
+Original domains written for Sextant, each reproducing one class of task the search used to
+lose: (a) many goals with deadlines from timed initial literals, (b) the same windows compiled
+into a clock of actions clipped by an envelope, (c) required concurrency (matches and fuses;
+doors held open while a robot passes), (d) a large ground task (a fleet of trucks and drivers).
+Deterministic: no randomness, so the files are the same on every run.
+
+Usage: generate.py [OUTDIR]   (default: the folder of this script)
+"""
+
+import os
+import sys
+
+SKYWATCH_DOMAIN = """\
+; skywatch: satellites image targets that are only visible inside time windows (timed initial
+; literals). Many goals, each with its own deadline: the window's close.
+(define (domain skywatch)
+  (:requirements :strips :typing :durative-actions :timed-initial-literals :equality)
+  (:types satellite direction)
+  (:predicates (pointing ?s - satellite ?d - direction) (ready ?s - satellite)
+               (visible ?d - direction) (imaged ?d - direction))
+  (:functions (slew-time ?a ?b - direction))
+  (:durative-action turn
+    :parameters (?s - satellite ?from ?to - direction)
+    :duration (= ?duration (slew-time ?from ?to))
+    :condition (and (at start (pointing ?s ?from)) (at start (ready ?s))
+                    (at start (not (= ?from ?to))))
+    :effect (and (at start (not (pointing ?s ?from))) (at start (not (ready ?s)))
+                 (at end (pointing ?s ?to)) (at end (ready ?s))))
+  (:durative-action take-image
+    :parameters (?s - satellite ?d - direction)
+    :duration (= ?duration 2)
+    :condition (and (over all (pointing ?s ?d)) (at start (ready ?s)) (over all (visible ?d)))
+    :effect (and (at start (not (ready ?s))) (at end (ready ?s)) (at end (imaged ?d)))))
+"""
+
+SKYWATCH_COMPILED_DOMAIN = """\
+; skywatch-compiled: skywatch with its time windows compiled into actions, as in the IPC's
+; "compiled" variants: a clock of tick actions (fixed durations, one per phase) runs inside a
+; day envelope whose length leaves one time unit of slack, so each phase, and the targets
+; visible in it, happens at an almost fixed time. An image needs its phase to hold throughout.
+(define (domain skywatch-compiled)
+  (:requirements :strips :typing :durative-actions :equality)
+  (:types satellite direction phase)
+  (:predicates (pointing ?s - satellite ?d - direction) (ready ?s - satellite)
+               (imaged ?d - direction) (now ?p - phase) (follows ?p ?q - phase)
+               (visible-in ?d - direction ?p - phase) (clock-on) (dawn))
+  (:functions (slew-time ?a ?b - direction) (phase-length ?p - phase) (day-length))
+  (:durative-action day
+    :parameters ()
+    :duration (= ?duration (day-length))
+    :condition (at start (dawn))
+    :effect (and (at start (not (dawn))) (at start (clock-on)) (at end (not (clock-on)))))
+  (:durative-action tick
+    :parameters (?p ?q - phase)
+    :duration (= ?duration (phase-length ?p))
+    :condition (and (at start (now ?p)) (at start (follows ?p ?q)) (over all (clock-on)))
+    :effect (and (at start (not (now ?p))) (at end (now ?q))))
+  (:durative-action turn
+    :parameters (?s - satellite ?from ?to - direction)
+    :duration (= ?duration (slew-time ?from ?to))
+    :condition (and (at start (pointing ?s ?from)) (at start (ready ?s))
+                    (at start (not (= ?from ?to))))
+    :effect (and (at start (not (pointing ?s ?from))) (at start (not (ready ?s)))
+                 (at end (pointing ?s ?to)) (at end (ready ?s))))
+  (:durative-action take-image
+    :parameters (?s - satellite ?d - direction ?p - phase)
+    :duration (= ?duration 2)
+    :condition (and (over all (pointing ?s ?d)) (at start (ready ?s))
+                    (at start (visible-in ?d ?p)) (over all (now ?p)))
+    :effect (and (at start (not (ready ?s))) (at end (ready ?s)) (at end (imaged ?d)))))
+"""
+
+FUSEBOX_DOMAIN = """\
+; fusebox: required concurrency, several times over. A fuse can only be mended while a match
+; burns (the match's light holds from its start to its end); one hand, so one fuse at a time.
+(define (domain fusebox)
+  (:requirements :strips :typing :durative-actions)
+  (:types match fuse)
+  (:predicates (unused ?m - match) (light ?m - match) (handfree) (mended ?f - fuse))
+  (:durative-action light-match
+    :parameters (?m - match)
+    :duration (= ?duration 8)
+    :condition (at start (unused ?m))
+    :effect (and (at start (not (unused ?m))) (at start (light ?m)) (at end (not (light ?m)))))
+  (:durative-action mend-fuse
+    :parameters (?f - fuse ?m - match)
+    :duration (= ?duration 5)
+    :condition (and (at start (handfree)) (over all (light ?m)))
+    :effect (and (at start (not (handfree))) (at end (handfree)) (at end (mended ?f)))))
+"""
+
+DOORWAY_DOMAIN = """\
+; doorway: required concurrency with resources. A door opens only while a gripper keeps its
+; knob turned; the robot then carries balls through open doors between rooms.
+(define (domain doorway)
+  (:requirements :strips :typing :durative-actions)
+  (:types room door robot gripper ball)
+  (:predicates (at-robot ?r - robot ?x - room) (at ?b - ball ?x - room)
+               (connects ?d - door ?x ?y - room) (open ?d - door) (closed ?d - door)
+               (turned ?d - door) (free ?g - gripper) (has ?r - robot ?g - gripper)
+               (carry ?g - gripper ?b - ball))
+  (:durative-action turn-knob
+    :parameters (?r - robot ?x ?y - room ?d - door ?g - gripper)
+    :duration (= ?duration 3)
+    :condition (and (at start (free ?g)) (at start (has ?r ?g)) (over all (at-robot ?r ?x))
+                    (at start (connects ?d ?x ?y)) (at start (closed ?d)))
+    :effect (and (at start (not (free ?g))) (at start (turned ?d))
+                 (at end (not (turned ?d))) (at end (free ?g))))
+  (:durative-action open-door
+    :parameters (?r - robot ?x ?y - room ?d - door)
+    :duration (= ?duration 2)
+    :condition (and (over all (turned ?d)) (over all (at-robot ?r ?x))
+                    (at start (connects ?d ?x ?y)) (at start (closed ?d)))
+    :effect (and (at start (not (closed ?d))) (at end (open ?d))))
+  (:durative-action move
+    :parameters (?r - robot ?x ?y - room ?d - door)
+    :duration (= ?duration 1)
+    :condition (and (at start (at-robot ?r ?x)) (at start (connects ?d ?x ?y))
+                    (over all (open ?d)))
+    :effect (and (at start (not (at-robot ?r ?x))) (at end (at-robot ?r ?y))))
+  (:durative-action pick
+    :parameters (?r - robot ?b - ball ?x - room ?g - gripper)
+    :duration (= ?duration 1)
+    :condition (and (at start (at ?b ?x)) (over all (at-robot ?r ?x)) (at start (free ?g))
+                    (at start (has ?r ?g)))
+    :effect (and (at start (not (at ?b ?x))) (at start (not (free ?g))) (at end (carry ?g ?b))))
+  (:durative-action drop
+    :parameters (?r - robot ?b - ball ?x - room ?g - gripper)
+    :duration (= ?duration 1)
+    :condition (and (at start (carry ?g ?b)) (over all (at-robot ?r ?x)) (at start (has ?r ?g)))
+    :effect (and (at start (not (carry ?g ?b))) (at end (free ?g)) (at end (at ?b ?x)))))
+"""
+
+FLEET_DOMAIN = """\
+; fleet: a driverlog-like temporal domain, written to be large once ground (every truck can be
+; driven by every driver on every road). Drivers walk footpaths, board and drive trucks;
+; packages are loaded and unloaded.
+(define (domain fleet)
+  (:requirements :strips :typing :durative-actions)
+  (:types place locatable - object
+          driver truck package - locatable)
+  (:predicates (at ?x - locatable ?p - place) (in ?k - package ?t - truck)
+               (driving ?d - driver ?t - truck) (empty ?t - truck)
+               (road ?a ?b - place) (path ?a ?b - place))
+  (:functions (drive-time ?a ?b - place) (walk-time ?a ?b - place))
+  (:durative-action load
+    :parameters (?k - package ?t - truck ?p - place)
+    :duration (= ?duration 2)
+    :condition (and (over all (at ?t ?p)) (at start (at ?k ?p)))
+    :effect (and (at start (not (at ?k ?p))) (at end (in ?k ?t))))
+  (:durative-action unload
+    :parameters (?k - package ?t - truck ?p - place)
+    :duration (= ?duration 2)
+    :condition (and (over all (at ?t ?p)) (at start (in ?k ?t)))
+    :effect (and (at start (not (in ?k ?t))) (at end (at ?k ?p))))
+  (:durative-action board
+    :parameters (?d - driver ?t - truck ?p - place)
+    :duration (= ?duration 1)
+    :condition (and (over all (at ?t ?p)) (at start (at ?d ?p)) (at start (empty ?t)))
+    :effect (and (at start (not (at ?d ?p))) (at start (not (empty ?t)))
+                 (at end (driving ?d ?t))))
+  (:durative-action disembark
+    :parameters (?d - driver ?t - truck ?p - place)
+    :duration (= ?duration 1)
+    :condition (and (over all (at ?t ?p)) (at start (driving ?d ?t)))
+    :effect (and (at start (not (driving ?d ?t))) (at end (empty ?t)) (at end (at ?d ?p))))
+  (:durative-action drive
+    :parameters (?t - truck ?a ?b - place ?d - driver)
+    :duration (= ?duration (drive-time ?a ?b))
+    :condition (and (at start (at ?t ?a)) (at start (road ?a ?b)) (over all (driving ?d ?t)))
+    :effect (and (at start (not (at ?t ?a))) (at end (at ?t ?b))))
+  (:durative-action walk
+    :parameters (?d - driver ?a ?b - place)
+    :duration (= ?duration (walk-time ?a ?b))
+    :condition (and (at start (at ?d ?a)) (at start (path ?a ?b)))
+    :effect (and (at start (not (at ?d ?a))) (at end (at ?d ?b)))))
+"""
+
+
+def write(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def skywatch_windows(n):
+    """Target i: (open, close). Windows are staggered and overlap, so the satellites must
+    visit the targets roughly in window order."""
+    return [(5 + 6 * i, 5 + 6 * i + 14 + (i % 3) * 4) for i in range(n)]
+
+
+def slew(a, b):
+    return 2 + (a * 7 + b * 3) % 5
+
+
+def skywatch_problem(n, sats):
+    dirs = [f"d{i}" for i in range(n + 1)]  # d0: where the satellites start
+    lines = [f"; {n} targets, {sats} satellites, each target visible in its own window.",
+             f"(define (problem skywatch-{n})", "  (:domain skywatch)",
+             "  (:objects " + " ".join(f"s{i}" for i in range(sats)) + " - satellite",
+             "            " + " ".join(dirs) + " - direction)", "  (:init"]
+    for s in range(sats):
+        lines.append(f"    (pointing s{s} d0) (ready s{s})")
+    for a in range(n + 1):
+        for b in range(n + 1):
+            if a != b:
+                lines.append(f"    (= (slew-time d{a} d{b}) {slew(a, b)})")
+    for i, (o, c) in enumerate(skywatch_windows(n)):
+        lines.append(f"    (at {o} (visible d{i + 1})) (at {c} (not (visible d{i + 1})))")
+    lines.append("  )")
+    lines.append("  (:goal (and " + " ".join(f"(imaged d{i + 1})" for i in range(n)) + "))")
+    lines.append("  (:metric minimize (total-time)))")
+    return "\n".join(lines) + "\n"
+
+
+def skywatch_compiled_problem(n, sats):
+    """Phases every 6 time units; target i is visible in phases i+1 .. i+3 (about the same
+    windows as skywatch's), the last phase is night (nothing visible)."""
+    phases = n + 4
+    lengths = [5] + [6] * (phases - 2)  # the last phase (night) has no tick
+    dirs = [f"d{i}" for i in range(n + 1)]
+    lines = [f"; {n} targets, {sats} satellites; the windows are phases of a clock of actions.",
+             f"(define (problem skywatch-compiled-{n})", "  (:domain skywatch-compiled)",
+             "  (:objects " + " ".join(f"s{i}" for i in range(sats)) + " - satellite",
+             "            " + " ".join(dirs) + " - direction",
+             "            " + " ".join(f"p{i}" for i in range(phases)) + " - phase)",
+             "  (:init (dawn) (now p0)"]
+    for s in range(sats):
+        lines.append(f"    (pointing s{s} d0) (ready s{s})")
+    for a in range(n + 1):
+        for b in range(n + 1):
+            if a != b:
+                lines.append(f"    (= (slew-time d{a} d{b}) {slew(a, b)})")
+    for p in range(phases - 1):
+        lines.append(f"    (follows p{p} p{p + 1}) (= (phase-length p{p}) {lengths[p]})")
+    lines.append(f"    (= (day-length) {sum(lengths) + 1})")
+    for i in range(n):
+        for p in range(i + 1, min(i + 4, phases - 1)):
+            lines.append(f"    (visible-in d{i + 1} p{p})")
+    lines.append("  )")
+    lines.append("  (:goal (and " + " ".join(f"(imaged d{i + 1})" for i in range(n)) + "))")
+    lines.append("  (:metric minimize (total-time)))")
+    return "\n".join(lines) + "\n"
+
+
+def fusebox_problem(n):
+    ms = " ".join(f"m{i}" for i in range(n))
+    fs = " ".join(f"f{i}" for i in range(n))
+    return (f"; {n} fuses, {n} matches, one hand.\n"
+            f"(define (problem fusebox-{n})\n  (:domain fusebox)\n"
+            f"  (:objects {ms} - match {fs} - fuse)\n"
+            f"  (:init (handfree) " + " ".join(f"(unused m{i})" for i in range(n)) + ")\n"
+            f"  (:goal (and " + " ".join(f"(mended f{i})" for i in range(n)) + "))\n"
+            f"  (:metric minimize (total-time)))\n")
+
+
+def doorway_problem(rooms, balls, robots):
+    """Rooms in a corridor r0 - r1 - ... ; balls start in the last room and go to r0."""
+    lines = [f"; {rooms} rooms in a row, {balls} balls to bring back, {robots} robots.",
+             f"(define (problem doorway-{rooms}-{balls}-{robots})", "  (:domain doorway)",
+             "  (:objects " + " ".join(f"r{i}" for i in range(rooms)) + " - room",
+             "            " + " ".join(f"door{i}" for i in range(rooms - 1)) + " - door",
+             "            " + " ".join(f"bot{i}" for i in range(robots)) + " - robot",
+             "            " + " ".join(f"g{i}" for i in range(2 * robots)) + " - gripper",
+             "            " + " ".join(f"b{i}" for i in range(balls)) + " - ball)", "  (:init"]
+    for r in range(robots):
+        lines.append(f"    (at-robot bot{r} r0) (has bot{r} g{2 * r}) (has bot{r} g{2 * r + 1})"
+                     f" (free g{2 * r}) (free g{2 * r + 1})")
+    for d in range(rooms - 1):
+        lines.append(f"    (closed door{d}) (connects door{d} r{d} r{d + 1})"
+                     f" (connects door{d} r{d + 1} r{d})")
+    for b in range(balls):
+        lines.append(f"    (at b{b} r{rooms - 1 - (b % 2)})")
+    lines.append("  )")
+    lines.append("  (:goal (and " + " ".join(f"(at b{b} r0)" for b in range(balls)) + "))")
+    lines.append("  (:metric minimize (total-time)))")
+    return "\n".join(lines) + "\n"
+
+
+def fleet_problem(n, places):
+    """n drivers, trucks and packages on `places` places; each place has roads to the next
+    five (a ring with chords) and a footpath to its neighbours."""
+    ps = [f"p{i}" for i in range(places)]
+    lines = [f"; {n} drivers, {n} trucks, {n} packages, {places} places.",
+             f"(define (problem fleet-{n})", "  (:domain fleet)",
+             "  (:objects " + " ".join(ps) + " - place",
+             "            " + " ".join(f"dr{i}" for i in range(n)) + " - driver",
+             "            " + " ".join(f"tr{i}" for i in range(n)) + " - truck",
+             "            " + " ".join(f"pk{i}" for i in range(n)) + " - package)", "  (:init"]
+    reach = min(5, (places - 1) // 2)  # each road once
+    for a in range(places):
+        for k in range(1, reach + 1):
+            b = (a + k) % places
+            t = 3 + (a * 5 + k * 7) % 9
+            lines.append(f"    (road p{a} p{b}) (road p{b} p{a})"
+                         f" (= (drive-time p{a} p{b}) {t}) (= (drive-time p{b} p{a}) {t})")
+        b = (a + 1) % places
+        lines.append(f"    (path p{a} p{b}) (path p{b} p{a})"
+                     f" (= (walk-time p{a} p{b}) 10) (= (walk-time p{b} p{a}) 10)")
+    for i in range(n):
+        lines.append(f"    (at dr{i} p{(3 * i) % places}) (at tr{i} p{(3 * i + 1) % places})"
+                     f" (empty tr{i}) (at pk{i} p{(7 * i + 2) % places})")
+    lines.append("  )")
+    lines.append("  (:goal (and " + " ".join(f"(at pk{i} p{(5 * i + 9) % places})"
+                                            for i in range(n)) + "))")
+    lines.append("  (:metric minimize (total-time)))")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+    domains = {
+        "skywatch": (SKYWATCH_DOMAIN, {f"p{n:02d}": skywatch_problem(n, 2) for n in (4, 8, 16)}),
+        "skywatch-compiled": (SKYWATCH_COMPILED_DOMAIN,
+                              {f"p{n:02d}": skywatch_compiled_problem(n, 2) for n in (2, 4, 8)}),
+        "fusebox": (FUSEBOX_DOMAIN, {f"p{n:02d}": fusebox_problem(n) for n in (2, 4, 8)}),
+        "doorway": (DOORWAY_DOMAIN, {"p01": doorway_problem(3, 2, 1),
+                                     "p02": doorway_problem(4, 4, 1),
+                                     "p03": doorway_problem(5, 6, 2)}),
+        "fleet": (FLEET_DOMAIN, {"p03": fleet_problem(3, 8), "p08": fleet_problem(8, 14),
+                                 "p20": fleet_problem(20, 30)}),
+    }
+    for name, (domain, problems) in domains.items():
+        folder = os.path.join(out, name)
+        os.makedirs(folder, exist_ok=True)
+        write(os.path.join(folder, "domain.pddl"), domain)
+        for pname, text in problems.items():
+            write(os.path.join(folder, pname + ".pddl"), text)
+
+
+if __name__ == "__main__":
+    main()

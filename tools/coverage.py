@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Coverage benchmark of `sextant solve` (issue 15, section 3): solved or not (and why), time
+and makespan per instance, as a markdown table on stdout.
+
+Instances: the coverage domains of bench/planner/coverage/ (deadlines from timed literals,
+compiled timed literals, required concurrency, a large ground task), the examples of
+examples/domains/ and the AUV missions of examples/auv/. Every plan found is checked with
+`sextant validate`. Not part of the CI tests: the whole run takes a few minutes.
+
+Usage: tools/coverage.py [--sextant BUILD/bin/sextant] [--time-limit 30] [--filter SUBSTR]
+  e.g. nice -n 10 tools/coverage.py --sextant build-temporal/bin/sextant
+"""
+
+import argparse
+import glob
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# (class, folder) in the order of the table.
+SUITES = [
+    ("deadlines (TILs)", "bench/planner/coverage/skywatch"),
+    ("compiled TILs", "bench/planner/coverage/skywatch-compiled"),
+    ("required concurrency", "bench/planner/coverage/fusebox"),
+    ("required concurrency", "bench/planner/coverage/doorway"),
+    ("large ground task", "bench/planner/coverage/fleet"),
+]
+
+
+def instances():
+    for cls, folder in SUITES:
+        domain = os.path.join(ROOT, folder, "domain.pddl")
+        for problem in sorted(glob.glob(os.path.join(ROOT, folder, "p*.pddl"))):
+            yield cls, domain, problem
+    for folder in sorted(glob.glob(os.path.join(ROOT, "examples/domains/*/"))):
+        domain = os.path.join(folder, "domain.pddl")
+        for problem in sorted(glob.glob(os.path.join(folder, "p*.pddl"))):
+            yield "example", domain, problem
+    auv = os.path.join(ROOT, "examples/auv")
+    for problem in sorted(glob.glob(os.path.join(auv, "mission-*.pddl"))):
+        yield "AUV mission", os.path.join(auv, "domain.pddl"), problem
+
+
+def last_line(text, prefix):
+    lines = [l for l in text.splitlines() if l.startswith(prefix)]
+    return lines[-1] if lines else ""
+
+
+def run(sextant, cls, domain, problem, limit):
+    name = os.path.relpath(problem, ROOT)
+    begin = time.monotonic()
+    try:
+        p = subprocess.run([sextant, "solve", "--time-limit", str(limit), domain, problem],
+                           capture_output=True, text=True, timeout=limit + 60)
+    except subprocess.TimeoutExpired:
+        return [cls, name, "no", f"killed after {limit + 60} s", "-", "-", "-"]
+    wall = time.monotonic() - begin
+    ground = re.search(r"(\d+) ground actions", p.stderr)
+    actions = ground.group(1) if ground else "-"
+    if p.returncode == 0:
+        m = re.search(r"makespan (\S+)", last_line(p.stderr, "plan:"))
+        with tempfile.NamedTemporaryFile("w", suffix=".plan", delete=False) as f:
+            f.write(p.stdout)
+        v = subprocess.run([sextant, "validate", "-q", domain, problem, f.name],
+                           capture_output=True, text=True)
+        os.unlink(f.name)
+        verdict = "yes" if v.returncode == 0 else "INVALID PLAN"
+        return [cls, name, verdict, "", f"{wall:.2f}", m.group(1) if m else "?", actions]
+    why = last_line(p.stderr, "sextant:").replace("sextant: ", "")
+    verdict = {3: "no (unsolvable)", 4: "no (gave up)"}.get(p.returncode, f"error {p.returncode}")
+    return [cls, name, verdict, why[:110], f"{wall:.2f}", "-", actions]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sextant", default=os.path.join(ROOT, "build/bin/sextant"))
+    ap.add_argument("--time-limit", type=float, default=30)
+    ap.add_argument("--filter", default="")
+    args = ap.parse_args()
+    rows = [run(args.sextant, *inst, args.time_limit) for inst in instances()
+            if args.filter in inst[2]]
+    print(f"`sextant solve --time-limit {args.time_limit:g}`; time: wall seconds of the whole "
+          "run (parsing and grounding included); plans checked with `sextant validate`.\n")
+    print("| class | instance | solved | why not | time (s) | makespan | ground actions |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print("| " + " | ".join(r) + " |")
+        sys.stdout.flush()
+    solved = sum(1 for r in rows if r[2] == "yes")
+    print(f"\n{solved} of {len(rows)} solved.")
+    return 0 if all(r[2] != "INVALID PLAN" for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
