@@ -540,6 +540,67 @@ TEST_F(FailoverTest, DatabaseRestartedUnderTheLeaderRefusesThenResumes) {
   EXPECT_EQ(r.goals.SerializeAsString(), s.goals.SerializeAsString());
 }
 
+// The same inputs on the SQLite journal and on the PostgreSQL one: each server, killed and
+// restarted on its journal, rebuilds byte for byte the same mission (plan, goals, every event
+// and its number) as the other and as it had live.
+TEST_F(FailoverTest, SqliteAndPostgresJournalsReplayTheSameMissionByteForByte) {
+  ASSERT_TRUE(cluster_->CreateDatabase("equivalence").ok());
+  const std::vector<std::vector<std::string>> backends = {
+      {"--data-dir", base_ + "/sqlite"}, {"--journal", cluster_->url("equivalence")}};
+  std::vector<State> live(2), replayed(2);
+  std::vector<std::vector<std::string>> live_events(2), replayed_events(2);
+  for (int b = 0; b < 2; ++b) {
+    auto server = [&](int start) {
+      std::vector<std::string> args = {"--listen", "127.0.0.1:0", "--event-history", "1000000"};
+      args.insert(args.end(), backends[b].begin(), backends[b].end());
+      return std::make_unique<Daemon>(std::move(args),
+                                      absl::StrCat(base_, "/backend", b, "-", start, ".log"));
+    };
+    std::unique_ptr<Daemon> d = server(1);
+    d->Spawn();
+    d->Go();
+    const int port = d->AwaitPort();
+    ASSERT_NE(port, 0) << d->log();
+    auto stub = Connect(port);
+    ASSERT_TRUE(SendCreate(*stub, CreateRequest(kMission)).ok());
+    for (int k = 0;; ++k) {
+      State s;
+      ASSERT_TRUE(ReadState(*stub, kMission, &s).ok());
+      const Input in = NextInput(k, kScriptLength, kMission, s.mission, s.plan, s.goals);
+      if (in.request == nullptr) break;
+      (void)Send(*stub, in, absl::StrCat("input-", k));  // refusals are part of the history
+    }
+    ASSERT_TRUE(ReadState(*stub, kMission, &live[b]).ok());
+    ASSERT_TRUE(ReadEvents(*stub, kMission, 1, live[b].mission.last_sequence(), &live_events[b])
+                    .ok());
+    d->Stop(SIGKILL);
+    std::unique_ptr<Daemon> again = server(2);
+    again->Spawn();
+    again->Go();
+    const int port2 = again->AwaitPort();
+    ASSERT_NE(port2, 0) << again->log();
+    auto stub2 = Connect(port2);
+    grpc::Status st;
+    for (int i = 0; i < 1000 && Lost(st = ReadState(*stub2, kMission, &replayed[b])); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(st.ok()) << st.error_message();
+    ASSERT_TRUE(ReadEvents(*stub2, kMission, 1, replayed[b].mission.last_sequence(),
+                           &replayed_events[b])
+                    .ok());
+  }
+  ASSERT_GT(live_events[0].size(), 100u);
+  for (int b = 0; b < 2; ++b) {
+    EXPECT_EQ(replayed[b].plan.SerializeAsString(), live[b].plan.SerializeAsString()) << b;
+    EXPECT_EQ(replayed[b].goals.SerializeAsString(), live[b].goals.SerializeAsString()) << b;
+    EXPECT_EQ(replayed_events[b], live_events[b]) << b;
+  }
+  EXPECT_EQ(replayed[1].mission.SerializeAsString(), replayed[0].mission.SerializeAsString());
+  EXPECT_EQ(replayed[1].plan.SerializeAsString(), replayed[0].plan.SerializeAsString());
+  EXPECT_EQ(replayed[1].goals.SerializeAsString(), replayed[0].goals.SerializeAsString());
+  EXPECT_EQ(replayed_events[1], replayed_events[0]);
+}
+
 // The "done when": two sextantd and a PostgreSQL run the demo mission (the paper's
 // experiment with uncertain durations, ACCELERATED, preloaded with --mission by whichever
 // leads), driven by the vehicle simulator given both addresses; the leader is killed
