@@ -29,16 +29,21 @@ struct SolveArgs {
 void RunSolve(const SolveArgs& args) {
   // --time-limit bounds the whole run: the search gets what parsing and grounding left.
   const auto begin = std::chrono::steady_clock::now();
+  const auto deadline = begin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(args.time_limit));
   planner::pddl::GroundStats ground_stats;
-  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &ground_stats);
+  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &ground_stats, deadline);
+  if (!task.ok() && absl::IsDeadlineExceeded(task.status())) {
+    std::cerr << "sextant: gave up: " << task.status().message() << "\n";
+    ExitWith(kExitBudgetExhausted);
+    return;
+  }
   if (!task.ok()) FailBadInput(task.status());
   if (!args.quiet) PrintTaskSummary(std::cerr, args.task, *task, ground_stats);
   auto shared = std::make_shared<const planner::Task>(std::move(*task));
   planner::pop::SolveOptions options;
   options.search.time_limit_seconds = args.time_limit;
-  options.search.deadline =
-      begin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                  std::chrono::duration<double>(args.time_limit));
+  options.search.deadline = deadline;
   options.search.max_expansions = args.max_expansions;
   absl::StatusOr<planner::pop::SolveResult> result = planner::pop::Solve(shared, options);
   if (!result.ok()) FailBadInput(result.status());

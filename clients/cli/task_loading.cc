@@ -28,9 +28,11 @@ void AddTaskArgs(CLI::App& command, TaskArgs& args) {
                    "refusing them");
 }
 
-absl::StatusOr<planner::Task> LoadTaskForCli(const TaskArgs& args,
-                                             planner::pddl::GroundStats* stats) {
+absl::StatusOr<planner::Task> LoadTaskForCli(
+    const TaskArgs& args, planner::pddl::GroundStats* stats,
+    std::optional<std::chrono::steady_clock::time_point> deadline) {
   planner::pddl::LoadOptions options;
+  options.deadline = deadline;
   if (args.resolution != "auto") {
     absl::StatusOr<planner::Time> resolution = planner::ParseTime(args.resolution, 1);
     if (!resolution.ok() || *resolution <= 0) {

@@ -4,7 +4,9 @@
 // What the offline subcommands share: the DOMAIN PROBLEM arguments and front-end options,
 // loading and grounding with statistics, and leaving with an exit status.
 
+#include <chrono>
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 #include "CLI/CLI.hpp"
@@ -28,8 +30,10 @@ void AddTaskArgs(CLI::App& command, TaskArgs& args);
 
 // Parses and grounds; the Task's epsilon is set from --epsilon. Errors keep the front end's
 // "file:line:col: ..." text.
-absl::StatusOr<planner::Task> LoadTaskForCli(const TaskArgs& args,
-                                             planner::pddl::GroundStats* stats);
+// `deadline`: grounding stops there (DEADLINE_EXCEEDED).
+absl::StatusOr<planner::Task> LoadTaskForCli(
+    const TaskArgs& args, planner::pddl::GroundStats* stats,
+    std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt);
 
 // Two lines: names and what the front end did ("parsed and grounded in ...: N schemas, ...").
 void PrintTaskSummary(std::ostream& out, const TaskArgs& args, const planner::Task& task,

@@ -1,6 +1,7 @@
 #include "planner/pddl/ground.h"
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -525,6 +526,18 @@ class Grounder {
       status_ = absl::ResourceExhaustedError(absl::StrCat("grounding exceeds the limit of ",
                                                           options_.max_binding_steps, " candidate bindings"));
     }
+    return PastDeadline(stats_.binding_steps);
+  }
+
+  // Every 4096th call of a loop counting `n`: stops grounding (DEADLINE_EXCEEDED) once
+  // options_.deadline has passed. False when grounding must stop.
+  bool PastDeadline(int64_t n) {
+    if ((n & 4095) == 0 && options_.deadline.has_value() && status_.ok() &&
+        std::chrono::steady_clock::now() > *options_.deadline) {
+      status_ = absl::DeadlineExceededError(absl::StrCat(
+          "time limit reached while grounding (after ", stats_.binding_steps,
+          " candidate bindings, ", built_, " ground actions built)"));
+    }
     return status_.ok();
   }
 
@@ -873,6 +886,8 @@ class Grounder {
     });
     task.actions.reserve(recorded_.size());
     for (const Recorded& r : recorded_) {
+      // Building a large task takes a while too: the deadline holds here as well.
+      if (!PastDeadline(++built_)) return status_;
       const Schema& s = domain_.schemas[r.schema];
       if (s.HasAdl()) {
         SEXTANT_PDDL_RETURN_IF_ERROR(EmitAdl(r, remap, &task.actions));
@@ -1084,6 +1099,7 @@ class Grounder {
   const LoadOptions& options_;
   GroundStats& stats_;
   absl::Status status_;
+  int64_t built_ = 0;  // ground actions built into the task (BuildTask)
 
   std::vector<bool> is_static_;
   FunctionValues values_;

@@ -3,6 +3,7 @@
 
 // Options of the PDDL front end and the statistics it reports.
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -46,6 +47,10 @@ struct LoadOptions {
   // disjunctive normal form of a ground action's conditions, and at most this many variants
   // of one ground action (disjuncts x combinations of conditional effects).
   int64_t max_adl_alternatives = 256;
+  // Grounding stops with DEADLINE_EXCEEDED once this passes (checked every few thousand
+  // candidate bindings, well under a millisecond apart): a caller's time limit covers the
+  // whole run, grounding a large task included. None: no limit.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 struct GroundStats {

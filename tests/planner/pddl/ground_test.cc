@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,35 @@ TEST(PddlGround, SameInputGivesIdenticalTask) {
   EXPECT_EQ(ActionNames(*a), ActionNames(*b));
   ASSERT_EQ(a->facts.size(), b->facts.size());
   for (size_t i = 0; i < a->facts.size(); ++i) EXPECT_EQ(FactToString(a->facts[i]), FactToString(b->facts[i]));
+}
+
+}  // namespace
+}  // namespace sextant::planner::pddl
+
+namespace sextant::planner::pddl {
+namespace {
+
+// A caller's time limit covers grounding: a large task (the coverage benchmark's fleet p20,
+// 169,200 ground actions) whose deadline has passed stops with DEADLINE_EXCEEDED, saying how
+// far it got; a small one within its deadline grounds as without one.
+TEST(PddlGround, GroundingStopsAtTheDeadline) {
+  const std::string fleet = SEXTANT_EXAMPLES_DIR "/../bench/planner/coverage/fleet/";
+  LoadOptions options;
+  options.deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+  absl::StatusOr<Task> big =
+      LoadTaskFromFiles(fleet + "domain.pddl", fleet + "p20.pddl", options);
+  ASSERT_FALSE(big.ok());
+  EXPECT_TRUE(absl::IsDeadlineExceeded(big.status())) << big.status();
+  EXPECT_THAT(std::string(big.status().message()),
+              ::testing::HasSubstr("time limit reached while grounding"));
+
+  options.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
+  absl::StatusOr<Task> small =
+      LoadTaskFromFiles(fleet + "domain.pddl", fleet + "p03.pddl", options);
+  ASSERT_TRUE(small.ok()) << small.status();
+  absl::StatusOr<Task> unlimited = LoadTaskFromFiles(fleet + "domain.pddl", fleet + "p03.pddl");
+  ASSERT_TRUE(unlimited.ok());
+  EXPECT_EQ(small->actions.size(), unlimited->actions.size());
 }
 
 }  // namespace
