@@ -366,6 +366,15 @@ TEST_F(PostgresJournalTest, TheDatabaseRestartedUnderALeaderRefusesWritesThenSer
   absl::StatusOr<PostgresJournal::Leadership> renewed = a->Renew();
   ASSERT_TRUE(renewed.ok()) << renewed.status();
   EXPECT_TRUE(renewed->leader);
+  // An append the shutdown cut off got no answer, and during the outage it could not be read
+  // back: the journal then refuses every write until its server has rebuilt its missions
+  // from it (sextantd does that at once, lease_keeper.cc), whatever the database now says.
+  if (a->needs_rebuild()) {
+    absl::Status refused = a->Append(R("a", 2, "AddGoal", "after", 0));
+    EXPECT_EQ(refused.code(), absl::StatusCode::kUnavailable) << refused;
+    EXPECT_THAT(std::string(refused.message()), HasSubstr("rebuilt"));
+    a->Rebuilt();
+  }
   ASSERT_TRUE(a->Append(R("a", 2, "AddGoal", "after", 0)).ok());
   absl::StatusOr<std::vector<Record>> all = a->ReadAll();
   ASSERT_TRUE(all.ok()) << all.status();
