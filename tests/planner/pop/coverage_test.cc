@@ -83,16 +83,14 @@ TEST(TimeLimitTest, HoldsInsideOneExpansion) {
   SolveOptions options;
   options.search.time_limit_seconds = 0.2;
   options.search.deferred_evaluation_actions = -1;  // every successor evaluated
-  const auto begin = std::chrono::steady_clock::now();
   absl::StatusOr<SolveResult> r = Solve(b.Build(), options);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(OutcomeName(r->outcome), "budget exhausted");
   EXPECT_NE(r->reason.find("time limit"), std::string::npos) << r->reason;
-  // 0.2 s plus one evaluation and the set-up; generous for a loaded machine.
-  EXPECT_LT(seconds, 2.0);
-  EXPECT_EQ(r->stats.expanded, 1);
+  // Stopped inside the root's expansion (or, on a slow machine, before it began), not after
+  // evaluating all of its successors as a check between expansions would. Counted, not timed.
+  EXPECT_LE(r->stats.expanded, 1);
+  EXPECT_LT(r->stats.evaluated, kActions);
 }
 
 }  // namespace
