@@ -46,6 +46,13 @@ class Daemon {
 
   // Forks the process; it runs sextantd once `Go` is called (several then start together).
   void Spawn() {
+    // Everything the child needs is allocated before the fork: the test process has other
+    // threads (gRPC's), and a child that calls malloc may wait forever on a lock one of them
+    // held at the fork (seen under ASan). Between fork and exec only async-signal-safe calls.
+    std::vector<char*> argv;
+    argv.push_back(binary_.data());
+    for (std::string& a : args_) argv.push_back(a.data());
+    argv.push_back(nullptr);
     int fds[2];
     ASSERT_EQ(::pipe(fds), 0);
     const pid_t pid = ::fork();
@@ -59,10 +66,6 @@ class Daemon {
         ::dup2(out, 1);
         ::dup2(out, 2);
       }
-      std::vector<char*> argv;
-      argv.push_back(binary_.data());
-      for (std::string& a : args_) argv.push_back(a.data());
-      argv.push_back(nullptr);
       ::execv(binary_.c_str(), argv.data());
       ::_exit(127);
     }
