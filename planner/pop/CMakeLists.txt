@@ -12,4 +12,5 @@ sextant_library(sextant_pop
     relaxed_plan.cc
     schedule.cc
     search.cc
+    timed_reach.cc
   DEPS sextant_task sextant_stn sextant_plan_io absl::status absl::statusor absl::strings)

@@ -58,6 +58,18 @@ Time PathContext::Makespan() const {
   return m;
 }
 
+Time PathContext::EarliestRead(FactId fact) const {
+  if (fact >= task_->num_task_facts()) return 0;
+  int32_t g = top_[fact];
+  // A read joins a group of reads and follows the group before it; else it follows the last
+  // group.
+  if (g >= 0 && groups_[g].kind == kRead) g = groups_[g].prev;
+  if (g < 0) return 0;
+  Time t = 0;
+  for (int32_t m : groups_[g].members) t = std::max(t, EarliestTime(m) + task_->task().epsilon);
+  return t;
+}
+
 bool PathContext::Order(int32_t before, int32_t h, FactId fact) {
   if (before == kInitHappening || before == h) return true;
   // Several facts often order the same pair; one edge is enough.

@@ -54,6 +54,9 @@ class PathContext {
   int32_t StartOf(int32_t runnable) const { return running_start_[runnable]; }
   // Largest earliest time of any happening (0 when empty).
   Time Makespan() const;
+  // A lower bound on the time of a new happening that reads `fact`, which holds at the end of
+  // the path: it follows the happenings that last added the fact (see Touch).
+  Time EarliestRead(FactId fact) const;
   const std::vector<PathOrdering>& orderings() const { return orderings_; }
 
  private:

@@ -73,6 +73,8 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
       options_(options),
       context_(task_.get()),
       relaxed_(task_.get()),
+      timed_(task_.get()),
+      use_timed_(options_.timed_reachability && timed_.enabled()),
       words_((task_->num_facts() + 63) / 64 + 1),
       deferred_(options_.deferred_evaluation_actions >= 0 &&
                 task_->num_actions() >= options_.deferred_evaluation_actions) {}
@@ -204,6 +206,21 @@ void Search::Initialize() {
       reason_ = absl::StrCat("a goal is not reachable from the ",
                              prefix_size_ > 0 ? "end of the plan" : "initial state");
     }
+    return;
+  }
+  FactId late = -1;
+  if (use_timed_ &&
+      !timed_.Reachable(facts.data(), root_running_, root_til_, context_, &late)) {
+    status_ = SearchStatus::kUnsolvable;
+    const std::string what =
+        late < 0 ? "a running action cannot end in time"
+        : late < task_->num_task_facts()
+            ? absl::StrCat("goal ", FactToString(task_->task().facts[late]),
+                           " cannot be reached before its deadline")
+            : absl::StrCat("goal ", task_->window_goals()[late - task_->num_task_facts()].name,
+                           " cannot be reached inside its window");
+    reason_ = absl::StrCat(what, " from the ", prefix_size_ > 0 ? "end of the plan" : "initial state",
+                           " (even ignoring deletes)");
     return;
   }
   stats_.initial_h = stats_.best_h = r.h;
@@ -465,6 +482,14 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     ++stats_.temporally_inconsistent;
     return;
   }
+  Time slack = stn::kInfinity;
+  if (use_timed_ &&
+      !timed_.Reachable(scratch_facts_.data(), running, next_til, context_, nullptr, &slack)) {
+    ++stats_.dead_ends;
+    ++stats_.too_late;
+    context_.Undo();
+    return;
+  }
   if (!merge_duplicates_ && RevisitsAncestor(parent, scratch_facts_, running, next_til, hash)) {
     ++stats_.duplicates;
     context_.Undo();
@@ -514,8 +539,8 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     stats_.best_h = r.h;
     boost_ += 1000;
   }
-  regular_.push({r.h, makespan, id});
-  if (preferred) preferred_.push({r.h, makespan, id});
+  regular_.push({r.h, makespan, id, slack});
+  if (preferred) preferred_.push({r.h, makespan, id, slack});
 }
 
 void Search::Expand(int32_t node) {

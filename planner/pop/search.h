@@ -25,6 +25,7 @@
 #include "planner/pop/compiled_task.h"
 #include "planner/pop/path_context.h"
 #include "planner/pop/relaxed_plan.h"
+#include "planner/pop/timed_reach.h"
 
 namespace sextant::planner::pop {
 
@@ -63,6 +64,11 @@ struct SearchOptions {
   // a large task costs milliseconds and an expansion generates hundreds of successors, so
   // evaluating them all made such tasks expand a state every few seconds. < 0: never.
   int64_t deferred_evaluation_actions = 40000;
+  // Deadline-aware reachability (timed_reach.h) on every successor, on tasks where timed
+  // literals close windows or goals have deadlines: prunes states from which a goal can no
+  // longer be reached in time, and breaks ties by the least slack to a deadline. Sound; off
+  // only to measure what it buys, or to test what the search does without it.
+  bool timed_reachability = true;
 };
 
 struct SearchStats {
@@ -72,6 +78,9 @@ struct SearchStats {
   int64_t duplicates = 0;
   int64_t temporally_inconsistent = 0;
   int64_t dead_ends = 0;
+  // Of the dead ends: states from which a goal can no longer be reached before its deadline
+  // (timed_reach.h), found although the relaxed plan still reached every goal.
+  int64_t too_late = 0;
   int64_t solutions = 0;  // plans found (each better than the one before)
   int64_t first_solution_expanded = 0;  // expansions when the first plan was found
   // Expansions of the complete search without duplicate merging (0: not needed).
@@ -122,12 +131,16 @@ class Search {
   };
   // Best heuristic first; among equals the most recently generated (depth first across
   // plateaus: the relaxed plan often stays flat while a vehicle travels away from home).
+  // With deadlines, among equals the one whose most urgent goal has the most slack first
+  // (timed_reach.h).
   struct QueueEntry {
     int32_t h;
     Time makespan;
     int32_t node;
+    Time slack = stn::kInfinity;
     bool operator>(const QueueEntry& o) const {
       if (h != o.h) return h > o.h;
+      if (slack != o.slack) return slack < o.slack;
       return node < o.node;
     }
   };
@@ -172,6 +185,8 @@ class Search {
   SearchOptions options_;
   PathContext context_;
   RelaxedPlanner relaxed_;
+  TimedReach timed_;
+  bool use_timed_;  // options_.timed_reachability && timed_.enabled()
   size_t words_;
   std::vector<Node> nodes_;
   std::vector<uint64_t> pool_;

@@ -217,14 +217,6 @@ TEST(UnsolvableTest, UnreachableGoalEndsAtOnceWithItsName) {
   EXPECT_NE(r.reason.find("(never)"), std::string::npos) << r.reason;
 }
 
-// A transit: from `from` (deleted at its start) to `to` (added at its end).
-void Transit(TaskBuilder& b, const std::string& name, Time duration, FactId from, FactId to) {
-  GroundAction& a = b.Action(name, duration);
-  a.start_pos = {from};
-  a.start_del = {from};
-  a.end_add = {to};
-}
-
 // Two routes from a to b: a slow one (one transit of 10) that the heuristic prefers (fewer
 // happenings) and a fast one (two transits of 1); at b, a 2-tick job while the office is open,
 // until `closes`. The slow route reaches the state "at b, office open" first and too late; the
@@ -237,9 +229,9 @@ std::shared_ptr<const Task> TwoRoutesTask(Time closes) {
   b.Init(at_a);
   b.Init(open);
   b.Til(closes, open, false);
-  Transit(b, "slow-a-b", 10, at_a, at_b);
-  Transit(b, "fast-a-m", 1, at_a, at_m);
-  Transit(b, "fast-m-b", 1, at_m, at_b);
+  b.Transit("slow-a-b", 10, at_a, at_b);
+  b.Transit("fast-a-m", 1, at_a, at_m);
+  b.Transit("fast-m-b", 1, at_m, at_b);
   GroundAction& job = b.Action("job", 2);
   job.start_pos = {at_b, open};
   job.over_pos = {open};
@@ -249,8 +241,17 @@ std::shared_ptr<const Task> TwoRoutesTask(Time closes) {
   return b.Build();
 }
 
-TEST(CompletenessTest, StateReachedAgainInTimeIsNotLostAsADuplicate) {
+// These tests are about the search without merging, so they turn off the deadline-aware
+// reachability test (timed_reach_test.cc), which prunes the slow route where it starts and so
+// never lets the merging search drop the fast route's state.
+SolveOptions WithoutTimedReachability() {
   SolveOptions options;
+  options.search.timed_reachability = false;
+  return options;
+}
+
+TEST(CompletenessTest, StateReachedAgainInTimeIsNotLostAsADuplicate) {
+  SolveOptions options = WithoutTimedReachability();
   options.search.improve_expansions = 0;
   SolveResult r = SolveChecked(TwoRoutesTask(8), options);
   ASSERT_EQ(r.outcome, Outcome::kSolved) << r.reason;
@@ -264,13 +265,13 @@ TEST(CompletenessTest, StateReachedAgainInTimeIsNotLostAsADuplicate) {
 
 TEST(CompletenessTest, DeadlineNoRouteMeetsIsProvenUnsolvable) {
   // Fast: 1 + eps + 1 + eps + 2 = 6 > 5, and the slow route is later still.
-  SolveResult r = SolveChecked(TwoRoutesTask(5));
+  SolveResult r = SolveChecked(TwoRoutesTask(5), WithoutTimedReachability());
   EXPECT_EQ(r.outcome, Outcome::kUnsolvable) << r.reason;
   EXPECT_NE(r.reason.find("without merging"), std::string::npos) << r.reason;
 }
 
 TEST(CompletenessTest, NoProofWithinTheCompleteSearchBudgetIsNotUnsolvable) {
-  SolveOptions options;
+  SolveOptions options = WithoutTimedReachability();
   options.search.complete_expansions = 0;
   SolveResult r = SolveChecked(TwoRoutesTask(5), options);
   EXPECT_EQ(r.outcome, Outcome::kBudgetExhausted) << r.reason;
@@ -284,8 +285,8 @@ TEST(InstancesTest, AnActionNeededTwiceIsPlannedTwice) {
   const FactId at_a = b.Fact("at-a"), at_b = b.Fact("at-b"), tool = b.Fact("tool");
   const FactId made = b.Fact("made");
   b.Init(at_a);
-  Transit(b, "go-a-b", 3, at_a, at_b);
-  Transit(b, "go-b-a", 3, at_b, at_a);
+  b.Transit("go-a-b", 3, at_a, at_b);
+  b.Transit("go-b-a", 3, at_b, at_a);
   GroundAction& fetch = b.Action("fetch", 1);
   fetch.start_pos = {at_b};
   fetch.over_pos = {at_b};

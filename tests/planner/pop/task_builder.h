@@ -29,6 +29,13 @@ class TaskBuilder {
   void Init(FactId f) { task_.init.push_back(f); }
   void Goal(FactId f) { task_.goal_pos.push_back(f); }
   void Til(Time t, FactId f, bool positive) { task_.timed_literals.push_back({t, f, positive}); }
+  // A transit: from `from` (deleted at its start) to `to` (added at its end).
+  void Transit(const std::string& name, Time duration, FactId from, FactId to) {
+    GroundAction& a = Action(name, duration);
+    a.start_pos = {from};
+    a.start_del = {from};
+    a.end_add = {to};
+  }
   std::shared_ptr<const Task> Build() { return std::make_shared<const Task>(task_); }
 
  private:

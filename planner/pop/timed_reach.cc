@@ -1,0 +1,326 @@
+#include "planner/pop/timed_reach.h"
+
+#include <algorithm>
+#include <functional>
+
+namespace sextant::planner::pop {
+namespace {
+
+inline bool HasFact(const uint64_t* facts, FactId f) { return facts[f >> 6] >> (f & 63) & 1; }
+
+}  // namespace
+
+TimedReach::TimedReach(const CompiledTask* task) : task_(task) {
+  const Task& t = task->task();
+  const int32_t na = task->num_actions();
+  num_facts_ = task->num_facts();
+  num_rfacts_ = num_facts_ + task->num_runnables();
+  num_snaps_ = task->num_ops();
+  if (t.timed_literals.empty() && task->num_window_goals() == 0) return;
+  // Window facts: no action adds them, some timed literal deletes them.
+  std::vector<uint8_t> added_by_action(num_facts_, 0), deleted_by_til(num_facts_, 0);
+  for (int32_t id = 0; id < 2 * na; ++id) {
+    for (FactId f : task->snap(id).add) added_by_action[f] = 1;
+  }
+  for (const TimedLiteral& til : t.timed_literals) {
+    if (!til.positive) deleted_by_til[til.fact] = 1;
+  }
+  window_index_.assign(num_facts_, -1);
+  for (FactId f = 0; f < task->num_task_facts(); ++f) {
+    if (added_by_action[f] || !deleted_by_til[f]) continue;
+    window_index_[f] = static_cast<int32_t>(window_facts_.size());
+    window_facts_.push_back(f);
+  }
+  // Worth its cost (an evaluation costs about twice the relaxed plan's) only when some snap
+  // reads a window fact that a timed literal opens: then the relaxed plan treats a window that
+  // opens later as open now and cannot tell the order the windows need. Deadlines alone (a
+  // mission horizon: a fact true from the start until a timed literal deletes it; goal
+  // windows) are already pruned where they bind (PathContext::BoundByComingTils, the goal
+  // steps' windows), and on a mission of a thousand waypoints the pass made the search three
+  // times slower while pruning nothing.
+  std::vector<uint8_t> opens(num_facts_, 0);
+  for (const TimedLiteral& til : t.timed_literals) {
+    if (til.positive && window_index_[til.fact] >= 0) opens[til.fact] = 1;
+  }
+  for (int32_t id = 0; id < task->num_ops() && !enabled_; ++id) {
+    const Snap& s = task->snap(id);
+    for (FactId f : s.read_pos) enabled_ |= opens[f] != 0;
+  }
+  if (!enabled_) return;
+  const int32_t ng = task->num_window_goals();
+  window_tils_.resize(window_facts_.size());
+  windows_.resize(window_facts_.size());
+  for (int32_t i = 0; i < task->num_tils(); ++i) {
+    const int32_t w = window_index_[t.timed_literals[i].fact];
+    if (w >= 0) window_tils_[w].push_back(i);
+  }
+  pre_off_.push_back(0);
+  read_off_.push_back(0);
+  inv_off_.push_back(0);
+  eff_off_.push_back(0);
+  for (int32_t id = 0; id < num_snaps_; ++id) {
+    const Op op = task->OpAt(id);
+    const Snap& s = task->snap(id);
+    for (FactId f : s.read_pos) {
+      (window_index_[f] >= 0 ? read_ : pre_).push_back(f);
+    }
+    for (FactId f : s.inv_pos) {
+      if (window_index_[f] >= 0) inv_.push_back(f);
+    }
+    for (FactId f : s.add) {
+      if (window_index_[f] < 0) eff_.push_back(f);
+    }
+    Time length = 0, earliest = 0, latest = stn::kInfinity;
+    switch (op.kind) {
+      case OpKind::kStart: {
+        const GroundAction& a = t.actions[op.index];
+        length = a.contingent ? a.max_duration : a.min_duration;
+        eff_.push_back(RunFact(op.index));  // at start + length: see Reachable
+        break;
+      }
+      case OpKind::kEnd:
+        pre_.push_back(RunFact(op.index));
+        break;
+      case OpKind::kGoalStart: {
+        const TimeWindow& w = task->window_goals()[op.index].window;
+        length = w.min_duration;
+        earliest = w.earliest;
+        latest = w.latest;
+        eff_.push_back(RunFact(na + op.index));
+        break;
+      }
+      case OpKind::kGoalEnd:
+        pre_.push_back(RunFact(na + op.index));
+        break;
+      case OpKind::kTimedLiteral:
+        break;
+    }
+    pre_off_.push_back(static_cast<int32_t>(pre_.size()));
+    read_off_.push_back(static_cast<int32_t>(read_.size()));
+    inv_off_.push_back(static_cast<int32_t>(inv_.size()));
+    eff_off_.push_back(static_cast<int32_t>(eff_.size()));
+    length_.push_back(length);
+    earliest_.push_back(earliest);
+    latest_.push_back(latest);
+  }
+  users_off_.assign(num_rfacts_ + 1, 0);
+  for (int32_t f : pre_) ++users_off_[f + 1];
+  for (int32_t f = 0; f < num_rfacts_; ++f) users_off_[f + 1] += users_off_[f];
+  users_.resize(pre_.size());
+  std::vector<int32_t> fill(users_off_.begin(), users_off_.end() - 1);
+  for (int32_t id = 0; id < num_snaps_; ++id) {
+    for (int32_t k = pre_off_[id]; k < pre_off_[id + 1]; ++k) users_[fill[pre_[k]]++] = id;
+  }
+  for (FactId f : t.goal_pos) {
+    if (window_index_[f] < 0) goals_.push_back(f);
+  }
+  for (int32_t g = 0; g < ng; ++g) goals_.push_back(task->done_fact(g));
+  goal_achievers_.resize(goals_.size());
+  for (size_t g = 0; g < goals_.size(); ++g) {
+    for (int32_t id = 0; id < num_snaps_; ++id) {
+      const std::vector<FactId>& add = task->snap(id).add;
+      if (std::find(add.begin(), add.end(), goals_[g]) != add.end()) {
+        goal_achievers_[g].push_back(id);
+      }
+    }
+  }
+  time_.resize(num_rfacts_);
+  t0_.resize(num_snaps_);
+  counter_.resize(num_snaps_);
+  fired_.resize(num_snaps_);
+  goal_mark_.assign(num_facts_, 0);
+}
+
+void TimedReach::BuildWindows(const uint64_t* facts, int32_t next_til,
+                              const PathContext& context) {
+  const Task& t = task_->task();
+  for (size_t w = 0; w < window_facts_.size(); ++w) {
+    const FactId f = window_facts_[w];
+    std::vector<Window>& out = windows_[w];
+    out.clear();
+    bool on = HasFact(facts, f);
+    Time open = on ? context.EarliestRead(f) : 0;
+    for (int32_t i : window_tils_[w]) {
+      if (i < next_til) continue;  // happened: the state says what it did
+      const TimedLiteral& til = t.timed_literals[i];
+      if (til.positive && !on) {
+        on = true;
+        open = til.time;
+      } else if (!til.positive && on) {
+        if (open < til.time) out.push_back({open, til.time});
+        on = false;
+      }
+    }
+    if (on) out.push_back({open, stn::kInfinity});
+  }
+}
+
+Time TimedReach::Feasible(int32_t id, Time t0) const {
+  Time t = t0;
+  // Each pass moves t to the next window some condition needs; windows only open later, so
+  // this ends after at most as many passes as the conditions have windows.
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int32_t k = read_off_[id]; k < read_off_[id + 1]; ++k) {
+      const std::vector<Window>& ws = windows_[window_index_[read_[k]]];
+      auto it = std::find_if(ws.begin(), ws.end(), [t](const Window& w) { return t < w.close; });
+      if (it == ws.end()) return stn::kInfinity;
+      if (it->open > t) {
+        t = it->open;
+        moved = true;
+      }
+    }
+    const Time length = length_[id];
+    for (int32_t k = inv_off_[id]; k < inv_off_[id + 1]; ++k) {
+      const std::vector<Window>& ws = windows_[window_index_[inv_[k]]];
+      // The first window that holds the whole of [max(t, open), + length] before its close.
+      auto it = std::find_if(ws.begin(), ws.end(), [t, length](const Window& w) {
+        return !stn::IsFinite(w.close) || std::max(t, w.open) + length < w.close;
+      });
+      if (it == ws.end()) return stn::kInfinity;
+      if (it->open > t) {
+        t = it->open;
+        moved = true;
+      }
+    }
+  }
+  return t;
+}
+
+Time TimedReach::Latest(int32_t id) const {
+  Time latest = latest_[id];
+  for (int32_t k = read_off_[id]; k < read_off_[id + 1]; ++k) {
+    const std::vector<Window>& ws = windows_[window_index_[read_[k]]];
+    latest = std::min(latest, ws.empty() ? Time{-1} : ws.back().close - 1);
+  }
+  for (int32_t k = inv_off_[id]; k < inv_off_[id + 1]; ++k) {
+    const std::vector<Window>& ws = windows_[window_index_[inv_[k]]];
+    latest = std::min(latest, ws.empty() ? Time{-1} : ws.back().close - 1 - length_[id]);
+  }
+  return latest;
+}
+
+bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& running,
+                           int32_t next_til, const PathContext& context, FactId* unreached,
+                           Time* slack) {
+  if (unreached != nullptr) *unreached = -1;
+  if (slack != nullptr) *slack = stn::kInfinity;
+  if (!enabled_) return true;
+  BuildWindows(facts, next_til, context);
+  const Task& t = task_->task();
+  const int32_t na = task_->num_actions();
+  const int32_t til_base = 2 * na;
+  std::fill(time_.begin(), time_.end(), stn::kInfinity);
+  std::copy(earliest_.begin(), earliest_.end(), t0_.begin());
+  for (int32_t id = 0; id < num_snaps_; ++id) counter_[id] = pre_off_[id + 1] - pre_off_[id];
+  std::fill(fired_.begin(), fired_.end(), 0);
+  heap_.clear();
+  auto reach = [&](int32_t f, Time at) {
+    if (at >= time_[f]) return;
+    time_[f] = at;
+    heap_.push_back({at, f});
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  };
+  // A condition of snap `id` is met at `at` (final: Dijkstra order, or a start's end, below).
+  std::function<void(int32_t, Time)> met;
+  auto fire = [&](int32_t id, Time at) {
+    const Time when = Feasible(id, at);
+    if (!stn::IsFinite(when) || when > latest_[id]) return;
+    fired_[id] = 1;
+    for (int32_t k = eff_off_[id]; k < eff_off_[id + 1]; ++k) {
+      const int32_t f = eff_[k];
+      if (f < num_facts_) {
+        reach(f, when);
+        continue;
+      }
+      // The running fact of a start: only its end reads it, and the start fires once, at its
+      // final time, so the end is told at once instead of through the heap (half the heap's
+      // traffic).
+      for (int32_t u = users_off_[f]; u < users_off_[f + 1]; ++u) met(users_[u], when + length_[id]);
+    }
+  };
+  met = [&](int32_t id, Time at) {
+    t0_[id] = std::max(t0_[id], at);
+    if (--counter_[id] == 0) fire(id, t0_[id]);
+  };
+  // The state: its facts, from when a new happening may read them; what runs, ending its
+  // shortest duration after its start.
+  for (FactId f = 0; f < num_facts_; ++f) {
+    if (window_index_[f] < 0 && HasFact(facts, f)) {
+      reach(f, f < task_->num_task_facts() ? context.EarliestRead(f) : 0);
+    }
+  }
+  for (int32_t r : running) {
+    const Time start = context.EarliestTime(context.StartOf(r));
+    const Time length = r < na ? length_[r] : length_[til_base + task_->num_tils() + (r - na)];
+    for (int32_t u = users_off_[RunFact(r)]; u < users_off_[RunFact(r) + 1]; ++u) {
+      met(users_[u], start + length);
+    }
+  }
+  // Timed literals still to come add their facts at their times.
+  for (int32_t i = next_til; i < task_->num_tils(); ++i) {
+    const int32_t id = til_base + i;
+    for (int32_t k = eff_off_[id]; k < eff_off_[id + 1]; ++k) {
+      reach(eff_[k], t.timed_literals[i].time);
+    }
+  }
+  for (int32_t id = 0; id < til_base; ++id) {
+    if (counter_[id] == 0) fire(id, t0_[id]);
+  }
+  for (int32_t id = til_base + task_->num_tils(); id < num_snaps_; ++id) {
+    if (counter_[id] == 0) fire(id, t0_[id]);
+  }
+  // Once every goal has its final time and everything running has ended, the rest cannot
+  // change the verdict or the slack.
+  int32_t open = static_cast<int32_t>(goals_.size());
+  for (int32_t g : goals_) goal_mark_[g] = 1;
+  auto ends_fired = [&] {
+    for (int32_t r : running) {
+      if (!fired_[r < na ? na + r : til_base + task_->num_tils() + task_->num_window_goals() +
+                                        (r - na)]) {
+        return false;
+      }
+    }
+    return true;
+  };
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const auto [at, f] = heap_.back();
+    heap_.pop_back();
+    if (at > time_[f]) continue;  // reached earlier since
+    if (goal_mark_[f] && --open == 0 && ends_fired()) break;
+    for (int32_t k = users_off_[f]; k < users_off_[f + 1]; ++k) met(users_[k], at);
+  }
+  for (int32_t g : goals_) goal_mark_[g] = 0;
+  for (int32_t g : goals_) {
+    if (!stn::IsFinite(time_[g])) {
+      if (unreached != nullptr) *unreached = g;
+      return false;
+    }
+  }
+  // What runs must be able to end.
+  for (int32_t r : running) {
+    const int32_t end = r < na ? na + r
+                               : til_base + task_->num_tils() + task_->num_window_goals() + (r - na);
+    if (!fired_[end]) return false;
+  }
+  if (slack != nullptr) {
+    for (size_t g = 0; g < goals_.size(); ++g) {
+      const FactId f = goals_[g];
+      if (HasFact(facts, f)) continue;
+      Time latest = -1;
+      if (f >= task_->num_task_facts()) {
+        // A goal step's done fact: its end, the shortest stay after the latest start.
+        const int32_t start = til_base + task_->num_tils() + (f - task_->num_task_facts());
+        latest = stn::IsFinite(latest_[start]) ? latest_[start] + length_[start]
+                                               : stn::kInfinity;
+      } else {
+        for (int32_t id : goal_achievers_[g]) latest = std::max(latest, Latest(id));
+      }
+      if (stn::IsFinite(latest)) *slack = std::min(*slack, latest - time_[f]);
+    }
+  }
+  return true;
+}
+
+}  // namespace sextant::planner::pop

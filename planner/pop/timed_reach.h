@@ -1,0 +1,96 @@
+#ifndef SEXTANT_PLANNER_POP_TIMED_REACH_H_
+#define SEXTANT_PLANNER_POP_TIMED_REACH_H_
+
+// Deadline-aware reachability: can every goal still be reached in time from a search state?
+//
+// The relaxed plan (relaxed_plan.h) ignores time, so it cannot see that a target whose window
+// closes at 39 is out of reach of a satellite that is busy until 35 and needs 6 to turn to it:
+// the search finds out only when the closing timed literal is applied, many happenings later,
+// and by then it has explored every ordering of the happenings in between. This is the timed
+// relaxation POPF's temporal relaxed planning graph uses, as a dead-end test: a Dijkstra pass
+// over the snaps by earliest time, deletes ignored, where
+// - a fact of the state is available from the earliest time a new happening may read it (after
+//   the happenings that added it on the path, PathContext::EarliestRead);
+// - a fact that only timed literals add, and some timed literal deletes (a "window" fact, such
+//   as a target's visibility), holds exactly in its windows: a snap that reads it must happen
+//   inside one, and an action that needs it over all must fit its shortest duration into one;
+// - an action's end comes its shortest duration after its start (its longest when
+//   contingent, as the search assumes), a running action's after the start on the path;
+// - a goal step starts inside its window ([earliest, latest]).
+// Every fact any plan through the state can reach by time t is reached here by t (deletes and
+// negative conditions only remove options; other facts, once reached, stay), so a goal left
+// unreached proves that no plan through the state exists: pruning it loses nothing.
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "planner/pop/compiled_task.h"
+#include "planner/pop/path_context.h"
+
+namespace sextant::planner::pop {
+
+class TimedReach {
+ public:
+  explicit TimedReach(const CompiledTask* task);
+
+  // Whether the test is worth running on this task: some action reads a window fact that a
+  // timed literal opens (see the constructor). When not, Reachable is always true.
+  bool enabled() const { return enabled_; }
+
+  // False when some goal, or the end of some running item, cannot be reached in time from the
+  // state (`facts`, a bitset; `running`; timed literals from `next_til` on still to come) at
+  // the end of `context`'s path. `unreached` (may be null) is then a goal fact that is not
+  // reached (a window goal's done fact for a goal with a window), or -1 when it is the end of
+  // a running item.
+  // `slack` (may be null) is then the least slack of a goal not yet achieved: the latest time
+  // its achievers' windows allow minus the earliest time it is reached here (kInfinity when no
+  // goal has a deadline). The search prefers, among states with the same estimate, the one
+  // whose most urgent goal has the most time left: a satellite that turns towards the target
+  // whose window closes first, not towards the one that opens last.
+  bool Reachable(const uint64_t* facts, const std::vector<int32_t>& running, int32_t next_til,
+                 const PathContext& context, FactId* unreached = nullptr,
+                 Time* slack = nullptr);
+
+ private:
+  struct Window {
+    Time open;   // the fact holds from here ...
+    Time close;  // ... until just before here (a reader happens at close - 1 at the latest)
+  };
+  int32_t RunFact(int32_t runnable) const { return num_facts_ + runnable; }
+  // The earliest time >= t0 at which snap `id` can happen given its window facts, or
+  // kInfinity.
+  Time Feasible(int32_t id, Time t0) const;
+  // The latest time snap `id` can happen given this evaluation's windows (kInfinity: no
+  // window bounds it).
+  Time Latest(int32_t id) const;
+  void BuildWindows(const uint64_t* facts, int32_t next_til, const PathContext& context);
+
+  const CompiledTask* task_;
+  bool enabled_ = false;
+  int32_t num_facts_ = 0;  // task facts + done facts
+  int32_t num_rfacts_ = 0;  // + one "running" fact per runnable
+  int32_t num_snaps_ = 0;
+  std::vector<int32_t> window_index_;  // per fact: index into windows_, or -1
+  std::vector<FactId> window_facts_;
+  std::vector<std::vector<int32_t>> window_tils_;  // per window fact: the timed literals on it
+  std::vector<std::vector<Window>> windows_;       // per window fact: this evaluation's windows
+  // Per snap (flat, offset + data): conditions that are not window facts (plus the running
+  // fact of an end), window facts read, window facts needed over all; and effects.
+  std::vector<int32_t> pre_off_, pre_, read_off_, read_, inv_off_, inv_, eff_off_, eff_;
+  std::vector<Time> length_;    // a start's shortest duration (to its end), else 0
+  std::vector<Time> earliest_, latest_;  // a goal step's window; else [0, infinity]
+  std::vector<int32_t> users_off_, users_;  // non-window fact -> snaps with it as a condition
+  std::vector<int32_t> goals_;
+  std::vector<std::vector<int32_t>> goal_achievers_;  // per goal: the snaps that add it
+  // Scratch.
+  std::vector<Time> time_, t0_;
+  std::vector<int32_t> counter_;
+  std::vector<uint8_t> fired_;
+  std::vector<uint8_t> goal_mark_;  // per fact: a goal (all clear between calls)
+  std::vector<std::pair<Time, int32_t>> heap_;  // (time, fact), a min-heap
+};
+
+}  // namespace sextant::planner::pop
+
+#endif  // SEXTANT_PLANNER_POP_TIMED_REACH_H_
