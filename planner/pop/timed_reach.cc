@@ -1,7 +1,7 @@
 #include "planner/pop/timed_reach.h"
 
 #include <algorithm>
-#include <functional>
+#include <functional>  // std::greater
 
 namespace sextant::planner::pop {
 namespace {
@@ -222,9 +222,15 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
   };
   // A condition of snap `id` is met at `at` (final: Dijkstra order, or a start's end, below).
-  std::function<void(int32_t, Time)> met;
-  auto fire = [&](int32_t id, Time at) {
-    const Time when = Feasible(id, at);
+  // A condition of snap `id` is met at `at` (final: Dijkstra order, or a start's end, below).
+  // Ends are met from inside a start's firing: queued in pending_ rather than recursing.
+  pending_.clear();
+  auto met = [&](int32_t id, Time at) {
+    t0_[id] = std::max(t0_[id], at);
+    if (--counter_[id] == 0) pending_.push_back(id);
+  };
+  auto fire = [&](int32_t id) {
+    const Time when = Feasible(id, t0_[id]);
     if (!stn::IsFinite(when) || when > latest_[id]) return;
     fired_[id] = 1;
     for (int32_t k = eff_off_[id]; k < eff_off_[id + 1]; ++k) {
@@ -239,9 +245,12 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
       for (int32_t u = users_off_[f]; u < users_off_[f + 1]; ++u) met(users_[u], when + length_[id]);
     }
   };
-  met = [&](int32_t id, Time at) {
-    t0_[id] = std::max(t0_[id], at);
-    if (--counter_[id] == 0) fire(id, t0_[id]);
+  auto drain = [&] {
+    while (!pending_.empty()) {
+      const int32_t id = pending_.back();
+      pending_.pop_back();
+      fire(id);
+    }
   };
   // The state: its facts, from when a new happening may read them; what runs, ending its
   // shortest duration after its start.
@@ -265,11 +274,12 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     }
   }
   for (int32_t id = 0; id < til_base; ++id) {
-    if (counter_[id] == 0) fire(id, t0_[id]);
+    if (counter_[id] == 0) pending_.push_back(id);
   }
   for (int32_t id = til_base + task_->num_tils(); id < num_snaps_; ++id) {
-    if (counter_[id] == 0) fire(id, t0_[id]);
+    if (counter_[id] == 0) pending_.push_back(id);
   }
+  drain();
   // Once every goal has its final time and everything running has ended, the rest cannot
   // change the verdict or the slack.
   int32_t open = static_cast<int32_t>(goals_.size());
@@ -290,6 +300,7 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     if (at > time_[f]) continue;  // reached earlier since
     if (goal_mark_[f] && --open == 0 && ends_fired()) break;
     for (int32_t k = users_off_[f]; k < users_off_[f + 1]; ++k) met(users_[k], at);
+    drain();
   }
   for (int32_t g : goals_) goal_mark_[g] = 0;
   for (int32_t g : goals_) {

@@ -89,6 +89,7 @@ class TimedReach {
   std::vector<uint8_t> fired_;
   std::vector<uint8_t> goal_mark_;  // per fact: a goal (all clear between calls)
   std::vector<std::pair<Time, int32_t>> heap_;  // (time, fact), a min-heap
+  std::vector<int32_t> pending_;  // snaps whose conditions are all met, to fire
 };
 
 }  // namespace sextant::planner::pop
