@@ -860,7 +860,9 @@ async function openStream(missionId, from) {
       setStreamStatus('reconnecting (' + e.message + ')');
     }
     if (ended) {
-      if (ended.code === 'OK' || ended.code === 'CANCELLED') { setStreamStatus('mission stream ended'); refresh(); return; }
+      // OK: the mission's stream is over. CANCELLED is not: sextantd cancels its streams when
+      // it shuts down, and a restarted (or standby) server serves the same mission again.
+      if (ended.code === 'OK') { setStreamStatus('mission stream ended'); refresh(); return; }
       if (ended.code === 'PERMISSION_DENIED' || ended.code === 'UNAUTHENTICATED' || ended.code === 'NOT_FOUND') {
         setStreamStatus(`stream refused: ${ended.code}: ${ended.message}`);
         return;

@@ -95,9 +95,11 @@ async function main() {
       .replace(/problem_file: "[^"]*"/, `problem_file: "${path.join(examples, 'auv/mission-12h.pddl')}"`);
   fs.writeFileSync(path.join(tmp, 'mission.textproto'), config);
 
-  const [, grpcPort] = await startProcess('sextantd', [sextantd, '--listen', '127.0.0.1:0', '--mission',
-      path.join(tmp, 'mission.textproto'), '--token-file', path.join(tmp, 'tokens'), '--log-level', 'warn'],
-      /listening on port (\d+)/);
+  const sextantdArgs = (listen) => [sextantd, '--listen', listen, '--mission',
+      path.join(tmp, 'mission.textproto'), '--token-file', path.join(tmp, 'tokens'), '--log-level', 'warn',
+      '--data-dir', path.join(tmp, 'data')];
+  const [, grpcPort] = await startProcess('sextantd', sextantdArgs('127.0.0.1:0'), /listening on port (\d+)/);
+  const firstSextantd = children[children.length - 1];
   const server = `127.0.0.1:${grpcPort}`;
   const [, base] = await startProcess('sextant-web', [web, '--listen', '127.0.0.1:0', '--server', server],
                                       /listening on (http:\/\/[0-9.:]+)\//);
@@ -333,6 +335,28 @@ async function main() {
     assert.ok(await viewer.$eval('#goal-fieldset', (f) => f.disabled), 'the form is closed again');
     log('viewer: read-only, write refused 403');
     await context.close();
+
+    // sextantd restarts on the same port and journal: its streams end CANCELLED at the
+    // shutdown, and the page resumes by itself (no reload) once the server is back.
+    const newestEvent = () => page.$eval('#events', (l) => parseInt(l.firstChild ? l.firstChild.dataset.sequence : '0', 10));
+    const lastBeforeRestart = await newestEvent();
+    firstSextantd.kill('SIGTERM');
+    await page.waitForFunction(() => document.getElementById('stream-status').textContent !== 'live',
+                               { timeout: 20000 });
+    await new Promise((resolve) => firstSextantd.exitCode !== null ? resolve() : firstSextantd.on('exit', resolve));
+    await startProcess('sextantd (restarted)', sextantdArgs(server), /listening on port (\d+)/);
+    await page.waitForFunction(() => document.getElementById('stream-status').textContent === 'live',
+                               { timeout: 30000 });
+    advance('30m');
+    // The clock's advance reaches the page through the resumed stream, numbered after the
+    // events it had before the restart (the journal kept the mission and its sequence).
+    await page.waitForFunction((b) => {
+      const top = document.getElementById('events').firstChild;
+      return top && parseInt(top.dataset.sequence, 10) > b;
+    }, { timeout: 20000 }, lastBeforeRestart);
+    assert.doesNotMatch(await page.$eval('#stream-status', (e) => e.textContent), /ended/);
+    assert.deepEqual(pageErrors, [], 'no script errors');
+    log('sextantd restarted: the page resumed its stream after event', lastBeforeRestart);
   } finally {
     await browser.close();
   }
