@@ -9,6 +9,9 @@ RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
   num_rfacts_ = num_world_facts_ + task->num_runnables();
   num_snaps_ = task->num_ops();
   const int32_t na = task->num_actions();
+  num_actions_ = na;
+  goal_start_base_ = 2 * na + task->num_tils();
+  goal_end_base_ = goal_start_base_ + task->num_window_goals();
   pre_off_.reserve(num_snaps_ + 1);
   eff_off_.reserve(num_snaps_ + 1);
   pre_off_.push_back(0);
@@ -41,7 +44,6 @@ RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
     eff_.insert(eff_.end(), eff.begin(), eff.end());
     pre_off_.push_back(static_cast<int32_t>(pre_.size()));
     eff_off_.push_back(static_cast<int32_t>(eff_.size()));
-    pre_count_.push_back(static_cast<int32_t>(pre.size()));
     if (pre.empty()) no_pre_.push_back(id);
   }
   // users_ by counting sort: for each fact, its users in increasing snap id.
@@ -56,12 +58,12 @@ RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
   goals_ = task->task().goal_pos;
   for (int32_t g = 0; g < task->num_window_goals(); ++g) goals_.push_back(task->done_fact(g));
   constexpr int32_t kUnreached = INT32_MAX;
-  level_.assign(num_rfacts_, kUnreached);
-  achiever_.resize(num_rfacts_);
+  level_.assign(num_world_facts_, kUnreached);
+  achiever_.resize(num_world_facts_);
   marked_.assign(num_rfacts_, 0);
-  counter_.resize(num_snaps_);
-  snap_level_.assign(num_snaps_, kUnreached);
   selected_.assign(num_snaps_, 0);
+  cells_.resize(num_snaps_);
+  for (int32_t id = 0; id < num_snaps_; ++id) cells_[id].pre_count = pre_off_[id + 1] - pre_off_[id];
 }
 
 RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& facts,
@@ -69,13 +71,18 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
                                                 int32_t next_til) {
   Result result;
   constexpr int32_t kUnreached = INT32_MAX;
-  // Plain fills: cheaper than tracking what the last call touched, since an evaluation
-  // reaches most facts and snaps anyway.
+  if (++epoch_ == 0) {  // wrapped: every cell's epoch could look current
+    for (Cell& c : cells_) c.epoch = 0;
+    epoch_ = 1;
+  }
+  const uint32_t epoch = epoch_;
   std::fill(level_.begin(), level_.end(), kUnreached);
-  std::fill(snap_level_.begin(), snap_level_.end(), kUnreached);
-  const int32_t na = task_->num_actions();
-  const int32_t til_base = 2 * na;
-  const int32_t goal_end_base = 2 * na + task_->num_tils() + task_->num_window_goals();
+  running_.assign(running.begin(), running.end());
+  std::sort(running_.begin(), running_.end());
+  auto is_running = [&](int32_t r) {
+    return !running_.empty() && std::binary_search(running_.begin(), running_.end(), r);
+  };
+  const int32_t til_base = 2 * num_actions_;
   layer_.clear();
   for (size_t w = 0; w < facts.size(); ++w) {
     for (uint64_t bits = facts[w]; bits != 0; bits &= bits - 1) {
@@ -85,109 +92,133 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
       layer_.push_back(f);
     }
   }
-  for (int32_t r : running) {
-    level_[RunFact(r)] = 0;
-    layer_.push_back(RunFact(r));
-  }
-  // Targets: the goals, and the end of everything running (the plan must close them).
-  // target_fact_/target_snap_ count how many targets name each fact / snap.
-  int32_t open_targets = 0;
-  for (int32_t g : goals_) {
-    if (level_[g] == kUnreached && marked_[g]++ == 0) ++open_targets;
-  }
-  std::vector<int32_t>& end_targets = end_targets_;
-  end_targets.clear();
-  for (int32_t r : running) {
-    const int32_t id = r < na ? na + r : goal_end_base + (r - na);
-    end_targets.push_back(id);
-    if (selected_[id]++ == 0) ++open_targets;
-  }
-  std::copy(pre_count_.begin(), pre_count_.end(), counter_.begin());
+  for (int32_t r : running) layer_.push_back(RunFact(r));
+  // Targets: the goals, and the end of everything running (the plan must close them). Checked
+  // between layers (the exploration always completes a layer: the achievers it sets there are
+  // what the extraction reads), goals in order from the first one not yet reached.
+  end_targets_.clear();
+  for (int32_t r : running) end_targets_.push_back(EndSnap(r));
+  size_t first_open_goal = 0;
+  size_t first_open_end = 0;
+  auto all_reached = [&] {
+    while (first_open_goal < goals_.size() && level_[goals_[first_open_goal]] != kUnreached) {
+      ++first_open_goal;
+    }
+    while (first_open_end < end_targets_.size()) {
+      const Cell& c = cells_[end_targets_[first_open_end]];
+      if (c.epoch != epoch || c.level == kUnreached) break;
+      ++first_open_end;
+    }
+    return first_open_goal == goals_.size() && first_open_end == end_targets_.size();
+  };
   next_layer_.clear();
-  auto fire = [&](int32_t id, int32_t lvl) {
-    if (id >= til_base && id < til_base + task_->num_tils() && id - til_base < next_til) {
-      return;  // already happened
-    }
-    snap_level_[id] = lvl;
-    if (selected_[id]) {
-      selected_[id] = 0;
-      --open_targets;
-    }
-    // Bounds and bases in locals: the stores below (int32 too) could alias them.
-    const int32_t* eff = eff_.data();
-    for (int32_t k = eff_off_[id], end = eff_off_[id + 1]; k < end; ++k) {
+  // Bases in locals: the stores below (int32 too) could alias the members.
+  const int32_t* eff = eff_.data();
+  const int32_t* eff_off = eff_off_.data();
+  const int32_t nwf = num_world_facts_;
+  int32_t* level = level_.data();
+  int32_t* achiever = achiever_.data();
+  auto fire = [&](int32_t id, Cell& c, int32_t lvl) {
+    c.level = lvl;
+    for (int32_t k = eff_off[id], end = eff_off[id + 1]; k < end; ++k) {
       const int32_t f = eff[k];
-      if (level_[f] == kUnreached) {
-        level_[f] = lvl + 1;
-        achiever_[f] = id;
-        next_layer_.push_back(f);
-        if (marked_[f]) {
-          marked_[f] = 0;
-          --open_targets;
+      if (f < nwf) {
+        if (level[f] == kUnreached) {
+          level[f] = lvl + 1;
+          achiever[f] = id;
+          next_layer_.push_back(f);
         }
+      } else if (!is_running(f - nwf)) {
+        // A running fact: its start fires once, so it is new unless the item already runs.
+        next_layer_.push_back(f);
       }
     }
   };
-  for (int32_t id : no_pre_) fire(id, 0);
-  int32_t lvl = 0;
-  while (open_targets > 0) {
-    const int32_t* users = users_.data();
-    const int32_t* users_off = users_off_.data();
-    int32_t* counter = counter_.data();
-    for (int32_t f : layer_) {
-      for (int32_t k = users_off[f], end = users_off[f + 1]; k < end; ++k) {
-        const int32_t id = users[k];
-        if (--counter[id] == 0) fire(id, lvl);
-      }
+  auto count = [&](int32_t id, int32_t lvl) {
+    Cell& c = cells_[id];
+    if (c.epoch != epoch) {
+      c.epoch = epoch;
+      c.counter = c.pre_count;
+      c.level = kUnreached;
     }
-    if (open_targets == 0 || next_layer_.empty()) break;
-    layer_.swap(next_layer_);
-    next_layer_.clear();
-    ++lvl;
+    if (--c.counter == 0) fire(id, c, lvl);
+  };
+  for (int32_t id : no_pre_) {
+    Cell& c = cells_[id];
+    c.epoch = epoch;
+    c.counter = 0;
+    c.level = kUnreached;
+    if (id >= til_base && id < til_base + task_->num_tils() && id - til_base < next_til) {
+      continue;  // already happened
+    }
+    fire(id, c, 0);
   }
-  if (open_targets > 0) {
+  int32_t lvl = 0;
+  if (!all_reached()) {
+    while (true) {
+      const int32_t* users = users_.data();
+      const int32_t* users_off = users_off_.data();
+      for (int32_t f : layer_) {
+        if (f >= nwf) {
+          count(EndSnap(f - nwf), lvl);  // a running fact's only user is its end
+          continue;
+        }
+        for (int32_t k = users_off[f], end = users_off[f + 1]; k < end; ++k) count(users[k], lvl);
+      }
+      if (all_reached() || next_layer_.empty()) break;
+      layer_.swap(next_layer_);
+      next_layer_.clear();
+      ++lvl;
+    }
+  }
+  if (!all_reached()) {
     for (int32_t g : goals_) {
       if (level_[g] == kUnreached && result.unreachable < 0 && g < task_->num_task_facts()) {
         result.unreachable = g;
       }
-      marked_[g] = 0;
     }
-    for (int32_t id : end_targets) selected_[id] = 0;
     return result;
   }
   // Extract the relaxed plan backwards from the targets, highest level first. marked_ and
   // selected_ are all clear here.
+  auto fact_level = [&](int32_t f) {
+    if (f < nwf) return level_[f];
+    const int32_t r = f - nwf;
+    return is_running(r) ? 0 : cells_[StartSnap(r)].level + 1;
+  };
   agenda_.clear();
   touched_facts_.clear();
   touched_snaps_.clear();
-  int32_t count = 0;
+  int32_t selected = 0;
   auto want_fact = [&](int32_t f) {
-    if (marked_[f] || level_[f] == 0) return;
+    if (marked_[f]) return;
+    const int32_t l = fact_level(f);
+    if (l == 0) return;
     marked_[f] = 1;
     touched_facts_.push_back(f);
-    agenda_.push_back({level_[f], f});
+    agenda_.push_back({l, f});
     std::push_heap(agenda_.begin(), agenda_.end());
   };
   auto select = [&](int32_t id) {
     if (selected_[id]) return;
     selected_[id] = 1;
     touched_snaps_.push_back(id);
-    ++count;
+    ++selected;
     for (const int32_t *p = PreBegin(id), *end = PreEnd(id); p != end; ++p) want_fact(*p);
   };
   for (int32_t g : goals_) want_fact(g);
-  for (int32_t id : end_targets) select(id);
+  for (int32_t id : end_targets_) select(id);
   while (!agenda_.empty()) {
     std::pop_heap(agenda_.begin(), agenda_.end());
     const int32_t f = agenda_.back().second;
     agenda_.pop_back();
-    select(achiever_[f]);
+    select(f < nwf ? achiever_[f] : StartSnap(f - nwf));
   }
-  result.h = count;
+  result.h = selected;
   std::vector<int32_t>& helpful = end_targets_;  // reused: no longer needed
   helpful.clear();
   for (int32_t id : touched_snaps_) {
-    if (snap_level_[id] == 0) helpful.push_back(id);
+    if (cells_[id].level == 0) helpful.push_back(id);
     selected_[id] = 0;
   }
   std::sort(helpful.begin(), helpful.end());

@@ -34,26 +34,51 @@ class RelaxedPlanner {
 
  private:
   int32_t RunFact(int32_t runnable) const { return num_world_facts_ + runnable; }
+  // The start / end snap of a runnable item (action, or num_actions()+goal).
+  int32_t StartSnap(int32_t runnable) const {
+    return runnable < num_actions_ ? runnable : goal_start_base_ + (runnable - num_actions_);
+  }
+  int32_t EndSnap(int32_t runnable) const {
+    return runnable < num_actions_ ? num_actions_ + runnable
+                                   : goal_end_base_ + (runnable - num_actions_);
+  }
   // Snap `id`'s relaxed conditions / effects, and the snaps that have fact `f` as a condition.
   // Flat (offset + data) arrays: an evaluation on a large task (hundreds of thousands of
   // snaps) touches every reachable snap, so the layout is what its speed depends on.
   const int32_t* PreBegin(int32_t id) const { return pre_.data() + pre_off_[id]; }
   const int32_t* PreEnd(int32_t id) const { return pre_.data() + pre_off_[id + 1]; }
 
+  // Per snap, what one evaluation counts, in one 16-byte cell: the exploration's random
+  // accesses (a condition counted, the snap fired) then touch one cache line, not one per
+  // array. A cell whose epoch is not the evaluation's is untouched (counter = pre_count, not
+  // fired), which saves clearing hundreds of thousands of cells before every evaluation.
+  struct Cell {
+    uint32_t epoch = 0;
+    int32_t counter = 0;    // conditions not yet reached
+    int32_t level = 0;      // layer it fired in; valid once fired
+    int32_t pre_count = 0;  // number of relaxed conditions
+  };
+
   const CompiledTask* task_;
   int32_t num_world_facts_;  // task facts + done facts
   int32_t num_rfacts_;
   int32_t num_snaps_;
+  int32_t num_actions_;
+  int32_t goal_start_base_;
+  int32_t goal_end_base_;
   std::vector<int32_t> pre_off_, pre_;        // relaxed conditions, sorted, per snap
   std::vector<int32_t> eff_off_, eff_;        // relaxed effects per snap
   std::vector<int32_t> users_off_, users_;    // relaxed fact -> snaps with it as a condition
-  std::vector<int32_t> pre_count_;            // number of relaxed conditions per snap
   std::vector<int32_t> goals_;                // relaxed goal facts (task goals, goals done)
   std::vector<int32_t> no_pre_;               // snaps without conditions
-  // Scratch. marked_ and selected_ are kept all-zero between calls (they are cleared by what
-  // touched them, not by a full fill).
-  std::vector<int32_t> level_, achiever_, counter_, snap_level_;
+  // Scratch. Levels and achievers are kept for world facts only: a runnable's "running" fact
+  // has one achiever (its start), so its level follows from the start's cell.
+  std::vector<Cell> cells_;
+  uint32_t epoch_ = 0;
+  std::vector<int32_t> level_, achiever_;
+  // Kept all-zero between calls (cleared by what touched them, not by a full fill).
   std::vector<uint8_t> marked_, selected_;
+  std::vector<int32_t> running_;  // sorted copy of the running items
   std::vector<int32_t> layer_, next_layer_, end_targets_, touched_facts_, touched_snaps_;
   std::vector<std::pair<int32_t, int32_t>> agenda_;  // (level, fact), a max-heap
 };

@@ -3,6 +3,7 @@ sextant_test(pop_test
     path_stn_test.cc
     plan_builder_test.cc
     search_test.cc
+    relaxed_plan_test.cc
     auv_test.cc
     refine_test.cc
     ipc_style_test.cc
