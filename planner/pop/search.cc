@@ -26,6 +26,24 @@ bool AllHold(const uint64_t* facts, const std::vector<FactId>& pos,
   return true;
 }
 
+// Whether `f` holds once `s` is applied to `facts` (ApplyEffects: deletes, then adds).
+bool HoldsAfter(const uint64_t* facts, const Snap& s, FactId f) {
+  if (std::binary_search(s.add.begin(), s.add.end(), f)) return true;
+  return Has(facts, f) && !std::binary_search(s.del.begin(), s.del.end(), f);
+}
+
+// AllHold on the state `s` leads to, without building it.
+bool AllHoldAfter(const uint64_t* facts, const Snap& s, const std::vector<FactId>& pos,
+                  const std::vector<FactId>& neg) {
+  for (FactId f : pos) {
+    if (!HoldsAfter(facts, s, f)) return false;
+  }
+  for (FactId f : neg) {
+    if (HoldsAfter(facts, s, f)) return false;
+  }
+  return true;
+}
+
 void ApplyEffects(const Snap& s, std::vector<uint64_t>& facts) {
   for (FactId f : s.del) Clear(facts, f);
   for (FactId f : s.add) Set(facts, f);
@@ -534,45 +552,60 @@ void Search::Expand(int32_t node) {
     if (op.kind == OpKind::kTimedLiteral) return til_helpful;
     return std::binary_search(helpful.begin(), helpful.end(), task_->OpId(op));
   };
-  auto try_op = [&](Op op, std::vector<int32_t> child_running, int32_t child_til, int32_t skip) {
+  // `op` starts (`adds`) or ends (`removes`) a running item, or neither (-1). The tests that
+  // need no child state come first: most candidate starts fail their own over-all condition
+  // (a truck's drive with each driver not in it), and building their facts and running set
+  // before testing cost more than the rest of an expansion.
+  auto try_op = [&](Op op, int32_t adds, int32_t removes, int32_t child_til) {
     if (status_ != SearchStatus::kRunning || out_of_time_ || cancelled_) return;
     const Snap& s = task_->snap(op);
     if (!AllHold(facts.data(), s.pre_pos, s.pre_neg)) return;
+    if (!AllHoldAfter(facts.data(), s, s.inv_pos, s.inv_neg)) return;
     scratch_facts_ = facts;
     ApplyEffects(s, scratch_facts_);
-    if (!AllHold(scratch_facts_.data(), s.inv_pos, s.inv_neg)) return;
-    if (!InvariantsHold(child_running, scratch_facts_, skip)) return;
+    // The running items' invariants (an added item's are the op's own, tested above).
+    if (!InvariantsHold(running, scratch_facts_, removes)) return;
+    std::vector<int32_t> child_running = adds >= 0      ? With(running, adds)
+                                         : removes >= 0 ? Without(running, removes)
+                                                        : running;
     TrySuccessor(node, op, std::move(child_running), child_til, is_helpful(op));
   };
   // Ends of running actions and goal steps.
   for (int32_t r : running) {
     const Op op = r < na ? Op{OpKind::kEnd, r} : Op{OpKind::kGoalEnd, r - na};
-    try_op(op, Without(running, r), next_til, -1);
+    try_op(op, -1, r, next_til);
   }
   // The next timed literal.
   if (next_til < task_->num_tils()) {
-    try_op(Op{OpKind::kTimedLiteral, next_til}, running, next_til + 1, -1);
+    try_op(Op{OpKind::kTimedLiteral, next_til}, -1, -1, next_til + 1);
   }
   // Goal steps not yet done.
   for (int32_t g = 0; g < task_->num_window_goals(); ++g) {
     if (Has(facts.data(), task_->done_fact(g))) continue;
     if (std::binary_search(running.begin(), running.end(), na + g)) continue;
-    try_op(Op{OpKind::kGoalStart, g}, With(running, na + g), next_til, -1);
+    try_op(Op{OpKind::kGoalStart, g}, na + g, -1, next_til);
   }
-  // Starts of actions, found through their first positive start condition.
-  std::vector<ActionId> candidates = task_->UntriggeredStarts();
+  // Starts of actions, found through their first positive start condition, in increasing
+  // action id: marked in a bitset and read back in order (cheaper than sorting the thousands
+  // of candidates of a large task).
+  candidate_bits_.assign((static_cast<size_t>(na) + 63) / 64, 0);
+  auto mark = [&](const std::vector<ActionId>& actions) {
+    for (ActionId a : actions) candidate_bits_[a >> 6] |= uint64_t{1} << (a & 63);
+  };
+  mark(task_->UntriggeredStarts());
   for (size_t w = 0; w < words_; ++w) {
     for (uint64_t bits = facts[w]; bits != 0; bits &= bits - 1) {
       const FactId f = static_cast<FactId>(w * 64 + __builtin_ctzll(bits));
       if (f >= task_->num_facts()) break;
-      const auto& triggered = task_->StartsTriggeredBy(f);
-      candidates.insert(candidates.end(), triggered.begin(), triggered.end());
+      mark(task_->StartsTriggeredBy(f));
     }
   }
-  std::sort(candidates.begin(), candidates.end());
-  for (ActionId a : candidates) {
-    if (std::binary_search(running.begin(), running.end(), a)) continue;
-    try_op(Op{OpKind::kStart, a}, With(running, a), next_til, -1);
+  for (size_t w = 0; w < candidate_bits_.size(); ++w) {
+    for (uint64_t bits = candidate_bits_[w]; bits != 0; bits &= bits - 1) {
+      const ActionId a = static_cast<ActionId>(w * 64 + __builtin_ctzll(bits));
+      if (std::binary_search(running.begin(), running.end(), a)) continue;
+      try_op(Op{OpKind::kStart, a}, a, -1, next_til);
+    }
   }
 }
 

@@ -182,6 +182,7 @@ class Search {
   int64_t boost_ = 0;
   int64_t turn_ = 0;
   std::vector<uint64_t> scratch_facts_;
+  std::vector<uint64_t> candidate_bits_;  // Expand's candidate starts, by action id
   SearchStatus status_ = SearchStatus::kRunning;
   std::string reason_;
   SearchStats stats_;
