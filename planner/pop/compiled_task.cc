@@ -125,6 +125,30 @@ absl::StatusOr<std::shared_ptr<const CompiledTask>> CompiledTask::Create(
     (wg.positive ? e.read_pos : e.read_neg).push_back(wg.fact);
     e.add.push_back(ct->done_fact(g));
   }
+  // Over-all condition f after the start's effects (deletes, then adds): holds if the start
+  // adds f, never if it only deletes f, else as before it.
+  ct->start_test_off_.reserve(na + 1);
+  ct->start_test_off_.push_back(0);
+  ct->start_never_.assign(na, 0);
+  for (int32_t a = 0; a < na; ++a) {
+    const Snap& s = ct->snaps_[a];
+    auto in = [](const std::vector<FactId>& v, FactId f) {
+      return std::binary_search(v.begin(), v.end(), f);
+    };
+    for (FactId f : s.pre_pos) ct->start_test_.push_back(f);
+    for (FactId f : s.pre_neg) ct->start_test_.push_back(~f);
+    for (FactId f : s.inv_pos) {
+      if (in(s.add, f)) continue;
+      if (in(s.del, f)) ct->start_never_[a] = 1;
+      ct->start_test_.push_back(f);
+    }
+    for (FactId f : s.inv_neg) {
+      if (in(s.del, f)) continue;
+      if (in(s.add, f)) ct->start_never_[a] = 1;
+      ct->start_test_.push_back(~f);
+    }
+    ct->start_test_off_.push_back(static_cast<int32_t>(ct->start_test_.size()));
+  }
   ct->triggers_.resize(ct->num_facts());
   for (int32_t a = 0; a < na; ++a) {
     const Snap& s = ct->snaps_[a];

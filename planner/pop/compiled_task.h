@@ -79,6 +79,20 @@ class CompiledTask {
   // start condition), and those with no positive start condition.
   const std::vector<ActionId>& StartsTriggeredBy(FactId fact) const { return triggers_[fact]; }
   const std::vector<ActionId>& UntriggeredStarts() const { return untriggered_; }
+  // Whether the start of action `a` is applicable to `facts` (a bitset) as far as its own
+  // conditions go: its start conditions hold and its over-all conditions hold once its start
+  // effects are applied. Exactly that test, from one flat array per action read in action
+  // order: the search tests thousands of candidate starts per expansion on a large task, and
+  // reading each one's Snap vectors cost a cache miss per vector.
+  bool StartConditionsHold(ActionId a, const uint64_t* facts) const {
+    if (start_never_[a]) return false;
+    for (int32_t k = start_test_off_[a], end = start_test_off_[a + 1]; k < end; ++k) {
+      const int32_t t = start_test_[k];  // f: must hold; ~f: must not hold
+      const FactId f = t >= 0 ? t : ~t;
+      if (static_cast<bool>(facts[f >> 6] >> (f & 63) & 1) != (t >= 0)) return false;
+    }
+    return true;
+  }
 
   // A readable name for an op ("start (go auv a b)").
   std::string OpName(Op op) const;
@@ -90,6 +104,10 @@ class CompiledTask {
   std::vector<Snap> snaps_;
   std::vector<std::vector<ActionId>> triggers_;
   std::vector<ActionId> untriggered_;
+  // StartConditionsHold: per action, the facts that must (f) or must not (~f) hold before its
+  // start, and whether an over-all condition contradicts its own start effects.
+  std::vector<int32_t> start_test_off_, start_test_;
+  std::vector<uint8_t> start_never_;
 };
 
 }  // namespace sextant::planner::pop

@@ -558,9 +558,14 @@ void Search::Expand(int32_t node) {
   // before testing cost more than the rest of an expansion.
   auto try_op = [&](Op op, int32_t adds, int32_t removes, int32_t child_til) {
     if (status_ != SearchStatus::kRunning || out_of_time_ || cancelled_) return;
+    if (op.kind == OpKind::kStart) {
+      if (!task_->StartConditionsHold(op.index, facts.data())) return;
+    } else {
+      const Snap& s = task_->snap(op);
+      if (!AllHold(facts.data(), s.pre_pos, s.pre_neg)) return;
+      if (!AllHoldAfter(facts.data(), s, s.inv_pos, s.inv_neg)) return;
+    }
     const Snap& s = task_->snap(op);
-    if (!AllHold(facts.data(), s.pre_pos, s.pre_neg)) return;
-    if (!AllHoldAfter(facts.data(), s, s.inv_pos, s.inv_neg)) return;
     scratch_facts_ = facts;
     ApplyEffects(s, scratch_facts_);
     // The running items' invariants (an added item's are the op's own, tested above).

@@ -4,6 +4,7 @@ sextant_test(pop_test
     plan_builder_test.cc
     search_test.cc
     relaxed_plan_test.cc
+    compiled_task_test.cc
     auv_test.cc
     refine_test.cc
     ipc_style_test.cc
