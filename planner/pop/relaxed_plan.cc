@@ -63,7 +63,31 @@ RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
   marked_.assign(num_rfacts_, 0);
   selected_.assign(num_snaps_, 0);
   cells_.resize(num_snaps_);
-  for (int32_t id = 0; id < num_snaps_; ++id) cells_[id].pre_count = pre_off_[id + 1] - pre_off_[id];
+  for (int32_t id = 0; id < num_snaps_; ++id) {
+    cells_[id].pre_count = pre_off_[id + 1] - pre_off_[id];
+  }
+  // An end's conditions that its start needs too (over-all conditions, mostly) are reached
+  // before the start fires, so before the running fact the end waits for: counting them
+  // cannot change when the end fires. Their entries become ~end, skipped by the exploration
+  // (one random access less per action and condition), except for an item already running
+  // whose such condition does not hold (Evaluate's pending ends).
+  for (int32_t f = 0; f < num_world_facts_; ++f) {
+    for (int32_t k = users_off_[f]; k < users_off_[f + 1]; ++k) {
+      const int32_t id = users_[k];
+      const int32_t r = RunnableOfEnd(id);
+      if (r < 0) continue;
+      const int32_t start = StartSnap(r);
+      if (!std::binary_search(PreBegin(start), PreEnd(start), f)) continue;
+      users_[k] = ~id;
+      --cells_[id].pre_count;
+    }
+  }
+}
+
+int32_t RelaxedPlanner::RunnableOfEnd(int32_t id) const {
+  if (id >= num_actions_ && id < 2 * num_actions_) return id - num_actions_;
+  if (id >= goal_end_base_ && id < num_snaps_) return num_actions_ + (id - goal_end_base_);
+  return -1;
 }
 
 RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& facts,
@@ -98,6 +122,26 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
   // what the extraction reads), goals in order from the first one not yet reached.
   end_targets_.clear();
   for (int32_t r : running) end_targets_.push_back(EndSnap(r));
+  // Ends of running items with a start condition (shared with the end, so not counted for it)
+  // that does not hold: counted after all when that fact is reached, as it is not in layer 0.
+  pending_ends_.clear();
+  for (int32_t r : running) {
+    const int32_t end = EndSnap(r), start = StartSnap(r);
+    int32_t missing = 0;
+    for (const int32_t* p = PreBegin(end); p != PreEnd(end); ++p) {
+      const int32_t f = *p;
+      if (f < num_world_facts_ && !(facts[f >> 6] >> (f & 63) & 1) &&
+          std::binary_search(PreBegin(start), PreEnd(start), f)) {
+        ++missing;
+      }
+    }
+    if (missing == 0) continue;
+    pending_ends_.push_back(end);
+    Cell& c = cells_[end];
+    c.epoch = epoch;
+    c.counter = c.pre_count + missing;
+    c.level = kUnreached;
+  }
   size_t first_open_goal = 0;
   size_t first_open_end = 0;
   auto all_reached = [&] {
@@ -163,7 +207,16 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
           count(EndSnap(f - nwf), lvl);  // a running fact's only user is its end
           continue;
         }
-        for (int32_t k = users_off[f], end = users_off[f + 1]; k < end; ++k) count(users[k], lvl);
+        for (int32_t k = users_off[f], end = users_off[f + 1]; k < end; ++k) {
+          const int32_t id = users[k];
+          if (id >= 0) {
+            count(id, lvl);
+          } else if (lvl > 0 && !pending_ends_.empty() &&
+                     std::find(pending_ends_.begin(), pending_ends_.end(), ~id) !=
+                         pending_ends_.end()) {
+            count(~id, lvl);  // past layer 0: one of the conditions that did not hold
+          }
+        }
       }
       if (all_reached() || next_layer_.empty()) break;
       layer_.swap(next_layer_);

@@ -42,6 +42,8 @@ class RelaxedPlanner {
     return runnable < num_actions_ ? num_actions_ + runnable
                                    : goal_end_base_ + (runnable - num_actions_);
   }
+  // The runnable item whose end is snap `id`, or -1.
+  int32_t RunnableOfEnd(int32_t id) const;
   // Snap `id`'s relaxed conditions / effects, and the snaps that have fact `f` as a condition.
   // Flat (offset + data) arrays: an evaluation on a large task (hundreds of thousands of
   // snaps) touches every reachable snap, so the layout is what its speed depends on.
@@ -56,7 +58,7 @@ class RelaxedPlanner {
     uint32_t epoch = 0;
     int32_t counter = 0;    // conditions not yet reached
     int32_t level = 0;      // layer it fired in; valid once fired
-    int32_t pre_count = 0;  // number of relaxed conditions
+    int32_t pre_count = 0;  // relaxed conditions counted (not those users_ holds as ~end)
   };
 
   const CompiledTask* task_;
@@ -68,7 +70,9 @@ class RelaxedPlanner {
   int32_t goal_end_base_;
   std::vector<int32_t> pre_off_, pre_;        // relaxed conditions, sorted, per snap
   std::vector<int32_t> eff_off_, eff_;        // relaxed effects per snap
-  std::vector<int32_t> users_off_, users_;    // relaxed fact -> snaps with it as a condition
+  // Relaxed fact -> snaps with it as a condition, increasing; ~end for an end's condition
+  // that its start has too (see the constructor).
+  std::vector<int32_t> users_off_, users_;
   std::vector<int32_t> goals_;                // relaxed goal facts (task goals, goals done)
   std::vector<int32_t> no_pre_;               // snaps without conditions
   // Scratch. Levels and achievers are kept for world facts only: a runnable's "running" fact
@@ -79,6 +83,7 @@ class RelaxedPlanner {
   // Kept all-zero between calls (cleared by what touched them, not by a full fill).
   std::vector<uint8_t> marked_, selected_;
   std::vector<int32_t> running_;  // sorted copy of the running items
+  std::vector<int32_t> pending_ends_;
   std::vector<int32_t> layer_, next_layer_, end_targets_, touched_facts_, touched_snaps_;
   std::vector<std::pair<int32_t, int32_t>> agenda_;  // (level, fact), a max-heap
 };
