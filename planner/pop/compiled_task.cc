@@ -125,30 +125,6 @@ absl::StatusOr<std::shared_ptr<const CompiledTask>> CompiledTask::Create(
     (wg.positive ? e.read_pos : e.read_neg).push_back(wg.fact);
     e.add.push_back(ct->done_fact(g));
   }
-  // Over-all condition f after the start's effects (deletes, then adds): holds if the start
-  // adds f, never if it only deletes f, else as before it.
-  ct->start_test_off_.reserve(na + 1);
-  ct->start_test_off_.push_back(0);
-  ct->start_never_.assign(na, 0);
-  for (int32_t a = 0; a < na; ++a) {
-    const Snap& s = ct->snaps_[a];
-    auto in = [](const std::vector<FactId>& v, FactId f) {
-      return std::binary_search(v.begin(), v.end(), f);
-    };
-    for (FactId f : s.pre_pos) ct->start_test_.push_back(f);
-    for (FactId f : s.pre_neg) ct->start_test_.push_back(~f);
-    for (FactId f : s.inv_pos) {
-      if (in(s.add, f)) continue;
-      if (in(s.del, f)) ct->start_never_[a] = 1;
-      ct->start_test_.push_back(f);
-    }
-    for (FactId f : s.inv_neg) {
-      if (in(s.del, f)) continue;
-      if (in(s.add, f)) ct->start_never_[a] = 1;
-      ct->start_test_.push_back(~f);
-    }
-    ct->start_test_off_.push_back(static_cast<int32_t>(ct->start_test_.size()));
-  }
   ct->triggers_.resize(ct->num_facts());
   for (int32_t a = 0; a < na; ++a) {
     const Snap& s = ct->snaps_[a];
@@ -158,6 +134,42 @@ absl::StatusOr<std::shared_ptr<const CompiledTask>> CompiledTask::Create(
       ct->triggers_[s.pre_pos.front()].push_back(a);
     }
   }
+  // Over-all condition f after the start's effects (deletes, then adds): holds if the start
+  // adds f, never if it only deletes f, else as before it.
+  ct->start_record_.assign(na, 0);
+  auto add_record = [&](ActionId a) {
+    const Snap& s = ct->snaps_[a];
+    auto in = [](const std::vector<FactId>& v, FactId f) {
+      return std::binary_search(v.begin(), v.end(), f);
+    };
+    std::vector<int32_t>& out = ct->start_records_;
+    ct->start_record_[a] = static_cast<int32_t>(out.size());
+    out.push_back(a);
+    out.push_back(0);
+    const size_t count_at = out.size() - 1;
+    bool never = false;
+    for (FactId f : s.pre_pos) out.push_back(f);
+    for (FactId f : s.pre_neg) out.push_back(~f);
+    for (FactId f : s.inv_pos) {
+      if (in(s.add, f)) continue;
+      never |= in(s.del, f);
+      out.push_back(f);
+    }
+    for (FactId f : s.inv_neg) {
+      if (in(s.del, f)) continue;
+      never |= in(s.add, f);
+      out.push_back(~f);
+    }
+    if (never) out.resize(count_at + 1);
+    out[count_at] = never ? -1 : static_cast<int32_t>(out.size() - count_at - 1);
+  };
+  for (const std::vector<ActionId>& list : ct->triggers_) {
+    ct->start_list_off_.push_back(static_cast<int32_t>(ct->start_records_.size()));
+    for (ActionId a : list) add_record(a);
+  }
+  ct->start_list_off_.push_back(static_cast<int32_t>(ct->start_records_.size()));
+  for (ActionId a : ct->untriggered_) add_record(a);
+  ct->start_list_off_.push_back(static_cast<int32_t>(ct->start_records_.size()));
   return std::shared_ptr<const CompiledTask>(std::move(ct));
 }
 

@@ -7,6 +7,7 @@
 // window and an end min_duration later, the fact holding in between; each adds a "done" fact
 // (ids after the task's facts) that the goal test asks for.
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -81,17 +82,23 @@ class CompiledTask {
   const std::vector<ActionId>& UntriggeredStarts() const { return untriggered_; }
   // Whether the start of action `a` is applicable to `facts` (a bitset) as far as its own
   // conditions go: its start conditions hold and its over-all conditions hold once its start
-  // effects are applied. Exactly that test, from one flat array per action read in action
-  // order: the search tests thousands of candidate starts per expansion on a large task, and
-  // reading each one's Snap vectors cost a cache miss per vector.
+  // effects are applied. Exactly that test, on a flat record per action.
   bool StartConditionsHold(ActionId a, const uint64_t* facts) const {
-    if (start_never_[a]) return false;
-    for (int32_t k = start_test_off_[a], end = start_test_off_[a + 1]; k < end; ++k) {
-      const int32_t t = start_test_[k];  // f: must hold; ~f: must not hold
-      const FactId f = t >= 0 ? t : ~t;
-      if (static_cast<bool>(facts[f >> 6] >> (f & 63) & 1) != (t >= 0)) return false;
+    return RecordHolds(&start_records_[start_record_[a]], facts);
+  }
+  // Calls visit(a) for every action triggered by `fact` (StartsTriggeredBy; -1: the
+  // untriggered ones) whose StartConditionsHold, in that list's order. The records of one
+  // list are contiguous: the search tests thousands of candidate starts per expansion on a
+  // large task, and reading each one's Snap vectors cost a cache miss per vector.
+  template <typename Visit>
+  void ForEachStartThatHolds(FactId fact, const uint64_t* facts, Visit visit) const {
+    const size_t list = fact < 0 ? triggers_.size() : static_cast<size_t>(fact);
+    const int32_t* p = start_records_.data() + start_list_off_[list];
+    const int32_t* end = start_records_.data() + start_list_off_[list + 1];
+    while (p != end) {
+      if (RecordHolds(p, facts)) visit(static_cast<ActionId>(p[0]));
+      p += 2 + std::max(p[1], 0);
     }
-    return true;
   }
 
   // A readable name for an op ("start (go auv a b)").
@@ -104,10 +111,19 @@ class CompiledTask {
   std::vector<Snap> snaps_;
   std::vector<std::vector<ActionId>> triggers_;
   std::vector<ActionId> untriggered_;
-  // StartConditionsHold: per action, the facts that must (f) or must not (~f) hold before its
-  // start, and whether an over-all condition contradicts its own start effects.
-  std::vector<int32_t> start_test_off_, start_test_;
-  std::vector<uint8_t> start_never_;
+  // A start's record: action, n, then n tests (f: must hold, ~f: must not hold before the
+  // start); n = -1 when an over-all condition contradicts the start's own effects.
+  static bool RecordHolds(const int32_t* record, const uint64_t* facts) {
+    if (record[1] < 0) return false;
+    for (const int32_t *t = record + 2, *end = t + record[1]; t != end; ++t) {
+      const FactId f = *t >= 0 ? *t : ~*t;
+      if (static_cast<bool>(facts[f >> 6] >> (f & 63) & 1) != (*t >= 0)) return false;
+    }
+    return true;
+  }
+  // Records grouped by trigger list (triggers_ order, then the untriggered), and where each
+  // action's record is.
+  std::vector<int32_t> start_records_, start_list_off_, start_record_;
 };
 
 }  // namespace sextant::planner::pop

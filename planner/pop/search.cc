@@ -558,18 +558,20 @@ void Search::Expand(int32_t node) {
   // before testing cost more than the rest of an expansion.
   auto try_op = [&](Op op, int32_t adds, int32_t removes, int32_t child_til) {
     if (status_ != SearchStatus::kRunning || out_of_time_ || cancelled_) return;
-    if (op.kind == OpKind::kStart) {
-      if (!task_->StartConditionsHold(op.index, facts.data())) return;
-    } else {
+    if (op.kind != OpKind::kStart) {  // a start's were tested when it was marked
       const Snap& s = task_->snap(op);
       if (!AllHold(facts.data(), s.pre_pos, s.pre_neg)) return;
       if (!AllHoldAfter(facts.data(), s, s.inv_pos, s.inv_neg)) return;
     }
     const Snap& s = task_->snap(op);
+    // The running items' invariants (an added item's are the op's own, tested above).
+    for (int32_t r : running) {
+      if (r == removes) continue;
+      const Snap& rs = task_->snap(r < na ? Op{OpKind::kStart, r} : Op{OpKind::kGoalStart, r - na});
+      if (!AllHoldAfter(facts.data(), s, rs.inv_pos, rs.inv_neg)) return;
+    }
     scratch_facts_ = facts;
     ApplyEffects(s, scratch_facts_);
-    // The running items' invariants (an added item's are the op's own, tested above).
-    if (!InvariantsHold(running, scratch_facts_, removes)) return;
     std::vector<int32_t> child_running = adds >= 0      ? With(running, adds)
                                          : removes >= 0 ? Without(running, removes)
                                                         : running;
@@ -590,19 +592,17 @@ void Search::Expand(int32_t node) {
     if (std::binary_search(running.begin(), running.end(), na + g)) continue;
     try_op(Op{OpKind::kGoalStart, g}, na + g, -1, next_til);
   }
-  // Starts of actions, found through their first positive start condition, in increasing
-  // action id: marked in a bitset and read back in order (cheaper than sorting the thousands
-  // of candidates of a large task).
+  // Starts of actions, found through their first positive start condition, whose own
+  // conditions hold (tested list by list, on contiguous records), tried in increasing action
+  // id: marked in a bitset and read back in order.
   candidate_bits_.assign((static_cast<size_t>(na) + 63) / 64, 0);
-  auto mark = [&](const std::vector<ActionId>& actions) {
-    for (ActionId a : actions) candidate_bits_[a >> 6] |= uint64_t{1} << (a & 63);
-  };
-  mark(task_->UntriggeredStarts());
+  auto mark = [&](ActionId a) { candidate_bits_[a >> 6] |= uint64_t{1} << (a & 63); };
+  task_->ForEachStartThatHolds(-1, facts.data(), mark);
   for (size_t w = 0; w < words_; ++w) {
     for (uint64_t bits = facts[w]; bits != 0; bits &= bits - 1) {
       const FactId f = static_cast<FactId>(w * 64 + __builtin_ctzll(bits));
       if (f >= task_->num_facts()) break;
-      mark(task_->StartsTriggeredBy(f));
+      task_->ForEachStartThatHolds(f, facts.data(), mark);
     }
   }
   for (size_t w = 0; w < candidate_bits_.size(); ++w) {
