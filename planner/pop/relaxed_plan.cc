@@ -103,7 +103,7 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
   std::fill(level_.begin(), level_.end(), kUnreached);
   running_.assign(running.begin(), running.end());
   std::sort(running_.begin(), running_.end());
-  auto is_running = [&](int32_t r) {
+  auto is_running = [&](int32_t r) __attribute__((always_inline)) {
     return !running_.empty() && std::binary_search(running_.begin(), running_.end(), r);
   };
   const int32_t til_base = 2 * num_actions_;
@@ -162,7 +162,8 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
   const int32_t nwf = num_world_facts_;
   int32_t* level = level_.data();
   int32_t* achiever = achiever_.data();
-  auto fire = [&](int32_t id, Cell& c, int32_t lvl) {
+  // Inlined by hand: GCC kept both as calls in the exploration's inner loop.
+  auto fire = [&](int32_t id, Cell& c, int32_t lvl) __attribute__((always_inline)) {
     c.level = lvl;
     for (int32_t k = eff_off[id], end = eff_off[id + 1]; k < end; ++k) {
       const int32_t f = eff[k];
@@ -178,7 +179,7 @@ RelaxedPlanner::Result RelaxedPlanner::Evaluate(const std::vector<uint64_t>& fac
       }
     }
   };
-  auto count = [&](int32_t id, int32_t lvl) {
+  auto count = [&](int32_t id, int32_t lvl) __attribute__((always_inline)) {
     Cell& c = cells_[id];
     if (c.epoch != epoch) {
       c.epoch = epoch;
