@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "planner/pop/flat_index.h"
+
 namespace sextant::planner::pop {
 
 RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
@@ -46,15 +48,8 @@ RelaxedPlanner::RelaxedPlanner(const CompiledTask* task) : task_(task) {
     eff_off_.push_back(static_cast<int32_t>(eff_.size()));
     if (pre.empty()) no_pre_.push_back(id);
   }
-  // users_ by counting sort: for each fact, its users in increasing snap id.
-  users_off_.assign(num_rfacts_ + 1, 0);
-  for (int32_t f : pre_) ++users_off_[f + 1];
-  for (int32_t f = 0; f < num_rfacts_; ++f) users_off_[f + 1] += users_off_[f];
-  users_.resize(pre_.size());
-  std::vector<int32_t> fill(users_off_.begin(), users_off_.end() - 1);
-  for (int32_t id = 0; id < num_snaps_; ++id) {
-    for (const int32_t* p = PreBegin(id); p != PreEnd(id); ++p) users_[fill[*p]++] = id;
-  }
+  // For each fact, its users in increasing snap id.
+  InvertFlatIndex(pre_off_, pre_, num_rfacts_, &users_off_, &users_);
   goals_ = task->task().goal_pos;
   for (int32_t g = 0; g < task->num_window_goals(); ++g) goals_.push_back(task->done_fact(g));
   constexpr int32_t kUnreached = INT32_MAX;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <functional>  // std::greater
 
+#include "planner/pop/flat_index.h"
+
 namespace sextant::planner::pop {
 namespace {
 
@@ -103,14 +105,7 @@ TimedReach::TimedReach(const CompiledTask* task) : task_(task) {
     earliest_.push_back(earliest);
     latest_.push_back(latest);
   }
-  users_off_.assign(num_rfacts_ + 1, 0);
-  for (int32_t f : pre_) ++users_off_[f + 1];
-  for (int32_t f = 0; f < num_rfacts_; ++f) users_off_[f + 1] += users_off_[f];
-  users_.resize(pre_.size());
-  std::vector<int32_t> fill(users_off_.begin(), users_off_.end() - 1);
-  for (int32_t id = 0; id < num_snaps_; ++id) {
-    for (int32_t k = pre_off_[id]; k < pre_off_[id + 1]; ++k) users_[fill[pre_[k]]++] = id;
-  }
+  InvertFlatIndex(pre_off_, pre_, num_rfacts_, &users_off_, &users_);
   for (FactId f : t.goal_pos) {
     if (window_index_[f] < 0) goals_.push_back(f);
   }
