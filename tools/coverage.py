@@ -28,6 +28,9 @@ SUITES = [
     ("compiled TILs", "bench/planner/coverage/skywatch-compiled"),
     ("required concurrency", "bench/planner/coverage/fusebox"),
     ("required concurrency", "bench/planner/coverage/doorway"),
+    ("required concurrency", "bench/planner/coverage/cellar"),
+    ("required concurrency", "bench/planner/coverage/latch"),
+    ("required concurrency", "bench/planner/coverage/kilnworks"),
     ("large ground task", "bench/planner/coverage/fleet"),
 ]
 

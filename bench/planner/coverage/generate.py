@@ -4,7 +4,9 @@
 Original domains written for Sextant, each reproducing one class of task the search used to
 lose: (a) many goals with deadlines from timed initial literals, (b) the same windows compiled
 into a clock of actions clipped by an envelope, (c) required concurrency (matches and fuses;
-doors held open while a robot passes), (d) a large ground task (a fleet of trucks and drivers).
+doors held open while a robot passes; matches shared by many fuses with one hand (cellar),
+knobs held turned by the opening robot's own gripper (latch), pieces baked inside firing
+kilns of two kinds (kilnworks)), (d) a large ground task (a fleet of trucks and drivers).
 Deterministic: no randomness, so the files are the same on every run.
 
 Usage: generate.py [OUTDIR]   (default: the folder of this script)
@@ -179,6 +181,131 @@ FLEET_DOMAIN = """\
     :effect (and (at start (not (at ?d ?a))) (at end (at ?d ?b)))))
 """
 
+CELLAR_DOMAIN = """\
+; cellar: required concurrency, many times over, with a scarce resource. A fuse is mended only
+; while a match burns (light holds from the match's start to its end); one free hand, taken
+; by a mend at its start and given back at its end; each match burns once, some long enough
+; for several mends in a row.
+(define (domain cellar)
+  (:requirements :strips :typing :durative-actions)
+  (:types match fuse)
+  (:predicates (unused ?m - match) (light ?m - match) (handfree) (mended ?f - fuse))
+  (:functions (burn-time ?m - match) (mend-time ?f - fuse))
+  (:durative-action light-match
+    :parameters (?m - match)
+    :duration (= ?duration (burn-time ?m))
+    :condition (at start (unused ?m))
+    :effect (and (at start (not (unused ?m))) (at start (light ?m)) (at end (not (light ?m)))))
+  (:durative-action mend-fuse
+    :parameters (?f - fuse ?m - match)
+    :duration (= ?duration (mend-time ?f))
+    :condition (and (at start (handfree)) (over all (light ?m)))
+    :effect (and (at start (not (handfree))) (at end (handfree)) (at end (mended ?f)))))
+"""
+
+LATCH_DOMAIN = """\
+; latch: required concurrency with two grippers. A door opens only while the same robot's
+; gripper keeps its knob turned (open-door needs (turned ?d ?g) over all, with ?g one of the
+; robot's grippers), so a robot opening a door has one gripper left for balls; robots carry
+; balls through the open doors between rooms.
+(define (domain latch)
+  (:requirements :strips :typing :durative-actions)
+  (:types room door robot gripper ball)
+  (:predicates (at-robot ?r - robot ?x - room) (at ?b - ball ?x - room)
+               (connects ?d - door ?x ?y - room) (open ?d - door) (closed ?d - door)
+               (turned ?d - door ?g - gripper) (free ?g - gripper) (has ?r - robot ?g - gripper)
+               (carry ?g - gripper ?b - ball))
+  (:durative-action turn-knob
+    :parameters (?r - robot ?x ?y - room ?d - door ?g - gripper)
+    :duration (= ?duration 3)
+    :condition (and (at start (free ?g)) (over all (has ?r ?g)) (over all (at-robot ?r ?x))
+                    (over all (connects ?d ?x ?y)) (at start (closed ?d)))
+    :effect (and (at start (not (free ?g))) (at start (turned ?d ?g))
+                 (at end (not (turned ?d ?g))) (at end (free ?g))))
+  (:durative-action open-door
+    :parameters (?r - robot ?x ?y - room ?d - door ?g - gripper)
+    :duration (= ?duration 2)
+    :condition (and (over all (turned ?d ?g)) (over all (has ?r ?g)) (over all (at-robot ?r ?x))
+                    (over all (connects ?d ?x ?y)) (at start (closed ?d)))
+    :effect (and (at start (not (closed ?d))) (at end (open ?d))))
+  (:durative-action move
+    :parameters (?r - robot ?x ?y - room ?d - door)
+    :duration (= ?duration 1)
+    :condition (and (at start (at-robot ?r ?x)) (over all (connects ?d ?x ?y))
+                    (over all (open ?d)))
+    :effect (and (at start (not (at-robot ?r ?x))) (at end (at-robot ?r ?y))))
+  (:durative-action pick
+    :parameters (?r - robot ?b - ball ?x - room ?g - gripper)
+    :duration (= ?duration 1)
+    :condition (and (at start (at ?b ?x)) (over all (at-robot ?r ?x)) (at start (free ?g))
+                    (over all (has ?r ?g)))
+    :effect (and (at start (not (at ?b ?x))) (at start (not (free ?g))) (at end (carry ?g ?b))))
+  (:durative-action drop
+    :parameters (?r - robot ?b - ball ?x - room ?g - gripper)
+    :duration (= ?duration 1)
+    :condition (and (at start (carry ?g ?b)) (over all (at-robot ?r ?x)) (over all (has ?r ?g)))
+    :effect (and (at start (not (carry ?g ?b))) (at end (free ?g)) (at end (at ?b ?x)))))
+"""
+
+KILNWORKS_DOMAIN = """\
+; kilnworks: kilns fire for a fixed time and are hot only while they fire; a piece is baked
+; inside a firing kiln (over all (hot ?k)), then treated, then assembled with its partner.
+; Small kilns (kiln8) fire 8, large ones (kiln20) 20; a kiln may be both (an object with two
+; types). Small pieces bake 5 (any kiln), large ones 12 (only a large kiln fits their time).
+; A kiln holds one piece at a time (its slot) and fires once (as each kind, for a dual one).
+(define (domain kilnworks)
+  (:requirements :strips :typing :durative-actions)
+  (:types kiln8 kiln20 piece)
+  (:predicates (cold8 ?k - kiln8) (cold20 ?k - kiln20) (hot8 ?k - kiln8) (hot20 ?k - kiln20)
+               (slot8 ?k - kiln8) (slot20 ?k - kiln20)
+               (small ?p - piece) (large ?p - piece) (raw ?p - piece) (baked ?p - piece)
+               (treated ?p - piece) (partner ?p ?q - piece) (assembled ?p - piece)
+               (bench-free))
+  (:durative-action fire-kiln8
+    :parameters (?k - kiln8)
+    :duration (= ?duration 8)
+    :condition (at start (cold8 ?k))
+    :effect (and (at start (not (cold8 ?k))) (at start (hot8 ?k)) (at end (not (hot8 ?k)))))
+  (:durative-action fire-kiln20
+    :parameters (?k - kiln20)
+    :duration (= ?duration 20)
+    :condition (at start (cold20 ?k))
+    :effect (and (at start (not (cold20 ?k))) (at start (hot20 ?k)) (at end (not (hot20 ?k)))))
+  (:durative-action bake-small8
+    :parameters (?p - piece ?k - kiln8)
+    :duration (= ?duration 5)
+    :condition (and (at start (small ?p)) (at start (raw ?p)) (at start (slot8 ?k))
+                    (over all (hot8 ?k)))
+    :effect (and (at start (not (raw ?p))) (at start (not (slot8 ?k))) (at end (slot8 ?k))
+                 (at end (baked ?p))))
+  (:durative-action bake-small20
+    :parameters (?p - piece ?k - kiln20)
+    :duration (= ?duration 5)
+    :condition (and (at start (small ?p)) (at start (raw ?p)) (at start (slot20 ?k))
+                    (over all (hot20 ?k)))
+    :effect (and (at start (not (raw ?p))) (at start (not (slot20 ?k))) (at end (slot20 ?k))
+                 (at end (baked ?p))))
+  (:durative-action bake-large
+    :parameters (?p - piece ?k - kiln20)
+    :duration (= ?duration 12)
+    :condition (and (at start (large ?p)) (at start (raw ?p)) (at start (slot20 ?k))
+                    (over all (hot20 ?k)))
+    :effect (and (at start (not (raw ?p))) (at start (not (slot20 ?k))) (at end (slot20 ?k))
+                 (at end (baked ?p))))
+  (:durative-action treat
+    :parameters (?p - piece)
+    :duration (= ?duration 3)
+    :condition (and (at start (baked ?p)) (at start (bench-free)))
+    :effect (and (at start (not (baked ?p))) (at start (not (bench-free))) (at end (bench-free))
+                 (at end (treated ?p))))
+  (:durative-action assemble
+    :parameters (?p ?q - piece)
+    :duration (= ?duration 2)
+    :condition (and (at start (partner ?p ?q)) (at start (treated ?p)) (at start (treated ?q)))
+    :effect (and (at start (not (treated ?p))) (at start (not (treated ?q)))
+                 (at end (assembled ?p)) (at end (assembled ?q)))))
+"""
+
 
 def write(path, text):
     with open(path, "w") as f:
@@ -279,6 +406,80 @@ def doorway_problem(rooms, balls, robots):
     return "\n".join(lines) + "\n"
 
 
+def cellar_problem(fuses, matches, burn):
+    """Mend times 3, 4, 5, 3, ...; with fewer matches than fuses, each burns long enough for
+    two or three mends in a row."""
+    ms = " ".join(f"m{i}" for i in range(matches))
+    fs = " ".join(f"f{i}" for i in range(fuses))
+    init = ["(handfree)"] + [f"(unused m{i}) (= (burn-time m{i}) {burn})" for i in range(matches)]
+    init += [f"(= (mend-time f{i}) {3 + i % 3})" for i in range(fuses)]
+    return (f"; {fuses} fuses, {matches} matches burning {burn} each, one hand.\n"
+            f"(define (problem cellar-{fuses}-{matches})\n  (:domain cellar)\n"
+            f"  (:objects {ms} - match {fs} - fuse)\n  (:init " + "\n    ".join(init) + ")\n"
+            "  (:goal (and " + " ".join(f"(mended f{i})" for i in range(fuses)) + "))\n"
+            "  (:metric minimize (total-time)))\n")
+
+
+def latch_problem(rooms, balls, robots):
+    """Rooms in a row r0 - r1 - ..., every door closed; the robots start spread along the row;
+    ball b starts in room (3b + 1) mod rooms and goes to the mirror room."""
+    lines = [f"; {rooms} rooms in a row, every door closed, {balls} balls to move, {robots} robots"
+             " with two grippers each.",
+             f"(define (problem latch-{rooms}-{balls}-{robots})", "  (:domain latch)",
+             "  (:objects " + " ".join(f"r{i}" for i in range(rooms)) + " - room",
+             "            " + " ".join(f"door{i}" for i in range(rooms - 1)) + " - door",
+             "            " + " ".join(f"bot{i}" for i in range(robots)) + " - robot",
+             "            " + " ".join(f"g{i}" for i in range(2 * robots)) + " - gripper",
+             "            " + " ".join(f"b{i}" for i in range(balls)) + " - ball)", "  (:init"]
+    for r in range(robots):
+        room = r * (rooms - 1) // (robots - 1) if robots > 1 else 0
+        g0, g1 = 2 * r, 2 * r + 1
+        lines.append(f"    (at-robot bot{r} r{room}) (has bot{r} g{g0}) (has bot{r} g{g1})"
+                     f" (free g{g0}) (free g{g1})")
+    for d in range(rooms - 1):
+        lines.append(f"    (closed door{d}) (connects door{d} r{d} r{d + 1})"
+                     f" (connects door{d} r{d + 1} r{d})")
+    goals = []
+    for b in range(balls):
+        start = (3 * b + 1) % rooms
+        goal = rooms - 1 - start if rooms - 1 - start != start else (start + 1) % rooms
+        lines.append(f"    (at b{b} r{start})")
+        goals.append(f"(at b{b} r{goal})")
+    lines.append("  )")
+    lines.append("  (:goal (and " + " ".join(goals) + "))")
+    lines.append("  (:metric minimize (total-time)))")
+    return "\n".join(lines) + "\n"
+
+
+def kilnworks_problem(pieces, small_kilns, large_kilns, dual_kilns):
+    """Pieces pair up (p0 with p1, ...); every third piece is large. Dual kilns are declared
+    with both types (`k - kiln8 k - kiln20`) and can fire as either, once each. Each instance
+    has just enough kiln time: every large kiln bakes one large piece and one small one."""
+    objs = [f"k{i} - kiln8" for i in range(small_kilns)]
+    objs += [f"k{small_kilns + i} - kiln20" for i in range(large_kilns)]
+    objs += [f"k{k} - kiln8 k{k} - kiln20"
+             for k in range(small_kilns + large_kilns, small_kilns + large_kilns + dual_kilns)]
+    init = ["(bench-free)"]
+    for i in range(small_kilns):
+        init.append(f"(cold8 k{i}) (slot8 k{i})")
+    for i in range(small_kilns, small_kilns + large_kilns):
+        init.append(f"(cold20 k{i}) (slot20 k{i})")
+    for k in range(small_kilns + large_kilns, small_kilns + large_kilns + dual_kilns):
+        init.append(f"(cold8 k{k}) (slot8 k{k}) (cold20 k{k}) (slot20 k{k})")
+    for p in range(pieces):
+        init.append(f"(raw p{p}) ({'large' if p % 3 == 2 else 'small'} p{p})")
+    for p in range(0, pieces - 1, 2):
+        init.append(f"(partner p{p} p{p + 1})")
+    return (f"; {pieces} pieces (every third one large), {small_kilns} small kilns,"
+            f" {large_kilns} large, {dual_kilns} of both types.\n"
+            f"(define (problem kilnworks-{pieces})\n  (:domain kilnworks)\n"
+            "  (:objects " + " ".join(f"p{i}" for i in range(pieces)) + " - piece\n            "
+            + "\n            ".join(objs) + ")\n"
+            "  (:init " + "\n    ".join(init) + ")\n"
+            "  (:goal (and " + " ".join(f"(assembled p{p})" for p in range(pieces - pieces % 2))
+            + "))\n  (:metric minimize (total-time)))\n")
+
+
 def fleet_problem(n, places):
     """n drivers, trucks and packages on `places` places; each place has roads to the next
     five (a ring with chords) and a footpath to its neighbours."""
@@ -319,6 +520,14 @@ def main():
         "doorway": (DOORWAY_DOMAIN, {"p01": doorway_problem(3, 2, 1),
                                      "p02": doorway_problem(4, 4, 1),
                                      "p03": doorway_problem(5, 6, 2)}),
+        "cellar": (CELLAR_DOMAIN, {"p05": cellar_problem(5, 5, 6), "p12": cellar_problem(12, 12, 6),
+                                   "p16": cellar_problem(16, 16, 6),
+                                   "p20": cellar_problem(20, 10, 11)}),
+        "latch": (LATCH_DOMAIN, {"p01": latch_problem(3, 2, 1), "p02": latch_problem(7, 8, 2),
+                                 "p03": latch_problem(8, 10, 2), "p04": latch_problem(9, 12, 3)}),
+        "kilnworks": (KILNWORKS_DOMAIN, {f"p{n:02d}": kilnworks_problem(n, *kilns) for n, kilns in
+                                         ((4, (1, 1, 1)), (6, (2, 1, 1)), (8, (2, 2, 1)),
+                                          (12, (3, 3, 1)), (16, (4, 3, 2)), (20, (6, 4, 3)))}),
         "fleet": (FLEET_DOMAIN, {"p03": fleet_problem(3, 8), "p08": fleet_problem(8, 14),
                                  "p20": fleet_problem(20, 30)}),
     }

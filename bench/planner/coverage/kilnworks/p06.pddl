@@ -1,0 +1,24 @@
+; 6 pieces (every third one large), 2 small kilns, 1 large, 1 of both types.
+(define (problem kilnworks-6)
+  (:domain kilnworks)
+  (:objects p0 p1 p2 p3 p4 p5 - piece
+            k0 - kiln8
+            k1 - kiln8
+            k2 - kiln20
+            k3 - kiln8 k3 - kiln20)
+  (:init (bench-free)
+    (cold8 k0) (slot8 k0)
+    (cold8 k1) (slot8 k1)
+    (cold20 k2) (slot20 k2)
+    (cold8 k3) (slot8 k3) (cold20 k3) (slot20 k3)
+    (raw p0) (small p0)
+    (raw p1) (small p1)
+    (raw p2) (large p2)
+    (raw p3) (small p3)
+    (raw p4) (small p4)
+    (raw p5) (large p5)
+    (partner p0 p1)
+    (partner p2 p3)
+    (partner p4 p5))
+  (:goal (and (assembled p0) (assembled p1) (assembled p2) (assembled p3) (assembled p4) (assembled p5)))
+  (:metric minimize (total-time)))

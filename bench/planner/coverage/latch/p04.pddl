@@ -1,0 +1,35 @@
+; 9 rooms in a row, every door closed, 12 balls to move, 3 robots with two grippers each.
+(define (problem latch-9-12-3)
+  (:domain latch)
+  (:objects r0 r1 r2 r3 r4 r5 r6 r7 r8 - room
+            door0 door1 door2 door3 door4 door5 door6 door7 - door
+            bot0 bot1 bot2 - robot
+            g0 g1 g2 g3 g4 g5 - gripper
+            b0 b1 b2 b3 b4 b5 b6 b7 b8 b9 b10 b11 - ball)
+  (:init
+    (at-robot bot0 r0) (has bot0 g0) (has bot0 g1) (free g0) (free g1)
+    (at-robot bot1 r4) (has bot1 g2) (has bot1 g3) (free g2) (free g3)
+    (at-robot bot2 r8) (has bot2 g4) (has bot2 g5) (free g4) (free g5)
+    (closed door0) (connects door0 r0 r1) (connects door0 r1 r0)
+    (closed door1) (connects door1 r1 r2) (connects door1 r2 r1)
+    (closed door2) (connects door2 r2 r3) (connects door2 r3 r2)
+    (closed door3) (connects door3 r3 r4) (connects door3 r4 r3)
+    (closed door4) (connects door4 r4 r5) (connects door4 r5 r4)
+    (closed door5) (connects door5 r5 r6) (connects door5 r6 r5)
+    (closed door6) (connects door6 r6 r7) (connects door6 r7 r6)
+    (closed door7) (connects door7 r7 r8) (connects door7 r8 r7)
+    (at b0 r1)
+    (at b1 r4)
+    (at b2 r7)
+    (at b3 r1)
+    (at b4 r4)
+    (at b5 r7)
+    (at b6 r1)
+    (at b7 r4)
+    (at b8 r7)
+    (at b9 r1)
+    (at b10 r4)
+    (at b11 r7)
+  )
+  (:goal (and (at b0 r7) (at b1 r5) (at b2 r1) (at b3 r7) (at b4 r5) (at b5 r1) (at b6 r7) (at b7 r5) (at b8 r1) (at b9 r7) (at b10 r5) (at b11 r1)))
+  (:metric minimize (total-time)))
