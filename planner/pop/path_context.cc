@@ -52,6 +52,44 @@ bool PathContext::BoundByComingTils(Op op, int32_t node) {
   return stn_.AddConstraint(0, node, -stn::kInfinity, latest - 1);
 }
 
+// A start A with an over-all condition f, while an action B runs whose end deletes f (adds
+// it, for an over-all "not f"): B cannot end while A runs (Search refuses a happening that
+// breaks a running action's invariant, and a plan ends with nothing running), so A's end comes
+// before B's in every plan through this path, ordered at least epsilon before it (A's end
+// reads f, B's end deletes it: PathContext orders them, directly or through the touches of f
+// in between). With B's end at most B's longest duration after B's start and A's end at least
+// A's shortest after A's start: t(A) - t(B) <= max(B) - shortest(A) - epsilon. Adding it now
+// prunes, at A's start, a mend begun too late in the burn of its match, which otherwise only
+// fails when the match ends, after every way of interleaving the other happenings between
+// (the required-concurrency case of issue 15). Implied by every completion, so sound.
+bool PathContext::BoundByRunningEnds(Op op, int32_t node) {
+  if (op.kind != OpKind::kStart && op.kind != OpKind::kGoalStart) return true;
+  const Snap& s = task_->snap(op);
+  if ((s.inv_pos.empty() && s.inv_neg.empty()) || running_actions_.empty()) return true;
+  Time shortest = 0;
+  if (op.kind == OpKind::kStart) {
+    const GroundAction& a = task_->task().actions[op.index];
+    shortest = a.contingent ? a.max_duration : a.min_duration;  // as Apply searches it
+  } else {
+    shortest = task_->window_goals()[op.index].window.min_duration;
+  }
+  for (ActionId b : running_actions_) {
+    const Snap& e = task_->snap(Op{OpKind::kEnd, b});
+    auto undoes = [](const std::vector<FactId>& inv, const std::vector<FactId>& effects) {
+      for (FactId f : inv) {
+        if (std::find(effects.begin(), effects.end(), f) != effects.end()) return true;
+      }
+      return false;
+    };
+    if (!undoes(s.inv_pos, e.del) && !undoes(s.inv_neg, e.add)) continue;
+    const Time latest = task_->task().actions[b].max_duration - shortest - task_->task().epsilon;
+    if (!stn_.AddConstraint(Node(running_start_[b]), node, -stn::kInfinity, latest)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 Time PathContext::Makespan() const {
   Time m = 0;
   for (Time t : stn_.lbs()) m = std::max(m, t);
@@ -103,7 +141,7 @@ bool PathContext::Touch(FactId fact, uint8_t kind, int32_t h) {
 bool PathContext::Apply(Op op) {
   const Task& task = task_->task();
   const int32_t h = size();
-  Frame frame{stn_.GetMark(), group_trail_.size(), orderings_.size(), -1, -1};
+  Frame frame{stn_.GetMark(), group_trail_.size(), orderings_.size(), -1, -1, -1};
   stn_.AddNode();
   ops_.push_back(op);
   if (op.kind == OpKind::kTimedLiteral) ++tils_applied_;
@@ -149,8 +187,16 @@ bool PathContext::Apply(Op op) {
     const bool starts = op.kind == OpKind::kStart || op.kind == OpKind::kGoalStart;
     running_start_[frame.runnable] = starts ? h : -1;
   }
-  frames_.push_back(frame);
   if (ok) ok = BoundByComingTils(op, node);
+  if (ok) ok = BoundByRunningEnds(op, node);
+  if (op.kind == OpKind::kStart) {
+    running_actions_.push_back(op.index);
+  } else if (op.kind == OpKind::kEnd) {
+    auto it = std::find(running_actions_.begin(), running_actions_.end(), op.index);
+    frame.running_pos = static_cast<int32_t>(it - running_actions_.begin());
+    running_actions_.erase(it);
+  }
+  frames_.push_back(frame);
   if (!ok) {
     Undo();
     return false;
@@ -198,6 +244,11 @@ void PathContext::Undo() {
   }
   orderings_.resize(frame.orderings);
   if (frame.runnable >= 0) running_start_[frame.runnable] = frame.old_start;
+  if (ops_.back().kind == OpKind::kStart) {
+    running_actions_.pop_back();
+  } else if (ops_.back().kind == OpKind::kEnd) {
+    running_actions_.insert(running_actions_.begin() + frame.running_pos, ops_.back().index);
+  }
   stn_.Undo(frame.stn);
   if (ops_.back().kind == OpKind::kTimedLiteral) --tils_applied_;
   ops_.pop_back();

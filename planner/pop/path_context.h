@@ -69,6 +69,7 @@ class PathContext {
     size_t orderings;
     int32_t runnable;  // whose running_start_ changed, or -1
     int32_t old_start;
+    int32_t running_pos;  // where an end took its action out of running_actions_, or -1
   };
   struct GroupChange {
     FactId fact;     // -1: a member was appended to `group`
@@ -77,6 +78,9 @@ class PathContext {
 
   // Deadlines the coming timed literals imply (see Apply): false when they cannot be met.
   bool BoundByComingTils(Op op, int32_t node);
+  // Deadlines the ends of running actions imply on a start with over-all conditions that one
+  // of those ends undoes (see the definition): false when they cannot be met.
+  bool BoundByRunningEnds(Op op, int32_t node);
   // Time of the first timed literal not yet applied that deletes (`adds` false) or adds
   // `fact`; kInfinity if none.
   Time ComingTil(FactId fact, bool adds) const;
@@ -94,6 +98,7 @@ class PathContext {
   std::vector<Group> groups_;
   std::vector<GroupChange> group_trail_;
   std::vector<int32_t> running_start_;
+  std::vector<ActionId> running_actions_;  // started and not yet ended, in no useful order
   std::vector<PathOrdering> orderings_;
   std::vector<uint8_t> touch_;         // scratch, per fact
   std::vector<FactId> touched_;        // scratch
