@@ -220,7 +220,29 @@ void Search::Initialize() {
     makespan_ = context_.Makespan();
     return;
   }
-  regular_.push({r.h, 0, 0});
+  Push(r.h, 0, 0, /*preferred=*/false);
+}
+
+void Search::Push(int32_t h, Time makespan, int32_t node, bool preferred) {
+  const int orders = alternate_ties_ ? 2 : 1;
+  for (int order = 0; order < orders; ++order) {
+    regular_[order].push({h, makespan, node, order == 1});
+    if (preferred) preferred_[order].push({h, makespan, node, order == 1});
+  }
+}
+
+void Search::StartAlternatingTies() {
+  alternate_ties_ = true;
+  for (auto [from, to] : {std::pair{&regular_[0], &regular_[1]},
+                          std::pair{&preferred_[0], &preferred_[1]}}) {
+    Queue copy = *from;
+    for (; !copy.empty(); copy.pop()) {
+      QueueEntry e = copy.top();
+      if (expanded_[e.node]) continue;
+      e.oldest_first = true;
+      to->push(e);
+    }
+  }
 }
 
 SearchStatus Search::Run() {
@@ -272,20 +294,37 @@ SearchStatus Search::Step(int64_t expansions) {
       break;
     }
     // Preferred (helpful-action) successors first while they make progress, else alternate.
-    Queue* q = nullptr;
-    while (q == nullptr) {
-      if (preferred_.empty() && regular_.empty()) break;
-      const bool use_pref = !preferred_.empty() && (boost_ > 0 || (turn_++ & 1) == 0 ||
-                                                    regular_.empty());
-      Queue* candidate = use_pref ? &preferred_ : &regular_;
-      const int32_t top = candidate->top().node;
-      if (expanded_[top] || (has_solution_ && nodes_[top].makespan >= makespan_)) {
-        candidate->pop();
-        continue;
-      }
-      q = candidate;
-      if (use_pref && boost_ > 0) --boost_;
+    // Ties break newest first; once alternate_ties_after expansions found no plan, they
+    // alternate, one expansion each, with oldest first: on some tasks only one of the two
+    // finds a plan soon (newest first dives through plateaus where a resource wasted is a
+    // dead end the relaxation cannot see, as in kilnworks; oldest first does not wander down
+    // a plateau collecting happenings that do nothing, as in latch, skywatch and fleet, whose
+    // first plans newest first were several times too long), and alternating costs about
+    // twice the better one. Not at once: small tasks keep the plans they had.
+    if (!alternate_ties_ && !has_solution_ && options_.alternate_ties_after >= 0 &&
+        stats_.expanded >= options_.alternate_ties_after) {
+      StartAlternatingTies();
     }
+    Queue* q = nullptr;
+    for (int attempt = 0; attempt < 2 && q == nullptr; ++attempt) {
+      const int order = alternate_ties_ ? static_cast<int>((tie_turn_ + attempt) & 1) : attempt;
+      Queue& preferred = preferred_[order];
+      Queue& regular = regular_[order];
+      while (q == nullptr) {
+        if (preferred.empty() && regular.empty()) break;
+        const bool use_pref = !preferred.empty() && (boost_ > 0 || (turn_++ & 1) == 0 ||
+                                                     regular.empty());
+        Queue* candidate = use_pref ? &preferred : &regular;
+        const int32_t top = candidate->top().node;
+        if (expanded_[top] || (has_solution_ && nodes_[top].makespan >= makespan_)) {
+          candidate->pop();
+          continue;
+        }
+        q = candidate;
+        if (use_pref && boost_ > 0) --boost_;
+      }
+    }
+    ++tie_turn_;
     if (q == nullptr) {
       if (merge_duplicates_ && stats_.duplicates > 0 && !has_solution_) {
         // Some states were dropped as duplicates whatever their timing: not a proof yet.
@@ -390,10 +429,13 @@ void Search::StartCompleteSearch() {
   pool_.clear();
   expanded_.clear();
   seen_.clear();
-  preferred_ = Queue();
-  regular_ = Queue();
+  for (int order = 0; order < 2; ++order) {
+    preferred_[order] = Queue();
+    regular_[order] = Queue();
+  }
   boost_ = 0;
   turn_ = 0;
+  tie_turn_ = 0;
   const int64_t budget = options_.complete_expansions >= 0
                              ? options_.complete_expansions
                              : std::max<int64_t>(100000, 4 * stats_.expanded);
@@ -514,8 +556,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     stats_.best_h = r.h;
     boost_ += 1000;
   }
-  regular_.push({r.h, makespan, id});
-  if (preferred) preferred_.push({r.h, makespan, id});
+  Push(r.h, makespan, id, preferred);
 }
 
 void Search::Expand(int32_t node) {

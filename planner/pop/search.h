@@ -63,6 +63,10 @@ struct SearchOptions {
   // a large task costs milliseconds and an expansion generates hundreds of successors, so
   // evaluating them all made such tasks expand a state every few seconds. < 0: never.
   int64_t deferred_evaluation_actions = 40000;
+  // Ties in the queues break newest first (depth first across plateaus); once this many
+  // states are expanded without a plan, the search alternates, one expansion each, with
+  // queues whose ties break oldest first (see Search::Step). < 0: never.
+  int64_t alternate_ties_after = 1000;
 };
 
 struct SearchStats {
@@ -121,17 +125,24 @@ class Search {
     std::vector<int32_t> helpful;  // sorted op ids
   };
   // Best heuristic first; among equals the most recently generated (depth first across
-  // plateaus: the relaxed plan often stays flat while a vehicle travels away from home).
+  // plateaus: the relaxed plan often stays flat while a vehicle travels away from home), or,
+  // in the second pair of queues, the oldest (breadth first: a plateau wandered depth first
+  // collects happenings that do nothing useful; see Step).
   struct QueueEntry {
     int32_t h;
     Time makespan;
     int32_t node;
+    bool oldest_first;
     bool operator>(const QueueEntry& o) const {
       if (h != o.h) return h > o.h;
-      return node < o.node;
+      return oldest_first ? node > o.node : node < o.node;
     }
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
+  // Pushes a node to the regular queue (and the preferred one) of each tie order in use.
+  void Push(int32_t h, Time makespan, int32_t node, bool preferred);
+  // Fills the oldest-first queues with the open nodes of the newest-first ones.
+  void StartAlternatingTies();
 
   Search(std::shared_ptr<const CompiledTask> task, SearchOptions options);
   absl::Status ApplyPrefix(const std::vector<Op>& prefix);
@@ -178,9 +189,12 @@ class Search {
   std::vector<uint8_t> expanded_;
   std::vector<int32_t> path_;  // search node of each happening in context_
   std::unordered_map<uint64_t, std::vector<int32_t>> seen_;
-  Queue preferred_, regular_;
+  // [0]: ties newest first, [1]: oldest first (filled once Step alternates between them).
+  Queue preferred_[2], regular_[2];
   int64_t boost_ = 0;
   int64_t turn_ = 0;
+  int64_t tie_turn_ = 0;
+  bool alternate_ties_ = false;
   std::vector<uint64_t> scratch_facts_;
   SearchStatus status_ = SearchStatus::kRunning;
   std::string reason_;

@@ -9,6 +9,7 @@ sextant_test(pop_test
     rational_durations_test.cc
     coverage_test.cc
     required_concurrency_test.cc
+    tie_breaking_test.cc
     test_util.cc
   DEPS sextant_pop sextant_pddl sextant_plan_io)
 target_compile_definitions(pop_test PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -50,7 +50,8 @@ INSTANTIATE_TEST_SUITE_P(Domains, RequiredConcurrencySmokeTest,
 // needed 25,221 expansions for cellar p12's first plan and 242,392 for kilnworks p06's (the
 // same for a kiln that stops firing under a piece). With it, well under a thousand.
 TEST(RequiredConcurrencyTest, WindowsTooShortArePrunedAtTheStart) {
-  for (const ConcurrencyInstance& i : {ConcurrencyInstance{"cellar", "p12.pddl"}, ConcurrencyInstance{"kilnworks", "p06.pddl"}}) {
+  for (const ConcurrencyInstance& i :
+       {ConcurrencyInstance{"cellar", "p12.pddl"}, ConcurrencyInstance{"kilnworks", "p06.pddl"}}) {
     SCOPED_TRACE(i.domain + "/" + i.problem);
     std::shared_ptr<const Task> task =
         LoadExample("../bench/planner/coverage/" + i.domain, i.problem);

@@ -1,0 +1,44 @@
+// Ties broken newest first, then alternating with oldest first (SearchOptions::
+// alternate_ties_after): skywatch p16 (bench/planner/coverage/), which newest first alone
+// did not solve in 30 s (406,405 expansions), plans within a few thousand.
+
+#include <memory>
+
+#include "gtest/gtest.h"
+#include "planner/pop/planner.h"
+#include "tests/planner/pop/test_util.h"
+
+namespace sextant::planner::pop {
+namespace {
+
+using testing::LoadExample;
+using testing::SolveChecked;
+
+TEST(TieBreakingTest, AlternatingOldestFirstSolvesWhatNewestFirstWandersOn) {
+  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/skywatch", "p16.pddl");
+  ASSERT_NE(task, nullptr);
+  SolveOptions options;
+  options.search.max_expansions = 5000;
+  SolveResult alternating = SolveChecked(task, options);
+  EXPECT_EQ(OutcomeName(alternating.outcome), "solved") << alternating.reason;
+  options.search.alternate_ties_after = -1;  // newest first only, as before
+  SolveResult newest_first = SolveChecked(task, options);
+  EXPECT_EQ(OutcomeName(newest_first.outcome), "budget exhausted") << newest_first.reason;
+}
+
+// Below the switch nothing changes: the AUV mission's plan is the one newest first finds.
+TEST(TieBreakingTest, SmallTasksKeepTheirPlans) {
+  std::shared_ptr<const Task> task = LoadExample("auv", "experiment-200.pddl");
+  ASSERT_NE(task, nullptr);
+  SolveResult a = SolveChecked(task);
+  SolveOptions newest_first;
+  newest_first.search.alternate_ties_after = -1;
+  SolveResult b = SolveChecked(task, newest_first);
+  ASSERT_EQ(OutcomeName(a.outcome), "solved") << a.reason;
+  ASSERT_EQ(OutcomeName(b.outcome), "solved") << b.reason;
+  EXPECT_EQ(a.plan.steps.size(), b.plan.steps.size());
+  EXPECT_EQ(a.makespan, b.makespan);
+}
+
+}  // namespace
+}  // namespace sextant::planner::pop
