@@ -294,15 +294,17 @@ SearchStatus Search::Step(int64_t expansions) {
       break;
     }
     // Preferred (helpful-action) successors first while they make progress, else alternate.
-    // Ties break newest first; once alternate_ties_after expansions found no plan, they
-    // alternate, one expansion each, with oldest first: on some tasks only one of the two
+    // Ties break newest first; once alternate_ties_after expansions in a row found no state
+    // closer to the goal (a plateau) and no plan, they alternate for the rest of the search,
+    // one expansion each, with oldest first: on some tasks only one of the two
     // finds a plan soon (newest first dives through plateaus where a resource wasted is a
     // dead end the relaxation cannot see, as in kilnworks; oldest first does not wander down
     // a plateau collecting happenings that do nothing, as in latch, skywatch and fleet, whose
     // first plans newest first were several times too long), and alternating costs about
-    // twice the better one. Not at once: small tasks keep the plans they had.
+    // twice the better one. Not at once, nor while the heuristic keeps falling: small tasks
+    // and long chains without plateaus (the AUV missions) keep the plans and speed they had.
     if (!alternate_ties_ && !has_solution_ && options_.alternate_ties_after >= 0 &&
-        stats_.expanded >= options_.alternate_ties_after) {
+        stats_.expanded - best_h_expanded_ >= options_.alternate_ties_after) {
       StartAlternatingTies();
     }
     Queue* q = nullptr;
@@ -379,6 +381,7 @@ bool Search::EvaluateDeferred(int32_t node) {
   for (Op h : r.helpful) n.helpful.push_back(task_->OpId(h));
   if (r.h < stats_.best_h) {
     stats_.best_h = r.h;
+    best_h_expanded_ = stats_.expanded;
     boost_ += 1000;
   }
   return true;
@@ -554,6 +557,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
   for (Op h : r.helpful) nodes_[id].helpful.push_back(task_->OpId(h));
   if (r.h < stats_.best_h) {
     stats_.best_h = r.h;
+    best_h_expanded_ = stats_.expanded;
     boost_ += 1000;
   }
   Push(r.h, makespan, id, preferred);

@@ -64,8 +64,9 @@ struct SearchOptions {
   // evaluating them all made such tasks expand a state every few seconds. < 0: never.
   int64_t deferred_evaluation_actions = 40000;
   // Ties in the queues break newest first (depth first across plateaus); once this many
-  // states are expanded without a plan, the search alternates, one expansion each, with
-  // queues whose ties break oldest first (see Search::Step). < 0: never.
+  // expansions in a row find no state with a better estimate than before, and no plan, the
+  // search alternates, one expansion each, with queues whose ties break oldest first (see
+  // Search::Step). < 0: never.
   int64_t alternate_ties_after = 1000;
 };
 
@@ -195,6 +196,7 @@ class Search {
   int64_t turn_ = 0;
   int64_t tie_turn_ = 0;
   bool alternate_ties_ = false;
+  int64_t best_h_expanded_ = 0;  // expansions when stats_.best_h last fell
   std::vector<uint64_t> scratch_facts_;
   SearchStatus status_ = SearchStatus::kRunning;
   std::string reason_;

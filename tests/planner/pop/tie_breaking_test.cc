@@ -1,6 +1,6 @@
 // Ties broken newest first, then alternating with oldest first (SearchOptions::
 // alternate_ties_after): skywatch p16 (bench/planner/coverage/), which newest first alone
-// did not solve in 30 s (406,405 expansions), plans within a few thousand.
+// did not solve in 30 s (406,405 expansions), plans within 20,000 (13,077 to the first).
 
 #include <memory>
 
@@ -18,7 +18,7 @@ TEST(TieBreakingTest, AlternatingOldestFirstSolvesWhatNewestFirstWandersOn) {
   std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/skywatch", "p16.pddl");
   ASSERT_NE(task, nullptr);
   SolveOptions options;
-  options.search.max_expansions = 5000;
+  options.search.max_expansions = 20000;
   SolveResult alternating = SolveChecked(task, options);
   EXPECT_EQ(OutcomeName(alternating.outcome), "solved") << alternating.reason;
   options.search.alternate_ties_after = -1;  // newest first only, as before
