@@ -226,8 +226,9 @@ void Search::Initialize() {
 void Search::Push(int32_t h, Time makespan, int32_t node, bool preferred) {
   const int orders = alternate_ties_ ? 2 : 1;
   for (int order = 0; order < orders; ++order) {
-    regular_[order].push({h, makespan, node, order == 1});
-    if (preferred) preferred_[order].push({h, makespan, node, order == 1});
+    const QueueEntry e{h, makespan, node, order == 1 ? -node : node};
+    regular_[order].push(e);
+    if (preferred) preferred_[order].push(e);
   }
 }
 
@@ -239,7 +240,7 @@ void Search::StartAlternatingTies() {
     for (; !copy.empty(); copy.pop()) {
       QueueEntry e = copy.top();
       if (expanded_[e.node]) continue;
-      e.oldest_first = true;
+      e.tie = -e.node;
       to->push(e);
     }
   }
@@ -301,10 +302,13 @@ SearchStatus Search::Step(int64_t expansions) {
     // dead end the relaxation cannot see, as in kilnworks; oldest first does not wander down
     // a plateau collecting happenings that do nothing, as in latch, skywatch and fleet, whose
     // first plans newest first were several times too long), and alternating costs about
-    // twice the better one. Not at once, nor while the heuristic keeps falling: small tasks
-    // and long chains without plateaus (the AUV missions) keep the plans and speed they had.
+    // twice the better one. Not at once, nor while the heuristic keeps falling, nor on a
+    // plateau shorter than twice the initial estimate (a vehicle travelling away from home
+    // on a long mission): small tasks and the AUV missions keep the plans and speed they
+    // had (alternating there costs ~10%: SwitchTo jumps between the queues' distant paths).
     if (!alternate_ties_ && !has_solution_ && options_.alternate_ties_after >= 0 &&
-        stats_.expanded - best_h_expanded_ >= options_.alternate_ties_after) {
+        stats_.expanded - best_h_expanded_ >=
+            std::max<int64_t>(options_.alternate_ties_after, 2 * int64_t{stats_.initial_h})) {
       StartAlternatingTies();
     }
     Queue* q = nullptr;

@@ -64,9 +64,9 @@ struct SearchOptions {
   // evaluating them all made such tasks expand a state every few seconds. < 0: never.
   int64_t deferred_evaluation_actions = 40000;
   // Ties in the queues break newest first (depth first across plateaus); once this many
-  // expansions in a row find no state with a better estimate than before, and no plan, the
-  // search alternates, one expansion each, with queues whose ties break oldest first (see
-  // Search::Step). < 0: never.
+  // expansions in a row (at least twice the initial estimate) find no state with a better
+  // estimate than before, and no plan, the search alternates, one expansion each, with
+  // queues whose ties break oldest first (see Search::Step). < 0: never.
   int64_t alternate_ties_after = 1000;
 };
 
@@ -133,10 +133,10 @@ class Search {
     int32_t h;
     Time makespan;
     int32_t node;
-    bool oldest_first;
+    int32_t tie;  // node (newest first) or -node (oldest first): the larger goes first
     bool operator>(const QueueEntry& o) const {
       if (h != o.h) return h > o.h;
-      return oldest_first ? node > o.node : node < o.node;
+      return tie < o.tie;
     }
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
