@@ -296,13 +296,14 @@ SearchStatus Search::Step(int64_t expansions) {
     }
     // Preferred (helpful-action) successors first while they make progress, else alternate.
     // Ties break newest first; once alternate_ties_after expansions in a row found no state
-    // closer to the goal (a plateau) and no plan, they alternate for the rest of the search,
-    // one expansion each, with oldest first: on some tasks only one of the two
+    // closer to the goal (a plateau) and no plan, every fourth expansion for the rest of the
+    // search breaks them oldest first: on some tasks only one of the two
     // finds a plan soon (newest first dives through plateaus where a resource wasted is a
     // dead end the relaxation cannot see, as in kilnworks; oldest first does not wander down
     // a plateau collecting happenings that do nothing, as in latch, skywatch and fleet, whose
-    // first plans newest first were several times too long), and alternating costs about
-    // twice the better one. Not at once, nor while the heuristic keeps falling, nor on a
+    // first plans newest first were several times too long). One in four, not one in two:
+    // latch p04 needs newest first's 58,000 expansions and lost its 30 s at one in two,
+    // while skywatch p16 plans in 8,411 at one in four. Not at once, nor while it falls, nor on a
     // plateau shorter than twice the initial estimate (a vehicle travelling away from home
     // on a long mission): small tasks and the AUV missions keep the plans and speed they
     // had (alternating there costs ~10%: SwitchTo jumps between the queues' distant paths).
@@ -313,7 +314,8 @@ SearchStatus Search::Step(int64_t expansions) {
     }
     Queue* q = nullptr;
     for (int attempt = 0; attempt < 2 && q == nullptr; ++attempt) {
-      const int order = alternate_ties_ ? static_cast<int>((tie_turn_ + attempt) & 1) : attempt;
+      const bool oldest = alternate_ties_ && (tie_turn_ & 3) == 3;
+      const int order = static_cast<int>(oldest != (attempt == 1));
       Queue& preferred = preferred_[order];
       Queue& regular = regular_[order];
       while (q == nullptr) {

@@ -65,8 +65,8 @@ struct SearchOptions {
   int64_t deferred_evaluation_actions = 40000;
   // Ties in the queues break newest first (depth first across plateaus); once this many
   // expansions in a row (at least twice the initial estimate) find no state with a better
-  // estimate than before, and no plan, the search alternates, one expansion each, with
-  // queues whose ties break oldest first (see Search::Step). < 0: never.
+  // estimate than before, and no plan, every fourth expansion comes from queues whose ties
+  // break oldest first (see Search::Step). < 0: never.
   int64_t alternate_ties_after = 1000;
 };
 

@@ -1,6 +1,6 @@
 // Ties broken newest first, then alternating with oldest first (SearchOptions::
 // alternate_ties_after): skywatch p16 (bench/planner/coverage/), which newest first alone
-// did not solve in 30 s (406,405 expansions), plans within 20,000 (13,077 to the first).
+// did not solve in 30 s (406,405 expansions), plans within 20,000 (8,411 to the first).
 
 #include <memory>
 
