@@ -255,7 +255,30 @@ void Search::Initialize() {
     makespan_ = context_.Makespan();
     return;
   }
-  regular_.push({r.h, 0, 0});
+  Push(r.h, 0, 0, /*preferred=*/false, stn::kInfinity);
+}
+
+void Search::Push(int32_t h, Time makespan, int32_t node, bool preferred, Time slack) {
+  const int orders = alternate_ties_ ? 2 : 1;
+  for (int order = 0; order < orders; ++order) {
+    const QueueEntry e{h, makespan, node, order == 1 ? -node : node, slack};
+    regular_[order].push(e);
+    if (preferred) preferred_[order].push(e);
+  }
+}
+
+void Search::StartAlternatingTies() {
+  alternate_ties_ = true;
+  for (auto [from, to] : {std::pair{&regular_[0], &regular_[1]},
+                          std::pair{&preferred_[0], &preferred_[1]}}) {
+    Queue copy = *from;
+    for (; !copy.empty(); copy.pop()) {
+      QueueEntry e = copy.top();
+      if (expanded_[e.node]) continue;
+      e.tie = -e.node;
+      to->push(e);
+    }
+  }
 }
 
 SearchStatus Search::Run() {
@@ -307,20 +330,44 @@ SearchStatus Search::Step(int64_t expansions) {
       break;
     }
     // Preferred (helpful-action) successors first while they make progress, else alternate.
-    Queue* q = nullptr;
-    while (q == nullptr) {
-      if (preferred_.empty() && regular_.empty()) break;
-      const bool use_pref = !preferred_.empty() && (boost_ > 0 || (turn_++ & 1) == 0 ||
-                                                    regular_.empty());
-      Queue* candidate = use_pref ? &preferred_ : &regular_;
-      const int32_t top = candidate->top().node;
-      if (expanded_[top] || (has_solution_ && nodes_[top].makespan >= makespan_)) {
-        candidate->pop();
-        continue;
-      }
-      q = candidate;
-      if (use_pref && boost_ > 0) --boost_;
+    // Ties break newest first; once alternate_ties_after expansions in a row found no state
+    // closer to the goal (a plateau) and no plan, every fourth expansion for the rest of the
+    // search breaks them oldest first: on some tasks only one of the two
+    // finds a plan soon (newest first dives through plateaus where a resource wasted is a
+    // dead end the relaxation cannot see, as in kilnworks; oldest first does not wander down
+    // a plateau collecting happenings that do nothing, as in latch, skywatch and fleet, whose
+    // first plans newest first were several times too long). One in four, not one in two:
+    // latch p04 needs newest first's 58,000 expansions and lost its 30 s at one in two,
+    // while skywatch p16 plans in 8,411 at one in four. Not at once, nor while it falls, nor on a
+    // plateau shorter than twice the initial estimate (a vehicle travelling away from home
+    // on a long mission): small tasks and the AUV missions keep the plans and speed they
+    // had (alternating there costs ~10%: SwitchTo jumps between the queues' distant paths).
+    if (!alternate_ties_ && !has_solution_ && options_.alternate_ties_after >= 0 &&
+        stats_.expanded - best_h_expanded_ >=
+            std::max<int64_t>(options_.alternate_ties_after, 2 * int64_t{stats_.initial_h})) {
+      StartAlternatingTies();
     }
+    Queue* q = nullptr;
+    for (int attempt = 0; attempt < 2 && q == nullptr; ++attempt) {
+      const bool oldest = alternate_ties_ && (tie_turn_ & 3) == 3;
+      const int order = static_cast<int>(oldest != (attempt == 1));
+      Queue& preferred = preferred_[order];
+      Queue& regular = regular_[order];
+      while (q == nullptr) {
+        if (preferred.empty() && regular.empty()) break;
+        const bool use_pref = !preferred.empty() && (boost_ > 0 || (turn_++ & 1) == 0 ||
+                                                     regular.empty());
+        Queue* candidate = use_pref ? &preferred : &regular;
+        const int32_t top = candidate->top().node;
+        if (expanded_[top] || (has_solution_ && nodes_[top].makespan >= makespan_)) {
+          candidate->pop();
+          continue;
+        }
+        q = candidate;
+        if (use_pref && boost_ > 0) --boost_;
+      }
+    }
+    ++tie_turn_;
     if (q == nullptr) {
       if (merge_duplicates_ && stats_.duplicates > 0 && !has_solution_) {
         // Some states were dropped as duplicates whatever their timing: not a proof yet.
@@ -375,6 +422,7 @@ bool Search::EvaluateDeferred(int32_t node) {
   for (Op h : r.helpful) n.helpful.push_back(task_->OpId(h));
   if (r.h < stats_.best_h) {
     stats_.best_h = r.h;
+    best_h_expanded_ = stats_.expanded;
     boost_ += 1000;
   }
   return true;
@@ -425,10 +473,13 @@ void Search::StartCompleteSearch() {
   pool_.clear();
   expanded_.clear();
   seen_.clear();
-  preferred_ = Queue();
-  regular_ = Queue();
+  for (int order = 0; order < 2; ++order) {
+    preferred_[order] = Queue();
+    regular_[order] = Queue();
+  }
   boost_ = 0;
   turn_ = 0;
+  tie_turn_ = 0;
   const int64_t budget = options_.complete_expansions >= 0
                              ? options_.complete_expansions
                              : std::max<int64_t>(100000, 4 * stats_.expanded);
@@ -555,10 +606,10 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
   for (Op h : r.helpful) nodes_[id].helpful.push_back(task_->OpId(h));
   if (r.h < stats_.best_h) {
     stats_.best_h = r.h;
+    best_h_expanded_ = stats_.expanded;
     boost_ += 1000;
   }
-  regular_.push({r.h, makespan, id, slack});
-  if (preferred) preferred_.push({r.h, makespan, id, slack});
+  Push(r.h, makespan, id, preferred, slack);
 }
 
 void Search::Expand(int32_t node) {

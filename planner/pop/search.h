@@ -65,10 +65,15 @@ struct SearchOptions {
   // evaluating them all made such tasks expand a state every few seconds. < 0: never.
   int64_t deferred_evaluation_actions = 40000;
   // Deadline-aware reachability (timed_reach.h) on every successor, on tasks where timed
-  // literals close windows or goals have deadlines: prunes states from which a goal can no
+  // literals open windows that some action needs: prunes states from which a goal can no
   // longer be reached in time, and breaks ties by the least slack to a deadline. Sound; off
   // only to measure what it buys, or to test what the search does without it.
   bool timed_reachability = true;
+  // Ties in the queues break newest first (depth first across plateaus); once this many
+  // expansions in a row (at least twice the initial estimate) find no state with a better
+  // estimate than before, and no plan, every fourth expansion comes from queues whose ties
+  // break oldest first (see Search::Step). < 0: never.
+  int64_t alternate_ties_after = 1000;
 };
 
 struct SearchStats {
@@ -130,21 +135,27 @@ class Search {
     std::vector<int32_t> helpful;  // sorted op ids
   };
   // Best heuristic first; among equals the most recently generated (depth first across
-  // plateaus: the relaxed plan often stays flat while a vehicle travels away from home).
-  // With deadlines, among equals the one whose most urgent goal has the most slack first
-  // (timed_reach.h).
+  // plateaus: the relaxed plan often stays flat while a vehicle travels away from home), or,
+  // in the second pair of queues, the oldest (breadth first: a plateau wandered depth first
+  // collects happenings that do nothing useful; see Step). With deadlines (timed_reach.h),
+  // before either, the one whose most urgent goal has the most slack.
   struct QueueEntry {
     int32_t h;
     Time makespan;
     int32_t node;
-    Time slack = stn::kInfinity;
+    int32_t tie;  // node (newest first) or -node (oldest first): the larger goes first
+    Time slack;   // kInfinity without deadlines
     bool operator>(const QueueEntry& o) const {
       if (h != o.h) return h > o.h;
       if (slack != o.slack) return slack < o.slack;
-      return node < o.node;
+      return tie < o.tie;
     }
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
+  // Pushes a node to the regular queue (and the preferred one) of each tie order in use.
+  void Push(int32_t h, Time makespan, int32_t node, bool preferred, Time slack);
+  // Fills the oldest-first queues with the open nodes of the newest-first ones.
+  void StartAlternatingTies();
 
   Search(std::shared_ptr<const CompiledTask> task, SearchOptions options);
   absl::Status ApplyPrefix(const std::vector<Op>& prefix);
@@ -193,9 +204,13 @@ class Search {
   std::vector<uint8_t> expanded_;
   std::vector<int32_t> path_;  // search node of each happening in context_
   std::unordered_map<uint64_t, std::vector<int32_t>> seen_;
-  Queue preferred_, regular_;
+  // [0]: ties newest first, [1]: oldest first (filled once Step alternates between them).
+  Queue preferred_[2], regular_[2];
   int64_t boost_ = 0;
   int64_t turn_ = 0;
+  int64_t tie_turn_ = 0;
+  bool alternate_ties_ = false;
+  int64_t best_h_expanded_ = 0;  // expansions when stats_.best_h last fell
   std::vector<uint64_t> scratch_facts_;
   std::vector<uint64_t> candidate_bits_;  // Expand's candidate starts, by action id
   SearchStatus status_ = SearchStatus::kRunning;

@@ -109,18 +109,20 @@ TEST(TimedReachTest, AWindowThatReopensLaterIsNotALostOne) {
   EXPECT_GE(r.plan.stn.lb(r.plan.steps[hand].start), 20);
 }
 
-// Eight targets of two satellites, each visible in its own window: the relaxed plan counts
+// Sixteen targets of two satellites, each visible in its own window: the relaxed plan counts
 // the same happenings whichever target a satellite turns to, so without the deadlines the
-// search first sent both satellites to the targets that open last, and took 16,000
-// expansions to its first plan.
+// search sends satellites to targets that open late and misses the early ones (newest-first
+// ties alone did not plan it in 30 s; with the oldest-first alternation it takes 8,411
+// expansions). With them it plans in about 2,000.
 TEST(TimedReachTest, TargetsInTimeWindowsAreServedInTime) {
-  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/skywatch", "p08.pddl");
+  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/skywatch", "p16.pddl");
   ASSERT_NE(task, nullptr);
   SolveOptions options;
-  options.search.max_expansions = 3000;
+  options.search.max_expansions = 4000;
   options.search.improve_expansions = 0;
   SolveResult r = SolveChecked(task, options);
   EXPECT_EQ(r.outcome, Outcome::kSolved) << r.reason;
+  EXPECT_GT(r.stats.too_late, 0);
 
   options.search.timed_reachability = false;
   SolveResult blind = SolveChecked(task, options);
