@@ -42,6 +42,9 @@ INSTANTIATE_TEST_SUITE_P(Classes, CoverageSmokeTest,
                                            Instance{"skywatch-compiled", "p02.pddl"},
                                            Instance{"fusebox", "p04.pddl"},
                                            Instance{"doorway", "p01.pddl"},
+                                           Instance{"cellar", "p05.pddl"},
+                                           Instance{"latch", "p01.pddl"},
+                                           Instance{"kilnworks", "p04.pddl"},
                                            Instance{"fleet", "p03.pddl"}),
                          [](const ::testing::TestParamInfo<Instance>& param) {
                            std::string name = param.param.domain + "_" +

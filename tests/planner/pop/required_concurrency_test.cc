@@ -1,5 +1,5 @@
-// Required concurrency (issue 15, part 3): the cellar, latch and kilnworks coverage domains
-// (bench/planner/coverage/), and the bound PathContext puts on a start whose over-all
+// Required concurrency (issue 15, part 3): the cellar and kilnworks coverage domains
+// (bench/planner/coverage/; their smallest instances are in coverage_test.cc), and the bound PathContext puts on a start whose over-all
 // condition the end of a running action undoes.
 
 #include <memory>
@@ -22,28 +22,6 @@ struct ConcurrencyInstance {
   std::string domain;
   std::string problem;
 };
-
-class RequiredConcurrencySmokeTest : public ::testing::TestWithParam<ConcurrencyInstance> {};
-
-// The smallest instance of each domain plans, and the plan validates (SolveChecked).
-TEST_P(RequiredConcurrencySmokeTest, SolvedWithAValidPlan) {
-  const ConcurrencyInstance& i = GetParam();
-  std::shared_ptr<const Task> task =
-      LoadExample("../bench/planner/coverage/" + i.domain, i.problem);
-  ASSERT_NE(task, nullptr);
-  SolveOptions options;
-  options.search.time_limit_seconds = 20;
-  SolveResult r = SolveChecked(task, options);
-  EXPECT_EQ(OutcomeName(r.outcome), "solved") << r.reason;
-}
-
-INSTANTIATE_TEST_SUITE_P(Domains, RequiredConcurrencySmokeTest,
-                         ::testing::Values(ConcurrencyInstance{"cellar", "p05.pddl"},
-                                           ConcurrencyInstance{"latch", "p01.pddl"},
-                                           ConcurrencyInstance{"kilnworks", "p04.pddl"}),
-                         [](const ::testing::TestParamInfo<ConcurrencyInstance>& param) {
-                           return param.param.domain;
-                         });
 
 // Without the bound, a mend begun too late in its match's burn is only found to fail when
 // the match ends, after every interleaving of the other matches and mends below it: main
