@@ -17,6 +17,9 @@ using stn::Time;
 struct Tick {
   int64_t index = 0;
   Time now = 0;  // mission time of this tick, STN units from the origin
+  // False: apply the queued observations and move now, decide nothing (a caller that must
+  // apply a resource level reported with them before the next dispatch; it ticks again).
+  bool decide = true;
 };
 
 class Clock {

@@ -442,6 +442,7 @@ absl::StatusOr<TickResult> Executive::Tick(const executive::Tick& tick) {
   result.overdue = *std::move(overdue);
   last_tick_ = tick.index;
   last_now_ = tick.now;
+  if (!tick.decide) return result;
 
   // 3. Time-dependent searches refresh.
   search_->BeginTick();

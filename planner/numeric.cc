@@ -1,5 +1,7 @@
 #include "planner/numeric.h"
 
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 
@@ -48,6 +50,13 @@ const char* OpText(AssignOp op) {
 std::string FluentToString(const Fluent& fluent) {
   if (fluent.args.empty()) return absl::StrCat("(", fluent.function, ")");
   return absl::StrCat("(", fluent.function, " ", absl::StrJoin(fluent.args, " "), ")");
+}
+
+std::string LevelText(const Fluent& fluent, double value) {
+  if (std::isnan(value)) return "undefined";
+  // Levels are read by people: four significant decimals are plenty (612.4999999 -> 612.5).
+  const std::string number = absl::StrCat(std::round(value * 1e4) / 1e4);
+  return fluent.unit.empty() ? number : absl::StrCat(number, " ", fluent.unit);
 }
 
 std::string NumericConditionToString(const NumericCondition& c,

@@ -26,6 +26,9 @@ inline constexpr double kNumericTolerance = 1e-9;
 struct Fluent {
   std::string function;
   std::vector<std::string> args;
+  // The unit people read its level in ("Wh"), from the mission's configuration
+  // (planner/resources.h); "" when none was declared.
+  std::string unit;
 };
 
 struct LinearTerm {
@@ -68,6 +71,9 @@ struct NumericCondition {
   NumericWhen when = NumericWhen::kAtStart;
   Comparison cmp = Comparison::kGreaterEq;
   LinearExpr expr;
+  // >= 0: the condition a declared reserve adds to a consumer (Task::reserves[reserve]), so
+  // that a text can say "would fall below the reserve" rather than show the algebra.
+  int32_t reserve = -1;
   friend bool operator==(const NumericCondition&, const NumericCondition&) = default;
 };
 
@@ -103,6 +109,8 @@ inline double ApplyNumericEffect(const NumericEffect& e, const double* values) {
 
 // "(energy r1)"
 std::string FluentToString(const Fluent& fluent);
+// "612 Wh" (the fluent's unit when it has one), "612.5", "undefined" for NaN.
+std::string LevelText(const Fluent& fluent, double value);
 // "(>= (+ (energy r1) -8) 0)" style text of a condition, with fluent names.
 std::string NumericConditionToString(const NumericCondition& c, const std::vector<Fluent>& fluents);
 std::string NumericEffectToString(const NumericEffect& e, const std::vector<Fluent>& fluents);

@@ -104,6 +104,16 @@ struct Ordering {
   std::string reason;
 };
 
+// A resource level reported by the vehicle (issue 24): numeric fluent `fluent` had `value` at
+// `time`, after every happening at or before it. It overrides what the plan's effects predicted
+// from then on; later effects apply to it.
+struct LevelObservation {
+  Time time = 0;
+  FluentId fluent = -1;
+  double value = 0;
+  friend bool operator==(const LevelObservation&, const LevelObservation&) = default;
+};
+
 struct Plan {
   std::shared_ptr<const Task> task;
   stn::Network stn;
@@ -118,6 +128,12 @@ struct Plan {
   Time observation_delay = 0;
   // How the plan's reasons and explanations write times (the mission's clock when it has one).
   TimeText time_text;
+  // Added: the last level observed of each fluent that has been observed (at most one entry
+  // per fluent: the plan only looks forward from its latest report).
+  std::vector<LevelObservation> levels;
+  // Added: the task's reserves were released for a safety goal (planner/resources.h
+  // WithoutReserves): `task` is then the mission's task without its reserve conditions.
+  bool reserves_released = false;
 };
 
 // The plan's TimeText with the resolution of its task (the one its times are in).

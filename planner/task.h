@@ -99,6 +99,14 @@ struct Task {
   std::vector<double> fluent_init;            // parallel to fluents
   std::vector<NumericCondition> goal_numeric;  // `when` unused
   bool HasNumbers() const { return !fluents.empty(); }
+  // Declared floors (planner/resources.h): `fluent` never goes below `level` in a plan. Each
+  // is enforced by a condition on every happening that decreases the fluent
+  // (NumericCondition::reserve).
+  struct Reserve {
+    FluentId fluent = 0;
+    double level = 0;
+  };
+  std::vector<Reserve> reserves;
 
   std::vector<std::string> objects;         // every object and constant, in declaration order
   std::vector<PredicateInfo> predicates;    // in declaration order

@@ -16,6 +16,7 @@
 #include "planner/pop/planner.h"
 #include "planner/pop/schedule.h"
 #include "planner/replan/partial_admission.h"
+#include "planner/resources.h"
 #include "sextant/v1/sextant.pb.h"
 #include "server/proto_convert.h"
 
@@ -175,12 +176,34 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Prepare(
                                       : absl::StatusCode::kInvalidArgument;
     return absl::Status(code, task.status().message());
   }
-  // Numeric fluents plan and validate offline (`sextant solve`), but missions do not carry
-  // levels through observations, repairs and dispatch yet (issue 24): refused, not half-run.
-  if (task->HasNumbers() || !task->goal_numeric.empty()) {
-    return absl::InvalidArgumentError(
-        "domain_pddl: numeric fluents (changing functions) are not supported in missions yet; "
-        "plan them offline with `sextant solve`");
+  // Resources: units and reserves of the numeric fluents (planner/resources.h).
+  if (config.resources_size() > limits.max_goal_policies) {
+    return absl::ResourceExhaustedError(absl::StrCat("config.resources: ",
+                                                     config.resources_size(),
+                                                     " entries; the limit is ",
+                                                     limits.max_goal_policies));
+  }
+  {
+    std::vector<planner::ResourceRule> rules;
+    for (int i = 0; i < config.resources_size(); ++i) {
+      const v1::ResourceConfig& c = config.resources(i);
+      planner::ResourceRule r;
+      r.where = absl::StrCat("config.resources[", i, "]");
+      if (absl::Status st = CheckLength(c.fluent(), r.where + ".fluent", limits.max_literal_bytes);
+          !st.ok()) {
+        return st;
+      }
+      if (absl::Status st = CheckLength(c.unit(), r.where + ".unit", limits.max_name_bytes);
+          !st.ok()) {
+        return st;
+      }
+      r.fluent = c.fluent();
+      r.unit = c.unit();
+      r.has_reserve = c.has_reserve();
+      r.reserve = c.reserve();
+      rules.push_back(std::move(r));
+    }
+    if (absl::Status st = planner::ApplyResourceRules(*task, rules); !st.ok()) return st;
   }
   if (const size_t goals = task->goal_pos.size() + task->goal_neg.size();
       static_cast<int64_t>(goals) > limits.max_goals) {
@@ -510,6 +533,14 @@ void Mission::RunRound(Time previous, bool clock_event) {
   bool may_repair = true;
   for (bool more = true; more && running();) {
     more = ApplyDueObservations(previous);
+    if (more && !pending_.empty() && pending_.begin()->first <= now_ &&
+        pending_.begin()->second.is_level) {
+      // A level reported with the ends before it: those ends are executed, then the level is
+      // applied, and only then is anything dispatched (the level may change the plan, and the
+      // vehicle's measure cannot include a start dispatched after it).
+      ApplyQueuedSteps();
+      continue;
+    }
     if (Decide(clock_event, may_repair)) {
       may_repair = false;
       more = true;
@@ -525,7 +556,7 @@ bool Mission::ApplyDueObservations(Time previous) {
   // Observations whose time has come, stamped inside (previous, now].
   while (!pending_.empty() && pending_.begin()->first <= now_) {
     const Pending& next = pending_.begin()->second;
-    const bool failure = !next.is_fact &&
+    const bool failure = !next.ForReplanner() &&
                          next.step.kind == executive::ObservationKind::kFailed &&
                          reviser_ != nullptr;
     // An end the plan does not allow (the step took longer or shorter than planned) is the
@@ -534,11 +565,16 @@ bool Mission::ApplyDueObservations(Time previous) {
     // reported at its dispatch's `at` after the clock moved on): the STN says whether it can
     // still be; facts and failures go to the replanner, which plans from the last round on.
     const bool off_plan_end =
-        !next.is_fact && next.step.kind == executive::ObservationKind::kEnded &&
+        !next.ForReplanner() && next.step.kind == executive::ObservationKind::kEnded &&
         reviser_ != nullptr && EndOffPlan(next.step.step, next.step.at, starts_queued);
-    if ((next.is_fact || failure || off_plan_end) && steps_queued) return true;
+    if ((next.ForReplanner() || failure || off_plan_end) && steps_queued) return true;
     Pending p = next;
     pending_.erase(pending_.begin());
+    if (p.is_level) {
+      p.level.time = std::clamp(p.level.time, previous, now_);
+      ApplyLevel(p.level, p.report);
+      continue;
+    }
     if (p.is_fact) {
       p.fact.time = std::clamp(p.fact.time, previous, now_);
       ApplyFact(p.fact, p.report);
@@ -568,6 +604,18 @@ bool Mission::ApplyDueObservations(Time previous) {
     steps_queued = true;
   }
   return false;
+}
+
+void Mission::ApplyQueuedSteps() {
+  absl::StatusOr<executive::TickResult> result =
+      executive_->Tick({tick_, now_, /*decide=*/false});
+  if (!result.ok()) return;  // the round's Decide ticks again and reports it
+  for (const executive::ObservationOutcome& o : result->observations) {
+    auto it = in_executive_.find(o.observation.tag);
+    if (it == in_executive_.end()) continue;
+    PublishOutcome(o.observation, it->second, o.status);
+    in_executive_.erase(it);
+  }
 }
 
 bool Mission::Decide(bool clock_event, bool may_repair) {
@@ -749,7 +797,7 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
   };
   std::map<planner::StepId, Reported> reported;
   for (const auto& [t, p] : pending_) {
-    if (p.is_fact) continue;
+    if (p.ForReplanner()) continue;
     Reported& r = reported[p.step.step];
     if (p.step.kind == executive::ObservationKind::kStarted) {
       r.start = p.step.at;
@@ -801,6 +849,35 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
       p.fact.time = at;
       p.fact.fact = lit->fact;
       p.fact.value = lit->positive;
+      queued.push_back(p);
+      continue;
+    }
+    if (o.kind() == v1::OBSERVED_LEVEL) {
+      if (absl::Status st = CheckLength(o.fluent(), field + ".fluent", limits_.max_literal_bytes);
+          !st.ok()) {
+        return st;
+      }
+      if (o.fluent().empty()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            field, ".fluent: empty; a level observation names the resource, e.g. "
+                   "\"(battery auv1)\""));
+      }
+      absl::StatusOr<planner::FluentId> f =
+          planner::FindFluent(*task_, o.fluent(), field + ".fluent");
+      if (!f.ok()) return f.status();
+      if (!std::isfinite(o.level())) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(field, ".level: not a finite number"));
+      }
+      if (reviser_ == nullptr) {
+        return absl::UnimplementedError(absl::StrCat(
+            field, ".kind: level observations need the replanner (planner/replan), which this "
+                   "mission does not have"));
+      }
+      p.is_level = true;
+      p.level.time = at;
+      p.level.fluent = *f;
+      p.level.value = o.level();
       queued.push_back(p);
       continue;
     }
@@ -898,7 +975,7 @@ absl::StatusOr<int> Mission::Observe(const v1::ReportObservationRequest& request
       PublishOutcome(p.step, p.report, absl::OkStatus(), /*duplicate=*/true);
       continue;
     }
-    pending_.emplace(std::max(p.is_fact ? p.fact.time : p.step.at, now_), p);
+    pending_.emplace(std::max(p.time(), now_), p);
   }
   ReactUntil(now_);  // what is due now is applied now, and decided on at once
   return static_cast<int>(queued.size());
@@ -928,6 +1005,26 @@ void Mission::ApplyFact(planner::replan::FactObservation fact, const Report& rep
   o.set_kind(v1::OBSERVED_FACT);
   o.set_fact(fact.value ? literal : absl::StrCat("(not ", literal, ")"));
   codec_.Put(fact.time, o.mutable_at());
+  PublishOutcome(o, report, st);
+}
+
+void Mission::ApplyLevel(planner::LevelObservation level, const Report& report) {
+  const planner::Fluent& fluent = task_->fluents[level.fluent];
+  const std::string what = absl::StrCat(planner::FluentToString(fluent), " at ",
+                                        planner::LevelText(fluent, level.value), " at ",
+                                        T(level.time));
+  absl::StatusOr<PlanRevision> revision =
+      reviser_->ObserveLevel(executive_->plan(), level, Context());
+  absl::Status st = revision.status();
+  if (revision.ok()) {
+    const std::string cause = absl::StrCat(what, ": ", revision->summary);
+    st = InstallRevision(std::move(*revision), cause);
+  }
+  v1::Observation o;
+  o.set_kind(v1::OBSERVED_LEVEL);
+  o.set_fluent(planner::FluentToString(fluent));
+  o.set_level(level.value);
+  codec_.Put(level.time, o.mutable_at());
   PublishOutcome(o, report, st);
 }
 
@@ -1098,6 +1195,8 @@ void Mission::FillPlan(executive::Executive& executive, v1::PlanInfo* out) const
     ToProto(plan, l, out->add_links());
   }
   for (const Goal& g : plan.goals) FillGoal(g, out->add_goals());
+  AddResources(codec_, plan, now_, out->mutable_resources());
+  AddResourceChanges(plan, now_, out);
 }
 
 std::string Mission::ExportIpcPlan() const {
@@ -1177,6 +1276,7 @@ absl::Status Mission::AddGoal(const v1::AddGoalRequest& request, v1::AddGoalResp
   if (revision->goal >= 0 && revision->goal < static_cast<int>(revision->plan.goals.size())) {
     ToProto(codec_, *task_, revision->plan.goals[revision->goal], response->mutable_goal());
   }
+  AddResources(codec_, revision->plan, now_, response->mutable_resources());
   if (request.dry_run()) {
     return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
   }
@@ -1210,6 +1310,7 @@ absl::Status Mission::ChangeGoal(const v1::ChangeGoalRequest& request,
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   ToProto(codec_, *task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
+  AddResources(codec_, revision->plan, now_, response->mutable_resources());
   if (request.dry_run()) {
     return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
   }
@@ -1233,6 +1334,7 @@ absl::Status Mission::CancelGoal(const v1::CancelGoalRequest& request,
   if (!revision.ok()) return revision.status();
   response->set_plan_version(revision->plan.version);
   ToProto(codec_, *task_, revision->plan.goals[request.goal_id()], response->mutable_goal());
+  AddResources(codec_, revision->plan, now_, response->mutable_resources());
   if (request.dry_run()) {
     return FillProposedPlan(std::move(revision->plan), response->mutable_plan());
   }

@@ -242,10 +242,15 @@ class Mission {
   // A queued observation: of a step (for the executive) or of a fact (for the replanner).
   struct Pending {
     bool is_fact = false;
+    bool is_level = false;   // a resource level (OBSERVED_LEVEL), in `level`
     bool duplicate = false;  // repeats what is recorded or queued: only its event
     executive::Observation step;
     planner::replan::FactObservation fact;
+    planner::LevelObservation level;
     Report report;
+    // Facts and levels go to the replanner; steps to the executive.
+    bool ForReplanner() const { return is_fact || is_level; }
+    Time time() const { return is_level ? level.time : is_fact ? fact.time : step.at; }
   };
   // The one ObservationApplied event of a report.
   void PublishOutcome(const executive::Observation& o, const Report& report,
@@ -254,6 +259,10 @@ class Mission {
                       const absl::Status& status, bool duplicate = false);
   std::string T(Time t) const { return text_.Time(t); }
   void ApplyFact(planner::replan::FactObservation fact, const Report& report);
+  void ApplyLevel(planner::LevelObservation level, const Report& report);
+  // The step observations queued in the executive, applied with nothing decided (RunRound,
+  // before a level reported with them).
+  void ApplyQueuedSteps();
   // A step failure through the replanner (PlanReviser::ObserveStepFailure): the repaired plan
   // is installed, goals that can no longer be met are failed. False when there is no revision
   // (published as an observation error): the caller then gives the failure to the executive

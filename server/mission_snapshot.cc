@@ -56,6 +56,10 @@ void Mission::ExportState(spb::Mission* out) const {
     o->mutable_step()->set_at(p.step.at);
     o->mutable_step()->set_tag(p.step.tag);
     PutFact(p.fact, o->mutable_fact());
+    o->set_is_level(p.is_level);
+    o->mutable_level()->set_time(p.level.time);
+    o->mutable_level()->set_fluent(p.level.fluent);
+    o->mutable_level()->set_value(p.level.value);
     o->mutable_report()->set_request_id(p.report.request_id);
     o->mutable_report()->set_index(p.report.index);
   }
@@ -125,6 +129,12 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Restore(std::string id,
     p.step = {o.step().step(), static_cast<executive::ObservationKind>(o.step().kind()),
               o.step().at(), o.step().tag()};
     p.fact = GetFact(o.fact());
+    p.is_level = o.is_level();
+    if (p.is_level && (o.level().fluent() < 0 ||
+                       o.level().fluent() >= static_cast<int32_t>(m->task_->fluents.size()))) {
+      return bad("a queued level observation names no fluent of the task");
+    }
+    p.level = {o.level().time(), o.level().fluent(), o.level().value()};
     p.report = {o.report().request_id(), o.report().index()};
     m->pending_.emplace_hint(m->pending_.end(), o.time(), std::move(p));
   }

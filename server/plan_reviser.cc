@@ -75,6 +75,18 @@ class ReplanReviser final : public PlanReviser {
                                      Options(context)));
   }
 
+  absl::StatusOr<PlanRevision> ObserveLevel(const planner::Plan& current,
+                                            const planner::LevelObservation& level,
+                                            const RevisionContext& context) override {
+    replan::Mission editor(current);
+    if (absl::Status st = Catch(editor, context); !st.ok()) return st;
+    // At the editor's now, not a unit before it as a fact is (EditorTime): a level replaces
+    // the prediction after the happenings of its own time, which the editor has executed.
+    return Finish(current, editor,
+                  editor.ObserveLevel(level.fluent, level.value,
+                                      std::min(level.time, editor.now()), Options(context)));
+  }
+
   absl::StatusOr<PlanRevision> ObserveStepFailure(const planner::Plan& current,
                                                   planner::StepId step, stn::Time at,
                                                   const RevisionContext& context) override {

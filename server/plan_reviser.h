@@ -92,6 +92,17 @@ class PlanReviser {
     (void)context;
     return absl::UnimplementedError("this replanner does not take fact observations");
   }
+  // A resource level measured (Plan::levels): recorded in the next version; when the rest
+  // of the plan no longer works with it (a condition or a reserve would break), repaired, the
+  // goals that can no longer be met failed. UNIMPLEMENTED by default.
+  virtual absl::StatusOr<PlanRevision> ObserveLevel(const planner::Plan& current,
+                                                    const planner::LevelObservation& level,
+                                                    const RevisionContext& context) {
+    (void)current;
+    (void)level;
+    (void)context;
+    return absl::UnimplementedError("this replanner does not take level observations");
+  }
   // Action step `step` (started in `current`) observed failed at `at` (at or after the
   // current plan's now; context.now at or after `at`): its effects at its end will not happen,
   // so the causal links they supported are broken and the rest of the plan is repaired for

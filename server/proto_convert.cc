@@ -1,9 +1,11 @@
 #include "server/proto_convert.h"
 
 #include <algorithm>
+#include <map>
 
 #include "absl/strings/str_cat.h"
 #include "executive/policy_search.h"
+#include "planner/replan/levels.h"
 #include "sextant/v1/sextant.pb.h"
 #include "stn/time.h"
 
@@ -294,6 +296,44 @@ void ToProto(const TimeCodec& codec, const executive::Observation& o, v1::Observ
   }
   out->set_step(o.step);
   codec.Put(o.at, out->mutable_at());
+}
+
+void AddResources(const TimeCodec& codec, const Plan& plan, stn::Time now,
+                  google::protobuf::RepeatedPtrField<v1::ResourceInfo>* out) {
+  if (plan.task == nullptr || !plan.task->HasNumbers()) return;
+  for (const planner::replan::ResourceProfile& p : planner::replan::ResourceProfiles(plan, now)) {
+    const planner::Fluent& f = plan.task->fluents[p.fluent];
+    v1::ResourceInfo* r = out->Add();
+    r->set_fluent(planner::FluentToString(f));
+    r->set_unit(f.unit);
+    r->set_level_now(p.now);
+    r->set_level_at_end(p.at_end);
+    r->set_lowest(std::min(p.now, p.envelope.lowest));
+    codec.Put(std::max<stn::Time>(now, p.envelope.lowest_at), r->mutable_lowest_at());
+    r->set_highest(std::max(p.now, p.envelope.highest));
+    if (p.has_reserve) r->set_reserve(p.reserve);
+    r->set_exact(p.exact);
+    for (const stn::EnvelopeStep& e : p.envelope.steps) {
+      v1::EnvelopeStep* step = r->add_envelope();
+      codec.Put(std::max<stn::Time>(0, e.from), step->mutable_from());
+      step->set_min_level(e.min_level);
+      step->set_max_level(e.max_level);
+    }
+  }
+}
+
+void AddResourceChanges(const Plan& plan, stn::Time now, v1::PlanInfo* out) {
+  if (plan.task == nullptr || !plan.task->HasNumbers()) return;
+  std::map<planner::StepId, v1::StepInfo*> by_id;
+  for (v1::StepInfo& s : *out->mutable_steps()) by_id[s.id()] = &s;
+  for (const planner::replan::LevelChange& c : planner::replan::LevelChanges(plan, now)) {
+    auto it = by_id.find(c.step);
+    if (it == by_id.end()) continue;
+    v1::ResourceChangeInfo* r = it->second->add_resource_changes();
+    r->set_fluent(planner::FluentToString(plan.task->fluents[c.fluent]));
+    r->set_at(c.at == planner::Happening::kStart ? v1::START : v1::END);
+    r->set_amount(c.amount);
+  }
 }
 
 }  // namespace sextant::server

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "google/protobuf/repeated_ptr_field.h"
 #include "executive/executive.h"
 #include "planner/plan.h"
 #include "planner/time_text.h"
@@ -20,7 +21,9 @@ class ChangeGoalRequest;
 class DispatchDecision;
 class GoalInfo;
 class Observation;
+class PlanInfo;
 class PolicyInfo;
+class ResourceInfo;
 class StepInfo;
 class TimeWindow;
 }  // namespace sextant::v1
@@ -57,6 +60,13 @@ void ToProto(const TimeCodec& codec, const planner::Plan& plan,
              const executive::Decision& decision, v1::DispatchDecision* out);
 void ToProto(const TimeCodec& codec, const executive::Observation& observation,
              v1::Observation* out);
+
+// The plan's resources from `now` on (planner/replan/levels.h), one per numeric fluent, added
+// to `out` (PlanInfo.resources, AddGoalResponse.resources, ...); nothing without numbers.
+void AddResources(const TimeCodec& codec, const planner::Plan& plan, stn::Time now,
+                  google::protobuf::RepeatedPtrField<v1::ResourceInfo>* out);
+// StepInfo.resource_changes of every action step in `out` (one pass over the plan).
+void AddResourceChanges(const planner::Plan& plan, stn::Time now, v1::PlanInfo* out);
 
 }  // namespace sextant::server
 

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "planner/resources.h"
 #include "sextant/v1/snapshot.pb.h"
 #include "stn/network_state.h"
 
@@ -207,6 +208,13 @@ absl::Status PlanToProto(const planner::Plan& plan, pb::Plan* out) {
   out->set_text_resolution(plan.time_text.resolution);
   out->set_text_unit_seconds(plan.time_text.unit_seconds);
   out->set_text_start_minutes(plan.time_text.start_minutes);
+  out->set_reserves_released(plan.reserves_released);
+  for (const planner::LevelObservation& l : plan.levels) {
+    pb::Level* p = out->add_levels();
+    p->set_time(l.time);
+    p->set_fluent(l.fluent);
+    p->set_value(l.value);
+  }
   return absl::OkStatus();
 }
 
@@ -292,6 +300,17 @@ absl::StatusOr<planner::Plan> PlanFromProto(const pb::Plan& in,
   plan.time_text.resolution = in.text_resolution();
   plan.time_text.unit_seconds = in.text_unit_seconds();
   plan.time_text.start_minutes = in.text_start_minutes();
+  for (const pb::Level& l : in.levels()) {
+    if (l.fluent() < 0 || plan.task == nullptr ||
+        l.fluent() >= static_cast<int32_t>(plan.task->fluents.size())) {
+      return Bad(absl::StrCat("plan level ", plan.levels.size(), " names no fluent of the task"));
+    }
+    plan.levels.push_back({l.time(), l.fluent(), l.value()});
+  }
+  if (in.reserves_released() && plan.task != nullptr) {
+    plan.reserves_released = true;
+    plan.task = planner::WithoutReserves(*plan.task);
+  }
   return plan;
 }
 

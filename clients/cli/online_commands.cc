@@ -715,6 +715,11 @@ void RegisterOnlineCommands(CLI::App& app) {
       } else {
         std::cout << (a->t.dry_run ? "would admit: " : "admitted: ") << GoalLine(resp.goal(), clock)
                   << " (plan version " << resp.plan_version() << ")\n";
+        // What it leaves of each resource: the operator's "and still get home?".
+        if (!resp.resources().empty()) {
+          std::cout << (a->t.dry_run ? "it would leave:\n" : "it leaves:\n")
+                    << ResourceLines(resp.resources(), clock, "  ");
+        }
         // A dry run shows the plan it would make (nothing changed on the server).
         if (a->t.dry_run) std::cout << "would be " << PlanTable(resp.plan(), clock);
       }
@@ -893,6 +898,42 @@ void RegisterOnlineCommands(CLI::App& app) {
       v1::Observation* o = r.add_observations();
       o->set_step(a->step);
       o->set_kind(a->what == "started" ? v1::OBSERVED_STARTED : a->what == "ended" ? v1::OBSERVED_ENDED : v1::OBSERVED_FAILED);
+      if (!a->at.empty()) {
+        const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
+        *o->mutable_at() = MissionClock::D(TimeOrFail(clock, a->at, "--at", false));
+      }
+      v1::ReportObservationResponse resp = client.Mutate(&v1::Sextant::Stub::ReportObservation, r, a->request_id);
+      std::cout << (a->c.json ? Json(resp) : absl::StrCat("acknowledged ", resp.accepted(),
+                                                   " observation(s); each ends in an OBSERVE "
+                                                   "event (sextant watch)")) << "\n";
+    });
+  }
+
+  // observe-level
+  {
+    struct Args {
+      Common c;
+      std::string mission, fluent, at, request_id;
+      double level = 0;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = app.add_subcommand(
+        "observe-level", "Report a resource's measured level, e.g. observe-level auv '(battery auv1)' 612");
+    AddCommon(cmd, a->c);
+    cmd->add_option("MISSION", a->mission, "mission id")->required();
+    cmd->add_option("FLUENT", a->fluent, "the resource, e.g. '(battery auv1)'")->required();
+    cmd->add_option("LEVEL", a->level, "the level measured, in the resource's unit")->required();
+    cmd->add_option("--at", a->at, "when (default: the mission's now): 11:30 or 3h30m from the origin");
+    AddRequestId(cmd, a->request_id);
+    cmd->callback([a] {
+      Client client(a->c);
+      client.BeginMutation(a->request_id);
+      v1::ReportObservationRequest r;
+      r.set_mission_id(a->mission);
+      v1::Observation* o = r.add_observations();
+      o->set_kind(v1::OBSERVED_LEVEL);
+      o->set_fluent(a->fluent);
+      o->set_level(a->level);
       if (!a->at.empty()) {
         const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
         *o->mutable_at() = MissionClock::D(TimeOrFail(clock, a->at, "--at", false));

@@ -257,6 +257,28 @@ std::string PlanTable(const v1::PlanInfo& plan, const MissionClock& clock) {
   }
   absl::StrAppend(&out, "goals:\n");
   for (const v1::GoalInfo& g : plan.goals()) absl::StrAppend(&out, "  ", GoalLine(g, clock), "\n");
+  if (!plan.resources().empty()) {
+    absl::StrAppend(&out, "resources:\n", ResourceLines(plan.resources(), clock, "  "));
+  }
+  return out;
+}
+
+std::string LevelWord(double level, const std::string& unit) {
+  const std::string n = absl::StrCat(std::round(level * 100) / 100);
+  return unit.empty() ? n : absl::StrCat(n, " ", unit);
+}
+
+std::string ResourceLines(const google::protobuf::RepeatedPtrField<v1::ResourceInfo>& resources,
+                          const MissionClock& clock, const std::string& indent) {
+  std::string out;
+  for (const v1::ResourceInfo& r : resources) {
+    absl::StrAppend(&out, indent, r.fluent(), ": ", LevelWord(r.level_now(), r.unit()), " now, ",
+                    "lowest ", LevelWord(r.lowest(), r.unit()), " at ",
+                    clock.FormatTime(r.lowest_at()), ", ", LevelWord(r.level_at_end(), r.unit()),
+                    " at the end");
+    if (r.has_reserve()) absl::StrAppend(&out, " (reserve ", LevelWord(r.reserve(), r.unit()), ")");
+    absl::StrAppend(&out, "\n");
+  }
   return out;
 }
 
@@ -292,7 +314,32 @@ std::string PlanGantt(const v1::PlanInfo& plan, const MissionClock& clock, int w
     const char mark = s.policy().policy() == v1::EARLIEST_START ? 'P' : 'D';
     absl::StrAppend(&out, absl::StrFormat("%c %-34s %s\n", mark, s.label().substr(0, 34), row));
   }
+  // A resource row per fluent: the lowest level any schedule allows in each column, in tenths
+  // of the level now ('9' = 90% or more of it, '0' below 10%, '!' below the reserve).
+  for (const v1::ResourceInfo& r : plan.resources()) {
+    std::string row(width, ' ');
+    double level = r.level_now();
+    int e = 0;
+    for (int i = 0; i < width; ++i) {
+      const int64_t t = horizon * i / width;
+      while (e < r.envelope_size() && C::Ns(r.envelope(e).from()) <= t) {
+        level = r.envelope(e).min_level();
+        ++e;
+      }
+      if (t < C::Ns(plan.now())) continue;
+      const double full = std::max(r.level_now(), 1e-9);
+      row[i] = r.has_reserve() && level < r.reserve() - 1e-9
+                   ? '!'
+                   : static_cast<char>('0' + std::clamp(static_cast<int>(level * 10 / full), 0, 9));
+    }
+    absl::StrAppend(&out, absl::StrFormat("  %-34s %s\n", r.fluent().substr(0, 34), row));
+  }
   absl::StrAppend(&out, "P proactive, D deferred; # executed, = planned (earliest), . room to defer, | now\n");
+  if (!plan.resources().empty()) {
+    absl::StrAppend(&out, "resource rows: lowest level, in tenths of the level now (9: 90% or "
+                          "more, ! below the reserve)\n",
+                    ResourceLines(plan.resources(), clock, ""));
+  }
   return out;
 }
 

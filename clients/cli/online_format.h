@@ -51,6 +51,12 @@ std::string EventLine(const v1::MissionEvent& event, const MissionClock& clock);
 std::string MissionLine(const v1::MissionInfo& mission);
 std::string GoalLine(const v1::GoalInfo& goal, const MissionClock& clock);
 std::string PlanTable(const v1::PlanInfo& plan, const MissionClock& clock);
+// "612 Wh" (two decimals at most).
+std::string LevelWord(double level, const std::string& unit);
+// One line per resource: "(battery auv1): 1600 Wh now, lowest 262 Wh at 13:21, 262 Wh at the
+// end (reserve 200 Wh)".
+std::string ResourceLines(const google::protobuf::RepeatedPtrField<v1::ResourceInfo>& resources,
+                          const MissionClock& clock, const std::string& indent);
 // One row per action step: '#' executed, '=' planned (earliest), '.' room to defer (to the
 // latest start); P / D mark proactive / deferred steps; a '|' column marks now.
 std::string PlanGantt(const v1::PlanInfo& plan, const MissionClock& clock, int width);

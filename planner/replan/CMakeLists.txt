@@ -6,5 +6,6 @@ sextant_library(sextant_replan
     splice.cc
     mission.cc
     partial_admission.cc
-  DEPS sextant_pop sextant_pddl sextant_plan_io sextant_task sextant_stn
+    levels.cc
+  DEPS sextant_pop sextant_pddl sextant_plan_io sextant_task sextant_stn sextant_stn_resource
        absl::status absl::statusor absl::strings)

@@ -2,13 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <utility>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "planner/pddl/names.h"
 #include "planner/plan/ipc_plan.h"
+#include "planner/plan/numeric_check.h"
+#include "planner/plan/validator.h"
 #include "planner/pop/plan_builder.h"
+#include "planner/resources.h"
 #include "planner/uncertainty.h"
 
 namespace sextant::planner::replan {
@@ -44,6 +50,9 @@ class Snapshot {
         links(p.links),
         goals(p.goals),
         orderings(p.orderings),
+        levels(p.levels),
+        task(p.task),
+        reserves_released(p.reserves_released),
         version(p.version) {}
   ~Snapshot() { (void)plan_->stn.Release(checkpoint); }
   Snapshot(const Snapshot&) = delete;
@@ -58,6 +67,9 @@ class Snapshot {
   std::vector<CausalLink> links;
   std::vector<Goal> goals;
   std::vector<Ordering> orderings;
+  std::vector<LevelObservation> levels;
+  std::shared_ptr<const Task> task;
+  bool reserves_released = false;
   int64_t version = 0;
 };
 
@@ -67,6 +79,9 @@ void Restore(Plan& p, const Snapshot& s) {
   p.links = s.links;
   p.goals = s.goals;
   p.orderings = s.orderings;
+  p.levels = s.levels;
+  p.task = s.task;
+  p.reserves_released = s.reserves_released;
   p.version = s.version;
 }
 
@@ -261,8 +276,12 @@ bool Mission::Admit(Plan& trial, GoalId goal, const EditOptions& options, Budget
       }
       Restore(trial, before_attach);
       int32_t tried = 0;
+      // A splice plans its sub-plan from the levels at the cut, blind to what the steps after
+      // it consume: with numbers, the goal is planned with the whole rest instead (below), so
+      // that every consumption is ordered and counted by one search.
+      const int32_t max_cuts = trial.task->HasNumbers() ? 0 : options.max_cuts;
       for (Time cut : RankCuts(trial, QuiescentCuts(trial, now_), trial.goals[goal])) {
-        if (tried >= options.max_cuts) break;
+        if (tried >= max_cuts) break;
         if (budget.spent()) {
           result.refine_seconds = Since(t0);
           return refuse_spent(absl::StrCat("while refining the plan (splicing; ", tried,
@@ -388,6 +407,20 @@ std::string Mission::RefusalReason(const Plan& trial, GoalId goal, const EditOpt
     if (o != goal) alone.goals[o].status = GoalStatus::kDropped;
   }
   if (ReplanRest(alone, {goal}, options.splice, budget).ok()) {
+    if (trial.task->HasNumbers()) {
+      // Met alone: is it the resources the goals share? Plan them all blind to numbers.
+      std::vector<GoalId> all = OpenGoals(trial);
+      if (std::find(all.begin(), all.end(), goal) == all.end()) all.push_back(goal);
+      if (std::string shortfall = ResourceShortfall(trial, all, options, budget);
+          !shortfall.empty()) {
+        int32_t top = g.priority;
+        for (GoalId o : OpenGoals(trial)) top = std::max(top, trial.goals[o].priority);
+        return absl::StrCat("goal ", g.name, " in ", window, " can be met alone but not with "
+                            "the admitted goals on the resources left: ", shortfall,
+                            "; cancel one of those goals, or give it a priority above ", top,
+                            " to displace them");
+      }
+    }
     std::vector<std::string> others;
     int32_t top = g.priority;
     for (GoalId o : OpenGoals(trial)) {
@@ -420,6 +453,13 @@ std::string Mission::RefusalReason(const Plan& trial, GoalId goal, const EditOpt
   }
   if (budget.spent()) {
     return spent("while diagnosing the refusal (planning the goal without its deadline)");
+  }
+  if (trial.task->HasNumbers()) {
+    if (std::string shortfall = ResourceShortfall(trial, {goal}, options, budget);
+        !shortfall.empty()) {
+      return absl::StrCat("goal ", g.name, " in ", window, " cannot be met with the resources "
+                          "left: ", shortfall);
+    }
   }
   return absl::StrCat("goal ", g.name, " cannot be achieved from the current state (now ",
                       TimeText(now_), "): ", last);
@@ -649,10 +689,15 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
     Restore(trial, before);
     return ok;
   };
+  std::vector<GoalId> on_reserve;  // safety goals kept by releasing the reserves
   for (GoalId g : goals) {
     if (budget.spent()) {
       failed.push_back(g);
       untried.push_back(g);
+      continue;
+    }
+    if (!on_reserve.empty() && !trial.goals[g].safety) {
+      failed.push_back(g);
       continue;
     }
     std::vector<GoalId> with = kept;
@@ -673,6 +718,20 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
       }
       trial.goals[g].window.latest = deadline;
     }
+    // Safety goals keep first claim on the reserves: the vehicle comes home on them. Then no
+    // other goal is kept (what is left is the reserve, for the way home).
+    if (trial.goals[g].safety && !trial.task->reserves.empty() && !trial.reserves_released &&
+        !budget.spent()) {
+      const std::shared_ptr<const Task> with_reserves = trial.task;
+      trial.task = WithoutReserves(*with_reserves);
+      if (keep_with(with)) {
+        kept = std::move(with);
+        trial.reserves_released = true;
+        on_reserve.push_back(g);
+        continue;
+      }
+      trial.task = with_reserves;
+    }
     failed.push_back(g);
     if (budget.spent()) untried.push_back(g);
   }
@@ -682,13 +741,20 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
                                      TimeText(deadline), ", so it is pursued as soon as possible "
                                      "(late) instead");
   }
+  for (GoalId g : on_reserve) {
+    c.goals[g].reason = absl::StrCat(trigger, "; a safety goal: it cannot be met above the "
+                                     "reserve, so it is pursued on the reserve");
+  }
   const std::string spent_text = budget.SpentText("during the repair");
   for (GoalId f : failed) {
     c.goals[f].status = GoalStatus::kFailed;
     const bool was_untried = std::find(untried.begin(), untried.end(), f) != untried.end();
     c.goals[f].reason =
         was_untried ? absl::StrCat(trigger, "; ", spent_text, " before a repair keeping it was found")
-                    : absl::StrCat(trigger, "; no repair can meet it any more");
+        : !on_reserve.empty() && !c.goals[f].safety
+            ? absl::StrCat(trigger, "; the vehicle returns on its reserve, which no other goal "
+                                    "may use")
+            : absl::StrCat(trigger, "; no repair can meet it any more");
   }
   if (!untried.empty()) {
     result.budget_spent = true;
@@ -972,6 +1038,90 @@ absl::StatusOr<EditResult> Mission::ObserveFact(FactId fact, bool value, Time at
   result.expansions = budget.used();
   tx.Finish({}, result);
   return result;
+}
+
+absl::StatusOr<EditResult> Mission::ObserveLevel(FluentId fluent, double value, Time at,
+                                                 const EditOptions& options) {
+  const Task& task = *plan_.task;
+  if (fluent < 0 || fluent >= static_cast<FluentId>(task.fluents.size())) {
+    return absl::InvalidArgumentError(absl::StrCat("no fluent ", fluent));
+  }
+  if (!std::isfinite(value)) {
+    return absl::InvalidArgumentError(absl::StrCat(FluentToString(task.fluents[fluent]),
+                                                   ": the level must be a finite number"));
+  }
+  Budget budget(options.max_total_expansions);
+  if (at > now_) {
+    absl::StatusOr<EditResult> adv = AdvanceTime(at, options);
+    if (!adv.ok()) return adv.status();
+    budget.Charge(adv->expansions);
+  }
+  Transaction tx(plan_);
+  Plan& trial = plan_;
+  // The last report of a fluent is all the plan needs: it overrides the earlier ones. A report
+  // at `at` counts the ends at `at` (reported with it), not the starts dispatched at `at`; the
+  // plan keeps it as the level just before `at` less those ends' changes, so that the state at
+  // now (the happenings strictly before it, planner/replan/state.h) sees it and every
+  // happening at `at` counts once.
+  std::erase_if(trial.levels, [&](const LevelObservation& l) { return l.fluent == fluent; });
+  trial.levels.push_back({at - 1, fluent, value - ExecutedChangeAt(trial, fluent, at, /*ends_only=*/true)});
+  EditResult result;
+  result.outcome = EditOutcome::kApplied;
+  if (const std::string v = Valid(trial); !v.empty()) {
+    const Fluent& f = task.fluents[fluent];
+    const std::string trigger = absl::StrCat(FluentToString(f), " measured ",
+                                             LevelText(f, value), " at ", TimeText(at), ": ",
+                                             WithMissionTime(v));
+    if (absl::Status r = Repair(trial, trigger, options, budget, result); !r.ok()) return r;
+    result.outcome = EditOutcome::kRepaired;
+  }
+  result.expansions = budget.used();
+  tx.Finish({}, result);
+  return result;
+}
+
+std::string Mission::WithMissionTime(const std::string& message) const {
+  // The validator writes "at 152.003: ..." in PDDL time units.
+  const size_t colon = message.find(": ");
+  double units = 0;
+  if (message.rfind("at ", 0) != 0 || colon == std::string::npos ||
+      !absl::SimpleAtod(message.substr(3, colon - 3), &units)) {
+    return message;
+  }
+  const Time ticks = static_cast<Time>(std::llround(units * plan_.task->resolution));
+  return absl::StrCat("at ", TimeText(ticks), ", ", message.substr(colon + 2));
+}
+
+std::string Mission::ResourceShortfall(const Plan& trial, const std::vector<GoalId>& goals,
+                                       const EditOptions& options, Budget& budget) const {
+  // The goals, planned as if no numeric condition (nor reserve) had to hold; then the first
+  // condition that plan breaks with the real levels is what the resources refuse.
+  auto blind = std::make_shared<Task>(*trial.task);
+  for (GroundAction& a : blind->actions) a.num_conditions.clear();
+  blind->goal_numeric.clear();
+  Plan alone = trial;
+  alone.task = blind;
+  for (GoalId o : OpenGoals(alone)) {
+    if (std::find(goals.begin(), goals.end(), o) == goals.end()) {
+      alone.goals[o].status = GoalStatus::kDropped;
+    }
+  }
+  for (GoalId o : goals) alone.goals[o].status = GoalStatus::kAdmitted;
+  if (!ReplanRest(alone, goals, options.splice, budget).ok()) return "";
+  alone.task = trial.task;
+  ValidationOptions vo;
+  vo.from = CurrentExecutionState(alone, observations_, now_);
+  vo.check_goals = false;
+  absl::StatusOr<ValidationReport> r = ValidatePlan(*alone.task, RemainingPlan(alone, now_), vo);
+  if (!r.ok()) return "";
+  if (!r->valid) {
+    // The validator's message starts "at <PDDL time>: "; the mission's clock says it better.
+    return WithMissionTime(r->message);
+  }
+  if (std::string n = FailedNumericGoal(*alone.task, r->final_values); !n.empty()) {
+    return absl::StrCat("at the end of the plan, ", n);
+  }
+  return "";
 }
 
 absl::StatusOr<Plan> InsertGoal(const Plan& current, const GoalSpec& goal, Time now,

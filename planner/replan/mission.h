@@ -144,6 +144,12 @@ class Mission {
                                          const EditOptions& options = {});
   absl::StatusOr<EditResult> ObserveFact(FactId fact, bool value, Time at,
                                          const EditOptions& options = {});
+  // A resource level reported at `at` (Plan::levels): a level the rest of the plan still works
+  // with is recorded (kApplied); one it does not (a condition or a reserve would break later)
+  // triggers a repair that fails the lowest-priority goals first, safety goals last, each with
+  // the level and the condition in its reason (kRepaired).
+  absl::StatusOr<EditResult> ObserveLevel(FluentId fluent, double value, Time at,
+                                          const EditOptions& options = {});
 
  private:
   // The expansions left to one edit (mission.cc).
@@ -164,7 +170,14 @@ class Mission {
                       const std::vector<TakenOut>& taken_out = {}) const;
   std::string RefusalReason(const Plan& trial, GoalId goal, const EditOptions& options,
                             const std::string& last, Budget& budget) const;
+  // Why the resources refuse `goals` together: the first numeric condition (or reserve) that
+  // a plan for them alone, planned blind to numbers, would break, with its time; "" if that is
+  // not why (no such plan either, or it breaks none).
+  std::string ResourceShortfall(const Plan& trial, const std::vector<GoalId>& goals,
+                                const EditOptions& options, Budget& budget) const;
   std::string Valid(const Plan& plan) const;
+  // A validator message with its leading "at <PDDL time>: " in the mission's clock.
+  std::string WithMissionTime(const std::string& message) const;
   std::string TimeText(Time t) const;
 
   Plan plan_;

@@ -327,6 +327,8 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   for (FactId f = 0; f < nf; ++f) {
     if (st.holds[f]) sub->init.push_back(f);
   }
+  // The levels at the cut: the plan's effects and the vehicle's reports up to it.
+  if (task.HasNumbers()) sub->fluent_init = st.values;
   sub->timed_literals.clear();
   std::vector<int32_t> til_map;
   for (size_t i = 0; i < task.timed_literals.size(); ++i) {

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "planner/plan/ipc_plan.h"
+#include "planner/plan/numeric_check.h"
 
 namespace sextant::planner::replan {
 namespace {
@@ -33,6 +34,17 @@ void EffectsOf(const Plan& plan, const Step& s, Happening at, std::vector<FactId
   del = at == Happening::kStart ? a.start_del : a.end_del;
 }
 
+// The numeric updates of a step's happening, computed from `before` (a failed step's end does
+// nothing; timed literals and goal steps change no number).
+void NumericUpdatesOf(const Plan& plan, const Step& s, Happening at,
+                      const std::vector<double>& before, std::vector<NumericUpdate>& updates) {
+  if (s.kind != StepKind::kAction) return;
+  if (at == Happening::kEnd && s.status == StepStatus::kFailed) return;
+  CollectNumericUpdates(plan.task->actions[s.action],
+                        at == Happening::kStart ? SnapSide::kStart : SnapSide::kEnd, before,
+                        &updates);
+}
+
 }  // namespace
 
 bool GoalSettled(const Plan& plan, const Goal& goal) {
@@ -49,6 +61,7 @@ PlanState StateAt(const Plan& plan, const std::vector<FactObservation>& observat
   st.holds.assign(task.facts.size(), 0);
   st.source.assign(task.facts.size(), FactSource{0, Happening::kStart});
   for (FactId f : task.init) st.holds[f] = 1;
+  st.values = task.fluent_init;
   auto in_range = [&](Time t) { return inclusive ? t <= time : t < time; };
 
   std::vector<Event> events;
@@ -80,9 +93,18 @@ PlanState StateAt(const Plan& plan, const std::vector<FactObservation>& observat
   }
   std::stable_sort(obs.begin(), obs.end(),
                    [](const FactObservation& a, const FactObservation& b) { return a.time < b.time; });
+  std::vector<LevelObservation> levels;
+  for (const LevelObservation& l : plan.levels) {
+    if (in_range(l.time) && l.fluent >= 0 && l.fluent < static_cast<FluentId>(st.values.size())) {
+      levels.push_back(l);
+    }
+  }
+  std::stable_sort(levels.begin(), levels.end(),
+                   [](const LevelObservation& a, const LevelObservation& b) { return a.time < b.time; });
 
   std::vector<FactId> add, del;
-  size_t next_obs = 0;
+  std::vector<NumericUpdate> updates;
+  size_t next_obs = 0, next_level = 0;
   for (size_t i = 0; i < events.size();) {
     const Time t = events[i].time;
     // Observations made before this time group take effect first.
@@ -90,8 +112,20 @@ PlanState StateAt(const Plan& plan, const std::vector<FactObservation>& observat
       st.holds[obs[next_obs].fact] = obs[next_obs].value ? 1 : 0;
       st.source[obs[next_obs].fact] = FactSource{0, Happening::kStart};
     }
+    for (; next_level < levels.size() && levels[next_level].time < t; ++next_level) {
+      st.values[levels[next_level].fluent] = levels[next_level].value;
+    }
     size_t j = i;
     while (j < events.size() && events[j].time == t) ++j;
+    if (!st.values.empty()) {
+      // Every happening of the group reads the values before it (interfering ones are epsilon
+      // apart in a valid plan; additive changes of one fluent commute).
+      updates.clear();
+      for (size_t k = i; k < j; ++k) {
+        NumericUpdatesOf(plan, plan.steps[events[k].step], events[k].at, st.values, updates);
+      }
+      ApplyNumericUpdates(updates, &st.values);
+    }
     // PDDL 2.1: all deletes of a happening time, then all adds.
     for (size_t k = i; k < j; ++k) {
       EffectsOf(plan, plan.steps[events[k].step], events[k].at, add, del);
@@ -107,7 +141,29 @@ PlanState StateAt(const Plan& plan, const std::vector<FactObservation>& observat
     st.holds[obs[next_obs].fact] = obs[next_obs].value ? 1 : 0;
     st.source[obs[next_obs].fact] = FactSource{0, Happening::kStart};
   }
+  for (; next_level < levels.size(); ++next_level) {
+    st.values[levels[next_level].fluent] = levels[next_level].value;
+  }
   return st;
+}
+
+double ExecutedChangeAt(const Plan& plan, FluentId fluent, Time at, bool ends_only) {
+  const Task& task = *plan.task;
+  if (fluent < 0 || fluent >= static_cast<FluentId>(task.fluents.size())) return 0;
+  std::vector<double> values = StateAt(plan, {}, at, /*inclusive=*/false).values;
+  const double before = values[fluent];
+  std::vector<NumericUpdate> updates;
+  for (const Step& s : plan.steps) {
+    if (!s.active || s.kind != StepKind::kAction) continue;
+    for (Happening h : {Happening::kStart, Happening::kEnd}) {
+      if (h == Happening::kStart && ends_only) continue;
+      const stn::TimepointId t = h == Happening::kStart ? s.start : s.end;
+      if (!plan.stn.IsExecuted(t) || plan.stn.lb(t) != at) continue;
+      NumericUpdatesOf(plan, s, h, values, updates);
+    }
+  }
+  ApplyNumericUpdates(updates, &values);
+  return values[fluent] - before;
 }
 
 ExecutionState CurrentExecutionState(const Plan& plan,
@@ -117,6 +173,7 @@ ExecutionState CurrentExecutionState(const Plan& plan,
   // duration and its end are not the action's): its start happened, so its start effects are
   // part of the current state, and its end has none.
   std::vector<FactId> add, del;
+  std::vector<NumericUpdate> updates;
   for (const Step& s : plan.steps) {
     if (!s.active || s.kind != StepKind::kAction || s.status != StepStatus::kFailed ||
         ScheduledTime(plan, s.start) < now) {
@@ -125,9 +182,13 @@ ExecutionState CurrentExecutionState(const Plan& plan,
     EffectsOf(plan, s, Happening::kStart, add, del);
     for (FactId f : del) ps.holds[f] = 0;
     for (FactId f : add) ps.holds[f] = 1;
+    updates.clear();
+    NumericUpdatesOf(plan, s, Happening::kStart, ps.values, updates);
+    ApplyNumericUpdates(updates, &ps.values);
   }
   ExecutionState es;
   es.time = now;
+  es.values = ps.values;
   for (FactId f = 0; f < static_cast<FactId>(ps.holds.size()); ++f) {
     if (ps.holds[f]) es.facts.push_back(f);
   }
@@ -161,6 +222,9 @@ absl::StatusOr<std::string> ValidateFromNow(const Plan& plan,
   absl::StatusOr<ValidationReport> r = ValidatePlan(*plan.task, RemainingPlan(plan, now), vo);
   if (!r.ok()) return r.status();
   if (!r->valid) return r->message;
+  if (const std::string n = FailedNumericGoal(*plan.task, r->final_values); !n.empty()) {
+    return absl::StrCat("at the end of the plan: ", n);
+  }
   for (const Goal& g : plan.goals) {
     if (g.status != GoalStatus::kAdmitted || GoalSettled(plan, g)) continue;
     if (g.step < 0 || !plan.steps[g.step].active) {

@@ -35,6 +35,9 @@ struct PlanState {
   std::vector<uint8_t> holds;         // per task fact
   std::vector<FactSource> source;     // per task fact: last adder if it holds, else last deleter
   std::vector<StepId> running;        // action steps started before `time` and not ended by it
+  // Per task fluent: its value (Task::fluent_init, then every effect and level observation in
+  // the schedule up to `time`); empty in a task without numbers.
+  std::vector<double> values;
 };
 
 // The scheduled time of a timepoint: its observed time when executed, else its lower bound.
@@ -45,6 +48,12 @@ inline Time ScheduledTime(const Plan& plan, stn::TimepointId t) { return plan.st
 // same time. Failed steps have no end effects.
 PlanState StateAt(const Plan& plan, const std::vector<FactObservation>& observations, Time time,
                   bool inclusive);
+
+// What the happenings executed exactly at `at` did to `fluent` (their numeric effects from the
+// levels just before `at`); `ends_only`: the action ends only. A level reported at `at`
+// includes the ends at `at`, not the starts (dispatched by the round that applies the report,
+// after it).
+double ExecutedChangeAt(const Plan& plan, FluentId fluent, Time at, bool ends_only);
 
 // The validator's view of "now": the facts on the interval just before `now`, and the actions
 // that started before `now` and have not ended (their end at its scheduled time). A step that

@@ -1,0 +1,253 @@
+// Resources through sextantd's mission (issue 24): a battery mission (examples/auv-battery)
+// admits a goal with the level it leaves, refuses one the battery cannot pay for with the
+// resource, the amount and the time, and follows the vehicle's level reports: a level the
+// plan still works with changes nothing, a low one fails the goals it can no longer pay for
+// (the reason names the battery) while the vehicle still comes home, on its reserve if it
+// must.
+
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/server/hostile/fixture.h"
+#include "tests/support/proto_time.h"
+
+namespace sextant::server::hostile {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr int64_t kMin = 1000;  // STN units per mission minute (the task's resolution)
+
+// The mission's unit is the minute: a Duration of one minute is 1000 STN units.
+int64_t Ticks(const google::protobuf::Duration& d) { return Ms(d) / 60; }
+google::protobuf::Duration At(int64_t ticks) { return Ms(ticks * 60); }
+
+std::string ReadBattery(const std::string& name) {
+  std::ifstream in(std::string(SEXTANT_EXAMPLES_DIR) + "/auv-battery/" + name, std::ios::binary);
+  EXPECT_TRUE(in.good()) << name;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// examples/auv-battery/mission-12h.textproto on a simulated clock.
+v1::CreateMissionRequest Battery(bool reserve = true) {
+  v1::CreateMissionRequest r;
+  r.set_domain_pddl(ReadBattery("domain.pddl"));
+  r.set_problem_pddl(ReadBattery("mission-12h.pddl"));
+  v1::MissionConfig& c = *r.mutable_config();
+  c.mutable_clock()->set_mode(v1::SIMULATED);
+  c.set_policy_search("paper");
+  c.set_time_unit(v1::MINUTE);
+  c.set_start_clock_time("08:00");
+  c.set_default_goal_policy(v1::LATEST_START);
+  v1::GoalPolicy* p = c.add_goal_policies();
+  p->set_literal("(sampled vent2)");
+  p->set_policy(v1::EARLIEST_START);
+  p = c.add_goal_policies();
+  p->set_literal("(at auv1 surface)");
+  p->set_policy(v1::LATEST_START);
+  p->set_safety(true);
+  v1::ResourceConfig* res = c.add_resources();
+  res->set_fluent("(battery auv1)");
+  res->set_unit("Wh");
+  if (reserve) res->set_reserve(200);
+  return r;
+}
+
+struct BatteryRun {
+  bool ended = false;
+  std::map<std::string, v1::GoalInfo> goals;  // literal -> at the end
+  std::string log;
+};
+
+// Runs the mission with a vehicle that ends every step at its nominal duration; with the end
+// that arrives at `report_at` (if any), it reports the battery at `level`.
+BatteryRun Drive(TestMission& m, int64_t report_at = -1, double level = 0) {
+  BatteryRun out;
+  std::multimap<int64_t, int> running;
+  size_t seen = 0;
+  bool reported = false;
+  while (m->running() && m->now() <= 1440 * kMin) {
+    for (; seen < m.events.size(); ++seen) {
+      const v1::MissionEvent& e = m.events[seen];
+      if (e.has_plan_changed()) out.log += "plan: " + e.plan_changed().cause() + "\n";
+      if (e.has_observation() && !e.observation().ok()) {
+        out.log += "refused: " + e.observation().error() + "\n";
+      }
+      if (!e.has_decision()) continue;
+      const v1::DispatchDecision& d = e.decision();
+      if (d.action() != v1::DISPATCH || d.happening() != v1::START || !d.has_min_duration()) continue;
+      running.emplace(Ticks(d.at()) + Ticks(d.min_duration()), d.step());
+    }
+    const int64_t next = m->next_tick_time();
+    v1::ReportObservationRequest report;
+    for (auto it = running.begin(); it != running.end() && it->first < next;) {
+      v1::Observation* o = report.add_observations();
+      o->set_kind(v1::OBSERVED_ENDED);
+      o->set_step(it->second);
+      *o->mutable_at() = At(it->first);
+      if (!reported && report_at >= 0 && it->first == report_at) {
+        reported = true;
+        v1::Observation* l = report.add_observations();
+        l->set_kind(v1::OBSERVED_LEVEL);
+        l->set_fluent("(battery auv1)");
+        l->set_level(level);
+        *l->mutable_at() = At(it->first);
+      }
+      it = running.erase(it);
+    }
+    if (report.observations_size() > 0) {
+      absl::StatusOr<int> n = m->Observe(report);
+      EXPECT_TRUE(n.ok()) << n.status();
+    }
+    m->AdvanceTo(next);
+  }
+  out.ended = !m->running();
+  v1::ListGoalsResponse goals;
+  m->ListGoals(&goals);
+  for (const v1::GoalInfo& g : goals.goals()) {
+    out.goals[g.literal()] = g;
+    out.log += g.literal() + ": " + v1::GoalStatus_Name(g.status()) + " " + g.reason() + "\n";
+  }
+  return out;
+}
+
+const v1::ResourceInfo& BatteryOf(const v1::PlanInfo& plan) {
+  EXPECT_EQ(plan.resources_size(), 1);
+  return plan.resources(0);
+}
+
+TEST(Resources, ThePlanCarriesTheBatteryEnvelopeAndEachStepsConsumption) {
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  const v1::PlanInfo plan = (*m)->Plan();
+  const v1::ResourceInfo& b = BatteryOf(plan);
+  EXPECT_EQ(b.fluent(), "(battery auv1)");
+  EXPECT_EQ(b.unit(), "Wh");
+  ASSERT_TRUE(b.has_reserve());
+  EXPECT_DOUBLE_EQ(b.reserve(), 200);
+  // Vent2 and back: 300 + 325 + 44 + 325 + 300 = 1294 Wh of 1600.
+  EXPECT_NEAR(b.level_at_end(), 306, 1e-6);
+  EXPECT_NEAR(b.lowest(), 306, 1e-6);
+  EXPECT_FALSE(b.envelope().empty());
+  for (const v1::EnvelopeStep& e : b.envelope()) EXPECT_LE(e.min_level(), e.max_level());
+  // The transit to Vent1 draws 240 Wh at its start and 60 at its end.
+  bool seen = false;
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.label() != "(go auv1 vent1 vent2)") continue;
+    seen = true;
+    ASSERT_EQ(s.resource_changes_size(), 2);
+    EXPECT_EQ(s.resource_changes(0).at(), v1::START);
+    EXPECT_NEAR(s.resource_changes(0).amount(), -260, 1e-6);
+    EXPECT_NEAR(s.resource_changes(1).amount(), -65, 1e-6);
+  }
+  EXPECT_TRUE(seen);
+}
+
+TEST(Resources, AGoalIsAdmittedWithTheLevelItLeaves) {
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  v1::AddGoalRequest g;
+  g.set_literal("(sampled vent1)");
+  g.set_policy(v1::EARLIEST_START);
+  v1::AddGoalResponse resp;
+  ASSERT_TRUE((**m)->AddGoal(g, &resp).ok());
+  EXPECT_EQ(resp.goal().status(), v1::ADMITTED);
+  ASSERT_EQ(resp.resources_size(), 1);
+  EXPECT_NEAR(resp.resources(0).level_at_end(), 262, 1e-6);  // 306 - 44
+}
+
+TEST(Resources, AGoalTheBatteryCannotPayForIsRefusedNamingItAndNothingChanges) {
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  TestMission& t = **m;
+  const std::string before = t.Fingerprint();
+  v1::AddGoalRequest g;
+  g.set_literal("(sampled vent3)");  // 444 Wh more; 106 above the reserve
+  g.set_policy(v1::EARLIEST_START);
+  v1::AddGoalResponse resp;
+  const absl::Status st = t->AddGoal(g, &resp);
+  EXPECT_EQ(st.code(), absl::StatusCode::kFailedPrecondition) << st;
+  EXPECT_THAT(std::string(st.message()), HasSubstr("(battery auv1) would fall to"));
+  EXPECT_THAT(std::string(st.message()), HasSubstr("below its 200 Wh reserve"));
+  EXPECT_EQ(t.Fingerprint(), before);
+}
+
+TEST(Resources, ALevelThePlanStillWorksWithRepairsNothing) {
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  // 1300 Wh at 09:00 is what the plan predicts after the first transit; 1250 is below it but
+  // still leaves 256 Wh at the end.
+  const BatteryRun r = Drive(**m, 60 * kMin, 1250);
+  EXPECT_TRUE(r.ended) << r.log;
+  EXPECT_EQ(r.goals.at("(sampled vent2)").status(), v1::ACHIEVED) << r.log;
+  EXPECT_EQ(r.goals.at("(at auv1 surface)").status(), v1::ACHIEVED) << r.log;
+  EXPECT_THAT(r.log, ::testing::Not(HasSubstr("repaired"))) << r.log;
+}
+
+TEST(Resources, ALowLevelFailsTheGoalItCannotPayForAndTheVehicleComesHome) {
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  // 700 Wh at Vent1 at 09:00: Vent2 and back would take 694 and leave 6 Wh, below the
+  // reserve; home alone takes 300 and leaves 400.
+  const BatteryRun r = Drive(**m, 60 * kMin, 700);
+  EXPECT_TRUE(r.ended) << r.log;
+  const v1::GoalInfo& vent2 = r.goals.at("(sampled vent2)");
+  EXPECT_EQ(vent2.status(), v1::FAILED) << r.log;
+  EXPECT_THAT(vent2.reason(), HasSubstr("(battery auv1) measured 700 Wh at 09:00"));
+  EXPECT_THAT(vent2.reason(), HasSubstr("below its 200 Wh reserve"));
+  EXPECT_EQ(r.goals.at("(at auv1 surface)").status(), v1::ACHIEVED) << r.log;
+}
+
+TEST(Resources, ASafetyGoalComesHomeOnTheReserveWhenItMust) {
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  // 400 Wh at Vent1: home takes 300 and leaves 100, below the 200 Wh reserve. The reserve is
+  // there to get home: the vehicle comes home on it, and nothing else is kept.
+  const BatteryRun r = Drive(**m, 60 * kMin, 400);
+  EXPECT_TRUE(r.ended) << r.log;
+  const v1::GoalInfo& home = r.goals.at("(at auv1 surface)");
+  EXPECT_EQ(home.status(), v1::ACHIEVED) << r.log;
+  EXPECT_THAT(home.reason(), HasSubstr("pursued on the reserve")) << r.log;
+  EXPECT_EQ(r.goals.at("(sampled vent2)").status(), v1::FAILED) << r.log;
+}
+
+TEST(Resources, BadResourceInputIsRefusedNamingTheField) {
+  v1::CreateMissionRequest bad = Battery();
+  bad.mutable_config()->mutable_resources(0)->set_fluent("(battery auv2)");
+  absl::StatusOr<std::unique_ptr<TestMission>> none = MakeMission(bad);
+  ASSERT_FALSE(none.ok());
+  EXPECT_THAT(std::string(none.status().message()), HasSubstr("config.resources[0].fluent"));
+
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  TestMission& t = **m;
+  const std::string before = t.Fingerprint();
+  v1::ReportObservationRequest r;
+  v1::Observation* o = r.add_observations();
+  o->set_kind(v1::OBSERVED_LEVEL);
+  o->set_fluent("(propulsion auv1)");  // a constant, not a resource
+  o->set_level(3);
+  absl::StatusOr<int> n = t->Observe(r);
+  ASSERT_FALSE(n.ok());
+  EXPECT_EQ(n.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(n.status().message()), HasSubstr("observations[0].fluent"));
+  o->set_fluent("(battery auv1)");
+  o->set_level(std::numeric_limits<double>::quiet_NaN());
+  n = t->Observe(r);
+  ASSERT_FALSE(n.ok());
+  EXPECT_THAT(std::string(n.status().message()), HasSubstr("observations[0].level"));
+  EXPECT_EQ(t.Fingerprint(), before);
+}
+
+}  // namespace
+}  // namespace sextant::server::hostile
