@@ -52,11 +52,11 @@ std::string FluentToString(const Fluent& fluent) {
   return absl::StrCat("(", fluent.function, " ", absl::StrJoin(fluent.args, " "), ")");
 }
 
-std::string LevelText(const Fluent& fluent, double value) {
+std::string LevelText(const std::string& unit, double value) {
   if (std::isnan(value)) return "undefined";
   // Levels are read by people: four significant decimals are plenty (612.4999999 -> 612.5).
   const std::string number = absl::StrCat(std::round(value * 1e4) / 1e4);
-  return fluent.unit.empty() ? number : absl::StrCat(number, " ", fluent.unit);
+  return unit.empty() ? number : absl::StrCat(number, " ", unit);
 }
 
 std::string NumericConditionToString(const NumericCondition& c,

@@ -26,9 +26,6 @@ inline constexpr double kNumericTolerance = 1e-9;
 struct Fluent {
   std::string function;
   std::vector<std::string> args;
-  // The unit people read its level in ("Wh"), from the mission's configuration
-  // (planner/resources.h); "" when none was declared.
-  std::string unit;
 };
 
 struct LinearTerm {
@@ -109,8 +106,8 @@ inline double ApplyNumericEffect(const NumericEffect& e, const double* values) {
 
 // "(energy r1)"
 std::string FluentToString(const Fluent& fluent);
-// "612 Wh" (the fluent's unit when it has one), "612.5", "undefined" for NaN.
-std::string LevelText(const Fluent& fluent, double value);
+// "612 Wh" (with `unit` when not empty), "612.5", "undefined" for NaN.
+std::string LevelText(const std::string& unit, double value);
 // "(>= (+ (energy r1) -8) 0)" style text of a condition, with fluent names.
 std::string NumericConditionToString(const NumericCondition& c, const std::vector<Fluent>& fluents);
 std::string NumericEffectToString(const NumericEffect& e, const std::vector<Fluent>& fluents);

@@ -72,7 +72,8 @@ absl::Status ApplyResourceRules(Task& task, const std::vector<ResourceRule>& rul
     found.emplace_back(*f, &r);
   }
   for (const auto& [f, r] : found) {
-    task.fluents[f].unit = r->unit;
+    task.fluent_units.resize(task.fluents.size());
+    task.fluent_units[f] = r->unit;
     if (!r->has_reserve) continue;
     const int32_t index = static_cast<int32_t>(task.reserves.size());
     task.reserves.push_back({f, r->reserve});

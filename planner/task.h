@@ -107,6 +107,13 @@ struct Task {
     double level = 0;
   };
   std::vector<Reserve> reserves;
+  // The unit people read each fluent's level in ("Wh"), from the mission's configuration
+  // (planner/resources.h); empty, or "" for a fluent without one.
+  std::vector<std::string> fluent_units;
+  const std::string& UnitOf(FluentId f) const {
+    static const std::string kNone;
+    return f >= 0 && static_cast<size_t>(f) < fluent_units.size() ? fluent_units[f] : kNone;
+  }
 
   std::vector<std::string> objects;         // every object and constant, in declaration order
   std::vector<PredicateInfo> predicates;    // in declaration order

@@ -1011,7 +1011,7 @@ void Mission::ApplyFact(planner::replan::FactObservation fact, const Report& rep
 void Mission::ApplyLevel(planner::LevelObservation level, const Report& report) {
   const planner::Fluent& fluent = task_->fluents[level.fluent];
   const std::string what = absl::StrCat(planner::FluentToString(fluent), " at ",
-                                        planner::LevelText(fluent, level.value), " at ",
+                                        planner::LevelText(task_->UnitOf(level.fluent), level.value), " at ",
                                         T(level.time));
   absl::StatusOr<PlanRevision> revision =
       reviser_->ObserveLevel(executive_->plan(), level, Context());

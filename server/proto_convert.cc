@@ -305,7 +305,7 @@ void AddResources(const TimeCodec& codec, const Plan& plan, stn::Time now,
     const planner::Fluent& f = plan.task->fluents[p.fluent];
     v1::ResourceInfo* r = out->Add();
     r->set_fluent(planner::FluentToString(f));
-    r->set_unit(f.unit);
+    r->set_unit(plan.task->UnitOf(p.fluent));
     r->set_level_now(p.now);
     r->set_level_at_end(p.at_end);
     r->set_lowest(std::min(p.now, p.envelope.lowest));

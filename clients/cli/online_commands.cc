@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "clients/cli/online_format.h"
 #include "clients/cli/plan_svg.h"
@@ -307,6 +308,7 @@ struct MissionCreateArgs {
   double time_scale = 0;
   std::vector<std::string> goal_policies;
   std::vector<std::string> contingent;    // ACTION or ACTION:MIN_PERCENT:MAX_PERCENT
+  std::vector<std::string> resources;     // FLUENT[=UNIT[:RESERVE]]
   std::vector<std::string> safety_goals;  // problem goals that are safety goals
 };
 
@@ -385,6 +387,25 @@ void MissionCreate(const MissionCreateArgs& a) {
     d->set_action(r->action);
     d->set_min_percent(r->min_percent);
     d->set_max_percent(r->max_percent);
+  }
+  for (const std::string& text : a.resources) {
+    // "(battery auv1)=Wh:200": the fluent, then its unit and reserve.
+    v1::ResourceConfig* r = cfg.add_resources();
+    const size_t eq = text.rfind('=');
+    r->set_fluent(text.substr(0, eq));
+    if (eq != std::string::npos) {
+      const std::string rest = text.substr(eq + 1);
+      const size_t colon = rest.find(':');
+      r->set_unit(rest.substr(0, colon));
+      if (colon != std::string::npos) {
+        double reserve = 0;
+        if (!absl::SimpleAtod(rest.substr(colon + 1), &reserve)) {
+          FailInput(absl::StrCat("--resource: '", text, "': the reserve '", rest.substr(colon + 1),
+                                 "' is not a number (FLUENT=UNIT:RESERVE, e.g. '(battery auv1)=Wh:200')"));
+        }
+        r->set_reserve(reserve);
+      }
+    }
   }
   for (const std::string& literal : a.safety_goals) {
     v1::GoalPolicy* p = nullptr;
@@ -625,6 +646,9 @@ void RegisterOnlineCommands(CLI::App& app) {
                     "ACTION[:MIN%:MAX%]: durations of ACTION ('*': every action) are nature's, "
                     "e.g. go:90:110 (90%-110% of nominal); without percentages, the domain's "
                     "duration bounds; repeatable");
+    cmd->add_option("--resource", a->resources,
+                    "FLUENT[=UNIT[:RESERVE]]: a resource, its unit and the reserve no step may "
+                    "take it below, e.g. '(battery auv1)=Wh:200'; repeatable");
     cmd->add_option("--safety-goal", a->safety_goals,
                     "LITERAL: a problem goal that is a safety goal (never displaced, pursued "
                     "late rather than failed), e.g. '(at auv1 surface)'; repeatable");

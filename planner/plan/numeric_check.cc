@@ -26,7 +26,7 @@ std::string ValuesRead(const Task& task, const LinearExpr& e, const std::vector<
   for (const LinearTerm& t : e.terms) {
     const double v = values[t.fluent];
     parts.push_back(absl::StrCat(FluentToString(task.fluents[t.fluent]), " = ",
-                                 LevelText(task.fluents[t.fluent], v)));
+                                 LevelText(task.UnitOf(t.fluent), v)));
   }
   return absl::StrJoin(parts, ", ");
 }
@@ -38,11 +38,11 @@ std::string FirstFailing(const Task& task, const GroundAction& a, NumericWhen wh
     if (c.reserve >= 0 && static_cast<size_t>(c.reserve) < task.reserves.size()) {
       // expr = level - consumption - reserve: the level after the happening is expr + reserve.
       const Task::Reserve& r = task.reserves[c.reserve];
-      const Fluent& f = task.fluents[r.fluent];
-      return absl::StrCat(FluentToString(f), " would fall to ",
-                          LevelText(f, c.expr.Eval(values.data()) + r.level), ", below its ",
-                          LevelText(f, r.level), " reserve (it is ",
-                          LevelText(f, values[r.fluent]), " before)");
+      const std::string& unit = task.UnitOf(r.fluent);
+      return absl::StrCat(FluentToString(task.fluents[r.fluent]), " would fall to ",
+                          LevelText(unit, c.expr.Eval(values.data()) + r.level), ", below its ",
+                          LevelText(unit, r.level), " reserve (it is ",
+                          LevelText(unit, values[r.fluent]), " before)");
     }
     return absl::StrCat("numeric condition ", NumericConditionToString(c, task.fluents),
                         " does not hold (", ValuesRead(task, c.expr, values), ")");

@@ -1070,7 +1070,7 @@ absl::StatusOr<EditResult> Mission::ObserveLevel(FluentId fluent, double value, 
   if (const std::string v = Valid(trial); !v.empty()) {
     const Fluent& f = task.fluents[fluent];
     const std::string trigger = absl::StrCat(FluentToString(f), " measured ",
-                                             LevelText(f, value), " at ", TimeText(at), ": ",
+                                             LevelText(task.UnitOf(fluent), value), " at ", TimeText(at), ": ",
                                              WithMissionTime(v));
     if (absl::Status r = Repair(trial, trigger, options, budget, result); !r.ok()) return r;
     result.outcome = EditOutcome::kRepaired;
