@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
@@ -54,6 +55,68 @@ absl::StatusOr<FluentId> FindFluent(const Task& task, const std::string& text,
   return absl::NotFoundError(absl::StrCat(
       where, ": ", text, " is not a numeric fluent that an action changes (a function no action "
       "changes is a constant); the task's are ", absl::StrJoin(names, ", ")));
+}
+
+absl::Status ApplyConsumptionRules(Task& task, const std::vector<ConsumptionRule>& rules) {
+  std::vector<FluentId> fluents;  // per rule, -1: every one
+  for (const ConsumptionRule& r : rules) {
+    const std::string action = absl::AsciiStrToLower(r.action);
+    if (action.empty()) return absl::InvalidArgumentError(absl::StrCat(r.where, ".action: empty"));
+    if (action != "*") {
+      bool known = false;
+      for (const SchemaInfo& s : task.schemas) known = known || s.name == action;
+      if (!known) {
+        return absl::InvalidArgumentError(absl::StrCat(r.where, ".action: no durative action '",
+                                                       r.action, "' in domain ",
+                                                       task.domain_name));
+      }
+    }
+    if (!(r.min_percent > 0 && r.min_percent <= 100)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(r.where, ".min_percent: ", r.min_percent, " is not in (0, 100]"));
+    }
+    if (!(r.max_percent >= 100 && r.max_percent <= 1000)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(r.where, ".max_percent: ", r.max_percent, " is not in [100, 1000]"));
+    }
+    if (r.fluent.empty()) {
+      fluents.push_back(-1);
+    } else {
+      absl::StatusOr<FluentId> f = FindFluent(task, r.fluent, r.where + ".fluent");
+      if (!f.ok()) return f.status();
+      fluents.push_back(*f);
+    }
+  }
+  for (ActionId id = 0; id < static_cast<ActionId>(task.actions.size()); ++id) {
+    GroundAction& a = task.actions[id];
+    for (NumericEffect& e : a.num_effects) {
+      if (e.op != AssignOp::kDecrease) continue;
+      const ConsumptionRule* rule = nullptr;  // a later rule wins
+      for (size_t i = 0; i < rules.size(); ++i) {
+        const std::string action = absl::AsciiStrToLower(rules[i].action);
+        if ((action == "*" || action == a.schema) && (fluents[i] < 0 || fluents[i] == e.fluent)) {
+          rule = &rules[i];
+        }
+      }
+      if (rule == nullptr) continue;
+      const double most = rule->max_percent / 100;
+      e.value.constant *= most;
+      for (LinearTerm& t : e.value.terms) t.coef *= most;
+      bool seen = false;
+      for (Task::ConsumptionSpread& s : task.consumption_spread) {
+        if (s.action == id && s.fluent == e.fluent) {
+          s.least = rule->min_percent / rule->max_percent;
+          s.most = most;
+          seen = true;
+        }
+      }
+      if (!seen) {
+        task.consumption_spread.push_back(
+            {id, e.fluent, rule->min_percent / rule->max_percent, most});
+      }
+    }
+  }
+  return absl::OkStatus();
 }
 
 absl::Status ApplyResourceRules(Task& task, const std::vector<ResourceRule>& rules) {

@@ -32,6 +32,25 @@ struct ResourceRule {
 absl::StatusOr<FluentId> FindFluent(const Task& task, const std::string& text,
                                     const std::string& where);
 
+// MissionConfig.contingent_consumption: what the steps of `action` ("*": every one) draw from
+// `fluent` ("": every fluent) lies in [min_percent%, max_percent%] of what the domain says.
+struct ConsumptionRule {
+  std::string where;  // "config.contingent_consumption[0]"
+  std::string action;
+  std::string fluent;
+  double min_percent = 100;
+  double max_percent = 100;
+};
+
+// Robust consumption: each decrease of a matched action's fluent becomes the most it can draw
+// (max_percent%), so that every plan holds for every value in the bounds (conditions that
+// bound a level from below are the ones consumption threatens); Task::consumption_spread
+// keeps the least it can draw, for the envelope. Increases are kept as the domain says.
+// Apply before ApplyResourceRules (a reserve guards the scaled consumption). INVALID_ARGUMENT
+// naming the rule's field for an unknown action or fluent, or percentages outside
+// 0 < min <= 100 <= max <= 1000; the task is left unchanged then.
+absl::Status ApplyConsumptionRules(Task& task, const std::vector<ConsumptionRule>& rules);
+
 // Applies the rules to `task` (units, reserves). INVALID_ARGUMENT / NOT_FOUND naming the
 // rule's field for an unknown fluent, a fluent named twice, or a reserve that is not finite;
 // the task is left unchanged then.

@@ -110,6 +110,16 @@ struct Task {
   // The unit people read each fluent's level in ("Wh"), from the mission's configuration
   // (planner/resources.h); empty, or "" for a fluent without one.
   std::vector<std::string> fluent_units;
+  // Consumption nature picks (planner/resources.h ApplyConsumptionRules): the decreases of
+  // `fluent` by `action` are counted at their most; `least` is the ratio of the least they can
+  // draw to that (90% / 120% = 0.75).
+  struct ConsumptionSpread {
+    ActionId action = 0;
+    FluentId fluent = 0;
+    double least = 1;
+    double most = 1;  // max_percent / 100: the domain's amount is the counted one / most
+  };
+  std::vector<ConsumptionSpread> consumption_spread;
   const std::string& UnitOf(FluentId f) const {
     static const std::string kNone;
     return f >= 0 && static_cast<size_t>(f) < fluent_units.size() ? fluent_units[f] : kNone;

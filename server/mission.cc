@@ -176,6 +176,33 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Prepare(
                                       : absl::StatusCode::kInvalidArgument;
     return absl::Status(code, task.status().message());
   }
+  // Consumption nature picks, then resources (the reserve guards the most a step can draw).
+  if (config.contingent_consumption_size() > limits.max_goal_policies) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "config.contingent_consumption: ", config.contingent_consumption_size(),
+        " entries; the limit is ", limits.max_goal_policies));
+  }
+  {
+    std::vector<planner::ConsumptionRule> rules;
+    for (int i = 0; i < config.contingent_consumption_size(); ++i) {
+      const v1::ContingentConsumption& c = config.contingent_consumption(i);
+      planner::ConsumptionRule r;
+      r.where = absl::StrCat("config.contingent_consumption[", i, "]");
+      for (const auto& [text, field] : {std::pair{&c.action(), ".action"},
+                                        std::pair{&c.fluent(), ".fluent"}}) {
+        if (absl::Status st = CheckLength(*text, r.where + field, limits.max_literal_bytes);
+            !st.ok()) {
+          return st;
+        }
+      }
+      r.action = c.action();
+      r.fluent = c.fluent();
+      r.min_percent = c.min_percent();
+      r.max_percent = c.max_percent();
+      rules.push_back(std::move(r));
+    }
+    if (absl::Status st = planner::ApplyConsumptionRules(*task, rules); !st.ok()) return st;
+  }
   // Resources: units and reserves of the numeric fluents (planner/resources.h).
   if (config.resources_size() > limits.max_goal_policies) {
     return absl::ResourceExhaustedError(absl::StrCat("config.resources: ",
@@ -199,7 +226,7 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Prepare(
       }
       r.fluent = c.fluent();
       r.unit = c.unit();
-      r.has_reserve = c.has_reserve();
+      r.has_reserve = c.reserve() != 0;
       r.reserve = c.reserve();
       rules.push_back(std::move(r));
     }

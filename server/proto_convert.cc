@@ -311,7 +311,10 @@ void AddResources(const TimeCodec& codec, const Plan& plan, stn::Time now,
     r->set_lowest(std::min(p.now, p.envelope.lowest));
     codec.Put(std::max<stn::Time>(now, p.envelope.lowest_at), r->mutable_lowest_at());
     r->set_highest(std::max(p.now, p.envelope.highest));
-    if (p.has_reserve) r->set_reserve(p.reserve);
+    if (p.has_reserve) {
+      r->set_reserve(p.reserve);
+      r->set_has_reserve(true);
+    }
     r->set_exact(p.exact);
     for (const stn::EnvelopeStep& e : p.envelope.steps) {
       v1::EnvelopeStep* step = r->add_envelope();
@@ -333,6 +336,8 @@ void AddResourceChanges(const Plan& plan, stn::Time now, v1::PlanInfo* out) {
     r->set_fluent(planner::FluentToString(plan.task->fluents[c.fluent]));
     r->set_at(c.at == planner::Happening::kStart ? v1::START : v1::END);
     r->set_amount(c.amount);
+    r->set_least_amount(c.least);
+    r->set_nominal_amount(c.nominal);
   }
 }
 

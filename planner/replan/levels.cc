@@ -50,8 +50,17 @@ std::vector<LevelChange> LevelChanges(const Plan& plan, Time now) {
                           &updates);
     std::vector<double> after = values;
     ApplyNumericUpdates(updates, &after);
+    const ActionId action = plan.steps[h.step].action;
     for (FluentId f = 0; f < static_cast<FluentId>(values.size()); ++f) {
-      if (after[f] != values[f]) out.push_back({h.step, h.at, f, after[f] - values[f]});
+      if (after[f] == values[f]) continue;
+      LevelChange c{h.step, h.at, f, after[f] - values[f], after[f] - values[f],
+                    after[f] - values[f]};
+      for (const Task::ConsumptionSpread& s : task.consumption_spread) {
+        if (s.action != action || s.fluent != f || c.amount >= 0) continue;
+        c.least = c.amount * s.least;
+        c.nominal = c.amount / s.most;
+      }
+      out.push_back(c);
     }
     values = std::move(after);
   }
@@ -75,14 +84,33 @@ std::vector<ResourceProfile> ResourceProfiles(const Plan& plan, Time now) {
     for (const Task::Reserve& r : task.reserves) {
       if (r.fluent == f) p.has_reserve = true, p.reserve = r.level;
     }
-    std::vector<stn::ResourceChange> mine;
+    std::vector<stn::ResourceChange> mine, least;
+    bool spread = false;
     for (const LevelChange& c : changes) {
       if (c.fluent != f) continue;
       const Step& s = plan.steps[c.step];
       mine.push_back({c.at == Happening::kStart ? s.start : s.end, c.amount});
+      least.push_back({c.at == Happening::kStart ? s.start : s.end, c.least});
+      spread = spread || c.least != c.amount;
       p.at_end += c.amount;
     }
     absl::StatusOr<stn::Envelope> e = stn::ComputeEnvelope(plan.stn, p.now, mine);
+    if (e.ok() && spread) {
+      // The highest levels are those of the least consumption: a second envelope.
+      absl::StatusOr<stn::Envelope> hi = stn::ComputeEnvelope(plan.stn, p.now, least);
+      if (hi.ok()) {
+        std::vector<Time> times;
+        for (const stn::EnvelopeStep& s : e->steps) times.push_back(s.from);
+        for (const stn::EnvelopeStep& s : hi->steps) times.push_back(s.from);
+        std::sort(times.begin(), times.end());
+        times.erase(std::unique(times.begin(), times.end()), times.end());
+        std::vector<stn::EnvelopeStep> steps;
+        for (Time t : times) steps.push_back({t, e->At(t).min_level, hi->At(t).max_level});
+        e->steps = std::move(steps);
+        e->highest = hi->highest;
+        e->highest_at = hi->highest_at;
+      }
+    }
     if (e.ok()) {
       p.envelope = std::move(*e);
     } else {

@@ -21,14 +21,19 @@ struct LevelChange {
   Happening at = Happening::kStart;
   FluentId fluent = 0;
   double amount = 0;  // the level after minus the level before, in the earliest schedule
+  // With consumption nature picks (Task::consumption_spread): `amount` is the most the step
+  // can draw, `least` the least, `nominal` what the domain says; all equal otherwise.
+  double least = 0;
+  double nominal = 0;
 };
 
 struct ResourceProfile {
   FluentId fluent = 0;
   double now = 0;         // the level at `now`: what has happened, none of what is to come
   double at_end = 0;      // after every change of the plan (earliest schedule)
-  // Over every schedule; `exact` false when some change may happen at no bounded time (its
-  // step has no deadline at all): the envelope is then that of the earliest schedule only.
+  // Over every schedule and every consumption in its bounds (min_level: each step drawing its
+  // most, max_level: its least); `exact` false when some change may happen at no bounded time
+  // (its step has no deadline at all): the envelope is then that of the earliest schedule.
   stn::Envelope envelope;
   bool exact = true;
   double reserve = 0;     // Task::reserves, when has_reserve

@@ -221,12 +221,66 @@ TEST(Resources, ASafetyGoalComesHomeOnTheReserveWhenItMust) {
   EXPECT_EQ(r.goals.at("(sampled vent2)").status(), v1::FAILED) << r.log;
 }
 
+TEST(Resources, UncertainConsumptionIsPlannedAtItsMostAndTheEnvelopeShowsTheSpread) {
+  v1::CreateMissionRequest req = Battery();
+  v1::ContingentConsumption* c = req.mutable_config()->add_contingent_consumption();
+  c->set_action("go");
+  c->set_min_percent(90);
+  c->set_max_percent(105);
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(req);
+  ASSERT_TRUE(m.ok()) << m.status();
+  const v1::PlanInfo plan = (*m)->Plan();
+  const v1::ResourceInfo& b = BatteryOf(plan);
+  // Transits at 105%: 2 x 315 + 2 x 341.25 + 44 = 1356.5 Wh of 1600.
+  EXPECT_NEAR(b.level_at_end(), 243.5, 1e-6);
+  ASSERT_FALSE(b.envelope().empty());
+  const v1::EnvelopeStep& last = b.envelope(b.envelope_size() - 1);
+  EXPECT_NEAR(last.min_level(), 243.5, 1e-6);
+  // At 90%, but for the first transit's start, dispatched at 08:00 and counted at its most:
+  // 1600 - 252 - (54 + 2 x 292.5 + 270 + 44).
+  EXPECT_NEAR(last.max_level(), 395, 1e-6);
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.label() != "(go auv1 vent1 vent2)") continue;
+    ASSERT_GE(s.resource_changes_size(), 1);
+    EXPECT_NEAR(s.resource_changes(0).nominal_amount(), -260, 1e-6);
+    EXPECT_NEAR(s.resource_changes(0).amount(), -273, 1e-6);
+    EXPECT_NEAR(s.resource_changes(0).least_amount(), -234, 1e-6);
+  }
+  // The vehicle's true draw, anywhere in the bounds, needs no repair: 95% of the first
+  // transit leaves 1315 Wh, above the 1285 the plan counted.
+  const BatteryRun r = Drive(**m, 60 * kMin, 1315);
+  EXPECT_TRUE(r.ended) << r.log;
+  EXPECT_EQ(r.goals.at("(sampled vent2)").status(), v1::ACHIEVED) << r.log;
+  EXPECT_THAT(r.log, ::testing::Not(HasSubstr("repaired"))) << r.log;
+  // With 120% the plan for Vent2 would break the reserve: refused at creation, or at risk.
+  c->set_max_percent(120);
+  absl::StatusOr<std::unique_ptr<TestMission>> tight = MakeMission(req);
+  if (tight.ok()) {
+    v1::ListGoalsResponse goals;
+    (**tight)->ListGoals(&goals);
+    for (const v1::GoalInfo& g : goals.goals()) {
+      if (g.literal() == "(sampled vent2)") {
+        EXPECT_NE(g.status(), v1::ADMITTED) << g.reason();
+      }
+    }
+  }
+}
+
 TEST(Resources, BadResourceInputIsRefusedNamingTheField) {
   v1::CreateMissionRequest bad = Battery();
   bad.mutable_config()->mutable_resources(0)->set_fluent("(battery auv2)");
   absl::StatusOr<std::unique_ptr<TestMission>> none = MakeMission(bad);
   ASSERT_FALSE(none.ok());
   EXPECT_THAT(std::string(none.status().message()), HasSubstr("config.resources[0].fluent"));
+  bad = Battery();
+  v1::ContingentConsumption* c = bad.mutable_config()->add_contingent_consumption();
+  c->set_action("go");
+  c->set_min_percent(90);
+  c->set_max_percent(80);
+  none = MakeMission(bad);
+  ASSERT_FALSE(none.ok());
+  EXPECT_THAT(std::string(none.status().message()),
+              HasSubstr("config.contingent_consumption[0].max_percent"));
 
   absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
   ASSERT_TRUE(m.ok()) << m.status();
