@@ -1,5 +1,7 @@
 #include "planner/task.h"
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 
@@ -13,6 +15,17 @@ std::string FactToString(const Fact& fact) {
 std::string ActionToString(const GroundAction& action) {
   if (action.args.empty()) return absl::StrCat("(", action.schema, ")");
   return absl::StrCat("(", action.schema, " ", absl::StrJoin(action.args, " "), ")");
+}
+
+std::vector<FactId> MutexReads(const GroundAction& action, bool at_end) {
+  if (action.mentions_given) return at_end ? action.end_mentions : action.start_mentions;
+  const std::vector<FactId>& pos = at_end ? action.end_pos : action.start_pos;
+  const std::vector<FactId>& neg = at_end ? action.end_neg : action.start_neg;
+  std::vector<FactId> out = pos;
+  out.insert(out.end(), neg.begin(), neg.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace sextant::planner

@@ -46,6 +46,16 @@ struct GroundAction {
   std::vector<FactId> end_pos, end_neg;      // at end conditions
   std::vector<FactId> start_add, start_del;  // at start effects
   std::vector<FactId> end_add, end_del;      // at end effects
+  // VAL's mutual exclusion of happenings at one instant (planner/plan/README.md, "Mutex"):
+  // a snap reads, for that rule, every fluent fact its *written* at-start (at-end) condition
+  // mentions, as VAL grounds it: the literals under or / imply / forall / exists that the
+  // front end decided away on static facts included (`(forall (?o) (imply (includes ?o ?p)
+  // (started ?o)))` mentions (started o6) even where (includes o6 p) is false), and the
+  // condition of a conditional effect checked at that snap only in a variant where it fires.
+  // Sorted, unique. Set by the front end for ADL actions (`mentions_given`); otherwise the
+  // snap's own conditions are what it reads (MutexReads).
+  bool mentions_given = false;
+  std::vector<FactId> start_mentions, end_mentions;
   // Numeric conditions (at start / over all / at end) and effects (at start / at end) on the
   // task's fluents (planner/numeric.h); empty in a task without numbers.
   std::vector<NumericCondition> num_conditions;
@@ -109,6 +119,10 @@ struct Task {
 std::string FactToString(const Fact& fact);
 // "(go auv wp1 wp2)"
 std::string ActionToString(const GroundAction& action);
+
+// The facts a snap of `action` reads for the mutex rule: start_mentions / end_mentions when
+// `mentions_given`, else the snap's conditions (pos and neg). Sorted, unique.
+std::vector<FactId> MutexReads(const GroundAction& action, bool at_end);
 
 }  // namespace sextant::planner
 

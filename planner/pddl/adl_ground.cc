@@ -18,6 +18,19 @@ void Normalize(Dnf* d) {
   d->erase(std::unique(d->begin(), d->end()), d->end());
 }
 
+void SortUnique(std::vector<GroundLit>* v) {
+  std::sort(v->begin(), v->end());
+  v->erase(std::unique(v->begin(), v->end()), v->end());
+}
+
+// The happenings (bit 0 at start, bit 1 at end) of the effect literals in a tree.
+int EffectTimes(const EffectTree& t) {
+  if (t.kind == EffectTree::Kind::kLiteral) return 1 << t.time;
+  int times = 0;
+  for (const EffectTree& c : t.children) times |= EffectTimes(c);
+  return times;
+}
+
 }  // namespace
 
 bool MergeConjunctions(const Conjunction& a, const Conjunction& b, Conjunction* out) {
@@ -145,6 +158,28 @@ absl::StatusOr<Dnf> AdlGrounder::Not(const Dnf& d) const {
   return out;
 }
 
+void AdlGrounder::Mentions(const Formula& f, When when, std::vector<ObjectId>* binding,
+                           std::vector<GroundLit>* out) {
+  switch (f.kind) {
+    case Formula::Kind::kLiteral: {
+      const LiteralValue v = oracle_(f.literal, *binding);
+      if (v.kind == LiteralValue::Kind::kFluent && v.fact >= 0) out->push_back(GroundLit{when, v.fact, true});
+      return;
+    }
+    case Formula::Kind::kAnd:
+    case Formula::Kind::kOr:
+      for (const Formula& c : f.children) Mentions(c, when, binding, out);
+      return;
+    case Formula::Kind::kForall:
+    case Formula::Kind::kExists:
+      ForEachAssignment(f.vars, 0, binding, [&] {
+        Mentions(f.children[0], when, binding, out);
+        return true;
+      });
+      return;
+  }
+}
+
 absl::StatusOr<Dnf> AdlGrounder::ToDnf(const Formula& f, When when, std::vector<ObjectId>* binding) {
   switch (f.kind) {
     case Formula::Kind::kLiteral: {
@@ -217,10 +252,11 @@ absl::StatusOr<Dnf> AdlGrounder::ToDnf(const Formula& f, When when, std::vector<
 
 absl::Status AdlGrounder::Expand(const EffectTree& t, std::vector<ObjectId>* binding,
                                  std::vector<ConditionalEffect>* out) {
-  return ExpandUnder(t, Dnf{{}}, binding, out);
+  return ExpandUnder(t, Dnf{{}}, {}, {}, binding, out);
 }
 
-absl::Status AdlGrounder::ExpandUnder(const EffectTree& t, const Dnf& condition, std::vector<ObjectId>* binding,
+absl::Status AdlGrounder::ExpandUnder(const EffectTree& t, const Dnf& condition, const std::vector<GroundLit>& fired,
+                                      const std::vector<GroundLit>& always, std::vector<ObjectId>* binding,
                                       std::vector<ConditionalEffect>* out) {
   switch (t.kind) {
     case EffectTree::Kind::kLiteral: {
@@ -229,22 +265,28 @@ absl::Status AdlGrounder::ExpandUnder(const EffectTree& t, const Dnf& condition,
       auto it = std::find_if(out->begin(), out->end(),
                              [&](const ConditionalEffect& e) { return e.condition == condition; });
       if (it == out->end()) {
-        out->push_back(ConditionalEffect{condition, {}});
+        out->push_back(ConditionalEffect{condition, {}, {}, {}});
         it = out->end() - 1;
       }
       it->effects.push_back(GroundLit{t.time, v.fact, t.literal.positive});
+      if (!fired.empty() || !always.empty()) {
+        it->fired_mentions.insert(it->fired_mentions.end(), fired.begin(), fired.end());
+        it->always_mentions.insert(it->always_mentions.end(), always.begin(), always.end());
+        SortUnique(&it->fired_mentions);
+        SortUnique(&it->always_mentions);
+      }
       return absl::OkStatus();
     }
     case EffectTree::Kind::kAnd:
       for (const EffectTree& c : t.children) {
-        absl::Status s = ExpandUnder(c, condition, binding, out);
+        absl::Status s = ExpandUnder(c, condition, fired, always, binding, out);
         if (!s.ok()) return s;
       }
       return absl::OkStatus();
     case EffectTree::Kind::kForall: {
       absl::Status status;
       ForEachAssignment(t.vars, 0, binding, [&] {
-        status = ExpandUnder(t.children[0], condition, binding, out);
+        status = ExpandUnder(t.children[0], condition, fired, always, binding, out);
         return status.ok();
       });
       return status;
@@ -258,7 +300,17 @@ absl::Status AdlGrounder::ExpandUnder(const EffectTree& t, const Dnf& condition,
         c = std::move(*d);
         if (c.empty()) return absl::OkStatus();  // never applies
       }
-      return ExpandUnder(t.children[0], c, binding, out);
+      // What VAL reads of the written condition: at the happening of the effects, only when
+      // it holds there; an at-start condition of at-end effects, at the start in any case.
+      std::vector<GroundLit> now_fired = fired, now_always = always;
+      const int times = EffectTimes(t.children[0]);
+      for (const TimedFormula& part : t.condition) {
+        const int at = part.when == kAtStart ? 1 : part.when == kAtEnd ? 2 : 0;
+        Mentions(part.formula, part.when, binding, (times & ~at) == 0 ? &now_fired : &now_always);
+      }
+      SortUnique(&now_fired);
+      SortUnique(&now_always);
+      return ExpandUnder(t.children[0], c, now_fired, now_always, binding, out);
     }
     case EffectTree::Kind::kNumeric:  // never in a tree (domain_parser.cc moves or refuses it)
       return absl::OkStatus();

@@ -46,6 +46,12 @@ using LiteralOracle = std::function<LiteralValue(const Literal&, const std::vect
 struct ConditionalEffect {
   Dnf condition;
   std::vector<GroundLit> effects;
+  // The fluent facts the written `when` conditions mention (VAL's mutex rule,
+  // planner/plan/README.md), `when` their time (a When), `positive` unused: `fired` are read
+  // only where the effects happen (a condition checked at the happening of its effects: VAL
+  // reads it only when it holds there), `always` at start whatever the outcome (a PDDL 2.1
+  // `(when (at start c) (at end e))`). Sorted, unique.
+  std::vector<GroundLit> fired_mentions, always_mentions;
 };
 
 // The conjunction of two conjunctions, or false (nullopt-like: returns false) if inconsistent.
@@ -69,6 +75,11 @@ class AdlGrounder {
   void VisitAdds(const EffectTree& t, int time, std::vector<ObjectId>* binding,
                  const std::function<void(const Literal&, const std::vector<ObjectId>&)>& visit);
 
+  // Every fluent fact the formula mentions, as VAL grounds it: quantifiers expanded over the
+  // objects, nothing decided away (a literal under an implication whose antecedent is
+  // statically false counts); facts the grounder never met are left out. Appended to `out`
+  // as literals at `when`.
+  void Mentions(const Formula& f, When when, std::vector<ObjectId>* binding, std::vector<GroundLit>* out);
   // The formula as a Dnf over reachable fluent facts, each literal at `when`.
   absl::StatusOr<Dnf> ToDnf(const Formula& f, When when, std::vector<ObjectId>* binding);
   // The effects of `t`, grouped by condition (the unconditional ones under {{}}), appended to
@@ -85,7 +96,8 @@ class AdlGrounder {
   // stops when it returns false and returns false then.
   bool ForEachAssignment(const std::vector<int32_t>& vars, size_t i, std::vector<ObjectId>* binding,
                          const std::function<bool()>& body);
-  absl::Status ExpandUnder(const EffectTree& t, const Dnf& condition, std::vector<ObjectId>* binding,
+  absl::Status ExpandUnder(const EffectTree& t, const Dnf& condition, const std::vector<GroundLit>& fired,
+                           const std::vector<GroundLit>& always, std::vector<ObjectId>* binding,
                            std::vector<ConditionalEffect>* out);
 
   const TypeTable& types_;

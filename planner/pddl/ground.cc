@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -972,19 +973,34 @@ class Grounder {
     struct Variant {
       Conjunction cond;
       std::vector<GroundLit> effects;  // sorted, unique
+      // The facts VAL's mutex rule reads (GroundAction::start_mentions), `when` a When.
+      std::vector<GroundLit> mentions;
     };
-    // The variants of one step, without duplicates (kept in the order first made).
+    auto merge_into = [](std::vector<GroundLit>* to, const std::vector<GroundLit>& from) {
+      to->insert(to->end(), from.begin(), from.end());
+      std::sort(to->begin(), to->end());
+      to->erase(std::unique(to->begin(), to->end()), to->end());
+    };
+    // The variants of one step, without duplicates (kept in the order first made; a duplicate
+    // adds what it mentions to the one kept).
     struct Variants {
       std::vector<Variant> list;
-      std::set<std::pair<Conjunction, std::vector<GroundLit>>> seen;
+      std::map<std::pair<Conjunction, std::vector<GroundLit>>, size_t> seen;
       bool Add(const Conjunction& cond, const std::vector<GroundLit>& effects, const std::vector<GroundLit>& more,
-               int64_t max) {
+               const std::vector<GroundLit>& mentions, int64_t max) {
         std::vector<GroundLit> all = effects;
         all.insert(all.end(), more.begin(), more.end());
         std::sort(all.begin(), all.end());
         all.erase(std::unique(all.begin(), all.end()), all.end());
-        if (!seen.emplace(cond, all).second) return true;
-        list.push_back(Variant{cond, std::move(all)});
+        auto [it, added] = seen.emplace(std::make_pair(cond, all), list.size());
+        if (!added) {
+          std::vector<GroundLit>& m = list[it->second].mentions;
+          m.insert(m.end(), mentions.begin(), mentions.end());
+          std::sort(m.begin(), m.end());
+          m.erase(std::unique(m.begin(), m.end()), m.end());
+          return true;
+        }
+        list.push_back(Variant{cond, std::move(all), mentions});
         return static_cast<int64_t>(list.size()) <= max;
       }
     };
@@ -993,6 +1009,7 @@ class Grounder {
       for (const Literal& l : s.conditions[w]) {
         if (IsStatic(l.atom.predicate)) continue;  // checked while grounding
         auto it = fact_id_.find(GroundKey(l.atom, r.args));
+        if (it != fact_id_.end() && w != kOverAll) base.mentions.push_back(GroundLit{w, it->second, true});
         if (it == fact_id_.end() || !reachable_[it->second]) {
           if (l.positive) return absl::InternalError("grounder kept an action with an unreachable condition");
           continue;
@@ -1028,6 +1045,12 @@ class Grounder {
     };
     AdlGrounder& adl = Adl(r.schema);
     std::vector<ObjectId> b = ExtendedBinding(s, r.args);
+    // VAL reads every literal the written conditions mention, decided or not (over-all ones
+    // play no part in its mutex rule).
+    for (const TimedFormula& f : s.formulas) {
+      if (f.when != kOverAll) adl.Mentions(f.formula, f.when, &b, &base.mentions);
+    }
+    merge_into(&base.mentions, {});
     std::vector<Variant> variants = {std::move(base)};
     Conjunction merged;
     for (const TimedFormula& f : s.formulas) {
@@ -1037,7 +1060,7 @@ class Grounder {
       for (const Variant& v : variants) {
         for (const Conjunction& c : *d) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
-          if (!next.Add(merged, v.effects, {}, limit)) return too_many();
+          if (!next.Add(merged, v.effects, {}, v.mentions, limit)) return too_many();
         }
       }
       variants = std::move(next.list);
@@ -1050,21 +1073,31 @@ class Grounder {
     }
     for (const ConditionalEffect& ce : effects) {
       if (variants.empty()) break;
+      std::vector<GroundLit> fired = ce.fired_mentions;
+      merge_into(&fired, ce.always_mentions);
       if ((ce.condition.size() == 1 && ce.condition[0].empty()) || DeletesItsOwnCondition(ce)) {  // unconditional
-        for (Variant& v : variants) v.effects.insert(v.effects.end(), ce.effects.begin(), ce.effects.end());
+        for (Variant& v : variants) {
+          v.effects.insert(v.effects.end(), ce.effects.begin(), ce.effects.end());
+          merge_into(&v.mentions, fired);
+        }
         continue;
       }
       absl::StatusOr<Dnf> negated = adl.Not(ce.condition);
       if (!negated.ok()) return fail(negated.status());
       Variants next;
+      std::vector<GroundLit> mentions;
       for (const Variant& v : variants) {
+        mentions = v.mentions;
+        merge_into(&mentions, fired);
         for (const Conjunction& c : ce.condition) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
-          if (!next.Add(merged, v.effects, ce.effects, limit)) return too_many();
+          if (!next.Add(merged, v.effects, ce.effects, mentions, limit)) return too_many();
         }
+        mentions = v.mentions;
+        merge_into(&mentions, ce.always_mentions);
         for (const Conjunction& c : *negated) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
-          if (!next.Add(merged, v.effects, {}, limit)) return too_many();
+          if (!next.Add(merged, v.effects, {}, mentions, limit)) return too_many();
         }
       }
       variants = std::move(next.list);
@@ -1086,14 +1119,32 @@ class Grounder {
       std::vector<FactId>* add[2] = {&g.start_add, &g.end_add};
       std::vector<FactId>* del[2] = {&g.start_del, &g.end_del};
       for (const GroundLit& l : v.effects) (l.positive ? add[l.when] : del[l.when])->push_back(remap[l.fact]);
+      g.mentions_given = true;
+      for (const GroundLit& l : v.mentions) {
+        if (l.when == kAtStart) g.start_mentions.push_back(remap[l.fact]);
+        if (l.when == kAtEnd) g.end_mentions.push_back(remap[l.fact]);
+      }
       for (std::vector<FactId>* f : {&g.start_pos, &g.start_neg, &g.over_pos, &g.over_neg, &g.end_pos, &g.end_neg,
-                                     &g.start_add, &g.start_del, &g.end_add, &g.end_del}) {
+                                     &g.start_add, &g.start_del, &g.end_add, &g.end_del, &g.start_mentions,
+                                     &g.end_mentions}) {
         std::sort(f->begin(), f->end());
         f->erase(std::unique(f->begin(), f->end()), f->end());
       }
-      const bool duplicate = std::any_of(out->begin() + static_cast<std::ptrdiff_t>(first), out->end(),
-                                         [&](const GroundAction& o) { return SameAction(o, g); });
-      if (!duplicate) out->push_back(std::move(g));
+      // Identical variants are merged; the one kept reads what both mention (a conservative
+      // union: they differ only where a conditional effect's outcome changes nothing).
+      auto same = std::find_if(out->begin() + static_cast<std::ptrdiff_t>(first), out->end(),
+                               [&](const GroundAction& o) { return SameAction(o, g); });
+      if (same == out->end()) {
+        out->push_back(std::move(g));
+        continue;
+      }
+      for (int end = 0; end < 2; ++end) {
+        std::vector<FactId>& to = end ? same->end_mentions : same->start_mentions;
+        const std::vector<FactId>& from = end ? g.end_mentions : g.start_mentions;
+        to.insert(to.end(), from.begin(), from.end());
+        std::sort(to.begin(), to.end());
+        to.erase(std::unique(to.begin(), to.end()), to.end());
+      }
     }
     stats_.adl_variants += static_cast<int64_t>(out->size() - first) - 1;
     return absl::OkStatus();

@@ -38,6 +38,9 @@ int SourceRank(Source s) {
 // Conditions and effects of one event, as views into the Task.
 struct EventView {
   std::span<const FactId> pre_pos, pre_neg, add, del;
+  // What the mutex rule reads (GroundAction::start_mentions, MutexReads): every fact the
+  // written condition mentions.
+  std::span<const FactId> reads;
   FactId til_fact = -1;  // a timed literal's fact (its add or del view points here)
 };
 
@@ -77,6 +80,8 @@ class Validator {
   const bool check_goals_;
 
   std::vector<Event> events_;
+  // MutexReads of the actions the plan and the running actions use, [0] starts, [1] ends.
+  std::vector<std::vector<FactId>> reads_[2];
   std::vector<char> state_;
   std::vector<double> values_;  // numeric fluents (empty without numbers)
   std::vector<NumericUpdate> updates_;  // scratch: one happening's numeric effects
@@ -181,16 +186,19 @@ EventView Validator::View(const Event& e) const {
     v.til_fact = til.fact;
     return v;
   }
+  const ActionId id = static_cast<ActionId>(a - task_.actions.data());
   if (e.source == Source::kPlanStart) {
     v.pre_pos = a->start_pos;
     v.pre_neg = a->start_neg;
     v.add = a->start_add;
     v.del = a->start_del;
+    v.reads = reads_[0][id];
   } else {
     v.pre_pos = a->end_pos;
     v.pre_neg = a->end_neg;
     v.add = a->end_add;
     v.del = a->end_del;
+    v.reads = reads_[1][id];
   }
   return v;
 }
@@ -282,9 +290,16 @@ bool Validator::Interferes(const Event& a, const Event& b, std::string* why,
   }
   const std::string name_a = Describe(a);
   const std::string name_b = Describe(b);
-  for (FactId f : a_del) {
+  // VAL's rule: b reads every fact its written condition mentions, needed or not.
+  const auto reads = [&](FactId f) -> const char* {
     if (Contains(vb.pre_pos, f) || Contains(vb.pre_neg, f)) {
-      *why = absl::StrCat(name_a, " deletes ", Fact(f), ", which ", name_b, " needs");
+      return Contains(vb.reads, f) ? " needs" : nullptr;
+    }
+    return Contains(vb.reads, f) ? "'s condition mentions (VAL reads every literal of it)" : nullptr;
+  };
+  for (FactId f : a_del) {
+    if (const char* how = reads(f)) {
+      *why = absl::StrCat(name_a, " deletes ", Fact(f), ", which ", name_b, how);
       *fact = f;
       return true;
     }
@@ -295,8 +310,8 @@ bool Validator::Interferes(const Event& a, const Event& b, std::string* why,
     }
   }
   for (FactId f : a_add) {
-    if (Contains(vb.pre_pos, f) || Contains(vb.pre_neg, f)) {
-      *why = absl::StrCat(name_a, " adds ", Fact(f), ", which ", name_b, " needs");
+    if (const char* how = reads(f)) {
+      *why = absl::StrCat(name_a, " adds ", Fact(f), ", which ", name_b, how);
       *fact = f;
       return true;
     }
@@ -487,6 +502,13 @@ absl::StatusOr<ValidationReport> Validator::Run() {
   state_.assign(task_.facts.size(), 0);
   for (FactId f : from_.facts) state_[f] = 1;
   values_ = from_.values.empty() ? task_.fluent_init : from_.values;
+  for (auto& r : reads_) r.assign(task_.actions.size(), {});
+  const auto cache_reads = [&](ActionId a) {
+    if (reads_[0][a].empty()) reads_[0][a] = MutexReads(task_.actions[a], /*at_end=*/false);
+    if (reads_[1][a].empty()) reads_[1][a] = MutexReads(task_.actions[a], /*at_end=*/true);
+  };
+  for (const TimedAction& a : plan_.actions) cache_reads(a.action);
+  for (const RunningAction& r : from_.running) cache_reads(r.action);
   BuildEvents();
   const auto finish = [&]() {
     for (size_t f = 0; f < state_.size(); ++f) {

@@ -15,9 +15,12 @@
 // - Over-all conditions must hold on the open interval (start, end): in the state after the
 //   start happening and after every happening strictly inside the interval.
 // - Two happenings closer than Task::epsilon ticks (or at the same time) must not interfere:
-//   one may not add or delete a fact the other needs (positively or negatively), nor add what
-//   the other deletes. The start and end of the same action are exempt, as are two timed
-//   literals.
+//   one may not add or delete a fact the other reads, nor add what the other deletes. A
+//   happening reads what VAL's mutex rule reads (MutexReads, planner/task.h): every fact its
+//   written condition mentions, also those the front end compiled away on static facts (an
+//   implication with a false antecedent) and not the negated condition of a conditional
+//   effect that does not fire. The start and end of the same action are exempt, as are two
+//   timed literals.
 // - Numeric conditions and effects (planner/plan/numeric_check.h): conditions on the values
 //   before a happening, effects computed from them; over-all numeric conditions as over-all
 //   facts; a happening that changes a fluent another one within epsilon reads or changes

@@ -59,7 +59,8 @@ absl::StatusOr<std::shared_ptr<const CompiledTask>> CompiledTask::Create(
                                                      ", ", a.max_duration, "]"));
     }
     for (const auto* list : {&a.start_pos, &a.start_neg, &a.over_pos, &a.over_neg, &a.end_pos,
-                             &a.end_neg, &a.start_add, &a.start_del, &a.end_add, &a.end_del}) {
+                             &a.end_neg, &a.start_add, &a.start_del, &a.end_add, &a.end_del,
+                             &a.start_mentions, &a.end_mentions}) {
       if (absl::Status s = CheckFacts(*list, nf, where); !s.ok()) return s;
     }
   }
@@ -110,11 +111,13 @@ absl::StatusOr<std::shared_ptr<const CompiledTask>> CompiledTask::Create(
     s.del = Minus(Sorted(ga.start_del), ga.start_add);  // add after delete
     s.inv_pos = Sorted(ga.over_pos);
     s.inv_neg = Sorted(ga.over_neg);
-    const std::vector<FactId> start_touched = Union(Union(ga.start_pos, ga.start_neg),
-                                                    Union(ga.start_add, ga.start_del));
+    const std::vector<FactId> start_touched =
+        Union(Union(Union(ga.start_pos, ga.start_neg), Union(ga.start_add, ga.start_del)),
+              ga.start_mentions);
     s.hold_pos = Minus(s.inv_pos, start_touched);
     s.hold_neg = Minus(s.inv_neg, start_touched);
     s.del_add = Intersection(s.add, ga.start_del);
+    s.mention = Minus(Minus(Sorted(ga.start_mentions), s.read_pos), s.read_neg);
     Snap& e = ct->snaps_[na + a];
     e.pre_pos = Sorted(ga.end_pos);
     e.pre_neg = Sorted(ga.end_neg);
@@ -122,14 +125,15 @@ absl::StatusOr<std::shared_ptr<const CompiledTask>> CompiledTask::Create(
     e.read_neg = Union(ga.end_neg, ga.over_neg);
     e.add = Sorted(ga.end_add);
     e.del = Minus(Sorted(ga.end_del), ga.end_add);
-    const std::vector<FactId> end_touched = Union(Union(ga.end_pos, ga.end_neg),
-                                                  Union(ga.end_add, ga.end_del));
+    const std::vector<FactId> end_touched =
+        Union(Union(Union(ga.end_pos, ga.end_neg), Union(ga.end_add, ga.end_del)), ga.end_mentions);
     e.hold_pos = Minus(Sorted(ga.over_pos), end_touched);
     e.hold_neg = Minus(Sorted(ga.over_neg), end_touched);
-    const std::vector<FactId> end_reads = Union(ga.end_pos, ga.end_neg);
+    const std::vector<FactId> end_reads = Union(Union(ga.end_pos, ga.end_neg), ga.end_mentions);
     e.release_pos = Minus(Intersection(Sorted(ga.over_pos), e.del), end_reads);
     e.release_neg = Minus(Minus(Intersection(Sorted(ga.over_neg), e.add), end_reads), ga.end_del);
     e.del_add = Intersection(e.add, ga.end_del);
+    e.mention = Minus(Minus(Sorted(ga.end_mentions), e.read_pos), e.read_neg);
   }
   for (int32_t i = 0; i < ct->num_tils(); ++i) {
     const TimedLiteral& til = t.timed_literals[i];

@@ -62,6 +62,10 @@ struct Snap {
   // Facts the happening both deletes and adds: the state keeps them (add after delete, so
   // they are in `add` only), but for interference the happening touches them both ways.
   std::vector<FactId> del_add;
+  // Facts the written condition mentions (GroundAction::start_mentions, VAL's mutex rule)
+  // that the happening neither needs nor changes: read for orderings only (PathContext keeps
+  // their changers epsilon away), never linked. Sorted.
+  std::vector<FactId> mention;
 
   // For an end: whether a timed literal undoing over-all condition `fact` (`positive`: the
   // fact must hold; else must not) may happen at the end's own time (hold or release).

@@ -60,6 +60,9 @@ bool PathContext::BoundByComingTils(Op op, int32_t node) {
   };
   reads(s.read_pos, /*positive=*/true);
   reads(s.read_neg, /*positive=*/false);
+  // A mentioned fact conflicts with a literal that changes it either way.
+  reads(s.mention, /*positive=*/true);
+  reads(s.mention, /*positive=*/false);
   if (op.kind == OpKind::kStart && (!s.inv_pos.empty() || !s.inv_neg.empty())) {
     const GroundAction& a = task_->task().actions[op.index];
     const Time shortest = a.contingent ? a.max_duration : a.min_duration;
@@ -313,6 +316,8 @@ bool PathContext::Apply(Op op) {
   };
   mark(s.read_pos, kRead);
   mark(s.read_neg, kRead);
+  // Facts the written condition only mentions: reads for VAL's mutex rule.
+  mark(s.mention, kRead);
   mark(s.add, kAdd);
   mark(s.del, kDel);
   // Over-all conditions read only on the open interval (nothing else of this happening touches

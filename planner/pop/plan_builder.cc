@@ -159,7 +159,9 @@ bool OnlyOverAllAt(const Plan& plan, const CausalLink& link, Happening at) {
         start ? &a.start_add : &a.end_add, start ? &a.start_del : &a.end_del}) {
     if (absl::c_linear_search(*v, link.fact)) return false;
   }
-  return true;
+  // Mentioned by the written condition (VAL's mutex rule): read at the happening too.
+  const std::vector<FactId>& mentions = start ? a.start_mentions : a.end_mentions;
+  return !(a.mentions_given && absl::c_linear_search(mentions, link.fact));
 }
 
 }  // namespace

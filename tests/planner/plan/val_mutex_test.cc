@@ -1,0 +1,301 @@
+// VAL's mutual exclusion of happenings at one instant (issue 25, section 2;
+// planner/plan/README.md, "Mutex: what VAL reads"): a happening reads every fluent literal its
+// *written* condition mentions, also where the front end compiled the literal away on static
+// facts, and a conditional effect's condition only where the effect fires. Each rule is pinned
+// with a valid plan and a deliberately broken one, loaded and judged as `sextant validate` does
+// (plan text, variants chosen by execution, then the validator); and the planner's own plans
+// for such tasks must pass.
+
+#include <memory>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "planner/pddl/load.h"
+#include "planner/pddl/variants.h"
+#include "planner/plan/ipc_plan.h"
+#include "planner/plan/plan_reader.h"
+#include "planner/plan/validator.h"
+#include "planner/pop/planner.h"
+#include "planner/pop/schedule.h"
+
+namespace sextant::planner {
+namespace {
+
+using ::testing::HasSubstr;
+
+Task Load(const std::string& domain, const std::string& problem) {
+  absl::StatusOr<Task> task = pddl::LoadTask(domain, "domain.pddl", problem, "problem.pddl");
+  EXPECT_TRUE(task.ok()) << task.status();
+  return task.ok() ? *std::move(task) : Task{};
+}
+
+// As `sextant validate` judges a plan text: read by name, variants chosen by execution.
+ValidationReport ValidateText(const Task& task, const std::string& text) {
+  absl::StatusOr<IpcPlan> plan = ReadPlan(task, text, "test.plan");
+  EXPECT_TRUE(plan.ok()) << plan.status();
+  if (!plan.ok()) return {};
+  std::vector<pddl::PlannedAction> named;
+  for (const TimedAction& a : plan->actions) named.push_back({a.start, a.duration, a.action});
+  const std::vector<ActionId> chosen = pddl::ChooseVariants(task, named);
+  for (size_t i = 0; i < chosen.size(); ++i) plan->actions[i].action = chosen[i];
+  absl::StatusOr<ValidationReport> report = ValidatePlan(task, *plan);
+  EXPECT_TRUE(report.ok()) << report.status();
+  return report.ok() ? *report : ValidationReport{};
+}
+
+// Openstacks in small: a product is made once every order that includes it is started
+// (forall / imply on the static `includes`), shipping an order ends its `started`.
+constexpr char kStacksDomain[] = R"(
+(define (domain val-stacks)
+  (:requirements :typing :durative-actions :adl)
+  (:types order product)
+  (:predicates (includes ?o - order ?p - product) (started ?o - order) (made ?p - product)
+               (shipped ?o - order))
+  (:durative-action start-order
+    :parameters (?o - order)
+    :duration (= ?duration 1)
+    :condition (at start (not (started ?o)))
+    :effect (at end (started ?o)))
+  (:durative-action make-product
+    :parameters (?p - product)
+    :duration (= ?duration 2)
+    :condition (at start (forall (?o - order) (imply (includes ?o ?p) (started ?o))))
+    :effect (at end (made ?p)))
+  (:durative-action ship-order
+    :parameters (?o - order)
+    :duration (= ?duration 1)
+    :condition (and (at start (started ?o))
+                    (at start (forall (?p - product) (imply (includes ?o ?p) (made ?p)))))
+    :effect (and (at end (shipped ?o)) (at end (not (started ?o))))))
+)";
+
+constexpr char kStacksProblem[] = R"(
+(define (problem val-stacks-1) (:domain val-stacks)
+  (:objects o1 o2 - order p1 p2 - product)
+  (:init (includes o1 p1) (includes o2 p2))
+  (:goal (and (shipped o1) (shipped o2))))
+)";
+
+TEST(ValMutexTest, FrontEndKeepsTheLiteralsTheWrittenConditionMentions) {
+  const Task task = Load(kStacksDomain, kStacksProblem);
+  for (const GroundAction& a : task.actions) {
+    if (a.schema != "make-product" || a.args[0] != "p2") continue;
+    // Compiled: only (started o2) is needed; written: (started o1) is mentioned as well.
+    ASSERT_EQ(a.start_pos.size(), 1u);
+    EXPECT_EQ(FactToString(task.facts[a.start_pos[0]]), "(started o2)");
+    ASSERT_TRUE(a.mentions_given);
+    std::vector<std::string> mentioned;
+    for (FactId f : MutexReads(a, /*at_end=*/false)) mentioned.push_back(FactToString(task.facts[f]));
+    EXPECT_THAT(mentioned, ::testing::UnorderedElementsAre("(started o1)", "(started o2)"));
+    EXPECT_TRUE(MutexReads(a, /*at_end=*/true).empty());
+    return;
+  }
+  FAIL() << "no (make-product p2)";
+}
+
+// (make-product p2) does not need (started o1): (includes o1 p2) is false. VAL still reads
+// it, so the start may not share its instant with the end of (ship-order o1), which deletes it.
+TEST(ValMutexTest, ForallImplyDeleterAtTheSameInstantIsAMutexViolation) {
+  const Task task = Load(kStacksDomain, kStacksProblem);
+  const std::string head =
+      "0: (start-order o1) [1]\n"
+      "0: (start-order o2) [1]\n"
+      "1.001: (make-product p1) [2]\n"
+      "3.002: (ship-order o1) [1]\n";
+  const ValidationReport broken =
+      ValidateText(task, head + "4.002: (make-product p2) [2]\n6.003: (ship-order o2) [1]\n");
+  EXPECT_FALSE(broken.valid);
+  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
+  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(started o1)");
+  EXPECT_THAT(broken.message, HasSubstr("at 4.002: (make-product p2) start interferes with "
+                                        "(ship-order o1) end"));
+  EXPECT_THAT(broken.message, HasSubstr("(ship-order o1) end deletes (started o1), which "
+                                        "(make-product p2) start's condition mentions"));
+  const ValidationReport valid =
+      ValidateText(task, head + "4.003: (make-product p2) [2]\n6.004: (ship-order o2) [1]\n");
+  EXPECT_TRUE(valid.valid) << valid.message;
+}
+
+// The same with an adder: (start-order o1) ends, adding (started o1), as (make-product p2)
+// starts.
+TEST(ValMutexTest, ForallImplyAdderAtTheSameInstantIsAMutexViolation) {
+  const Task task = Load(kStacksDomain, kStacksProblem);
+  const std::string tail =
+      "3.502: (make-product p1) [2]\n"
+      "5.503: (ship-order o1) [1]\n"
+      "3.502: (ship-order o2) [1]\n";
+  const ValidationReport broken = ValidateText(
+      task, "0: (start-order o2) [1]\n0.5: (start-order o1) [1]\n1.5: (make-product p2) [2]\n" +
+                tail);
+  EXPECT_FALSE(broken.valid);
+  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
+  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(started o1)");
+  EXPECT_THAT(broken.message, HasSubstr("adds (started o1), which (make-product p2) start's "
+                                        "condition mentions"));
+  const ValidationReport valid = ValidateText(
+      task, "0: (start-order o2) [1]\n0.5: (start-order o1) [1]\n1.501: (make-product p2) [2]\n" +
+                tail);
+  EXPECT_TRUE(valid.valid) << valid.message;
+}
+
+// A disjunction: the variant the plan uses needs (pa) only, but VAL reads (pb) too.
+constexpr char kOrDomain[] = R"(
+(define (domain val-or)
+  (:requirements :durative-actions :adl)
+  (:predicates (pa) (pb) (used) (cleared))
+  (:durative-action use
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (or (pa) (pb)))
+    :effect (at end (used)))
+  (:durative-action clear-b
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (pb))
+    :effect (and (at start (not (pb))) (at end (cleared)))))
+)";
+
+constexpr char kOrProblem[] = R"(
+(define (problem val-or-1) (:domain val-or)
+  (:init (pa) (pb))
+  (:goal (and (used) (cleared))))
+)";
+
+TEST(ValMutexTest, EveryDisjunctIsReadNotOnlyTheOneThatHolds) {
+  const Task task = Load(kOrDomain, kOrProblem);
+  const ValidationReport broken = ValidateText(task, "0: (clear-b) [1]\n0: (use) [1]\n");
+  EXPECT_FALSE(broken.valid);
+  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
+  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(pb)");
+  const ValidationReport valid = ValidateText(task, "0: (clear-b) [1]\n0.001: (use) [1]\n");
+  EXPECT_TRUE(valid.valid) << valid.message;
+}
+
+// A conditional effect whose condition is false where the action starts: VAL reads neither
+// the condition nor the effect, so an adder of the condition may share the instant (the
+// variant that does not fire needs (not (pc)), which the validator does not count as a
+// read). Where the condition holds, it is read: a deleter at the same instant is a mutex.
+constexpr char kWhenDomain[] = R"(
+(define (domain val-when)
+  (:requirements :durative-actions :adl)
+  (:predicates (pc) (flag) (acted) (set) (unset))
+  (:durative-action act
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (not (acted)))
+    :effect (and (at end (acted)) (when (at start (pc)) (at start (flag)))))
+  (:durative-action set-c
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (not (pc)))
+    :effect (and (at start (pc)) (at end (set))))
+  (:durative-action unset-c
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (pc))
+    :effect (and (at start (not (pc))) (at end (unset)))))
+)";
+
+TEST(ValMutexTest, AConditionalEffectThatDoesNotFireReadsNothing) {
+  const Task task = Load(kWhenDomain, R"(
+(define (problem val-when-1) (:domain val-when)
+  (:init)
+  (:goal (and (acted) (set))))
+)");
+  const ValidationReport valid = ValidateText(task, "0: (set-c) [1]\n0: (act) [1]\n");
+  EXPECT_TRUE(valid.valid) << valid.message;
+  // (flag) did not happen: the effect did not fire.
+  for (FactId f : valid.final_facts) EXPECT_NE(FactToString(task.facts[f]), "(flag)");
+}
+
+TEST(ValMutexTest, AConditionalEffectThatFiresReadsItsCondition) {
+  const Task task = Load(kWhenDomain, R"(
+(define (problem val-when-2) (:domain val-when)
+  (:init (pc))
+  (:goal (and (acted) (unset) (flag))))
+)");
+  const ValidationReport broken = ValidateText(task, "0: (unset-c) [1]\n0: (act) [1]\n");
+  EXPECT_FALSE(broken.valid);
+  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
+  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(pc)");
+  const ValidationReport valid = ValidateText(task, "0: (act) [1]\n0.001: (unset-c) [1]\n");
+  EXPECT_TRUE(valid.valid) << valid.message;
+}
+
+// The planner: (ship-order o1) ends at 1.001 and (make-product p2) may start at 1.001 as far
+// as its compiled condition goes ((started o2) holds from 1 + epsilon). VAL's rule keeps them
+// apart, and the plan the planner makes must pass the VAL-rule validator. With the mentioned
+// literals stripped from the task (the old reading), the planner puts the two at one instant:
+// the test does bite.
+constexpr char kPlannerDomain[] = R"(
+(define (domain val-stacks-plan)
+  (:requirements :typing :durative-actions :adl)
+  (:types order product)
+  (:predicates (includes ?o - order ?p - product) (started ?o - order) (made ?p - product)
+               (shipped ?o - order))
+  (:durative-action start-order
+    :parameters (?o - order)
+    :duration (= ?duration 1)
+    :condition (at start (not (started ?o)))
+    :effect (at end (started ?o)))
+  (:durative-action make-product
+    :parameters (?p - product)
+    :duration (= ?duration 2)
+    :condition (and (at start (not (made ?p)))
+                    (at start (forall (?o - order) (imply (includes ?o ?p) (started ?o)))))
+    :effect (at end (made ?p)))
+  (:durative-action ship-order
+    :parameters (?o - order)
+    :duration (= ?duration 1.001)
+    :condition (and (at start (started ?o))
+                    (at start (forall (?p - product) (imply (includes ?o ?p) (made ?p)))))
+    :effect (and (at end (shipped ?o)) (at end (not (started ?o))))))
+)";
+
+constexpr char kPlannerProblem[] = R"(
+(define (problem val-stacks-plan-1) (:domain val-stacks-plan)
+  (:objects o1 o2 - order p1 p2 - product)
+  (:init (includes o1 p1) (includes o2 p2) (started o1) (made p1))
+  (:goal (and (shipped o1) (made p2)))
+  (:metric minimize (total-time)))
+)";
+
+absl::StatusOr<IpcPlan> PlanFor(const Task& task) {
+  auto shared = std::make_shared<const Task>(task);
+  absl::StatusOr<pop::SolveResult> result = pop::Solve(shared, pop::SolveOptions{});
+  if (!result.ok()) return result.status();
+  if (result->outcome != pop::Outcome::kSolved) return absl::NotFoundError(result->reason);
+  return pop::ToIpcPlan(result->plan);
+}
+
+TEST(ValMutexTest, PlannersPlanPassesTheValRuleValidator) {
+  const Task task = Load(kPlannerDomain, kPlannerProblem);
+  absl::StatusOr<IpcPlan> plan = PlanFor(task);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  absl::StatusOr<ValidationReport> report = ValidatePlan(task, *plan);
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_TRUE(report->valid) << report->message << "\n" << WritePlan(task, *plan);
+  // As text, through `sextant validate`'s path, too.
+  const ValidationReport reread = ValidateText(task, WritePlan(task, *plan));
+  EXPECT_TRUE(reread.valid) << reread.message;
+
+  // The old reading (compiled conditions only) puts the two at one instant, which VAL rejects.
+  Task stripped = task;
+  for (GroundAction& a : stripped.actions) {
+    a.mentions_given = false;
+    a.start_mentions.clear();
+    a.end_mentions.clear();
+  }
+  absl::StatusOr<IpcPlan> old_plan = PlanFor(stripped);
+  ASSERT_TRUE(old_plan.ok()) << old_plan.status();
+  absl::StatusOr<ValidationReport> old_report = ValidatePlan(task, *old_plan);
+  ASSERT_TRUE(old_report.ok()) << old_report.status();
+  EXPECT_FALSE(old_report->valid) << WritePlan(task, *old_plan);
+  EXPECT_EQ(old_report->violation, Violation::kInterference) << old_report->message;
+  // And no longer than one epsilon more than the old plan.
+  EXPECT_LE(report->makespan, old_report->makespan + task.epsilon);
+}
+
+}  // namespace
+}  // namespace sextant::planner
