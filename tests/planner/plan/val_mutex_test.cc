@@ -30,6 +30,11 @@ Task Load(const std::string& domain, const std::string& problem) {
   return task.ok() ? *std::move(task) : Task{};
 }
 
+// The fact a report names, "" when none.
+std::string FactOf(const Task& task, const ValidationReport& r) {
+  return r.fact >= 0 && static_cast<size_t>(r.fact) < task.facts.size() ? FactToString(task.facts[r.fact]) : "";
+}
+
 // As `sextant validate` judges a plan text: read by name, variants chosen by execution.
 ValidationReport ValidateText(const Task& task, const std::string& text) {
   absl::StatusOr<IpcPlan> plan = ReadPlan(task, text, "test.plan");
@@ -107,7 +112,7 @@ TEST(ValMutexTest, ForallImplyDeleterAtTheSameInstantIsAMutexViolation) {
       ValidateText(task, head + "4.002: (make-product p2) [2]\n6.003: (ship-order o2) [1]\n");
   EXPECT_FALSE(broken.valid);
   EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(started o1)");
+  EXPECT_EQ(FactOf(task, broken), "(started o1)");
   EXPECT_THAT(broken.message, HasSubstr("at 4.002: (make-product p2) start interferes with "
                                         "(ship-order o1) end"));
   EXPECT_THAT(broken.message, HasSubstr("(ship-order o1) end deletes (started o1), which "
@@ -130,7 +135,7 @@ TEST(ValMutexTest, ForallImplyAdderAtTheSameInstantIsAMutexViolation) {
                 tail);
   EXPECT_FALSE(broken.valid);
   EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(started o1)");
+  EXPECT_EQ(FactOf(task, broken), "(started o1)");
   EXPECT_THAT(broken.message, HasSubstr("adds (started o1), which (make-product p2) start's "
                                         "condition mentions"));
   const ValidationReport valid = ValidateText(
@@ -167,7 +172,7 @@ TEST(ValMutexTest, EveryDisjunctIsReadNotOnlyTheOneThatHolds) {
   const ValidationReport broken = ValidateText(task, "0: (clear-b) [1]\n0: (use) [1]\n");
   EXPECT_FALSE(broken.valid);
   EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(pb)");
+  EXPECT_EQ(FactOf(task, broken), "(pb)");
   const ValidationReport valid = ValidateText(task, "0: (clear-b) [1]\n0.001: (use) [1]\n");
   EXPECT_TRUE(valid.valid) << valid.message;
 }
@@ -218,7 +223,7 @@ TEST(ValMutexTest, AConditionalEffectThatFiresReadsItsCondition) {
   const ValidationReport broken = ValidateText(task, "0: (unset-c) [1]\n0: (act) [1]\n");
   EXPECT_FALSE(broken.valid);
   EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactToString(task.facts[broken.fact]), "(pc)");
+  EXPECT_EQ(FactOf(task, broken), "(pc)");
   const ValidationReport valid = ValidateText(task, "0: (act) [1]\n0.001: (unset-c) [1]\n");
   EXPECT_TRUE(valid.valid) << valid.message;
 }
