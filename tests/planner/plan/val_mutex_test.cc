@@ -228,6 +228,41 @@ TEST(ValMutexTest, AConditionalEffectThatFiresReadsItsCondition) {
   EXPECT_TRUE(valid.valid) << valid.message;
 }
 
+// PDDL 2.1's conditional effect across the interval, `(when (at start c) (at end e))`: VAL
+// reads c at the start whether or not it holds (the start marks its conditional effects'
+// at-start conditions), so here an adder of c at the start's instant is a mutex even though
+// the effect does not fire (compare AConditionalEffectThatDoesNotFireReadsNothing).
+constexpr char kAcrossDomain[] = R"(
+(define (domain val-when-across)
+  (:requirements :durative-actions :adl)
+  (:predicates (pc) (flag) (acted) (set))
+  (:durative-action act
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (not (acted)))
+    :effect (and (at end (acted)) (when (at start (pc)) (at end (flag)))))
+  (:durative-action set-c
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (not (pc)))
+    :effect (and (at start (pc)) (at end (set)))))
+)";
+
+TEST(ValMutexTest, AnAtStartConditionOfAtEndEffectsIsReadEitherWay) {
+  const Task task = Load(kAcrossDomain, R"(
+(define (problem val-when-across-1) (:domain val-when-across)
+  (:init)
+  (:goal (and (acted) (set))))
+)");
+  const ValidationReport broken = ValidateText(task, "0: (set-c) [1]\n0: (act) [1]\n");
+  EXPECT_FALSE(broken.valid);
+  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
+  EXPECT_EQ(FactOf(task, broken), "(pc)");
+  const ValidationReport valid = ValidateText(task, "0: (act) [1]\n0.001: (set-c) [1]\n");
+  EXPECT_TRUE(valid.valid) << valid.message;
+  for (FactId f : valid.final_facts) EXPECT_NE(FactToString(task.facts[f]), "(flag)");
+}
+
 // The planner: (ship-order o1) ends at 1.001 and (make-product p2) may start at 1.001 as far
 // as its compiled condition goes ((started o2) holds from 1 + epsilon). VAL's rule keeps them
 // apart, and the plan the planner makes must pass the VAL-rule validator. With the mentioned
