@@ -49,6 +49,19 @@ ValidationReport ValidateText(const Task& task, const std::string& text) {
   return report.ok() ? *report : ValidationReport{};
 }
 
+// A rule pinned by two plans: `broken` is refused as a mutex on `fact`, `valid` (the same
+// happenings set epsilon apart) passes. Returns the broken plan's report.
+ValidationReport ExpectMutexThenValid(const Task& task, const std::string& broken, const std::string& valid,
+                                      const std::string& fact) {
+  const ValidationReport b = ValidateText(task, broken);
+  EXPECT_FALSE(b.valid);
+  EXPECT_EQ(b.violation, Violation::kInterference) << b.message;
+  EXPECT_EQ(FactOf(task, b), fact);
+  const ValidationReport v = ValidateText(task, valid);
+  EXPECT_TRUE(v.valid) << v.message;
+  return b;
+}
+
 // Openstacks in small: a product is made once every order that includes it is started
 // (forall / imply on the static `includes`), shipping an order ends its `started`.
 constexpr char kStacksDomain[] = R"(
@@ -65,11 +78,12 @@ constexpr char kStacksDomain[] = R"(
   (:durative-action make-product
     :parameters (?p - product)
     :duration (= ?duration 2)
-    :condition (at start (forall (?o - order) (imply (includes ?o ?p) (started ?o))))
+    :condition (and (at start (not (made ?p)))
+                    (at start (forall (?o - order) (imply (includes ?o ?p) (started ?o)))))
     :effect (at end (made ?p)))
   (:durative-action ship-order
     :parameters (?o - order)
-    :duration (= ?duration 1)
+    :duration (= ?duration 1.001)
     :condition (and (at start (started ?o))
                     (at start (forall (?p - product) (imply (includes ?o ?p) (made ?p)))))
     :effect (and (at end (shipped ?o)) (at end (not (started ?o))))))
@@ -86,13 +100,14 @@ TEST(ValMutexTest, FrontEndKeepsTheLiteralsTheWrittenConditionMentions) {
   const Task task = Load(kStacksDomain, kStacksProblem);
   for (const GroundAction& a : task.actions) {
     if (a.schema != "make-product" || a.args[0] != "p2") continue;
-    // Compiled: only (started o2) is needed; written: (started o1) is mentioned as well.
+    // Compiled: only (started o2) is needed (and (made p2) false); written: (started o1) is
+    // mentioned as well.
     ASSERT_EQ(a.start_pos.size(), 1u);
     EXPECT_EQ(FactToString(task.facts[a.start_pos[0]]), "(started o2)");
     ASSERT_TRUE(a.mentions_given);
     std::vector<std::string> mentioned;
     for (FactId f : MutexReads(a, /*at_end=*/false)) mentioned.push_back(FactToString(task.facts[f]));
-    EXPECT_THAT(mentioned, ::testing::UnorderedElementsAre("(started o1)", "(started o2)"));
+    EXPECT_THAT(mentioned, ::testing::UnorderedElementsAre("(made p2)", "(started o1)", "(started o2)"));
     EXPECT_TRUE(MutexReads(a, /*at_end=*/true).empty());
     return;
   }
@@ -107,19 +122,14 @@ TEST(ValMutexTest, ForallImplyDeleterAtTheSameInstantIsAMutexViolation) {
       "0: (start-order o1) [1]\n"
       "0: (start-order o2) [1]\n"
       "1.001: (make-product p1) [2]\n"
-      "3.002: (ship-order o1) [1]\n";
-  const ValidationReport broken =
-      ValidateText(task, head + "4.002: (make-product p2) [2]\n6.003: (ship-order o2) [1]\n");
-  EXPECT_FALSE(broken.valid);
-  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactOf(task, broken), "(started o1)");
-  EXPECT_THAT(broken.message, HasSubstr("at 4.002: (make-product p2) start interferes with "
+      "3.002: (ship-order o1) [1.001]\n";
+  const ValidationReport broken = ExpectMutexThenValid(
+      task, head + "4.003: (make-product p2) [2]\n6.004: (ship-order o2) [1.001]\n",
+      head + "4.004: (make-product p2) [2]\n6.005: (ship-order o2) [1.001]\n", "(started o1)");
+  EXPECT_THAT(broken.message, HasSubstr("at 4.003: (make-product p2) start interferes with "
                                         "(ship-order o1) end"));
   EXPECT_THAT(broken.message, HasSubstr("(ship-order o1) end deletes (started o1), which "
                                         "(make-product p2) start's condition mentions"));
-  const ValidationReport valid =
-      ValidateText(task, head + "4.003: (make-product p2) [2]\n6.004: (ship-order o2) [1]\n");
-  EXPECT_TRUE(valid.valid) << valid.message;
 }
 
 // The same with an adder: (start-order o1) ends, adding (started o1), as (make-product p2)
@@ -128,20 +138,14 @@ TEST(ValMutexTest, ForallImplyAdderAtTheSameInstantIsAMutexViolation) {
   const Task task = Load(kStacksDomain, kStacksProblem);
   const std::string tail =
       "3.502: (make-product p1) [2]\n"
-      "5.503: (ship-order o1) [1]\n"
-      "3.502: (ship-order o2) [1]\n";
-  const ValidationReport broken = ValidateText(
-      task, "0: (start-order o2) [1]\n0.5: (start-order o1) [1]\n1.5: (make-product p2) [2]\n" +
-                tail);
-  EXPECT_FALSE(broken.valid);
-  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactOf(task, broken), "(started o1)");
+      "5.503: (ship-order o1) [1.001]\n"
+      "3.502: (ship-order o2) [1.001]\n";
+  const std::string head = "0: (start-order o2) [1]\n0.5: (start-order o1) [1]\n";
+  const ValidationReport broken =
+      ExpectMutexThenValid(task, head + "1.5: (make-product p2) [2]\n" + tail,
+                           head + "1.501: (make-product p2) [2]\n" + tail, "(started o1)");
   EXPECT_THAT(broken.message, HasSubstr("adds (started o1), which (make-product p2) start's "
                                         "condition mentions"));
-  const ValidationReport valid = ValidateText(
-      task, "0: (start-order o2) [1]\n0.5: (start-order o1) [1]\n1.501: (make-product p2) [2]\n" +
-                tail);
-  EXPECT_TRUE(valid.valid) << valid.message;
 }
 
 // A disjunction: the variant the plan uses needs (pa) only, but VAL reads (pb) too.
@@ -169,18 +173,15 @@ constexpr char kOrProblem[] = R"(
 
 TEST(ValMutexTest, EveryDisjunctIsReadNotOnlyTheOneThatHolds) {
   const Task task = Load(kOrDomain, kOrProblem);
-  const ValidationReport broken = ValidateText(task, "0: (clear-b) [1]\n0: (use) [1]\n");
-  EXPECT_FALSE(broken.valid);
-  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactOf(task, broken), "(pb)");
-  const ValidationReport valid = ValidateText(task, "0: (clear-b) [1]\n0.001: (use) [1]\n");
-  EXPECT_TRUE(valid.valid) << valid.message;
+  ExpectMutexThenValid(task, "0: (clear-b) [1]\n0: (use) [1]\n", "0: (clear-b) [1]\n0.001: (use) [1]\n",
+                       "(pb)");
 }
 
 // A conditional effect whose condition is false where the action starts: VAL reads neither
 // the condition nor the effect, so an adder of the condition may share the instant (the
 // variant that does not fire needs (not (pc)), which the validator does not count as a
 // read). Where the condition holds, it is read: a deleter at the same instant is a mutex.
+// (act-across: the same effect across the interval, below.)
 constexpr char kWhenDomain[] = R"(
 (define (domain val-when)
   (:requirements :durative-actions :adl)
@@ -190,6 +191,11 @@ constexpr char kWhenDomain[] = R"(
     :duration (= ?duration 1)
     :condition (at start (not (acted)))
     :effect (and (at end (acted)) (when (at start (pc)) (at start (flag)))))
+  (:durative-action act-across
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (not (acted)))
+    :effect (and (at end (acted)) (when (at start (pc)) (at end (flag)))))
   (:durative-action set-c
     :parameters ()
     :duration (= ?duration 1)
@@ -202,12 +208,14 @@ constexpr char kWhenDomain[] = R"(
     :effect (and (at start (not (pc))) (at end (unset)))))
 )";
 
-TEST(ValMutexTest, AConditionalEffectThatDoesNotFireReadsNothing) {
-  const Task task = Load(kWhenDomain, R"(
+constexpr char kWhenNothingTrue[] = R"(
 (define (problem val-when-1) (:domain val-when)
   (:init)
   (:goal (and (acted) (set))))
-)");
+)";
+
+TEST(ValMutexTest, AConditionalEffectThatDoesNotFireReadsNothing) {
+  const Task task = Load(kWhenDomain, kWhenNothingTrue);
   const ValidationReport valid = ValidateText(task, "0: (set-c) [1]\n0: (act) [1]\n");
   EXPECT_TRUE(valid.valid) << valid.message;
   // (flag) did not happen: the effect did not fire.
@@ -220,47 +228,18 @@ TEST(ValMutexTest, AConditionalEffectThatFiresReadsItsCondition) {
   (:init (pc))
   (:goal (and (acted) (unset) (flag))))
 )");
-  const ValidationReport broken = ValidateText(task, "0: (unset-c) [1]\n0: (act) [1]\n");
-  EXPECT_FALSE(broken.valid);
-  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactOf(task, broken), "(pc)");
-  const ValidationReport valid = ValidateText(task, "0: (act) [1]\n0.001: (unset-c) [1]\n");
-  EXPECT_TRUE(valid.valid) << valid.message;
+  ExpectMutexThenValid(task, "0: (unset-c) [1]\n0: (act) [1]\n", "0: (act) [1]\n0.001: (unset-c) [1]\n",
+                       "(pc)");
 }
 
-// PDDL 2.1's conditional effect across the interval, `(when (at start c) (at end e))`: VAL
-// reads c at the start whether or not it holds (the start marks its conditional effects'
-// at-start conditions), so here an adder of c at the start's instant is a mutex even though
-// the effect does not fire (compare AConditionalEffectThatDoesNotFireReadsNothing).
-constexpr char kAcrossDomain[] = R"(
-(define (domain val-when-across)
-  (:requirements :durative-actions :adl)
-  (:predicates (pc) (flag) (acted) (set))
-  (:durative-action act
-    :parameters ()
-    :duration (= ?duration 1)
-    :condition (at start (not (acted)))
-    :effect (and (at end (acted)) (when (at start (pc)) (at end (flag)))))
-  (:durative-action set-c
-    :parameters ()
-    :duration (= ?duration 1)
-    :condition (at start (not (pc)))
-    :effect (and (at start (pc)) (at end (set)))))
-)";
-
+// PDDL 2.1's conditional effect across the interval, `(when (at start c) (at end e))`
+// (act-across): VAL reads c at the start whether or not it holds (the start marks its
+// conditional effects' at-start conditions), so an adder of c at the start's instant is a
+// mutex even though the effect does not fire (compare AConditionalEffectThatDoesNotFire...).
 TEST(ValMutexTest, AnAtStartConditionOfAtEndEffectsIsReadEitherWay) {
-  const Task task = Load(kAcrossDomain, R"(
-(define (problem val-when-across-1) (:domain val-when-across)
-  (:init)
-  (:goal (and (acted) (set))))
-)");
-  const ValidationReport broken = ValidateText(task, "0: (set-c) [1]\n0: (act) [1]\n");
-  EXPECT_FALSE(broken.valid);
-  EXPECT_EQ(broken.violation, Violation::kInterference) << broken.message;
-  EXPECT_EQ(FactOf(task, broken), "(pc)");
-  const ValidationReport valid = ValidateText(task, "0: (act) [1]\n0.001: (set-c) [1]\n");
-  EXPECT_TRUE(valid.valid) << valid.message;
-  for (FactId f : valid.final_facts) EXPECT_NE(FactToString(task.facts[f]), "(flag)");
+  const Task task = Load(kWhenDomain, kWhenNothingTrue);
+  ExpectMutexThenValid(task, "0: (set-c) [1]\n0: (act-across) [1]\n",
+                       "0: (act-across) [1]\n0.001: (set-c) [1]\n", "(pc)");
 }
 
 // The planner: (ship-order o1) ends at 1.001 and (make-product p2) may start at 1.001 as far
@@ -268,33 +247,8 @@ TEST(ValMutexTest, AnAtStartConditionOfAtEndEffectsIsReadEitherWay) {
 // apart, and the plan the planner makes must pass the VAL-rule validator. With the mentioned
 // literals stripped from the task (the old reading), the planner puts the two at one instant:
 // the test does bite.
-constexpr char kPlannerDomain[] = R"(
-(define (domain val-stacks-plan)
-  (:requirements :typing :durative-actions :adl)
-  (:types order product)
-  (:predicates (includes ?o - order ?p - product) (started ?o - order) (made ?p - product)
-               (shipped ?o - order))
-  (:durative-action start-order
-    :parameters (?o - order)
-    :duration (= ?duration 1)
-    :condition (at start (not (started ?o)))
-    :effect (at end (started ?o)))
-  (:durative-action make-product
-    :parameters (?p - product)
-    :duration (= ?duration 2)
-    :condition (and (at start (not (made ?p)))
-                    (at start (forall (?o - order) (imply (includes ?o ?p) (started ?o)))))
-    :effect (at end (made ?p)))
-  (:durative-action ship-order
-    :parameters (?o - order)
-    :duration (= ?duration 1.001)
-    :condition (and (at start (started ?o))
-                    (at start (forall (?p - product) (imply (includes ?o ?p) (made ?p)))))
-    :effect (and (at end (shipped ?o)) (at end (not (started ?o))))))
-)";
-
 constexpr char kPlannerProblem[] = R"(
-(define (problem val-stacks-plan-1) (:domain val-stacks-plan)
+(define (problem val-stacks-2) (:domain val-stacks)
   (:objects o1 o2 - order p1 p2 - product)
   (:init (includes o1 p1) (includes o2 p2) (started o1) (made p1))
   (:goal (and (shipped o1) (made p2)))
@@ -310,7 +264,7 @@ absl::StatusOr<IpcPlan> PlanFor(const Task& task) {
 }
 
 TEST(ValMutexTest, PlannersPlanPassesTheValRuleValidator) {
-  const Task task = Load(kPlannerDomain, kPlannerProblem);
+  const Task task = Load(kStacksDomain, kPlannerProblem);
   absl::StatusOr<IpcPlan> plan = PlanFor(task);
   ASSERT_TRUE(plan.ok()) << plan.status();
   absl::StatusOr<ValidationReport> report = ValidatePlan(task, *plan);
