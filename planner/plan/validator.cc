@@ -80,7 +80,8 @@ class Validator {
   const bool check_goals_;
 
   std::vector<Event> events_;
-  // MutexReads of the actions the plan and the running actions use, [0] starts, [1] ends.
+  // MutexReads per action instance (Owner: plan index, then running index), [0] at its
+  // start, [1] at its end.
   std::vector<std::vector<FactId>> reads_[2];
   std::vector<char> state_;
   std::vector<double> values_;  // numeric fluents (empty without numbers)
@@ -186,19 +187,19 @@ EventView Validator::View(const Event& e) const {
     v.til_fact = til.fact;
     return v;
   }
-  const ActionId id = static_cast<ActionId>(a - task_.actions.data());
+  const int owner = Owner(e);
   if (e.source == Source::kPlanStart) {
     v.pre_pos = a->start_pos;
     v.pre_neg = a->start_neg;
     v.add = a->start_add;
     v.del = a->start_del;
-    v.reads = reads_[0][id];
+    v.reads = reads_[0][owner];
   } else {
     v.pre_pos = a->end_pos;
     v.pre_neg = a->end_neg;
     v.add = a->end_add;
     v.del = a->end_del;
-    v.reads = reads_[1][id];
+    v.reads = reads_[1][owner];
   }
   return v;
 }
@@ -502,13 +503,15 @@ absl::StatusOr<ValidationReport> Validator::Run() {
   state_.assign(task_.facts.size(), 0);
   for (FactId f : from_.facts) state_[f] = 1;
   values_ = from_.values.empty() ? task_.fluent_init : from_.values;
-  for (auto& r : reads_) r.assign(task_.actions.size(), {});
-  const auto cache_reads = [&](ActionId a) {
-    if (reads_[0][a].empty()) reads_[0][a] = MutexReads(task_.actions[a], /*at_end=*/false);
-    if (reads_[1][a].empty()) reads_[1][a] = MutexReads(task_.actions[a], /*at_end=*/true);
-  };
-  for (const TimedAction& a : plan_.actions) cache_reads(a.action);
-  for (const RunningAction& r : from_.running) cache_reads(r.action);
+  for (int end = 0; end < 2; ++end) {
+    reads_[end].clear();
+    for (const TimedAction& a : plan_.actions) {
+      reads_[end].push_back(MutexReads(task_.actions[a.action], end == 1));
+    }
+    for (const RunningAction& r : from_.running) {
+      reads_[end].push_back(MutexReads(task_.actions[r.action], end == 1));
+    }
+  }
   BuildEvents();
   const auto finish = [&]() {
     for (size_t f = 0; f < state_.size(); ++f) {
