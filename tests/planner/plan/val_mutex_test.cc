@@ -66,7 +66,7 @@ ValidationReport ExpectMutexThenValid(const Task& task, const std::string& broke
 // (forall / imply on the static `includes`), shipping an order ends its `started`.
 constexpr char kStacksDomain[] = R"(
 (define (domain val-stacks)
-  (:requirements :typing :durative-actions :adl)
+  (:requirements :typing :durative-actions :adl :timed-initial-literals)
   (:types order product)
   (:predicates (includes ?o - order ?p - product) (started ?o - order) (made ?p - product)
                (shipped ?o - order))
@@ -146,6 +146,20 @@ TEST(ValMutexTest, ForallImplyAdderAtTheSameInstantIsAMutexViolation) {
                            head + "1.501: (make-product p2) [2]\n" + tail, "(started o1)");
   EXPECT_THAT(broken.message, HasSubstr("adds (started o1), which (make-product p2) start's "
                                         "condition mentions"));
+}
+
+// A timed literal is a happening too: one that deletes (started o1) at 2 meets the start of
+// (make-product p2) at 2.
+TEST(ValMutexTest, ATimedLiteralOnAMentionedLiteralIsAMutexToo) {
+  const Task task = Load(kStacksDomain, R"(
+(define (problem val-stacks-til) (:domain val-stacks)
+  (:objects o1 o2 - order p1 p2 - product)
+  (:init (includes o1 p1) (includes o2 p2) (started o1) (started o2) (at 2 (not (started o1))))
+  (:goal (made p2)))
+)");
+  const ValidationReport broken = ExpectMutexThenValid(task, "2: (make-product p2) [2]\n",
+                                                       "2.001: (make-product p2) [2]\n", "(started o1)");
+  EXPECT_THAT(broken.message, HasSubstr("timed literal (not (started o1))"));
 }
 
 // A disjunction: the variant the plan uses needs (pa) only, but VAL reads (pb) too.
