@@ -160,22 +160,53 @@ absl::StatusOr<Dnf> AdlGrounder::Not(const Dnf& d) const {
 
 void AdlGrounder::Mentions(const Formula& f, When when, std::vector<ObjectId>* binding,
                            std::vector<GroundLit>* out) {
+  VisitLiterals(f, binding, [&](const Literal& l, const std::vector<ObjectId>& b) {
+    const LiteralValue v = oracle_(l, b);
+    if (v.kind == LiteralValue::Kind::kFluent && v.fact >= 0) out->push_back(GroundLit{when, v.fact, true});
+  });
+}
+
+void AdlGrounder::VisitLiterals(const Formula& f, std::vector<ObjectId>* binding,
+                                const std::function<void(const Literal&, const std::vector<ObjectId>&)>& visit) {
   switch (f.kind) {
-    case Formula::Kind::kLiteral: {
-      const LiteralValue v = oracle_(f.literal, *binding);
-      if (v.kind == LiteralValue::Kind::kFluent && v.fact >= 0) out->push_back(GroundLit{when, v.fact, true});
+    case Formula::Kind::kLiteral:
+      visit(f.literal, *binding);
       return;
-    }
     case Formula::Kind::kAnd:
     case Formula::Kind::kOr:
-      for (const Formula& c : f.children) Mentions(c, when, binding, out);
+      for (const Formula& c : f.children) VisitLiterals(c, binding, visit);
       return;
     case Formula::Kind::kForall:
     case Formula::Kind::kExists:
       ForEachAssignment(f.vars, 0, binding, [&] {
-        Mentions(f.children[0], when, binding, out);
+        VisitLiterals(f.children[0], binding, visit);
         return true;
       });
+      return;
+  }
+}
+
+void AdlGrounder::VisitEffectLiterals(const EffectTree& t, std::vector<ObjectId>* binding,
+                                      const std::function<void(const Literal&, const std::vector<ObjectId>&)>& effect,
+                                      const std::function<void(const Literal&, const std::vector<ObjectId>&)>& condition) {
+  switch (t.kind) {
+    case EffectTree::Kind::kLiteral:
+      effect(t.literal, *binding);
+      return;
+    case EffectTree::Kind::kAnd:
+      for (const EffectTree& c : t.children) VisitEffectLiterals(c, binding, effect, condition);
+      return;
+    case EffectTree::Kind::kForall:
+      ForEachAssignment(t.vars, 0, binding, [&] {
+        VisitEffectLiterals(t.children[0], binding, effect, condition);
+        return true;
+      });
+      return;
+    case EffectTree::Kind::kWhen:
+      for (const TimedFormula& c : t.condition) VisitLiterals(c.formula, binding, condition);
+      VisitEffectLiterals(t.children[0], binding, effect, condition);
+      return;
+    case EffectTree::Kind::kNumeric:
       return;
   }
 }
@@ -261,7 +292,10 @@ absl::Status AdlGrounder::ExpandUnder(const EffectTree& t, const Dnf& condition,
   switch (t.kind) {
     case EffectTree::Kind::kLiteral: {
       const LiteralValue v = oracle_(t.literal, *binding);
-      if (v.kind != LiteralValue::Kind::kFluent || v.fact < 0 || !v.reachable) return absl::OkStatus();
+      // A delete of a fact never true changes no state, but VAL's mutex rule sees it.
+      if (v.kind != LiteralValue::Kind::kFluent || v.fact < 0 || (!v.reachable && t.literal.positive)) {
+        return absl::OkStatus();
+      }
       auto it = std::find_if(out->begin(), out->end(),
                              [&](const ConditionalEffect& e) { return e.condition == condition; });
       if (it == out->end()) {

@@ -80,10 +80,20 @@ class AdlGrounder {
   // statically false counts); facts the grounder never met are left out. Appended to `out`
   // as literals at `when`.
   void Mentions(const Formula& f, When when, std::vector<ObjectId>* binding, std::vector<GroundLit>* out);
+  // Calls `visit(literal, binding)` for every literal of the formula, quantifiers expanded
+  // (what Mentions reads, before the facts have ids).
+  void VisitLiterals(const Formula& f, std::vector<ObjectId>* binding,
+                     const std::function<void(const Literal&, const std::vector<ObjectId>&)>& visit);
+  // The same for an effect tree: `effect` for its effect literals, `condition` for the literals
+  // of its `when` conditions.
+  void VisitEffectLiterals(const EffectTree& t, std::vector<ObjectId>* binding,
+                           const std::function<void(const Literal&, const std::vector<ObjectId>&)>& effect,
+                           const std::function<void(const Literal&, const std::vector<ObjectId>&)>& condition);
   // The formula as a Dnf over reachable fluent facts, each literal at `when`.
   absl::StatusOr<Dnf> ToDnf(const Formula& f, When when, std::vector<ObjectId>* binding);
   // The effects of `t`, grouped by condition (the unconditional ones under {{}}), appended to
-  // `out`. Effects on facts the grounder never reached are left out (vacuous deletes).
+  // `out`. Deletes of facts that are never true are kept when the grounder has met the fact
+  // (they still meet VAL's mutex rule); other effects on facts it never reached are left out.
   absl::Status Expand(const EffectTree& t, std::vector<ObjectId>* binding, std::vector<ConditionalEffect>* out);
 
   absl::StatusOr<Dnf> And(const Dnf& a, const Dnf& b) const;

@@ -853,6 +853,11 @@ class Grounder {
       task.schemas.push_back(SchemaInfo{s.name, static_cast<int32_t>(s.param_names.size())});
     }
 
+    // ADL actions: the facts their written conditions mention and their deletes, also where no
+    // action ever makes them true, get ids (never true, unreachable), so that VAL's mutex rule
+    // sees a delete of one against a condition that mentions it (planner/plan/README.md).
+    InternAdlLiterals();
+    if (!status_.ok()) return status_;
     // Facts sorted by predicate, then arguments (declaration order): deterministic and
     // independent of the order in which the fixpoint happened to reach them.
     std::vector<int32_t> order(fact_key_.size());
@@ -963,6 +968,34 @@ class Grounder {
     return task;
   }
 
+  void InternAdlLiterals() {
+    for (const Recorded& r : recorded_) {
+      const Schema& s = domain_.schemas[r.schema];
+      if (!s.HasAdl()) continue;
+      const auto intern = [&](const Literal& l, const std::vector<ObjectId>& binding) {
+        if (!IsStatic(l.atom.predicate)) Intern(GroundKey(l.atom, binding));
+      };
+      for (int w : {kAtStart, kAtEnd}) {
+        for (const Literal& l : s.conditions[w]) intern(l, r.args);
+      }
+      for (int k = 0; k < 2; ++k) {
+        for (const Literal& l : s.effects[k]) {
+          if (!l.positive) intern(l, r.args);
+        }
+      }
+      AdlGrounder& adl = Adl(r.schema);
+      std::vector<ObjectId> b = ExtendedBinding(s, r.args);
+      for (const TimedFormula& f : s.formulas) {
+        if (f.when != kOverAll) adl.VisitLiterals(f.formula, &b, intern);
+      }
+      const auto intern_delete = [&](const Literal& l, const std::vector<ObjectId>& binding) {
+        if (!l.positive) intern(l, binding);
+      };
+      for (const EffectTree& t : s.effect_trees) adl.VisitEffectLiterals(t, &b, intern_delete, intern);
+      if (!status_.ok()) return;
+    }
+  }
+
   // A ground action of an ADL schema, compiled into the variants the Task can represent: one
   // per alternative of the disjunctive normal form of its conditions, times, for each group of
   // conditional effects under one condition that is not decided statically, a variant where
@@ -1027,7 +1060,8 @@ class Grounder {
     for (int k = 0; k < 2; ++k) {
       for (const Literal& l : s.effects[k]) {
         auto it = fact_id_.find(GroundKey(l.atom, r.args));
-        if (it == fact_id_.end() || !reachable_[it->second]) continue;
+        // A delete of a fact never true is kept: VAL's mutex rule sees it.
+        if (it == fact_id_.end() || (!reachable_[it->second] && l.positive)) continue;
         base.effects.push_back(GroundLit{k, it->second, l.positive});
       }
     }

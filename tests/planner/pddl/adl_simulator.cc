@@ -60,25 +60,36 @@ class Simulator {
       times.insert(r.end);
     }
     for (Time t : times) {
-      // Conditions of every happening at t, on the state before them.
-      for (Running& r : running) {
+      // Conditions of every happening at t, on the state before them; what each reads for
+      // VAL's mutex rule (snaps: 2 * running index + 0 at start, 1 at end).
+      std::map<int, std::set<Key>> reads, snap_adds, snap_dels;
+      for (size_t i = 0; i < running.size(); ++i) {
+        Running& r = running[i];
         const bool starts = r.start == t, ends = r.end == t;
         if (starts && !Holds(r, kAtStart)) return absl::StrCat(r.name, ": at-start condition fails at ", t);
         if (ends && !Holds(r, kAtEnd)) return absl::StrCat(r.name, ": at-end condition fails at ", t);
         if (starts) Collect(r);
+        if (starts) Reads(r, kAtStart, &reads[2 * static_cast<int>(i)]);
+        if (ends) Reads(r, kAtEnd, &reads[2 * static_cast<int>(i) + 1]);
         if (starts) DecideConditions(r, kAtStart);
         if (ends) DecideConditions(r, kAtEnd);
       }
       std::vector<Key> adds, dels;
-      for (Running& r : running) {
+      for (size_t i = 0; i < running.size(); ++i) {
+        Running& r = running[i];
         for (int k = 0; k < 2; ++k) {
           if ((k == 0 ? r.start : r.end) != t) continue;
+          const size_t first_add = adds.size(), first_del = dels.size();
           for (const Literal& l : r.schema->effects[k]) (l.positive ? adds : dels).push_back(KeyOf(l.atom, r.binding));
           for (const Pending& p : r.pending) {
             if (p.time == k && p.conditions.empty()) (p.literal.positive ? adds : dels).push_back(KeyOf(p.literal.atom, p.binding));
           }
+          const int snap = 2 * static_cast<int>(i) + k;
+          snap_adds[snap].insert(adds.begin() + static_cast<std::ptrdiff_t>(first_add), adds.end());
+          snap_dels[snap].insert(dels.begin() + static_cast<std::ptrdiff_t>(first_del), dels.end());
         }
       }
+      if (std::string m = Mutex(running, t, reads, snap_adds, snap_dels); !m.empty()) return m;
       for (const Key& k : dels) state_.erase(k);
       for (const Key& k : adds) state_.insert(k);
       for (Running& r : running) {
@@ -146,6 +157,68 @@ class Simulator {
       if (f.when == when && !Eval(*r.schema, f.formula, r.binding)) return false;
     }
     return true;
+  }
+
+  // VAL's mutex rule at one instant: one snap reads (every literal its written condition
+  // mentions) what another adds or deletes, or one adds what another deletes.
+  std::string Mutex(const std::vector<Running>& running, Time t, std::map<int, std::set<Key>>& reads,
+                    std::map<int, std::set<Key>>& adds, std::map<int, std::set<Key>>& dels) const {
+    const auto meets = [](const std::set<Key>& a, const std::set<Key>& b) {
+      return std::any_of(a.begin(), a.end(), [&](const Key& k) { return b.contains(k); });
+    };
+    for (const auto& [a, unused_a] : adds) {
+      for (const auto& [b, unused_b] : adds) {
+        if (a / 2 == b / 2) continue;  // one action's start and end
+        if (meets(reads[a], adds[b]) || meets(reads[a], dels[b]) || meets(adds[a], dels[b])) {
+          return absl::StrCat("mutex at ", t, ": ", running[a / 2].name, a % 2 ? " end" : " start", " and ",
+                              running[b / 2].name, b % 2 ? " end" : " start");
+        }
+      }
+    }
+    return "";
+  }
+
+  // Every literal `f` mentions, quantifiers expanded over the objects, nothing decided.
+  void Mention(const Schema& s, const Formula& f, std::vector<ObjectId>& b, std::set<Key>* out) const {
+    switch (f.kind) {
+      case Formula::Kind::kLiteral:
+        if (f.literal.atom.predicate != kEquality) out->insert(KeyOf(f.literal.atom, b));
+        return;
+      case Formula::Kind::kAnd:
+      case Formula::Kind::kOr:
+        for (const Formula& c : f.children) Mention(s, c, b, out);
+        return;
+      case Formula::Kind::kForall:
+      case Formula::Kind::kExists:
+        ForAll(s, f.vars, 0, b, [&] {
+          Mention(s, f.children[0], b, out);
+          return true;
+        });
+        return;
+    }
+  }
+
+  // What the snap at `when` reads: its written conditions; the conditions at `when` of the
+  // conditional effects still pending, where they hold (a condition of an effect at the same
+  // snap) or always (an at-start condition of an at-end effect).
+  void Reads(Running& r, When when, std::set<Key>* out) const {
+    for (const Literal& l : r.schema->conditions[when]) {
+      if (l.atom.predicate != kEquality) out->insert(KeyOf(l.atom, r.binding));
+    }
+    for (const TimedFormula& f : r.schema->formulas) {
+      if (f.when == when) Mention(*r.schema, f.formula, r.binding, out);
+    }
+    const int time = when == kAtStart ? 0 : 1;
+    for (Pending& p : r.pending) {
+      bool fires = true;
+      for (const TimedFormula* c : p.conditions) {
+        if (c->when == when) fires = fires && Eval(*r.schema, c->formula, p.binding);
+      }
+      if (!fires && p.time == time) continue;
+      for (const TimedFormula* c : p.conditions) {
+        if (c->when == when) Mention(*r.schema, c->formula, p.binding, out);
+      }
+    }
   }
 
   // The effect literals of the action's trees, each with the conditions that guard it.

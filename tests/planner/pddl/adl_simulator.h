@@ -7,6 +7,10 @@
 // decided at their happenings. Happenings at one time are simultaneous: all their conditions
 // are checked on the state before them, then deletes and adds apply (adds win). Over-all
 // conditions are checked after every happening inside the action's interval, goals at the end.
+// Two happenings at one time must not be mutex by VAL's rule, decided on the written formulas:
+// one reads (every literal its condition mentions, quantifiers expanded, nothing decided away;
+// a conditional effect's condition where it fires, or always for an at-start condition of an
+// at-end effect) what the other adds or deletes, or adds what the other deletes.
 // Timed initial literals are not simulated (the ADL examples have none).
 
 #include <string>

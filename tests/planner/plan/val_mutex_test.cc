@@ -162,6 +162,36 @@ TEST(ValMutexTest, ATimedLiteralOnAMentionedLiteralIsAMutexToo) {
   EXPECT_THAT(broken.message, HasSubstr("timed literal (not (started o1))"));
 }
 
+// A delete of a fact that is never true changes nothing, but VAL still sees it: (clean)'s end
+// deletes every (ghost ?x), which (enter)'s written condition mentions. The shape of the
+// airfield example's plan before the fix (examples/features/adl-ground-traffic: (park b g2)
+// ended deleting (blocked g1 b), never true, as (move a s3 g1) started).
+TEST(ValMutexTest, ADeleteOfAFactNeverTrueMeetsAConditionThatMentionsIt) {
+  const Task task = Load(R"(
+(define (domain val-ghost)
+  (:requirements :typing :durative-actions :adl)
+  (:types thing)
+  (:predicates (ghost ?x - thing) (cleaned) (entered))
+  (:durative-action clean
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (not (cleaned)))
+    :effect (and (at end (cleaned)) (at end (forall (?x - thing) (not (ghost ?x))))))
+  (:durative-action enter
+    :parameters ()
+    :duration (= ?duration 1)
+    :condition (at start (not (exists (?x - thing) (ghost ?x))))
+    :effect (at end (entered))))
+)",
+                         R"(
+(define (problem val-ghost-1) (:domain val-ghost)
+  (:objects t1 - thing)
+  (:goal (and (cleaned) (entered))))
+)");
+  ExpectMutexThenValid(task, "0: (clean) [1]\n1: (enter) [1]\n", "0: (clean) [1]\n1.001: (enter) [1]\n",
+                       "(ghost t1)");
+}
+
 // A disjunction: the variant the plan uses needs (pa) only, but VAL reads (pb) too.
 constexpr char kOrDomain[] = R"(
 (define (domain val-or)
