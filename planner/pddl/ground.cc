@@ -6,7 +6,6 @@
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <set>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -1009,11 +1008,6 @@ class Grounder {
       // The facts VAL's mutex rule reads (GroundAction::start_mentions), `when` a When.
       std::vector<GroundLit> mentions;
     };
-    auto merge_into = [](std::vector<GroundLit>* to, const std::vector<GroundLit>& from) {
-      to->insert(to->end(), from.begin(), from.end());
-      std::sort(to->begin(), to->end());
-      to->erase(std::unique(to->begin(), to->end()), to->end());
-    };
     // The variants of one step, without duplicates (kept in the order first made; a duplicate
     // adds what it mentions to the one kept).
     struct Variants {
@@ -1027,10 +1021,7 @@ class Grounder {
         all.erase(std::unique(all.begin(), all.end()), all.end());
         auto [it, added] = seen.emplace(std::make_pair(cond, all), list.size());
         if (!added) {
-          std::vector<GroundLit>& m = list[it->second].mentions;
-          m.insert(m.end(), mentions.begin(), mentions.end());
-          std::sort(m.begin(), m.end());
-          m.erase(std::unique(m.begin(), m.end()), m.end());
+          MergeSorted(&list[it->second].mentions, mentions);
           return true;
         }
         list.push_back(Variant{cond, std::move(all), mentions});
@@ -1084,7 +1075,7 @@ class Grounder {
     for (const TimedFormula& f : s.formulas) {
       if (f.when != kOverAll) adl.Mentions(f.formula, f.when, &b, &base.mentions);
     }
-    merge_into(&base.mentions, {});
+    MergeSorted(&base.mentions, {});
     std::vector<Variant> variants = {std::move(base)};
     Conjunction merged;
     for (const TimedFormula& f : s.formulas) {
@@ -1108,11 +1099,11 @@ class Grounder {
     for (const ConditionalEffect& ce : effects) {
       if (variants.empty()) break;
       std::vector<GroundLit> fired = ce.fired_mentions;
-      merge_into(&fired, ce.always_mentions);
+      MergeSorted(&fired, ce.always_mentions);
       if ((ce.condition.size() == 1 && ce.condition[0].empty()) || DeletesItsOwnCondition(ce)) {  // unconditional
         for (Variant& v : variants) {
           v.effects.insert(v.effects.end(), ce.effects.begin(), ce.effects.end());
-          merge_into(&v.mentions, fired);
+          MergeSorted(&v.mentions, fired);
         }
         continue;
       }
@@ -1122,13 +1113,13 @@ class Grounder {
       std::vector<GroundLit> mentions;
       for (const Variant& v : variants) {
         mentions = v.mentions;
-        merge_into(&mentions, fired);
+        MergeSorted(&mentions, fired);
         for (const Conjunction& c : ce.condition) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
           if (!next.Add(merged, v.effects, ce.effects, mentions, limit)) return too_many();
         }
         mentions = v.mentions;
-        merge_into(&mentions, ce.always_mentions);
+        MergeSorted(&mentions, ce.always_mentions);
         for (const Conjunction& c : *negated) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
           if (!next.Add(merged, v.effects, {}, mentions, limit)) return too_many();
@@ -1182,6 +1173,13 @@ class Grounder {
     }
     stats_.adl_variants += static_cast<int64_t>(out->size() - first) - 1;
     return absl::OkStatus();
+  }
+
+  // `to` with `from` added, sorted, without duplicates.
+  static void MergeSorted(std::vector<GroundLit>* to, const std::vector<GroundLit>& from) {
+    to->insert(to->end(), from.begin(), from.end());
+    std::sort(to->begin(), to->end());
+    to->erase(std::unique(to->begin(), to->end()), to->end());
   }
 
   // (when p (not p)) at one happening: deleting p when it is false changes nothing, so the
