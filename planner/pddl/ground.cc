@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <set>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -852,6 +852,11 @@ class Grounder {
       task.schemas.push_back(SchemaInfo{s.name, static_cast<int32_t>(s.param_names.size())});
     }
 
+    // ADL actions: the facts their written conditions mention and their deletes, also where no
+    // action ever makes them true, get ids (never true, unreachable), so that VAL's mutex rule
+    // sees a delete of one against a condition that mentions it (planner/plan/README.md).
+    InternAdlLiterals();
+    if (!status_.ok()) return status_;
     // Facts sorted by predicate, then arguments (declaration order): deterministic and
     // independent of the order in which the fixpoint happened to reach them.
     std::vector<int32_t> order(fact_key_.size());
@@ -962,6 +967,34 @@ class Grounder {
     return task;
   }
 
+  void InternAdlLiterals() {
+    for (const Recorded& r : recorded_) {
+      const Schema& s = domain_.schemas[r.schema];
+      if (!s.HasAdl()) continue;
+      const auto intern = [&](const Literal& l, const std::vector<ObjectId>& binding) {
+        if (!IsStatic(l.atom.predicate)) Intern(GroundKey(l.atom, binding));
+      };
+      for (int w : {kAtStart, kAtEnd}) {
+        for (const Literal& l : s.conditions[w]) intern(l, r.args);
+      }
+      for (int k = 0; k < 2; ++k) {
+        for (const Literal& l : s.effects[k]) {
+          if (!l.positive) intern(l, r.args);
+        }
+      }
+      AdlGrounder& adl = Adl(r.schema);
+      std::vector<ObjectId> b = ExtendedBinding(s, r.args);
+      for (const TimedFormula& f : s.formulas) {
+        if (f.when != kOverAll) adl.VisitLiterals(f.formula, &b, intern);
+      }
+      const auto intern_delete = [&](const Literal& l, const std::vector<ObjectId>& binding) {
+        if (!l.positive) intern(l, binding);
+      };
+      for (const EffectTree& t : s.effect_trees) adl.VisitEffectLiterals(t, &b, intern_delete, intern);
+      if (!status_.ok()) return;
+    }
+  }
+
   // A ground action of an ADL schema, compiled into the variants the Task can represent: one
   // per alternative of the disjunctive normal form of its conditions, times, for each group of
   // conditional effects under one condition that is not decided statically, a variant where
@@ -972,19 +1005,26 @@ class Grounder {
     struct Variant {
       Conjunction cond;
       std::vector<GroundLit> effects;  // sorted, unique
+      // The facts VAL's mutex rule reads (GroundAction::start_mentions), `when` a When.
+      std::vector<GroundLit> mentions;
     };
-    // The variants of one step, without duplicates (kept in the order first made).
+    // The variants of one step, without duplicates (kept in the order first made; a duplicate
+    // adds what it mentions to the one kept).
     struct Variants {
       std::vector<Variant> list;
-      std::set<std::pair<Conjunction, std::vector<GroundLit>>> seen;
+      std::map<std::pair<Conjunction, std::vector<GroundLit>>, size_t> seen;
       bool Add(const Conjunction& cond, const std::vector<GroundLit>& effects, const std::vector<GroundLit>& more,
-               int64_t max) {
+               const std::vector<GroundLit>& mentions, int64_t max) {
         std::vector<GroundLit> all = effects;
         all.insert(all.end(), more.begin(), more.end());
         std::sort(all.begin(), all.end());
         all.erase(std::unique(all.begin(), all.end()), all.end());
-        if (!seen.emplace(cond, all).second) return true;
-        list.push_back(Variant{cond, std::move(all)});
+        auto [it, added] = seen.emplace(std::make_pair(cond, all), list.size());
+        if (!added) {
+          MergeSorted(&list[it->second].mentions, mentions);
+          return true;
+        }
+        list.push_back(Variant{cond, std::move(all), mentions});
         return static_cast<int64_t>(list.size()) <= max;
       }
     };
@@ -993,6 +1033,7 @@ class Grounder {
       for (const Literal& l : s.conditions[w]) {
         if (IsStatic(l.atom.predicate)) continue;  // checked while grounding
         auto it = fact_id_.find(GroundKey(l.atom, r.args));
+        if (it != fact_id_.end() && w != kOverAll) base.mentions.push_back(GroundLit{w, it->second, true});
         if (it == fact_id_.end() || !reachable_[it->second]) {
           if (l.positive) return absl::InternalError("grounder kept an action with an unreachable condition");
           continue;
@@ -1010,7 +1051,8 @@ class Grounder {
     for (int k = 0; k < 2; ++k) {
       for (const Literal& l : s.effects[k]) {
         auto it = fact_id_.find(GroundKey(l.atom, r.args));
-        if (it == fact_id_.end() || !reachable_[it->second]) continue;
+        // A delete of a fact never true is kept: VAL's mutex rule sees it.
+        if (it == fact_id_.end() || (!reachable_[it->second] && l.positive)) continue;
         base.effects.push_back(GroundLit{k, it->second, l.positive});
       }
     }
@@ -1028,6 +1070,12 @@ class Grounder {
     };
     AdlGrounder& adl = Adl(r.schema);
     std::vector<ObjectId> b = ExtendedBinding(s, r.args);
+    // VAL reads every literal the written conditions mention, decided or not (over-all ones
+    // play no part in its mutex rule).
+    for (const TimedFormula& f : s.formulas) {
+      if (f.when != kOverAll) adl.Mentions(f.formula, f.when, &b, &base.mentions);
+    }
+    MergeSorted(&base.mentions, {});
     std::vector<Variant> variants = {std::move(base)};
     Conjunction merged;
     for (const TimedFormula& f : s.formulas) {
@@ -1037,7 +1085,7 @@ class Grounder {
       for (const Variant& v : variants) {
         for (const Conjunction& c : *d) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
-          if (!next.Add(merged, v.effects, {}, limit)) return too_many();
+          if (!next.Add(merged, v.effects, {}, v.mentions, limit)) return too_many();
         }
       }
       variants = std::move(next.list);
@@ -1050,21 +1098,31 @@ class Grounder {
     }
     for (const ConditionalEffect& ce : effects) {
       if (variants.empty()) break;
+      std::vector<GroundLit> fired = ce.fired_mentions;
+      MergeSorted(&fired, ce.always_mentions);
       if ((ce.condition.size() == 1 && ce.condition[0].empty()) || DeletesItsOwnCondition(ce)) {  // unconditional
-        for (Variant& v : variants) v.effects.insert(v.effects.end(), ce.effects.begin(), ce.effects.end());
+        for (Variant& v : variants) {
+          v.effects.insert(v.effects.end(), ce.effects.begin(), ce.effects.end());
+          MergeSorted(&v.mentions, fired);
+        }
         continue;
       }
       absl::StatusOr<Dnf> negated = adl.Not(ce.condition);
       if (!negated.ok()) return fail(negated.status());
       Variants next;
+      std::vector<GroundLit> mentions;
       for (const Variant& v : variants) {
+        mentions = v.mentions;
+        MergeSorted(&mentions, fired);
         for (const Conjunction& c : ce.condition) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
-          if (!next.Add(merged, v.effects, ce.effects, limit)) return too_many();
+          if (!next.Add(merged, v.effects, ce.effects, mentions, limit)) return too_many();
         }
+        mentions = v.mentions;
+        MergeSorted(&mentions, ce.always_mentions);
         for (const Conjunction& c : *negated) {
           if (!MergeConjunctions(v.cond, c, &merged)) continue;
-          if (!next.Add(merged, v.effects, {}, limit)) return too_many();
+          if (!next.Add(merged, v.effects, {}, mentions, limit)) return too_many();
         }
       }
       variants = std::move(next.list);
@@ -1086,17 +1144,42 @@ class Grounder {
       std::vector<FactId>* add[2] = {&g.start_add, &g.end_add};
       std::vector<FactId>* del[2] = {&g.start_del, &g.end_del};
       for (const GroundLit& l : v.effects) (l.positive ? add[l.when] : del[l.when])->push_back(remap[l.fact]);
+      g.mentions_given = true;
+      for (const GroundLit& l : v.mentions) {
+        if (l.when == kAtStart) g.start_mentions.push_back(remap[l.fact]);
+        if (l.when == kAtEnd) g.end_mentions.push_back(remap[l.fact]);
+      }
       for (std::vector<FactId>* f : {&g.start_pos, &g.start_neg, &g.over_pos, &g.over_neg, &g.end_pos, &g.end_neg,
-                                     &g.start_add, &g.start_del, &g.end_add, &g.end_del}) {
+                                     &g.start_add, &g.start_del, &g.end_add, &g.end_del, &g.start_mentions,
+                                     &g.end_mentions}) {
         std::sort(f->begin(), f->end());
         f->erase(std::unique(f->begin(), f->end()), f->end());
       }
-      const bool duplicate = std::any_of(out->begin() + static_cast<std::ptrdiff_t>(first), out->end(),
-                                         [&](const GroundAction& o) { return SameAction(o, g); });
-      if (!duplicate) out->push_back(std::move(g));
+      // Identical variants are merged; the one kept reads what both mention (a conservative
+      // union: they differ only where a conditional effect's outcome changes nothing).
+      auto same = std::find_if(out->begin() + static_cast<std::ptrdiff_t>(first), out->end(),
+                               [&](const GroundAction& o) { return SameAction(o, g); });
+      if (same == out->end()) {
+        out->push_back(std::move(g));
+        continue;
+      }
+      for (int end = 0; end < 2; ++end) {
+        std::vector<FactId>& to = end ? same->end_mentions : same->start_mentions;
+        const std::vector<FactId>& from = end ? g.end_mentions : g.start_mentions;
+        to.insert(to.end(), from.begin(), from.end());
+        std::sort(to.begin(), to.end());
+        to.erase(std::unique(to.begin(), to.end()), to.end());
+      }
     }
     stats_.adl_variants += static_cast<int64_t>(out->size() - first) - 1;
     return absl::OkStatus();
+  }
+
+  // `to` with `from` added, sorted, without duplicates.
+  static void MergeSorted(std::vector<GroundLit>* to, const std::vector<GroundLit>& from) {
+    to->insert(to->end(), from.begin(), from.end());
+    std::sort(to->begin(), to->end());
+    to->erase(std::unique(to->begin(), to->end()), to->end());
   }
 
   // (when p (not p)) at one happening: deleting p when it is false changes nothing, so the

@@ -38,6 +38,9 @@ int SourceRank(Source s) {
 // Conditions and effects of one event, as views into the Task.
 struct EventView {
   std::span<const FactId> pre_pos, pre_neg, add, del;
+  // What the mutex rule reads (GroundAction::start_mentions, MutexReads): every fact the
+  // written condition mentions.
+  std::span<const FactId> reads;
   FactId til_fact = -1;  // a timed literal's fact (its add or del view points here)
 };
 
@@ -77,6 +80,9 @@ class Validator {
   const bool check_goals_;
 
   std::vector<Event> events_;
+  // MutexReads per action instance (Owner: plan index, then running index), [0] at its
+  // start, [1] at its end.
+  std::vector<std::vector<FactId>> reads_[2];
   std::vector<char> state_;
   std::vector<double> values_;  // numeric fluents (empty without numbers)
   std::vector<NumericUpdate> updates_;  // scratch: one happening's numeric effects
@@ -181,16 +187,19 @@ EventView Validator::View(const Event& e) const {
     v.til_fact = til.fact;
     return v;
   }
+  const int owner = Owner(e);
   if (e.source == Source::kPlanStart) {
     v.pre_pos = a->start_pos;
     v.pre_neg = a->start_neg;
     v.add = a->start_add;
     v.del = a->start_del;
+    v.reads = reads_[0][owner];
   } else {
     v.pre_pos = a->end_pos;
     v.pre_neg = a->end_neg;
     v.add = a->end_add;
     v.del = a->end_del;
+    v.reads = reads_[1][owner];
   }
   return v;
 }
@@ -282,9 +291,16 @@ bool Validator::Interferes(const Event& a, const Event& b, std::string* why,
   }
   const std::string name_a = Describe(a);
   const std::string name_b = Describe(b);
-  for (FactId f : a_del) {
+  // VAL's rule: b reads every fact its written condition mentions, needed or not.
+  const auto reads = [&](FactId f) -> const char* {
     if (Contains(vb.pre_pos, f) || Contains(vb.pre_neg, f)) {
-      *why = absl::StrCat(name_a, " deletes ", Fact(f), ", which ", name_b, " needs");
+      return Contains(vb.reads, f) ? " needs" : nullptr;
+    }
+    return Contains(vb.reads, f) ? "'s condition mentions (VAL reads every literal of it)" : nullptr;
+  };
+  for (FactId f : a_del) {
+    if (const char* how = reads(f)) {
+      *why = absl::StrCat(name_a, " deletes ", Fact(f), ", which ", name_b, how);
       *fact = f;
       return true;
     }
@@ -295,8 +311,8 @@ bool Validator::Interferes(const Event& a, const Event& b, std::string* why,
     }
   }
   for (FactId f : a_add) {
-    if (Contains(vb.pre_pos, f) || Contains(vb.pre_neg, f)) {
-      *why = absl::StrCat(name_a, " adds ", Fact(f), ", which ", name_b, " needs");
+    if (const char* how = reads(f)) {
+      *why = absl::StrCat(name_a, " adds ", Fact(f), ", which ", name_b, how);
       *fact = f;
       return true;
     }
@@ -487,6 +503,15 @@ absl::StatusOr<ValidationReport> Validator::Run() {
   state_.assign(task_.facts.size(), 0);
   for (FactId f : from_.facts) state_[f] = 1;
   values_ = from_.values.empty() ? task_.fluent_init : from_.values;
+  for (int end = 0; end < 2; ++end) {
+    reads_[end].clear();
+    for (const TimedAction& a : plan_.actions) {
+      reads_[end].push_back(MutexReads(task_.actions[a.action], end == 1));
+    }
+    for (const RunningAction& r : from_.running) {
+      reads_[end].push_back(MutexReads(task_.actions[r.action], end == 1));
+    }
+  }
   BuildEvents();
   const auto finish = [&]() {
     for (size_t f = 0; f < state_.size(); ++f) {
