@@ -1034,9 +1034,11 @@ absl::Status Mission::CheckWindow(const planner::TimeWindow& window,
         field, ".min_duration: ", text_.Duration(window.min_duration),
         " does not fit in the window [", T(window.earliest), ", ", T(window.latest), "]"));
   }
+  // A deadline already passed is a well-formed request the mission's state contradicts (the
+  // same window was fine a moment earlier): FAILED_PRECONDITION, as a goal the planner refuses.
   if (window.latest < stn::kInfinity && window.latest < now_) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".latest: ", T(window.latest),
-                                                   " is before the mission time ", T(now_)));
+    return absl::FailedPreconditionError(absl::StrCat(field, ".latest: ", T(window.latest),
+                                                      " is before the mission time ", T(now_)));
   }
   return absl::OkStatus();
 }

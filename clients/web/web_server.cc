@@ -16,7 +16,9 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "clients/common/retry.h"
 #include "clients/common/server_set.h"
@@ -114,6 +116,22 @@ bool ParseHostPort(const std::string& listen, std::string* host, int* port) {
     *host = host->substr(1, host->size() - 2);
   }
   return absl::SimpleAtoi(listen.substr(colon + 1), port) && *port >= 0 && *port <= 65535;
+}
+
+// cpp-httplib compresses with the best encoding the browser accepts, and Brotli at its setting
+// costs ~0.2 s of CPU for app.js (57 KB) on a busy 2-core machine, where gzip takes ~10 ms for
+// nearly the same size: the page's load time. So "br" is taken out of Accept-Encoding before
+// the response is made (the request is the server's own object, never a const one).
+void OfferGzipOnly(httplib::Request& req) {
+  auto it = req.headers.find("Accept-Encoding");
+  if (it == req.headers.end()) return;
+  std::string kept;
+  for (absl::string_view part : absl::StrSplit(it->second, ',')) {
+    const absl::string_view token = absl::StripAsciiWhitespace(part.substr(0, part.find(';')));
+    if (absl::EqualsIgnoreCase(token, "br")) continue;
+    absl::StrAppend(&kept, kept.empty() ? "" : ", ", absl::StripAsciiWhitespace(part));
+  }
+  it->second = kept;
 }
 
 // One Watch stream read on a thread of its own, its events queued for the HTTP response
@@ -453,6 +471,7 @@ absl::StatusOr<std::unique_ptr<WebServer>> WebServer::Create(const WebOptions& o
   const bool loopback = impl->host == "127.0.0.1" || impl->host == "localhost" || impl->host == "::1";
   impl->http.set_pre_routing_handler([loopback](const httplib::Request& req,
                                                 httplib::Response& res) {
+    OfferGzipOnly(const_cast<httplib::Request&>(req));
     if (loopback) {
       // The host part only: a tunnel (ssh -L 9999:127.0.0.1:8080) may change the port.
       const std::string host = req.get_header_value("Host");

@@ -64,17 +64,29 @@ function formatDuration(seconds) {
   return (h ? h + 'h' : '') + (m ? pad2(m) + 'm' : '') + (s || (!h && !m) ? s + 's' : '');
 }
 
-// "11:30" (a clock time, with a start time), "+3h30m" / "3h30m" / "90m" / "45s" (from the
-// origin): seconds since the origin; "" -> null; throws on anything else.
+// "11:30" or "11:30:15" (a clock time, with a start time; "01:10 (+1d)" or "25:10" the next
+// day: the page prints the first, the CLI takes the second), "+3h30m" / "3h30m" / "90m" / "45s" (from the origin):
+// seconds since the origin; "" -> null; throws a message for the form on anything else,
+// impossible clock times ("25:99", "11:75") included.
 function parseTime(text) {
   text = text.trim();
   if (!text) return null;
-  let m = /^(\d{1,2}):(\d\d)(?::(\d\d))?$/.exec(text);
+  let m = /^(\d{1,2}):(\d\d)(?::(\d\d))?(?:\s*\(\+(\d+)d\))?$/.exec(text);
   if (m) {
+    const h = parseInt(m[1], 10), min = parseInt(m[2], 10), sec = m[3] ? parseInt(m[3], 10) : 0;
+    // As `sextant` takes them: hours 24 to 47 are the next day (or write "01:30 (+1d)").
+    if (h > 47 || min > 59 || sec > 59 || (m[4] && h > 23)) {
+      throw new Error(`'${text}' is not a clock time: minutes and seconds go from 00 to 59, hours from 00 to 23 ` +
+                      '(24 to 47, or "(+1d)" after the time, for the next day)');
+    }
     const start = startMinutes();
     if (start === null) throw new Error(`'${text}': this mission has no start clock time; give +3h30m`);
-    const t = (parseInt(m[1], 10) * 60 + parseInt(m[2], 10) - start) * 60 + (m[3] ? parseInt(m[3], 10) : 0);
-    if (t < 0) throw new Error(`'${text}' is before the mission origin`);
+    const day = m[4] ? parseInt(m[4], 10) : 0;
+    const t = ((day * 24 + h) * 60 + min - start) * 60 + sec;
+    if (t < 0) {
+      throw new Error(`'${text}' is before the mission origin ${formatTime(0)}` +
+                      (day ? '' : ` (the next day is '${text} (+1d)')`));
+    }
     return t;
   }
   m = /^\+?(?:(\d+)h)?(?:(\d+)m)?(?:(\d+)s)?$/.exec(text);
@@ -99,6 +111,9 @@ function authHeaders() {
   return state.token ? { Authorization: 'Bearer ' + state.token } : {};
 }
 
+// sextantd unreachable behind the bridge (503, 504) or the bridge itself gone (no HTTP answer).
+function isUnreachable(e) { return e && (e.status === 0 || e.status === 503 || e.status === 504); }
+
 async function api(path, body) {
   const init = { headers: authHeaders() };
   if (body !== undefined) {
@@ -106,13 +121,23 @@ async function api(path, body) {
     init.headers['Content-Type'] = 'application/json';
     init.body = JSON.stringify(body);
   }
-  const res = await fetch(path, init);
+  let res;
+  try {
+    res = await fetch(path, init);
+  } catch (e) {
+    const err = new ApiError(0, 'UNREACHABLE', 'the console (sextant-web) does not answer');
+    serverLost(err);
+    throw err;
+  }
   let json = null;
   try { json = await res.json(); } catch (e) { json = null; }
   if (!res.ok) {
     const err = (json && json.error) || {};
-    throw new ApiError(res.status, err.code || String(res.status), err.message || res.statusText);
+    const e = new ApiError(res.status, err.code || String(res.status), err.message || res.statusText);
+    if (isUnreachable(e)) serverLost(e); else serverBack();
+    throw e;
   }
+  serverBack();
   return json;
 }
 
@@ -122,6 +147,165 @@ function showBanner(text) {
   const b = $('banner');
   b.textContent = text || '';
   b.hidden = !text;
+}
+
+// Text measured as the SVGs draw it (a canvas measures without a layout).
+const measureCanvas = document.createElement('canvas').getContext('2d');
+function textWidth(text, size) {
+  measureCanvas.font = `${size}px Helvetica, Arial, sans-serif`;
+  return measureCanvas.measureText(text).width;
+}
+
+// `text` cut to what fits in `width` pixels, with an ellipsis when cut.
+function fitText(text, width, size) {
+  if (textWidth(text, size) <= width) return text;
+  let lo = 0, hi = text.length;
+  while (lo < hi) {
+    const mid = Math.ceil((lo + hi) / 2);
+    if (textWidth(text.substring(0, mid) + '…', size) <= width) lo = mid; else hi = mid - 1;
+  }
+  return text.substring(0, lo) + '…';
+}
+
+// `text` in lines of at most `width` pixels, broken at spaces (a word longer than a line is
+// broken inside it): nothing is left out.
+function wrapText(text, width, size) {
+  const lines = [];
+  let line = '';
+  for (let word of text.split(' ')) {
+    while (textWidth(word, size) > width && word.length > 1) {
+      if (line) { lines.push(line); line = ''; }
+      let n = word.length - 1;
+      while (n > 1 && textWidth(word.substring(0, n), size) > width) --n;
+      lines.push(word.substring(0, n));
+      word = word.substring(n);
+    }
+    const next = line ? line + ' ' + word : word;
+    if (line && textWidth(next, size) > width) { lines.push(line); line = word; } else line = next;
+  }
+  if (line || !lines.length) lines.push(line);
+  return lines;
+}
+
+// A long reason (a refusal, a drop) as its first line, the rest behind a click: the first
+// sentence or clause when it is short enough, else the first words.
+function shortText(text, limit = 160) {
+  const first = String(text || '').split('\n')[0];
+  if (first.length <= limit && first === text) return first;
+  for (const cut of ['; ', '. ']) {
+    const i = first.indexOf(cut);
+    if (i > 20 && i <= limit + 40) return first.substring(0, i) + ' …';
+  }
+  if (first.length <= limit) return first + ' …';
+  const i = first.lastIndexOf(' ', limit);
+  return first.substring(0, i > 40 ? i : limit) + ' …';
+}
+
+// Fills `node` with `text`, or, when it is long, with a <details> whose summary is its first
+// line and whose body is the whole text.
+function putLongText(node, text, prefix = '') {
+  node.textContent = '';
+  const short = shortText(text);
+  if (short === text) { node.textContent = prefix + text; return; }
+  const details = document.createElement('details');
+  details.className = 'long-text';
+  const summary = document.createElement('summary');
+  summary.textContent = prefix + short;
+  summary.title = 'show the whole text';
+  const body = document.createElement('div');
+  body.className = 'long-text-body';
+  body.textContent = text;
+  details.append(summary, body);
+  node.appendChild(details);
+}
+
+function wallClock(date) {
+  return `${pad2(date.getHours())}:${pad2(date.getMinutes())}:${pad2(date.getSeconds())}`;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Alerts: the server lost, a step overdue, a goal at risk or failed. A click on one selects
+// what it is about (the step in the timeline, the goal's row in the goals table).
+
+function serverLost(e) {
+  const first = !state.lostSince;
+  if (first) state.lostSince = new Date();
+  state.lostError = e;
+  if (first) { renderAlerts(); renderMissions(); if (state.mission) renderSummary(); }
+}
+
+function serverBack() {
+  if (!state.lostSince) return;
+  state.lostSince = null;
+  state.lostError = null;
+  renderAlerts();
+  renderMissions();
+  if (state.mission) renderSummary();
+}
+
+function isOverdue(s, now) {
+  if (s.kind !== 'ACTION' || secondsOf(s.startedAt) === null || secondsOf(s.endedAt) !== null) return false;
+  const eub = secondsOf(s.endUb);
+  return eub !== null && now > eub;
+}
+
+function currentAlerts() {
+  const alerts = [];
+  if (state.lostSince) {
+    const e = state.lostError || {};
+    alerts.push({ kind: 'server', text: `Server unreachable since ${wallClock(state.lostSince)} (your clock): ` +
+        (e.status ? `sextantd does not answer the console (${e.status} ${e.code})` : e.message) +
+        '. The page shows the last state it had and reconnects by itself.' });
+  }
+  if (state.plan) {
+    const now = secondsOf(state.plan.now) || 0;
+    for (const s of state.plan.steps || []) {
+      if (isOverdue(s, now)) {
+        alerts.push({ kind: 'overdue', step: s.id, text: `Step overdue: ${s.label} should have ended by ` +
+                      `${formatTime(secondsOf(s.endUb))} and has not been reported ended` });
+      }
+    }
+  }
+  for (const g of state.goals || []) {
+    if (g.status === 'AT_RISK' || g.status === 'FAILED') {
+      alerts.push({ kind: 'goal', goal: g.id, text: `Goal ${g.id} ${g.literal} ${g.status === 'FAILED' ? 'FAILED' : 'at risk'}` +
+                    (g.reason ? ': ' + shortText(g.reason, 120) : '') });
+    }
+  }
+  return alerts;
+}
+
+function renderAlerts() {
+  const bar = $('alerts');
+  const alerts = currentAlerts();
+  const key = JSON.stringify(alerts);
+  if (bar.dataset.key === key) return;
+  bar.dataset.key = key;
+  bar.textContent = '';
+  for (const a of alerts) {
+    const item = document.createElement(a.kind === 'server' ? 'div' : 'button');
+    item.className = 'alert alert-' + a.kind;
+    item.textContent = a.text;
+    if (a.step !== undefined) {
+      item.type = 'button';
+      item.dataset.step = a.step;
+      item.addEventListener('click', () => { selectStep(a.step); $('timeline').scrollIntoView({ block: 'nearest' }); });
+    }
+    if (a.goal !== undefined) {
+      item.type = 'button';
+      item.dataset.goal = a.goal;
+      item.addEventListener('click', () => highlightGoal(a.goal));
+    }
+    bar.appendChild(item);
+  }
+  bar.hidden = !alerts.length;
+  document.body.classList.toggle('server-lost', Boolean(state.lostSince));
+}
+
+function highlightGoal(id) {
+  for (const tr of $('goals').tBodies[0].rows) tr.classList.toggle('highlight', tr.dataset.goal === String(id));
+  const tr = $('goals').querySelector(`tr[data-goal="${id}"]`);
+  if (tr) tr.scrollIntoView({ block: 'nearest' });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -138,8 +322,20 @@ async function refreshWho() {
   } catch (e) {
     $('who').textContent = state.token ? 'token refused' : 'not logged in';
     setCanEdit(false);
-    showBanner(e.status === 401 ? 'Log in with a token (401: ' + e.message + ')'
-                                : 'sextantd: ' + e.message + ' (' + e.status + ')');
+    // sextantd's own message is written for the CLI (--token, SEXTANT_TOKEN): the page says
+    // what to do here.
+    if (e.status === 401 && !state.token) {
+      showBanner('Not logged in (401 UNAUTHENTICATED): paste your token into the "bearer token" field ' +
+                 'at the top right and press Log in. A viewer token shows the mission; an operator token ' +
+                 'also adds, changes and cancels goals. Ask whoever runs sextantd for one.');
+    } else if (e.status === 401) {
+      showBanner('Token refused (401 UNAUTHENTICATED): sextantd does not know this token. Check it, paste ' +
+                 'it again into the "bearer token" field and press Log in, or Log out.');
+    } else if (isUnreachable(e)) {
+      showBanner('');
+    } else {
+      showBanner(`sextantd refused (${e.status} ${e.code}): ${e.message}`);
+    }
     return false;
   }
 }
@@ -158,7 +354,7 @@ function setCanEdit(canEdit) {
 
 function setGoalMessage(text, kind) {
   const m = $('goal-message');
-  m.textContent = text;
+  putLongText(m, text);
   m.className = 'message' + (kind ? ' ' + kind : '');
 }
 
@@ -175,12 +371,16 @@ function writeRefused(e) {
 // ---------------------------------------------------------------------------------------------
 // Missions.
 
+// Every few seconds (MISSION_POLL_MS): missions created elsewhere appear, the others' states
+// and clocks move; a failure keeps the list as it was (marked stale while the server is lost).
+const MISSION_POLL_MS = 3000;
+
 async function loadMissions() {
   try {
     const r = await api('/api/missions');
     state.missions = r.missions || [];
   } catch (e) {
-    state.missions = [];
+    if (e.status === 401 || e.status === 403) state.missions = [];
     renderMissions();
     return;
   }
@@ -203,7 +403,11 @@ function goalCountsText(g) {
 
 function renderMissions() {
   const tbody = $('missions').tBodies[0];
+  const key = JSON.stringify([state.missions, state.missionId, Boolean(state.lostSince)]);
+  if (tbody.dataset.key === key) return;
+  tbody.dataset.key = key;
   tbody.textContent = '';
+  $('missions').classList.toggle('stale', Boolean(state.lostSince));
   for (const m of state.missions) {
     const tr = document.createElement('tr');
     tr.dataset.mission = m.id;
@@ -215,12 +419,15 @@ function renderMissions() {
       state.mission = saved;
       return t;
     };
-    for (const text of [m.id, m.state, clockOf(m), 'v' + m.planVersion, goalCountsText(m.goals)]) {
+    const stateText = state.lostSince ? `${m.state}? (last known)` : m.state;
+    for (const text of [m.id, stateText, clockOf(m), 'v' + m.planVersion, goalCountsText(m.goals)]) {
       const td = document.createElement('td');
       td.textContent = text;
       tr.appendChild(td);
     }
+    tr.tabIndex = 0;
     tr.addEventListener('click', () => selectMission(m.id));
+    tr.addEventListener('keydown', (ev) => { if (ev.key === 'Enter') selectMission(m.id); });
     tbody.appendChild(tr);
   }
 }
@@ -228,6 +435,7 @@ function renderMissions() {
 function selectMission(id) {
   if (state.stream) state.stream.abort();
   state.missionId = id;
+  sessionStorage.setItem('sextant-mission', id);
   state.plan = null;
   state.preview = null;
   state.selectedStep = null;
@@ -267,7 +475,15 @@ async function refresh() {
         renderMissions();
         renderMission();
       } catch (e) {
-        showBanner(`mission ${id}: ${e.message} (${e.status})`);
+        if (e.status === 404 && id === state.missionId) {
+          // Gone (or a stale ?mission=): follow the first of the list instead.
+          sessionStorage.removeItem('sextant-mission');
+          state.missionId = null;
+          $('mission-panel').hidden = true;
+          loadMissions();
+          break;
+        }
+        if (!isUnreachable(e) && e.status !== 401) showBanner(`mission ${id}: ${e.message} (${e.status})`);
       }
     } while (state.refreshAgain);
   } finally {
@@ -275,17 +491,27 @@ async function refresh() {
   }
 }
 
-function renderMission() {
+function renderSummary() {
   const m = state.mission;
-  $('mission-title').textContent = `Mission ${m.id}`;
-  $('mission-summary').textContent =
+  const text =
       `${m.state} · now ${formatTime(secondsOf(m.now) || 0)} · tick ${m.tick} · plan version ` +
       `${state.plan ? state.plan.version : m.planVersion} · policy search ` +
       `${(state.plan && state.plan.policySearch) || m.config.policySearch || 'paper'} · ` +
       `${m.config.clock && m.config.clock.mode ? m.config.clock.mode : 'SIMULATED'} clock · ` +
       `events to #${m.lastSequence}`;
+  const summary = $('mission-summary');
+  // While the server is lost nothing here is current: say so first.
+  summary.textContent = state.lostSince ? `SERVER UNREACHABLE: last known at ${wallClock(state.lostSince)}: ${text}` : text;
+  summary.classList.toggle('stale', Boolean(state.lostSince));
+}
+
+function renderMission() {
+  const m = state.mission;
+  $('mission-title').textContent = `Mission ${m.id}`;
+  renderSummary();
   renderTimeline();
   renderGoals();
+  renderAlerts();
   if (state.selectedStep !== null) showStep(state.selectedStep);
 }
 
@@ -296,7 +522,9 @@ function renderMission() {
 
 const COLORS = { EARLIEST_START: '#2e8b57', LATEST_START: '#e07b00' };
 const GOAL_COLOR = '#6a51a3';
-const LABEL_W = 290, ROW_H = 24, TOP = 58;
+const TOP = 58;
+// Below this width a row's label goes above its bars (a phone), not beside them.
+const COMPACT_BELOW = 600;
 
 function policyOf(s) { return (s.policy && s.policy.policy) || 'POLICY_UNSPECIFIED'; }
 function policyClass(p) { return p === 'EARLIEST_START' ? 'proactive' : p === 'LATEST_START' ? 'deferred' : 'nopolicy'; }
@@ -350,23 +578,28 @@ function renderTimeline() {
   if (!shown) return;
   const current = new Map((state.plan.steps || []).map((s) => [s.id, s]));
   const { actions, goals } = orderedRows(shown);
-  const width = Math.max(container.clientWidth - 2, LABEL_W + 400);
+  const width = Math.max(container.clientWidth - 2, 280);
+  // Wide: labels in a column of their own on the left; compact (a phone): each label on a
+  // line above its bars, which then have the whole width.
+  const compact = width < COMPACT_BELOW;
+  const LABEL_W = compact ? 10 : Math.min(290, Math.round(width * 0.3));
+  const ROW_H = compact ? 38 : 24, BAR_Y = compact ? 16 : 0, BAR_H = compact ? 22 : 24;
   const plotW = width - LABEL_W - 20;
   const rows = actions.length + goals.length;
-  const height = TOP + Math.max(rows, 1) * ROW_H + 70;
   const horizon = Math.max(horizonOf(shown), state.preview ? horizonOf(state.plan) : 0);
   const scale = plotW / horizon;
   const x = (t) => LABEL_W + Math.min(Math.max(t, 0), horizon) * scale;
-  const svg = el('svg', { xmlns: SVGNS, width, height, viewBox: `0 0 ${width} ${height}`,
+  const svg = el('svg', { xmlns: SVGNS, width, height: 0,
                           'font-family': 'Helvetica, Arial, sans-serif', 'font-size': 12,
                           id: 'timeline-svg', 'data-version': shown.version,
-                          'data-preview': state.preview ? '1' : '0' });
+                          'data-preview': state.preview ? '1' : '0', 'data-compact': compact ? '1' : '0' });
   el('rect', { width: '100%', height: '100%', fill: '#fff' }, svg);
   const now = secondsOf(shown.now) || 0;
   const title = state.preview
       ? `PREVIEW (dry run): plan version ${shown.version} if committed, now ${formatTime(now)}`
       : `plan version ${shown.version} (${shown.policySearch || 'paper'}), now ${formatTime(now)}`;
-  el('text', { x: 10, y: 20, 'font-size': 15, 'font-weight': 'bold', fill: state.preview ? '#1f5fbf' : '#222' }, svg, title);
+  el('text', { x: 10, y: 20, 'font-size': 15, 'font-weight': 'bold', fill: state.preview ? '#1f5fbf' : '#222' }, svg,
+     fitText(title, width - 20, 15));
 
   const bottom = TOP + Math.max(rows, 1) * ROW_H;
   const step = axisStep(horizon, Math.max(2, Math.floor(plotW / 90)));
@@ -381,10 +614,17 @@ function renderTimeline() {
     if (cls === 'earliest') Object.assign(a, { fill: 'none', stroke: color, 'stroke-width': 1.5 });
     if (cls === 'latest') Object.assign(a, { fill: 'none', stroke: color, 'stroke-dasharray': '4 3' });
     if (cls === 'executed') Object.assign(a, { fill: color });
+    if (cls === 'overdue') Object.assign(a, { fill: 'url(#overdue-hatch)', stroke: '#d62728', 'stroke-width': 1.5 });
     if (cls === 'goalwindow') Object.assign(a, { fill: '#ddd5ec', stroke: color });
     if (cls === 'ghost') Object.assign(a, { fill: 'none', stroke: '#1f5fbf', 'stroke-dasharray': '2 2' });
     return el('rect', a, g);
   };
+  // Overdue: red diagonal stripes past the step's latest end.
+  const defs = el('defs', {}, svg);
+  const hatch = el('pattern', { id: 'overdue-hatch', width: 6, height: 6, patternUnits: 'userSpaceOnUse',
+                                patternTransform: 'rotate(45)' }, defs);
+  el('rect', { width: 6, height: 6, fill: '#fde0e0' }, hatch);
+  el('line', { x1: 0, y1: 0, x2: 0, y2: 6, stroke: '#d62728', 'stroke-width': 3 }, hatch);
   const onPath = new Set();
   if (state.selectedStep !== null) {
     const sel = (shown.steps || []).find((s) => s.id === state.selectedStep);
@@ -392,32 +632,51 @@ function renderTimeline() {
   }
   const rowClass = (s) => (s.id === state.selectedStep ? ' selected-row' : onPath.has(s.id) ? ' on-path' : '') +
                           (state.preview && !current.has(s.id) ? ' preview-new' : '');
+  const labelW = compact ? width - 20 : LABEL_W - 14;
+  const label = (g, y, text, fill) => {
+    const shownText = fitText(text, labelW, 12);
+    el('text', { class: 'label', x: 10, y: y + (compact ? 12 : 16), fill }, g, shownText);
+  };
   let row = 0;
   for (const s of actions) {
-    const y = TOP + row * ROW_H;
+    const y = TOP + row * ROW_H, by = y + BAR_Y, bh = BAR_H;
     const p = policyOf(s), color = colorOf(p);
-    const g = el('g', { class: `step ${policyClass(p)}${rowClass(s)}`, id: `step-${s.id}`, 'data-step': s.id }, svg);
+    const overdue = isOverdue(s, now);
+    const g = el('g', { class: `step ${policyClass(p)}${rowClass(s)}${overdue ? ' overdue' : ''}`, id: `step-${s.id}`,
+                        'data-step': s.id }, svg);
     el('title', {}, g, `${s.label}\nstart ${formatTime(secondsOf(s.startLb))}..${formatTime(secondsOf(s.startUb))}` +
        `, end ${formatTime(secondsOf(s.endLb))}..${formatTime(secondsOf(s.endUb))}\n${policyWord(p)}` +
+       (overdue ? `\nOVERDUE: should have ended by ${formatTime(secondsOf(s.endUb))}` : '') +
        (s.policy && s.policy.explanation ? ': ' + s.policy.explanation : ''));
     el('rect', { class: 'rowbg', x: 0, y, width, height: ROW_H, fill: rowClass(s).includes('preview-new') ? '#e3efff' : 'transparent' }, g);
     const mark = p === 'EARLIEST_START' ? 'P' : p === 'LATEST_START' ? 'D' : '-';
-    el('text', { x: 10, y: y + 16, fill: rowClass(s).includes('preview-new') ? '#1f5fbf' : '#222' }, g,
-       `${mark} ${s.label.substring(0, 40)}${rowClass(s).includes('preview-new') ? '  (new)' : ''}`);
+    label(g, y, `${mark} ${s.label}${rowClass(s).includes('preview-new') ? '  (new)' : ''}`,
+          rowClass(s).includes('preview-new') ? '#1f5fbf' : '#222');
     const lb = secondsOf(s.startLb) || 0, ub = secondsOf(s.startUb), elb = secondsOf(s.endLb) || lb;
     const dur = Math.max(0, elb - lb);
     if (secondsOf(s.startedAt) === null) {
-      rect(g, lb, ub !== null ? ub : horizon, y + 2, ROW_H - 4, 'window', color);
-      rect(g, lb, elb, y + 5, ROW_H - 10, 'earliest', color);
-      if (ub !== null && ub > lb) rect(g, ub, ub + dur, y + 5, ROW_H - 10, 'latest', color);
+      rect(g, lb, ub !== null ? ub : horizon, by + 2, bh - 4, 'window', color);
+      rect(g, lb, elb, by + 5, bh - 10, 'earliest', color);
+      if (ub !== null && ub > lb) rect(g, ub, ub + dur, by + 5, bh - 10, 'latest', color);
+    } else if (overdue) {
+      // Running past its latest end: executed up to that end, then red stripes up to now, and
+      // the words, so that it reads as late, not as a bar drawn wrong.
+      const started = secondsOf(s.startedAt), eub = secondsOf(s.endUb);
+      rect(g, started, eub, by + 5, bh - 10, 'executed', color);
+      rect(g, eub, now, by + 3, bh - 6, 'overdue', color);
+      const words = `overdue since ${formatTime(eub)}`;
+      const w = textWidth(words, 11);
+      const tx = x(now) + 4 + w <= width - 2 ? x(now) + 4 : Math.max(LABEL_W, x(eub) - 4 - w);
+      el('text', { class: 'overdue-text', x: tx.toFixed(1), y: by + bh / 2 + 4, 'font-size': 11, fill: '#b00020',
+                   'font-weight': 'bold' }, g, words);
     } else {
       const started = secondsOf(s.startedAt);
       const end = secondsOf(s.endedAt) !== null ? secondsOf(s.endedAt) : Math.max(now, started);
-      rect(g, started, end, y + 5, ROW_H - 10, 'executed', color);
+      rect(g, started, end, by + 5, bh - 10, 'executed', color);
       if (secondsOf(s.endedAt) === null) {
         const eub = secondsOf(s.endUb);
-        rect(g, elb, eub !== null ? eub : horizon, y + 2, ROW_H - 4, 'window', color);
-        rect(g, started, elb, y + 5, ROW_H - 10, 'earliest', color);
+        rect(g, elb, eub !== null ? eub : horizon, by + 2, bh - 4, 'window', color);
+        rect(g, started, elb, by + 5, bh - 10, 'earliest', color);
       }
     }
     if (state.preview && current.has(s.id)) {
@@ -425,49 +684,56 @@ function renderTimeline() {
       const c = current.get(s.id);
       const clb = secondsOf(c.startLb) || 0, celb = secondsOf(c.endLb) || clb;
       if (secondsOf(c.startedAt) === null && (clb !== lb || celb !== elb)) {
-        rect(g, clb, celb, y + 3, ROW_H - 6, 'ghost', color);
+        rect(g, clb, celb, by + 3, bh - 6, 'ghost', color);
       }
     }
     ++row;
   }
   for (const s of goals) {
-    const y = TOP + row * ROW_H;
+    const y = TOP + row * ROW_H, by = y + BAR_Y, bh = BAR_H;
     const achieved = s.status === 'FINISHED';
     const g = el('g', { class: `goal${rowClass(s)}`, id: `step-${s.id}`, 'data-step': s.id }, svg);
     el('title', {}, g, `${s.label}\nwithin ${formatTime(secondsOf(s.startLb))}..${formatTime(secondsOf(s.endUb))}\n` +
        `${policyWord(policyOf(s))}${achieved ? ', achieved' : ''}`);
     el('rect', { class: 'rowbg', x: 0, y, width, height: ROW_H, fill: rowClass(s).includes('preview-new') ? '#e3efff' : 'transparent' }, g);
-    el('text', { x: 10, y: y + 16, fill: GOAL_COLOR }, g,
-       `${s.label.substring(0, 42)}${rowClass(s).includes('preview-new') ? '  (new)' : ''}`);
+    label(g, y, `${s.label}${rowClass(s).includes('preview-new') ? '  (new)' : ''}`, GOAL_COLOR);
     const until = secondsOf(s.endUb) !== null ? secondsOf(s.endUb) : horizon;
-    rect(g, secondsOf(s.startLb) || 0, until, y + 7, ROW_H - 14, 'goalwindow', GOAL_COLOR);
+    rect(g, secondsOf(s.startLb) || 0, until, by + 7, bh - 14, 'goalwindow', GOAL_COLOR);
     if (achieved && secondsOf(s.endedAt) !== null) {
-      el('circle', { class: 'achieved', cx: x(secondsOf(s.endedAt)), cy: y + ROW_H / 2, r: 5, fill: GOAL_COLOR }, g);
+      el('circle', { class: 'achieved', cx: x(secondsOf(s.endedAt)), cy: by + bh / 2, r: 5, fill: GOAL_COLOR }, g);
     }
     ++row;
   }
   if (rows === 0) el('text', { x: LABEL_W, y: TOP + 16, fill: '#555' }, svg, 'no actions in the plan');
   el('line', { class: 'now', x1: x(now), y1: TOP - 4, x2: x(now), y2: bottom, stroke: '#d62728', 'stroke-width': 2,
                'data-now': now }, svg);
-  el('text', { x: x(now), y: bottom + 14, fill: '#d62728', 'text-anchor': 'middle' }, svg, `now ${formatTime(now)}`);
-  const ly = bottom + 36;
+  el('text', { x: Math.min(Math.max(x(now), 40), width - 40), y: bottom + 14, fill: '#d62728', 'text-anchor': 'middle' },
+     svg, `now ${formatTime(now)}`);
+  // The legend, laid out by measured text, on as many lines as the width needs.
   const legend = el('g', { class: 'legend', 'font-size': 11 }, svg);
   const items = [['#2e8b57', null, 'P proactive (EARLIEST_START)'], ['#e07b00', null, 'D deferred (LATEST_START)'],
                  ['#ececec', null, 'may start (earliest..latest start)'], ['none', '', 'at earliest'],
-                 ['none', '4 3', 'at latest'], ['#555', null, 'executed']];
-  let lx = 10;
+                 ['none', '4 3', 'at latest'], ['#555', null, 'executed'], ['url(#overdue-hatch)', null, 'overdue']];
+  let lx = 10, ly = bottom + 30;
   for (const [fill, dash, text] of items) {
+    const w = 18 + textWidth(text, 11);
+    if (lx > 10 && lx + w > width - 10) { lx = 10; ly += 18; }
     const a = { x: lx, y: ly, width: 14, height: 10, fill };
     if (fill === 'none') { a.stroke = '#555'; if (dash) a['stroke-dasharray'] = dash; }
+    if (text === 'overdue') a.stroke = '#d62728';
     el('rect', a, legend);
     el('text', { x: lx + 18, y: ly + 9 }, legend, text);
-    lx += 18 + text.length * 6 + 16;
+    lx += w + 16;
   }
+  const height = ly + 22;
+  svg.setAttribute('height', height);
+  svg.setAttribute('viewBox', `0 0 ${width} ${height}`);
   svg.addEventListener('click', (ev) => {
     const g = ev.target.closest('[data-step]');
     if (g) selectStep(parseInt(g.dataset.step, 10));
   });
   container.appendChild(svg);
+  if (!state.firstTimelineAt) state.firstTimelineAt = performance.now();
   renderGraph();
 }
 
@@ -510,19 +776,25 @@ function renderGraph() {
   }
   const when = (s) => secondsOf(s.startedAt) !== null ? secondsOf(s.startedAt) : (secondsOf(s.startLb) || 0);
   for (const c of columns) if (c) c.sort((a, b) => (when(a) - when(b)) || (a.id - b.id));
-  const PAD = 10, H = 26, GY = 8, GX = 26;
+  // Each box as tall as its label needs: the label wrapped onto lines, never cut.
+  const PAD = 10, LINE = 13, GY = 8, GX = 26, FONT = 11;
   const fit = Math.floor((Math.max(container.clientWidth, 600) - 2 * PAD) / Math.max(columns.length, 1)) - GX;
-  const W = Math.max(110, Math.min(190, fit));
-  const chars = Math.floor((W - 12) / 6);
+  const W = Math.max(120, Math.min(200, fit));
+  const nodeText = (s) => (s.status === 'FINISHED' ? '✓ ' : s.status === 'STARTED' ? '▶ ' : '') + s.label;
+  const lines = new Map(steps.map((s) => [s.id, wrapText(nodeText(s), W - 12, FONT)]));
+  const heightOf = (s) => 10 + lines.get(s.id).length * LINE;
   const pos = new Map();
-  let rowsMax = 0;
+  let height = 0;
   columns.forEach((c, i) => {
     if (!c) return;
-    c.forEach((s, j) => pos.set(s.id, { x: PAD + i * (W + GX), y: PAD + j * (H + GY) }));
-    rowsMax = Math.max(rowsMax, c.length);
+    let y = PAD;
+    for (const s of c) {
+      pos.set(s.id, { x: PAD + i * (W + GX), y, h: heightOf(s) });
+      y += heightOf(s) + GY;
+    }
+    height = Math.max(height, y - GY + PAD);
   });
   const width = PAD * 2 + columns.length * (W + GX);
-  const height = PAD * 2 + rowsMax * (H + GY);
   const svg = el('svg', { xmlns: SVGNS, width, height, viewBox: `0 0 ${width} ${height}`, id: 'graph-svg',
                           'font-family': 'Helvetica, Arial, sans-serif', 'font-size': 11 }, null);
   const defs = el('defs', {}, svg);
@@ -546,7 +818,7 @@ function renderGraph() {
     const bold = pathEdge.has(k);
     const g = el('g', { class: 'edge' + (bold ? ' on-path' : ''), 'data-from': a, 'data-to': b }, svg);
     el('title', {}, g, `${byId.get(a).label} -> ${byId.get(b).label}: ${facts.join(', ')}`);
-    const x1 = p.x + W, y1 = p.y + H / 2, x2 = q.x, y2 = q.y + H / 2;
+    const x1 = p.x + W, y1 = p.y + p.h / 2, x2 = q.x, y2 = q.y + q.h / 2;
     el('path', { d: `M ${x1} ${y1} C ${x1 + GX / 2} ${y1}, ${x2 - GX / 2} ${y2}, ${x2} ${y2}`, fill: 'none',
                  stroke: bold ? '#c07000' : '#aaa', 'stroke-width': bold ? 2.5 : 1, 'marker-end': 'url(#arrow)' }, g);
   }
@@ -557,13 +829,12 @@ function renderGraph() {
     const g = el('g', { class: `node ${policyClass(pol)}${s.id === state.selectedStep ? ' selected' : ''}${onPath.has(s.id) ? ' on-path' : ''}`,
                         'data-step': s.id, id: `node-${s.id}` }, svg);
     el('title', {}, g, `${s.label} [${s.status}]`);
-    el('rect', { x: p.x, y: p.y, width: W, height: H, rx: 4, fill,
+    el('rect', { x: p.x, y: p.y, width: W, height: p.h, rx: 4, fill,
                  stroke: s.id === state.selectedStep ? '#d62728' : onPath.has(s.id) ? '#c07000' : '#999',
                  'stroke-width': s.id === state.selectedStep || onPath.has(s.id) ? 2.5 : 1,
                  'stroke-dasharray': s.status === 'FINISHED' ? '' : s.status === 'PLANNED' ? '4 2' : '' }, g);
-    el('text', { x: p.x + 6, y: p.y + 17, fill: s.status === 'FINISHED' ? '#555' : '#222' }, g,
-       (s.status === 'FINISHED' ? '✓ ' : s.status === 'STARTED' ? '▶ ' : '') +
-       (s.label.length > chars ? s.label.substring(0, chars - 1) + '…' : s.label));
+    const text = el('text', { x: p.x + 6, y: p.y + 4, fill: s.status === 'FINISHED' ? '#555' : '#222' }, g);
+    lines.get(s.id).forEach((line, i) => el('tspan', { x: p.x + 6, dy: i ? LINE : LINE + 1 }, text, line));
   }
   svg.addEventListener('click', (ev) => {
     const g = ev.target.closest('[data-step]');
@@ -623,27 +894,33 @@ function renderGoals() {
   for (const g of state.goals) {
     const tr = document.createElement('tr');
     tr.dataset.goal = g.id;
-    tr.className = 'goal-row';
+    tr.className = 'goal-row' + (g.status === 'AT_RISK' || g.status === 'FAILED' ? ' alert-row' : '');
     const cells = [String(g.id), g.name && g.name !== g.literal ? `${g.name} ${g.literal}` : g.literal,
                    windowText(g.window), policyWord(g.policy) + (g.safety ? ', safety' : '') +
                    (g.priority ? `, priority ${g.priority}` : ''), g.status, g.reason || ''];
     cells.forEach((text, i) => {
       const td = document.createElement('td');
-      td.textContent = text;
+      if (i === 5) putLongText(td, text); else td.textContent = text;
+      if (i === 2) td.className = 'window';
       if (i === 4) td.className = 'status status-' + g.status;
       if (i === 5) td.className = 'reason';
       tr.appendChild(td);
     });
     const td = document.createElement('td');
-    if (g.status === 'ADMITTED' || g.status === 'PENDING') {
+    td.className = 'actions';
+    if (g.status === 'ADMITTED' || g.status === 'PENDING' || g.status === 'AT_RISK') {
       const change = document.createElement('button');
+      change.type = 'button';
       change.textContent = 'Change';
       change.className = 'edit goal-change';
+      change.setAttribute('aria-label', `Change goal ${g.id} ${g.literal}`);
       change.addEventListener('click', () => startChange(g));
       const cancel = document.createElement('button');
+      cancel.type = 'button';
       cancel.textContent = 'Cancel';
       cancel.className = 'edit goal-cancel';
-      cancel.addEventListener('click', () => cancelGoal(g));
+      cancel.setAttribute('aria-label', `Cancel goal ${g.id} ${g.literal}`);
+      cancel.addEventListener('click', () => askCancel(g));
       td.append(change, cancel);
     }
     tr.appendChild(td);
@@ -651,39 +928,56 @@ function renderGoals() {
   }
 }
 
+// The form shows the goal as it is (its window, policy and priority); a change sends only the
+// fields edited since (updateMask), so that it does not undo what someone else changed
+// meanwhile in a field left as it was.
 function startChange(g) {
+  hideConfirm();
   state.changeGoal = g.id;
   $('goal-form-title').textContent = `Change goal ${g.id} ${g.literal}`;
   $('goal-literal').value = g.literal;
   $('goal-literal').disabled = true;
   $('goal-earliest').value = g.window && g.window.earliest ? formatTime(secondsOf(g.window.earliest)) : '';
   $('goal-latest').value = g.window && g.window.latest ? formatTime(secondsOf(g.window.latest)) : '';
-  $('goal-policy').value = 'POLICY_UNSPECIFIED';
+  $('goal-policy').value = g.policy === 'EARLIEST_START' || g.policy === 'LATEST_START' ? g.policy : 'POLICY_UNSPECIFIED';
   $('goal-priority').value = g.priority || 0;
-  // What the form showed: a change sends only the fields edited since (updateMask), so that
-  // it does not undo what someone else changed meanwhile in a field left as it was.
   state.changeFrom = { earliest: $('goal-earliest').value, latest: $('goal-latest').value,
-                       priority: $('goal-priority').value };
+                       policy: $('goal-policy').value, priority: $('goal-priority').value };
   $('goal-submit').textContent = 'Change goal';
   $('goal-form-reset').hidden = false;
   setGoalMessage('', '');
+  $('goal-form-title').scrollIntoView({ block: 'nearest' });
 }
 
+// Back to adding, every field as on a fresh page.
 function resetForm() {
   state.changeGoal = null;
+  state.changeFrom = null;
   $('goal-form-title').textContent = 'Add a goal';
   $('goal-literal').disabled = false;
+  $('goal-literal').value = '';
+  $('goal-earliest').value = '';
+  $('goal-latest').value = '';
+  $('goal-policy').value = 'POLICY_UNSPECIFIED';
+  $('goal-priority').value = '0';
   $('goal-submit').textContent = 'Add goal';
   $('goal-form-reset').hidden = true;
 }
 
 function formRequest(dryRun) {
   const window_ = {};
-  const e = parseTime($('goal-earliest').value), l = parseTime($('goal-latest').value);
+  const field = (id, name) => {
+    try { return parseTime($(id).value); } catch (e) { throw new Error(`${name}: ${e.message}`); }
+  };
+  const e = field('goal-earliest', 'earliest'), l = field('goal-latest', 'latest');
+  if (e !== null && l !== null && e > l) {
+    throw new Error(`earliest ${formatTime(e)} is after latest ${formatTime(l)}`);
+  }
   if (e !== null) window_.earliest = e + 's';
   if (l !== null) window_.latest = l + 's';
-  const req = { window: window_, policy: $('goal-policy').value,
-                priority: parseInt($('goal-priority').value || '0', 10) || 0, dryRun };
+  const priorityText = $('goal-priority').value.trim() || '0';
+  if (!/^-?\d+$/.test(priorityText)) throw new Error(`priority: '${priorityText}' is not a whole number`);
+  const req = { window: window_, policy: $('goal-policy').value, priority: parseInt(priorityText, 10), dryRun };
   if (state.changeGoal === null) {
     req.literal = $('goal-literal').value.trim();
     if (!req.literal) throw new Error('give the goal, e.g. (sampled vent1)');
@@ -692,7 +986,10 @@ function formRequest(dryRun) {
     const paths = [];
     if ($('goal-earliest').value !== from.earliest) paths.push('window.earliest');
     if ($('goal-latest').value !== from.latest) paths.push('window.latest');
-    if (req.policy !== 'POLICY_UNSPECIFIED') paths.push('policy');
+    if (req.policy !== from.policy) {
+      if (req.policy === 'POLICY_UNSPECIFIED') throw new Error('policy: a goal changes to proactive or deferred');
+      paths.push('policy');
+    }
     if ($('goal-priority').value !== from.priority) paths.push('priority');
     if (!paths.length) throw new Error('change the window, the policy or the priority first');
     req.updateMask = paths.join(',');
@@ -703,6 +1000,25 @@ function formRequest(dryRun) {
 function goalPath() {
   return state.changeGoal === null ? mpath(state.missionId) + '/goals'
                                    : `${mpath(state.missionId)}/goals/${state.changeGoal}/change`;
+}
+
+// A failed write as the form says it: the server out of reach is not a refusal by the
+// planner; a long refusal shows its first line, the detail behind a click.
+function writeFailed(e, what) {
+  if (writeRefused(e)) return;
+  if (isUnreachable(e)) {
+    setGoalMessage(`Server unreachable (${e.status ? e.status + ' ' + e.code : 'no answer'}): the ${what} did not ` +
+                   'reach the planner; nothing was planned or changed that the console knows of. Try again when ' +
+                   'the server is back (the alert at the top goes away).', 'error');
+    return;
+  }
+  setGoalMessage(`Refused (${e.status} ${e.code}): ${e.message}`, 'error');
+}
+
+function goalResultText(g, version) {
+  const ok = g.status === 'ADMITTED' || g.status === 'ACHIEVED' || g.status === 'DROPPED';
+  return [`goal ${g.id} ${g.literal}: ${g.status}${g.reason ? ': ' + g.reason : ''}` +
+          (ok ? ` (plan version ${version})` : ''), ok ? 'ok' : 'error'];
 }
 
 async function submitGoal(dryRun) {
@@ -722,25 +1038,41 @@ async function submitGoal(dryRun) {
       renderTimeline();
     } else {
       discardPreview();
-      const ok = g.status === 'ADMITTED' || g.status === 'ACHIEVED';
-      setGoalMessage(`goal ${g.id} ${g.literal}: ${g.status}${g.reason ? ': ' + g.reason : ''}` +
-                     (ok ? ` (plan version ${r.planVersion})` : ''), ok ? 'ok' : 'error');
-      if (state.changeGoal !== null) resetForm();
+      const [text, kind] = goalResultText(g, r.planVersion);
+      if (kind === 'ok') resetForm();
+      setGoalMessage(text, kind);
       refresh();
     }
   } catch (e) {
-    if (!writeRefused(e)) setGoalMessage(`Refused (${e.status} ${e.code}): ${e.message}`, 'error');
+    writeFailed(e, dryRun ? 'dry run' : 'goal');
     if (dryRun) discardPreview();
   }
+}
+
+// Cancel asks first, in the page: what it drops and two buttons.
+function askCancel(g) {
+  const bar = $('confirm-bar');
+  $('confirm-text').textContent = `Cancel goal ${g.id} ${g.literal}? It is dropped from the plan for good ` +
+      '(adding it again plans it anew).';
+  bar.dataset.goal = g.id;
+  bar.hidden = false;
+  $('confirm-yes').onclick = () => { hideConfirm(); cancelGoal(g); };
+  $('confirm-yes').focus();
+}
+
+function hideConfirm() {
+  $('confirm-bar').hidden = true;
+  delete $('confirm-bar').dataset.goal;
 }
 
 async function cancelGoal(g) {
   try {
     const r = await api(`${mpath(state.missionId)}/goals/${g.id}/cancel`, {});
+    if (state.changeGoal === g.id || state.changeGoal === null) resetForm();
     setGoalMessage(`goal ${g.id} ${g.literal}: ${r.goal.status} (plan version ${r.planVersion})`, 'ok');
     refresh();
   } catch (e) {
-    if (!writeRefused(e)) setGoalMessage(`Refused (${e.status} ${e.code}): ${e.message}`, 'error');
+    writeFailed(e, 'cancellation');
   }
 }
 
@@ -753,19 +1085,16 @@ function discardPreview() {
 async function commitPreview() {
   if (!state.preview) return;
   const { path, request } = state.preview;
-  const saved = state.changeGoal;
   discardPreview();
   setGoalMessage('sending…', '');
   try {
     const r = await api(path, Object.assign({}, request, { dryRun: false }));
-    const g = r.goal || {};
-    const ok = g.status === 'ADMITTED' || g.status === 'ACHIEVED';
-    setGoalMessage(`goal ${g.id} ${g.literal}: ${g.status}${g.reason ? ': ' + g.reason : ''}` +
-                   (ok ? ` (plan version ${r.planVersion})` : ''), ok ? 'ok' : 'error');
-    if (saved !== null) resetForm();
+    const [text, kind] = goalResultText(r.goal || {}, r.planVersion);
+    if (kind === 'ok') resetForm();
+    setGoalMessage(text, kind);
     refresh();
   } catch (e) {
-    if (!writeRefused(e)) setGoalMessage(`Refused (${e.status} ${e.code}): ${e.message}`, 'error');
+    writeFailed(e, 'goal');
   }
 }
 
@@ -779,28 +1108,53 @@ function eventKind(ev) {
   return 'other';
 }
 
-function eventText(ev) {
-  const t = formatTime(secondsOf(ev.now) || 0);
+const REASON_WORDS = {
+  PROACTIVE: 'proactive: as soon as it may',
+  LATEST_START_REACHED: 'deferred: its latest start is now',
+  DEFERRED: 'deferred: waits for its latest start',
+  SCHEDULED: 'at its scheduled time',
+  MISSION_END: 'the mission ends',
+};
+const OBSERVED_WORDS = { OBSERVED_STARTED: 'started', OBSERVED_ENDED: 'ended', OBSERVED_FAILED: 'FAILED' };
+
+function stepLabel(id) {
+  const s = state.plan && (state.plan.steps || []).find((x) => x.id === id);
+  return s ? s.label : `step ${id}`;
+}
+
+// An event as a line a person reads ("OBSERVED (go auv1 surface vent1) ended at 09:00"), and
+// the executive's explanation of a dispatch decision as a second line.
+function eventLines(ev) {
   const k = eventKind(ev);
   const v = ev[k] || {};
-  let text = '';
+  let text = '', why = '';
   switch (k) {
-    case 'decision':
+    case 'decision': {
+      const latest = secondsOf(v.latest);
       text = `${v.action === 'DISPATCH' ? 'DISPATCH' : 'WAIT    '} ${(v.happening || 'START').toLowerCase()} ${v.label} ` +
-             `(${(v.reason || '').toLowerCase().replace(/_/g, ' ')})`;
+             `(${REASON_WORDS[v.reason] || (v.reason || '').toLowerCase().replace(/_/g, ' ')}` +
+             `${v.action !== 'DISPATCH' && latest !== null ? ', until ' + formatTime(latest) + ' at the latest' : ''})`;
+      why = (v.policy && v.policy.explanation) || '';
       break;
+    }
     case 'planChanged': text = `PLAN     version ${v.version}: ${v.cause}`; break;
     case 'goalStatus': text = `GOAL     ${v.goal.id} ${v.goal.literal} ${v.goal.status}${v.goal.reason ? ': ' + v.goal.reason : ''}`; break;
     case 'clock': text = `CLOCK    tick ${v.tick}`; break;
-    case 'observation':
-      text = `OBSERVED ${v.ok ? 'ok' : 'REFUSED'} ${v.observation ? (v.observation.kind || '') + ' step ' + (v.observation.step || 0) : ''}` +
-             `${v.duplicate ? ' (duplicate)' : ''}${v.error ? ': ' + v.error : ''}`;
+    case 'observation': {
+      const o = v.observation;
+      const at = o && secondsOf(o.at) !== null ? ` at ${formatTime(secondsOf(o.at))}` : '';
+      const what = !o ? 'the executive' :
+          o.kind === 'OBSERVED_FACT' ? `fact ${o.fact} seen${at}` :
+          `${stepLabel(o.step)} ${OBSERVED_WORDS[o.kind] || (o.kind || '').toLowerCase()}${at}`;
+      text = v.ok ? `OBSERVED ${what}${v.duplicate ? ' (a repeat of what was known; nothing changed)' : ''}`
+                  : `REFUSED  report: ${what}${v.error ? ': ' + v.error : ''}`;
       break;
-    case 'overdue': text = `OVERDUE  ${v.label} (latest ${formatTime(secondsOf(v.latest))})`; break;
+    }
+    case 'overdue': text = `OVERDUE  ${v.label}: should have ended by ${formatTime(secondsOf(v.latest))}`; break;
     case 'state': text = `STATE    ${v.state}${v.reason ? ': ' + v.reason : ''}`; break;
     default: text = JSON.stringify(ev);
   }
-  return `#${ev.sequence} ${t} ${text}`;
+  return [`#${ev.sequence} ${formatTime(secondsOf(ev.now) || 0)} ${text}`, why];
 }
 
 function applyFilter(li) {
@@ -815,7 +1169,14 @@ function addEvent(ev) {
   const li = document.createElement('li');
   li.dataset.kind = eventKind(ev);
   li.dataset.sequence = ev.sequence;
-  li.textContent = eventText(ev);
+  const [text, why] = eventLines(ev);
+  li.textContent = text;
+  if (why) {
+    const w = document.createElement('div');
+    w.className = 'why';
+    w.textContent = '  why: ' + why;
+    li.appendChild(w);
+  }
   applyFilter(li);
   list.insertBefore(li, list.firstChild);  // newest first
   while (list.children.length > 1000) list.removeChild(list.lastChild);
@@ -845,7 +1206,10 @@ async function openStream(missionId, from) {
     let ended = null;
     try {
       const res = await fetch(`${mpath(missionId)}/events?from=${from}`, { headers, signal: controller.signal });
-      if (!res.ok) throw new Error('HTTP ' + res.status);
+      if (!res.ok) {
+        if (res.status === 503 || res.status === 504) serverLost(new ApiError(res.status, 'UNAVAILABLE', 'sextantd'));
+        throw new Error('HTTP ' + res.status);
+      }
       setStreamStatus('live');
       backoff = 1000;
       const reader = res.body.getReader();
@@ -871,6 +1235,7 @@ async function openStream(missionId, from) {
       }
     } catch (e) {
       if (controller.signal.aborted) return;
+      if (e instanceof TypeError) serverLost(new ApiError(0, 'UNREACHABLE', 'the console (sextant-web) does not answer'));
       setStreamStatus('reconnecting (' + e.message + ')');
     }
     if (ended) {
@@ -882,6 +1247,7 @@ async function openStream(missionId, from) {
         return;
       }
       if (ended.code === 'OUT_OF_RANGE') state.lastSequence = 0;
+      if (ended.code === 'UNAVAILABLE') serverLost(new ApiError(503, 'UNAVAILABLE', ended.message));
       setStreamStatus(`stream: ${ended.code}: ${ended.message}; resuming`);
     }
     await new Promise((r) => setTimeout(r, backoff));
@@ -909,23 +1275,26 @@ function init() {
   });
   $('goal-form').addEventListener('submit', (ev) => { ev.preventDefault(); submitGoal(false); });
   $('goal-preview').addEventListener('click', () => submitGoal(true));
-  $('goal-form-reset').addEventListener('click', resetForm);
+  $('goal-form-reset').addEventListener('click', () => { resetForm(); setGoalMessage('', ''); });
+  $('confirm-no').addEventListener('click', hideConfirm);
   $('preview-commit').addEventListener('click', commitPreview);
   $('preview-discard').addEventListener('click', discardPreview);
   $('event-kind').addEventListener('change', () => { for (const li of $('events').children) applyFilter(li); });
   $('event-text').addEventListener('input', () => { for (const li of $('events').children) applyFilter(li); });
   window.addEventListener('resize', () => { if (state.plan) renderTimeline(); });
   restart();
-  setInterval(() => { if (!state.missionId) loadMissions(); }, 5000);
+  setInterval(loadMissions, MISSION_POLL_MS);
 }
 
 async function restart() {
   if (state.stream) state.stream.abort();
-  const id = state.missionId;
+  // The mission asked for (?mission=ID) or followed last in this tab is loaded at once, while
+  // the role and the list are asked for: the timeline comes one round trip sooner.
+  const id = state.missionId || new URLSearchParams(location.search).get('mission') ||
+             sessionStorage.getItem('sextant-mission');
   state.missionId = null;
-  await refreshWho();
-  await loadMissions();
-  if (id && state.missions.some((m) => m.id === id) && state.missionId !== id) selectMission(id);
+  if (id) selectMission(id);
+  await Promise.all([refreshWho(), loadMissions()]);
 }
 
 init();

@@ -1,65 +1,14 @@
 // The web console in a real browser: headless Chromium (Debian's /usr/bin/chromium) driven by
 // puppeteer-core, against a real sextantd running the paper's 12-hour mission on a simulated
-// clock and a real sextant-web. The clock is advanced with the `sextant` CLI, never by the page.
-//
-// Environment (set by tests/clients/web/CMakeLists.txt):
-//   SEXTANTD, SEXTANT_CLI, SEXTANT_WEB   the binaries
-//   SEXTANT_EXAMPLES_DIR                 examples/
-//   CHROMIUM                             the browser (default /usr/bin/chromium)
-//   NODE_PATH                            where `npm ci` put puppeteer-core
-//   SEXTANT_WEB_SCREENSHOTS              a directory: save console-*.png there (docs/figures)
+// clock and a real sextant-web (harness.js starts them). The clock is advanced with the
+// `sextant` CLI, never by the page. SEXTANT_WEB_SCREENSHOTS: a directory to save console-*.png
+// in (docs/figures).
 'use strict';
 
 const assert = require('node:assert/strict');
-const { spawn, execFileSync } = require('node:child_process');
-const fs = require('node:fs');
-const os = require('node:os');
-const path = require('node:path');
 const http = require('node:http');
-const puppeteer = require('puppeteer-core');
-
-const OPERATOR = 'operator-token-0123456789abcdef';
-const VIEWER = 'viewer-token-0123456789abcdef';
-const VEHICLE = 'vehicle-token-0123456789abcdef';
-const MISSION = 'auv-12h';
-const started = Date.now();
-const children = [];
-
-function log(...args) {
-  console.log(`[${((Date.now() - started) / 1000).toFixed(1)}s]`, ...args);
-}
-
-function env(name, fallback) {
-  const v = process.env[name] || fallback;
-  if (!v) throw new Error(`${name} is not set`);
-  return v;
-}
-
-// Starts a program and resolves with the first match of `pattern` in its standard output.
-function startProcess(name, argv, pattern) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(argv[0], argv.slice(1), { stdio: ['ignore', 'pipe', 'pipe'] });
-    children.push(child);
-    let out = '', err = '';
-    const timer = setTimeout(() => reject(new Error(`${name} did not start: ${out}${err}`)), 20000);
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = pattern.exec(out);
-      if (m) { clearTimeout(timer); resolve(m); }
-    });
-    child.stderr.on('data', (d) => { err += d; if (process.env.VERBOSE) process.stderr.write(d); });
-    child.on('exit', (code) => { clearTimeout(timer); reject(new Error(`${name} exited ${code}: ${out}${err}`)); });
-  });
-}
-
-function request(base, urlPath, { token, method = 'GET', body, headers = {} } = {}) {
-  return fetch(base + urlPath, {
-    method,
-    headers: Object.assign({ 'Content-Type': 'application/json' },
-                           token ? { Authorization: 'Bearer ' + token } : {}, headers),
-    body: body === undefined ? undefined : JSON.stringify(body),
-  });
-}
+const path = require('node:path');
+const { OPERATOR, VIEWER, MISSION, log, request, startStack, launchBrowser, run } = require('./harness');
 
 // The first `count` event ids of an SSE response (read with node's http, then closed).
 function firstEventIds(base, urlPath, headers, count) {
@@ -82,65 +31,9 @@ function firstEventIds(base, urlPath, headers, count) {
 }
 
 async function main() {
-  const sextantd = env('SEXTANTD'), cli = env('SEXTANT_CLI'), web = env('SEXTANT_WEB');
-  const examples = env('SEXTANT_EXAMPLES_DIR');
   const shots = process.env.SEXTANT_WEB_SCREENSHOTS || '';
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'sextant-web-test-'));
-  fs.writeFileSync(path.join(tmp, 'tokens'),
-                   `operator ${OPERATOR}\nviewer ${VIEWER}\nvehicle ${VEHICLE}\n`, { mode: 0o600 });
-  // The paper's 12-hour mission, on a simulated clock (advanced only by the test).
-  const config = fs.readFileSync(path.join(examples, 'auv/mission-12h.textproto'), 'utf8')
-      .replace(/clock \{[^}]*\}/, 'clock { mode: SIMULATED }')
-      .replace(/domain_file: "[^"]*"/, `domain_file: "${path.join(examples, 'auv/domain.pddl')}"`)
-      .replace(/problem_file: "[^"]*"/, `problem_file: "${path.join(examples, 'auv/mission-12h.pddl')}"`);
-  fs.writeFileSync(path.join(tmp, 'mission.textproto'), config);
-
-  const sextantdArgs = (listen) => [sextantd, '--listen', listen, '--mission',
-      path.join(tmp, 'mission.textproto'), '--token-file', path.join(tmp, 'tokens'), '--log-level', 'warn',
-      '--data-dir', path.join(tmp, 'data')];
-  const [, grpcPort] = await startProcess('sextantd', sextantdArgs('127.0.0.1:0'), /listening on port (\d+)/);
-  const firstSextantd = children[children.length - 1];
-  const server = `127.0.0.1:${grpcPort}`;
-  const [, base] = await startProcess('sextant-web', [web, '--listen', '127.0.0.1:0', '--server', server],
-                                      /listening on (http:\/\/[0-9.:]+)\//);
-  log('sextantd', server, 'sextant-web', base);
-  // The vehicle: executes each dispatched step for its planned duration and reports its end.
-  const vehicle = spawn(env('SEXTANT_VEHICLE_SIM'), ['--mission', MISSION, '--server', server, '--quiet'],
-                        { stdio: 'ignore', env: Object.assign({}, process.env, { SEXTANT_TOKEN: VEHICLE }) });
-  children.push(vehicle);
-  const advance = (duration) => execFileSync(cli, ['clock', 'advance', MISSION, duration, '--server', server],
-      { encoding: 'utf8', env: Object.assign({}, process.env, { SEXTANT_TOKEN: OPERATOR }) });
-  const getPlan = async () => (await (await request(base, `/api/missions/${MISSION}/plan`, { token: OPERATOR })).json()).plan;
-  const secs = (d) => (d === undefined ? null : parseFloat(d));
-  // Advances the simulated clock to `clock` ("11:30"; the mission starts at 08:00) with the
-  // CLI, in jumps from one time the plan says something happens (an end due, a start window
-  // opening or closing) to the next, one minute (one tick) at a time while something is due, so
-  // that the vehicle's reports land when they happen and the mission runs as in the paper.
-  let advances = 0;
-  const advanceTo = async (clock) => {
-    const [h, m] = clock.split(':').map(Number);
-    const target = ((h - 8) * 60 + m) * 60;
-    for (let guard = 0; guard < 200; ++guard) {
-      const p = await getPlan();
-      const now = secs(p.now);
-      if (now >= target) return;
-      let next = target, due = false;
-      for (const s of p.steps) {
-        if ((s.kind !== 'ACTION' && s.kind !== 'GOAL') || s.status === 'FINISHED') continue;
-        // An action whose end is due: its report lands, the next step is dispatched, a tick later.
-        if (s.kind === 'ACTION' && s.startedAt && secs(s.endLb) <= now) due = true;
-        const times = s.startedAt ? [s.endLb, s.endUb] : [s.startLb, s.startUb];
-        for (const t of times.map(secs)) {
-          if (t !== null && t > now && t < next) next = t;
-        }
-      }
-      const minutes = due ? 1 : Math.max(1, Math.ceil((next - now) / 60 - 1e-9));
-      ++advances;
-      advance(`${Math.min(minutes, Math.ceil((target - now) / 60))}m`);
-      await new Promise((r) => setTimeout(r, 100));  // the vehicle's reports
-    }
-    throw new Error(`the clock did not reach ${clock}`);
-  };
+  const stack = await startStack();
+  const { base, advance, advanceTo, getPlan } = stack;
 
   // --- The bridge itself: errors as HTTP statuses, tokens forwarded, SSE ids and resume.
   let r = await request(base, '/api/missions');
@@ -167,12 +60,7 @@ async function main() {
   log('bridge: statuses, SSE ids and resume ok');
 
   // --- The browser.
-  const browser = await puppeteer.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--window-size=1500,1000'],
-    defaultViewport: { width: 1500, height: 1000 },
-  });
+  const browser = await launchBrowser();
   try {
     const page = await browser.newPage();
     const pageErrors = [];
@@ -305,6 +193,8 @@ async function main() {
     // Cancel a goal from the page: dropped, a new plan version.
     const v15 = parseInt((await getPlan()).version, 10);
     await domClick('#goals tr.goal-row[data-goal="0"] button.goal-cancel');
+    await page.waitForSelector('#confirm-bar:not([hidden])');
+    await page.click('#confirm-yes');
     await page.waitForFunction(() => /DROPPED/.test(document.querySelector('#goals tr.goal-row[data-goal="0"]').textContent));
     assert.ok(parseInt((await getPlan()).version, 10) > v15);
     await page.waitForFunction((v) => parseInt(document.getElementById('timeline-svg').dataset.version, 10) > v, {}, v15);
@@ -340,11 +230,10 @@ async function main() {
     // shutdown, and the page resumes by itself (no reload) once the server is back.
     const newestEvent = () => page.$eval('#events', (l) => parseInt(l.firstChild ? l.firstChild.dataset.sequence : '0', 10));
     const lastBeforeRestart = await newestEvent();
-    firstSextantd.kill('SIGTERM');
+    await stack.stopSextantd();
     await page.waitForFunction(() => document.getElementById('stream-status').textContent !== 'live',
                                { timeout: 20000 });
-    await new Promise((resolve) => firstSextantd.exitCode !== null ? resolve() : firstSextantd.on('exit', resolve));
-    await startProcess('sextantd (restarted)', sextantdArgs(server), /listening on port (\d+)/);
+    await stack.restartSextantd();
     await page.waitForFunction(() => document.getElementById('stream-status').textContent === 'live',
                                { timeout: 30000 });
     advance('30m');
@@ -360,14 +249,7 @@ async function main() {
   } finally {
     await browser.close();
   }
-  log('PASS;', advances, 'clock advances');
+  log('PASS;', stack.advances, 'clock advances');
 }
 
-main().then(() => {
-  for (const c of children) c.kill('SIGTERM');
-  process.exit(0);
-}, (e) => {
-  console.error('FAIL:', e && e.stack ? e.stack : e);
-  for (const c of children) c.kill('SIGTERM');
-  process.exit(1);
-});
+run(main);

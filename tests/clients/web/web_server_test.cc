@@ -5,6 +5,7 @@
 #include "clients/web/web_server.h"
 
 #include <chrono>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <thread>
@@ -12,6 +13,7 @@
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
+#include "absl/strings/str_cat.h"
 #include "httplib.h"
 #include "server/server.h"
 #include "sextant/v1/sextant.grpc.pb.h"
@@ -112,6 +114,71 @@ TEST_F(WebServerTest, ErrorsBecomeHttpStatuses) {
   r = client_->Get("/api/nothing");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 404);
+}
+
+// Every window the page (or anyone) could send wrongly is refused by sextantd through the
+// bridge, naming the field: the page's own checks (impossible clock times) are not the only line.
+TEST_F(WebServerTest, RefusesWindowsOutOfRange) {
+  struct Case {
+    const char* window;
+    int status;
+    const char* says;
+  };
+  for (const Case& c : std::initializer_list<Case>{
+           {R"({"earliest":"-60s"})", 400, "window.earliest: must not be negative"},
+           {R"({"latest":"-1s"})", 400, "window.latest: must not be negative"},
+           {R"({"earliest":"NaNs"})", 400, "request body"},
+           {R"({"earliest":"12600"})", 400, "request body"},
+           {R"({"earliest":12600})", 400, "request body"},
+           {R"({"earliest":"1e30s"})", 400, "request body"},
+           {R"({"latest":"315576000001s"})", 400, "request body"},
+           {R"({"earliest":"0.0000000001s"})", 400, "request body"},
+           {R"({"earliest":"12600s","latest":"9000s"})", 400, "is after latest"},
+           {R"({"earliest":"12600s","latest":"12660s","minDuration":"3600s"})", 400, "window.min_duration"},
+       }) {
+    const std::string body = absl::StrCat(R"j({"literal":"(sampled vent1)","dryRun":true,"window":)j", c.window, "}");
+    auto r = client_->Post("/api/missions/auv/goals", body, "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, c.status) << c.window << ": " << r->body;
+    EXPECT_THAT(r->body, HasSubstr(c.says)) << c.window;
+    r = client_->Post("/api/missions/auv/goals/0/change",
+                      absl::StrCat(R"j({"dryRun":true,"updateMask":"window","window":)j", c.window, "}"),
+                      "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, c.status) << "change " << c.window << ": " << r->body;
+  }
+}
+
+// A deadline the clock has passed is FAILED_PRECONDITION (HTTP 409), as a refused goal: the
+// request is well formed, the mission's time contradicts it.
+TEST_F(WebServerTest, DeadlineAlreadyPassedIs409) {
+  auto stub = test_support::NewStub(test_support::LoopbackAddress(sextantd_->port()));
+  grpc::ClientContext ctx;
+  test_support::SetDeadline(&ctx);
+  v1::AdvanceClockRequest advance;
+  advance.set_mission_id("auv");
+  advance.mutable_duration()->set_seconds(600);
+  v1::AdvanceClockResponse advanced;
+  ASSERT_TRUE(stub->AdvanceClock(&ctx, advance, &advanced).ok());
+  auto r = client_->Post("/api/missions/auv/goals",
+                         R"j({"literal":"(sampled vent1)","window":{"latest":"300s"}})j", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409) << r->body;
+  EXPECT_THAT(r->body, HasSubstr("\"code\":\"FAILED_PRECONDITION\""));
+  EXPECT_THAT(r->body, HasSubstr("window.latest: 08:05 is before the mission time 08:10"));
+}
+
+// Brotli is not offered (its CPU cost was most of the page's load time); gzip is.
+TEST_F(WebServerTest, CompressesWithGzipNotBrotli) {
+  auto r = client_->Get("/app.js", {{"Accept-Encoding", "gzip, deflate, br"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_THAT(r->body, HasSubstr("sextantConsole"));
+  r = client_->Get("/app.js", {{"Accept-Encoding", "br"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "");
 }
 
 TEST_F(WebServerTest, RefusesOtherSitesRequests) {

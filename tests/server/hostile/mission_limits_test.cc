@@ -174,7 +174,8 @@ TEST_F(HostileGoals, DeadlineInThePastIsRefused) {
   ASSERT_TRUE((*m_)->AdvanceBy(30 * kSecond).ok());
   v1::AddGoalRequest past = Goal("(sampled waypoint8)");
   *past.mutable_window()->mutable_latest() = Ms(20 * kSecond);
-  ExpectRefused(past, absl::StatusCode::kInvalidArgument, "window.latest");
+  // A deadline already passed: the mission's state, not the request's form (FAILED_PRECONDITION).
+  ExpectRefused(past, absl::StatusCode::kFailedPrecondition, "window.latest: ");
 }
 
 TEST_F(HostileGoals, ChangeAndCancelOfUnknownGoalsAreNotFound) {
