@@ -2,7 +2,7 @@
 # puppeteer-core (pinned in package.json / package-lock.json), against a real sextantd and a
 # real sextant-web. `npm ci` runs once into the build directory (a CTest fixture; the browser
 # download is skipped: the test uses /usr/bin/chromium).
-# SEXTANT_WEB_SCREENSHOTS=docs/figures ctest -R sextant_web_browser saves the console-*.png figures.
+# SEXTANT_WEB_SCREENSHOTS=docs/figures ctest -R sextant_web saves the console-*.png figures.
 # The bridge against an in-process sextantd (no browser).
 if(TARGET sextant_web_server AND TARGET sextant_server)
   sextant_test(sextant_web_server_test SOURCES web_server_test.cc
@@ -28,9 +28,17 @@ add_test(NAME sextant_web_npm_ci
   COMMAND ${CMAKE_COMMAND} -DNPM=${SEXTANT_NPM} -DDIR=${npm_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/npm_ci.cmake)
 set_tests_properties(sextant_web_npm_ci PROPERTIES FIXTURES_SETUP sextant_web_npm TIMEOUT 300)
 
-add_test(NAME sextant_web_browser_test
-  COMMAND ${SEXTANT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/console_test.js)
-set_tests_properties(sextant_web_browser_test PROPERTIES
-  FIXTURES_REQUIRED sextant_web_npm
-  TIMEOUT 120
-  ENVIRONMENT "NODE_PATH=${npm_dir}/node_modules;SEXTANTD=$<TARGET_FILE:sextantd>;SEXTANT_CLI=$<TARGET_FILE:sextant>;SEXTANT_VEHICLE_SIM=$<TARGET_FILE:sextant-vehicle-sim>;SEXTANT_WEB=$<TARGET_FILE:sextant-web>;SEXTANT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;CHROMIUM=${SEXTANT_CHROMIUM}")
+# console_test.js: the page through a mission (sextant_web_browser_test); console_defects_test.js:
+# issue 27's defects at 1280x800 and 390x844 (sextant_web_defects_browser_test). harness.js
+# starts sextantd, sextant-web and the vehicle for both.
+foreach(test IN ITEMS browser:console_test defects_browser:console_defects_test)
+  string(REPLACE ":" ";" parts ${test})
+  list(GET parts 0 name)
+  list(GET parts 1 script)
+  add_test(NAME sextant_web_${name}_test
+    COMMAND ${SEXTANT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${script}.js)
+  set_tests_properties(sextant_web_${name}_test PROPERTIES
+    FIXTURES_REQUIRED sextant_web_npm
+    TIMEOUT 180
+    ENVIRONMENT "NODE_PATH=${npm_dir}/node_modules;SEXTANTD=$<TARGET_FILE:sextantd>;SEXTANT_CLI=$<TARGET_FILE:sextant>;SEXTANT_VEHICLE_SIM=$<TARGET_FILE:sextant-vehicle-sim>;SEXTANT_WEB=$<TARGET_FILE:sextant-web>;SEXTANT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;CHROMIUM=${SEXTANT_CHROMIUM}")
+endforeach()

@@ -107,7 +107,7 @@ async function main() {
     await page.waitForSelector('#timeline-svg g.step');
     const loadMs = await page.evaluate(() => window.sextantConsole.firstTimelineAt);
     log('load to timeline:', Math.round(loadMs), 'ms');
-    if (!process.env.SKIP_LOAD) assert.ok(loadMs < 1000, `load to timeline ${loadMs} ms`);
+    assert.ok(loadMs < 1000, `load to timeline ${loadMs} ms`);
 
     // --- Impossible clock times are refused by the form, before anything is sent.
     const setField = async (id, value) => {
