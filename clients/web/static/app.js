@@ -643,7 +643,8 @@ function renderTimeline() {
     const p = policyOf(s), color = colorOf(p);
     const overdue = isOverdue(s, now);
     const g = el('g', { class: `step ${policyClass(p)}${rowClass(s)}${overdue ? ' overdue' : ''}`, id: `step-${s.id}`,
-                        'data-step': s.id }, svg);
+                        'data-step': s.id, tabindex: 0, role: 'button',
+                        'aria-label': `step ${s.label}, ${policyWord(p)}${overdue ? ', overdue' : ''}: show its details` }, svg);
     el('title', {}, g, `${s.label}\nstart ${formatTime(secondsOf(s.startLb))}..${formatTime(secondsOf(s.startUb))}` +
        `, end ${formatTime(secondsOf(s.endLb))}..${formatTime(secondsOf(s.endUb))}\n${policyWord(p)}` +
        (overdue ? `\nOVERDUE: should have ended by ${formatTime(secondsOf(s.endUb))}` : '') +
@@ -692,7 +693,8 @@ function renderTimeline() {
   for (const s of goals) {
     const y = TOP + row * ROW_H, by = y + BAR_Y, bh = BAR_H;
     const achieved = s.status === 'FINISHED';
-    const g = el('g', { class: `goal${rowClass(s)}`, id: `step-${s.id}`, 'data-step': s.id }, svg);
+    const g = el('g', { class: `goal${rowClass(s)}`, id: `step-${s.id}`, 'data-step': s.id, tabindex: 0, role: 'button',
+                        'aria-label': `${s.label}${achieved ? ', achieved' : ''}: show its details` }, svg);
     el('title', {}, g, `${s.label}\nwithin ${formatTime(secondsOf(s.startLb))}..${formatTime(secondsOf(s.endUb))}\n` +
        `${policyWord(policyOf(s))}${achieved ? ', achieved' : ''}`);
     el('rect', { class: 'rowbg', x: 0, y, width, height: ROW_H, fill: rowClass(s).includes('preview-new') ? '#e3efff' : 'transparent' }, g);
@@ -728,13 +730,29 @@ function renderTimeline() {
   const height = ly + 22;
   svg.setAttribute('height', height);
   svg.setAttribute('viewBox', `0 0 ${width} ${height}`);
-  svg.addEventListener('click', (ev) => {
-    const g = ev.target.closest('[data-step]');
-    if (g) selectStep(parseInt(g.dataset.step, 10));
-  });
+  onStepActivated(svg);
   container.appendChild(svg);
   if (!state.firstTimelineAt) state.firstTimelineAt = performance.now();
   renderGraph();
+}
+
+// A click, or Enter or Space on a focused row or node, selects its step.
+function onStepActivated(svg) {
+  const pick = (ev) => {
+    const g = ev.target.closest('[data-step]');
+    if (!g) return;
+    if (ev.type === 'keydown') {
+      if (ev.key !== 'Enter' && ev.key !== ' ') return;
+      ev.preventDefault();
+    }
+    selectStep(parseInt(g.dataset.step, 10));
+    if (ev.type === 'keydown') {
+      const again = document.getElementById(g.id);  // redrawn: keep the focus on the same step
+      if (again) again.focus();
+    }
+  };
+  svg.addEventListener('click', pick);
+  svg.addEventListener('keydown', pick);
 }
 
 function selectStep(id) {
@@ -827,7 +845,8 @@ function renderGraph() {
     const pol = policyOf(s);
     const fill = s.kind === 'GOAL' ? '#ddd5ec' : s.kind === 'ACTION' ? (pol === 'EARLIEST_START' ? '#cfe9d9' : pol === 'LATEST_START' ? '#fbe0c2' : '#eee') : '#f4f4f4';
     const g = el('g', { class: `node ${policyClass(pol)}${s.id === state.selectedStep ? ' selected' : ''}${onPath.has(s.id) ? ' on-path' : ''}`,
-                        'data-step': s.id, id: `node-${s.id}` }, svg);
+                        'data-step': s.id, id: `node-${s.id}`, tabindex: 0, role: 'button',
+                        'aria-label': `${s.label}, ${s.status.toLowerCase()}: select it` }, svg);
     el('title', {}, g, `${s.label} [${s.status}]`);
     el('rect', { x: p.x, y: p.y, width: W, height: p.h, rx: 4, fill,
                  stroke: s.id === state.selectedStep ? '#d62728' : onPath.has(s.id) ? '#c07000' : '#999',
@@ -836,10 +855,7 @@ function renderGraph() {
     const text = el('text', { x: p.x + 6, y: p.y + 4, fill: s.status === 'FINISHED' ? '#555' : '#222' }, g);
     lines.get(s.id).forEach((line, i) => el('tspan', { x: p.x + 6, dy: i ? LINE : LINE + 1 }, text, line));
   }
-  svg.addEventListener('click', (ev) => {
-    const g = ev.target.closest('[data-step]');
-    if (g) selectStep(parseInt(g.dataset.step, 10));
-  });
+  onStepActivated(svg);
   container.appendChild(svg);
 }
 

@@ -6,10 +6,11 @@
 // its first line with the detail behind a click, a deadline already passed refused 409, the
 // mission list following missions created and advanced elsewhere, an overdue step drawn as
 // such and named in the alert bar, readable event lines with the executive's explanations,
-// legend and causal-graph labels whole and inside their boxes, one column at phone width, and
-// a dead sextantd obvious (an alert, the summary marked as last known, a dry run that says
-// "server unreachable", not "Refused").
-// SEXTANT_WEB_SCREENSHOTS: a directory to save console-phone.png in (docs/figures).
+// legend and causal-graph labels whole and inside their boxes, Enter on a focused timeline row
+// selecting it, one column at phone width, and a dead sextantd obvious (an alert, the summary
+// marked as last known, a dry run that says "server unreachable", not "Refused").
+// SEXTANT_WEB_SCREENSHOTS: a directory to save console-phone.png and console-overdue.png in
+// (docs/figures).
 'use strict';
 
 const assert = require('node:assert/strict');
@@ -234,6 +235,15 @@ async function main() {
     assert.ok(legend.count >= 6);
     assert.deepEqual(legend.out, []);
     assert.deepEqual(await graphLabels(page), []);
+
+    // --- The keyboard: Enter on a focused timeline row selects its step.
+    const focused = await page.$eval('#timeline-svg g.step.deferred', (g) => { g.focus(); return g.dataset.step; });
+    await page.keyboard.press('Enter');
+    await page.waitForFunction((id) => {
+      const sel = document.querySelector('#timeline-svg g.selected-row');
+      return sel && sel.dataset.step === id && !document.getElementById('step-details').hidden;
+    }, {}, focused);
+    assert.equal(await page.evaluate(() => document.activeElement.dataset.step), focused, 'the focus stays on the step');
 
     // --- The mission list follows missions created and advanced elsewhere (the CLI here).
     sextant('mission', 'create', '--config', path.join(stack.examples, 'auv/mission-12h.textproto'), '--id', OTHER, '--clock', 'simulated');
