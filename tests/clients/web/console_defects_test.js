@@ -5,7 +5,8 @@
 // showing the goal's policy and emptied after a change, Cancel asking first, a long refusal as
 // its first line with the detail behind a click, a deadline already passed refused 409, the
 // mission list following missions created and advanced elsewhere, an overdue step drawn as
-// such and named in the alert bar, readable event lines with the executive's explanations,
+// such and named in the alert bar, goals failed by a failed step alerted and highlighted,
+// readable event lines with the executive's explanations,
 // legend and causal-graph labels whole and inside their boxes, Enter on a focused timeline row
 // selecting it, one column at phone width, and a dead sextantd obvious (an alert, the summary
 // marked as last known, a dry run that says "server unreachable", not "Refused").
@@ -15,7 +16,7 @@
 
 const assert = require('node:assert/strict');
 const path = require('node:path');
-const { OPERATOR, MISSION, log, request, startStack, launchBrowser, run } = require('./harness');
+const { OPERATOR, VEHICLE, MISSION, log, startStack, launchBrowser, run } = require('./harness');
 
 const OTHER = 'other';
 const wait = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -268,12 +269,24 @@ async function main() {
     await page.click('#alerts .alert-overdue');
     assert.equal(await page.$eval('#timeline-svg g.selected-row', (g) => g.classList.contains('overdue')), true);
     if (shots) await page.screenshot({ path: path.join(shots, 'console-overdue.png') });
+    // The vehicle says the step failed: no repair can meet the goals, which fail; each is an
+    // alert, its row highlighted, and a click on the alert marks the row.
+    const overdueStep = await page.$eval('#timeline-svg g.step.overdue', (g) => g.dataset.step);
+    stack.sextantAs(VEHICLE, 'observe', OTHER, overdueStep, 'failed');
+    await page.waitForSelector('#alerts .alert-goal', { timeout: 10000 });
+    assert.match(await page.$eval('#alerts .alert-goal', (e) => e.textContent), /^Goal \d+ \(.*\) FAILED: .*failed at 09:02/);
+    assert.ok((await page.$$('#goals tr.goal-row.alert-row')).length >= 1, 'the failed goal\'s row is highlighted');
+    const failedGoal = await page.$eval('#alerts .alert-goal', (e) => e.dataset.goal);
+    await page.click('#alerts .alert-goal');
+    assert.equal(await page.$eval('#goals tr.highlight', (tr) => tr.dataset.goal), failedGoal);
+    log('a failed step: the goals\' alerts and rows');
     await clickMission(page, MISSION);
     await page.waitForFunction((m) => document.getElementById('mission-title').textContent === `Mission ${m}`, {}, MISSION);
-    sextant('mission', 'end', OTHER);
-    await page.waitForFunction((id) => /ENDED|COMPLETED/.test(document.querySelector(`#missions tr[data-mission="${id}"]`).textContent),
+    try { sextant('mission', 'end', OTHER); } catch (e) { /* already over: its goals failed */ }
+    await page.waitForFunction((id) => !/EXECUTING/.test(document.querySelector(`#missions tr[data-mission="${id}"]`).textContent),
                                { timeout: 10000 }, OTHER);
-    log('overdue step drawn and alerted; the other mission\'s end shown in the list');
+    log('the other mission\'s end shown in the list:',
+        await page.$eval(`#missions tr[data-mission="${OTHER}"]`, (tr) => tr.textContent));
 
     // --- Phone width: one column, nothing wider than the screen, a timeline with real width.
     await page.setViewport({ width: 390, height: 844 });

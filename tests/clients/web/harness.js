@@ -95,9 +95,10 @@ async function startStack({ vehicle = true } = {}) {
                     { stdio: 'ignore', env: Object.assign({}, process.env, { SEXTANT_TOKEN: VEHICLE }) });
     children.push(v);
   }
-  // The `sextant` CLI as the operator.
-  stack.sextant = (...args) => execFileSync(cli, [...args, '--server', server],
-      { encoding: 'utf8', env: Object.assign({}, process.env, { SEXTANT_TOKEN: OPERATOR }) });
+  // The `sextant` CLI as the operator (sextantAs: with another token, the vehicle's).
+  stack.sextantAs = (token, ...args) => execFileSync(cli, [...args, '--server', server],
+      { encoding: 'utf8', env: Object.assign({}, process.env, { SEXTANT_TOKEN: token }) });
+  stack.sextant = (...args) => stack.sextantAs(OPERATOR, ...args);
   stack.advance = (duration, mission = MISSION) => stack.sextant('clock', 'advance', mission, duration);
   stack.getPlan = async () => (await (await request(base, `/api/missions/${MISSION}/plan`, { token: OPERATOR })).json()).plan;
   // Kills sextantd (SIGTERM) and waits for it to exit; restart() starts it again on the same
