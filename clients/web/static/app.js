@@ -65,9 +65,9 @@ function formatDuration(seconds) {
 }
 
 // "11:30" or "11:30:15" (a clock time, with a start time; "01:10 (+1d)" or "25:10" the next
-// day: the page prints the first, the CLI takes the second), "+3h30m" / "3h30m" / "90m" / "45s" (from the origin):
-// seconds since the origin; "" -> null; throws a message for the form on anything else,
-// impossible clock times ("25:99", "11:75") included.
+// day: the page prints the first, the CLI takes the second), "+3h30m" / "3h30m" / "90m" /
+// "45s" (from the origin): seconds since the origin; "" -> null; throws a message for the form
+// on anything else, impossible clock times ("25:99", "11:75") included.
 function parseTime(text) {
   text = text.trim();
   if (!text) return null;
@@ -111,8 +111,9 @@ function authHeaders() {
   return state.token ? { Authorization: 'Bearer ' + state.token } : {};
 }
 
-// sextantd unreachable behind the bridge (503, 504) or the bridge itself gone (no HTTP answer).
-function isUnreachable(e) { return e && (e.status === 0 || e.status === 503 || e.status === 504); }
+// sextantd unreachable behind the bridge (503 UNAVAILABLE) or the bridge itself gone (no HTTP
+// answer). A 504 (no answer within the bridge's deadline) is not: the server may be busy.
+function isUnreachable(e) { return e && (e.status === 0 || e.status === 503); }
 
 async function api(path, body) {
   const init = { headers: authHeaders() };
@@ -1028,6 +1029,12 @@ function writeFailed(e, what) {
                    'the server is back (the alert at the top goes away).', 'error');
     return;
   }
+  if (e.status === 504) {
+    setGoalMessage(`No answer in time (504 ${e.code}): ` + (what === 'dry run'
+        ? 'the dry run changed nothing (a dry run never does); try again.'
+        : `the ${what} may or may not have been applied; the goals table shows what the server has.`), 'error');
+    return;
+  }
   setGoalMessage(`Refused (${e.status} ${e.code}): ${e.message}`, 'error');
 }
 
@@ -1223,7 +1230,7 @@ async function openStream(missionId, from) {
     try {
       const res = await fetch(`${mpath(missionId)}/events?from=${from}`, { headers, signal: controller.signal });
       if (!res.ok) {
-        if (res.status === 503 || res.status === 504) serverLost(new ApiError(res.status, 'UNAVAILABLE', 'sextantd'));
+        if (res.status === 503) serverLost(new ApiError(res.status, 'UNAVAILABLE', 'sextantd'));
         throw new Error('HTTP ' + res.status);
       }
       setStreamStatus('live');
