@@ -7,7 +7,7 @@
 // mission list following missions created and advanced elsewhere, an overdue step drawn as
 // such and named in the alert bar, goals failed by a failed step alerted and highlighted,
 // readable event lines with the executive's explanations,
-// legend and causal-graph labels whole and inside their boxes, Enter on a focused timeline row
+// legend, timeline and causal-graph labels whole and inside their boxes, Enter on a focused timeline row
 // selecting it, one column at phone width, and a dead sextantd obvious (an alert, the summary
 // marked as last known, a dry run that says "server unreachable", not "Refused").
 // SEXTANT_WEB_SCREENSHOTS: a directory to save console-phone.png and console-overdue.png in
@@ -31,6 +31,21 @@ async function legendInside(page) {
       if (r.right > box.right + 0.5 || r.left < box.left - 0.5) out.push(`${t.textContent}: ${r.left}-${r.right} outside ${box.left}-${box.right}`);
     }
     return { count: svg.querySelectorAll('g.legend text').length, out };
+  });
+}
+
+// Every timeline row's label whole (the demo's labels fit at both widths) and inside the SVG.
+async function timelineLabels(page) {
+  return page.evaluate(() => {
+    const svg = document.getElementById('timeline-svg').getBoundingClientRect();
+    const bad = [];
+    for (const s of window.sextantConsole.plan.steps.filter((x) => x.kind === 'ACTION' || x.kind === 'GOAL')) {
+      const t = document.querySelector(`#step-${s.id} text.label`);
+      const shown = t.textContent.replace(/^[PD-] /, '');
+      if (shown !== s.label) bad.push(`'${t.textContent}' is not '${s.label}'`);
+      if (t.getBoundingClientRect().right > svg.right + 0.5) bad.push(`'${t.textContent}' past the right edge`);
+    }
+    return bad;
   });
 }
 
@@ -242,6 +257,7 @@ async function main() {
     assert.ok(legend.count >= 6);
     assert.deepEqual(legend.out, []);
     assert.deepEqual(await graphLabels(page), []);
+    assert.deepEqual(await timelineLabels(page), []);
 
     // --- The keyboard: Enter on a focused timeline row selects its step.
     const focused = await page.$eval('#timeline-svg g.step.deferred', (g) => { g.focus(); return g.dataset.step; });
@@ -319,6 +335,7 @@ async function main() {
     legend = await legendInside(page);
     assert.deepEqual(legend.out, []);
     assert.deepEqual(await graphLabels(page), []);
+    assert.deepEqual(await timelineLabels(page), []);
     // Goal buttons on screen, and a real click on one lands on it.
     const button = await page.$('#goals tr.goal-row[data-goal="0"] button.goal-change');
     const br = await button.evaluate((b) => { b.scrollIntoView({ block: 'center' }); const r = b.getBoundingClientRect(); return [r.left, r.right]; });
