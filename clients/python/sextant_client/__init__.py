@@ -9,35 +9,53 @@
     for event in client.watch("auv-12h", from_sequence=1):
         print(event.sequence, event.type, event.now)
 
-See README.md. The generated messages are `sextant_client.pb` (sextant.v1's sextant_pb2) and
-the stub `sextant_client.pb_grpc`.
+Answers are typed dataclasses (Mission, Goal, GoalResult, Plan, Step, Event, ...: help() lists
+their fields); enums are enum.Enum members (GoalStatus, Policy, MissionState, ...); the type
+aliases calls take (MissionRef, TimeLike, WindowLike, PolicyLike, Metadata) are exported for
+annotating your own code. See README.md. The generated messages are `sextant_client.pb`
+(sextant.v1's sextant_pb2) and the stub `sextant_client.pb_grpc`.
 """
 
 from ._stubs import pb, pb_grpc
-from .client import (KEEP, REQUEST_ID_KEY, Client, Receipt, Watch, connect, new_request_id,
+from .client import (KEEP, REQUEST_ID_KEY, Client, Metadata, MissionRef, PolicyLike, Receipt,
+                     ReconnectCallback, Watch, WindowLike, connect, new_request_id,
                      observation)
 from .config import Settings
-from .enums import ApiEnum
-from . import enums as _enums
+from .enums import (ApiEnum, ClockMode, DecisionAction, DecisionReason, GoalStatus, Happening,
+                    MissionState, ObservationKind, Policy, PolicySource, StepKind, StepStatus,
+                    TimeUnit)
 from .errors import (AlreadyApplied, AlreadyExists, Cancelled, ConfigurationError,
                      DeadlineExceeded, FailedPrecondition, Internal, InvalidArgument, NotFound,
                      OutOfRange, PermissionDenied, ResourceExhausted, SextantError,
                      Unauthenticated, Unavailable, Unimplemented)
-from .times import format_duration, format_time, from_duration, parse_time, to_duration
-from .views import Event, Goal, Mission, Plan, Step, View, Window, view
-
-# The API's enums by name: GoalStatus, Policy, MissionState, StepKind, StepStatus, ...
-globals().update({name: getattr(_enums, name) for name in _enums.__all__})
+from .times import TimeLike, format_duration, format_time, from_duration, parse_time, to_duration
+from .views import (CausalLink, ClockConfig, ClockTick, ContingentDuration, Decision, Event,
+                    Goal, GoalCounts, GoalPolicy, GoalResult, GoalStatusChanged, Mission,
+                    MissionConfig, MissionStateChanged, ObservationApplied, ObservationInfo,
+                    Overdue, Plan, PlanChanged, PolicyInfo, Result, Step, View, Window, view)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "connect", "Client", "Watch", "Receipt", "Settings", "KEEP", "REQUEST_ID_KEY",
     "new_request_id", "observation", "pb", "pb_grpc",
-    "View", "Mission", "Goal", "Window", "Plan", "Step", "Event", "view",
+    # type aliases of the calls' arguments
+    "MissionRef", "TimeLike", "WindowLike", "PolicyLike", "Metadata", "ReconnectCallback",
+    # results
+    "Result", "View", "Mission", "MissionConfig", "ClockConfig", "GoalPolicy",
+    "ContingentDuration", "GoalCounts", "Goal", "GoalResult", "Window", "Plan", "Step",
+    "PolicyInfo", "CausalLink", "Event", "Decision", "PlanChanged", "GoalStatusChanged",
+    "ClockTick", "ObservationApplied", "ObservationInfo", "Overdue", "MissionStateChanged",
+    "view",
+    # enums
+    "ApiEnum", "Policy", "ClockMode", "TimeUnit", "MissionState", "GoalStatus", "StepKind",
+    "StepStatus", "Happening", "PolicySource", "ObservationKind", "DecisionAction",
+    "DecisionReason",
+    # times
     "to_duration", "from_duration", "parse_time", "format_time", "format_duration",
+    # errors
     "SextantError", "ConfigurationError", "InvalidArgument", "NotFound", "AlreadyExists",
     "AlreadyApplied", "FailedPrecondition", "OutOfRange", "ResourceExhausted", "Unavailable",
     "DeadlineExceeded", "Unauthenticated", "PermissionDenied", "Unimplemented", "Cancelled",
-    "Internal", "ApiEnum",
-] + [name for name in _enums.__all__ if name not in ("ApiEnum", "by_full_name")]
+    "Internal",
+]

@@ -9,8 +9,11 @@
 
 Times in and out are `datetime.timedelta` since the mission origin (None: absent, unbounded);
 where a time goes in, a string is read on the mission's clock ("11:30", "+3:30:00", "3h30m").
-Answers are views (sextant_client.views) with the message as `.raw`; `client.stub` is the raw
-generated stub for anything else.
+Answers are typed dataclasses (sextant_client.views: Mission, Goal, GoalResult, Plan, Event,
+...) with the message as `.raw`; `client.stub` is the raw generated stub for anything else.
+
+Every call takes `timeout=` (seconds per attempt; default the client's `timeout`) and
+`metadata=` (extra gRPC metadata, a sequence of (key, value) pairs, sent with every attempt).
 
 Several servers ("hostA:50051,hostB:50051", or a list: an active/standby group sharing one
 journal): each call goes to the one that serves (sextant_client.servers), a retry to the one
@@ -29,11 +32,13 @@ from __future__ import annotations
 
 import logging
 import os
+import time
 import uuid
-from dataclasses import dataclass, replace
+import warnings
+from dataclasses import dataclass, fields, replace
 from datetime import timedelta
-from typing import (Any, Callable, Iterator, List, Mapping, Optional, Sequence, Tuple,
-                    Union)
+from typing import (Any, Callable, Dict, Generator, Iterator, List, Mapping, Optional,
+                    Sequence, Tuple, Union)
 
 import grpc
 from google.protobuf import json_format, text_format
@@ -42,12 +47,15 @@ from . import times
 from ._stubs import pb, pb_grpc
 from .config import Settings
 from .servers import Servers, parse_servers
-from .errors import NotFound, SextantError, Unavailable, error_from_rpc
+from .enums import GoalStatus, Policy
+from .errors import (DeadlineExceeded, FailedPrecondition, NotFound, SextantError, Unavailable,
+                     error_from_rpc)
 from .times import TimeLike
-from .views import Event, Goal, Mission, Plan, View
+from .views import Event, Goal, GoalResult, Mission, Plan, Window
 
 __all__ = ["connect", "Client", "Watch", "Receipt", "REQUEST_ID_KEY", "new_request_id",
-           "observation", "KEEP"]
+           "observation", "KEEP", "MissionRef", "WindowLike", "PolicyLike", "Metadata",
+           "ReconnectCallback"]
 
 log = logging.getLogger("sextant_client")
 
@@ -84,8 +92,18 @@ class _Keep:
 #: change_goal: leave this part of the goal as it is.
 KEEP: Any = _Keep()
 
+#: A mission as calls take it: its id, or a Mission (its id is used; its clock reads "11:30").
 MissionRef = Union[str, Mission]
-WindowLike = Tuple[TimeLike, TimeLike]
+#: A goal window as calls take it: (earliest, latest), each a TimeLike (None: the origin /
+#: unbounded), or a Window.
+WindowLike = Union[Tuple[TimeLike, TimeLike], Window]
+#: A policy as calls take it: "earliest" / "proactive", "latest" / "deferred", a Policy member,
+#: its number, or None (the mission's default).
+PolicyLike = Union[str, Policy, int, None]
+#: Extra gRPC metadata for one call: (key, value) pairs, keys in lower case.
+Metadata = Sequence[Tuple[str, str]]
+#: watch(on_reconnect=): called with the error, the attempt (1, 2, ...) and the wait in seconds.
+ReconnectCallback = Callable[[SextantError, int, float], None]
 
 
 def new_request_id(prefix: str = "py-") -> str:
@@ -103,19 +121,47 @@ def _check_request_id(request_id: str) -> None:
         raise ValueError("request_id: not printable ASCII (gRPC metadata)")
 
 
-def _policy(policy: Union[str, int, None]) -> int:
+def _policy(policy: PolicyLike) -> int:
     if policy is None:
-        return pb.POLICY_UNSPECIFIED
+        return int(pb.POLICY_UNSPECIFIED)
+    if isinstance(policy, Policy):
+        return policy.number
     if isinstance(policy, int):
         return policy
     try:
-        return _POLICIES[policy.lower()]
+        return int(_POLICIES[policy.lower()])
     except KeyError:
         raise ValueError(f"policy: '{policy}' is not a policy (earliest, latest or None)") from None
 
 
 def _mission_id(mission: MissionRef) -> str:
     return mission.id if isinstance(mission, Mission) else mission
+
+
+def _metadata(metadata: Optional[Metadata], request_id: Optional[str]) -> Tuple[Tuple[str, str], ...]:
+    """The metadata of one attempt: the caller's, checked, and the request id."""
+    out: List[Tuple[str, str]] = []
+    for entry in metadata or ():
+        if not (isinstance(entry, tuple) and len(entry) == 2
+                and all(isinstance(x, str) for x in entry)):
+            raise TypeError(f"metadata: an entry is a (key, value) pair of strings, not {entry!r}")
+        key, value = entry
+        if not key or key != key.lower() or any(not (0x21 <= ord(c) <= 0x7E) for c in key):
+            raise ValueError(f"metadata: key '{key}' is not lower-case printable ASCII")
+        if key == REQUEST_ID_KEY:
+            raise ValueError(f"metadata: give the {REQUEST_ID_KEY} as request_id=, not metadata")
+        out.append((key, value))
+    if request_id:
+        out.append((REQUEST_ID_KEY, request_id))
+    return tuple(out)
+
+
+def _timeout(timeout: Optional[float], default: float) -> float:
+    if timeout is None:
+        return default
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or timeout <= 0:
+        raise ValueError(f"timeout: {timeout!r} is not a number of seconds > 0")
+    return float(timeout)
 
 
 def observation(kind: str, *, step: int = -1, fact: str = "",
@@ -170,7 +216,7 @@ class Client:
         else:
             self.servers = Servers.of_channel(channel, settings.server if settings else "")
         self.settings = settings
-        self._stubs: dict = {}
+        self._stubs: Dict[int, Any] = {}
         self.timeout = timeout
         self.retries = retries
         self.first_backoff = first_backoff
@@ -217,12 +263,14 @@ class Client:
                               code=grpc.StatusCode.UNAVAILABLE) from None
 
     def _call(self, method: str, request: Any, *, mutating: bool = False,
-              request_id: Optional[str] = None, retry: bool = True) -> Any:
+              request_id: Optional[str] = None, retry: bool = True,
+              timeout: Optional[float] = None, metadata: Optional[Metadata] = None) -> Any:
         rid = None
         if mutating:
             rid = new_request_id() if request_id is None else request_id
             _check_request_id(rid)
-        metadata = ((REQUEST_ID_KEY, rid),) if rid else ()
+        seconds = _timeout(timeout, self.timeout)
+        sent = _metadata(metadata, rid)
         attempts = 1 + (max(0, self.retries) if retry else 0)
         delay = self.first_backoff
         attempt = 0  # rounds: a move to another server that serves is free (once per address)
@@ -232,8 +280,7 @@ class Client:
             self.servers.choose()
             try:
                 calls += 1
-                return getattr(self.stub, method)(request, timeout=self.timeout,
-                                                  metadata=metadata)
+                return getattr(self.stub, method)(request, timeout=seconds, metadata=sent)
             except grpc.RpcError as e:
                 retryable = e.code() in _RETRYABLE
                 # No retry at all (retries=0, or a CreateMission without an id): not on another
@@ -256,15 +303,17 @@ class Client:
                 raise error_from_rpc(e, request, request_id=rid, attempts=calls) from None
         raise AssertionError("unreachable")
 
-    def _times(self, mission: MissionRef, *values: Any) -> List[Optional[timedelta]]:
+    def _times(self, mission: MissionRef, *values: Any, timeout: Optional[float] = None,
+               metadata: Optional[Metadata] = None) -> List[Optional[timedelta]]:
         """timedeltas of TimeLike values; strings are read on the mission's clock."""
         clock = None
-        out = []
+        out: List[Optional[timedelta]] = []
         for v in values:
             if isinstance(v, str):
                 if clock is None:
                     clock = (mission if isinstance(mission, Mission)
-                             else self.get_mission(mission)).start_clock_time
+                             else self.get_mission(mission, timeout=timeout,
+                                                   metadata=metadata)).start_clock_time
                 v = times.parse_time(v, clock)
             elif v is not None and not isinstance(v, timedelta):
                 raise TypeError(f"a time is a datetime.timedelta (or '11:30', '3h30m', None), "
@@ -279,7 +328,9 @@ class Client:
                        mission_id: Optional[str] = None, clock: Optional[str] = None,
                        time_scale: Optional[float] = None,
                        tick_period: Optional[timedelta] = None,
-                       domain_name: str = "", problem_name: str = "") -> Mission:
+                       domain_name: str = "", problem_name: str = "",
+                       timeout: Optional[float] = None,
+                       metadata: Optional[Metadata] = None) -> Mission:
         """Creates a mission from the PDDL texts and answers it once its initial plan is made.
 
         Args:
@@ -289,6 +340,7 @@ class Client:
             mission_id, clock ("simulated", "accelerated", "realtime"), time_scale,
                 tick_period: set these fields of the config.
             domain_name, problem_name: how errors name the texts ("domain.pddl:12:5: ...").
+            timeout, metadata: this call's (see the module).
 
         Retried on UNAVAILABLE only when the mission has an id (a retry without one could
         create a second mission); AlreadyExists with `attempts` > 1 then most likely means the
@@ -317,8 +369,9 @@ class Client:
             c.clock.time_scale = time_scale
         if tick_period is not None:
             times.set_duration(c, "tick_period", tick_period)
-        response = self._call("CreateMission", request, retry=bool(c.id))
-        return Mission(response.mission)
+        response = self._call("CreateMission", request, retry=bool(c.id), timeout=timeout,
+                              metadata=metadata)
+        return Mission.from_message(response.mission)
 
     def create_mission_from_files(self, config_file: Optional[str] = None, *,
                                   domain_file: Optional[str] = None,
@@ -328,7 +381,8 @@ class Client:
         configuration (sextant.v1.MissionConfig in text format, e.g.
         examples/auv/mission-12h.textproto) whose domain_file and problem_file are relative to
         it, and/or the PDDL files themselves (they win over the configuration's).
-        `overrides`: the keyword arguments of create_mission (mission_id, clock, ...)."""
+        `overrides`: the keyword arguments of create_mission (mission_id, clock, timeout,
+        metadata, ...)."""
         config = pb.MissionConfig()
         base = ""
         if config_file is not None:
@@ -348,27 +402,36 @@ class Client:
         return self.create_mission(domain, problem, config=config, domain_name=domain_file,
                                    problem_name=problem_file, **overrides)
 
-    def get_mission(self, mission: MissionRef) -> Mission:
+    def get_mission(self, mission: MissionRef, *, timeout: Optional[float] = None,
+                    metadata: Optional[Metadata] = None) -> Mission:
         """The mission now (its clock, state, goal counts, last_sequence...). NotFound."""
-        return Mission(self._call("GetMission", pb.GetMissionRequest(
-            mission_id=_mission_id(mission))).mission)
+        return Mission.from_message(self._call("GetMission", pb.GetMissionRequest(
+            mission_id=_mission_id(mission)), timeout=timeout, metadata=metadata).mission)
 
-    def list_missions(self) -> List[Mission]:
+    def list_missions(self, *, timeout: Optional[float] = None,
+                      metadata: Optional[Metadata] = None) -> List[Mission]:
         """Every mission the server hosts."""
-        return [Mission(m) for m in self._call("ListMissions", pb.ListMissionsRequest()).missions]
+        response = self._call("ListMissions", pb.ListMissionsRequest(), timeout=timeout,
+                              metadata=metadata)
+        return [Mission.from_message(m) for m in response.missions]
 
-    def end_mission(self, mission: MissionRef, *, request_id: Optional[str] = None) -> Mission:
+    def end_mission(self, mission: MissionRef, *, request_id: Optional[str] = None,
+                    timeout: Optional[float] = None,
+                    metadata: Optional[Metadata] = None) -> Mission:
         """Ends the mission: no more rounds; its streams end."""
-        return Mission(self._call("EndMission", pb.EndMissionRequest(
-            mission_id=_mission_id(mission)), mutating=True, request_id=request_id).mission)
+        return Mission.from_message(self._call(
+            "EndMission", pb.EndMissionRequest(mission_id=_mission_id(mission)), mutating=True,
+            request_id=request_id, timeout=timeout, metadata=metadata).mission)
 
     # -- goals ---------------------------------------------------------------------------------
 
-    def _window(self, mission: MissionRef, window: Any, min_duration: Any) -> "pb.TimeWindow":
-        if isinstance(window, View):
+    def _window(self, mission: MissionRef, window: Any, min_duration: Any,
+                timeout: Optional[float], metadata: Optional[Metadata]) -> Any:
+        if isinstance(window, Window):
             window = (window.earliest, window.latest)
         earliest, latest = window if window is not None else (None, None)
-        earliest, latest, min_duration = self._times(mission, earliest, latest, min_duration)
+        earliest, latest, min_duration = self._times(mission, earliest, latest, min_duration,
+                                                     timeout=timeout, metadata=metadata)
         w = pb.TimeWindow()
         times.set_duration(w, "earliest", earliest)
         times.set_duration(w, "latest", latest)
@@ -376,53 +439,81 @@ class Client:
         return w
 
     @staticmethod
-    def _goal(response: Any) -> Goal:
-        return Goal(response.goal, {
-            "plan_version": response.plan_version,
-            "plan": Plan(response.plan) if response.HasField("plan") else None,
-            "response": response})
+    def _goal(response: Any, dry_run: bool) -> GoalResult:
+        return GoalResult.from_message(
+            response.goal, plan_version=response.plan_version,
+            plan=Plan.from_message(response.plan) if response.HasField("plan") else None,
+            dry_run=dry_run, response=response)
+
+    @staticmethod
+    def _refused(goal: Goal, error: FailedPrecondition) -> GoalResult:
+        """A dry run the server refused, as an answer: `goal` with status REFUSED and the
+        server's reason."""
+        values = {f.name: getattr(goal, f.name) for f in fields(Goal)}
+        values.update(status=GoalStatus.REFUSED, reason=error.details, dry_run=True)
+        return GoalResult(**values)
 
     def add_goal(self, mission: MissionRef, literal: str, *,
-                 policy: Union[str, int, None] = None, window: Optional[WindowLike] = None,
+                 policy: PolicyLike = None, window: Optional[WindowLike] = None,
                  min_duration: TimeLike = None, priority: int = 0, safety: bool = False,
-                 name: str = "", dry_run: bool = False,
-                 request_id: Optional[str] = None) -> Goal:
+                 name: str = "", dry_run: bool = False, request_id: Optional[str] = None,
+                 timeout: Optional[float] = None,
+                 metadata: Optional[Metadata] = None) -> GoalResult:
         """Adds a goal: `literal` must hold at some time in `window` for `min_duration`.
 
         Args:
             literal: "(sampled vent1)" or "(not (at auv1 vent2))".
-            policy: "earliest" (proactive), "latest" (deferred), None: the mission's default.
+            policy: "earliest" (proactive), "latest" (deferred), a Policy, None: the mission's
+                default.
             window: (earliest, latest), each a timedelta since the origin, a string on the
-                mission's clock ("11:30"), or None (the origin / unbounded).
+                mission's clock ("11:30"), or None (the origin / unbounded); or a Window.
             min_duration: how long it must hold (None: an instant).
             priority: higher wins when goals cannot all be met.
             safety: a safety goal (never displaced, pursued late rather than failed).
-            dry_run: plan it and answer, change nothing (the Goal's `plan` is the plan it
-                would be).
+            dry_run: plan it and answer, change nothing.
+            timeout, metadata: this call's (see the module).
 
-        Returns the Goal (ADMITTED, or REFUSED with its reason only on a dry run), with the
-        response's plan_version. Raises FailedPrecondition for a refused goal (details: why),
-        NotFound for an unknown name in the literal, InvalidArgument (field: e.g.
-        "window.earliest").
+        Returns a GoalResult: the goal (ADMITTED, or AT_RISK) with the response's
+        plan_version. A dry run answers what would happen, also when the goal would be
+        refused: status REFUSED, `reason` the server's why, `plan` None (admitted: `plan` is
+        the plan it would be). Raises FailedPrecondition for a refused goal (details: why)
+        when it is not a dry run, NotFound for an unknown name in the literal,
+        InvalidArgument (field: e.g. "window.earliest").
         """
         request = pb.AddGoalRequest(mission_id=_mission_id(mission), literal=literal, name=name,
                                     policy=_policy(policy), priority=priority, dry_run=dry_run,
                                     safety=safety)
-        request.window.CopyFrom(self._window(mission, window, min_duration))
-        return self._goal(self._call("AddGoal", request, mutating=True, request_id=request_id))
+        request.window.CopyFrom(self._window(mission, window, min_duration, timeout, metadata))
+        try:
+            response = self._call("AddGoal", request, mutating=True, request_id=request_id,
+                                  timeout=timeout, metadata=metadata)
+        except FailedPrecondition as e:
+            if not dry_run:
+                raise
+            asked = Goal(id=-1, name=name or literal, literal=literal,
+                         window=Window.from_message(request.window),
+                         policy=Policy[pb.Policy.Name(request.policy)], priority=priority,
+                         safety=safety, step=-1)
+            return self._refused(asked, e)
+        return self._goal(response, dry_run)
 
     def change_goal(self, mission: MissionRef, goal_id: int, *, window: Any = KEEP,
-                    min_duration: Any = KEEP, policy: Union[str, int, None] = None,
+                    min_duration: Any = KEEP, policy: PolicyLike = None,
                     priority: Optional[int] = None, dry_run: bool = False,
-                    request_id: Optional[str] = None) -> Goal:
+                    request_id: Optional[str] = None, timeout: Optional[float] = None,
+                    metadata: Optional[Metadata] = None) -> GoalResult:
         """Changes a goal's window, policy or priority. What is not given stays as it is
         (KEEP; policy and priority None: unchanged): only the fields given are sent, named in
         the request's update_mask, so a change made meanwhile by another client to a field
         not given here is kept. window=(earliest, latest) as in add_goal; either bound may be
-        KEEP, and None means the origin / unbounded."""
+        KEEP, and None means the origin / unbounded.
+
+        A dry run the server refuses answers the goal as it is now with status REFUSED and
+        the reason (one more call reads it); without dry_run a refusal raises
+        FailedPrecondition."""
         if window is KEEP:
             window = (KEEP, KEEP)
-        elif isinstance(window, View):
+        elif isinstance(window, Window):
             window = (window.earliest, window.latest)
         elif window is None:
             window = (None, None)
@@ -432,7 +523,7 @@ class Client:
             priority=0 if priority is None else priority, dry_run=dry_run)
         request.window.CopyFrom(self._window(
             mission, tuple(None if v is KEEP else v for v in given[:2]),
-            None if min_duration is KEEP else min_duration))
+            None if min_duration is KEEP else min_duration, timeout, metadata))
         for path, value in zip(("window.earliest", "window.latest", "window.min_duration"),
                                given):
             if value is not KEEP:
@@ -444,83 +535,126 @@ class Client:
         if not request.update_mask.paths:
             raise ValueError("change_goal: give what to change (window, min_duration, policy "
                              "or priority)")
-        return self._goal(self._call("ChangeGoal", request, mutating=True, request_id=request_id))
+        return self._goal_call("ChangeGoal", request, mission, goal_id, dry_run, request_id,
+                               timeout, metadata)
 
     def cancel_goal(self, mission: MissionRef, goal_id: int, *, dry_run: bool = False,
-                    request_id: Optional[str] = None) -> Goal:
-        """Cancels a goal (it becomes DROPPED)."""
+                    request_id: Optional[str] = None, timeout: Optional[float] = None,
+                    metadata: Optional[Metadata] = None) -> GoalResult:
+        """Cancels a goal (it becomes DROPPED). A refused dry run: as in change_goal."""
         request = pb.CancelGoalRequest(mission_id=_mission_id(mission), goal_id=goal_id,
                                        dry_run=dry_run)
-        return self._goal(self._call("CancelGoal", request, mutating=True, request_id=request_id))
+        return self._goal_call("CancelGoal", request, mission, goal_id, dry_run, request_id,
+                               timeout, metadata)
 
-    def list_goals(self, mission: MissionRef) -> List[Goal]:
+    def _goal_call(self, method: str, request: Any, mission: MissionRef, goal_id: int,
+                   dry_run: bool, request_id: Optional[str], timeout: Optional[float],
+                   metadata: Optional[Metadata]) -> GoalResult:
+        try:
+            response = self._call(method, request, mutating=True, request_id=request_id,
+                                  timeout=timeout, metadata=metadata)
+        except FailedPrecondition as e:
+            if not dry_run:
+                raise
+            return self._refused(self.get_goal(mission, goal_id, timeout=timeout,
+                                               metadata=metadata), e)
+        return self._goal(response, dry_run)
+
+    def list_goals(self, mission: MissionRef, *, timeout: Optional[float] = None,
+                   metadata: Optional[Metadata] = None) -> List[Goal]:
         """The mission's goals with their status and reasons."""
-        return [Goal(g) for g in self._call("ListGoals", pb.ListGoalsRequest(
-            mission_id=_mission_id(mission))).goals]
+        response = self._call("ListGoals", pb.ListGoalsRequest(mission_id=_mission_id(mission)),
+                              timeout=timeout, metadata=metadata)
+        return [Goal.from_message(g) for g in response.goals]
 
-    def goal(self, mission: MissionRef, goal_id: int) -> Goal:
+    def get_goal(self, mission: MissionRef, goal_id: int, *, timeout: Optional[float] = None,
+                 metadata: Optional[Metadata] = None) -> Goal:
         """One goal; NotFound (field "goal_id") when the mission has none with this id."""
-        for g in self.list_goals(mission):
+        for g in self.list_goals(mission, timeout=timeout, metadata=metadata):
             if g.id == goal_id:
                 return g
         raise NotFound(f"goal_id: no goal {goal_id} in mission {_mission_id(mission)}",
                        field="goal_id")
 
+    def goal(self, mission: MissionRef, goal_id: int, **kwargs: Any) -> Goal:
+        """Deprecated: get_goal() (one naming scheme: get_* / list_*)."""
+        warnings.warn("Client.goal() is deprecated: use Client.get_goal()", DeprecationWarning,
+                      stacklevel=2)
+        return self.get_goal(mission, goal_id, **kwargs)
+
     # -- plans ---------------------------------------------------------------------------------
 
-    def plan(self, mission: MissionRef) -> Plan:
+    def get_plan(self, mission: MissionRef, *, timeout: Optional[float] = None,
+                 metadata: Optional[Metadata] = None) -> Plan:
         """The current plan: steps with their bounds and status, causal links, goals."""
-        return Plan(self._call("GetPlan", pb.GetPlanRequest(mission_id=_mission_id(mission))).plan)
+        return Plan.from_message(self._call(
+            "GetPlan", pb.GetPlanRequest(mission_id=_mission_id(mission)), timeout=timeout,
+            metadata=metadata).plan)
 
-    def export_plan(self, mission: MissionRef) -> str:
+    def plan(self, mission: MissionRef, **kwargs: Any) -> Plan:
+        """Deprecated: get_plan() (one naming scheme: get_* / list_*)."""
+        warnings.warn("Client.plan() is deprecated: use Client.get_plan()", DeprecationWarning,
+                      stacklevel=2)
+        return self.get_plan(mission, **kwargs)
+
+    def export_plan(self, mission: MissionRef, *, timeout: Optional[float] = None,
+                    metadata: Optional[Metadata] = None) -> str:
         """The plan as an IPC plan file (executed times where executed)."""
-        return self._call("ExportPlan", pb.ExportPlanRequest(
-            mission_id=_mission_id(mission))).ipc_plan
+        return str(self._call("ExportPlan", pb.ExportPlanRequest(
+            mission_id=_mission_id(mission)), timeout=timeout, metadata=metadata).ipc_plan)
 
     # -- observations --------------------------------------------------------------------------
 
     def report(self, mission: MissionRef, observations: Sequence["pb.Observation"], *,
-               request_id: Optional[str] = None) -> Receipt:
+               request_id: Optional[str] = None, timeout: Optional[float] = None,
+               metadata: Optional[Metadata] = None) -> Receipt:
         """Reports observations (see observation()) in one call: all are acknowledged or none
         (InvalidArgument / NotFound with field "observations[i]...")."""
         request = pb.ReportObservationRequest(mission_id=_mission_id(mission),
                                               observations=list(observations))
         rid = new_request_id() if request_id is None else request_id
-        response = self._call("ReportObservation", request, mutating=True, request_id=rid)
-        return Receipt(response.accepted, rid)
+        response = self._call("ReportObservation", request, mutating=True, request_id=rid,
+                              timeout=timeout, metadata=metadata)
+        return Receipt(int(response.accepted), rid)
 
     def _report(self, mission: MissionRef, kind: str, step: int, fact: str, at: TimeLike,
-                request_id: Optional[str]) -> Receipt:
-        (at,) = self._times(mission, at)
-        return self.report(mission, [observation(kind, step=step, fact=fact, at=at)],
-                           request_id=request_id)
+                request_id: Optional[str], timeout: Optional[float],
+                metadata: Optional[Metadata]) -> Receipt:
+        (when,) = self._times(mission, at, timeout=timeout, metadata=metadata)
+        return self.report(mission, [observation(kind, step=step, fact=fact, at=when)],
+                           request_id=request_id, timeout=timeout, metadata=metadata)
 
     def report_started(self, mission: MissionRef, step: int, at: TimeLike = None, *,
-                       request_id: Optional[str] = None) -> Receipt:
+                       request_id: Optional[str] = None, timeout: Optional[float] = None,
+                       metadata: Optional[Metadata] = None) -> Receipt:
         """The step's action started at `at` (None: the mission's now). A bridge reports a
         dispatched start at the decision's `at`."""
-        return self._report(mission, "started", step, "", at, request_id)
+        return self._report(mission, "started", step, "", at, request_id, timeout, metadata)
 
     def report_ended(self, mission: MissionRef, step: int, at: TimeLike = None, *,
-                     request_id: Optional[str] = None) -> Receipt:
+                     request_id: Optional[str] = None, timeout: Optional[float] = None,
+                     metadata: Optional[Metadata] = None) -> Receipt:
         """The step's action ended at `at`: stamp it with the true time (at most one tick
         period ahead of the mission clock; it is applied when the clock gets there)."""
-        return self._report(mission, "ended", step, "", at, request_id)
+        return self._report(mission, "ended", step, "", at, request_id, timeout, metadata)
 
     def report_failed(self, mission: MissionRef, step: int, at: TimeLike = None, *,
-                      request_id: Optional[str] = None) -> Receipt:
+                      request_id: Optional[str] = None, timeout: Optional[float] = None,
+                      metadata: Optional[Metadata] = None) -> Receipt:
         """The step's action failed: its effects do not happen; the plan is repaired."""
-        return self._report(mission, "failed", step, "", at, request_id)
+        return self._report(mission, "failed", step, "", at, request_id, timeout, metadata)
 
     def report_fact(self, mission: MissionRef, fact: str, at: TimeLike = None, *,
-                    request_id: Optional[str] = None) -> Receipt:
+                    request_id: Optional[str] = None, timeout: Optional[float] = None,
+                    metadata: Optional[Metadata] = None) -> Receipt:
         """A fact seen to hold, "(at auv1 vent1)", or not, "(not (at auv1 vent1))"."""
-        return self._report(mission, "fact", -1, fact, at, request_id)
+        return self._report(mission, "fact", -1, fact, at, request_id, timeout, metadata)
 
     # -- the clock -----------------------------------------------------------------------------
 
     def advance_clock(self, mission: MissionRef, duration: Union[timedelta, str], *,
-                      request_id: Optional[str] = None) -> Mission:
+                      request_id: Optional[str] = None, timeout: Optional[float] = None,
+                      metadata: Optional[Metadata] = None) -> Mission:
         """Advances a SIMULATED mission's clock by `duration` (rounded up to whole tick
         periods) and answers the mission after the rounds it ran; its last_sequence is the last
         event they published. FailedPrecondition for a mission on another clock, or completed."""
@@ -528,16 +662,17 @@ class Client:
             duration = times.parse_time(duration)
         request = pb.AdvanceClockRequest(mission_id=_mission_id(mission))
         times.set_duration(request, "duration", duration)
-        return Mission(self._call("AdvanceClock", request, mutating=True,
-                                  request_id=request_id).mission)
+        return Mission.from_message(self._call("AdvanceClock", request, mutating=True,
+                                               request_id=request_id, timeout=timeout,
+                                               metadata=metadata).mission)
 
     # -- the event stream ----------------------------------------------------------------------
 
     def watch(self, mission: MissionRef, from_sequence: int = 1, *, max_reconnects: int = 20,
-              max_backoff: float = 2.0,
-              on_reconnect: Optional[Callable[[SextantError, int, float], None]] = None
-              ) -> "Watch":
-        """The mission's events (Event views) in sequence order, as an iterator that resumes by
+              max_backoff: float = 2.0, on_reconnect: Optional[ReconnectCallback] = None,
+              timeout: Optional[float] = None,
+              metadata: Optional[Metadata] = None) -> "Watch":
+        """The mission's events (Event) in sequence order, as an iterator that resumes by
         itself: when the stream breaks (UNAVAILABLE or CANCELLED: the connection or the server
         went away, e.g. a restart; RESOURCE_EXHAUSTED: this reader fell behind) it reconnects with
         backoff and resumes from the last event it gave + 1, so no event is missed or given
@@ -549,12 +684,17 @@ class Client:
                 mission, N to resume, 0 only events from now on.
             on_reconnect: called before each reconnection with the error, the attempt (1, 2,
                 ...) and the wait in seconds.
+            timeout: seconds the whole watch may last, reconnections included (None: until
+                the mission ends); then it raises DeadlineExceeded. Not the client's per-call
+                timeout: a stream lasts as long as the mission.
+            metadata: sent with every (re)connection.
 
         Raises OutOfRange (from_sequence no longer kept: details name the oldest kept),
         NotFound, Unauthenticated / PermissionDenied.
         """
         return Watch(self, _mission_id(mission), from_sequence, max_reconnects=max_reconnects,
-                     max_backoff=max_backoff, on_reconnect=on_reconnect)
+                     max_backoff=max_backoff, on_reconnect=on_reconnect, timeout=timeout,
+                     metadata=metadata)
 
 
 class Watch(Iterator[Event]):
@@ -564,9 +704,13 @@ class Watch(Iterator[Event]):
 
     def __init__(self, client: Client, mission: str, from_sequence: int, *,
                  max_reconnects: int, max_backoff: float,
-                 on_reconnect: Optional[Callable[[SextantError, int, float], None]]) -> None:
+                 on_reconnect: Optional[ReconnectCallback], timeout: Optional[float] = None,
+                 metadata: Optional[Metadata] = None) -> None:
         if from_sequence < 0:
             raise ValueError("from_sequence: must not be negative")
+        self._metadata = _metadata(metadata, None)
+        self._timeout = None if timeout is None else _timeout(timeout, 0.0)
+        self._deadline = None if self._timeout is None else time.monotonic() + self._timeout
         self.mission = mission
         self.next_sequence = from_sequence
         self.reconnects = 0
@@ -599,28 +743,42 @@ class Watch(Iterator[Event]):
     def __exit__(self, *exc: Any) -> None:
         self.close()
 
-    def _run(self) -> Iterator[Event]:
+    def _left(self) -> Optional[float]:
+        """Seconds left of the watch's timeout (None: none); DeadlineExceeded when none is."""
+        if self._deadline is None:
+            return None
+        left = self._deadline - time.monotonic()
+        if left <= 0:
+            raise DeadlineExceeded(f"watch {self.mission}: the watch's timeout of "
+                                   f"{self._timeout:g} s is over",
+                                   code=grpc.StatusCode.DEADLINE_EXCEEDED)
+        return left
+
+    def _run(self) -> Generator[Event, None, None]:
         if self.next_sequence == 0:  # "from now on", made resumable: the next event's number
-            self.next_sequence = self._client.get_mission(self.mission).last_sequence + 1
+            self.next_sequence = self._client.get_mission(
+                self.mission, timeout=self._left(), metadata=self._metadata).last_sequence + 1
         failures = 0
         moves = 0  # to another server that serves, since the last event or wait
         delay = 0.1
         while not self._closed:
             request = pb.WatchRequest(mission_id=self.mission, from_sequence=self.next_sequence)
             self._client.servers.choose()
-            self._call = self._client.stub.Watch(request)
+            self._call = self._client.stub.Watch(request, timeout=self._left(),
+                                                 metadata=self._metadata)
             try:
                 for e in self._call:
                     if e.sequence < self.next_sequence:
                         continue  # never twice
                     failures, moves, delay = 0, 0, 0.1
                     self.next_sequence = e.sequence + 1
-                    yield Event(e)
+                    yield Event.from_message(e)
                 return  # OK: the mission completed or ended
             except grpc.RpcError as rpc_error:
                 code = rpc_error.code()
                 if self._closed or code == grpc.StatusCode.FAILED_PRECONDITION:
                     return  # closed by us; or "the stream has ended": nothing more will come
+                self._left()  # the watch's own timeout is over: DeadlineExceeded, no resume
                 error = error_from_rpc(rpc_error, request, attempts=failures + 1)
                 if code not in _RESUMABLE or failures >= self._max_reconnects:
                     raise error from None

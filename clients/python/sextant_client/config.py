@@ -18,7 +18,7 @@ from __future__ import annotations
 import collections
 import os
 from dataclasses import dataclass, replace
-from typing import Mapping, Optional, Sequence, Tuple
+from typing import Any, Mapping, Optional, Sequence, Tuple
 
 import grpc
 
@@ -117,6 +117,8 @@ _CHANNEL_OPTIONS = (("grpc.initial_reconnect_backoff_ms", 200),
                     ("grpc.dns_min_time_between_resolutions_ms", 200))
 
 
+# grpc has no type information here (Debian ships none): its classes are Any to mypy, which
+# is told that this module subclasses them (pyproject.toml, disallow_subclassing_any).
 class _CallDetails(collections.namedtuple(
         "_CallDetails", ("method", "timeout", "metadata", "credentials", "wait_for_ready",
                          "compression")), grpc.ClientCallDetails):
@@ -136,10 +138,12 @@ class _Bearer(grpc.UnaryUnaryClientInterceptor, grpc.UnaryStreamClientIntercepto
         return _CallDetails(d.method, d.timeout, metadata, d.credentials,
                             getattr(d, "wait_for_ready", None), getattr(d, "compression", None))
 
-    def intercept_unary_unary(self, continuation, client_call_details, request):
+    def intercept_unary_unary(self, continuation: Any, client_call_details: Any,
+                              request: Any) -> Any:
         return continuation(self._details(client_call_details), request)
 
-    def intercept_unary_stream(self, continuation, client_call_details, request):
+    def intercept_unary_stream(self, continuation: Any, client_call_details: Any,
+                               request: Any) -> Any:
         return continuation(self._details(client_call_details), request)
 
 

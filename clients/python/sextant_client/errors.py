@@ -14,7 +14,7 @@ codes mean is in the proto's header comment (docs/api.md).
 from __future__ import annotations
 
 import re
-from typing import Optional
+from typing import Any, Optional
 
 import grpc
 from google.protobuf.descriptor import Descriptor, FieldDescriptor
@@ -149,7 +149,9 @@ def _is_path_of(path: str, descriptor: Descriptor) -> bool:
     d: Optional[Descriptor] = descriptor
     for part in path.split("."):
         m = _PART.match(part)
-        fd = d.fields_by_name.get(m.group(1)) if (m and d is not None) else None
+        if m is None or d is None:
+            return False
+        fd = d.fields_by_name.get(m.group(1))
         if fd is None or (m.group(2) and fd.label != FieldDescriptor.LABEL_REPEATED):
             return False
         d = fd.message_type
@@ -173,7 +175,7 @@ def _is_already_applied(details: str, request_id: Optional[str]) -> bool:
     return bool(request_id) and f"request id '{request_id}' was already applied" in details
 
 
-def error_from_rpc(error: grpc.RpcError, request=None, *, request_id: Optional[str] = None,
+def error_from_rpc(error: grpc.RpcError, request: Any = None, *, request_id: Optional[str] = None,
                    attempts: int = 1) -> SextantError:
     """The SextantError for a failed call (`error` as raised by a grpc stub; `request`, the
     request message, lets `field` be checked against its fields)."""

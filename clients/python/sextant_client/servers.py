@@ -70,7 +70,7 @@ def probe(channel: grpc.Channel, timeout: float) -> bool:
     """True when the server on `channel` answers health SERVING for sextant.v1.Sextant."""
     check = channel.unary_unary("/grpc.health.v1.Health/Check")
     try:
-        return check(_HEALTH_REQUEST, timeout=timeout) == _SERVING
+        return bool(check(_HEALTH_REQUEST, timeout=timeout) == _SERVING)
     except grpc.RpcError:
         return False
 

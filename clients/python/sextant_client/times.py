@@ -116,9 +116,9 @@ def parse_time(text: str, start_clock_time: str = "") -> timedelta:
 
 def format_time(value: Optional[timedelta], start_clock_time: str = "") -> str:
     """"11:30" (or "11:30:15") for a mission whose origin is `start_clock_time`, else the offset
-    "+3:30:00"; "inf" for None (unbounded)."""
+    "+3:30:00"; "never" for None (an unbounded time: no deadline, no upper bound)."""
     if value is None:
-        return "inf"
+        return "never"
     if start_clock_time:
         total = int((value + timedelta(minutes=_minutes_of(start_clock_time))).total_seconds() + 1e-9)
         h, rest = divmod(total, 3600)
