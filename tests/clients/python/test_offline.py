@@ -1,10 +1,15 @@
-"""sextant_client without a server: times, views, errors, connection settings, the retry and
+"""sextant_client without a server: times, results, errors, connection settings, the retry and
 resume logic (on a fake stub), and build_stubs' error when protoc is missing."""
 
+import dataclasses
+import inspect
 import os
+import pydoc
 import sys
 import tempfile
+import typing
 import unittest
+import warnings
 from datetime import datetime, timedelta, timezone
 
 import grpc
@@ -74,7 +79,8 @@ class TimesTest(unittest.TestCase):
         self.assertEqual(times.format_time(timedelta(hours=3, minutes=30, seconds=5), "08:00"), "11:30:05")
         self.assertEqual(times.format_time(timedelta(hours=3, minutes=30)), "+3:30:00")
         self.assertEqual(times.format_time(timedelta(minutes=1, milliseconds=1)), "+0:01:00.001")
-        self.assertEqual(times.format_time(None), "inf")
+        self.assertEqual(times.format_time(None), "never")  # unbounded: no deadline
+        self.assertEqual(sc.format_time(None, "08:00"), "never")
         self.assertEqual(times.format_duration(timedelta(minutes=65)), "1h05m")
         self.assertEqual(times.format_duration(timedelta(minutes=11)), "11m")
 
@@ -126,7 +132,10 @@ class ViewsTest(unittest.TestCase):
             v.status = "DROPPED"
         with self.assertRaises(AttributeError):
             v.no_such_field  # noqa: B018
-        self.assertIn("window=Window(earliest=datetime.timedelta(seconds=12600))", repr(v))
+        self.assertIn("window=Window(earliest=datetime.timedelta(seconds=12600), latest=None",
+                      repr(v))
+        self.assertNotIn("raw", repr(v))
+        self.assertEqual(v, sc.view(pb.GoalInfo.FromString(g.SerializeToString())))
 
     def test_events(self):
         e = pb.MissionEvent(sequence=7)
@@ -150,8 +159,172 @@ class ViewsTest(unittest.TestCase):
         v = sc.view(m)
         self.assertEqual(v.time("11:30"), timedelta(hours=3, minutes=30))
         self.assertEqual(v.format_time(timedelta(hours=12)), "20:00")
+        self.assertEqual(v.format_time(None), "never")
+        self.assertIsInstance(v.config, sc.MissionConfig)
+        self.assertEqual(v.start_clock_time, "08:00")
         self.assertEqual(v.origin_wall_time, datetime.fromtimestamp(1_700_000_000, timezone.utc))
         self.assertIsNone(v.now)
+
+
+# Every result class and the message it is made from.
+RESULTS = {
+    sc.Window: "TimeWindow", sc.GoalCounts: "GoalCounts", sc.ClockConfig: "ClockConfig",
+    sc.GoalPolicy: "GoalPolicy", sc.ContingentDuration: "ContingentDuration",
+    sc.MissionConfig: "MissionConfig", sc.Mission: "MissionInfo", sc.Goal: "GoalInfo",
+    sc.PolicyInfo: "PolicyInfo", sc.Step: "StepInfo", sc.CausalLink: "CausalLinkInfo",
+    sc.Plan: "PlanInfo", sc.Decision: "DispatchDecision", sc.PlanChanged: "PlanChanged",
+    sc.GoalStatusChanged: "GoalStatusChanged", sc.ClockTick: "ClockTick",
+    sc.ObservationInfo: "Observation", sc.ObservationApplied: "ObservationApplied",
+    sc.Overdue: "Overdue", sc.MissionStateChanged: "MissionStateChanged",
+    sc.Event: "MissionEvent",
+}
+
+
+class ResultsTest(unittest.TestCase):
+    """Answers are typed dataclasses (issue 27): help() and type checkers see their fields."""
+
+    def test_each_result_has_exactly_the_fields_of_its_message(self):
+        # A field added to the proto must be added to its result class (views.py) too.
+        for cls, message in RESULTS.items():
+            with self.subTest(cls=cls.__name__):
+                self.assertTrue(dataclasses.is_dataclass(cls))
+                self.assertEqual(cls.MESSAGE, f"sextant.v1.{message}")
+                proto = [f.name for f in pb.DESCRIPTOR.message_types_by_name[message].fields]
+                ours = [f.name for f in dataclasses.fields(cls) if f.name != "raw"]
+                self.assertEqual(sorted(ours), sorted(proto))
+
+    def test_every_message_the_client_answers_with_has_a_result_class(self):
+        answered = set()
+        for method in pb.DESCRIPTOR.services_by_name["Sextant"].methods:
+            answered.add(method.output_type)
+        seen, todo = set(), list(answered)
+        while todo:  # the responses and every message inside them
+            d = todo.pop()
+            if d.full_name in seen or not d.full_name.startswith("sextant.v1."):
+                continue
+            seen.add(d.full_name)
+            todo += [f.message_type for f in d.fields if f.message_type is not None]
+        responses = {m.output_type.full_name for m in
+                     pb.DESCRIPTOR.services_by_name["Sextant"].methods
+                     if m.output_type.name.endswith("Response")}
+        self.assertEqual(seen - responses, set(sc.views.RESULTS))
+
+    def test_help_lists_the_fields_with_their_types(self):
+        text = pydoc.render_doc(sc.Goal, renderer=pydoc.plaintext)
+        for name in ("id", "literal", "window", "policy", "priority", "status", "reason",
+                     "step", "safety"):
+            self.assertIn(name, str(inspect.signature(sc.Goal)))
+            self.assertIn(name, text)
+        hints = typing.get_type_hints(sc.Goal)
+        self.assertEqual(hints["status"], typing.Union[sc.GoalStatus, int])
+        self.assertEqual(hints["window"], typing.Optional[sc.Window])
+        self.assertEqual(typing.get_type_hints(sc.Step)["started_at"],
+                         typing.Optional[timedelta])
+        result = pydoc.render_doc(sc.GoalResult, renderer=pydoc.plaintext)
+        self.assertIn("plan_version", result)
+        self.assertIn("dry_run", result)
+
+    def test_results_are_frozen(self):
+        step = sc.view(pb.StepInfo(id=2, label="(go auv1 surface vent1)"))
+        with self.assertRaises(dataclasses.FrozenInstanceError):
+            step.label = "x"  # type: ignore[misc]
+        self.assertEqual(dataclasses.replace(step, label="x").label, "x")
+
+    def test_a_goal_result_is_a_goal_with_what_the_call_did(self):
+        response = pb.AddGoalResponse(plan_version=9)
+        response.goal.id = 4
+        response.goal.status = pb.ADMITTED
+        response.plan.version = 9
+        r = offline_client(FakeStub(AddGoal=[response])).add_goal("m1", "(sampled vent1)",
+                                                                   dry_run=True)
+        self.assertIsInstance(r, sc.GoalResult)
+        self.assertIsInstance(r, sc.Goal)
+        self.assertEqual((r.id, r.status, r.plan_version, r.dry_run, r.admitted),
+                         (4, sc.GoalStatus.ADMITTED, 9, True, True))
+        self.assertIsInstance(r.plan, sc.Plan)
+        self.assertIs(r.response, response)
+
+    def test_an_unknown_message_is_a_type_error(self):
+        with self.assertRaises(TypeError):
+            sc.view(pb.WatchRequest())
+        with self.assertRaises(TypeError):
+            sc.Goal.from_message(pb.StepInfo())
+
+
+class PublicNamesTest(unittest.TestCase):
+    def test_every_public_name_is_there(self):
+        for name in sc.__all__:
+            self.assertTrue(hasattr(sc, name), name)
+        # The aliases the calls' signatures use, for annotating a user's own code.
+        for alias in ("MissionRef", "TimeLike", "WindowLike", "PolicyLike", "Metadata",
+                      "ReconnectCallback"):
+            self.assertIn(alias, sc.__all__)
+        self.assertEqual(sc.TimeLike, typing.Union[timedelta, str, None])
+
+    def test_one_naming_scheme(self):
+        public = [n for n, _ in inspect.getmembers(sc.Client, inspect.isfunction)
+                  if not n.startswith("_")]
+        readers = [n for n in public if n not in ("goal", "plan") and n in (
+            "get_mission", "list_missions", "get_goal", "list_goals", "get_plan")]
+        self.assertEqual(sorted(readers), ["get_goal", "get_mission", "get_plan", "list_goals",
+                                           "list_missions"])
+        stub = FakeStub(ListGoals=[pb.ListGoalsResponse(goals=[pb.GoalInfo(id=1)])],
+                        GetPlan=[pb.GetPlanResponse()])
+        client = offline_client(stub)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            self.assertEqual(client.goal("m1", 1).id, 1)
+            self.assertIsInstance(client.plan("m1"), sc.Plan)
+        self.assertEqual([w.category for w in caught], [DeprecationWarning] * 2)
+        self.assertIn("get_goal", str(caught[0].message))
+
+
+class CallOptionsTest(unittest.TestCase):
+    """timeout= and metadata= on every call (issue 27)."""
+
+    def test_every_call_takes_timeout_and_metadata(self):
+        for name, fn in inspect.getmembers(sc.Client, inspect.isfunction):
+            if name.startswith("_") or name in ("close", "wait_ready", "goal", "plan",
+                                                "create_mission_from_files"):
+                continue
+            with self.subTest(call=name):
+                params = inspect.signature(fn).parameters
+                self.assertIn("timeout", params)
+                self.assertIn("metadata", params)
+                self.assertEqual(params["timeout"].kind, inspect.Parameter.KEYWORD_ONLY)
+
+    def test_they_reach_the_stub(self):
+        stub = FakeStub(GetMission=[pb.GetMissionResponse()],
+                        AddGoal=[pb.AddGoalResponse()])
+        client = offline_client(stub)
+        client.get_mission("m1", timeout=2.5, metadata=[("x-trace", "abc")])
+        client.add_goal("m1", "(sampled vent1)", metadata=(("x-trace", "def"),))
+        self.assertEqual(stub.timeouts, [2.5, client.timeout])
+        self.assertEqual(stub.calls[0][2], {"x-trace": "abc"})
+        self.assertEqual(stub.calls[1][2]["x-trace"], "def")
+        self.assertIn(sc.REQUEST_ID_KEY, stub.calls[1][2])  # and the request id beside it
+
+    def test_bad_options_are_python_errors(self):
+        client = offline_client(FakeStub())
+        with self.assertRaises(ValueError):
+            client.get_mission("m1", timeout=0)
+        with self.assertRaises(ValueError):
+            client.get_mission("m1", metadata=[("X-Upper", "1")])
+        with self.assertRaisesRegex(ValueError, "request_id="):
+            client.add_goal("m1", "(sampled vent1)", metadata=[(sc.REQUEST_ID_KEY, "r1")])
+        with self.assertRaises(TypeError):
+            client.get_mission("m1", metadata={"x-trace": "1"})  # type: ignore[arg-type]
+
+    def test_a_watch_timeout_bounds_the_whole_watch(self):
+        down = FakeRpcError(grpc.StatusCode.UNAVAILABLE, "connection refused")
+        stub = FakeStub(Watch=[FakeStream([], down)] * 50)
+        w = offline_client(stub).watch("m1", max_reconnects=50, max_backoff=0.05, timeout=0.3,
+                                        metadata=[("x-trace", "w")])
+        with self.assertRaises(sc.DeadlineExceeded):
+            list(w)
+        self.assertLess(len(stub.calls), 50)
+        self.assertEqual(stub.calls[0][2], {"x-trace": "w"})
+        self.assertTrue(all(t is not None and t <= 0.3 for t in stub.timeouts))
 
 
 class ErrorsTest(unittest.TestCase):
@@ -262,10 +435,12 @@ class FakeStub:
     def __init__(self, **outcomes):
         self.outcomes = outcomes
         self.calls = []
+        self.timeouts = []
 
     def __getattr__(self, method):
         def call(request, timeout=None, metadata=()):
             self.calls.append((method, request, dict(metadata)))
+            self.timeouts.append(timeout)
             outcome = self.outcomes[method].pop(0)
             if isinstance(outcome, BaseException):
                 raise outcome

@@ -67,24 +67,24 @@ class ServerTest(unittest.TestCase):
         dry = self.client.change_goal(m.id, g.id, window=(sc.KEEP, "19:30"), dry_run=True)
         self.assertEqual((dry.window.earliest, dry.window.latest), (timedelta(hours=1), timedelta(hours=11.5)))
         self.assertIsInstance(dry.plan, sc.Plan)
-        self.assertIsNone(self.client.goal(m.id, g.id).window.latest)  # a dry run changes nothing
+        self.assertIsNone(self.client.get_goal(m.id, g.id).window.latest)  # a dry run changes nothing
 
     def test_change_goal_sends_only_what_is_given(self):
         # Issue 28: change_goal built its request from a read of the goal, so a stale read (an
         # old leader's, or a change landing in between) reverted what another client changed.
         m = create_paper_mission(self.client, "goal-mask")
         g = self.client.add_goal(m.id, "(sampled vent1)", priority=3)
-        stale = self.client.goal(m.id, g.id)
+        stale = self.client.get_goal(m.id, g.id)
         self.client.change_goal(m.id, g.id, window=(sc.KEEP, "19:30"))  # changed elsewhere
-        real_goal = self.client.goal
-        self.client.goal = lambda *args, **kwargs: stale  # what a stale server would answer
+        real_goal = self.client.get_goal
+        self.client.get_goal = lambda *args, **kwargs: stale  # what a stale server would answer
         try:
             changed = self.client.change_goal(m.id, g.id, priority=7)
         finally:
-            self.client.goal = real_goal
+            self.client.get_goal = real_goal
         self.assertEqual(changed.priority, 7)
         self.assertEqual(changed.window.latest, timedelta(hours=11.5))  # kept
-        self.assertEqual(self.client.goal(m.id, g.id).window.latest, timedelta(hours=11.5))
+        self.assertEqual(self.client.get_goal(m.id, g.id).window.latest, timedelta(hours=11.5))
 
     def test_a_bad_request_names_the_field(self):
         m = create_paper_mission(self.client, "bad-requests")
@@ -109,6 +109,42 @@ class ServerTest(unittest.TestCase):
         with self.assertRaises(sc.FailedPrecondition):
             self.client.add_goal(m, "(sampled vent1)", window=(None, timedelta(minutes=10)))
 
+    def test_a_dry_run_the_planner_refuses_is_an_answer_not_an_exception(self):
+        # Issue 27: add_goal's docstring promised REFUSED for a dry run; it raised instead.
+        m = create_paper_mission(self.client, "dry-refused")
+        before = self.client.list_goals(m)
+        r = self.client.add_goal(m, "(sampled vent1)", window=(None, "08:10"), dry_run=True)
+        self.assertIsInstance(r, sc.GoalResult)
+        self.assertIs(r.status, sc.GoalStatus.REFUSED)
+        self.assertFalse(r.admitted)
+        self.assertTrue(r.dry_run)
+        self.assertTrue(r.reason, "the server's reason")
+        self.assertEqual((r.literal, r.window.latest), ("(sampled vent1)", timedelta(minutes=10)))
+        self.assertIsNone(r.plan)
+        self.assertEqual(self.client.list_goals(m), before)  # nothing changed
+        # The same goal admitted in a dry run: the plan it would be.
+        ok = self.client.add_goal(m, "(sampled vent1)", window=("09:00", None), dry_run=True)
+        self.assertIs(ok.status, sc.GoalStatus.ADMITTED)
+        self.assertTrue(ok.admitted)
+        self.assertIsInstance(ok.plan, sc.Plan)
+        self.assertEqual(self.client.list_goals(m), before)
+        # Not a dry run: a refusal is still an error.
+        with self.assertRaises(sc.FailedPrecondition):
+            self.client.add_goal(m, "(sampled vent1)", window=(None, "08:10"))
+        # A change that would be refused: the goal as it is, REFUSED, with the reason.
+        g = self.client.add_goal(m, "(sampled vent1)", window=("09:00", None))
+        c = self.client.change_goal(m, g.id, window=(None, "08:10"), dry_run=True)
+        self.assertEqual((c.id, c.status, c.dry_run), (g.id, sc.GoalStatus.REFUSED, True))
+        self.assertTrue(c.reason)
+        self.assertIs(self.client.get_goal(m, g.id).status, sc.GoalStatus.ADMITTED)
+
+    def test_a_per_call_timeout(self):
+        m = create_paper_mission(self.client, "timeouts")
+        with sc.connect(self.server.address, environ={}, retries=0) as impatient:
+            with self.assertRaises(sc.DeadlineExceeded):
+                impatient.get_plan(m, timeout=1e-6)
+            self.assertEqual(impatient.get_plan(m, timeout=30).version, m.plan_version)
+
     def test_a_request_id_is_applied_once(self):
         m = create_paper_mission(self.client, "request-ids")
         first = self.client.add_goal(m, "(sampled vent1)", request_id="py-test-once")
@@ -124,7 +160,7 @@ class ServerTest(unittest.TestCase):
         self.assertEqual(after.now, timedelta(minutes=30))
         self.assertEqual(after.format_time(after.now), "08:30")
         self.assertGreater(after.last_sequence, m.last_sequence)
-        plan = self.client.plan(m)
+        plan = self.client.get_plan(m)
         first = min((s for s in plan.steps if s.kind == "ACTION"), key=lambda s: s.start_lb)
         self.assertEqual(first.label, "(go auv1 surface vent1)")
         self.assertEqual(first.started_at, timedelta(0))
@@ -239,6 +275,11 @@ class SecurityTest(unittest.TestCase):
         with sc.connect(self.server.address, ca_cert=self.ca, environ={}, retries=0) as anonymous:
             with self.assertRaises(sc.Unauthenticated):
                 anonymous.list_missions()
+            # Per-call metadata reaches the server: here another caller's bearer token.
+            operator = [("authorization", "Bearer " + self.tokens["operator"])]
+            self.assertIsInstance(anonymous.list_missions(metadata=operator), list)
+            with self.assertRaises(sc.Unauthenticated):
+                anonymous.list_missions()  # for that call only
         with sc.connect(self.server.address, token=self.tokens["operator"], environ={},
                         retries=0, timeout=5) as plaintext:
             with self.assertRaises(sc.Unavailable):
