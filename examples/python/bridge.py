@@ -36,7 +36,7 @@ import subprocess
 import sys
 from datetime import timedelta
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Set, Tuple
+from typing import Callable, Dict, List, NoReturn, Optional, Set, Tuple
 
 REPO = Path(__file__).resolve().parents[2]
 PAPER_MISSION = REPO / "examples" / "auv" / "mission-12h.textproto"
@@ -86,9 +86,15 @@ _OVER = (MissionState.COMPLETED, MissionState.ENDED)
 ReportCall = Callable[[sextant_client.Mission, int, timedelta], sextant_client.Receipt]
 
 
+def fail(message: str) -> NoReturn:
+    """Exits 2 with `message` (an error: nothing to do with the mission's outcome)."""
+    print(f"bridge.py: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def _need(value: Optional[timedelta], what: str) -> timedelta:
     if value is None:
-        raise SystemExit(f"bridge.py: the server's answer has no {what}")
+        fail(f"the server's answer has no {what}")
     return value
 
 
@@ -105,11 +111,10 @@ def connect(a: argparse.Namespace) -> Tuple[Client, Client]:
                                                ("--add-goal", a.add_goal)) if given]
     if operator_calls and settings is not None and (settings.token or settings.token_file):
         vehicle.close()
-        raise SystemExit(
-            f"bridge.py: {', '.join(operator_calls)} need the role operator and reports the "
-            "role vehicle, and a token has one role: give the operator's token file too, "
-            "--operator-token-file FILE (or SEXTANT_OPERATOR_TOKEN_FILE), with the vehicle's "
-            "in --token-file (or SEXTANT_TOKEN_FILE / SEXTANT_TOKEN). Nothing was created.")
+        fail(f"{' and '.join(operator_calls)} need the role operator and reports the "
+             "role vehicle, and a token has one role: give the operator's token file too, "
+             "--operator-token-file FILE (or SEXTANT_OPERATOR_TOKEN_FILE), with the vehicle's "
+             "in --token-file (or SEXTANT_TOKEN_FILE / SEXTANT_TOKEN). Nothing was created.")
     return vehicle, vehicle
 
 
@@ -249,5 +254,4 @@ if __name__ == "__main__":
     try:
         sys.exit(main())
     except sextant_client.SextantError as e:
-        print(f"bridge.py: {e}", file=sys.stderr)
-        sys.exit(2)
+        fail(str(e))
