@@ -10,7 +10,7 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev
   clang-14 libclang-rt-14-dev
   libssl-dev openssl gnuplot-nox graphviz python3 python3-grpc-tools
-  python3-grpcio python3-protobuf python3-setuptools python3-wheel python3-venv
+  python3-grpcio python3-protobuf python3-setuptools python3-wheel python3-venv mypy
   libcpp-httplib-dev chromium nodejs
   postgresql-15 libpq-dev
 )

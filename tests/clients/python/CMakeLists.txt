@@ -1,6 +1,6 @@
 # sextant_client (clients/python) with `python -m unittest`: the package as built into the build
 # tree (target sextant_python_client) against a real sextantd, the example bridge on the paper
-# mission, and `pip install` into a venv. Debian's Python with python3-grpcio / python3-protobuf.
+# mission, the type check (mypy), and `pip install` into a venv. Debian's Python with python3-grpcio / python3-protobuf.
 if(NOT TARGET sextant_python_client)
   return()
 endif()
@@ -27,6 +27,9 @@ function(sextant_python_test name module timeout)
 endfunction()
 
 sextant_python_test(python_client_offline test_offline 60)
+# mypy --strict on the package and examples/python (clients/python/pyproject.toml), and on a
+# user's script. mypy is Debian's package mypy (scripts/setup.sh): required, not skipped.
+sextant_python_test(python_client_types test_types 300)
 if(TARGET sextantd)
   sextant_python_test(python_client_server test_server 120)
   sextant_python_test(python_client_bridge test_bridge 300)
