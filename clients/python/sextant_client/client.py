@@ -134,6 +134,14 @@ def _policy(policy: PolicyLike) -> int:
         raise ValueError(f"policy: '{policy}' is not a policy (earliest, latest or None)") from None
 
 
+def _policy_member(number: int) -> Union[Policy, int]:
+    """The Policy of a number (an int when it is none of the members)."""
+    for member in Policy:
+        if member.number == number:
+            return member
+    return number
+
+
 def _mission_id(mission: MissionRef) -> str:
     return mission.id if isinstance(mission, Mission) else mission
 
@@ -492,7 +500,7 @@ class Client:
                 raise
             asked = Goal(id=-1, name=name or literal, literal=literal,
                          window=Window.from_message(request.window),
-                         policy=Policy[pb.Policy.Name(request.policy)], priority=priority,
+                         policy=_policy_member(request.policy), priority=priority,
                          safety=safety, step=-1)
             return self._refused(asked, e)
         return self._goal(response, dry_run)

@@ -38,9 +38,8 @@ from google.protobuf.descriptor import FieldDescriptor
 
 from . import enums, times
 from .enums import (ClockMode, DecisionAction, DecisionReason, GoalStatus, Happening,
-                    MissionState, ObservationKind, PolicySource, StepKind, StepStatus,
+                    MissionState, ObservationKind, Policy, PolicySource, StepKind, StepStatus,
                     TimeUnit)
-from .enums import Policy as PolicyEnum
 
 __all__ = ["Result", "View", "Window", "GoalCounts", "ClockConfig", "GoalPolicy",
            "ContingentDuration", "MissionConfig", "Mission", "Goal", "GoalResult",
@@ -184,7 +183,7 @@ class GoalPolicy(Result):
     """sextant.v1.GoalPolicy: the policy (and safety) of one of the problem file's goals."""
 
     literal: str = ""
-    policy: Union[PolicyEnum, int] = PolicyEnum.POLICY_UNSPECIFIED
+    policy: Union[Policy, int] = Policy.POLICY_UNSPECIFIED
     safety: bool = False
     raw: Any = _raw()
 
@@ -216,7 +215,7 @@ class MissionConfig(Result):
     policy_search: str = ""
     tick_period: Optional[timedelta] = None
     clock: Optional[ClockConfig] = None
-    default_goal_policy: Union[PolicyEnum, int] = PolicyEnum.POLICY_UNSPECIFIED
+    default_goal_policy: Union[Policy, int] = Policy.POLICY_UNSPECIFIED
     time_unit: Union[TimeUnit, int] = TimeUnit.TIME_UNIT_UNSPECIFIED
     start_clock_time: str = ""
     goal_policies: List[GoalPolicy] = field(default_factory=list)
@@ -296,7 +295,7 @@ class Goal(Result):
     name: str = ""
     literal: str = ""
     window: Optional[Window] = None
-    policy: Union[PolicyEnum, int] = PolicyEnum.POLICY_UNSPECIFIED
+    policy: Union[Policy, int] = Policy.POLICY_UNSPECIFIED
     priority: int = 0
     status: Union[GoalStatus, int] = GoalStatus.GOAL_STATUS_UNSPECIFIED
     reason: str = ""
@@ -344,7 +343,7 @@ class PolicyInfo(Result):
         path: the steps from this step to the goal's step.
     """
 
-    policy: Union[PolicyEnum, int] = PolicyEnum.POLICY_UNSPECIFIED
+    policy: Union[Policy, int] = Policy.POLICY_UNSPECIFIED
     source: Union[PolicySource, int] = PolicySource.POLICY_SOURCE_UNSPECIFIED
     goal: int = -1
     distance: int = 0
