@@ -107,8 +107,13 @@ class EnumsTest(unittest.TestCase):
 
     def test_every_enum_of_the_api_is_there_with_every_member(self):
         for d in pb.DESCRIPTOR.enum_types_by_name.values():
-            cls = getattr(sc, d.name)
-            self.assertEqual([m.name for m in cls], [v.name for v in d.values])
+            cls = getattr(sc, d.name, None)
+            self.assertIsNotNone(cls, f"sextant.v1.{d.name} has no class in "
+                                      "clients/python/sextant_client/enums.py")
+            self.assertEqual([m.name for m in cls], [v.name for v in d.values],
+                             f"the members of sextant.v1.{d.name} and of sextant_client."
+                             f"{d.name} (clients/python/sextant_client/enums.py)")
+            self.assertEqual([m.number for m in cls], [v.number for v in d.values])
 
     def test_a_number_no_member_has_stays_a_number(self):
         g = pb.GoalInfo()
@@ -191,7 +196,10 @@ class ResultsTest(unittest.TestCase):
                 self.assertEqual(cls.MESSAGE, f"sextant.v1.{message}")
                 proto = [f.name for f in pb.DESCRIPTOR.message_types_by_name[message].fields]
                 ours = [f.name for f in dataclasses.fields(cls) if f.name != "raw"]
-                self.assertEqual(sorted(ours), sorted(proto))
+                self.assertEqual(sorted(ours), sorted(proto),
+                                 f"the fields of sextant.v1.{message} and of {cls.__name__} "
+                                 "(clients/python/sextant_client/views.py: add what the proto "
+                                 "added)")
 
     def test_every_message_the_client_answers_with_has_a_result_class(self):
         answered = set()
@@ -207,7 +215,9 @@ class ResultsTest(unittest.TestCase):
         responses = {m.output_type.full_name for m in
                      pb.DESCRIPTOR.services_by_name["Sextant"].methods
                      if m.output_type.name.endswith("Response")}
-        self.assertEqual(seen - responses, set(sc.views.RESULTS))
+        self.assertEqual(seen - responses, set(sc.views.RESULTS),
+                         "a message the API answers with and its result class "
+                         "(clients/python/sextant_client/views.py)")
 
     def test_help_lists_the_fields_with_their_types(self):
         text = pydoc.render_doc(sc.Goal, renderer=pydoc.plaintext)
