@@ -318,7 +318,7 @@ void AddResources(const TimeCodec& codec, const Plan& plan, stn::Time now,
     r->set_exact(p.exact);
     for (const stn::EnvelopeStep& e : p.envelope.steps) {
       v1::EnvelopeStep* step = r->add_envelope();
-      codec.Put(std::max<stn::Time>(0, e.from), step->mutable_from());
+      codec.Put(std::max<stn::Time>(0, e.from), step->mutable_start());
       step->set_min_level(e.min_level);
       step->set_max_level(e.max_level);
     }

@@ -322,7 +322,7 @@ std::string PlanGantt(const v1::PlanInfo& plan, const MissionClock& clock, int w
     int e = 0;
     for (int i = 0; i < width; ++i) {
       const int64_t t = horizon * i / width;
-      while (e < r.envelope_size() && C::Ns(r.envelope(e).from()) <= t) {
+      while (e < r.envelope_size() && C::Ns(r.envelope(e).start()) <= t) {
         level = r.envelope(e).min_level();
         ++e;
       }

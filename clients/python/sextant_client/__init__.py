@@ -32,7 +32,9 @@ from .times import TimeLike, format_duration, format_time, from_duration, parse_
 from .views import (CausalLink, ClockConfig, ClockTick, ContingentDuration, Decision, Event,
                     Goal, GoalCounts, GoalPolicy, GoalResult, GoalStatusChanged, Mission,
                     MissionConfig, MissionStateChanged, ObservationApplied, ObservationInfo,
-                    Overdue, Plan, PlanChanged, PolicyInfo, Result, Step, View, Window, view)
+                    Overdue, Plan, PlanChanged, PolicyInfo, Result, Step, View, Window, view,
+                    ContingentConsumption, EnvelopeStep, Resource, ResourceChange,
+                    ResourceConfig)
 
 __version__ = "0.1.0"
 
@@ -46,6 +48,7 @@ __all__ = [
     "ContingentDuration", "GoalCounts", "Goal", "GoalResult", "Window", "Plan", "Step",
     "PolicyInfo", "CausalLink", "Event", "Decision", "PlanChanged", "GoalStatusChanged",
     "ClockTick", "ObservationApplied", "ObservationInfo", "Overdue", "MissionStateChanged",
+    "ResourceConfig", "ContingentConsumption", "Resource", "ResourceChange", "EnvelopeStep",
     "view",
     # enums
     "ApiEnum", "Policy", "ClockMode", "TimeUnit", "MissionState", "GoalStatus", "StepKind",

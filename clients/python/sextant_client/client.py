@@ -81,7 +81,8 @@ _POLICIES = {
 _CLOCKS = {"simulated": pb.SIMULATED, "accelerated": pb.ACCELERATED,
            "realtime": pb.REAL_TIME, "real_time": pb.REAL_TIME, "real-time": pb.REAL_TIME}
 _OBSERVATIONS = {"started": pb.OBSERVED_STARTED, "ended": pb.OBSERVED_ENDED,
-                 "failed": pb.OBSERVED_FAILED, "fact": pb.OBSERVED_FACT}
+                 "failed": pb.OBSERVED_FAILED, "fact": pb.OBSERVED_FACT,
+                 "level": pb.OBSERVED_LEVEL}
 
 
 class _Keep:
@@ -173,15 +174,20 @@ def _timeout(timeout: Optional[float], default: float) -> float:
 
 
 def observation(kind: str, *, step: int = -1, fact: str = "",
-                at: Optional[timedelta] = None) -> "pb.Observation":
+                at: Optional[timedelta] = None, fluent: str = "",
+                level: float = 0.0) -> "pb.Observation":
     """An Observation message for Client.report(): kind "started", "ended", "failed" (with
-    `step`) or "fact" (with `fact`, e.g. "(at auv1 vent1)"); `at` None: the mission's now."""
+    `step`), "fact" (with `fact`, e.g. "(at auv1 vent1)") or "level" (with `fluent`, e.g.
+    "(battery auv1)", and `level`); `at` None: the mission's now."""
     try:
         o = pb.Observation(kind=_OBSERVATIONS[kind])
     except KeyError:
-        raise ValueError(f"kind: '{kind}' is not started, ended, failed or fact") from None
+        raise ValueError(f"kind: '{kind}' is not started, ended, failed, fact or level") from None
     if kind == "fact":
         o.fact = fact
+    elif kind == "level":
+        o.fluent = fluent
+        o.level = level
     else:
         o.step = step
     times.set_duration(o, "at", at)
@@ -657,6 +663,16 @@ class Client:
                     metadata: Optional[Metadata] = None) -> Receipt:
         """A fact seen to hold, "(at auv1 vent1)", or not, "(not (at auv1 vent1))"."""
         return self._report(mission, "fact", -1, fact, at, request_id, timeout, metadata)
+
+    def report_level(self, mission: MissionRef, fluent: str, level: float,
+                     at: TimeLike = None, *, request_id: Optional[str] = None,
+                     timeout: Optional[float] = None,
+                     metadata: Optional[Metadata] = None) -> Receipt:
+        """A resource measured: "(battery auv1)" at `level` (in the unit the mission declares).
+        Report it with the end that leaves it, stamped with the end's time (bridge guide)."""
+        (when,) = self._times(mission, at, timeout=timeout, metadata=metadata)
+        return self.report(mission, [observation("level", fluent=fluent, level=level, at=when)],
+                           request_id=request_id, timeout=timeout, metadata=metadata)
 
     # -- the clock -----------------------------------------------------------------------------
 

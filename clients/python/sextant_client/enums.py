@@ -161,6 +161,7 @@ class ObservationKind(ApiEnum):
     OBSERVED_ENDED = "OBSERVED_ENDED"
     OBSERVED_FAILED = "OBSERVED_FAILED"
     OBSERVED_FACT = "OBSERVED_FACT"
+    OBSERVED_LEVEL = "OBSERVED_LEVEL"
 
 
 class DecisionAction(ApiEnum):

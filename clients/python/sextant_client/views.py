@@ -200,6 +200,32 @@ class ContingentDuration(Result):
     raw: Any = _raw()
 
 
+@_result("sextant.v1.ResourceConfig")
+@dataclass(frozen=True)
+class ResourceConfig(Result):
+    """sextant.v1.ResourceConfig: a resource of the mission (a numeric fluent, "(battery
+    auv1)"), the unit its levels are read in, and the reserve no step may take it below (0:
+    none)."""
+
+    fluent: str = ""
+    unit: str = ""
+    reserve: float = 0.0
+    raw: Any = _raw()
+
+
+@_result("sextant.v1.ContingentConsumption")
+@dataclass(frozen=True)
+class ContingentConsumption(Result):
+    """sextant.v1.ContingentConsumption: what the steps of `action` ("*": every one) draw from
+    `fluent` ("": every resource) lies in [min_percent%, max_percent%] of the domain's."""
+
+    action: str = ""
+    fluent: str = ""
+    min_percent: float = 0.0
+    max_percent: float = 0.0
+    raw: Any = _raw()
+
+
 @_result("sextant.v1.MissionConfig")
 @dataclass(frozen=True)
 class MissionConfig(Result):
@@ -225,6 +251,8 @@ class MissionConfig(Result):
     subscriber_queue: int = 0
     event_history: int = 0
     contingent_durations: List[ContingentDuration] = field(default_factory=list)
+    resources: List[ResourceConfig] = field(default_factory=list)
+    contingent_consumption: List[ContingentConsumption] = field(default_factory=list)
     raw: Any = _raw()
 
 
@@ -352,6 +380,61 @@ class PolicyInfo(Result):
     raw: Any = _raw()
 
 
+@_result("sextant.v1.ResourceChangeInfo")
+@dataclass(frozen=True)
+class ResourceChange(Result):
+    """sextant.v1.ResourceChangeInfo: what a step does to a resource at its start or end
+    (`amount` < 0: it draws). With uncertain consumption `amount` is the most it can draw (what
+    the plan counts), `least_amount` the least, `nominal_amount` the domain's."""
+
+    fluent: str = ""
+    at: Union[Happening, int] = Happening.HAPPENING_UNSPECIFIED
+    amount: float = 0.0
+    least_amount: float = 0.0
+    nominal_amount: float = 0.0
+    raw: Any = _raw()
+
+
+@_result("sextant.v1.EnvelopeStep")
+@dataclass(frozen=True)
+class EnvelopeStep(Result):
+    """sextant.v1.EnvelopeStep: from `start` until the next step, every schedule's level lies
+    in [min_level, max_level]."""
+
+    start: Optional[timedelta] = None
+    min_level: float = 0.0
+    max_level: float = 0.0
+    raw: Any = _raw()
+
+
+@_result("sextant.v1.ResourceInfo")
+@dataclass(frozen=True)
+class Resource(Result):
+    """sextant.v1.ResourceInfo: a resource over the plan from now on.
+
+    Attributes:
+        level_now: the level now; level_at_end: what the plan leaves.
+        lowest, lowest_at: the lowest level any schedule reaches, first at this time.
+        reserve, has_reserve: the declared floor.
+        envelope: the lowest and highest level over time (EnvelopeStep).
+        exact: False when a change has no bounded time (the envelope is the earliest
+            schedule's).
+    """
+
+    fluent: str = ""
+    unit: str = ""
+    level_now: float = 0.0
+    level_at_end: float = 0.0
+    lowest: float = 0.0
+    lowest_at: Optional[timedelta] = None
+    highest: float = 0.0
+    reserve: float = 0.0
+    envelope: List[EnvelopeStep] = field(default_factory=list)
+    exact: bool = False
+    has_reserve: bool = False
+    raw: Any = _raw()
+
+
 @_result("sextant.v1.StepInfo")
 @dataclass(frozen=True)
 class Step(Result):
@@ -383,6 +466,7 @@ class Step(Result):
     policy: Optional[PolicyInfo] = None
     goal: int = -1
     contingent: bool = False
+    resource_changes: List[ResourceChange] = field(default_factory=list)
     raw: Any = _raw()
 
 
@@ -413,6 +497,7 @@ class Plan(Result):
     links: List[CausalLink] = field(default_factory=list)
     goals: List[Goal] = field(default_factory=list)
     policy_search: str = ""
+    resources: List[Resource] = field(default_factory=list)
     raw: Any = _raw()
 
     def step(self, step_id: int) -> Optional[Step]:
@@ -491,12 +576,15 @@ class ObservationInfo(Result):
         step: OBSERVED_STARTED / ENDED / FAILED: the step.
         at: when it happened (None: the mission's time then).
         fact: OBSERVED_FACT: "(at auv1 vent1)" or "(not (at auv1 vent1))".
+        fluent, level: OBSERVED_LEVEL: the resource and the level measured.
     """
 
     kind: Union[ObservationKind, int] = ObservationKind.OBSERVATION_KIND_UNSPECIFIED
     step: int = 0
     at: Optional[timedelta] = None
     fact: str = ""
+    fluent: str = ""
+    level: float = 0.0
     raw: Any = _raw()
 
 

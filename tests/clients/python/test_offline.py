@@ -182,6 +182,9 @@ RESULTS = {
     sc.ObservationInfo: "Observation", sc.ObservationApplied: "ObservationApplied",
     sc.Overdue: "Overdue", sc.MissionStateChanged: "MissionStateChanged",
     sc.Event: "MissionEvent",
+    sc.ResourceConfig: "ResourceConfig", sc.ContingentConsumption: "ContingentConsumption",
+    sc.Resource: "ResourceInfo", sc.ResourceChange: "ResourceChangeInfo",
+    sc.EnvelopeStep: "EnvelopeStep",
 }
 
 
