@@ -317,7 +317,7 @@ void Executive::OnExecuted(TimepointId t, std::vector<TimepointId>* newly_enable
       s.status = StepStatus::kFinished;
       if (s.kind == StepKind::kGoal && s.goal >= 0 &&
           s.goal < static_cast<planner::GoalId>(plan_.goals.size())) {
-        plan_.goals[s.goal].status = planner::GoalStatus::kAchieved;
+        planner::MarkAchieved(plan_, s.goal, plan_.stn.lb(s.start));
       }
     }
   }
@@ -344,8 +344,8 @@ absl::Status Executive::ReplacePlan(planner::Plan plan, planner::Plan* retired) 
   if (absl::Status s = ValidatePlan(plan); !s.ok()) return s;
   if (plan.stn.now() < plan_.stn.now()) {
     return absl::InvalidArgumentError(
-        absl::StrCat("plan version ", plan.version, " is at time ", plan.stn.now(),
-                     ", before the executive's now ", plan_.stn.now(),
+        absl::StrCat("plan version ", plan.version, " is at time ", T(plan.stn.now()),
+                     ", before the executive's now ", T(plan_.stn.now()),
                      "; a new version must be built on the executing plan"));
   }
   *retired = std::exchange(plan_, std::move(plan));
@@ -410,9 +410,9 @@ absl::Status Executive::Apply(const Observation& o) {
 
 absl::StatusOr<TickResult> Executive::Tick(const executive::Tick& tick) {
   if (tick.now < last_now_ || tick.index < last_tick_) {
-    return absl::InvalidArgumentError(absl::StrCat("tick ", tick.index, " at ", tick.now,
+    return absl::InvalidArgumentError(absl::StrCat("tick ", tick.index, " at ", T(tick.now),
                                                    " is earlier than the previous tick ",
-                                                   last_tick_, " at ", last_now_));
+                                                   last_tick_, " at ", T(last_now_)));
   }
   TickResult result;
   result.tick = tick;

@@ -55,6 +55,10 @@ struct Goal {
   // by a repair, and when its deadline can no longer be met, still pursued as soon as possible
   // (its deadline dropped, reported in `reason` as late) rather than given up.
   bool safety = false;
+  // Added: a safety goal pursued late, the deadline it could no longer meet (its window's
+  // latest before the repair dropped it); kInfinity for every other goal. When it is then
+  // achieved after it, its reason says so and by how much (planner::MarkAchieved).
+  Time missed_deadline = stn::kInfinity;
 };
 
 enum class StepKind {
@@ -125,6 +129,16 @@ inline TimeText TimeTextOf(const Plan& plan) {
   TimeText t = plan.time_text;
   if (plan.task != nullptr) t.resolution = plan.task->resolution;
   return t;
+}
+
+// The goal is achieved at `at` (its goal step has executed): status kAchieved; a safety goal
+// pursued late and achieved after the deadline it missed says so in its reason, with how late.
+void MarkAchieved(Plan& plan, GoalId goal, Time at);
+
+// Sets how the plan writes times: its reasons (Plan::time_text) and its STN's explanations.
+inline void SetTimeText(Plan& plan, const TimeText& text) {
+  plan.time_text = text;
+  plan.stn.SetTimeFormat(TimeTextOf(plan).Format());
 }
 
 }  // namespace sextant::planner

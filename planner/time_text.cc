@@ -48,6 +48,7 @@ std::string Fraction(int64_t nanos) {
 std::string TimeText::Time(stn::Time ticks) const {
   if (ticks >= stn::kInfinity) return "never";
   if (ticks <= -stn::kInfinity) return "-inf";
+  ticks = stn::AddTime(ticks, offset);
   if (unit_seconds <= 0) return Units(ticks, resolution);
   const absl::int128 ns = Nanos(*this, ticks);
   const bool negative = ns < 0;
@@ -83,6 +84,14 @@ std::string TimeText::Duration(stn::Time ticks) const {
                     Fraction(frac), "s");
   }
   return out;
+}
+
+std::shared_ptr<const stn::TimeFormat> TimeText::Format() const {
+  auto f = std::make_shared<stn::TimeFormat>();
+  const TimeText text = *this;
+  f->time = [text](stn::Time t) { return text.Time(t); };
+  f->duration = [text](stn::Time d) { return text.Duration(d); };
+  return f;
 }
 
 }  // namespace sextant::planner

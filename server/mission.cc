@@ -298,6 +298,7 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
       request.problem_name().empty() ? "problem.pddl" : request.problem_name();
 
   planner::pop::SolveOptions solve;
+  solve.time_text = m->text_;
   solve.search.time_limit_seconds =
       static_cast<double>(config.plan_time_limit().seconds()) +
       config.plan_time_limit().nanos() / 1e9;
@@ -325,7 +326,7 @@ absl::StatusOr<std::unique_ptr<Mission>> Mission::Create(std::string id,
     // A contingent end is learnt at the next round at the latest: every plan of the mission
     // is kept dynamically controllable with that delay, the initial plan too.
     plan.observation_delay = m->tick_period_;
-    plan.time_text = m->text_;
+    planner::SetTimeText(plan, m->text_);
     if (const std::string dc = planner::DynamicControlProblem(plan); !dc.empty()) {
       whole = absl::StrCat("no plan for ", problem_name,
                            " meets its deadlines for every contingent duration: ", dc);

@@ -396,7 +396,7 @@ bool MissionHost::AdvanceTo(stn::Time target) {
         {id_, next_seq_, kAdvanceTo, std::to_string(target), mission_->now(), ""});
     if (!st.ok()) {
       spdlog::error("mission={} journal write failed, clock held at {}: {}", id_,
-                    mission_->now(), std::string(st.message()));
+                    mission_->time_text().Time(mission_->now()), std::string(st.message()));
       return false;
     }
     ++next_seq_;
@@ -514,7 +514,8 @@ void MissionHost::ScheduleTick() {
 void MissionHost::Tick() {
   if (mission_ == nullptr || !mission_->running()) return;
   const stn::Time target = WallNow();
-  spdlog::debug("mission={} wake: target {} next {}", id_, target, mission_->next_tick_time());
+  spdlog::debug("mission={} wake: target {} next {}", id_, mission_->time_text().Time(target),
+                mission_->time_text().Time(mission_->next_tick_time()));
   // At least the tick this wake-up was for (floating point may land a hair short).
   if (!AdvanceTo(std::max(target, mission_->next_tick_time()))) {
     // The journal cannot be written: the clock holds (nothing unjournaled may happen) and

@@ -196,6 +196,10 @@ absl::Status PlanToProto(const planner::Plan& plan, pb::Plan* out) {
     p->set_step(g.step);
     p->set_at_end(g.at_end);
     p->set_safety(g.safety);
+    if (g.missed_deadline < stn::kInfinity) {
+      p->set_pursued_late(true);
+      p->set_missed_deadline(g.missed_deadline);
+    }
   }
   for (const planner::Ordering& o : plan.orderings) {
     pb::Ordering* p = out->add_orderings();
@@ -262,7 +266,9 @@ absl::StatusOr<planner::Plan> PlanFromProto(const pb::Plan& in,
     plan.links.push_back(l);
   }
   for (const pb::Goal& p : in.goals()) {
-    if (!InRange(p.policy(), 2) || !InRange(p.status(), 5) || !fact_ok(p.fact()) ||
+    if (!InRange(p.policy(), 2) ||
+        !InRange(p.status(), static_cast<int32_t>(planner::GoalStatus::kAtRisk)) ||
+        !fact_ok(p.fact()) ||
         p.step() < -1 || p.step() >= num_steps) {
       return Bad(absl::StrCat("plan goal ", plan.goals.size(), " does not fit the plan"));
     }
@@ -279,6 +285,7 @@ absl::StatusOr<planner::Plan> PlanFromProto(const pb::Plan& in,
     g.step = p.step();
     g.at_end = p.at_end();
     g.safety = p.safety();
+    if (p.pursued_late()) g.missed_deadline = p.missed_deadline();
     plan.goals.push_back(std::move(g));
   }
   for (const pb::Ordering& p : in.orderings()) {
@@ -292,6 +299,7 @@ absl::StatusOr<planner::Plan> PlanFromProto(const pb::Plan& in,
   plan.time_text.resolution = in.text_resolution();
   plan.time_text.unit_seconds = in.text_unit_seconds();
   plan.time_text.start_minutes = in.text_start_minutes();
+  planner::SetTimeText(plan, plan.time_text);  // the STN's explanations too (not in its state)
   return plan;
 }
 

@@ -25,7 +25,7 @@ absl::Status Network::Execute(TimepointId t, Time at, Conflict* conflict) {
   }
   if (s.executed_[t]) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "Execute: ", name, " was already executed at ", TimeToString(lb(t))));
+        "Execute: ", name, " was already executed at ", s.Format().TimeText(lb(t))));
   }
   if (!IsFinite(at)) {
     return absl::InvalidArgumentError(
@@ -44,7 +44,7 @@ absl::Status Network::Execute(TimepointId t, Time at, Conflict* conflict) {
     if (!s.InsertEdge(e, &cycle)) {
       Conflict local;
       Conflict* out = conflict != nullptr ? conflict : &local;
-      s.FillConflict(cycle, kExecution, absl::StrCat("executing ", name, " at ", at), out);
+      s.FillConflict(cycle, kExecution, absl::StrCat("executing ", name, " at ", s.Format().TimeText(at)), out);
       s.Rewind(start);
       s.EndOperation();
       return absl::FailedPreconditionError(out->message);
@@ -65,7 +65,8 @@ absl::StatusOr<std::vector<Network::Overdue>> Network::AdvanceNow(Time now) {
   }
   if (s.NowSet() && now < s.now_) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "AdvanceNow: now is ", s.now_, " and cannot go back to ", now));
+        "AdvanceNow: now is ", s.Format().TimeText(s.now_), " and cannot go back to ",
+        s.Format().TimeText(now)));
   }
   const size_t start = s.trail_.size();
   std::vector<Overdue> overdue;

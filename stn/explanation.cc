@@ -23,20 +23,20 @@ std::string Network::Impl::ConstraintText(TimepointId from, TimepointId to, Time
   std::string a, b;
   const std::string from_name = ValidTimepoint(from) ? DisplayName(from, &a) : std::string("?");
   const std::string to_name = ValidTimepoint(to) ? DisplayName(to, &b) : std::string("?");
-  return absl::StrCat(to_name, " - ", from_name, " in [", TimeToString(min), ", ",
-                      TimeToString(max), "]");
+  return Format().RangeText(to_name, from_name, to == kOrigin, from == kOrigin, min, max);
 }
 
 std::string Network::Impl::DescribeSide(EdgeRef r, ConstraintId candidate) const {
   std::string a, b;
   if (IsNowRef(r)) {
-    return absl::StrCat("now (", DisplayName(NowRefNode(r), &a), " >= ", now_, ")");
+    return absl::StrCat("now (", DisplayName(NowRefNode(r), &a), " >= ", Format().TimeText(now_),
+                        ")");
   }
   const Edge& edge = edges_[r];
   if (edge.cid == kExecution) {
     const TimepointId t = edge.side == Side::kMax ? edge.to : edge.from;
     const Time at = edge.side == Side::kMax ? edge.weight : -edge.weight;
-    return absl::StrCat("the execution of ", DisplayName(t, &a), " at ", at);
+    return absl::StrCat("the execution of ", DisplayName(t, &a), " at ", Format().TimeText(at));
   }
   const Constraint& c = constraints_[edge.cid].c;
   const std::string who =
@@ -47,10 +47,11 @@ std::string Network::Impl::DescribeSide(EdgeRef r, ConstraintId candidate) const
                              : absl::StrCat("'", c.label, "'"));
   const std::string& from_name = DisplayName(c.from, &a);
   const std::string& to_name = DisplayName(c.to, &b);
-  if (edge.side == Side::kMax) {
-    return absl::StrCat(who, " (", to_name, " - ", from_name, " <= ", c.max, ")");
-  }
-  return absl::StrCat(who, " (", to_name, " - ", from_name, " >= ", c.min, ")");
+  const bool is_max = edge.side == Side::kMax;
+  return absl::StrCat(who, " (",
+                      Format().BoundText(to_name, from_name, c.to == kOrigin, c.from == kOrigin,
+                                         is_max, is_max ? c.max : c.min),
+                      ")");
 }
 
 void Network::Impl::FillConflict(const std::vector<EdgeRef>& cycle, ConstraintId candidate,
@@ -69,7 +70,8 @@ void Network::Impl::FillConflict(const std::vector<EdgeRef>& cycle, ConstraintId
   }
   conflict->message =
       absl::StrCat(what, " conflicts with the network: these cannot all hold (their cycle sums to ",
-                   internal::ToTime(total), "): ", absl::StrJoin(parts, "; "));
+                   Format().DurationText(internal::ToTime(total)), "): ",
+                   absl::StrJoin(parts, "; "));
 }
 
 }  // namespace sextant::stn

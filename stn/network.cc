@@ -110,6 +110,11 @@ TimepointId Network::AddTimepoint(std::string_view name, Time expected) {
 
 int32_t Network::num_timepoints() const { return impl_->n(); }
 
+void Network::SetTimeFormat(std::shared_ptr<const TimeFormat> format) {
+  impl_->format_ = std::move(format);
+}
+const TimeFormat& Network::time_format() const { return impl_->Format(); }
+
 const std::string& Network::name(TimepointId t) const {
   static const std::string* const kUnknown = new std::string();
   return impl_->ValidTimepoint(t) ? impl_->names_[t] : *kUnknown;

@@ -179,6 +179,12 @@ class Network {
   absl::StatusOr<std::vector<Overdue>> AdvanceNow(Time now);
   Time now() const;  // -kInfinity until AdvanceNow is first called
 
+  // How explanations (conflict messages, refusals) write times and durations: the owner's
+  // words for them (a mission's clock, planner/time_text.h); unset: plain ticks. Kept by copies;
+  // not part of the state (ExportState / FromState): set it again on a network rebuilt so.
+  void SetTimeFormat(std::shared_ptr<const TimeFormat> format);
+  const TimeFormat& time_format() const;
+
   // Bytes held by this network (for the memory benchmarks).
   size_t MemoryBytes() const;
 

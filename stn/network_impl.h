@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <string>
+#include <memory>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -127,6 +128,13 @@ struct Network::Impl {
   std::vector<Edge> edges_;
   std::vector<ConstraintRecord> constraints_;
   Time now_ = -kInfinity;  // -kInfinity: AdvanceNow never called, no "now" edges
+  // How explanations write times (Network::SetTimeFormat); null: plain ticks. Not state: a
+  // network rebuilt from its state (FromState) has none until its owner sets it again.
+  std::shared_ptr<const TimeFormat> format_;
+  const TimeFormat& Format() const {
+    static const TimeFormat kTicks;
+    return format_ != nullptr ? *format_ : kTicks;
+  }
 
   std::vector<TrailEntry> trail_;
   struct CheckpointMark {

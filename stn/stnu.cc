@@ -241,10 +241,12 @@ bool Checker::Build() {
         if (elapsed > upper) {
           result_.controllable = false;
           result_.links = {k};
+          const TimeFormat& f = net_.time_format();
           result_.message = absl::StrCat(
               "not dynamically controllable: ", LinkName(k), " is overdue: it ends at most ",
-              upper, " after ", Name(l.activation), " (executed at ", activated, "), i.e. by ",
-              activated + upper, ", and has not been observed by now (", now, ")");
+              f.DurationText(upper), " after ", Name(l.activation), " (executed at ",
+              f.TimeText(activated), "), i.e. by ", f.TimeText(activated + upper),
+              ", and has not been observed by now (", f.TimeText(now), ")");
           return false;
         }
         lower = std::max(lower, elapsed);
@@ -458,29 +460,34 @@ std::string Checker::LinkName(int32_t k) const {
 }
 
 std::string Checker::Describe(const Edge& e) const {
+  const TimeFormat& f = net_.time_format();
   switch (e.kind) {
     case Kind::kRequirement: {
       const Constraint& c = net_.constraint(e.ref);
       const std::string who =
           c.label.empty() ? absl::StrCat("constraint ", e.ref) : absl::StrCat("'", c.label, "'");
-      return e.side == Side::kMax
-                 ? absl::StrCat(who, " (", Name(c.to), " - ", Name(c.from), " <= ", c.max, ")")
-                 : absl::StrCat(who, " (", Name(c.to), " - ", Name(c.from), " >= ", c.min, ")");
+      const bool is_max = e.side == Side::kMax;
+      return absl::StrCat(who, " (",
+                          f.BoundText(Name(c.to), Name(c.from), c.to == kOrigin,
+                                      c.from == kOrigin, is_max, is_max ? c.max : c.min),
+                          ")");
     }
     case Kind::kLinkMax:
-      return absl::StrCat(LinkName(e.ref), " ends at most ", eff_upper_[e.ref], " after ",
-                          Name(links_[e.ref].activation));
+      return absl::StrCat(LinkName(e.ref), " ends at most ", f.DurationText(eff_upper_[e.ref]),
+                          " after ", Name(links_[e.ref].activation));
     case Kind::kLinkMin:
-      return absl::StrCat(LinkName(e.ref), " ends at least ", eff_lower_[e.ref], " after ",
-                          Name(links_[e.ref].activation));
+      return absl::StrCat(LinkName(e.ref), " ends at least ", f.DurationText(eff_lower_[e.ref]),
+                          " after ", Name(links_[e.ref].activation));
     case Kind::kLowerCase:
-      return absl::StrCat("if ", LinkName(e.ref), " takes as little as ", eff_lower_[e.ref]);
+      return absl::StrCat("if ", LinkName(e.ref), " takes as little as ",
+                          f.DurationText(eff_lower_[e.ref]));
     case Kind::kUpperCase:
-      return absl::StrCat("if ", LinkName(e.ref), " takes up to ", eff_upper_[e.ref]);
+      return absl::StrCat("if ", LinkName(e.ref), " takes up to ",
+                          f.DurationText(eff_upper_[e.ref]));
     case Kind::kExecution:
-      return absl::StrCat("the execution of ", Name(e.ref), " at ", net_.lb(e.ref));
+      return absl::StrCat("the execution of ", Name(e.ref), " at ", f.TimeText(net_.lb(e.ref)));
     case Kind::kNow:
-      return absl::StrCat("now (", Name(e.ref), " >= ", net_.now(), ")");
+      return absl::StrCat("now (", Name(e.ref), " >= ", f.TimeText(net_.now()), ")");
     case Kind::kClone:
     case Kind::kDerived:
       break;
@@ -497,6 +504,7 @@ void Checker::Fail(int32_t depth, int32_t u, int32_t rec) {
     ExpandRecord(stack_[j].resume_rec, &cycle, &budget);
   }
   result_.controllable = false;
+  const TimeFormat& f = net_.time_format();
   std::vector<bool> link_seen(links_.size(), false);
   std::vector<std::string> ifs, musts, details;
   for (const int32_t ei : cycle) {
@@ -509,8 +517,14 @@ void Checker::Fail(int32_t depth, int32_t u, int32_t rec) {
         const Constraint& c = net_.constraint(e.ref);
         const std::string who = c.label.empty() ? absl::StrCat("constraint ", e.ref)
                                                 : absl::StrCat("'", c.label, "'");
-        musts.push_back(e.side == Side::kMax ? absl::StrCat(who, " (<= ", c.max, ")")
-                                             : absl::StrCat(who, " (>= ", c.min, ")"));
+        // A bound from the origin is a time ("<= 20:00"), else a length ("<= 5m").
+        const bool is_max = e.side == Side::kMax;
+        const Time v = is_max ? c.max : c.min;
+        const std::string value = c.from == kOrigin ? f.TimeText(v)
+                                  : c.to == kOrigin ? f.TimeText(NegateTime(v))
+                                                    : f.DurationText(v);
+        const bool upper = is_max != (c.to == kOrigin && c.from != kOrigin);
+        musts.push_back(absl::StrCat(who, upper ? " (<= " : " (>= ", value, ")"));
       }
     }
     const bool link_edge = e.kind == Kind::kLinkMax || e.kind == Kind::kLinkMin ||
@@ -523,10 +537,10 @@ void Checker::Fail(int32_t depth, int32_t u, int32_t rec) {
       const ContingentLink& l = links_[e.ref];
       ifs.push_back(absl::StrCat(
           LinkName(e.ref), e.kind == Kind::kUpperCase ? " takes up to " : " takes as little as ",
-          e.kind == Kind::kUpperCase ? eff_upper_[e.ref] : eff_lower_[e.ref], " (bounds [",
-          l.lower, ", ", l.upper, "]",
+          f.DurationText(e.kind == Kind::kUpperCase ? eff_upper_[e.ref] : eff_lower_[e.ref]),
+          " (bounds [", f.DurationText(l.lower), ", ", f.DurationText(l.upper), "]",
           options_.reaction_delay > 0 && e.kind == Kind::kUpperCase
-              ? absl::StrCat(" + reaction delay ", options_.reaction_delay)
+              ? absl::StrCat(" + reaction delay ", f.DurationText(options_.reaction_delay))
               : std::string(),
           ")"));
     }

@@ -2,6 +2,7 @@
 #define SEXTANT_STN_TIME_H_
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -33,6 +34,28 @@ inline constexpr Time NegateTime(Time t) { return -t; }  // symmetric range: nev
 
 // "12", "inf", "-inf".
 std::string TimeToString(Time t);
+
+// How explanations (conflicts, dynamic-controllability failures) write times and durations. The
+// STN knows nothing of mission clocks: the layer above gives its words (planner/time_text.h
+// prints "20:05" and "5m"), and without them they are plain ticks (TimeToString).
+struct TimeFormat {
+  std::function<std::string(Time)> time;      // a time since the origin: "20:05"
+  std::function<std::string(Time)> duration;  // a length or a difference, maybe negative: "-5m"
+
+  std::string TimeText(Time t) const {
+    return time && IsFinite(t) ? time(t) : TimeToString(t);
+  }
+  std::string DurationText(Time d) const {
+    return duration && IsFinite(d) ? duration(d) : TimeToString(d);
+  }
+  // One bound of `to - from`, as explanations write it: "b - a <= 5m" between two timepoints,
+  // "b >= 20:00" (a time) when `from` is the origin, "a >= 20:00" when `to` is.
+  std::string BoundText(const std::string& to_name, const std::string& from_name, bool to_origin,
+                        bool from_origin, bool is_max, Time value) const;
+  // `to - from in [min, max]`, the same way.
+  std::string RangeText(const std::string& to_name, const std::string& from_name, bool to_origin,
+                        bool from_origin, Time min, Time max) const;
+};
 
 }  // namespace sextant::stn
 

@@ -43,8 +43,9 @@ struct EventView {
 
 class Validator {
  public:
-  Validator(const Task& task, const IpcPlan& plan, const ExecutionState& from, bool check_goals)
-      : task_(task), plan_(plan), from_(from), check_goals_(check_goals) {}
+  Validator(const Task& task, const IpcPlan& plan, const ExecutionState& from, bool check_goals,
+            const TimeText* text)
+      : task_(task), plan_(plan), from_(from), check_goals_(check_goals), text_(text) {}
 
   absl::StatusOr<ValidationReport> Run();
 
@@ -57,7 +58,14 @@ class Validator {
   int Owner(const Event& e) const;
   const GroundAction* ActionOf(const Event& e) const;
   std::string Describe(const Event& e) const;
-  std::string At(Time t) const { return absl::StrCat("at ", FormatTimeCompact(t, task_.resolution)); }
+  std::string At(Time t) const { return absl::StrCat("at ", T(t)); }
+  // A time and a duration as messages write them (ValidationOptions::time_text).
+  std::string T(Time t) const {
+    return text_ != nullptr ? text_->Time(t) : FormatTimeCompact(t, task_.resolution);
+  }
+  std::string D(Time d) const {
+    return text_ != nullptr ? text_->Duration(d) : FormatTimeCompact(d, task_.resolution);
+  }
   std::string Fact(FactId f) const { return FactToString(task_.facts[f]); }
   std::string NotFact(FactId f) const { return absl::StrCat("(not ", Fact(f), ")"); }
 
@@ -75,6 +83,7 @@ class Validator {
   const IpcPlan& plan_;
   const ExecutionState& from_;
   const bool check_goals_;
+  const TimeText* text_;
 
   std::vector<Event> events_;
   std::vector<char> state_;
@@ -116,9 +125,9 @@ absl::Status Validator::CheckInputs() const {
     if (!(r.start < from_.time && from_.time <= r.end)) {
       return absl::InvalidArgumentError(absl::StrCat(
           "running action ", ActionToString(task_.actions[r.action]), " [",
-          FormatTimeCompact(r.start, task_.resolution), ", ",
-          FormatTimeCompact(r.end, task_.resolution), "] is not running at ",
-          FormatTimeCompact(from_.time, task_.resolution)));
+          T(r.start), ", ",
+          T(r.end), "] is not running at ",
+          T(from_.time)));
     }
   }
   for (const TimedLiteral& til : task_.timed_literals) {
@@ -245,12 +254,12 @@ bool Validator::CheckDurations(size_t begin, size_t end) {
     const TimedAction& ta = plan_.actions[e.index];
     const GroundAction& a = task_.actions[ta.action];
     if (ta.duration >= a.min_duration && ta.duration <= a.max_duration) continue;
-    const std::string shown = FormatTimeCompact(ta.duration, task_.resolution);
+    const std::string shown = D(ta.duration);
     const std::string allowed =
         a.min_duration == a.max_duration
-            ? absl::StrCat("must be ", FormatTimeCompact(a.min_duration, task_.resolution))
-            : absl::StrCat("must be in [", FormatTimeCompact(a.min_duration, task_.resolution),
-                           ", ", FormatTimeCompact(a.max_duration, task_.resolution), "]");
+            ? absl::StrCat("must be ", D(a.min_duration))
+            : absl::StrCat("must be in [", D(a.min_duration),
+                           ", ", D(a.max_duration), "]");
     return Fail(Violation::kDuration, e.time, e.index, -1,
                 absl::StrCat(At(e.time), ": ", ActionToString(a), " duration ", shown, " ",
                              allowed));
@@ -328,7 +337,7 @@ bool Validator::CheckInterference(size_t begin, size_t end) {
       if (Interferes(a, b, &why, &fact) || Interferes(b, a, &why, &fact)) {
         const std::string when =
             a.time == b.time ? "at the same time"
-                             : absl::StrCat(FormatTimeCompact(b.time - a.time, task_.resolution),
+                             : absl::StrCat(D(b.time - a.time),
                                             " apart");
         const int plan_b = b.source == Source::kPlanStart || b.source == Source::kPlanEnd
                                ? b.index
@@ -338,9 +347,9 @@ bool Validator::CheckInterference(size_t begin, size_t end) {
                                : -1;
         Fail(Violation::kInterference, b.time, plan_b >= 0 ? plan_b : plan_a, fact,
              absl::StrCat(At(b.time), ": ", Describe(b), " interferes with ", Describe(a),
-                          " at ", FormatTimeCompact(a.time, task_.resolution), " (", when,
+                          " at ", T(a.time), " (", when,
                           "; interfering happenings must be at least ",
-                          FormatTimeCompact(task_.epsilon, task_.resolution),
+                          D(task_.epsilon),
                           " apart): ", why));
         report_.other_index = plan_b >= 0 ? plan_a : -1;
         return false;
@@ -432,7 +441,7 @@ bool Validator::CheckInvariants(Time t, const char* cause) {
     const auto fail = [&](FactId f, const std::string& cond) {
       return Fail(Violation::kOverAllCondition, t, plan_index, f,
                   absl::StrCat(At(t), ": ", ActionToString(a), " (started at ",
-                               FormatTimeCompact(start, task_.resolution),
+                               T(start),
                                ") over all: condition ", cond, " does not hold ", cause));
     };
     for (FactId f : a.over_pos) {
@@ -446,7 +455,7 @@ bool Validator::CheckInvariants(Time t, const char* cause) {
       if (!failed.empty()) {
         return Fail(Violation::kOverAllCondition, t, plan_index, -1,
                     absl::StrCat(At(t), ": ", ActionToString(a), " (started at ",
-                                 FormatTimeCompact(start, task_.resolution), ") over all: ",
+                                 T(start), ") over all: ",
                                  failed, " ", cause));
       }
     }
@@ -457,10 +466,10 @@ bool Validator::CheckInvariants(Time t, const char* cause) {
 bool Validator::CheckGoals(Time t) {
   const std::string when =
       t > report_.makespan
-          ? absl::StrCat("at the end (", FormatTimeCompact(t, task_.resolution),
+          ? absl::StrCat("at the end (", T(t),
                          ", after the last timed literal; the plan ends at ",
-                         FormatTimeCompact(report_.makespan, task_.resolution), ")")
-          : absl::StrCat("at the end (", FormatTimeCompact(t, task_.resolution), ")");
+                         T(report_.makespan), ")")
+          : absl::StrCat("at the end (", T(t), ")");
   for (FactId f : task_.goal_pos) {
     if (!state_[f]) {
       return Fail(Violation::kGoal, t, -1, f,
@@ -502,7 +511,7 @@ absl::StatusOr<ValidationReport> Validator::Run() {
       Fail(Violation::kStartsBeforeState, a.start, static_cast<int>(i), -1,
            absl::StrCat(At(a.start), ": ", ActionToString(task_.actions[a.action]),
                         " starts before the state's time ",
-                        FormatTimeCompact(from_.time, task_.resolution)));
+                        T(from_.time)));
       return finish();
     }
   }
@@ -569,7 +578,7 @@ const char* ViolationName(Violation v) {
 absl::StatusOr<ValidationReport> ValidatePlan(const Task& task, const IpcPlan& plan,
                                               const ValidationOptions& options) {
   const ExecutionState from = options.from.has_value() ? *options.from : InitialState(task);
-  Validator validator(task, plan, from, options.check_goals);
+  Validator validator(task, plan, from, options.check_goals, options.time_text);
   return validator.Run();
 }
 

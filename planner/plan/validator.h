@@ -32,6 +32,7 @@
 #include "absl/status/statusor.h"
 #include "planner/plan/ipc_plan.h"
 #include "planner/task.h"
+#include "planner/time_text.h"
 
 namespace sextant::planner {
 
@@ -61,6 +62,9 @@ ExecutionState InitialState(const Task& task);
 struct ValidationOptions {
   std::optional<ExecutionState> from;  // nullopt: InitialState(task)
   bool check_goals = true;             // false: only executability
+  // How messages write times and durations (a mission's clock: "at 20:00", "5m"); null: PDDL
+  // time units ("at 720", "5"), as in IPC plan files. Not owned.
+  const TimeText* time_text = nullptr;
 };
 
 enum class Violation {

@@ -305,8 +305,9 @@ absl::Status LiftInto(Plan& plan, const CompiledTask& ct, const std::vector<Op>&
 
 }  // namespace
 
-absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& happenings) {
-  Plan plan = NewPlan(ct.shared_task());
+absl::StatusOr<Plan> LiftToPlan(const CompiledTask& ct, const std::vector<Op>& happenings,
+                                const TimeText& text) {
+  Plan plan = NewPlan(ct.shared_task(), text);
   if (absl::Status s = LiftInto(plan, ct, {}, {}, happenings, /*fresh=*/true); !s.ok()) return s;
   return plan;
 }

@@ -18,7 +18,9 @@ namespace sextant::planner::pop {
 
 // INVALID_ARGUMENT when the sequence is not executable (a condition does not hold, an end
 // without its start); FAILED_PRECONDITION when its timing is inconsistent.
-absl::StatusOr<Plan> LiftToPlan(const CompiledTask& task, const std::vector<Op>& happenings);
+// `text`: how the plan writes times (Plan::time_text).
+absl::StatusOr<Plan> LiftToPlan(const CompiledTask& task, const std::vector<Op>& happenings,
+                                const TimeText& text = {});
 
 // A happening of an existing plan's step.
 struct PlanHappening {

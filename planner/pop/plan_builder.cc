@@ -19,9 +19,10 @@ absl::Status CheckStep(const Plan& plan, StepId step) {
 
 }  // namespace
 
-Plan NewPlan(std::shared_ptr<const Task> task) {
+Plan NewPlan(std::shared_ptr<const Task> task, const TimeText& text) {
   Plan plan;
   plan.task = std::move(task);
+  SetTimeText(plan, text);
   Step init;
   init.id = 0;
   init.kind = StepKind::kInitial;
@@ -36,7 +37,7 @@ Plan NewPlan(std::shared_ptr<const Task> task) {
     s.start = s.end = plan.stn.AddTimepoint(absl::StrCat("til", i));
     // A fresh timepoint fixed at a non-negative time: cannot be inconsistent.
     (void)plan.stn.AddConstraint(stn::kOrigin, s.start, til.time, til.time,
-                                 absl::StrCat("timed literal at ", til.time));
+                                 absl::StrCat("timed literal at ", TimeTextOf(plan).Time(til.time)));
     plan.steps.push_back(s);
   }
   return plan;
@@ -55,8 +56,8 @@ std::string StepName(const Plan& plan, StepId step) {
     case StepKind::kTimedLiteral: {
       const TimedLiteral& til = plan.task->timed_literals[s.timed_literal];
       const std::string fact = FactToString(plan.task->facts[til.fact]);
-      return absl::StrCat("at ", til.time, ": ", til.positive ? fact : absl::StrCat("(not ", fact,
-                                                                                    ")"));
+      return absl::StrCat("at ", TimeTextOf(plan).Time(til.time), ": ",
+                          til.positive ? fact : absl::StrCat("(not ", fact, ")"));
     }
     case StepKind::kAction:
       return ActionToString(plan.task->actions[s.action]);

@@ -16,8 +16,9 @@
 namespace sextant::planner::pop {
 
 // A plan with its initial step (steps[0], at the origin, producing the initial state) and one
-// fixed-time step per timed initial literal (steps[1 + i] for Task::timed_literals[i]).
-Plan NewPlan(std::shared_ptr<const Task> task);
+// fixed-time step per timed initial literal (steps[1 + i] for Task::timed_literals[i]). `text`:
+// how its labels and explanations write times (Plan::time_text).
+Plan NewPlan(std::shared_ptr<const Task> task, const TimeText& text = {});
 
 // The STN timepoint of a step's happening.
 stn::TimepointId TimepointOf(const Plan& plan, StepId step, Happening at);

@@ -45,7 +45,7 @@ absl::StatusOr<SolveResult> Solve(std::shared_ptr<const Task> task, const SolveO
   result.reason = (*search)->reason();
   switch (status) {
     case SearchStatus::kSolved: {
-      absl::StatusOr<Plan> plan = LiftToPlan(**ct, (*search)->solution());
+      absl::StatusOr<Plan> plan = LiftToPlan(**ct, (*search)->solution(), options.time_text);
       if (!plan.ok()) return plan.status();  // a bug: the search's sequence is executable
       result.outcome = Outcome::kSolved;
       result.plan = std::move(*plan);

@@ -22,6 +22,9 @@ std::string OutcomeName(Outcome outcome);
 struct SolveOptions {
   SearchOptions search;
   std::vector<WindowGoal> window_goals;  // besides the task's own (end-of-plan) goals
+  // How the plan's labels, reasons and explanations write times (Plan::time_text): a
+  // mission's clock; unset, PDDL time units.
+  TimeText time_text;
 };
 
 struct SolveResult {

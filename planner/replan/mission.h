@@ -166,6 +166,7 @@ class Mission {
                             const std::string& last, Budget& budget) const;
   std::string Valid(const Plan& plan) const;
   std::string TimeText(Time t) const;
+  std::string DurationText(Time d) const;
 
   Plan plan_;
   Time now_ = 0;

@@ -70,7 +70,9 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
   auto empty = std::make_shared<Task>(*task);
   empty->goal_pos.clear();
   empty->goal_neg.clear();
-  absl::StatusOr<pop::SolveResult> solved = pop::Solve(empty, options.solve);
+  pop::SolveOptions solve = options.solve;
+  solve.time_text = options.time_text;
+  absl::StatusOr<pop::SolveResult> solved = pop::Solve(empty, solve);
   if (!solved.ok()) return solved.status();
   if (solved->outcome != pop::Outcome::kSolved) {
     return absl::FailedPreconditionError(
@@ -79,7 +81,7 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
   Plan plan = std::move(solved->plan);
   plan.task = task;
   plan.observation_delay = options.observation_delay;
-  plan.time_text = options.time_text;
+  SetTimeText(plan, options.time_text);
 
   std::vector<ProblemGoal> order = goals;
   std::stable_sort(order.begin(), order.end(),

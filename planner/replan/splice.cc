@@ -317,7 +317,8 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   const PlanState st = StateAt(plan, observations, cut, /*inclusive=*/true);
   if (!st.running.empty()) {
     return absl::FailedPreconditionError(
-        absl::StrCat(StepName(plan, st.running[0]), " is under way at ", cut));
+        absl::StrCat(StepName(plan, st.running[0]), " is under way at ",
+                     TimeTextOf(plan).Time(cut)));
   }
 
   // The sub-task: the state at the cut, the timed literals still to come (shifted), the facts
@@ -406,6 +407,9 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   std::sort(sub->goal_pos.begin(), sub->goal_pos.end());
   std::sort(sub->goal_neg.begin(), sub->goal_neg.end());
   pop::SolveOptions so;
+  // The sub-plan's times start at the cut: its texts write the mission's times.
+  so.time_text = TimeTextOf(plan);
+  so.time_text.offset = stn::AddTime(so.time_text.offset, cut);
   so.search.max_expansions = options.max_expansions;
   so.search.time_limit_seconds = options.time_limit_seconds;
   so.search.improve_expansions = 0;

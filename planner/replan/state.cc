@@ -158,6 +158,8 @@ absl::StatusOr<std::string> ValidateFromNow(const Plan& plan,
   ValidationOptions vo;
   vo.from = CurrentExecutionState(plan, observations, now);
   vo.check_goals = false;  // goals are checked below, each by its own window
+  const TimeText text = TimeTextOf(plan);  // the mission's clock in its messages
+  vo.time_text = &text;
   absl::StatusOr<ValidationReport> r = ValidatePlan(*plan.task, RemainingPlan(plan, now), vo);
   if (!r.ok()) return r.status();
   if (!r->valid) return r->message;

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace sextant::stn {
@@ -65,7 +67,7 @@ TEST(StnNetworkTest, InvalidConstraintsAreRefusedWithTheReason) {
   auto reversed = net.AddConstraint(kOrigin, a, 5, 3, "window");
   EXPECT_EQ(reversed.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(reversed.status().message(), HasSubstr("'window'"));
-  EXPECT_THAT(reversed.status().message(), HasSubstr("a - origin in [5, 3] has min > max"));
+  EXPECT_THAT(reversed.status().message(), HasSubstr("a in [5, 3] has min > max"));
   auto never = net.AddConstraint(kOrigin, a, kInfinity, kInfinity, "never");
   EXPECT_EQ(never.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(never.status().message(), HasSubstr("infinite minimum"));
@@ -92,9 +94,9 @@ TEST(StnNetworkTest, InconsistentConstraintIsRefusedAndExplained) {
   for (const CycleEdge& e : conflict.edges) sum += e.weight;
   EXPECT_EQ(sum, 12 - 5 - 10);
   EXPECT_EQ(conflict.message, result.status().message());
-  EXPECT_THAT(conflict.message, HasSubstr("constraint 'deadline' (end - origin in [0, 12])"));
+  EXPECT_THAT(conflict.message, HasSubstr("constraint 'deadline' (end in [0, 12])"));
   EXPECT_THAT(conflict.message, HasSubstr("'duration' (end - start >= 5)"));
-  EXPECT_THAT(conflict.message, HasSubstr("'window' (start - origin >= 10)"));
+  EXPECT_THAT(conflict.message, HasSubstr("'window' (start >= 10)"));
   EXPECT_THAT(conflict.message, HasSubstr("sums to -3"));
   // Nothing changed.
   EXPECT_EQ(AllBounds(net), before);
@@ -261,6 +263,39 @@ TEST(StnNetworkTest, UnknownIdsAnswerSafely) {
   EXPECT_FALSE(net.IsActive(42));
   EXPECT_EQ(net.constraint(42).label, "");
   EXPECT_FALSE(net.IsExecuted(-1));
+}
+
+// The owner's words for times (a mission's clock): explanations print no raw ticks. A bound
+// from the origin is a time, a bound between two timepoints a duration; copies keep the format.
+TEST(StnNetworkTest, ExplanationsWriteTimesWithTheOwnersFormat) {
+  Network net;
+  auto format = std::make_shared<TimeFormat>();
+  format->time = [](Time t) { return "T" + std::to_string(t); };
+  format->duration = [](Time d) { return "D" + std::to_string(d); };
+  net.SetTimeFormat(format);
+  const TimepointId a = net.AddTimepoint("start");
+  const TimepointId b = net.AddTimepoint("end");
+  ASSERT_TRUE(net.AddConstraint(kOrigin, a, 10, 20, "window").ok());
+  ASSERT_TRUE(net.AddConstraint(a, b, 5, 5, "duration").ok());
+  const Network copy = net;
+  Conflict conflict;
+  ASSERT_FALSE(copy.time_format().time == nullptr);
+  Network other = copy;
+  auto refused = other.AddConstraint(kOrigin, b, 0, 12, "deadline", &conflict);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(conflict.message, HasSubstr("constraint 'deadline' (end in [T0, T12])"));
+  EXPECT_THAT(conflict.message, HasSubstr("'duration' (end - start >= D5)"));
+  EXPECT_THAT(conflict.message, HasSubstr("'window' (start >= T10)"));
+  EXPECT_THAT(conflict.message, HasSubstr("sums to D-3"));
+  ASSERT_TRUE(other.Execute(a, 15).ok());
+  const absl::Status late = other.Execute(b, 40);
+  EXPECT_THAT(late.message(), HasSubstr("executing end at T40"));
+  EXPECT_THAT(late.message(), HasSubstr("the execution of start at T15"));
+  // Without a format: ticks, as before.
+  Network plain;
+  const TimepointId p = plain.AddTimepoint("p");
+  ASSERT_TRUE(plain.AddConstraint(kOrigin, p, 0, 3, "by 3").ok());
+  EXPECT_THAT(plain.Execute(p, 4).message(), HasSubstr("executing p at 4"));
 }
 
 }  // namespace

@@ -173,6 +173,18 @@ TEST(StnuTest, MessageNamesTheLinkAndTheDeadline) {
                         "(bounds [54, 66]), 'deadline at-surface' (<= 200) cannot be met: "));
   EXPECT_THAT(r.message, HasSubstr("the execution of leave vent2 at 140"));
   EXPECT_THAT(r.constraints, ElementsAre(ConstraintSide{deadline, Side::kMax}));
+  {
+    // In the owner's words for times (the network's TimeFormat): no raw ticks.
+    Network worded = net;
+    auto format = std::make_shared<TimeFormat>();
+    format->time = [](Time t) { return "T" + std::to_string(t); };
+    format->duration = [](Time d) { return "D" + std::to_string(d); };
+    worded.SetTimeFormat(format);
+    const DcResult w = Check(worded, {link});
+    EXPECT_THAT(w.message, HasSubstr("if (go auv vent2 surface) takes up to D66 (bounds [D54, D66]), "
+                                     "'deadline at-surface' (<= T200) cannot be met: "));
+    EXPECT_THAT(w.message, HasSubstr("the execution of leave vent2 at T140"));
+  }
   EXPECT_THAT(r.links, ElementsAre(0));
   // Executed at 134 instead, it fits.
   Network early;

@@ -25,6 +25,7 @@ constexpr int64_t kMinute = 1000;  // STN units per mission minute
 
 struct Outcome {
   std::map<std::string, int> goals;  // literal -> v1::GoalStatus
+  std::map<std::string, std::string> reasons;  // literal -> GoalInfo.reason
   bool completed = false;
   int refused_observations = 0;
   int repairs = 0;  // plan versions caused by an observation
@@ -120,6 +121,7 @@ Outcome RunMission(const v1::CreateMissionRequest& request, bool contingent,
   m->ListGoals(&goals);
   for (const v1::GoalInfo& g : goals.goals()) {
     out.goals[g.literal()] = g.status();
+    out.reasons[g.literal()] = g.reason();
     EXPECT_EQ(g.safety(), safety && g.literal() == "(at auv1 surface)") << g.literal();
     if (g.status() != v1::ACHIEVED) out.log += g.literal() + ": " + g.reason() + "\n";
   }
@@ -161,6 +163,15 @@ TEST(ContingentMission, TodaysModelIsLateHomeWithTheSameDurations) {
   // an OVERDUE for ever).
   EXPECT_EQ(o.refused_observations, 0) << o.log;
   EXPECT_TRUE(o.completed) << o.log;
+  // Home after the mission closed is not "at the surface by the end" (issue 26, section 3): the
+  // return is FAILED, its reason saying when the vehicle got there and how late, in the
+  // mission's time texts (it used to be ACHIEVED with no reason).
+  ASSERT_EQ(o.goals.count("(at auv1 surface)"), 1u);
+  EXPECT_EQ(o.goals.at("(at auv1 surface)"), v1::FAILED) << o.log;
+  EXPECT_THAT(o.reasons.at("(at auv1 surface)"),
+              HasSubstr("reached only at 20:0")) << o.log;
+  EXPECT_THAT(o.reasons.at("(at auv1 surface)"),
+              HasSubstr("before at 20:00: (not (mission-open))")) << o.log;
 }
 
 TEST(ContingentMission, AMalformedDeclarationIsRefusedNamingItsField) {

@@ -29,6 +29,7 @@ struct LateRun {
   int64_t ended_at = -1;    // mission time of the round it ended in
   int late_steps = 0;       // how many starts the lateness hit (0: the step never ran)
   std::map<std::string, int> goals;  // literal -> v1::GoalStatus at the end
+  std::map<std::string, std::string> reasons;  // literal -> its reason at the end
   int refused = 0;          // error events (a dispatch the network refused, an observation)
   int64_t last_report = 0;  // the round the vehicle's last report arrived in
   std::string log;
@@ -111,6 +112,7 @@ LateRun RunLate(const v1::CreateMissionRequest& request, int nth, int64_t late,
   m->ListGoals(&goals);
   for (const v1::GoalInfo& g : goals.goals()) {
     out.goals[g.literal()] = g.status();
+    out.reasons[g.literal()] = g.reason();
     out.log += g.literal() + ": " + v1::GoalStatus_Name(g.status()) + " " + g.reason() + "\n";
   }
   return out;
@@ -124,8 +126,13 @@ void ExpectEnded(const LateRun& r, const std::string& what, int64_t close = kClo
   // (last_report is the round before the one that applies it: that round, plus one.)
   EXPECT_LE(r.ended_at, std::max(close + kMinute, r.last_report + 2 * kMinute)) << what;
   // The vehicle always comes home (the safety goal is kept, late if it must be), and no
-  // dispatch is refused: the plan is repaired the round the network stops allowing it.
-  EXPECT_EQ(r.goals.at("(at auv1 surface)"), v1::ACHIEVED) << what;
+  // dispatch is refused: the plan is repaired the round the network stops allowing it. Home
+  // after the mission closed is not achieved: FAILED, saying when it got there.
+  const int home = r.goals.at("(at auv1 surface)");
+  EXPECT_TRUE(home == v1::ACHIEVED ||
+              (home == v1::FAILED &&
+               r.reasons.at("(at auv1 surface)").find("reached only at") != std::string::npos))
+      << what;
   EXPECT_EQ(r.refused, 0) << what;
 }
 
