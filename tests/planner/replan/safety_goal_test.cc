@@ -1,7 +1,10 @@
 // Safety goals (Goal::safety, issue 13): never displaced for another goal, kept first by a
 // repair, and pursued late rather than failed when their own deadline can no longer be met.
 
+#include <algorithm>
 #include <string>
+
+#include "planner/pop/plan_builder.h"
 
 #include "gtest/gtest.h"
 #include "planner/replan/mission.h"
@@ -88,6 +91,43 @@ TEST(SafetyGoalTest, PursuedLateRatherThanFailedWhenItsDeadlinePasses) {
         << goal.reason;
     EXPECT_EQ(CheckPlan(m), "");
   }
+}
+
+// Reached after the deadline it missed, a safety goal pursued late is achieved, and its reason
+// says so with how late (issue 26, section 3). It has no deadline any more (it holds at the
+// end), so it is settled when the plan has executed; "at" is when its producer made it hold.
+TEST(SafetyGoalTest, AchievedLateSaysHowLate) {
+  EditResult r;
+  Mission m = LateDive(/*safety=*/true, &r);
+  const GoalId g = GoalNamed(m.plan(), "(at auv1 vent1)");
+  ASSERT_GE(g, 0);
+  EXPECT_EQ(m.plan().goals[g].missed_deadline, Min(m.plan(), 62));
+  Plan plan = m.plan();
+  ExecuteEarliestUntil(plan, Min(plan, 719));
+  Time reached = -1;
+  for (const CausalLink& l : plan.links) {
+    if (l.active && l.consumer == plan.goals[g].step) {
+      const stn::TimepointId t = pop::TimepointOf(plan, l.producer, l.produced_at);
+      ASSERT_TRUE(plan.stn.IsExecuted(t)) << pop::StepName(plan, l.producer);
+      reached = std::max(reached, plan.stn.lb(t));
+    }
+  }
+  ASSERT_GT(reached, Min(plan, 62));
+  MarkAchieved(plan, g, Min(plan, 720));  // (as the executive closes it, if the run did not)
+  EXPECT_EQ(plan.goals[g].status, GoalStatus::kAchieved);
+  const TimeText text = TimeTextOf(plan);
+  const std::string expected =
+      "achieved late: at " + text.Time(reached) + ", " + text.Duration(reached - Min(plan, 62)) +
+      " after its deadline 62 (";
+  EXPECT_EQ(plan.goals[g].reason.rfind(expected, 0), 0u) << plan.goals[g].reason;
+  EXPECT_NE(plan.goals[g].reason.find("pursued as soon as possible (late)"), std::string::npos);
+  // A goal that missed no deadline is achieved with its reason as it was.
+  Plan other = m.plan();
+  other.goals[g].missed_deadline = stn::kInfinity;
+  const std::string before = other.goals[g].reason;
+  MarkAchieved(other, g, Min(other, 700));
+  EXPECT_EQ(other.goals[g].status, GoalStatus::kAchieved);
+  EXPECT_EQ(other.goals[g].reason, before);
 }
 
 }  // namespace

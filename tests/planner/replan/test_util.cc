@@ -52,7 +52,7 @@ void ExecuteEarliestUntil(Plan& plan, Time now) {
     if (s.kind == StepKind::kAction) {
       s.status = best == s.start ? StepStatus::kStarted : StepStatus::kFinished;
     } else if (best == s.end) {
-      plan.goals[s.goal].status = GoalStatus::kAchieved;
+      MarkAchieved(plan, s.goal, best_t);  // as the executive does
     }
   }
   absl::StatusOr<std::vector<stn::Network::Overdue>> o = plan.stn.AdvanceNow(now);

@@ -165,13 +165,14 @@ TEST(ContingentMission, TodaysModelIsLateHomeWithTheSameDurations) {
   EXPECT_TRUE(o.completed) << o.log;
   // Home after the mission closed is not "at the surface by the end" (issue 26, section 3): the
   // return is FAILED, its reason saying when the vehicle got there and how late, in the
-  // mission's time texts (it used to be ACHIEVED with no reason).
+  // mission's time texts (it used to be ACHIEVED with no reason). (These missions count in
+  // seconds from +0:00:00: the close at 720 is +0:12:00.)
   ASSERT_EQ(o.goals.count("(at auv1 surface)"), 1u);
   EXPECT_EQ(o.goals.at("(at auv1 surface)"), v1::FAILED) << o.log;
   EXPECT_THAT(o.reasons.at("(at auv1 surface)"),
-              HasSubstr("reached only at 20:0")) << o.log;
-  EXPECT_THAT(o.reasons.at("(at auv1 surface)"),
-              HasSubstr("before at 20:00: (not (mission-open))")) << o.log;
+              HasSubstr("reached only at +0:12:05, when (go auv1 vent1 surface) ended: 5.001s "
+                        "after it had to end (by +0:11:59.999, before at +0:12:00: (not "
+                        "(mission-open)))")) << o.log;
 }
 
 TEST(ContingentMission, AMalformedDeclarationIsRefusedNamingItsField) {
