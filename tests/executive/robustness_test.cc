@@ -67,11 +67,13 @@ TEST(Robustness, TodayOffPlanEndsAreRepairedByTheReplanner) {
 TEST(Robustness, TodayLateReturnIsAMissedDeadline) {
   // Every transit 10% long: paper defers the return to its latest start for the nominal
   // transit, so the vehicle surfaces after the mission closed at 20:00; the replanner takes the
-  // late end, the goal holds, but later than the plan promised. Proactive has the slack.
+  // late end, and the return is not achieved: it came after the close (issue 26, section 3:
+  // FAILED, with when and how late; it used to be counted achieved, late). Proactive has the
+  // slack.
   SimOptions o = Scenario("today", Durations::kAdversarial, 3);
   auto s = RunSimulation(o, {"paper", "proactive"}, ReplanGoalInserter());
   ASSERT_TRUE(s.ok()) << s.status();
-  EXPECT_EQ((*s)[0].goals_achieved, 9);
+  EXPECT_EQ((*s)[0].goals_achieved, 6);
   EXPECT_EQ((*s)[0].goals_missed_deadline, 3);
   EXPECT_GT((*s)[0].mean_makespan, 720);
   EXPECT_EQ((*s)[1].goals_missed_deadline, 0);
