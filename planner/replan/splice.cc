@@ -422,7 +422,8 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
   if (expanded != nullptr) *expanded += res->stats.expanded;
   if (res->outcome != pop::Outcome::kSolved) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "no plan from the state at ", cut, " (", pop::OutcomeName(res->outcome), "): ",
+        "no plan from the state at ", TimeTextOf(plan).Time(cut), " (",
+        pop::OutcomeName(res->outcome), "): ",
         res->reason));
   }
   const Plan& sp = res->plan;

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <random>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -125,7 +126,7 @@ struct Texts {
 // nominal and samples 120%, the end of the `late_report`-th step reported 30 minutes after it
 // happened; at 11:30 the paper's goal, a goal that cannot be met, a preview and bad reports.
 Texts RunNoisy(const v1::CreateMissionRequest& request, int transit_percent, int late_report,
-               std::map<std::string, v1::GoalInfo>* goals_out = nullptr) {
+               int fail = -1) {
   Texts texts;
   v1::CreateMissionRequest demo = request;  // as the demo's configuration: minutes from 08:00
   demo.mutable_config()->set_time_unit(v1::MINUTE);
@@ -148,6 +149,7 @@ Texts RunNoisy(const v1::CreateMissionRequest& request, int transit_percent, int
   }
   std::multimap<int64_t, int> running;  // end time -> step
   std::map<int, int64_t> report_at;     // step -> when its end is reported
+  std::set<int> failing;                // steps that fail instead of ending
   size_t seen = 0;
   int starts = 0;
   bool at_1130 = false;
@@ -159,6 +161,7 @@ Texts RunNoisy(const v1::CreateMissionRequest& request, int transit_percent, int
       if (d.action() != v1::DISPATCH || d.happening() != v1::START || !d.has_min_duration()) continue;
       const bool sample = d.label().find("sample") != std::string::npos;
       const int64_t dur = Tk(d.min_duration()) * (sample ? 120 : transit_percent) / 100;
+      if (starts == fail) failing.insert(d.step());
       running.emplace(Tk(d.at()) + dur, d.step());
       if (starts++ == late_report) report_at[d.step()] = Tk(d.at()) + dur + 30 * kMinute;
     }
@@ -172,7 +175,20 @@ Texts RunNoisy(const v1::CreateMissionRequest& request, int transit_percent, int
       due.emplace_back(it->second, Tk(it->first));
       it = running.erase(it);
     }
-    ReportEnds(m, due);
+    std::vector<std::pair<int, google::protobuf::Duration>> ends;
+    for (const auto& [step, at] : due) {
+      if (!failing.contains(step)) {
+        ends.emplace_back(step, at);
+        continue;
+      }
+      v1::ReportObservationRequest report;
+      v1::Observation* o = report.add_observations();
+      o->set_kind(v1::OBSERVED_FAILED);
+      o->set_step(step);
+      *o->mutable_at() = at;
+      texts.Add(m->Observe(report).status(), "Observe failure");
+    }
+    ReportEnds(m, ends);
     if (!at_1130 && next > 210 * kMinute) {
       at_1130 = true;
       // A goal that cannot be met, a preview, the paper's goal, and reports that are refused.
@@ -188,6 +204,23 @@ Texts RunNoisy(const v1::CreateMissionRequest& request, int transit_percent, int
         const absl::Status st = m->AddGoal(g, &resp);
         texts.Add(st, std::string("AddGoal ") + latest);
         texts.Add(resp, std::string("AddGoalResponse ") + latest);
+        if (!st.ok() || std::string(latest) == "11:35") continue;
+        // Its window changed (previewed, then a deadline it cannot meet), and a cancel previewed.
+        for (const int64_t by : {int64_t{360}, int64_t{215}}) {
+          v1::ChangeGoalRequest c;
+          c.set_goal_id(resp.goal().id());
+          *c.mutable_window()->mutable_latest() = Tk(by * kMinute);
+          c.set_dry_run(by == 360);
+          v1::ChangeGoalResponse cr;
+          texts.Add(m->ChangeGoal(c, &cr), "ChangeGoal");
+          texts.Add(cr, "ChangeGoalResponse");
+        }
+        v1::CancelGoalRequest cancel;
+        cancel.set_goal_id(resp.goal().id());
+        cancel.set_dry_run(true);
+        v1::CancelGoalResponse cr;
+        texts.Add(m->CancelGoal(cancel, &cr), "CancelGoal");
+        texts.Add(cr, "CancelGoalResponse");
       }
       v1::AddGoalRequest early;
       early.set_literal("(sampled vent1)");
@@ -208,6 +241,13 @@ Texts RunNoisy(const v1::CreateMissionRequest& request, int transit_percent, int
       }
       *o->mutable_at() = Tk(m->now());
       texts.Add(m->Observe(bad).status(), "Observe not started");
+      // A fact that contradicts the plan: Vent2's sample seen lost.
+      v1::ReportObservationRequest fact;
+      v1::Observation* f = fact.add_observations();
+      f->set_kind(v1::OBSERVED_FACT);
+      f->set_fact("(not (sampled vent2))");
+      *f->mutable_at() = Tk(m->now());
+      texts.Add(m->Observe(fact).status(), "Observe fact");
     }
     m->AdvanceTo(next);
   }
@@ -216,9 +256,6 @@ Texts RunNoisy(const v1::CreateMissionRequest& request, int transit_percent, int
   v1::ListGoalsResponse goals;
   m->ListGoals(&goals);
   texts.Add(goals, "ListGoals");
-  if (goals_out != nullptr) {
-    for (const v1::GoalInfo& g : goals.goals()) (*goals_out)[g.literal()] = g;
-  }
   texts.Add(m.Plan(), "GetPlan");
   v1::MissionInfo info;
   m->FillInfo(&info);
@@ -234,6 +271,12 @@ TEST(TimeText, ANoisyMissionWritesNoRawTicks) {
   RunNoisy(Experiment12h(/*contingent=*/false), 95, 4).ExpectNoTicks();
   // Contingent durations: the refusals explain dynamic controllability.
   RunNoisy(Experiment12h(/*contingent=*/true), 105, 1).ExpectNoTicks();
+  // A transit that fails (the fourth step), transits 100%.
+  RunNoisy(Experiment12h(/*contingent=*/false), 100, -1, 3).ExpectNoTicks();
+  // Transits up to 290%: a mission that starts with what can be guaranteed, Vent2 AT_RISK.
+  v1::CreateMissionRequest risky = Experiment12h(/*contingent=*/true);
+  risky.mutable_config()->mutable_contingent_durations(0)->set_max_percent(290);
+  RunNoisy(risky, 150, 0).ExpectNoTicks();
 }
 
 }  // namespace
