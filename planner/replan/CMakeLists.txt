@@ -6,5 +6,6 @@ sextant_library(sextant_replan
     splice.cc
     mission.cc
     partial_admission.cc
+    late_goals.cc
   DEPS sextant_pop sextant_pddl sextant_plan_io sextant_task sextant_stn
        absl::status absl::statusor absl::strings)

@@ -9,6 +9,7 @@
 #include "planner/pddl/names.h"
 #include "planner/plan/ipc_plan.h"
 #include "planner/pop/plan_builder.h"
+#include "planner/replan/late_goals.h"
 #include "planner/uncertainty.h"
 
 namespace sextant::planner::replan {
@@ -19,29 +20,6 @@ double Since(std::chrono::steady_clock::time_point t0) {
 }
 
 // Every action step not yet started and every open goal's step: what replanning may redo.
-// The time of the timed literal whose step has timepoint `t` (its fixed time), else lb(t).
-Time TimedLiteralTime(const Plan& plan, stn::TimepointId t) {
-  for (const Step& s : plan.steps) {
-    if (s.active && s.kind == StepKind::kTimedLiteral && s.start == t) {
-      return plan.task->timed_literals[s.timed_literal].time;
-    }
-  }
-  return plan.stn.lb(t);
-}
-
-// "at 20:00: (not (mission-open))", "(go auv1 vent1 surface)": the step a timepoint belongs to;
-// "" for the origin or a timepoint of no step.
-std::string StepNameOfTimepoint(const Plan& plan, stn::TimepointId t) {
-  if (t == stn::kOrigin) return "";
-  for (const Step& s : plan.steps) {
-    if (!s.active || (s.start != t && s.end != t)) continue;
-    const std::string n = pop::StepName(plan, s.id);
-    if (s.kind != StepKind::kAction) return n;
-    return absl::StrCat(s.start == t ? "the start of " : "the end of ", n);
-  }
-  return "";
-}
-
 std::vector<StepId> UnexecutedRest(const Plan& plan) {
   std::vector<StepId> out;
   for (const Step& s : plan.steps) {
@@ -889,16 +867,9 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
   }
   stn::Conflict conflict;
   std::vector<TakenOut> taken_out;  // what the contradiction below takes out for the repair
-  // Goals this end was to achieve (linked from it into their goal steps), before the rest is
-  // taken out below: if the end comes after a deadline that has already passed, they are not
-  // achieved in time.
-  std::vector<GoalId> served;
-  for (const CausalLink& l : trial.links) {
-    if (!l.active || l.producer != step || l.produced_at != Happening::kEnd) continue;
-    const Step& c = trial.steps[l.consumer];
-    if (c.kind == StepKind::kGoal && c.goal >= 0 && tp == s.end) served.push_back(c.goal);
-  }
-  std::vector<GoalId> late;  // failed: this end achieved them only after that deadline
+  // What this end was to achieve, read before the rest is taken out (late_goals.h).
+  LateEnd late_end(trial, step, at);
+  std::vector<GoalId> late;  // failed: this end achieved them only after a passed deadline
   absl::Status ex = trial.stn.Execute(tp, at, &conflict);
   if (!ex.ok()) {
     // The observed time contradicts what is planned after it: take the unexecuted rest out
@@ -927,9 +898,6 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
           past[st.start] = true;
         }
       }
-      // The earliest deadline on this timepoint that has passed by `at` (what it ran past).
-      Time deadline = stn::kInfinity;
-      stn::TimepointId deadline_of = stn::kOrigin;
       for (stn::ConstraintId c = 0; c < trial.stn.num_constraint_ids(); ++c) {
         if (!trial.stn.IsActive(c)) continue;
         const stn::Constraint& k = trial.stn.constraint(c);
@@ -937,14 +905,7 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
         const stn::TimepointId other = k.from == tp ? k.to : k.from;
         if (other == tp || !(trial.stn.IsExecuted(other) || past[other])) continue;
         if (k.from == s.start && k.to == s.end) continue;  // the step's own duration: kept
-        {
-          const Time when = trial.stn.IsExecuted(other) ? trial.stn.lb(other)
-                                                        : TimedLiteralTime(trial, other);
-          // tp <= other + max (tp is `to`), or tp <= other - min (tp is `from`).
-          const Time by = k.to == tp ? stn::AddTime(when, k.max)
-                                     : stn::AddTime(when, stn::NegateTime(k.min));
-          if (by < at && by < deadline) deadline = by, deadline_of = other;
-        }
+        if (tp == s.end) late_end.GivesWay(trial, k, other);
         (void)trial.stn.RemoveConstraint(c);
         for (CausalLink& l : trial.links) {
           if (l.active && l.constraint == c) l.active = false;
@@ -967,23 +928,8 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
       trigger = absl::StrCat(name, " observed at ", TimeText(at),
                              " breaks what had already happened (", why,
                              "); recorded as observed");
-      // What it was to achieve came too late: a goal is achieved only within its window and
-      // before the deadlines that have already passed (the mission's close), so those are
-      // failed, saying when they were reached and how late.
-      if (deadline < stn::kInfinity) {
-        const std::string after = StepNameOfTimepoint(trial, deadline_of);
-        for (GoalId g : served) {
-          Goal& goal = trial.goals[g];
-          if (goal.status != GoalStatus::kAdmitted) continue;
-          goal.status = GoalStatus::kFailed;
-          goal.reason = absl::StrCat(
-              "reached only at ", TimeText(at), ", when ", name, " ended: ",
-              DurationText(at - deadline), " after it had to end (by ", TimeText(deadline),
-              after.empty() ? "" : absl::StrCat(", before ", after),
-              "); too late to count as achieved");
-          late.push_back(g);
-        }
-      }
+      // What it was to achieve came too late: FAILED, with when and how late.
+      late = late_end.FailGoals(trial);
     }
     if (trigger.empty()) {
       trigger = absl::StrCat(name, " observed at ", TimeText(at), ": ", conflict.message);
