@@ -21,7 +21,7 @@ add_executable(sextant
   solve_command.cc
   online_commands.cc
 )
-target_link_libraries(sextant PRIVATE sextant_pddl sextant_plan_io sextant_pop CLI11::CLI11
+target_link_libraries(sextant PRIVATE sextant_pddl sextant_pddl3 sextant_plan_io sextant_pop CLI11::CLI11
                                       sextant_proto sextant_mission_file sextant_cli_format
                                       sextant_client_common
                                       absl::status absl::statusor absl::strings)

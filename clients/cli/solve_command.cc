@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "clients/cli/commands.h"
 #include "clients/cli/task_loading.h"
+#include "planner/pddl3/pddl3.h"
 #include "planner/plan/ipc_plan.h"
 #include "planner/pop/planner.h"
 #include "planner/pop/schedule.h"
@@ -32,7 +33,8 @@ void RunSolve(const SolveArgs& args) {
   const auto deadline = begin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(args.time_limit));
   planner::pddl::GroundStats ground_stats;
-  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &ground_stats, deadline);
+  planner::pddl::Pddl3Spec pddl3;
+  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &ground_stats, deadline, &pddl3);
   if (!task.ok() && absl::IsDeadlineExceeded(task.status())) {
     std::cerr << "sextant: gave up: " << task.status().message() << "\n";
     ExitWith(kExitBudgetExhausted);
@@ -45,7 +47,39 @@ void RunSolve(const SolveArgs& args) {
   options.search.time_limit_seconds = args.time_limit;
   options.search.deadline = deadline;
   options.search.max_expansions = args.max_expansions;
-  absl::StatusOr<planner::pop::SolveResult> result = planner::pop::Solve(shared, options);
+  // PDDL3: constraints compiled into the task, preferences as weighted soft goals
+  // (planner/pddl3/README.md); the plan's comment lines name the preferences it violates.
+  std::string plan_comments;
+  absl::StatusOr<planner::pop::SolveResult> result = absl::UnknownError("not run");
+  if (!pddl3.empty()) {
+    absl::StatusOr<planner::pddl3::SoftSolveResult> soft =
+        planner::pddl3::SolveWithPreferences(*shared, pddl3, options);
+    if (!soft.ok()) FailBadInput(soft.status());
+    int32_t hard = 0;
+    int32_t prefs = 0;
+    for (const auto& c : pddl3.constraints) (c.hard() ? hard : prefs) += 1;
+    if (!args.quiet) {
+      std::cerr << "pddl3: " << hard << " constraints, " << prefs << " preferences; " << soft->attempts
+                << (soft->attempts == 1 ? " search\n" : " searches\n");
+      for (const std::string& note : soft->notes) std::cerr << "pddl3: " << note << "\n";
+    }
+    if (soft->result.outcome == planner::pop::Outcome::kSolved && prefs > 0) {
+      double total = 0;
+      for (const auto& c : pddl3.constraints) total += c.hard() ? 0 : c.weight;
+      std::string line = absl::StrFormat("; preferences: %d of %d violated, weight %g of %g", soft->violated.size(),
+                                         prefs, soft->violated_weight, total);
+      plan_comments += line + "\n";
+      for (int i : soft->violated) {
+        const auto& c = pddl3.constraints[i];
+        plan_comments += absl::StrFormat("; violated: %s (weight %g) %s at %s\n", c.preference, c.weight, c.text,
+                                         c.where);
+      }
+      if (!args.quiet) std::cerr << plan_comments;
+    }
+    result = std::move(soft->result);
+  } else {
+    result = planner::pop::Solve(shared, options);
+  }
   if (!result.ok()) FailBadInput(result.status());
   const planner::pop::SearchStats& s = result->stats;
   if (!args.quiet) {
@@ -70,7 +104,7 @@ void RunSolve(const SolveArgs& args) {
             plan.links.size(), plan.orderings.size(),
             planner::FormatTimeCompact(result->makespan, shared->resolution));
       }
-      std::cout << planner::pop::FormatIpcPlan(plan);
+      std::cout << plan_comments << planner::pop::FormatIpcPlan(plan);
       return;
     }
     case planner::pop::Outcome::kUnsolvable:

@@ -30,7 +30,7 @@ void AddTaskArgs(CLI::App& command, TaskArgs& args) {
 
 absl::StatusOr<planner::Task> LoadTaskForCli(
     const TaskArgs& args, planner::pddl::GroundStats* stats,
-    std::optional<std::chrono::steady_clock::time_point> deadline) {
+    std::optional<std::chrono::steady_clock::time_point> deadline, planner::pddl::Pddl3Spec* pddl3) {
   planner::pddl::LoadOptions options;
   options.deadline = deadline;
   if (args.resolution != "auto") {
@@ -70,7 +70,8 @@ absl::StatusOr<planner::Task> LoadTaskForCli(
     if (absl::StatusOr<planner::Time> e = parse_epsilon(*options.resolution); !e.ok()) return e.status();
   }
   absl::StatusOr<planner::Task> task =
-      planner::pddl::LoadTaskFromFiles(args.domain, args.problem, options, stats);
+      pddl3 != nullptr ? planner::pddl::LoadTaskFromFilesWithPddl3(args.domain, args.problem, pddl3, options, stats)
+                       : planner::pddl::LoadTaskFromFiles(args.domain, args.problem, options, stats);
   if (!task.ok()) return task.status();
   absl::StatusOr<planner::Time> epsilon = parse_epsilon(task->resolution);
   if (!epsilon.ok()) {

@@ -13,6 +13,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "planner/pddl/options.h"
+#include "planner/pddl/pddl3_spec.h"
 #include "planner/task.h"
 
 namespace sextant::cli {
@@ -30,10 +31,12 @@ void AddTaskArgs(CLI::App& command, TaskArgs& args);
 
 // Parses and grounds; the Task's epsilon is set from --epsilon. Errors keep the front end's
 // "file:line:col: ..." text.
-// `deadline`: grounding stops there (DEADLINE_EXCEEDED).
+// `deadline`: grounding stops there (DEADLINE_EXCEEDED). `pddl3`: PDDL3 preferences and
+// constraints are read into it (planner/pddl3); without it they are refused.
 absl::StatusOr<planner::Task> LoadTaskForCli(
     const TaskArgs& args, planner::pddl::GroundStats* stats,
-    std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt);
+    std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt,
+    planner::pddl::Pddl3Spec* pddl3 = nullptr);
 
 // Two lines: names and what the front end did ("parsed and grounded in ...: N schemas, ...").
 void PrintTaskSummary(std::ostream& out, const TaskArgs& args, const planner::Task& task,

@@ -7,6 +7,7 @@
 #include "clients/cli/commands.h"
 #include "clients/cli/task_loading.h"
 #include "planner/pddl/variants.h"
+#include "planner/pddl3/pddl3.h"
 #include "planner/plan/ipc_plan.h"
 #include "planner/plan/plan_reader.h"
 #include "planner/plan/validator.h"
@@ -22,7 +23,8 @@ struct ValidateArgs {
 
 void RunValidate(const ValidateArgs& args) {
   planner::pddl::GroundStats stats;
-  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &stats);
+  planner::pddl::Pddl3Spec pddl3;
+  absl::StatusOr<planner::Task> task = LoadTaskForCli(args.task, &stats, std::nullopt, &pddl3);
   if (!task.ok()) FailBadInput(task.status());
   absl::StatusOr<planner::IpcPlan> plan = planner::ReadPlanFile(*task, args.plan);
   if (!plan.ok()) FailBadInput(plan.status());
@@ -30,6 +32,8 @@ void RunValidate(const ValidateArgs& args) {
   std::vector<planner::pddl::PlannedAction> named;
   for (const planner::TimedAction& a : plan->actions) named.push_back({a.start, a.duration, a.action});
   const std::vector<planner::ActionId> chosen = planner::pddl::ChooseVariants(*task, named);
+  // PDDL3: the constraints judged on the plan's own trajectory (planner/pddl3/README.md).
+  const std::vector<int> violated = planner::pddl3::ViolatedConstraints(*task, pddl3, *plan);
   for (size_t i = 0; i < chosen.size(); ++i) plan->actions[i].action = chosen[i];
   absl::StatusOr<planner::ValidationReport> report = planner::ValidatePlan(*task, *plan);
   if (!report.ok()) FailBadInput(report.status());
@@ -40,11 +44,21 @@ void RunValidate(const ValidateArgs& args) {
               << planner::FormatTimeCompact(report->makespan, task->resolution) << ", "
               << report->happenings << " happenings checked\n";
   }
-  if (report->valid) {
+  std::string hard_violation;
+  for (int i : violated) {
+    const planner::pddl::Pddl3Constraint& c = pddl3.constraints[i];
+    if (c.hard()) {
+      if (hard_violation.empty()) hard_violation = c.where + ": constraint " + c.text + " is violated";
+    } else {
+      std::cout << "preference " << c.preference << " (weight " << c.weight << ") violated: " << c.text << " at "
+                << c.where << "\n";
+    }
+  }
+  if (report->valid && hard_violation.empty()) {
     std::cout << "valid\n";
     return;
   }
-  std::cout << "invalid: " << report->message << "\n";
+  std::cout << "invalid: " << (report->valid ? hard_violation : report->message) << "\n";
   ExitWith(kExitFailed);
 }
 

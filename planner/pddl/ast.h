@@ -13,6 +13,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "planner/pddl/lexer.h"
 #include "planner/numeric.h"
+#include "planner/pddl/pddl3_spec.h"
 #include "planner/pddl/rational.h"
 
 namespace sextant::planner::pddl {
@@ -215,6 +216,19 @@ struct TimedLiteralAst {
   Location loc;
 };
 
+// A PDDL3 goal preference or trajectory constraint of the problem (planner/pddl3/README.md):
+// ground conjunctions of literals `a` (and `b` for sometime-before / sometime-after /
+// always-within), times t1 (within, hold-during, hold-after) and t2 (hold-during).
+struct Pddl3ConstraintAst {
+  using Kind = Pddl3Kind;
+  Kind kind = Kind::kGoal;
+  std::vector<Literal> a, b;
+  Rational t1, t2;
+  std::string preference;  // empty: a hard constraint; else the preference's name
+  std::string text;        // as written, for reports: "(sometime (at r b))"
+  Location loc;
+};
+
 struct Problem {
   std::string name;
   std::string file;
@@ -226,6 +240,10 @@ struct Problem {
   std::vector<Literal> goals;   // ground literals (the conjunction, flattened)
   std::vector<NumericComparison> num_goals;  // numeric conjuncts of the goal (ground)
   bool minimize_total_time = false;
+  // PDDL3 (empty without): goal preferences and :constraints, and the weight of each
+  // preference name in the metric (is-violated p); a name the metric leaves out weighs 1.
+  std::vector<Pddl3ConstraintAst> pddl3;
+  std::vector<std::pair<std::string, Rational>> preference_weights;
 };
 
 }  // namespace sextant::planner::pddl

@@ -27,6 +27,7 @@
 
 #include "absl/status/statusor.h"
 #include "planner/pddl/options.h"
+#include "planner/pddl/pddl3_spec.h"
 #include "planner/task.h"
 
 namespace sextant::planner::pddl {
@@ -38,6 +39,17 @@ absl::StatusOr<Task> LoadTask(std::string_view domain_text, std::string_view dom
 
 absl::StatusOr<Task> LoadTaskFromFiles(const std::string& domain_path, const std::string& problem_path,
                                        const LoadOptions& options = {}, GroundStats* stats = nullptr);
+
+// As LoadTask, and a problem's PDDL3 goal preferences and :constraints (which LoadTask refuses
+// at their place, kUnimplemented) resolved against the Task into `pddl3` (planner/pddl3 compiles
+// them). The Task itself is the problem without them.
+absl::StatusOr<Task> LoadTaskWithPddl3(std::string_view domain_text, std::string_view domain_file,
+                                       std::string_view problem_text, std::string_view problem_file,
+                                       Pddl3Spec* pddl3, const LoadOptions& options = {},
+                                       GroundStats* stats = nullptr);
+absl::StatusOr<Task> LoadTaskFromFilesWithPddl3(const std::string& domain_path, const std::string& problem_path,
+                                                Pddl3Spec* pddl3, const LoadOptions& options = {},
+                                                GroundStats* stats = nullptr);
 
 // The whole file, or NotFound / Unavailable naming the path.
 absl::StatusOr<std::string> ReadTextFile(const std::string& path);

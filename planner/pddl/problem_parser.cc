@@ -35,9 +35,9 @@ class ProblemChecker {
     SEXTANT_PDDL_RETURN_IF_ERROR(CheckName(file_, top.items[1].items[1], "problem name"));
     problem_.name = top.items[1].items[1].atom;
 
-    static constexpr std::array<std::string_view, 6> kSections = {":domain", ":requirements", ":objects",
-                                                                  ":init", ":goal", ":metric"};
-    const SExpr* sections[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+    static constexpr std::array<std::string_view, 7> kSections = {":domain", ":requirements", ":objects",
+                                                                  ":init", ":goal", ":metric", ":constraints"};
+    const SExpr* sections[7] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
     for (size_t i = 2; i < top.items.size(); ++i) {
       const SExpr& s = top.items[i];
       if (!s.is_list || s.items.empty() || !s.items[0].IsAtom()) {
@@ -46,7 +46,6 @@ class ProblemChecker {
       const std::string& key = s.items[0].atom;
       auto it = std::find(kSections.begin(), kSections.end(), key);
       if (it == kSections.end()) {
-        if (key == ":constraints") return UnsupportedAt(file_, s.loc, "PDDL3 constraints (:constraints ...)");
         return ErrorAt(file_, s.loc, absl::StrCat("unknown problem section '", key, "'"));
       }
       const size_t k = static_cast<size_t>(it - kSections.begin());
@@ -72,6 +71,7 @@ class ProblemChecker {
     if (sections[3] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseInit(*sections[3]));
     if (sections[4] == nullptr) return ErrorAt(file_, top.loc, "problem has no (:goal ...)");
     SEXTANT_PDDL_RETURN_IF_ERROR(ParseGoal(*sections[4]));
+    if (sections[6] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseConstraints(*sections[6]));
     if (sections[5] != nullptr) SEXTANT_PDDL_RETURN_IF_ERROR(ParseMetric(*sections[5]));
     return std::move(problem_);
   }
@@ -219,6 +219,23 @@ class ProblemChecker {
   // Numeric comparisons of the goal's top-level conjunction (a reserve: (>= (energy r1) 20))
   // go to Problem::num_goals; the rest is read as before.
   absl::Status ParseGoalConjunct(const SExpr& e) {
+    if (e.HasHead("and") && HasPreference(e)) {
+      for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParseGoalConjunct(e.items[i]));
+      return absl::OkStatus();
+    }
+    if (e.HasHead("preference")) {
+      std::string name;
+      absl::StatusOr<const SExpr*> body = PreferenceBody(e, &name);
+      if (!body.ok()) return body.status();
+      Pddl3ConstraintAst c;
+      c.kind = Pddl3ConstraintAst::Kind::kGoal;
+      c.preference = name;
+      c.text = (*body)->ToString();
+      c.loc = e.loc;
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(**body, &c.a));
+      problem_.pddl3.push_back(std::move(c));
+      return absl::OkStatus();
+    }
     if (e.HasHead("and") && (HasNumericComparison(e))) {
       for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParseGoalConjunct(e.items[i]));
       return absl::OkStatus();
@@ -240,6 +257,167 @@ class ProblemChecker {
     if (!f.ok()) return f.status();
     std::vector<ObjectId> binding(vars.names.size(), -1);
     return FlattenGoal(*f, vars.types, &binding);
+  }
+
+  static bool HasPreference(const SExpr& e) {
+    return std::any_of(e.items.begin(), e.items.end(), [](const SExpr& c) { return c.HasHead("preference"); });
+  }
+
+  // (preference NAME BODY) or (preference BODY): the body, and the name ("" if anonymous:
+  // named after its place, "anon-L-C").
+  absl::StatusOr<const SExpr*> PreferenceBody(const SExpr& e, std::string* name) {
+    if (e.items.size() == 3 && e.items[1].IsAtom()) {
+      SEXTANT_PDDL_RETURN_IF_ERROR(CheckName(file_, e.items[1], "preference name"));
+      *name = e.items[1].atom;
+      return &e.items[2];
+    }
+    if (e.items.size() == 2 && e.items[1].is_list) {
+      *name = absl::StrCat("anon-", e.loc.line, "-", e.loc.col);
+      return &e.items[1];
+    }
+    return ErrorAt(file_, e.loc, "expected (preference NAME CONDITION)");
+  }
+
+  // A PDDL3 condition: a conjunction of ground literals (what the compilation monitors);
+  // anything richer is refused at its place with the reason.
+  absl::Status ParsePddl3Literals(const SExpr& e, std::vector<Literal>* out) {
+    if (e.HasHead("preference")) {
+      return UnsupportedAt(file_, e.loc, "nested preference (a preference inside a preference or a modal operator)");
+    }
+    if (e.HasHead("forall") || e.HasHead("exists")) {
+      return UnsupportedAt(file_, e.loc,
+                           "quantified PDDL3 condition (forall / exists): constraints and preferences are "
+                           "compiled over ground conjunctions of literals; write the instances out");
+    }
+    if (e.HasHead("or") || e.HasHead("imply")) {
+      return UnsupportedAt(file_, e.loc,
+                           "disjunctive PDDL3 condition (or / imply): constraints and preferences are compiled "
+                           "over conjunctions of literals");
+    }
+    if (IsNumericComparison(e) || IsNegatedNumericComparison(e)) {
+      return UnsupportedAt(file_, e.loc, "numeric condition in a PDDL3 constraint or preference");
+    }
+    for (const char* modal : {"always", "sometime", "at-most-once", "sometime-before", "sometime-after", "within",
+                              "always-within", "hold-during", "hold-after", "at"}) {
+      // (at end φ) or (at T φ) but not the predicate at: (at ?x ?y)
+      const bool modal_at = e.HasHead("at") && e.items.size() == 3 && e.items[2].is_list &&
+                            (e.items[1].IsAtom("end") || Rational::LooksNumeric(e.items[1].atom));
+      if (e.HasHead(modal) && (std::string_view(modal) != "at" || modal_at)) {
+        return UnsupportedAt(file_, e.loc, absl::StrCat("nested modal operator (", modal,
+                                                        " ...) inside a PDDL3 condition: only literals and "
+                                                        "their conjunction are compiled"));
+      }
+    }
+    if (e.HasHead("and")) {
+      for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(e.items[i], out));
+      return absl::OkStatus();
+    }
+    return ParseCondition(scope_, e, out);
+  }
+
+  absl::StatusOr<Rational> ParseTime(const SExpr& e) {
+    if (!e.IsAtom() || !Rational::LooksNumeric(e.atom)) {
+      return ErrorAt(file_, e.loc, absl::StrCat("expected a time (a number), found ", e.ToString()));
+    }
+    std::optional<Rational> t = Rational::FromDecimal(e.atom);
+    if (!t) return ErrorAt(file_, e.loc, absl::StrCat("number '", e.atom, "' is too large or too precise"));
+    if (t->IsNegative()) return ErrorAt(file_, e.loc, absl::StrCat("negative time ", t->ToString()));
+    return *t;
+  }
+
+  absl::Status ParseConstraints(const SExpr& section) {
+    for (size_t i = 1; i < section.items.size(); ++i) {
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParseConstraint(section.items[i], ""));
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status ParseConstraint(const SExpr& e, const std::string& preference) {
+    using Kind = Pddl3ConstraintAst::Kind;
+    if (!e.is_list || e.items.empty() || !e.items[0].IsAtom()) {
+      return ErrorAt(file_, e.loc, absl::StrCat("expected a constraint like (always ...), found ", e.ToString()));
+    }
+    const std::string& h = e.items[0].atom;
+    if (h == "and") {
+      for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParseConstraint(e.items[i], preference));
+      return absl::OkStatus();
+    }
+    if (h == "preference") {
+      if (!preference.empty()) return UnsupportedAt(file_, e.loc, "nested preference");
+      std::string name;
+      absl::StatusOr<const SExpr*> body = PreferenceBody(e, &name);
+      if (!body.ok()) return body.status();
+      return ParseConstraint(**body, name);
+    }
+    if (h == "forall") {
+      return UnsupportedAt(file_, e.loc,
+                           "(forall ...) in :constraints: constraints are compiled per ground instance; write "
+                           "the instances out");
+    }
+    if (h == "always-within") {
+      return UnsupportedAt(
+          file_, e.loc,
+          "(always-within t a b): it needs a clock started at each moment a becomes true, which the plan "
+          "chooses; monitoring facts and timed literals at fixed times cannot measure t from there");
+    }
+    Pddl3ConstraintAst c;
+    c.preference = preference;
+    c.text = e.ToString();
+    c.loc = e.loc;
+    auto arity = [&](size_t n) -> absl::Status {
+      if (e.items.size() != n + 1) {
+        return ErrorAt(file_, e.loc, absl::StrCat("'", h, "' takes ", n, " argument", n == 1 ? "" : "s", ", got ",
+                                                  e.items.size() - 1));
+      }
+      return absl::OkStatus();
+    };
+    if (h == "at" && e.items.size() == 3 && e.items[1].IsAtom("end")) {
+      c.kind = Kind::kGoal;
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(e.items[2], &c.a));
+    } else if (h == "always" || h == "sometime" || h == "at-most-once") {
+      SEXTANT_PDDL_RETURN_IF_ERROR(arity(1));
+      c.kind = h == "always" ? Kind::kAlways : h == "sometime" ? Kind::kSometime : Kind::kAtMostOnce;
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(e.items[1], &c.a));
+    } else if (h == "sometime-before" || h == "sometime-after") {
+      SEXTANT_PDDL_RETURN_IF_ERROR(arity(2));
+      c.kind = h == "sometime-before" ? Kind::kSometimeBefore : Kind::kSometimeAfter;
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(e.items[1], &c.a));
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(e.items[2], &c.b));
+    } else if (h == "within" || h == "hold-after") {
+      SEXTANT_PDDL_RETURN_IF_ERROR(arity(2));
+      c.kind = h == "within" ? Kind::kWithin : Kind::kHoldAfter;
+      absl::StatusOr<Rational> t = ParseTime(e.items[1]);
+      if (!t.ok()) return t.status();
+      c.t1 = *t;
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(e.items[2], &c.a));
+    } else if (h == "hold-during") {
+      SEXTANT_PDDL_RETURN_IF_ERROR(arity(3));
+      c.kind = Kind::kHoldDuring;
+      absl::StatusOr<Rational> t1 = ParseTime(e.items[1]);
+      if (!t1.ok()) return t1.status();
+      absl::StatusOr<Rational> t2 = ParseTime(e.items[2]);
+      if (!t2.ok()) return t2.status();
+      if (Less(*t2, *t1)) return ErrorAt(file_, e.items[2].loc, "hold-during: the end time is before the start time");
+      c.t1 = *t1;
+      c.t2 = *t2;
+      SEXTANT_PDDL_RETURN_IF_ERROR(ParsePddl3Literals(e.items[3], &c.a));
+    } else {
+      return ErrorAt(file_, e.loc, absl::StrCat("unknown constraint '", h,
+                                                "' (expected always, sometime, at-most-once, sometime-before, "
+                                                "sometime-after, within, always-within, hold-during, hold-after, "
+                                                "at end, preference, and)"));
+    }
+    const bool single = c.kind == Kind::kSometime || c.kind == Kind::kAtMostOnce || c.kind == Kind::kWithin ||
+                        c.kind == Kind::kSometimeBefore || c.kind == Kind::kSometimeAfter;
+    if (single && (c.a.size() != 1 || ((c.kind == Kind::kSometimeBefore || c.kind == Kind::kSometimeAfter) &&
+                                       c.b.size() != 1))) {
+      return UnsupportedAt(file_, e.loc,
+                           absl::StrCat("(", h, " ...) of a conjunction (or of an empty one): the compilation "
+                                        "watches the moments one literal becomes true or false; that all "
+                                        "literals of a conjunction hold at once is not such a moment"));
+    }
+    problem_.pddl3.push_back(std::move(c));
+    return absl::OkStatus();
   }
 
   static bool HasNumericComparison(const SExpr& e) {
@@ -294,7 +472,55 @@ class ProblemChecker {
 
   static constexpr size_t kMaxGoals = 1'000'000;
 
+  // (:metric minimize E), E a sum of (total-time), (is-violated p), (* w (is-violated p)),
+  // (* (is-violated p) w) and constants: a preference's weight is the sum of its terms.
+  absl::Status ParseMetricTerm(const SExpr& e, Rational factor) {
+    if (e.IsAtom() && Rational::LooksNumeric(e.atom)) return absl::OkStatus();  // a constant
+    if (e.IsAtom("total-time") || (e.HasHead("total-time") && e.items.size() == 1)) {
+      problem_.minimize_total_time = true;
+      return absl::OkStatus();
+    }
+    if (e.HasHead("+")) {
+      for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParseMetricTerm(e.items[i], factor));
+      return absl::OkStatus();
+    }
+    if (e.HasHead("*") && e.items.size() == 3) {
+      for (int k : {1, 2}) {
+        const SExpr& w = e.items[k];
+        if (w.IsAtom() && Rational::LooksNumeric(w.atom)) {
+          std::optional<Rational> v = Rational::FromDecimal(w.atom);
+          std::optional<Rational> f = v ? Mul(*v, factor) : std::nullopt;
+          if (!f) return ErrorAt(file_, w.loc, absl::StrCat("number '", w.atom, "' is too large or too precise"));
+          if (f->IsNegative()) return UnsupportedAt(file_, w.loc, "a negative preference weight (a reward for violating it)");
+          return ParseMetricTerm(e.items[3 - k], *f);
+        }
+      }
+    }
+    if (e.HasHead("is-violated") && e.items.size() == 2 && e.items[1].IsAtom()) {
+      const std::string& name = e.items[1].atom;
+      const bool known = std::any_of(problem_.pddl3.begin(), problem_.pddl3.end(),
+                                     [&](const Pddl3ConstraintAst& c) { return c.preference == name; });
+      if (!known) return ErrorAt(file_, e.items[1].loc, absl::StrCat("unknown preference '", name, "'"));
+      for (auto& [n, w] : problem_.preference_weights) {
+        if (n == name) {
+          std::optional<Rational> sum = Add(w, factor);
+          if (!sum) return ErrorAt(file_, e.loc, "preference weight overflows");
+          w = *sum;
+          return absl::OkStatus();
+        }
+      }
+      problem_.preference_weights.emplace_back(name, factor);
+      return absl::OkStatus();
+    }
+    return UnsupportedAt(file_, e.loc,
+                         absl::StrCat("metric term ", e.ToString(),
+                                      " (read: sums of (total-time), (is-violated p) and (* w (is-violated p)))"));
+  }
+
   absl::Status ParseMetric(const SExpr& section) {
+    if (section.items.size() == 3 && section.items[1].IsAtom("minimize") && !problem_.pddl3.empty()) {
+      return ParseMetricTerm(section.items[2], Rational(1));
+    }
     if (section.items.size() == 3 && section.items[1].IsAtom("minimize") &&
         (section.items[2].IsAtom("total-time") ||
          (section.items[2].is_list && section.items[2].items.size() == 1 &&

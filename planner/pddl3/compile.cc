@@ -1,0 +1,421 @@
+// PDDL3 trajectory constraints and preferences compiled into the ground Task: monitoring facts,
+// timed literals at the constraint's times, extra conditions, conditional monitoring effects as
+// action variants, goals (planner/pddl3/README.md states each compilation and why it is sound).
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "planner/pddl3/pddl3.h"
+#include "planner/plan/ipc_plan.h"
+
+namespace sextant::planner::pddl3 {
+namespace {
+
+using pddl::Pddl3Constraint;
+using pddl::Pddl3Kind;
+using pddl::Pddl3Literal;
+
+constexpr int kMaxVariants = 256;
+
+bool Contains(const std::vector<FactId>& v, FactId f) { return std::find(v.begin(), v.end(), f) != v.end(); }
+
+const std::vector<FactId>& Adds(const GroundAction& a, int snap) { return snap == 0 ? a.start_add : a.end_add; }
+const std::vector<FactId>& Dels(const GroundAction& a, int snap) { return snap == 0 ? a.start_del : a.end_del; }
+
+// The snap makes the literal true (an add wins over a delete of the same fact in one happening).
+bool Makes(const GroundAction& a, int snap, const Pddl3Literal& l) {
+  if (l.fact < 0) return false;
+  const bool add = Contains(Adds(a, snap), l.fact);
+  return l.positive ? add : (!add && Contains(Dels(a, snap), l.fact));
+}
+bool Breaks(const GroundAction& a, int snap, const Pddl3Literal& l) {
+  if (l.fact < 0) return false;
+  const bool add = Contains(Adds(a, snap), l.fact);
+  return l.positive ? (!add && Contains(Dels(a, snap), l.fact)) : add;
+}
+bool TilMakes(const TimedLiteral& t, const Pddl3Literal& l) { return l.fact >= 0 && t.fact == l.fact && t.positive == l.positive; }
+bool TilBreaks(const TimedLiteral& t, const Pddl3Literal& l) { return l.fact >= 0 && t.fact == l.fact && t.positive != l.positive; }
+
+std::string LiteralName(const Task& task, const Pddl3Literal& l) {
+  if (l.fact < 0) return l.value ? "(true)" : "(false)";
+  const std::string f = FactToString(task.facts[l.fact]);
+  return l.positive ? f : absl::StrCat("(not ", f, ")");
+}
+
+// An effect applied only when `cond` (positive or not) holds just before the snap.
+struct CondEffect {
+  int snap = 0;
+  FactId cond = -1;
+  bool pos = true;
+  std::vector<FactId> add, del;
+};
+
+struct Edit {
+  std::array<std::vector<FactId>, 2> pos, neg, add, del;  // per snap
+  std::vector<CondEffect> cond;
+  bool removed = false;
+};
+
+void SortUnique(std::vector<FactId>* v) {
+  std::sort(v->begin(), v->end());
+  v->erase(std::unique(v->begin(), v->end()), v->end());
+}
+
+class Compiler {
+ public:
+  Compiler(const Task& task, const pddl::Pddl3Spec& spec) : original_(task), spec_(spec), t_(task) {
+    edits_.resize(task.actions.size());
+  }
+
+  absl::StatusOr<CompiledPddl3> Run(const std::vector<bool>& enabled) {
+    for (size_t i = 0; i < spec_.constraints.size(); ++i) {
+      const Pddl3Constraint& c = spec_.constraints[i];
+      if (!c.hard() && (i >= enabled.size() || !enabled[i])) continue;
+      absl::Status s = Compile(static_cast<int>(i), c);
+      if (!s.ok()) return s;
+    }
+    absl::Status s = Materialize();
+    if (!s.ok()) return s;
+    SortUnique(&t_.init);
+    std::stable_sort(t_.timed_literals.begin(), t_.timed_literals.end(),
+                     [](const TimedLiteral& a, const TimedLiteral& b) { return a.time < b.time; });
+    SortUnique(&t_.goal_pos);
+    SortUnique(&t_.goal_neg);
+    CompiledPddl3 out;
+    out.task = std::move(t_);
+    out.impossible = std::move(impossible_);
+    return out;
+  }
+
+ private:
+  bool InitHolds(const Pddl3Literal& l) const {
+    if (l.fact < 0) return l.value;
+    return std::binary_search(original_.init.begin(), original_.init.end(), l.fact) == l.positive;
+  }
+
+  FactId NewFact(int index, const std::string& what) {
+    t_.facts.push_back(Fact{absl::StrCat("pddl3-", what, "-", index), {}});
+    return static_cast<FactId>(t_.facts.size() - 1);
+  }
+
+  void AddTil(Time time, FactId f, bool positive) {
+    if (time <= 0) {
+      if (positive) {
+        t_.init.push_back(f);
+      } else {
+        t_.init.erase(std::remove(t_.init.begin(), t_.init.end(), f), t_.init.end());
+      }
+      return;
+    }
+    t_.timed_literals.push_back(TimedLiteral{time, f, positive});
+  }
+
+  void Impossible(const Pddl3Constraint& c, const std::string& why) {
+    if (impossible_.empty()) impossible_ = absl::StrCat(c.where, ": ", c.text, " can never hold: ", why);
+  }
+
+  absl::Status Unsupported(const Pddl3Constraint& c, const std::string& why) const {
+    return absl::UnimplementedError(absl::StrCat(c.where, ": unsupported feature: ", c.text, ": ", why));
+  }
+
+  std::string TilText(const TimedLiteral& t) const {
+    return absl::StrCat("(at ", FormatTimeCompact(t.time, original_.resolution), " ",
+                        t.positive ? "" : "(not ", FactToString(original_.facts[t.fact]), t.positive ? "" : ")", ")");
+  }
+
+  template <typename F>
+  void ForEachSnap(F f) {
+    for (size_t a = 0; a < original_.actions.size(); ++a) {
+      for (int snap = 0; snap < 2; ++snap) f(original_.actions[a], edits_[a], snap);
+    }
+  }
+
+  absl::Status Compile(int i, const Pddl3Constraint& c) {
+    switch (c.kind) {
+      case Pddl3Kind::kGoal:
+        for (const Pddl3Literal& l : c.a) {
+          if (l.fact < 0) {
+            if (!l.value) Impossible(c, "a fact that never changes is false");
+            continue;
+          }
+          (l.positive ? t_.goal_pos : t_.goal_neg).push_back(l.fact);
+        }
+        return absl::OkStatus();
+      case Pddl3Kind::kAlways:
+        for (const Pddl3Literal& l : c.a) {
+          if (!InitHolds(l)) {
+            Impossible(c, absl::StrCat(LiteralName(original_, l), " does not hold at the start"));
+            continue;
+          }
+          for (const TimedLiteral& t : original_.timed_literals) {
+            if (TilBreaks(t, l)) Impossible(c, absl::StrCat("the timed literal ", TilText(t), " breaks it"));
+          }
+          ForEachSnap([&](const GroundAction& a, Edit& e, int snap) {
+            if (Breaks(a, snap, l)) e.removed = true;
+          });
+        }
+        return absl::OkStatus();
+      case Pddl3Kind::kSometime:
+      case Pddl3Kind::kWithin: {
+        const Pddl3Literal& l = c.a[0];
+        if (InitHolds(l)) return absl::OkStatus();
+        if (l.fact < 0) {
+          Impossible(c, "a fact that never changes is false");
+          return absl::OkStatus();
+        }
+        const bool within = c.kind == Pddl3Kind::kWithin;
+        if (within && c.t1 <= 0) {
+          Impossible(c, absl::StrCat(LiteralName(original_, l), " does not hold at time 0"));
+          return absl::OkStatus();
+        }
+        const FactId seen = NewFact(i, within ? "within" : "sometime");
+        FactId open = -1;
+        if (within) {
+          open = NewFact(i, "within-open");
+          t_.init.push_back(open);
+          AddTil(c.t1, open, false);
+        }
+        ForEachSnap([&](const GroundAction& a, Edit& e, int snap) {
+          if (!Makes(a, snap, l)) return;
+          if (within) {
+            e.cond.push_back(CondEffect{snap, open, true, {seen}, {}});
+          } else {
+            e.add[snap].push_back(seen);
+          }
+        });
+        for (const TimedLiteral& t : original_.timed_literals) {
+          if (TilMakes(t, l) && (!within || t.time <= c.t1)) AddTil(t.time, seen, true);
+        }
+        t_.goal_pos.push_back(seen);
+        return absl::OkStatus();
+      }
+      case Pddl3Kind::kAtMostOnce: {
+        const Pddl3Literal& l = c.a[0];
+        if (l.fact < 0) return absl::OkStatus();
+        for (const TimedLiteral& t : original_.timed_literals) {
+          if (TilMakes(t, l) || TilBreaks(t, l)) {
+            return Unsupported(c, absl::StrCat("the timed literal ", TilText(t),
+                                               " changes it: the monitor would need an effect conditional on "
+                                               "the state at a timed literal"));
+          }
+        }
+        const FactId done = NewFact(i, "at-most-once-done");
+        ForEachSnap([&](const GroundAction& a, Edit& e, int snap) {
+          if (Makes(a, snap, l)) e.neg[snap].push_back(done);
+          if (Breaks(a, snap, l)) e.cond.push_back(CondEffect{snap, l.fact, l.positive, {done}, {}});
+        });
+        return absl::OkStatus();
+      }
+      case Pddl3Kind::kSometimeBefore: {
+        const Pddl3Literal& a = c.a[0];
+        const Pddl3Literal& b = c.b[0];
+        if (InitHolds(a)) {
+          Impossible(c, absl::StrCat(LiteralName(original_, a), " holds at the start, before anything"));
+          return absl::OkStatus();
+        }
+        if (a.fact < 0) return absl::OkStatus();
+        for (const TimedLiteral& t : original_.timed_literals) {
+          if (TilMakes(t, a)) {
+            return Unsupported(c, absl::StrCat("the timed literal ", TilText(t),
+                                               " makes the first literal true: a timed literal cannot be made "
+                                               "to wait for the second"));
+          }
+        }
+        const FactId seen = NewFact(i, "sometime-before-seen");
+        if (InitHolds(b)) t_.init.push_back(seen);
+        for (const TimedLiteral& t : original_.timed_literals) {
+          if (TilMakes(t, b)) AddTil(t.time, seen, true);
+        }
+        ForEachSnap([&](const GroundAction& act, Edit& e, int snap) {
+          if (Makes(act, snap, b)) e.add[snap].push_back(seen);
+          if (Makes(act, snap, a)) e.pos[snap].push_back(seen);  // before this snap's effects: strictly before
+        });
+        return absl::OkStatus();
+      }
+      case Pddl3Kind::kSometimeAfter: {
+        const Pddl3Literal& a = c.a[0];
+        const Pddl3Literal& b = c.b[0];
+        if (a.fact < 0 && !a.value) return absl::OkStatus();
+        if (b.fact < 0 && b.value) return absl::OkStatus();
+        if (a.fact < 0) {  // a always holds: b must hold in the last state
+          if (b.fact < 0) {
+            Impossible(c, "the second literal never holds");
+          } else {
+            (b.positive ? t_.goal_pos : t_.goal_neg).push_back(b.fact);
+          }
+          return absl::OkStatus();
+        }
+        if (b.fact < 0) {  // b never holds: a must never hold
+          if (InitHolds(a)) Impossible(c, "the first literal holds at the start and the second never does");
+          for (const TimedLiteral& t : original_.timed_literals) {
+            if (TilMakes(t, a)) Impossible(c, absl::StrCat("the timed literal ", TilText(t), " makes the first true"));
+          }
+          ForEachSnap([&](const GroundAction& act, Edit& e, int snap) {
+            if (Makes(act, snap, a)) e.removed = true;
+          });
+          return absl::OkStatus();
+        }
+        for (const TimedLiteral& t : original_.timed_literals) {
+          if (TilBreaks(t, b) || TilMakes(t, a)) {
+            return Unsupported(c, absl::StrCat("the timed literal ", TilText(t),
+                                               " changes it: the monitor would need an effect conditional on "
+                                               "the state at a timed literal"));
+          }
+        }
+        const FactId pending = NewFact(i, "sometime-after-pending");
+        if (InitHolds(a) && !InitHolds(b)) t_.init.push_back(pending);
+        for (const TimedLiteral& t : original_.timed_literals) {
+          if (TilMakes(t, b)) AddTil(t.time, pending, false);
+        }
+        ForEachSnap([&](const GroundAction& act, Edit& e, int snap) {
+          if (Makes(act, snap, b)) {
+            e.del[snap].push_back(pending);
+          } else if (Breaks(act, snap, b)) {
+            if (Makes(act, snap, a)) {
+              e.add[snap].push_back(pending);
+            } else if (!Breaks(act, snap, a)) {
+              e.cond.push_back(CondEffect{snap, a.fact, a.positive, {pending}, {}});
+            }
+          } else if (Makes(act, snap, a)) {
+            e.cond.push_back(CondEffect{snap, b.fact, !b.positive, {pending}, {}});
+          }
+        });
+        t_.goal_neg.push_back(pending);
+        return absl::OkStatus();
+      }
+      case Pddl3Kind::kHoldDuring:
+      case Pddl3Kind::kHoldAfter: {
+        const bool after = c.kind == Pddl3Kind::kHoldAfter;
+        const Time t1 = c.t1;
+        const Time t2 = after ? stn::kInfinity : c.t2;
+        if (t2 <= t1) return absl::OkStatus();  // an empty window
+        for (size_t k = 0; k < c.a.size(); ++k) {
+          const Pddl3Literal& l = c.a[k];
+          if (l.fact < 0) {
+            if (!l.value) Impossible(c, "a fact that never changes is false");
+            continue;
+          }
+          const std::string tag = absl::StrCat(after ? "hold-after" : "hold-during", "-", k);
+          const FactId in = NewFact(i, absl::StrCat(tag, "-in"));
+          FactId pre = -1, ok = -1;
+          if (t1 <= 0) {
+            if (!InitHolds(l)) Impossible(c, absl::StrCat(LiteralName(original_, l), " does not hold at time 0"));
+            t_.init.push_back(in);
+          } else {
+            pre = NewFact(i, absl::StrCat(tag, "-before"));
+            ok = NewFact(i, absl::StrCat(tag, "-ok"));
+            t_.init.push_back(pre);
+            if (InitHolds(l)) t_.init.push_back(ok);
+            AddTil(t1, pre, false);
+            AddTil(t1, in, true);
+            t_.goal_pos.push_back(ok);
+          }
+          if (t2 < stn::kInfinity) AddTil(t2, in, false);
+          for (const TimedLiteral& t : original_.timed_literals) {
+            if (TilBreaks(t, l)) {
+              if (t.time >= t1 && t.time < t2) {
+                Impossible(c, absl::StrCat("the timed literal ", TilText(t), " breaks it inside the window"));
+              } else if (t.time < t1) {
+                AddTil(t.time, ok, false);
+              }
+            } else if (TilMakes(t, l) && t.time <= t1 && ok >= 0) {
+              AddTil(t.time, ok, true);
+            }
+          }
+          ForEachSnap([&](const GroundAction& act, Edit& e, int snap) {
+            if (Breaks(act, snap, l)) {
+              e.neg[snap].push_back(in);
+              if (pre >= 0) e.cond.push_back(CondEffect{snap, pre, true, {}, {ok}});
+            } else if (Makes(act, snap, l) && pre >= 0) {
+              e.cond.push_back(CondEffect{snap, pre, true, {ok}, {}});
+            }
+          });
+        }
+        return absl::OkStatus();
+      }
+    }
+    return absl::OkStatus();
+  }
+
+  // The compiled actions: removed ones left out, the others with their extra conditions and
+  // effects, split into one variant per combination of their conditional effects.
+  absl::Status Materialize() {
+    std::vector<GroundAction> out;
+    out.reserve(original_.actions.size());
+    for (size_t i = 0; i < original_.actions.size(); ++i) {
+      const Edit& e = edits_[i];
+      if (e.removed) continue;
+      GroundAction base = original_.actions[i];
+      for (int snap = 0; snap < 2; ++snap) {
+        auto& pos = snap == 0 ? base.start_pos : base.end_pos;
+        auto& neg = snap == 0 ? base.start_neg : base.end_neg;
+        auto& add = snap == 0 ? base.start_add : base.end_add;
+        auto& del = snap == 0 ? base.start_del : base.end_del;
+        pos.insert(pos.end(), e.pos[snap].begin(), e.pos[snap].end());
+        neg.insert(neg.end(), e.neg[snap].begin(), e.neg[snap].end());
+        add.insert(add.end(), e.add[snap].begin(), e.add[snap].end());
+        del.insert(del.end(), e.del[snap].begin(), e.del[snap].end());
+      }
+      const size_t n = e.cond.size();
+      if (n > 8) {
+        return absl::ResourceExhaustedError(absl::StrCat(
+            "compiling the PDDL3 constraints: ", ActionToString(base), " would need ", int64_t{1} << n,
+            " variants (more than ", kMaxVariants, "): it changes too many monitored literals"));
+      }
+      std::vector<GroundAction> variants;
+      for (uint32_t mask = 0; mask < (1u << n); ++mask) {
+        GroundAction v = base;
+        for (size_t k = 0; k < n; ++k) {
+          const CondEffect& ce = e.cond[k];
+          const bool on = (mask >> k) & 1u;
+          auto& pos = ce.snap == 0 ? v.start_pos : v.end_pos;
+          auto& neg = ce.snap == 0 ? v.start_neg : v.end_neg;
+          ((on == ce.pos) ? pos : neg).push_back(ce.cond);
+          if (on) {
+            auto& add = ce.snap == 0 ? v.start_add : v.end_add;
+            auto& del = ce.snap == 0 ? v.start_del : v.end_del;
+            add.insert(add.end(), ce.add.begin(), ce.add.end());
+            del.insert(del.end(), ce.del.begin(), ce.del.end());
+          }
+        }
+        for (auto* list : {&v.start_pos, &v.start_neg, &v.over_pos, &v.over_neg, &v.end_pos, &v.end_neg,
+                           &v.start_add, &v.start_del, &v.end_add, &v.end_del}) {
+          SortUnique(list);
+        }
+        auto clash = [](const std::vector<FactId>& p, const std::vector<FactId>& q) {
+          for (FactId f : p) {
+            if (std::binary_search(q.begin(), q.end(), f)) return true;
+          }
+          return false;
+        };
+        if (clash(v.start_pos, v.start_neg) || clash(v.end_pos, v.end_neg)) continue;
+        // The end's condition on a fact its own start set the other way cannot hold.
+        variants.push_back(std::move(v));
+      }
+      for (GroundAction& v : variants) out.push_back(std::move(v));
+    }
+    t_.actions = std::move(out);
+    return absl::OkStatus();
+  }
+
+  const Task& original_;
+  const pddl::Pddl3Spec& spec_;
+  Task t_;
+  std::vector<Edit> edits_;
+  std::string impossible_;
+};
+
+}  // namespace
+
+absl::StatusOr<CompiledPddl3> CompilePddl3(const Task& task, const pddl::Pddl3Spec& spec,
+                                           const std::vector<bool>& enabled) {
+  Compiler compiler(task, spec);
+  return compiler.Run(enabled);
+}
+
+}  // namespace sextant::planner::pddl3
