@@ -1,4 +1,4 @@
-; within: z photographed by time 5, so z first
+; within: x photographed by time 5, so x first
 (define (problem within) (:domain patrol)
   (:objects base hub x y z - place)
   (:init (at base) (daylight)
@@ -6,5 +6,5 @@
     (= (len base hub) 1) (= (len hub base) 1) (= (len hub x) 2) (= (len x hub) 2) (= (len hub y) 2) (= (len y hub) 2)
     (= (len x y) 6) (= (len y x) 6) (= (len base z) 3) (= (len z base) 3) )
   (:goal (and (photo x) (photo z)))
-  (:constraints (within 5 (photo z)))
+  (:constraints (within 5 (photo x)))
   )

@@ -8,3 +8,5 @@ sextant_test(pddl_adl_examples_test
   SOURCES adl_examples_test.cc adl_simulator.cc
   DEPS sextant_pop sextant_pddl sextant_plan_io)
 target_compile_definitions(pddl_adl_examples_test PRIVATE SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# PDDL3 preferences and constraints: parsing, resolution, refusals at file:line:col.
+sextant_test(pddl3_parse_test SOURCES pddl3_parse_test.cc DEPS sextant_pddl)

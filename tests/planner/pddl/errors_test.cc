@@ -177,8 +177,9 @@ std::vector<Case> Cases() {
       P("ProblemVariableInGoal", "(:goal (at b))", "(:goal (at ?x))", "?x",
         "variable '?x' where only objects are allowed"),
       P("ProblemNegativeInit", "(:init (at a)", "(:init (not (at a))", "(not (at a))", "negative literal in :init"),
-      P("ProblemConstraints", "(:goal (at b))", "(:goal (at b)) (:constraints (always (at a)))", "(:constraints",
-        "unsupported feature: PDDL3 constraints", kUnsupported),
+      // LoadTask (missions) refuses PDDL3 at the constraint; sextant solve compiles it (planner/pddl3).
+      P("ProblemConstraints", "(:goal (at b))", "(:goal (at b)) (:constraints (always (at a)))", "(always",
+        "unsupported feature: PDDL3 preferences and constraints", kUnsupported),
       P("ProblemMetric", "(:goal (at b))", "(:goal (at b)) (:metric maximize (total-time))", "(:metric",
         "unsupported feature: metric (:metric maximize (total-time))", kUnsupported),
       P("ProblemGoalExists", "(:goal (at b))", "(:goal (exists (?x - loc) (at ?x)))", "(exists",

@@ -19,3 +19,9 @@ sextant_test(pop_test
     test_util.cc
   DEPS sextant_pop sextant_pddl sextant_plan_io)
 target_compile_definitions(pop_test PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# PDDL3 (issue 25 §3): each constraint of examples/features/pddl3-patrol changes the plan, the
+# compiled plan meets it, preferences are met by weight.
+if(TARGET sextant_pddl3)
+  sextant_test(pddl3_test SOURCES pddl3_test.cc DEPS sextant_pddl3 sextant_pop sextant_pddl sextant_plan_io)
+  target_compile_definitions(pddl3_test PRIVATE SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+endif()
