@@ -169,16 +169,14 @@ class Compiler {
           return absl::OkStatus();
         }
         const bool within = c.kind == Pddl3Kind::kWithin;
-        if (within && c.t1 <= 0) {
-          Impossible(c, absl::StrCat(LiteralName(original_, l), " does not hold at time 0"));
-          return absl::OkStatus();
-        }
         const FactId seen = NewFact(i, within ? "within" : "sometime");
         FactId open = -1;
         if (within) {
           open = NewFact(i, "within-open");
           t_.init.push_back(open);
-          AddTil(c.t1, open, false);
+          // Closed epsilon after t: a happening that reads `open` is then at t at the latest
+          // (interfering happenings are epsilon apart), so one at t itself still counts.
+          AddTil(c.t1 + original_.epsilon, open, false);
         }
         ForEachSnap([&](const GroundAction& a, Edit& e, int snap) {
           if (!Makes(a, snap, l)) return;
@@ -315,7 +313,9 @@ class Compiler {
             AddTil(t1, in, true);
             t_.goal_pos.push_back(ok);
           }
-          if (t2 < stn::kInfinity) AddTil(t2, in, false);
+          // Opened epsilon before t2 (when the window is wider than that): a breaker, which must
+          // read (not in), then happens at t2 at the earliest, where the window ends.
+          if (t2 < stn::kInfinity) AddTil(t2 - original_.epsilon > t1 ? t2 - original_.epsilon : t2, in, false);
           for (const TimedLiteral& t : original_.timed_literals) {
             if (TilBreaks(t, l)) {
               if (t.time >= t1 && t.time < t2) {

@@ -16,8 +16,9 @@ using pddl::Pddl3Kind;
 using pddl::Pddl3Literal;
 
 // The states of a plan: the initial one at time 0, then the state after all happenings of each
-// distinct time (a plan's happenings at one time form one step; deletes before adds). Timed
-// literals count up to the plan's last happening.
+// distinct time (a plan's happenings at one time form one step; deletes before adds). Every
+// timed literal is a happening, also those after the plan's last action (as for the
+// validator's goals, planner/plan/validator.h).
 struct Trajectory {
   std::vector<Time> times;
   std::vector<std::vector<char>> states;
@@ -31,7 +32,6 @@ Trajectory Build(const Task& task, const IpcPlan& plan) {
     std::vector<FactId> add, del;
   };
   std::map<Time, Step> steps;
-  Time end = 0;
   for (size_t i = 0; i < plan.actions.size(); ++i) {
     const GroundAction& g = task.actions[chosen[i]];
     const TimedAction& a = plan.actions[i];
@@ -41,10 +41,8 @@ Trajectory Build(const Task& task, const IpcPlan& plan) {
     Step& e = steps[a.end()];
     e.add.insert(e.add.end(), g.end_add.begin(), g.end_add.end());
     e.del.insert(e.del.end(), g.end_del.begin(), g.end_del.end());
-    end = std::max(end, a.end());
   }
   for (const TimedLiteral& t : task.timed_literals) {
-    if (t.time > end) continue;
     Step& s = steps[t.time];
     (t.positive ? s.add : s.del).push_back(t.fact);
   }
@@ -118,14 +116,18 @@ bool Satisfied(const Pddl3Constraint& c, const Trajectory& t) {
     }
     case Pddl3Kind::kHoldDuring:
     case Pddl3Kind::kHoldAfter: {
-      // Every state in force at some instant of [t1, t2) (t2 infinite for hold-after).
+      // Every state in force at some instant of [t1, t2) (t2 infinite for hold-after), and every
+      // state whose time is in [t1, t2) (Gerevini & Long's reading; it adds the initial state
+      // when happenings at time 0 replace it at once): the stricter of the two readings.
       const Time t1 = c.t1;
       const Time t2 = c.kind == Pddl3Kind::kHoldAfter ? stn::kInfinity : c.t2;
       if (t2 <= t1) return true;
       for (size_t i = 0; i < n; ++i) {
         const Time from = t.times[i];
         const Time to = i + 1 < n ? t.times[i + 1] : stn::kInfinity;
-        if (from < t2 && to > t1 && !a(i)) return false;
+        const bool in_force = from < t2 && to > t1;
+        const bool stamped = from >= t1 && from < t2;
+        if ((in_force || stamped) && !a(i)) return false;
       }
       return true;
     }

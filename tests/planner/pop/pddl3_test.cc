@@ -5,9 +5,11 @@
 // which goals are met follows the weights.
 
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "planner/pddl/load.h"
@@ -21,6 +23,7 @@ namespace sextant::planner::pddl3 {
 namespace {
 
 using ::testing::HasSubstr;
+using pddl::Pddl3Literal;
 
 const std::string kDir = std::string(SEXTANT_EXAMPLES_DIR) + "/features/pddl3-patrol/";
 
@@ -158,6 +161,81 @@ TEST(Evaluator, SometimeBeforeOnHandMadePlans) {
                    {4 * s + 1, action("move", {"y", "x"}), 6 * s},
                    {10 * s + 1, action("shoot", {"x"}), 1 * s}}};
   EXPECT_TRUE(ViolatedConstraints(l.task, l.spec, y_first).empty());
+}
+
+// Soundness on random constraints: on the patrol map with daylight ending at 12 (a timed
+// literal), 1-2 random hard constraints of every kind over random literals and times; every plan
+// the compiled task yields must meet them on its own trajectory (the evaluator, which knows
+// nothing of the compilation) and be valid for the original task and the compiled one.
+TEST(Constraint, RandomConstraintsPlansMeetThem) {
+  const Loaded base = LoadExample("prefs-z");
+  std::vector<Pddl3Literal> lits;
+  for (size_t f = 0; f < base.task.facts.size(); ++f) {
+    lits.push_back({static_cast<FactId>(f), true, false});
+    lits.push_back({static_cast<FactId>(f), false, false});
+  }
+  const pddl::Pddl3Kind kinds[] = {pddl::Pddl3Kind::kGoal,          pddl::Pddl3Kind::kAlways,
+                                   pddl::Pddl3Kind::kSometime,      pddl::Pddl3Kind::kAtMostOnce,
+                                   pddl::Pddl3Kind::kSometimeBefore, pddl::Pddl3Kind::kSometimeAfter,
+                                   pddl::Pddl3Kind::kWithin,        pddl::Pddl3Kind::kHoldDuring,
+                                   pddl::Pddl3Kind::kHoldAfter};
+  // A plan of the task without constraints: where it meets them, "unsolvable" would be false.
+  absl::StatusOr<pop::SolveResult> plain = pop::Solve(std::make_shared<const Task>(base.task), Options());
+  ASSERT_TRUE(plain.ok() && plain->outcome == pop::Outcome::kSolved);
+  const IpcPlan plain_plan = pop::ToIpcPlan(plain->plan);
+  std::mt19937 rng(25);
+  auto pick = [&](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng); };
+  int solved = 0, unsolvable = 0, refused = 0, other = 0;
+  for (int round = 0; round < 1000; ++round) {
+    pddl::Pddl3Spec spec;
+    const size_t n = 1 + pick(2);
+    for (size_t k = 0; k < n; ++k) {
+      pddl::Pddl3Constraint c;
+      c.kind = kinds[pick(std::size(kinds))];
+      c.a = {lits[pick(lits.size())]};
+      c.b = {lits[pick(lits.size())]};
+      if (c.kind != pddl::Pddl3Kind::kSometimeBefore && c.kind != pddl::Pddl3Kind::kSometimeAfter) c.b.clear();
+      c.t1 = static_cast<Time>(pick(30)) * base.task.resolution / 2;
+      c.t2 = c.t1 + static_cast<Time>(1 + pick(12)) * base.task.resolution / 2;
+      c.text = absl::StrCat("random ", round, ".", k);
+      c.where = "random";
+      spec.constraints.push_back(c);
+    }
+    std::string what;
+    for (const auto& c : spec.constraints) {
+      absl::StrAppend(&what, " kind ", static_cast<int>(c.kind), " a ", c.a[0].fact, c.a[0].positive ? "+" : "-");
+      if (!c.b.empty()) absl::StrAppend(&what, " b ", c.b[0].fact, c.b[0].positive ? "+" : "-");
+      absl::StrAppend(&what, " t ", c.t1, "-", c.t2, ";");
+    }
+    pop::SolveOptions o;
+    o.search.time_limit_seconds = 2;
+    o.search.max_expansions = 20000;
+    absl::StatusOr<SoftSolveResult> r = SolveWithPreferences(base.task, spec, o);
+    if (!r.ok()) {
+      ASSERT_EQ(r.status().code(), absl::StatusCode::kUnimplemented) << r.status();
+      ++refused;
+      continue;
+    }
+    if (r->result.outcome == pop::Outcome::kUnsolvable) {
+      EXPECT_FALSE(ViolatedConstraints(base.task, spec, plain_plan).empty())
+          << "round " << round << what << ": called unsolvable, but the unconstrained plan meets the constraints: "
+          << r->result.reason;
+      ++unsolvable;
+      continue;
+    }
+    if (r->result.outcome != pop::Outcome::kSolved) {
+      ++other;
+      continue;
+    }
+    ++solved;
+    EXPECT_TRUE(ViolatedConstraints(base.task, spec, r->plan).empty())
+        << "round " << round << what << "\n" << pop::FormatIpcPlan(r->result.plan);
+    ExpectValid(base.task, r->plan);
+    ExpectValid(*r->compiled, pop::ToIpcPlan(r->result.plan));
+  }
+  std::cout << "random constraints: " << solved << " solved, " << unsolvable << " unsolvable, " << refused
+            << " refused (a timed literal changes a monitored literal), " << other << " budget\n";
+  EXPECT_GT(solved, 100);
 }
 
 }  // namespace
