@@ -18,7 +18,8 @@
 // Refused, with "file:line:col: unsupported feature: ..." (absl::StatusCode::kUnimplemented):
 // instantaneous :action (write it as a durative action), numeric effects (increase, decrease,
 // assign, ...), numeric conditions, conditional effects (when), quantifiers (forall, exists),
-// disjunctions (or, imply), :derived, PDDL3 :constraints and preferences, other metrics.
+// disjunctions (or, imply), :derived, PDDL3 :constraints and preferences (at their place; read
+// by LoadTaskWithPddl3 below), other metrics.
 // Every other error is kInvalidArgument "file:line:col: what is wrong". Grounding blow-ups past
 // the limits in LoadOptions are kResourceExhausted.
 
