@@ -223,6 +223,9 @@ class ProblemChecker {
       for (size_t i = 1; i < e.items.size(); ++i) SEXTANT_PDDL_RETURN_IF_ERROR(ParseGoalConjunct(e.items[i]));
       return absl::OkStatus();
     }
+    if (e.HasHead("forall") && HasPreference(e)) {
+      return ExpandForall(e, [&](const SExpr& body) { return ParseGoalConjunct(body); });
+    }
     if (e.HasHead("preference")) {
       std::string name;
       absl::StatusOr<const SExpr*> body = PreferenceBody(e, &name);
@@ -259,8 +262,47 @@ class ProblemChecker {
     return FlattenGoal(*f, vars.types, &binding);
   }
 
+  // A preference anywhere below (a goal's preferences may sit under forall).
   static bool HasPreference(const SExpr& e) {
-    return std::any_of(e.items.begin(), e.items.end(), [](const SExpr& c) { return c.HasHead("preference"); });
+    return std::any_of(e.items.begin(), e.items.end(),
+                       [](const SExpr& c) { return c.HasHead("preference") || (c.is_list && HasPreference(c)); });
+  }
+
+  static SExpr Substitute(const SExpr& e, const std::string& var, const std::string& object) {
+    if (!e.is_list) {
+      if (e.atom != var) return e;
+      SExpr out = e;
+      out.atom = object;
+      return out;
+    }
+    SExpr out = e;
+    for (SExpr& c : out.items) c = Substitute(c, var, object);
+    return out;
+  }
+
+  // (forall (?x - t ...) BODY) of PDDL3: one instance of BODY per binding of the variables to
+  // the problem's objects of their types, the variables written out as the objects' names
+  // (places are kept); `each` is called on every instance.
+  template <typename F>
+  absl::Status ExpandForall(const SExpr& e, F each) {
+    if (e.items.size() != 3 || !e.items[1].is_list) return ErrorAt(file_, e.loc, "expected (forall (VARIABLES) BODY)");
+    absl::StatusOr<std::vector<TypedEntry>> vars =
+        ParseTypedList(file_, e.items[1].items, 0, domain_.types, /*variables=*/true);
+    if (!vars.ok()) return vars.status();
+    std::vector<SExpr> instances = {e.items[2]};
+    for (const TypedEntry& v : *vars) {
+      std::vector<SExpr> next;
+      for (const SExpr& body : instances) {
+        for (const Object& o : problem_.objects) {
+          if (!domain_.types.ObjectInType(o.types, v.types)) continue;
+          if (next.size() >= kMaxGoals) return ErrorAt(file_, e.loc, "the forall expands to too many instances");
+          next.push_back(Substitute(body, v.name, o.name));
+        }
+      }
+      instances = std::move(next);
+    }
+    for (const SExpr& body : instances) SEXTANT_PDDL_RETURN_IF_ERROR(each(body));
+    return absl::OkStatus();
   }
 
   // (preference NAME BODY) or (preference BODY): the body, and the name ("" if anonymous:
@@ -284,10 +326,13 @@ class ProblemChecker {
     if (e.HasHead("preference")) {
       return UnsupportedAt(file_, e.loc, "nested preference (a preference inside a preference or a modal operator)");
     }
-    if (e.HasHead("forall") || e.HasHead("exists")) {
+    if (e.HasHead("forall")) {  // a conjunction over the objects
+      return ExpandForall(e, [&](const SExpr& body) { return ParsePddl3Literals(body, out); });
+    }
+    if (e.HasHead("exists")) {
       return UnsupportedAt(file_, e.loc,
-                           "quantified PDDL3 condition (forall / exists): constraints and preferences are "
-                           "compiled over ground conjunctions of literals; write the instances out");
+                           "existential PDDL3 condition (exists): constraints and preferences are compiled over "
+                           "conjunctions of literals (an exists is a disjunction)");
     }
     if (e.HasHead("or") || e.HasHead("imply")) {
       return UnsupportedAt(file_, e.loc,
@@ -349,10 +394,8 @@ class ProblemChecker {
       if (!body.ok()) return body.status();
       return ParseConstraint(**body, name);
     }
-    if (h == "forall") {
-      return UnsupportedAt(file_, e.loc,
-                           "(forall ...) in :constraints: constraints are compiled per ground instance; write "
-                           "the instances out");
+    if (h == "forall") {  // one constraint per instance
+      return ExpandForall(e, [&](const SExpr& body) { return ParseConstraint(body, preference); });
     }
     if (h == "always-within") {
       return UnsupportedAt(

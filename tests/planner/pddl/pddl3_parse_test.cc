@@ -100,6 +100,37 @@ TEST(Pddl3Parse, EveryKindWithWeights) {
   EXPECT_EQ(task->goal_pos.size(), 1u);
 }
 
+// forall over constraints, goal preferences and inside a condition: one instance per object of
+// the type, the variable written out; a preference name shared by its instances.
+TEST(Pddl3Parse, ForallIsExpanded) {
+  const std::string p = Problem(
+      "(and (at c) (forall (?l - loc) (preference visit (seen ?l))))",
+      "(:constraints (and (forall (?l - loc) (preference once (at-most-once (at ?l))))\n"
+      "    (always (forall (?x ?y - loc) (not (link ?y ?x))))))\n"
+      "  (:metric minimize (* 3 (is-violated visit)))");
+  Pddl3Spec spec;
+  absl::StatusOr<Task> task = Load3(p, &spec);
+  ASSERT_TRUE(task.ok()) << task.status();
+  ASSERT_EQ(spec.constraints.size(), 7u);  // 3 goal preferences, 3 at-most-once, 1 always
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(spec.constraints[i].kind, Pddl3Kind::kGoal);
+    EXPECT_EQ(spec.constraints[i].preference, "visit");
+    EXPECT_EQ(spec.constraints[i].weight, 3);
+    EXPECT_EQ(spec.constraints[i + 3].kind, Pddl3Kind::kAtMostOnce);
+    EXPECT_EQ(spec.constraints[i + 3].preference, "once");
+    EXPECT_EQ(spec.constraints[i + 3].weight, 1);
+  }
+  EXPECT_EQ(spec.constraints[0].text, "(seen a)");
+  EXPECT_EQ(spec.constraints[2].text, "(seen c)");
+  EXPECT_EQ(spec.constraints[4].text, "(at-most-once (at b))");
+  const Pddl3Constraint& always = spec.constraints[6];
+  EXPECT_TRUE(always.hard());
+  ASSERT_EQ(always.a.size(), 9u);  // static (link ?y ?x): decided per pair
+  int false_ones = 0;
+  for (const Pddl3Literal& l : always.a) false_ones += l.fact < 0 && !l.value ? 1 : 0;
+  EXPECT_EQ(false_ones, 2);  // (not (link a b)) and (not (link b c)): the init has both links
+}
+
 TEST(Pddl3Parse, LoadTaskRefusesAtThePlace) {
   const std::string p = Problem("(at c)", "(:constraints (sometime (at b)))");
   absl::StatusOr<Task> task = LoadTask(kDomain, "domain.pddl", p, "problem.pddl");
@@ -135,8 +166,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Refusal{"AlwaysWithin", "(at c)", "(:constraints (always-within 3 (at b) (at c)))", "(always-within",
                 "unsupported feature: (always-within t a b): it needs a clock"},
-        Refusal{"Forall", "(at c)", "(:constraints (forall (?l - loc) (sometime (at ?l))))", "(forall",
-                "unsupported feature: (forall ...) in :constraints"},
+        Refusal{"Exists", "(at c)", "(:constraints (always (exists (?l - loc) (at ?l))))", "(exists",
+                "unsupported feature: existential PDDL3 condition"},
+        Refusal{"ForallBadVariable", "(at c)", "(:constraints (forall (l - loc) (sometime (at l))))", "l - loc",
+                "expected a variable like ?x, found 'l'", absl::StatusCode::kInvalidArgument},
         Refusal{"SometimeOfConjunction", "(at c)", "(:constraints (sometime (and (at b) (seen b))))", "(sometime",
                 "unsupported feature: (sometime ...) of a conjunction"},
         Refusal{"Disjunction", "(at c)", "(:constraints (always (or (at b) (at c))))", "(or",
@@ -145,8 +178,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "unsupported feature: nested modal operator (sometime ...)"},
         Refusal{"NestedPreference", "(at c)", "(:constraints (preference p (preference q (sometime (at b)))))",
                 "(preference q", "unsupported feature: nested preference"},
-        Refusal{"QuantifiedGoalPreference", "(and (at c) (preference p (forall (?l - loc) (seen ?l))))", "",
-                "(forall", "unsupported feature: quantified PDDL3 condition"},
+        Refusal{"ForallOfConjunctionInSometime", "(at c)",
+                "(:constraints (sometime (forall (?l - loc) (seen ?l))))", "(sometime",
+                "unsupported feature: (sometime ...) of a conjunction"},
         Refusal{"UnknownPreferenceInMetric", "(and (at c) (preference p (seen c)))",
                 "(:metric minimize (is-violated q))", "q))", "unknown preference 'q'",
                 absl::StatusCode::kInvalidArgument},
