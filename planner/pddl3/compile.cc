@@ -123,6 +123,20 @@ class Compiler {
     return absl::UnimplementedError(absl::StrCat(c.where, ": unsupported feature: ", c.text, ": ", why));
   }
 
+  // kUnimplemented for the first timed literal `changes` says the monitor depends on: its
+  // effect on the monitor would have to be conditional on the state at that literal.
+  template <typename F>
+  absl::Status RefuseConditionalTils(const Pddl3Constraint& c, F changes) const {
+    for (const TimedLiteral& t : original_.timed_literals) {
+      if (changes(t)) {
+        return Unsupported(c, absl::StrCat("the timed literal ", TilText(t),
+                                           " changes it: the monitor would need an effect conditional on the "
+                                           "state at a timed literal"));
+      }
+    }
+    return absl::OkStatus();
+  }
+
   std::string TilText(const TimedLiteral& t) const {
     return absl::StrCat("(at ", FormatTimeCompact(t.time, original_.resolution), " ",
                         t.positive ? "" : "(not ", FactToString(original_.facts[t.fact]), t.positive ? "" : ")", ")");
@@ -195,12 +209,9 @@ class Compiler {
       case Pddl3Kind::kAtMostOnce: {
         const Pddl3Literal& l = c.a[0];
         if (l.fact < 0) return absl::OkStatus();
-        for (const TimedLiteral& t : original_.timed_literals) {
-          if (TilMakes(t, l) || TilBreaks(t, l)) {
-            return Unsupported(c, absl::StrCat("the timed literal ", TilText(t),
-                                               " changes it: the monitor would need an effect conditional on "
-                                               "the state at a timed literal"));
-          }
+        if (absl::Status s = RefuseConditionalTils(c, [&](const TimedLiteral& t) { return TilMakes(t, l) || TilBreaks(t, l); });
+            !s.ok()) {
+          return s;
         }
         const FactId done = NewFact(i, "at-most-once-done");
         ForEachSnap([&](const GroundAction& a, Edit& e, int snap) {
@@ -258,12 +269,9 @@ class Compiler {
           });
           return absl::OkStatus();
         }
-        for (const TimedLiteral& t : original_.timed_literals) {
-          if (TilBreaks(t, b) || TilMakes(t, a)) {
-            return Unsupported(c, absl::StrCat("the timed literal ", TilText(t),
-                                               " changes it: the monitor would need an effect conditional on "
-                                               "the state at a timed literal"));
-          }
+        if (absl::Status s = RefuseConditionalTils(c, [&](const TimedLiteral& t) { return TilBreaks(t, b) || TilMakes(t, a); });
+            !s.ok()) {
+          return s;
         }
         const FactId pending = NewFact(i, "sometime-after-pending");
         if (InitHolds(a) && !InitHolds(b)) t_.init.push_back(pending);

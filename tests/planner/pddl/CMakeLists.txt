@@ -10,3 +10,4 @@ sextant_test(pddl_adl_examples_test
 target_compile_definitions(pddl_adl_examples_test PRIVATE SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 # PDDL3 preferences and constraints: parsing, resolution, refusals at file:line:col.
 sextant_test(pddl3_parse_test SOURCES pddl3_parse_test.cc DEPS sextant_pddl)
+target_compile_definitions(pddl3_parse_test PRIVATE SEXTANT_PDDL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

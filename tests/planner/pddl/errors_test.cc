@@ -30,22 +30,6 @@ constexpr std::string_view kProblem = R"((define (problem p)
   (:init (at a) (link a b) (= (dist a b) 3))
   (:goal (at b))))";
 
-// "line:col" of the first occurrence of `needle` in `text`.
-std::string LineColOf(std::string_view text, std::string_view needle) {
-  const size_t pos = text.find(needle);
-  EXPECT_NE(pos, std::string_view::npos) << needle;
-  int line = 1, col = 1;
-  for (size_t i = 0; i < pos; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return absl::StrCat(line, ":", col);
-}
-
 std::string Replace(std::string_view text, std::string_view from, std::string_view to) {
   std::string s(text);
   const size_t pos = s.find(from);

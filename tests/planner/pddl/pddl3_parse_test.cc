@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "planner/pddl/load.h"
 #include "planner/pddl/names.h"
+#include "tests/planner/pddl/test_util.h"
 
 namespace sextant::planner::pddl {
 namespace {
@@ -37,19 +38,9 @@ absl::StatusOr<Task> Load3(const std::string& problem, Pddl3Spec* spec) {
   return LoadTaskWithPddl3(kDomain, "domain.pddl", problem, "problem.pddl", spec);
 }
 
-// line:col of the first occurrence of `needle`.
+// problem.pddl:line:col of the first occurrence of `needle`.
 std::string Where(const std::string& text, const std::string& needle) {
-  const size_t pos = text.find(needle);
-  int line = 1, col = 1;
-  for (size_t i = 0; i < pos; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return absl::StrCat("problem.pddl:", line, ":", col);
+  return absl::StrCat("problem.pddl:", LineColOf(text, needle));
 }
 
 TEST(Pddl3Parse, EveryKindWithWeights) {

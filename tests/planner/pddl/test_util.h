@@ -5,6 +5,8 @@
 #include <string_view>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "gtest/gtest.h"
 #include "planner/pddl/load.h"
 #include "planner/task.h"
 
@@ -24,6 +26,22 @@ inline std::string LoadError(std::string_view domain, std::string_view problem,
   absl::StatusOr<Task> task = Load(domain, problem, options);
   if (task.ok()) return "";
   return std::string(task.status().message());
+}
+
+// "line:col" of the first occurrence of `needle` in `text`.
+inline std::string LineColOf(std::string_view text, std::string_view needle) {
+  const size_t pos = text.find(needle);
+  EXPECT_NE(pos, std::string_view::npos) << needle;
+  int line = 1, col = 1;
+  for (size_t i = 0; i < pos; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return absl::StrCat(line, ":", col);
 }
 
 // A small transit domain: an AUV moves along a static graph with function-valued transit times
