@@ -450,14 +450,10 @@ class ProblemChecker {
                                                 "sometime-after, within, always-within, hold-during, hold-after, "
                                                 "at end, preference, and)"));
     }
-    const bool single = c.kind == Kind::kSometime || c.kind == Kind::kAtMostOnce || c.kind == Kind::kWithin ||
-                        c.kind == Kind::kSometimeBefore || c.kind == Kind::kSometimeAfter;
-    if (single && (c.a.size() != 1 || ((c.kind == Kind::kSometimeBefore || c.kind == Kind::kSometimeAfter) &&
-                                       c.b.size() != 1))) {
+    if (c.kind == Kind::kSometimeAfter && (c.a.size() != 1 || c.b.size() != 1)) {
       return UnsupportedAt(file_, e.loc,
-                           absl::StrCat("(", h, " ...) of a conjunction (or of an empty one): the compilation "
-                                        "watches the moments one literal becomes true or false; that all "
-                                        "literals of a conjunction hold at once is not such a moment"));
+                           "(sometime-after ...) of a conjunction (or of an empty one): its monitor is compiled "
+                           "for one literal on each side");
     }
     problem_.pddl3.push_back(std::move(c));
     return absl::OkStatus();

@@ -22,6 +22,12 @@ using pddl::Pddl3Literal;
 
 constexpr int kMaxVariants = 256;
 
+#define SEXTANT_PDDL3_RETURN_IF_ERROR(expr)       \
+  do {                                            \
+    const absl::Status pddl3_status = (expr);     \
+    if (!pddl3_status.ok()) return pddl3_status;  \
+  } while (false)
+
 bool Contains(const std::vector<FactId>& v, FactId f) { return std::find(v.begin(), v.end(), f) != v.end(); }
 
 const std::vector<FactId>& Adds(const GroundAction& a, int snap) { return snap == 0 ? a.start_add : a.end_add; }
@@ -47,13 +53,61 @@ std::string LiteralName(const Task& task, const Pddl3Literal& l) {
   return l.positive ? f : absl::StrCat("(not ", f, ")");
 }
 
-// An effect applied only when `cond` (positive or not) holds just before the snap.
+using Cond = std::pair<FactId, bool>;  // a fact, and whether it must hold
+
+// An effect applied only when every literal of `conds` holds just before the snap ("on"; the
+// snap then also requires `require`); otherwise ("off", one variant per literal of `conds`
+// that fails) nothing. Empty `conds`: always on.
 struct CondEffect {
   int snap = 0;
-  FactId cond = -1;
-  bool pos = true;
+  std::vector<Cond> conds;
+  std::vector<Cond> require;
   std::vector<FactId> add, del;
 };
+
+// The snap makes the conjunction true: it makes one of its literals and breaks none; `conds`
+// gets the literals it does not make, which must hold before it. False for a conjunction with
+// a literal that never holds.
+bool BecomesTrue(const GroundAction& a, int snap, const std::vector<Pddl3Literal>& conj, std::vector<Cond>* conds) {
+  conds->clear();
+  bool makes = false;
+  for (const Pddl3Literal& l : conj) {
+    if (l.fact < 0) {
+      if (!l.value) return false;
+      continue;
+    }
+    if (Breaks(a, snap, l)) return false;
+    if (Makes(a, snap, l)) {
+      makes = true;
+    } else {
+      conds->push_back({l.fact, l.positive});
+    }
+  }
+  return makes;
+}
+
+// The snap makes the conjunction false: it breaks one of its literals, and all of them hold
+// before it (`conds`).
+bool BecomesFalse(const GroundAction& a, int snap, const std::vector<Pddl3Literal>& conj, std::vector<Cond>* conds) {
+  conds->clear();
+  bool breaks = false;
+  for (const Pddl3Literal& l : conj) {
+    if (l.fact < 0) {
+      if (!l.value) return false;
+      continue;
+    }
+    breaks = breaks || Breaks(a, snap, l);
+    conds->push_back({l.fact, l.positive});
+  }
+  return breaks;
+}
+
+bool TilTouches(const TimedLiteral& t, const std::vector<Pddl3Literal>& conj) {
+  for (const Pddl3Literal& l : conj) {
+    if (l.fact >= 0 && t.fact == l.fact) return true;
+  }
+  return false;
+}
 
 struct Edit {
   std::array<std::vector<FactId>, 2> pos, neg, add, del;  // per snap
@@ -96,6 +150,18 @@ class Compiler {
   bool InitHolds(const Pddl3Literal& l) const {
     if (l.fact < 0) return l.value;
     return std::binary_search(original_.init.begin(), original_.init.end(), l.fact) == l.positive;
+  }
+  bool InitHolds(const std::vector<Pddl3Literal>& conj) const {
+    return std::all_of(conj.begin(), conj.end(), [&](const Pddl3Literal& l) { return InitHolds(l); });
+  }
+  static bool NeverHolds(const std::vector<Pddl3Literal>& conj) {
+    return std::any_of(conj.begin(), conj.end(), [](const Pddl3Literal& l) { return l.fact < 0 && !l.value; });
+  }
+  // A conjunction of several literals whose literal a timed literal changes: the monitor
+  // would need an effect conditional on the others at that literal.
+  absl::Status RefuseTilsOnConjunction(const Pddl3Constraint& c, const std::vector<Pddl3Literal>& conj) const {
+    if (conj.size() < 2) return absl::OkStatus();
+    return RefuseConditionalTils(c, [&](const TimedLiteral& t) { return TilTouches(t, conj); });
   }
 
   FactId NewFact(int index, const std::string& what) {
@@ -176,12 +242,12 @@ class Compiler {
         return absl::OkStatus();
       case Pddl3Kind::kSometime:
       case Pddl3Kind::kWithin: {
-        const Pddl3Literal& l = c.a[0];
-        if (InitHolds(l)) return absl::OkStatus();
-        if (l.fact < 0) {
+        if (InitHolds(c.a)) return absl::OkStatus();
+        if (NeverHolds(c.a)) {
           Impossible(c, "a fact that never changes is false");
           return absl::OkStatus();
         }
+        SEXTANT_PDDL3_RETURN_IF_ERROR(RefuseTilsOnConjunction(c, c.a));
         const bool within = c.kind == Pddl3Kind::kWithin;
         const FactId seen = NewFact(i, within ? "within" : "sometime");
         FactId open = -1;
@@ -193,56 +259,72 @@ class Compiler {
           AddTil(c.t1 + original_.epsilon, open, false);
         }
         ForEachSnap([&](const GroundAction& a, Edit& e, int snap) {
-          if (!Makes(a, snap, l)) return;
-          if (within) {
-            e.cond.push_back(CondEffect{snap, open, true, {seen}, {}});
-          } else {
+          std::vector<Cond> conds;
+          if (!BecomesTrue(a, snap, c.a, &conds)) return;
+          if (within) conds.push_back({open, true});
+          if (conds.empty()) {
             e.add[snap].push_back(seen);
+          } else {
+            e.cond.push_back(CondEffect{snap, conds, {}, {seen}, {}});
           }
         });
-        for (const TimedLiteral& t : original_.timed_literals) {
-          if (TilMakes(t, l) && (!within || t.time <= c.t1)) AddTil(t.time, seen, true);
+        for (const TimedLiteral& t : original_.timed_literals) {  // one literal (else refused above)
+          if (c.a.size() == 1 && TilMakes(t, c.a[0]) && (!within || t.time <= c.t1)) AddTil(t.time, seen, true);
         }
         t_.goal_pos.push_back(seen);
         return absl::OkStatus();
       }
       case Pddl3Kind::kAtMostOnce: {
-        const Pddl3Literal& l = c.a[0];
-        if (l.fact < 0) return absl::OkStatus();
-        if (absl::Status s = RefuseConditionalTils(c, [&](const TimedLiteral& t) { return TilMakes(t, l) || TilBreaks(t, l); });
-            !s.ok()) {
-          return s;
-        }
+        if (NeverHolds(c.a)) return absl::OkStatus();
+        SEXTANT_PDDL3_RETURN_IF_ERROR(
+            RefuseConditionalTils(c, [&](const TimedLiteral& t) { return TilTouches(t, c.a); }));
         const FactId done = NewFact(i, "at-most-once-done");
         ForEachSnap([&](const GroundAction& a, Edit& e, int snap) {
-          if (Makes(a, snap, l)) e.neg[snap].push_back(done);
-          if (Breaks(a, snap, l)) e.cond.push_back(CondEffect{snap, l.fact, l.positive, {done}, {}});
+          std::vector<Cond> conds;
+          if (BecomesTrue(a, snap, c.a, &conds)) {
+            if (conds.empty()) {
+              e.neg[snap].push_back(done);
+            } else {
+              e.cond.push_back(CondEffect{snap, conds, {{done, false}}, {}, {}});
+            }
+          } else if (BecomesFalse(a, snap, c.a, &conds)) {
+            e.cond.push_back(CondEffect{snap, conds, {}, {done}, {}});
+          }
         });
         return absl::OkStatus();
       }
       case Pddl3Kind::kSometimeBefore: {
-        const Pddl3Literal& a = c.a[0];
-        const Pddl3Literal& b = c.b[0];
-        if (InitHolds(a)) {
-          Impossible(c, absl::StrCat(LiteralName(original_, a), " holds at the start, before anything"));
+        if (InitHolds(c.a)) {
+          Impossible(c, "its first condition holds at the start, before anything");
           return absl::OkStatus();
         }
-        if (a.fact < 0) return absl::OkStatus();
-        for (const TimedLiteral& t : original_.timed_literals) {
-          if (TilMakes(t, a)) {
-            return Unsupported(c, absl::StrCat("the timed literal ", TilText(t),
-                                               " makes the first literal true: a timed literal cannot be made "
-                                               "to wait for the second"));
-          }
-        }
+        if (NeverHolds(c.a)) return absl::OkStatus();
+        SEXTANT_PDDL3_RETURN_IF_ERROR(RefuseConditionalTils(c, [&](const TimedLiteral& t) {
+          return c.a.size() == 1 ? TilMakes(t, c.a[0]) : TilTouches(t, c.a);
+        }));
+        SEXTANT_PDDL3_RETURN_IF_ERROR(RefuseTilsOnConjunction(c, c.b));
         const FactId seen = NewFact(i, "sometime-before-seen");
-        if (InitHolds(b)) t_.init.push_back(seen);
+        if (InitHolds(c.b)) t_.init.push_back(seen);
         for (const TimedLiteral& t : original_.timed_literals) {
-          if (TilMakes(t, b)) AddTil(t.time, seen, true);
+          if (c.b.size() == 1 && TilMakes(t, c.b[0])) AddTil(t.time, seen, true);
         }
         ForEachSnap([&](const GroundAction& act, Edit& e, int snap) {
-          if (Makes(act, snap, b)) e.add[snap].push_back(seen);
-          if (Makes(act, snap, a)) e.pos[snap].push_back(seen);  // before this snap's effects: strictly before
+          std::vector<Cond> conds;
+          if (BecomesTrue(act, snap, c.b, &conds)) {
+            if (conds.empty()) {
+              e.add[snap].push_back(seen);
+            } else {
+              e.cond.push_back(CondEffect{snap, conds, {}, {seen}, {}});
+            }
+          }
+          // seen must hold before this snap's effects: b strictly before a.
+          if (BecomesTrue(act, snap, c.a, &conds)) {
+            if (conds.empty()) {
+              e.pos[snap].push_back(seen);
+            } else {
+              e.cond.push_back(CondEffect{snap, conds, {{seen, true}}, {}, {}});
+            }
+          }
         });
         return absl::OkStatus();
       }
@@ -285,10 +367,10 @@ class Compiler {
             if (Makes(act, snap, a)) {
               e.add[snap].push_back(pending);
             } else if (!Breaks(act, snap, a)) {
-              e.cond.push_back(CondEffect{snap, a.fact, a.positive, {pending}, {}});
+              e.cond.push_back(CondEffect{snap, {{a.fact, a.positive}}, {}, {pending}, {}});
             }
           } else if (Makes(act, snap, a)) {
-            e.cond.push_back(CondEffect{snap, b.fact, !b.positive, {pending}, {}});
+            e.cond.push_back(CondEffect{snap, {{b.fact, !b.positive}}, {}, {pending}, {}});
           }
         });
         t_.goal_neg.push_back(pending);
@@ -338,9 +420,9 @@ class Compiler {
           ForEachSnap([&](const GroundAction& act, Edit& e, int snap) {
             if (Breaks(act, snap, l)) {
               e.neg[snap].push_back(in);
-              if (pre >= 0) e.cond.push_back(CondEffect{snap, pre, true, {}, {ok}});
+              if (pre >= 0) e.cond.push_back(CondEffect{snap, {{pre, true}}, {}, {}, {ok}});
             } else if (Makes(act, snap, l) && pre >= 0) {
-              e.cond.push_back(CondEffect{snap, pre, true, {ok}, {}});
+              e.cond.push_back(CondEffect{snap, {{pre, true}}, {}, {ok}, {}});
             }
           });
         }
@@ -369,26 +451,37 @@ class Compiler {
         add.insert(add.end(), e.add[snap].begin(), e.add[snap].end());
         del.insert(del.end(), e.del[snap].begin(), e.del[snap].end());
       }
-      const size_t n = e.cond.size();
-      if (n > 8) {
-        return absl::ResourceExhaustedError(absl::StrCat(
-            "compiling the PDDL3 constraints: ", ActionToString(base), " would need ", int64_t{1} << n,
-            " variants (more than ", kMaxVariants, "): it changes too many monitored literals"));
+      // One option per conditional effect: 0 on (its conditions hold), j > 0 off because its
+      // j-th condition fails.
+      int64_t count = 1;
+      for (const CondEffect& ce : e.cond) {
+        count *= static_cast<int64_t>(ce.conds.empty() ? 1 : 1 + ce.conds.size());
+        if (count > kMaxVariants) {
+          return absl::ResourceExhaustedError(absl::StrCat(
+              "compiling the PDDL3 constraints: ", ActionToString(base), " would need more than ", kMaxVariants,
+              " variants: it changes too many monitored literals"));
+        }
       }
       std::vector<GroundAction> variants;
-      for (uint32_t mask = 0; mask < (1u << n); ++mask) {
+      for (int64_t index = 0; index < count; ++index) {
         GroundAction v = base;
-        for (size_t k = 0; k < n; ++k) {
-          const CondEffect& ce = e.cond[k];
-          const bool on = (mask >> k) & 1u;
+        int64_t rest = index;
+        for (const CondEffect& ce : e.cond) {
+          const int64_t options = ce.conds.empty() ? 1 : 1 + static_cast<int64_t>(ce.conds.size());
+          const int64_t option = rest % options;
+          rest /= options;
           auto& pos = ce.snap == 0 ? v.start_pos : v.end_pos;
           auto& neg = ce.snap == 0 ? v.start_neg : v.end_neg;
-          ((on == ce.pos) ? pos : neg).push_back(ce.cond);
-          if (on) {
+          if (option == 0) {
+            for (const auto& [f, holds] : ce.conds) (holds ? pos : neg).push_back(f);
+            for (const auto& [f, holds] : ce.require) (holds ? pos : neg).push_back(f);
             auto& add = ce.snap == 0 ? v.start_add : v.end_add;
             auto& del = ce.snap == 0 ? v.start_del : v.end_del;
             add.insert(add.end(), ce.add.begin(), ce.add.end());
             del.insert(del.end(), ce.del.begin(), ce.del.end());
+          } else {
+            const auto& [f, holds] = ce.conds[option - 1];
+            (holds ? neg : pos).push_back(f);
           }
         }
         for (auto* list : {&v.start_pos, &v.start_neg, &v.over_pos, &v.over_neg, &v.end_pos, &v.end_neg,
@@ -402,7 +495,12 @@ class Compiler {
           return false;
         };
         if (clash(v.start_pos, v.start_neg) || clash(v.end_pos, v.end_neg)) continue;
-        // The end's condition on a fact its own start set the other way cannot hold.
+        auto same = [](const GroundAction& x, const GroundAction& y) {
+          return x.start_pos == y.start_pos && x.start_neg == y.start_neg && x.end_pos == y.end_pos &&
+                 x.end_neg == y.end_neg && x.start_add == y.start_add && x.start_del == y.start_del &&
+                 x.end_add == y.end_add && x.end_del == y.end_del;
+        };
+        if (std::any_of(variants.begin(), variants.end(), [&](const GroundAction& w) { return same(v, w); })) continue;
         variants.push_back(std::move(v));
       }
       for (GroundAction& v : variants) out.push_back(std::move(v));

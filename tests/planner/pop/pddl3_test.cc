@@ -192,8 +192,10 @@ TEST(Constraint, RandomConstraintsPlansMeetThem) {
     for (size_t k = 0; k < n; ++k) {
       pddl::Pddl3Constraint c;
       c.kind = kinds[pick(std::size(kinds))];
-      c.a = {lits[pick(lits.size())]};
-      c.b = {lits[pick(lits.size())]};
+      // Conjunctions of 1-2 literals, but one literal on each side of sometime-after.
+      const bool single = c.kind == pddl::Pddl3Kind::kSometimeAfter;
+      for (size_t m = single ? 1 : 1 + pick(2); m > 0; --m) c.a.push_back(lits[pick(lits.size())]);
+      for (size_t m = single ? 1 : 1 + pick(2); m > 0; --m) c.b.push_back(lits[pick(lits.size())]);
       if (c.kind != pddl::Pddl3Kind::kSometimeBefore && c.kind != pddl::Pddl3Kind::kSometimeAfter) c.b.clear();
       c.t1 = static_cast<Time>(pick(30)) * base.task.resolution / 2;
       c.t2 = c.t1 + static_cast<Time>(1 + pick(12)) * base.task.resolution / 2;
@@ -203,13 +205,15 @@ TEST(Constraint, RandomConstraintsPlansMeetThem) {
     }
     std::string what;
     for (const auto& c : spec.constraints) {
-      absl::StrAppend(&what, " kind ", static_cast<int>(c.kind), " a ", c.a[0].fact, c.a[0].positive ? "+" : "-");
-      if (!c.b.empty()) absl::StrAppend(&what, " b ", c.b[0].fact, c.b[0].positive ? "+" : "-");
+      absl::StrAppend(&what, " kind ", static_cast<int>(c.kind), " a");
+      for (const Pddl3Literal& x : c.a) absl::StrAppend(&what, " ", x.fact, x.positive ? "+" : "-");
+      if (!c.b.empty()) absl::StrAppend(&what, " b");
+      for (const Pddl3Literal& x : c.b) absl::StrAppend(&what, " ", x.fact, x.positive ? "+" : "-");
       absl::StrAppend(&what, " t ", c.t1, "-", c.t2, ";");
     }
     pop::SolveOptions o;
     o.search.time_limit_seconds = 2;
-    o.search.max_expansions = 20000;
+    o.search.max_expansions = 5000;
     absl::StatusOr<SoftSolveResult> r = SolveWithPreferences(base.task, spec, o);
     if (!r.ok()) {
       ASSERT_EQ(r.status().code(), absl::StatusCode::kUnimplemented) << r.status();
