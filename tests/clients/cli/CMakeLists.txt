@@ -24,3 +24,12 @@ add_test(NAME api_doc_up_to_date
 add_test(NAME proto_compiles_with_python_grpc_tools
          COMMAND sh -c "out=$(mktemp -d) && /usr/bin/python3 -m grpc_tools.protoc -I proto -I /usr/share/grpc-proto --python_out=\"$out\" --grpc_python_out=\"$out\" proto/sextant/v1/sextant.proto; rc=$?; rm -rf \"$out\"; exit $rc"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# PDDL3 through the CLI (issue 25 §3): violated preferences in the plan's comments, hard
+# constraints judged by validate, refusals at their place.
+sextant_test(sextant_pddl3_cli_test SOURCES pddl3_cli_test.cc run_process.cc DEPS absl::strings)
+target_compile_definitions(sextant_pddl3_cli_test PRIVATE
+  SEXTANT_CLI_PATH="$<TARGET_FILE:sextant>"
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_include_directories(sextant_pddl3_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(sextant_pddl3_cli_test sextant)
