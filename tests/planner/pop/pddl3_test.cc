@@ -84,7 +84,7 @@ TEST_P(Constraint, ChangesThePlanAndIsMet) {
 
 INSTANTIATE_TEST_SUITE_P(Patrol, Constraint,
                          ::testing::Values("sometime", "always", "at-most-once", "sometime-before",
-                                           "sometime-after", "within", "hold-during", "hold-during-later",
+                                           "sometime-after", "within", "hold-during", "hold-during-later", "sometime-conjunction",
                                            "hold-after"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                            std::string name = p.param;
