@@ -1,4 +1,4 @@
-// libFuzzer target: LoadTask on arbitrary bytes. The input is split into domain and problem at
+// libFuzzer target: LoadTaskWithPddl3 (LoadTask, with PDDL3 read) on arbitrary bytes. The input is split into domain and problem at
 // the first kSeparator (a PDDL comment line, so seeds stay readable PDDL); without one, all of it
 // is the domain. Beyond "no crash, no hang, no leak", a loaded task must be well-formed and its
 // name index must find every fact and action by its printed name.
@@ -33,7 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   options.max_ground_actions = 20'000;
   options.max_facts = 20'000;
   options.max_binding_steps = 500'000;
-  absl::StatusOr<Task> task = pddl::LoadTask(domain, "domain.pddl", problem, "problem.pddl", options);
+  pddl::Pddl3Spec pddl3;
+  absl::StatusOr<Task> task = pddl::LoadTaskWithPddl3(domain, "domain.pddl", problem, "problem.pddl", &pddl3, options);
   if (!task.ok()) {
     Check(!task.status().message().empty());
     return 0;
@@ -47,6 +48,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   valid(task->goal_neg);
   for (const TimedLiteral& t : task->timed_literals) Check(t.fact >= 0 && t.fact < n && t.time >= 0);
   Check(task->fluent_init.size() == task->fluents.size());
+  for (const pddl::Pddl3Constraint& c : pddl3.constraints) {
+    for (const auto* conj : {&c.a, &c.b}) {
+      for (const pddl::Pddl3Literal& l : *conj) Check(l.fact >= -1 && l.fact < n);
+    }
+    Check(c.t1 >= 0 && c.t2 >= 0 && !c.where.empty() && (c.hard() || c.weight >= 0));
+  }
   pddl::NameIndex names(*task);
   for (FactId f = 0; f < n; ++f) {
     absl::StatusOr<pddl::GroundLiteral> lit = names.ParseLiteral(FactToString(task->facts[f]));

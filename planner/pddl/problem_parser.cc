@@ -295,7 +295,9 @@ class ProblemChecker {
       for (const SExpr& body : instances) {
         for (const Object& o : problem_.objects) {
           if (!domain_.types.ObjectInType(o.types, v.types)) continue;
-          if (next.size() >= kMaxGoals) return ErrorAt(file_, e.loc, "the forall expands to too many instances");
+          if (next.size() + problem_.pddl3.size() >= kMaxPddl3) {
+            return ErrorAt(file_, e.loc, absl::StrCat("the forall expands to more than ", kMaxPddl3, " instances"));
+          }
           next.push_back(Substitute(body, v.name, o.name));
         }
       }
@@ -510,6 +512,7 @@ class ProblemChecker {
   }
 
   static constexpr size_t kMaxGoals = 1'000'000;
+  static constexpr size_t kMaxPddl3 = 100'000;  // PDDL3 constraints and preferences, expanded
 
   // (:metric minimize E), E a sum of (total-time), (is-violated p), (* w (is-violated p)),
   // (* (is-violated p) w) and constants: a preference's weight is the sum of its terms.
