@@ -15,3 +15,7 @@ sextant_benchmark(replan_scale_bench SOURCES replan_scale_bench.cc
 sextant_benchmark(replan_dc_bench SOURCES replan_dc_bench.cc
                   DEPS sextant_replan sextant_bench_chain_mission sextant_pop sextant_pddl sextant_task)
 target_compile_definitions(replan_dc_bench PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Issue 24: resource envelopes and goal admission with a battery on the paper's mission.
+sextant_benchmark(resource_bench SOURCES resource_bench.cc
+                  DEPS sextant_replan sextant_bench_chain_mission sextant_pop sextant_pddl sextant_task)
+target_compile_definitions(resource_bench PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

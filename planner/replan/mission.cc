@@ -498,7 +498,15 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
   EditResult result;
   result.goal = g.id;
   Budget budget(options.max_total_expansions);
-  const bool admitted = Admit(trial, g.id, options, budget, result);
+  // Once a safety goal has claimed the reserve, the plan has no floor left: what remains is
+  // for the way home, and no other goal may be planned on it.
+  bool admitted = false;
+  if (trial.reserves_released && !spec.safety) {
+    result.reason = absl::StrCat("goal ", g.name, " cannot be admitted: the vehicle is "
+                                 "returning on its reserve, which no other goal may use");
+  } else {
+    admitted = Admit(trial, g.id, options, budget, result);
+  }
   result.expansions = budget.used();
   if (!admitted) {
     Restore(plan_, start);

@@ -221,6 +221,37 @@ TEST(Resources, ASafetyGoalComesHomeOnTheReserveWhenItMust) {
   EXPECT_EQ(r.goals.at("(sampled vent2)").status(), v1::FAILED) << r.log;
 }
 
+TEST(Resources, NoGoalIsAdmittedOnAReserveASafetyGoalClaimed) {
+  absl::StatusOr<std::unique_ptr<TestMission>> m = MakeMission(Battery());
+  ASSERT_TRUE(m.ok()) << m.status();
+  TestMission& t = **m;
+  // Vent1 reached at 09:00 with 400 Wh: the way home (300 Wh) takes the reserve.
+  t->AdvanceTo(59 * kMin);
+  v1::ReportObservationRequest report;
+  v1::Observation* o = report.add_observations();
+  o->set_kind(v1::OBSERVED_ENDED);
+  const v1::PlanInfo plan = t.Plan();
+  for (const v1::StepInfo& s : plan.steps()) {
+    if (s.label() == "(go auv1 surface vent1)") o->set_step(s.id());
+  }
+  *o->mutable_at() = At(60 * kMin);
+  v1::Observation* l = report.add_observations();
+  l->set_kind(v1::OBSERVED_LEVEL);
+  l->set_fluent("(battery auv1)");
+  l->set_level(400);
+  *l->mutable_at() = At(60 * kMin);
+  ASSERT_TRUE(t->Observe(report).ok());
+  t->AdvanceTo(61 * kMin);
+  // The sample at Vent1 costs 44 Wh and the vehicle is there: without a floor it would fit.
+  v1::AddGoalRequest g;
+  g.set_literal("(sampled vent1)");
+  g.set_policy(v1::EARLIEST_START);
+  v1::AddGoalResponse resp;
+  const absl::Status st = t->AddGoal(g, &resp);
+  EXPECT_EQ(st.code(), absl::StatusCode::kFailedPrecondition) << st;
+  EXPECT_THAT(std::string(st.message()), HasSubstr("returning on its reserve"));
+}
+
 TEST(Resources, UncertainConsumptionIsPlannedAtItsMostAndTheEnvelopeShowsTheSpread) {
   v1::CreateMissionRequest req = Battery();
   v1::ContingentConsumption* c = req.mutable_config()->add_contingent_consumption();
