@@ -3,7 +3,10 @@
 // and time in transit, and the distribution of per-tick evaluation time; then, per model of
 // durations (today's fixed ones, contingent ones) and policy, what the vehicle's real
 // durations cost: goals lost that proactive achieves, missed deadlines, hung missions, off-plan
-// ends and their repairs.
+// ends and their repairs. A mission with resources (a numeric domain, examples/auv-battery): the
+// vehicle drains its true battery with noise (--consumption) and reports the level with every
+// end to the replanner, and a table counts goals failed or refused for resources and missions
+// that ran out, against proactive (the as-early-as-possible baseline).
 //
 // Default: the paper's set-up: 500 missions of the experiment model (200 ticks at 1 Hz), one
 // goal (sample Vent1 at Waypoint8) arriving at a random tick, exact durations.
@@ -81,6 +84,38 @@ int main(int argc, char** argv) {
   app.add_flag("--react", options.reaction_rounds,
                "reaction rounds: an action end between two ticks is applied at its time and "
                "decided on at once (as sextantd does)");
+  std::string consumption = "exact";
+  app.add_option("--consumption", consumption,
+                 "what the vehicle draws from the resources (a numeric domain): exact (as the "
+                 "domain says), uniform (an action with a --contingent-consumption rule anywhere "
+                 "in its bounds, any other within --consumption-spread), adversarial (the worst "
+                 "of those: the most drawn, the least given back)")
+      ->check(CLI::IsMember({"exact", "uniform", "adversarial"}));
+  app.add_option("--consumption-spread", options.consumption_spread,
+                 "0 to 1: how far a draw without a --contingent-consumption rule may run from "
+                 "the domain's (0.1: +-10%)")
+      ->check(CLI::Range(0.0, 1.0));
+  std::vector<std::string> consumption_rules;
+  app.add_option("--contingent-consumption", consumption_rules,
+                 "ACTION[:FLUENT]:MIN%:MAX%: what the action draws lies in that range of the "
+                 "domain's (go:90:120, 'go:(battery auv1):90:120', * for every action; as "
+                 "MissionConfig.contingent_consumption); repeatable")
+      ->type_name("RULE");
+  std::vector<std::string> resource_texts;
+  app.add_option("--resource", resource_texts,
+                 "FLUENT[=UNIT[:RESERVE]]: a resource, its unit and the reserve no step may take "
+                 "it below, e.g. '(battery auv1)=Wh:200' (as MissionConfig.resources); "
+                 "repeatable; with --domain")
+      ->type_name("RESOURCE");
+  std::vector<std::string> safety_goals;
+  app.add_option("--safety-goal", safety_goals,
+                 "LITERAL: a problem goal that is a safety goal (first claim on the reserve), "
+                 "e.g. '(at auv1 surface)'; repeatable; with --domain")
+      ->type_name("LITERAL");
+  bool no_levels = false;
+  app.add_flag("--no-levels", no_levels,
+               "the vehicle drains its resources but reports no levels (the plan keeps its "
+               "predictions)");
   std::string rounds_csv, timeline_csv, goals_csv, summary_csv;
   app.add_option("--ticks-csv", rounds_csv,
                  "write every decision round (ticks and reaction rounds) of every mission: "
@@ -97,6 +132,25 @@ int main(int argc, char** argv) {
     options.spread = noise;
   }
   options.durations = *sextant::executive::sim::ParseDurations(durations);
+  options.consumption = *sextant::executive::sim::ParseDurations(consumption);
+  for (const std::string& text : consumption_rules) {
+    auto rule = sextant::executive::sim::ParseConsumptionRule(text);
+    if (!rule.ok()) {
+      std::fprintf(stderr, "--contingent-consumption: %s\n",
+                   std::string(rule.status().message()).c_str());
+      return 2;
+    }
+    options.consumption_rules.push_back(*std::move(rule));
+  }
+  std::vector<sextant::planner::ResourceRule> resources;
+  for (const std::string& text : resource_texts) {
+    auto rule = sextant::executive::sim::ParseResourceRule(text);
+    if (!rule.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(rule.status().message()).c_str());
+      return 2;
+    }
+    resources.push_back(*std::move(rule));
+  }
   std::vector<sextant::planner::ContingentRule> rules;
   for (const std::string& text : contingent) {
     auto rule = sextant::planner::ParseContingentRule(text);
@@ -181,6 +235,9 @@ int main(int argc, char** argv) {
     insertion =
         "through the replanner (planner/replan InsertGoal) on the planner's plan; off-plan "
         "ends repaired by the replanner (ObserveStep, AdvanceTime) as sextantd does";
+  } else if (!resource_texts.empty() || !safety_goals.empty()) {
+    std::fprintf(stderr, "--resource and --safety-goal need --domain and --problem\n");
+    return 2;
   } else if (!contingent.empty()) {
     std::fprintf(stderr, "--contingent needs --domain and --problem (hand-built chains under "
                          "--model contingent take every action within --spread)\n");
@@ -210,7 +267,8 @@ int main(int argc, char** argv) {
       continue;
     }
     const std::vector<sextant::planner::ContingentRule> none;
-    auto planned = sim::PlanPddlMission(domain, problem, m == "contingent" ? rules : none);
+    auto planned = sim::PlanPddlMission(domain, problem, m == "contingent" ? rules : none,
+                                        resources, safety_goals);
     if (!planned.ok()) {
       std::fprintf(stderr, "%s\n", std::string(planned.status().message()).c_str());
       return 1;
@@ -230,6 +288,7 @@ int main(int argc, char** argv) {
     }
     o.base_plan = std::make_shared<const sextant::planner::Plan>(std::move(planned->plan));
     o.repair_end = sim::ReplanEndRepairer();
+    if (!no_levels) o.report_level = sim::ReplanLevelReporter();
     run.inserter = sim::ReplanGoalInserter();
     runs.push_back(std::move(run));
   }
@@ -285,5 +344,13 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("\n%s", sim::FormatRobustness(all).c_str());
+  bool any_resources = false;
+  for (const sim::PolicySummary& s : all) any_resources = any_resources || s.resources;
+  if (any_resources) {
+    std::printf("\nresources: consumption %s spread %.2f, %zu rule(s), levels %s\n%s",
+                consumption.c_str(), options.consumption_spread,
+                options.consumption_rules.size(), no_levels ? "not reported" : "reported",
+                sim::FormatResources(all).c_str());
+  }
   return 0;
 }

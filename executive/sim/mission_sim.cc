@@ -8,8 +8,12 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "planner/numeric.h"
 
 namespace sextant::executive::sim {
 namespace {
@@ -201,6 +205,53 @@ Time DrawDuration(const planner::GroundAction& action, Time nominal, Durations d
   return lo + std::min(span - 1, static_cast<Time>(unit * static_cast<double>(span)));
 }
 
+absl::StatusOr<ConsumptionRule> ParseConsumptionRule(std::string_view text) {
+  std::vector<std::string> parts =
+      absl::StrSplit(absl::string_view(text.data(), text.size()), ':');
+  auto bad = [&](std::string_view why) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "consumption rule '", std::string(text), "': ", std::string(why),
+        " (expected ACTION:MIN:MAX or ACTION:FLUENT:MIN:MAX in percent, e.g. go:90:120 or "
+        "'go:(battery auv1):90:120')"));
+  };
+  if (parts.size() != 3 && parts.size() != 4) return bad("wrong number of fields");
+  ConsumptionRule r;
+  r.action = parts[0];
+  if (r.action.empty()) return bad("no action");
+  if (parts.size() == 4) r.fluent = parts[1];
+  const std::string& lo = parts[parts.size() - 2];
+  const std::string& hi = parts[parts.size() - 1];
+  if (!absl::SimpleAtod(lo, &r.min_percent) || !absl::SimpleAtod(hi, &r.max_percent)) {
+    return bad("MIN and MAX must be numbers");
+  }
+  if (!(r.min_percent > 0 && r.min_percent <= 100 && r.max_percent >= 100 &&
+        r.max_percent <= 1000)) {
+    return bad("needs 0 < MIN <= 100 <= MAX <= 1000");
+  }
+  return r;
+}
+
+double DrawConsumptionFactor(const std::vector<ConsumptionRule>& rules, std::string_view schema,
+                             std::string_view fluent, double amount, Durations consumption,
+                             double spread, double unit) {
+  if (consumption == Durations::kExact) return 1;
+  double lo = 1 - spread, hi = 1 + spread;
+  int best = -1;
+  for (const ConsumptionRule& r : rules) {
+    if (r.action != schema && r.action != "*") continue;
+    if (!r.fluent.empty() && r.fluent != fluent) continue;
+    const int rank = (r.action == schema ? 2 : 0) + (r.fluent.empty() ? 0 : 1);
+    if (rank <= best) continue;
+    best = rank;
+    lo = r.min_percent / 100;
+    hi = r.max_percent / 100;
+  }
+  lo = std::max(lo, 0.0);
+  hi = std::max(lo, hi);
+  if (consumption == Durations::kAdversarial) return amount < 0 ? hi : lo;
+  return lo + unit * (hi - lo);
+}
+
 absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_view policy,
                                          int32_t mission, const GoalInserter& inserter) {
   std::mt19937_64 rng(options.seed * 1000003u + static_cast<uint64_t>(mission));
@@ -261,6 +312,85 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
     r.goals.push_back(std::move(record));
   }
 
+  // Resources: the vehicle's true levels (see ConsumptionRule), every change it drew (a level
+  // measured at t counts the ends at t and the starts before t), and the end whose level is
+  // still to be reported (-1: none).
+  const std::shared_ptr<const planner::Task> task = (*exec)->plan().task;
+  std::vector<planner::FluentId> resources;
+  for (planner::FluentId f = 0; f < static_cast<planner::FluentId>(task->fluents.size()); ++f) {
+    bool changed = false;
+    for (const planner::GroundAction& a : task->actions) {
+      for (const planner::NumericEffect& e : a.num_effects) changed = changed || e.fluent == f;
+    }
+    if (changed) resources.push_back(f);
+  }
+  r.resources = !resources.empty();
+  std::vector<std::string> fluent_names;
+  for (const planner::Fluent& f : task->fluents) fluent_names.push_back(planner::FluentToString(f));
+  std::vector<double> levels = task->fluent_init;
+  auto reserve_of = [&](planner::FluentId f) -> double {
+    for (const planner::Task::Reserve& x : task->reserves) {
+      if (x.fluent == f) return x.level;
+    }
+    return 0;
+  };
+  if (r.resources) {
+    r.lowest_level = levels[resources.front()];
+    r.lowest_margin = stn::kInfinity;
+    for (planner::FluentId f : resources) {
+      r.lowest_margin = std::min(r.lowest_margin, levels[f] - reserve_of(f));
+    }
+  }
+  struct Drawn {
+    Time at = 0;
+    bool start = false;
+    planner::FluentId fluent = 0;
+    double amount = 0;
+  };
+  std::vector<Drawn> drawn;
+  absl::flat_hash_map<std::string, int32_t> happenings;  // draws so far, by label and side
+  Time level_due = -1;
+  // The vehicle executes one happening of an action step: what it draws from each resource.
+  auto drain = [&](StepId step, Happening side, Time at) {
+    if (!r.resources) return;
+    const Plan& p = (*exec)->plan();
+    const planner::Step& s = p.steps[step];
+    if (s.kind != planner::StepKind::kAction) return;
+    const planner::GroundAction& a = p.task->actions[s.action];
+    const planner::NumericWhen when =
+        side == Happening::kStart ? planner::NumericWhen::kAtStart : planner::NumericWhen::kAtEnd;
+    std::vector<double> after = levels;
+    for (const planner::NumericEffect& e : a.num_effects) {
+      if (e.when == when) after[e.fluent] = planner::ApplyNumericEffect(e, levels.data());
+    }
+    const std::string key = absl::StrCat(Executive::StepLabel(p, step),
+                                         side == Happening::kStart ? " start" : " end");
+    const int32_t occurrence = happenings[key]++;
+    for (planner::FluentId f : resources) {
+      if (after[f] == levels[f]) continue;
+      const double planned = after[f] - levels[f];
+      const double factor = DrawConsumptionFactor(
+          options.consumption_rules, a.schema, fluent_names[f], planned, options.consumption,
+          options.consumption_spread,
+          DrawUnit(options.seed, mission, absl::StrCat(key, " ", fluent_names[f]), occurrence));
+      const double amount = planned * factor;
+      levels[f] += amount;
+      drawn.push_back({at, side == Happening::kStart, f, amount});
+      if (f == resources.front()) r.lowest_level = std::min(r.lowest_level, levels[f]);
+      r.lowest_margin = std::min(r.lowest_margin, levels[f] - reserve_of(f));
+      if (levels[f] < 0) r.below_zero = r.ran_out = true;
+      if (levels[f] < reserve_of(f) - 1e-9 && !p.reserves_released) r.ran_out = true;
+    }
+    if (side == Happening::kEnd) level_due = std::max(level_due, at);
+  };
+  auto level_at = [&](planner::FluentId f, Time at) {
+    double level = task->fluent_init[f];
+    for (const Drawn& d : drawn) {
+      if (d.fluent == f && (d.at < at || (d.at == at && !d.start))) level += d.amount;
+    }
+    return level;
+  };
+
   // Actions under way whose end the vehicle will report, at its true time.
   struct Running {
     Time end = 0;
@@ -307,6 +437,7 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
       const bool off_plan = x.end < b.lb || x.end > b.ub;
       if (off_plan && queued && options.repair_end) return true;
       running.erase(running.begin());
+      drain(x.step, Happening::kEnd, x.end);
       if (!off_plan || !options.repair_end) {
         if (off_plan) ++r.off_plan_ends;
         if (auto st = (*exec)->Observe(Observation{x.step, ObservationKind::kEnded, x.end});
@@ -335,8 +466,33 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
     return false;
   };
   // One decision round at `tick`: Algorithm 1, timed; starts the vehicle on what it dispatched.
+  // The levels the vehicle reports with the ends just observed: the ends applied first (a
+  // round that decides nothing), then each resource's true level at the last end, then the
+  // round decides (sextantd's order: the next step is planned with the real battery).
+  auto report_levels = [&](const executive::Tick& tick) -> absl::Status {
+    if (level_due < 0 || !options.report_level) return absl::OkStatus();
+    const Time at = level_due;
+    level_due = -1;
+    absl::StatusOr<TickResult> applied = (*exec)->Tick({tick.index, tick.now, /*decide=*/false});
+    if (!applied.ok()) return applied.status();
+    r.errors += static_cast<int64_t>(applied->errors.size());
+    for (planner::FluentId f : resources) {
+      ++r.level_reports;
+      absl::StatusOr<Plan> next = options.report_level((*exec)->plan(), f, level_at(f, at), at);
+      absl::Status st = next.status();
+      if (next.ok()) st = (*exec)->ReplacePlan(*std::move(next));
+      if (!st.ok()) {
+        ++r.level_report_failures;
+        ++r.errors;
+        continue;
+      }
+      remap();
+    }
+    return absl::OkStatus();
+  };
   auto run_round = [&](const executive::Tick& tick, bool reaction,
                        int32_t arrived) -> absl::Status {
+    if (absl::Status st = report_levels(tick); !st.ok()) return st;
     const auto t0 = std::chrono::steady_clock::now();
     absl::StatusOr<TickResult> res = (*exec)->Tick(tick);
     const auto t1 = std::chrono::steady_clock::now();
@@ -361,7 +517,14 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
       rec.at_latest += d.reason == DecisionReason::kLatestStartReached ? 1 : 0;
       rec.proactive += d.reason == DecisionReason::kProactive ? 1 : 0;
       ++r.dispatches;
-      if (d.step < 0 || d.happening != Happening::kStart) continue;
+      if (d.step < 0) continue;
+      // What the happening draws from the resources (an end the executive dispatches here; one
+      // the vehicle reports, when it reports it).
+      if (d.happening == Happening::kStart ||
+          (*exec)->role(p.steps[d.step].end) != TimepointRole::kContingent) {
+        drain(d.step, d.happening, d.at);
+      }
+      if (d.happening != Happening::kStart) continue;
       const planner::Step& s = p.steps[d.step];
       if (s.kind != planner::StepKind::kAction || s.start == s.end) continue;
       // A controllable end is the executive's to dispatch; the vehicle only runs the others.
@@ -487,10 +650,21 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
       record.achieved = GoalHolds(p, g);
       if (record.achieved) record.achieved_at = AchievedAt(p, g);
       record.failed = g.status == planner::GoalStatus::kFailed;
+      record.reason = g.reason;
       const bool late = !record.achieved || record.achieved_at > record.latest;
       record.missed_deadline = record.failed || (record.latest < stn::kInfinity && late);
     }
     r.goals_missed_deadline += record.missed_deadline ? 1 : 0;
+    // For resources: failed (or refused) with a resource in the reason.
+    const std::string& why = record.failed ? record.reason : record.admission;
+    if (record.failed || absl::StartsWith(record.admission, "refused")) {
+      for (planner::FluentId f : resources) {
+        record.for_resources = record.for_resources || absl::StrContains(why, fluent_names[f]);
+      }
+    }
+    if (record.for_resources) {
+      ++(record.failed ? r.goals_failed_for_resources : r.goals_refused_for_resources);
+    }
   }
   if (options.record) {
     for (const planner::Step& s : p.steps) {
@@ -565,6 +739,20 @@ absl::StatusOr<std::vector<PolicySummary>> RunSimulation(const SimOptions& optio
       s.off_plan_within_bounds += r->off_plan_within_bounds;
       s.repairs += r->repairs;
       s.repair_failures += r->repair_failures;
+      if (r->resources) {
+        if (!s.resources) s.lowest_margin = r->lowest_margin;
+        s.resources = true;
+        s.goals_failed_for_resources += r->goals_failed_for_resources;
+        s.goals_refused_for_resources += r->goals_refused_for_resources;
+        s.level_reports += r->level_reports;
+        s.level_report_failures += r->level_report_failures;
+        s.lowest_margin = std::min(s.lowest_margin, r->lowest_margin);
+        if (r->ran_out) {
+          ++s.ran_out;
+          note(s.ran_out_missions, m);
+        }
+        s.below_zero += r->below_zero ? 1 : 0;
+      }
       if (r->hung) {
         ++s.hung;
         note(s.hung_missions, m);
@@ -631,15 +819,41 @@ std::string FormatRobustness(const std::vector<PolicySummary>& summaries) {
   return out;
 }
 
+std::string FormatResources(const std::vector<PolicySummary>& summaries) {
+  std::string out = absl::StrFormat("%-11s %-10s %8s %11s %11s %11s %11s %7s %7s %10s %8s\n",
+                                    "model", "policy", "missions", "achieved", "lost-vs-pro",
+                                    "failed-res", "refused-res", "ran-out", "below-0",
+                                    "min-margin", "levels");
+  for (const PolicySummary& s : summaries) {
+    if (!s.resources) continue;
+    absl::StrAppend(
+        &out, absl::StrFormat("%-11s %-10s %8d %5.0f/%-5.0f %11s %11d %11d %7d %7d %10.1f %8d\n",
+                              s.model, s.policy, s.missions, s.goals_achieved, s.goals_total,
+                              s.compared ? absl::StrCat(s.goals_lost_vs_proactive) : "-",
+                              s.goals_failed_for_resources, s.goals_refused_for_resources,
+                              s.ran_out, s.below_zero, s.lowest_margin, s.level_reports));
+  }
+  for (const PolicySummary& s : summaries) {
+    if (s.ran_out_missions.empty()) continue;
+    absl::StrAppend(&out, s.model, "/", s.policy, ": ran out in mission",
+                    s.ran_out_missions.size() > 1 ? "s " : " ",
+                    absl::StrJoin(s.ran_out_missions, " "),
+                    s.ran_out_missions.size() >= 20 ? " ..." : "", "\n");
+  }
+  return out;
+}
+
 std::string FormatSummaryCsv(const std::vector<PolicySummary>& summaries) {
   std::string out =
       "policy,missions,goals_total,achieved,refused,not_inserted,dropped,mean_makespan,"
       "mean_transit,errors,ticks,reactions,p50_us,p90_us,p99_us,max_us,under_200us,model,"
       "lost_vs_proactive,missed_deadline,hung,off_plan_ends,off_plan_within_bounds,repairs,"
-      "repair_failures\n";
+      "repair_failures,resources,failed_for_resources,refused_for_resources,ran_out,below_zero,"
+      "lowest_margin,level_reports\n";
   for (const PolicySummary& s : summaries) {
     absl::StrAppend(&out, absl::StrFormat("%s,%d,%.0f,%.0f,%.0f,%.0f,%.0f,%.3f,%.3f,%d,%d,%d,"
-                                          "%.3f,%.3f,%.3f,%.3f,%.4f,%s,%s,%d,%d,%d,%d,%d,%d\n",
+                                          "%.3f,%.3f,%.3f,%.3f,%.4f,%s,%s,%d,%d,%d,%d,%d,%d,"
+                                          "%d,%d,%d,%d,%d,%s,%d\n",
                                           s.policy, s.missions, s.goals_total, s.goals_achieved,
                                           s.goals_refused, s.goals_not_inserted, s.goals_dropped,
                                           s.mean_makespan, s.mean_transit, s.errors, s.ticks,
@@ -649,7 +863,12 @@ std::string FormatSummaryCsv(const std::vector<PolicySummary>& summaries) {
                                                      : std::string(),
                                           s.goals_missed_deadline, s.hung, s.off_plan_ends,
                                           s.off_plan_within_bounds, s.repairs,
-                                          s.repair_failures));
+                                          s.repair_failures, s.resources ? 1 : 0,
+                                          s.goals_failed_for_resources,
+                                          s.goals_refused_for_resources, s.ran_out, s.below_zero,
+                                          s.resources ? absl::StrFormat("%.3f", s.lowest_margin)
+                                                      : std::string(),
+                                          s.level_reports));
   }
   return out;
 }

@@ -72,6 +72,41 @@ Time DrawDuration(const planner::GroundAction& action, Time nominal, Durations d
 // mission `mission` under `seed`: independent of policy, plan version and step ids.
 double DrawUnit(uint64_t seed, int32_t mission, std::string_view label, int32_t occurrence);
 
+// Resources (numeric fluents, a battery; issue 24). The vehicle keeps the true level of every
+// fluent the task's actions change, from the task's initial values: at each start and end of an
+// action step it applies the action's numeric effects (what the domain says the happening
+// draws) times a factor (SimOptions::consumption):
+//   kExact: 1;
+//   kUniform: uniform in [min%, max%] of the most specific ConsumptionRule for the action and
+//     fluent (an action's schema before "*", a named fluent before an empty one; the mission's
+//     contingent_consumption), or in [1 - spread, 1 + spread] for the others;
+//   kAdversarial: the worst of that range: the most a consumption draws, the least a gain
+//     gives back.
+// The unit draw is DrawUnit of the step's label with the happening and the fluent, so every
+// policy sees the same consumption.
+struct ConsumptionRule {
+  std::string action;  // a schema ("go") or "*"
+  std::string fluent;  // "(battery auv1)"; empty: every fluent
+  double min_percent = 100;
+  double max_percent = 100;
+};
+// "ACTION:MIN:MAX" or "ACTION:FLUENT:MIN:MAX" (go:90:120, "go:(battery auv1):90:120", *:95:110),
+// percentages 0 < MIN <= 100 <= MAX <= 1000 (MissionConfig.contingent_consumption's bounds).
+absl::StatusOr<ConsumptionRule> ParseConsumptionRule(std::string_view text);
+// The factor one change of `fluent` by `amount` (negative: consumption) of a step of action
+// schema `schema` is drawn with; `unit` in [0, 1).
+double DrawConsumptionFactor(const std::vector<ConsumptionRule>& rules, std::string_view schema,
+                             std::string_view fluent, double amount, Durations consumption,
+                             double spread, double unit);
+
+// The replanner's handling of a level the vehicle reports (sextantd's OBSERVED_LEVEL): a new
+// version of `current` (which holds the ends reported with it) that knows `fluent` is at
+// `level` at `at`, repaired if the rest of the plan cannot work with it (goals it cannot pay
+// for failed, the resource in their reason). An error: not applied.
+using LevelReporter = std::function<absl::StatusOr<Plan>(const Plan& current,
+                                                         planner::FluentId fluent, double level,
+                                                         Time at)>;
+
 struct SimOptions {
   int32_t missions = 500;
   Time tick_period = 1;
@@ -118,6 +153,14 @@ struct SimOptions {
   bool compare_proactive = true;
   // Fill MissionResult::rounds, ::timeline (what the figures are drawn from).
   bool record = false;
+  // Resources: how the vehicle's consumption is drawn (see ConsumptionRule), and where the
+  // levels it reports with each end go (as a sextantd bridge reports them with its ends: the
+  // ends applied, then the levels, then the next decisions). Unset: the vehicle drains its
+  // battery but reports nothing (the plan keeps its predictions).
+  Durations consumption = Durations::kExact;
+  double consumption_spread = 0;
+  std::vector<ConsumptionRule> consumption_rules;
+  LevelReporter report_level;
 };
 
 // One decision round of the executive: a tick, or a reaction round between ticks.
@@ -154,6 +197,9 @@ struct GoalRecord {
   Time latest = stn::kInfinity;  // its window's latest time
   // Failed, or not achieved by its latest (a goal with no latest misses none).
   bool missed_deadline = false;
+  std::string reason = {};  // the plan's Goal::reason at the end (failed: why)
+  // Failed, or refused, with a resource (a fluent the actions change) named in its reason.
+  bool for_resources = false;
 };
 
 struct MissionResult {
@@ -178,6 +224,19 @@ struct MissionResult {
   int32_t repair_failures = 0;   // the repairer said no: the end was not applied
   int32_t goals_missed_deadline = 0;
   bool hung = false;             // not Done() by the horizon plus the hang margin
+  // Resources (the task has numeric fluents that actions change):
+  bool resources = false;
+  int32_t goals_failed_for_resources = 0;   // admitted, then failed with a resource in the reason
+  int32_t goals_refused_for_resources = 0;  // refused at arrival with a resource in the reason
+  int32_t level_reports = 0;                // levels given to SimOptions::report_level
+  int32_t level_report_failures = 0;        // ... that it did not apply
+  // Ran out: some resource's true level went below 0, or below its reserve while the plan in
+  // force had not released the reserve for a safety goal (Plan::reserves_released: only
+  // bringing the vehicle home may spend it).
+  bool ran_out = false;
+  bool below_zero = false;
+  double lowest_level = 0;    // the lowest true level of any resource (the first: fluent order)
+  double lowest_margin = 0;   // the lowest true level minus its reserve (0 without one)
   // Every goal (the initial plan's, then the arrivals in order).
   std::vector<GoalRecord> goals;
   // With SimOptions::record:
@@ -210,6 +269,16 @@ struct PolicySummary {
   int64_t repairs = 0;
   int64_t repair_failures = 0;
   int32_t hung = 0;                    // missions
+  // Resources (MissionResult's, totals; `resources` false: no mission had any):
+  bool resources = false;
+  int64_t goals_failed_for_resources = 0;
+  int64_t goals_refused_for_resources = 0;
+  int64_t level_reports = 0;
+  int64_t level_report_failures = 0;
+  int32_t ran_out = 0;        // missions
+  int32_t below_zero = 0;     // missions
+  double lowest_margin = 0;   // over the missions
+  std::vector<int32_t> ran_out_missions;
   bool compared = false;               // goals_lost_vs_proactive was measured
   // Mission indices (the first few) of the missions that hung / lost a goal proactive achieved
   // / missed a deadline / took an off-plan end within bounds: to rerun them alone.
@@ -236,6 +305,11 @@ std::string FormatSummary(const std::vector<PolicySummary>& summaries);
 // achieves, missed deadlines, hung missions, off-plan ends (within declared bounds), repairs,
 // errors; then the missions to look at.
 std::string FormatRobustness(const std::vector<PolicySummary>& summaries);
+// The resources table: per model and policy, goals achieved / total, lost that proactive (the
+// as-early-as-possible baseline) achieves, failed and refused for resources, missions that ran
+// out (of which below 0), the lowest true level above the reserve, level reports; then the
+// missions that ran out.
+std::string FormatResources(const std::vector<PolicySummary>& summaries);
 // The same, as CSV with a header line (mission time units, µs).
 std::string FormatSummaryCsv(const std::vector<PolicySummary>& summaries);
 

@@ -4,6 +4,7 @@
 #include <memory>
 #include <utility>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "planner/pddl/load.h"
@@ -27,9 +28,12 @@ replan::EditOptions SimEditOptions() {
 
 absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
                                             const std::string& problem_file,
-                                            const std::vector<planner::ContingentRule>& rules) {
+                                            const std::vector<planner::ContingentRule>& rules,
+                                            const std::vector<planner::ResourceRule>& resources,
+                                            const std::vector<std::string>& safety) {
   absl::StatusOr<planner::Task> task = planner::pddl::LoadTaskFromFiles(domain_file, problem_file);
   if (!task.ok()) return task.status();
+  if (absl::Status st = planner::ApplyResourceRules(*task, resources); !st.ok()) return st;
   PddlMission out;
   out.resolution = task->resolution;
   out.nominal_durations.reserve(task->actions.size());
@@ -50,6 +54,15 @@ absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
   for (planner::Goal& g : out.plan.goals) {
     const bool science = g.fact >= 0 && out.plan.task->facts[g.fact].predicate == "sampled";
     g.policy = science ? planner::Policy::kEarliestStart : planner::Policy::kLatestStart;
+    g.safety = std::find(safety.begin(), safety.end(), g.name) != safety.end();
+  }
+  for (const std::string& literal : safety) {
+    bool found = false;
+    for (const planner::Goal& g : out.plan.goals) found = found || g.name == literal;
+    if (!found) {
+      return absl::NotFoundError(absl::StrCat("safety goal ", literal,
+                                              ": not a goal of the problem ", problem_file));
+    }
   }
   return out;
 }
@@ -90,6 +103,46 @@ EndRepairer ReplanEndRepairer() {
     if (now > editor.now()) {
       absl::StatusOr<replan::EditResult> later = editor.AdvanceTime(now, options);
       if (!later.ok()) return later.status();
+    }
+    Plan out = std::move(editor).TakePlan();
+    out.version = current.version + 1;
+    return out;
+  };
+}
+
+absl::StatusOr<planner::ResourceRule> ParseResourceRule(const std::string& text) {
+  planner::ResourceRule r;
+  r.where = absl::StrCat("--resource ", text);
+  const size_t eq = text.rfind('=');
+  r.fluent = text.substr(0, eq);
+  if (eq != std::string::npos) {
+    const std::string rest = text.substr(eq + 1);
+    const size_t colon = rest.find(':');
+    r.unit = rest.substr(0, colon);
+    if (colon != std::string::npos) {
+      if (!absl::SimpleAtod(rest.substr(colon + 1), &r.reserve)) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            r.where, ": the reserve must be a number (FLUENT[=UNIT[:RESERVE]], e.g. "
+                     "'(battery auv1)=Wh:200')"));
+      }
+      r.has_reserve = true;
+    }
+  }
+  if (r.fluent.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(r.where, ": no fluent"));
+  }
+  return r;
+}
+
+LevelReporter ReplanLevelReporter() {
+  return [](const Plan& current, planner::FluentId fluent, double level,
+            Time at) -> absl::StatusOr<Plan> {
+    replan::Mission editor(current);
+    absl::StatusOr<replan::EditResult> r =
+        editor.ObserveLevel(fluent, level, std::min(at, editor.now()), SimEditOptions());
+    if (!r.ok()) return r.status();
+    if (r->outcome == replan::EditOutcome::kRefused) {
+      return absl::FailedPreconditionError(absl::StrCat("refused: ", r->reason));
     }
     Plan out = std::move(editor).TakePlan();
     out.version = current.version + 1;

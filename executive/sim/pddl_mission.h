@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "executive/sim/mission_sim.h"
+#include "planner/resources.h"
 #include "planner/uncertainty.h"
 
 namespace sextant::executive::sim {
@@ -28,9 +29,17 @@ struct PddlMission {
 // proactive, the others deferred (the paper's set-up; problem files carry no policies).
 // INVALID_ARGUMENT / NOT_FOUND for bad files or rules, FAILED_PRECONDITION when the planner
 // finds no plan.
+// `resources`: the mission's resources (units, reserves: planner/resources.h, as
+// MissionConfig.resources); `safety`: the literals of the problem goals that are safety goals
+// ("(at auv1 surface)": first claim on the reserve), NOT_FOUND naming one no goal has.
 absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
                                             const std::string& problem_file,
-                                            const std::vector<planner::ContingentRule>& rules);
+                                            const std::vector<planner::ContingentRule>& rules,
+                                            const std::vector<planner::ResourceRule>& resources = {},
+                                            const std::vector<std::string>& safety = {});
+
+// "FLUENT[=UNIT[:RESERVE]]" ("(battery auv1)=Wh:200"), as `sextant mission create --resource`.
+absl::StatusOr<planner::ResourceRule> ParseResourceRule(const std::string& text);
 
 // --model contingent without --contingent: every action contingent in [100 (1 - spread),
 // 100 (1 + spread)] percent of its duration, the range the vehicle's uniform draws cover.
@@ -43,6 +52,9 @@ GoalInserter ReplanGoalInserter();
 // (server/plan_reviser.cc ObserveStep): the end observed at max(at, editor's now), then time
 // advanced to `now`, repairing what became overdue; version = current's + 1.
 EndRepairer ReplanEndRepairer();
+// The replanner's handling of a reported level, as sextantd's plan reviser does it
+// (ObserveLevel at min(at, the editor's now)); version = current's + 1.
+LevelReporter ReplanLevelReporter();
 
 }  // namespace sextant::executive::sim
 

@@ -26,3 +26,10 @@ target_compile_definitions(executive_temporal_guard_test PRIVATE
 sextant_test(robustness_test SOURCES robustness_test.cc DEPS sextant_mission_sim_pddl)
 target_compile_definitions(robustness_test PRIVATE
   SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# The simulator on the battery mission (examples/auv-battery, issue 24): the vehicle drains its
+# true battery with noise and reports levels to the replanner; goals failed for resources and
+# missions that ran out are counted against proactive.
+sextant_test(battery_sim_test SOURCES battery_sim_test.cc DEPS sextant_mission_sim_pddl)
+target_compile_definitions(battery_sim_test PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
