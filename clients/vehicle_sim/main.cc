@@ -5,6 +5,13 @@
 // failing chosen steps), and reports the ends back at their true times as
 // observations, following mission time through the stream's clock ticks. When the stream
 // drops it reconnects and resumes from its last sequence number. Exits 0 when the mission ends.
+// Resources (numeric fluents, a battery): the vehicle keeps a true level per resource of the
+// plan (PlanInfo.resources, starting from level_now), draws each step's resource_changes at its
+// start or end times a noise factor (--consumption: exact, uniformly within the mission's
+// contingent_consumption bounds for that action and fluent, or --consumption-spread around
+// nominal for the others; or the worst case), and reports every resource's true level with each
+// end (OBSERVED_LEVEL after the OBSERVED_ENDED in the same request, both at the end's time; the
+// bridge guide, "Resource levels"); --no-levels drains without reporting.
 // Given several --server addresses (an active/standby group sharing one journal), it follows
 // the one that serves: the stream resumes there from the next sequence number and an
 // observation being reported is resent there with the same request id (applied once).
@@ -23,11 +30,13 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <string>
 #include <thread>
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "clients/cli/online_format.h"
 #include "clients/common/connection.h"
 #include "clients/common/connection_flags.h"
@@ -51,9 +60,21 @@ struct Options {
   double spread = 0;
   uint64_t seed = 1;
   std::vector<std::string> fail;  // fail the steps whose label contains one of these
+  // exact: what the plan says each step draws; uniform: an action with a contingent_consumption
+  // rule for the fluent anywhere in [min%, max%] of it, any other within consumption_spread of
+  // it; adversarial: the worst of those (the most drawn, the least given back).
+  std::string consumption = "exact";
+  double consumption_spread = 0;
+  bool levels = true;  // report the true levels with each end
   bool quiet = false;
   int max_reconnects = 50;
   int report_attempts = 5;  // per observation, on UNAVAILABLE / DEADLINE_EXCEEDED
+};
+
+// What one step does to one resource at one of its happenings, as the vehicle drew it.
+struct Amount {
+  std::string fluent;
+  double amount = 0;
 };
 
 struct Running {
@@ -61,6 +82,15 @@ struct Running {
   std::string label;
   int64_t end = 0;
   bool fail = false;
+  std::vector<Amount> at_end;  // charged when the step ends (not when it fails)
+};
+
+// One change of a true level: at `at` (nanoseconds); a start's change at `at` is not in a level
+// measured at `at` (a level at `at` counts the ends at `at`, not the starts dispatched then).
+struct Change {
+  int64_t at = 0;
+  bool start = false;
+  Amount draw;
 };
 
 class Vehicle {
@@ -153,6 +183,8 @@ class Vehicle {
     grpc::Status st = Stub().GetMission(&ctx, r, &resp);
     if (!st.ok()) return st;
     clock_ = MissionClock::Of(resp.mission());
+    consumption_rules_.assign(resp.mission().config().contingent_consumption().begin(),
+                              resp.mission().config().contingent_consumption().end());
     tick_period_ = std::max<int64_t>(1, MissionClock::Ns(resp.mission().tick_period()));
     resolution_ = std::max<int64_t>(1, MissionClock::Ns(resp.mission().time_resolution()));
     return grpc::Status::OK;
@@ -160,6 +192,10 @@ class Vehicle {
 
   void Handle(const v1::MissionEvent& e) {
     now_ = std::max(now_, MissionClock::Ns(e.now()));
+    // Read the plan's resource changes as early as possible: before its first dispatch, and as
+    // soon as a new version is announced (before the starts it dispatches are executed, when
+    // the vehicle is quick enough: see Changes).
+    if (!plan_read_ || e.has_plan_changed()) LoadPlan();
     // Action starts are the dispatches with a duration (min_duration is set for them alone).
     if (e.has_decision() && e.decision().action() == v1::DISPATCH &&
         e.decision().happening() == v1::START && e.decision().has_min_duration() &&
@@ -168,7 +204,15 @@ class Vehicle {
       const int64_t duration = Draw(d);
       const int64_t at = MissionClock::Ns(d.at());
       // Timed from when the server executed the start, which may be an epsilon after this tick.
-      Running r{d.step(), d.label(), at + duration, false};
+      Running r{d.step(), d.label(), at + duration, false, {}};
+      // What the step draws: its start's share now, its end's when it ends.
+      const StepChanges& planned = Changes(d.step(), d.label());
+      for (const Amount& c : planned.start) {
+        changes_.push_back({at, true, {c.fluent, c.amount * Factor(d.label(), c.fluent, c.amount)}});
+      }
+      for (const Amount& c : planned.end) {
+        r.at_end.push_back({c.fluent, c.amount * Factor(d.label(), c.fluent, c.amount)});
+      }
       for (const std::string& f : o_.fail) {
         if (!f.empty() && d.label().find(f) != std::string::npos) {
           r.fail = true;
@@ -204,6 +248,22 @@ class Vehicle {
     o->set_kind(r.fail ? v1::OBSERVED_FAILED : v1::OBSERVED_ENDED);
     o->set_step(r.step);
     *o->mutable_at() = MissionClock::D(r.end);
+    // A failed step's end effects do not happen: nor does its end's draw.
+    if (!r.fail) {
+      for (const Amount& d : r.at_end) changes_.push_back({r.end, false, d});
+    }
+    std::string levels;
+    for (const auto& [fluent, initial] : initial_) {
+      const double level = Level(fluent, r.end);
+      absl::StrAppend(&levels, " ", fluent, " ", absl::StrFormat("%.1f", level), Unit(fluent));
+      if (level < 0) absl::StrAppend(&levels, " (RUN OUT)");
+      if (!o_.levels) continue;
+      v1::Observation* l = req.add_observations();
+      l->set_kind(v1::OBSERVED_LEVEL);
+      l->set_fluent(fluent);
+      l->set_level(level);
+      *l->mutable_at() = MissionClock::D(r.end);
+    }
     // One request id for all the attempts of this report: a retry after a lost answer is
     // answered "already applied" instead of reporting the end twice.
     const std::string request_id = sextant::clients::NewRequestId("vehicle-");
@@ -226,7 +286,9 @@ class Vehicle {
       Log(absl::StrCat(clock_.FormatTime(r.end), " vehicle: ", r.fail ? "FAILED " : "ended ",
                        r.label,
                        result.already_applied ? " (taken by an earlier attempt; not reported twice)"
-                                              : ""));
+                                              : "",
+                       levels.empty() ? "" : (o_.levels ? "; level" : "; level (not reported)"),
+                       levels));
       return;
     }
     Log(absl::StrCat("observation of ", r.label,
@@ -264,6 +326,120 @@ class Vehicle {
     return min * resolution_;
   }
 
+  // What the plan says a step draws (PlanInfo.steps[].resource_changes), as the vehicle last
+  // read it (GetPlan, read again after a plan_changed). The plan lists only happenings still to
+  // come: a start the server executed before the vehicle read the plan is known from an earlier
+  // read of the same step, or of a step of the same action (a repair's new step), or, for the
+  // very first read, already in the level the vehicle starts from (level_now).
+  struct StepChanges {
+    std::vector<Amount> start, end;
+  };
+  const StepChanges& Changes(int32_t step, const std::string& label) {
+    if (plan_stale_ || steps_.count(step) == 0) LoadPlan();
+    StepChanges& c = steps_[step];
+    if (counted_.count(step) != 0) {
+      c.start.clear();  // in the initial level already
+    } else if (!start_known_.count(step)) {
+      auto it = by_label_.find(label);
+      if (it != by_label_.end()) {
+        c.start = it->second;
+      } else if (!initial_.empty()) {
+        Log(absl::StrCat("vehicle: what ", label, " draws at its start is not known (it started "
+                                                  "before the plan was read): not drawn"));
+      }
+    }
+    return c;
+  }
+
+  void LoadPlan() {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    v1::GetPlanRequest req;
+    req.set_mission_id(o_.mission);
+    v1::GetPlanResponse resp;
+    if (grpc::Status st = Stub().GetPlan(&ctx, req, &resp); !st.ok()) {
+      Log(absl::StrCat("cannot read the plan (", st.error_message(),
+                       "): resource changes not read"));
+      return;
+    }
+    plan_stale_ = false;
+    const bool first = initial_.empty() && !plan_read_;
+    plan_read_ = true;
+    for (const v1::StepInfo& s : resp.plan().steps()) {
+      StepChanges& c = steps_[s.id()];
+      StepChanges now;
+      for (const v1::ResourceChangeInfo& r : s.resource_changes()) {
+        (r.at() == v1::END ? now.end : now.start).push_back({r.fluent(), r.amount()});
+      }
+      if (!s.has_started_at()) {
+        c.start = now.start;
+        start_known_.insert(s.id());
+        if (!now.start.empty()) by_label_[s.label()] = now.start;
+      } else if (first) {
+        counted_.insert(s.id());  // its start's change is in level_now
+      }
+      if (!s.has_ended_at()) c.end = now.end;
+    }
+    for (const v1::ResourceInfo& res : resp.plan().resources()) {
+      if (initial_.count(res.fluent()) != 0) continue;  // the vehicle's own level from then on
+      initial_[res.fluent()] = res.level_now();
+      units_[res.fluent()] = res.unit();
+      Log(absl::StrCat("vehicle: ", res.fluent(), " at ", absl::StrFormat("%.1f", res.level_now()),
+                       Unit(res.fluent())));
+    }
+  }
+
+  // The true level of `fluent` at `at`: the ends up to `at` and the starts before it.
+  double Level(const std::string& fluent, int64_t at) const {
+    double level = initial_.at(fluent);
+    for (const Change& c : changes_) {
+      if (c.draw.fluent == fluent && (c.at < at || (c.at == at && !c.start))) {
+        level += c.draw.amount;
+      }
+    }
+    return level;
+  }
+
+  std::string Unit(const std::string& fluent) const {
+    auto it = units_.find(fluent);
+    return it == units_.end() || it->second.empty() ? "" : absl::StrCat(" ", it->second);
+  }
+
+  // The factor the vehicle draws one change with (Options::consumption): the mission's most
+  // specific contingent_consumption rule for the action and fluent (an action's schema before
+  // "*", a named fluent before an empty one), else +-consumption_spread.
+  double Factor(const std::string& label, const std::string& fluent, double amount) {
+    if (o_.consumption == "exact") return 1;
+    const std::string schema = label.substr(label.find('(') + 1, label.find(' ') - label.find('(') - 1);
+    double lo = 1 - o_.consumption_spread, hi = 1 + o_.consumption_spread;
+    int best = -1;
+    for (const v1::ContingentConsumption& rule : consumption_rules_) {
+      if (rule.action() != schema && rule.action() != "*") continue;
+      if (!rule.fluent().empty() && rule.fluent() != fluent) continue;
+      const int rank = (rule.action() == schema ? 2 : 0) + (rule.fluent().empty() ? 0 : 1);
+      if (rank <= best) continue;
+      best = rank;
+      lo = rule.min_percent() / 100;
+      hi = rule.max_percent() / 100;
+    }
+    lo = std::max(lo, 0.0);
+    // The worst case: the most a consumption draws, the least a gain gives back.
+    if (o_.consumption == "adversarial") return amount < 0 ? hi : lo;
+    if (hi <= lo) return lo;
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
+
+  std::vector<v1::ContingentConsumption> consumption_rules_;
+  bool plan_stale_ = true;
+  bool plan_read_ = false;
+  std::map<int32_t, StepChanges> steps_;
+  std::set<int32_t> start_known_;  // steps whose start's changes were read before it started
+  std::set<int32_t> counted_;      // steps that started before the first read (in level_now)
+  std::map<std::string, std::vector<Amount>> by_label_;  // what an action draws at its start
+  std::map<std::string, double> initial_;  // per resource: its true level when first read
+  std::map<std::string, std::string> units_;
+  std::vector<Change> changes_;  // every change the vehicle drew, in the order drawn
+
   std::mt19937_64 rng_;
   MissionClock clock_;
   int64_t now_ = 0;
@@ -298,6 +474,20 @@ int main(int argc, char** argv) {
   app.add_option("--noise", noise, "the same as --durations uniform --spread NOISE")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--seed", o.seed, "random seed")->capture_default_str();
+  app.add_option("--consumption", o.consumption,
+                 "what each step draws from the mission's resources (a battery): exact: as the "
+                 "plan says; uniform: an action with a contingent_consumption rule anywhere in "
+                 "its bounds, any other within --consumption-spread of it (from --seed); "
+                 "adversarial: the worst of those (the most drawn, the least given back)")
+      ->check(CLI::IsMember({"exact", "uniform", "adversarial"}))
+      ->capture_default_str();
+  app.add_option("--consumption-spread", o.consumption_spread,
+                 "0..1: how far a draw without a contingent_consumption rule may run from what "
+                 "the plan says (0.1: +-10%)")
+      ->check(CLI::Range(0.0, 1.0));
+  bool no_levels = false;
+  app.add_flag("--no-levels", no_levels,
+               "drain the resources but report no levels (OBSERVED_LEVEL) with the ends");
   app.add_option("--fail", o.fail, "fail (half way) the steps whose label contains TEXT; repeatable");
   app.add_flag("--quiet", o.quiet, "print nothing");
   app.add_option("--max-reconnects", o.max_reconnects, "consecutive reconnection attempts")
@@ -308,6 +498,7 @@ int main(int argc, char** argv) {
                  "several --server addresses, about 30 s: long enough for a standby to take over)")
       ->check(CLI::Range(1, 50));
   CLI11_PARSE(app, argc, argv);
+  o.levels = !no_levels;
   if (noise >= 0) {
     o.durations = "uniform";
     o.spread = noise;

@@ -1,6 +1,7 @@
 add_subdirectory(cli)
 add_subdirectory(common)
 add_subdirectory(python)
+add_subdirectory(vehicle_sim)
 add_subdirectory(web)
 # The online subcommands against an in-process sextantd.
 if(TARGET sextant AND TARGET sextant_server)
