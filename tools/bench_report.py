@@ -265,8 +265,47 @@ class Targets:
         self.add(issue, target, bench, fmt(value), met, note)
 
 
-def targets(index, figures_summary):
-    """The issue-target table; figures_summary: the simulator summary CSV of scripts/figures.sh."""
+def battery_figures(battery_dir):
+    """Issue 24's benchmark as bench/executive/battery_missions.sh left it in BUILD_DIR/
+    battery-missions: (summary rows, command, "N s, DATE, commit C"), or None."""
+    summary = os.path.join(battery_dir, "summary.csv")
+    command = os.path.join(battery_dir, "command.txt")
+    if not (os.path.exists(summary) and os.path.exists(command)):
+        return None
+    with open(summary, newline="") as f:
+        rows = list(csv.DictReader(f))
+    lines = open(command).read().splitlines() + ["", ""]
+    return rows, lines[0], lines[1]
+
+
+def battery_section(battery_dir):
+    """The per-policy table of the battery missions (issue 24), with the command and date."""
+    got = battery_figures(battery_dir)
+    if got is None:
+        return []
+    rows, command, when = got
+    text = ["### Battery missions (issue 24, `bench/executive/battery_missions.sh`)", "",
+            "    " + command, "",
+            "Run: %s. Per policy: goals achieved of all; goals lost that proactive (the "
+            "as-early-as-possible baseline) achieves in the same mission; goals failed (admitted, "
+            "then failed) and refused with the battery in their reason; missions that ran out (a "
+            "true level below 0, or below the 200 Wh reserve while the plan had not released it "
+            "for the safety goal), of which below 0; the lowest true level minus the reserve over "
+            "the missions; level reports." % when, "",
+            "| policy | missions | achieved | lost vs proactive | failed for battery | refused for "
+            "battery | ran out | below 0 | lowest margin | levels |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        text.append("| `%s` | %s | %s / %s | %s | %s | %s | %s | %s | %.1f Wh | %s |" % (
+            r["policy"], r["missions"], r["achieved"], r["goals_total"], r["lost_vs_proactive"],
+            r["failed_for_resources"], r["refused_for_resources"], r["ran_out"], r["below_zero"],
+            float(r["lowest_margin"] or 0), r["level_reports"]))
+    return text + [""]
+
+
+def targets(index, figures_summary, battery_dir=""):
+    """The issue-target table; figures_summary: the simulator summary CSV of scripts/figures.sh;
+    battery_dir: bench/executive/battery_missions.sh's output (issue 24)."""
     t = Targets()
     # Issue 2: the STN.
     add10k = find(index, r"BM_Add/10000(/.*)?")
@@ -497,6 +536,26 @@ def targets(index, figures_summary):
         t.add("13", "executive tick on contingent plans against today's (no target; the DC "
               "recomputation after each execution)", "dispatch_dc_bench RunToEnd/*/paper",
               "; ".join(ticks), "report", "policy `paper`, whole missions, contingent vs today")
+    # Issue 24: the battery missions, from bench/executive/battery_missions.sh's last run in the
+    # same build dir (not a Google Benchmark: the mission simulator).
+    battery = battery_figures(battery_dir) if battery_dir else None
+    if battery:
+        rows, command, when = battery
+        note = "from `bench/executive/battery_missions.sh` (section below), run %s" % when
+        t.add("24", "500 noisy missions per policy: 0 missions that run out of battery under the "
+              "declared bounds", "bench/executive/battery_missions.sh",
+              "; ".join("%s %s of %s" % (r["policy"], r["ran_out"], r["missions"]) for r in rows),
+              all(int(r["ran_out"]) == 0 for r in rows) and
+              all(int(r["missions"]) >= 500 for r in rows), note)
+        t.add("24", "0 goals lost that the baseline (proactive) achieves",
+              "bench/executive/battery_missions.sh",
+              "; ".join("%s %s" % (r["policy"], r["lost_vs_proactive"]) for r in rows),
+              all(int(r["lost_vs_proactive"] or 0) == 0 for r in rows) and
+              all(int(r["missions"]) >= 500 for r in rows), note)
+    else:
+        t.add("24", "500 noisy battery missions per policy: 0 run out, 0 goals lost that the "
+              "baseline achieves", "bench/executive/battery_missions.sh", "–", None,
+              "run bench/executive/battery_missions.sh with this build dir")
     text = ["| issue | target | benchmark | measured in this report | verdict |",
             "|---|---|---|---|---|"] + t.rows
     met = sum(1 for r in t.rows if "| **met**" in r)
@@ -577,9 +636,10 @@ def main():
             "admissions, of loopback RPCs) are judged on wall time, load included. The ratios "
             "compare figures measured in the same run, side by side.", ""]
     index = by_name(all_rows)
+    battery_dir = os.path.join(os.path.dirname(os.path.abspath(src)), "battery-missions")
     target_text, met, not_met, unmeasured, reported = targets(
         index, os.path.join(os.path.dirname(os.path.abspath(src)), "figures-data",
-                            "missions-summary.csv"))
+                            "missions-summary.csv"), battery_dir)
     text += ["## Issue targets", "",
              "Each target of the issues' benchmark sections, checked against the figures of this "
              "report: %d met, %d not met, %d not measured here; %d figures without a target are "
@@ -597,6 +657,7 @@ def main():
                  "this build's `bench-json`): %s. Run `tools/bench_report.sh` without `--only` "
                  "to include them." % ", ".join("`%s`" % t for t in never), ""]
     text += ["## Every benchmark", ""]
+    text += battery_section(battery_dir)
     for n in names:
         text += ["### `%s`" % n, ""]
         for r in runs[n]:
