@@ -369,7 +369,11 @@ class Vehicle {
       StepChanges& c = steps_[s.id()];
       StepChanges now;
       for (const v1::ResourceChangeInfo& r : s.resource_changes()) {
-        (r.at() == v1::END ? now.end : now.start).push_back({r.fluent(), r.amount()});
+        // What the domain says the step draws (nominal_amount): the plan counts a contingent
+        // consumption at its most (`amount`); a server before nominal_amount sends only that.
+        const double nominal =
+            r.nominal_amount() != 0 || r.least_amount() != 0 ? r.nominal_amount() : r.amount();
+        (r.at() == v1::END ? now.end : now.start).push_back({r.fluent(), nominal});
       }
       if (!s.has_started_at()) {
         c.start = now.start;

@@ -268,7 +268,7 @@ int main(int argc, char** argv) {
     }
     const std::vector<sextant::planner::ContingentRule> none;
     auto planned = sim::PlanPddlMission(domain, problem, m == "contingent" ? rules : none,
-                                        resources, safety_goals);
+                                        resources, safety_goals, options.consumption_rules);
     if (!planned.ok()) {
       std::fprintf(stderr, "%s\n", std::string(planned.status().message()).c_str());
       return 1;

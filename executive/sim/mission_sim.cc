@@ -216,6 +216,7 @@ absl::StatusOr<ConsumptionRule> ParseConsumptionRule(std::string_view text) {
   };
   if (parts.size() != 3 && parts.size() != 4) return bad("wrong number of fields");
   ConsumptionRule r;
+  r.where = absl::StrCat("--contingent-consumption ", std::string(text));
   r.action = parts[0];
   if (r.action.empty()) return bad("no action");
   if (parts.size() == 4) r.fluent = parts[1];
@@ -368,7 +369,14 @@ absl::StatusOr<MissionResult> RunMission(const SimOptions& options, std::string_
     const int32_t occurrence = happenings[key]++;
     for (planner::FluentId f : resources) {
       if (after[f] == levels[f]) continue;
-      const double planned = after[f] - levels[f];
+      // What the domain says the happening draws: a plan made with consumption rules counts a
+      // decrease at its most (Task::consumption_spread), the vehicle draws around the nominal.
+      double planned = after[f] - levels[f];
+      for (const planner::Task::ConsumptionSpread& c : p.task->consumption_spread) {
+        if (planned < 0 && c.action == s.action && c.fluent == f && c.most > 0) {
+          planned /= c.most;
+        }
+      }
       const double factor = DrawConsumptionFactor(
           options.consumption_rules, a.schema, fluent_names[f], planned, options.consumption,
           options.consumption_spread,

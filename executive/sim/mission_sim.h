@@ -29,6 +29,7 @@
 #include "absl/status/statusor.h"
 #include "executive/executive.h"
 #include "executive/sim/auv_plans.h"
+#include "planner/resources.h"
 
 namespace sextant::executive::sim {
 
@@ -84,12 +85,11 @@ double DrawUnit(uint64_t seed, int32_t mission, std::string_view label, int32_t 
 //     gives back.
 // The unit draw is DrawUnit of the step's label with the happening and the fluent, so every
 // policy sees the same consumption.
-struct ConsumptionRule {
-  std::string action;  // a schema ("go") or "*"
-  std::string fluent;  // "(battery auv1)"; empty: every fluent
-  double min_percent = 100;
-  double max_percent = 100;
-};
+// The rules are MissionConfig.contingent_consumption's (planner::ConsumptionRule: action, a
+// schema or "*"; fluent, empty for every fluent; min_percent, max_percent); a plan planned with
+// them (planner::ApplyConsumptionRules) counts each decrease at its most, and the vehicle draws
+// from the domain's nominal amount (Task::consumption_spread says by how much the plan scaled it).
+using ConsumptionRule = planner::ConsumptionRule;
 // "ACTION:MIN:MAX" or "ACTION:FLUENT:MIN:MAX" (go:90:120, "go:(battery auv1):90:120", *:95:110),
 // percentages 0 < MIN <= 100 <= MAX <= 1000 (MissionConfig.contingent_consumption's bounds).
 absl::StatusOr<ConsumptionRule> ParseConsumptionRule(std::string_view text);

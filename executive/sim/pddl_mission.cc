@@ -30,9 +30,12 @@ absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
                                             const std::string& problem_file,
                                             const std::vector<planner::ContingentRule>& rules,
                                             const std::vector<planner::ResourceRule>& resources,
-                                            const std::vector<std::string>& safety) {
+                                            const std::vector<std::string>& safety,
+                                            const std::vector<planner::ConsumptionRule>&
+                                                consumption) {
   absl::StatusOr<planner::Task> task = planner::pddl::LoadTaskFromFiles(domain_file, problem_file);
   if (!task.ok()) return task.status();
+  if (absl::Status st = planner::ApplyConsumptionRules(*task, consumption); !st.ok()) return st;
   if (absl::Status st = planner::ApplyResourceRules(*task, resources); !st.ok()) return st;
   PddlMission out;
   out.resolution = task->resolution;

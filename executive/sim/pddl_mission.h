@@ -31,12 +31,16 @@ struct PddlMission {
 // finds no plan.
 // `resources`: the mission's resources (units, reserves: planner/resources.h, as
 // MissionConfig.resources); `safety`: the literals of the problem goals that are safety goals
-// ("(at auv1 surface)": first claim on the reserve), NOT_FOUND naming one no goal has.
+// ("(at auv1 surface)": first claim on the reserve), NOT_FOUND naming one no goal has;
+// `consumption`: MissionConfig.contingent_consumption (planner::ApplyConsumptionRules, before
+// the reserves, as sextantd does): the plan counts each decrease at its most.
 absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
                                             const std::string& problem_file,
                                             const std::vector<planner::ContingentRule>& rules,
                                             const std::vector<planner::ResourceRule>& resources = {},
-                                            const std::vector<std::string>& safety = {});
+                                            const std::vector<std::string>& safety = {},
+                                            const std::vector<planner::ConsumptionRule>&
+                                                consumption = {});
 
 // "FLUENT[=UNIT[:RESERVE]]" ("(battery auv1)=Wh:200"), as `sextant mission create --resource`.
 absl::StatusOr<planner::ResourceRule> ParseResourceRule(const std::string& text);

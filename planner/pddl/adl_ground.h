@@ -46,6 +46,12 @@ using LiteralOracle = std::function<LiteralValue(const Literal&, const std::vect
 struct ConditionalEffect {
   Dnf condition;
   std::vector<GroundLit> effects;
+  // The fluent facts the written `when` conditions mention (VAL's mutex rule,
+  // planner/plan/README.md), `when` their time (a When), `positive` unused: `fired` are read
+  // only where the effects happen (a condition checked at the happening of its effects: VAL
+  // reads it only when it holds there), `always` at start whatever the outcome (a PDDL 2.1
+  // `(when (at start c) (at end e))`). Sorted, unique.
+  std::vector<GroundLit> fired_mentions, always_mentions;
 };
 
 // The conjunction of two conjunctions, or false (nullopt-like: returns false) if inconsistent.
@@ -69,10 +75,25 @@ class AdlGrounder {
   void VisitAdds(const EffectTree& t, int time, std::vector<ObjectId>* binding,
                  const std::function<void(const Literal&, const std::vector<ObjectId>&)>& visit);
 
+  // Every fluent fact the formula mentions, as VAL grounds it: quantifiers expanded over the
+  // objects, nothing decided away (a literal under an implication whose antecedent is
+  // statically false counts); facts the grounder never met are left out. Appended to `out`
+  // as literals at `when`.
+  void Mentions(const Formula& f, When when, std::vector<ObjectId>* binding, std::vector<GroundLit>* out);
+  // Calls `visit(literal, binding)` for every literal of the formula, quantifiers expanded
+  // (what Mentions reads, before the facts have ids).
+  void VisitLiterals(const Formula& f, std::vector<ObjectId>* binding,
+                     const std::function<void(const Literal&, const std::vector<ObjectId>&)>& visit);
+  // The same for an effect tree: `effect` for its effect literals, `condition` for the literals
+  // of its `when` conditions.
+  void VisitEffectLiterals(const EffectTree& t, std::vector<ObjectId>* binding,
+                           const std::function<void(const Literal&, const std::vector<ObjectId>&)>& effect,
+                           const std::function<void(const Literal&, const std::vector<ObjectId>&)>& condition);
   // The formula as a Dnf over reachable fluent facts, each literal at `when`.
   absl::StatusOr<Dnf> ToDnf(const Formula& f, When when, std::vector<ObjectId>* binding);
   // The effects of `t`, grouped by condition (the unconditional ones under {{}}), appended to
-  // `out`. Effects on facts the grounder never reached are left out (vacuous deletes).
+  // `out`. Deletes of facts that are never true are kept when the grounder has met the fact
+  // (they still meet VAL's mutex rule); other effects on facts it never reached are left out.
   absl::Status Expand(const EffectTree& t, std::vector<ObjectId>* binding, std::vector<ConditionalEffect>* out);
 
   absl::StatusOr<Dnf> And(const Dnf& a, const Dnf& b) const;
@@ -85,7 +106,8 @@ class AdlGrounder {
   // stops when it returns false and returns false then.
   bool ForEachAssignment(const std::vector<int32_t>& vars, size_t i, std::vector<ObjectId>* binding,
                          const std::function<bool()>& body);
-  absl::Status ExpandUnder(const EffectTree& t, const Dnf& condition, std::vector<ObjectId>* binding,
+  absl::Status ExpandUnder(const EffectTree& t, const Dnf& condition, const std::vector<GroundLit>& fired,
+                           const std::vector<GroundLit>& always, std::vector<ObjectId>* binding,
                            std::vector<ConditionalEffect>* out);
 
   const TypeTable& types_;

@@ -16,7 +16,11 @@ namespace {
 
 const std::string kBattery = std::string(SEXTANT_EXAMPLES_DIR) + "/auv-battery/";
 
-SimOptions BatteryScenario(int32_t missions) {
+ConsumptionRule Rule(const std::string& action, const std::string& fluent, double min,
+                     double max);
+
+// `declared`: the mission's contingent_consumption, planned with (the plan counts the most).
+SimOptions BatteryScenario(int32_t missions, const std::vector<ConsumptionRule>& declared = {}) {
   planner::ResourceRule battery;
   battery.where = "test";
   battery.fluent = "(battery auv1)";
@@ -24,7 +28,7 @@ SimOptions BatteryScenario(int32_t missions) {
   battery.has_reserve = true;
   battery.reserve = 200;
   auto planned = PlanPddlMission(kBattery + "domain.pddl", kBattery + "mission-12h.pddl", {},
-                                 {battery}, {"(at auv1 surface)"});
+                                 {battery}, {"(at auv1 surface)"}, declared);
   EXPECT_TRUE(planned.ok()) << planned.status();
   SimOptions o;
   if (!planned.ok()) return o;
@@ -45,7 +49,19 @@ SimOptions BatteryScenario(int32_t missions) {
   g.args = {"vent1"};
   g.policy = Policy::kEarliestStart;
   o.scheduled_goals.emplace_back(210 * o.resolution, g);
+  o.consumption_rules = declared;
   return o;
+}
+
+ConsumptionRule Rule(const std::string& action, const std::string& fluent, double min,
+                     double max) {
+  ConsumptionRule r;
+  r.where = "test";
+  r.action = action;
+  r.fluent = fluent;
+  r.min_percent = min;
+  r.max_percent = max;
+  return r;
 }
 
 TEST(BatterySim, ConsumptionRules) {
@@ -63,9 +79,8 @@ TEST(BatterySim, ConsumptionRules) {
     EXPECT_FALSE(x.ok()) << bad;
     EXPECT_NE(x.status().message().find(bad), std::string_view::npos) << x.status();
   }
-  const std::vector<ConsumptionRule> rules = {{"*", "", 95, 105},
-                                              {"go", "", 90, 120},
-                                              {"go", "(battery auv1)", 80, 150}};
+  const std::vector<ConsumptionRule> rules = {Rule("*", "", 95, 105), Rule("go", "", 90, 120),
+                                              Rule("go", "(battery auv1)", 80, 150)};
   // The most specific rule: the schema and the fluent, then the schema, then "*".
   EXPECT_DOUBLE_EQ(DrawConsumptionFactor(rules, "go", "(battery auv1)", -10,
                                          Durations::kAdversarial, 0, 0.5),
@@ -119,7 +134,7 @@ TEST(BatterySim, HungryTransitsFailGoalsForTheBatteryAndTheVehicleStillComesHome
   // home, on the reserve (released for it: not a run-out).
   SimOptions o = BatteryScenario(1);
   o.consumption = Durations::kAdversarial;
-  o.consumption_rules = {{"go", "", 100, 115}};
+  o.consumption_rules = {Rule("go", "", 100, 115)};
   auto r = RunMission(o, "paper", 0, ReplanGoalInserter());
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_GT(r->level_reports, 0);
@@ -144,7 +159,7 @@ TEST(BatterySim, WithoutLevelReportsThePlanSpendsTheReserve) {
   // and pursues every goal, and the true battery falls below the reserve: the mission ran out.
   SimOptions o = BatteryScenario(1);
   o.consumption = Durations::kAdversarial;
-  o.consumption_rules = {{"go", "", 100, 115}};
+  o.consumption_rules = {Rule("go", "", 100, 115)};
   o.report_level = nullptr;
   auto r = RunMission(o, "paper", 0, ReplanGoalInserter());
   ASSERT_TRUE(r.ok()) << r.status();
@@ -152,6 +167,31 @@ TEST(BatterySim, WithoutLevelReportsThePlanSpendsTheReserve) {
   EXPECT_EQ(r->goals_failed_for_resources, 0);
   EXPECT_TRUE(r->ran_out);
   EXPECT_LT(r->lowest_margin, 0);
+}
+
+TEST(BatterySim, DeclaredBoundsAreNeverRunOutOf) {
+  // The mission declares that a transit draws 90-115% of its energy and a sample 90-130%; the
+  // plan counts the most, the vehicle draws anywhere in the bounds or always the most: it never
+  // runs out, and the levels it reports above the plan's count need no repair.
+  const std::vector<ConsumptionRule> declared = {Rule("go", "", 90, 115),
+                                                 Rule("sample", "", 90, 130)};
+  for (Durations draws : {Durations::kUniform, Durations::kAdversarial}) {
+    SCOPED_TRACE(DurationsName(draws));
+    SimOptions o = BatteryScenario(3, declared);
+    o.consumption = draws;
+    auto s = RunSimulation(o, {"paper", "proactive", "deferred"}, ReplanGoalInserter());
+    ASSERT_TRUE(s.ok()) << s.status();
+    for (const PolicySummary& p : *s) {
+      SCOPED_TRACE(p.policy);
+      EXPECT_EQ(p.ran_out, 0);
+      EXPECT_EQ(p.below_zero, 0);
+      EXPECT_GE(p.lowest_margin, 0);
+      EXPECT_EQ(p.goals_failed_for_resources, 0);
+      EXPECT_EQ(p.goals_lost_vs_proactive, 0);
+      EXPECT_GT(p.level_reports, 0);
+      EXPECT_EQ(p.errors, 0);
+    }
+  }
 }
 
 }  // namespace
