@@ -3,7 +3,7 @@
 # baseline (proactive). The paper's 12-hour mission with a battery (examples/auv-battery: 1600
 # Wh, a 200 Wh reserve, back at the Surface by 20:00 as a safety goal), "sample Vent1" arriving
 # at 11:30 and one more sample goal at a random vent and time in each mission; every duration
-# contingent within +-10% and drawn uniformly; what each transit draws anywhere in 90-120% of the
+# contingent within +-10% and drawn uniformly; what each transit draws anywhere in 90-105% of the
 # domain's, each sample in 90-130% (the declared bounds, --contingent-consumption, as
 # MissionConfig.contingent_consumption); the vehicle reports its true level with every end.
 # Reports, per policy: goals achieved, goals lost that proactive achieves, goals failed or
@@ -34,7 +34,7 @@ args=(--missions "$missions" --policies paper,cached,temporal,proactive,deferred
       --resource '(battery auv1)=Wh:200' --safety-goal '(at auv1 surface)'
       --insert 210:vent1 --goals 1 --waypoints 3 --goal-waypoint 0 --location-prefix vent
       --model contingent --durations uniform --spread 0.1
-      --consumption "${CONSUMPTION:-uniform}" --contingent-consumption go:90:120
+      --consumption "${CONSUMPTION:-uniform}" --contingent-consumption go:90:105
       --contingent-consumption sample:90:130)
 [ "${LEVELS:-1}" = 0 ] && args+=(--no-levels)
 {

@@ -7,9 +7,10 @@
 // drops it reconnects and resumes from its last sequence number. Exits 0 when the mission ends.
 // Resources (numeric fluents, a battery): the vehicle keeps a true level per resource of the
 // plan (PlanInfo.resources, starting from level_now), draws each step's resource_changes at its
-// start or end times a noise factor (--consumption: exact, uniformly within the mission's
-// contingent_consumption bounds for that action and fluent, or --consumption-spread around
-// nominal for the others; or the worst case), and reports every resource's true level with each
+// start or end (their nominal_amount: what the domain says) times a noise factor
+// (--consumption: exact, uniformly within the mission's contingent_consumption bounds for that
+// action and fluent, or --consumption-spread around nominal for the others; or the worst case),
+// and reports every resource's true level with each
 // end (OBSERVED_LEVEL after the OBSERVED_ENDED in the same request, both at the end's time; the
 // bridge guide, "Resource levels"); --no-levels drains without reporting.
 // Given several --server addresses (an active/standby group sharing one journal), it follows
@@ -60,9 +61,10 @@ struct Options {
   double spread = 0;
   uint64_t seed = 1;
   std::vector<std::string> fail;  // fail the steps whose label contains one of these
-  // exact: what the plan says each step draws; uniform: an action with a contingent_consumption
-  // rule for the fluent anywhere in [min%, max%] of it, any other within consumption_spread of
-  // it; adversarial: the worst of those (the most drawn, the least given back).
+  // Around what the domain says each step draws (resource_changes' nominal_amount): exact: that;
+  // uniform: a consumption with a contingent_consumption rule for the action and fluent anywhere
+  // in [min%, max%] of it, any other change within consumption_spread of it; adversarial: the
+  // worst of those (the most drawn, the least given back).
   std::string consumption = "exact";
   double consumption_spread = 0;
   bool levels = true;  // report the true levels with each end
@@ -418,6 +420,7 @@ class Vehicle {
     double lo = 1 - o_.consumption_spread, hi = 1 + o_.consumption_spread;
     int best = -1;
     for (const v1::ContingentConsumption& rule : consumption_rules_) {
+      if (amount > 0) break;  // the rules bound consumption only (a recharge is as stated)
       if (rule.action() != schema && rule.action() != "*") continue;
       if (!rule.fluent().empty() && rule.fluent() != fluent) continue;
       const int rank = (rule.action() == schema ? 2 : 0) + (rule.fluent().empty() ? 0 : 1);
@@ -479,15 +482,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--seed", o.seed, "random seed")->capture_default_str();
   app.add_option("--consumption", o.consumption,
-                 "what each step draws from the mission's resources (a battery): exact: as the "
-                 "plan says; uniform: an action with a contingent_consumption rule anywhere in "
-                 "its bounds, any other within --consumption-spread of it (from --seed); "
-                 "adversarial: the worst of those (the most drawn, the least given back)")
+                 "what each step draws from the mission's resources (a battery), around what the "
+                 "domain says (resource_changes' nominal_amount): exact: that; uniform: a "
+                 "consumption with a contingent_consumption rule anywhere in its bounds, any "
+                 "other change within --consumption-spread of it (from --seed); adversarial: the "
+                 "worst of those (the most drawn, the least given back)")
       ->check(CLI::IsMember({"exact", "uniform", "adversarial"}))
       ->capture_default_str();
   app.add_option("--consumption-spread", o.consumption_spread,
                  "0..1: how far a draw without a contingent_consumption rule may run from what "
-                 "the plan says (0.1: +-10%)")
+                 "the domain says (0.1: +-10%)")
       ->check(CLI::Range(0.0, 1.0));
   bool no_levels = false;
   app.add_flag("--no-levels", no_levels,

@@ -239,6 +239,7 @@ double DrawConsumptionFactor(const std::vector<ConsumptionRule>& rules, std::str
   double lo = 1 - spread, hi = 1 + spread;
   int best = -1;
   for (const ConsumptionRule& r : rules) {
+    if (amount > 0) break;  // the rules bound consumption only (a recharge is as stated)
     if (r.action != schema && r.action != "*") continue;
     if (!r.fluent.empty() && r.fluent != fluent) continue;
     const int rank = (r.action == schema ? 2 : 0) + (r.fluent.empty() ? 0 : 1);

@@ -78,9 +78,9 @@ double DrawUnit(uint64_t seed, int32_t mission, std::string_view label, int32_t 
 // action step it applies the action's numeric effects (what the domain says the happening
 // draws) times a factor (SimOptions::consumption):
 //   kExact: 1;
-//   kUniform: uniform in [min%, max%] of the most specific ConsumptionRule for the action and
-//     fluent (an action's schema before "*", a named fluent before an empty one; the mission's
-//     contingent_consumption), or in [1 - spread, 1 + spread] for the others;
+//   kUniform: a decrease uniform in [min%, max%] of the most specific ConsumptionRule for the
+//     action and fluent (an action's schema before "*", a named fluent before an empty one; the
+//     mission's contingent_consumption), any other change in [1 - spread, 1 + spread];
 //   kAdversarial: the worst of that range: the most a consumption draws, the least a gain
 //     gives back.
 // The unit draw is DrawUnit of the step's label with the happening and the fluent, so every

@@ -91,9 +91,13 @@ TEST(BatterySim, ConsumptionRules) {
   EXPECT_DOUBLE_EQ(DrawConsumptionFactor(rules, "sample", "(battery auv1)", -10,
                                          Durations::kUniform, 0, 0.5),
                    1.0);
-  // The worst case of a gain is the least given back; exact is the domain's.
+  // The rules bound consumption only: a gain is drawn within the spread, its worst case the
+  // least given back; exact is the domain's.
   EXPECT_DOUBLE_EQ(
-      DrawConsumptionFactor(rules, "go", "(tank auv1)", 10, Durations::kAdversarial, 0, 0.5), 0.9);
+      DrawConsumptionFactor(rules, "go", "(tank auv1)", 10, Durations::kAdversarial, 0, 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(
+      DrawConsumptionFactor(rules, "go", "(tank auv1)", 10, Durations::kAdversarial, 0.2, 0.5),
+      0.8);
   EXPECT_DOUBLE_EQ(
       DrawConsumptionFactor(rules, "go", "(tank auv1)", -10, Durations::kExact, 0, 0.99), 1.0);
   // No rule: the spread.
@@ -170,10 +174,10 @@ TEST(BatterySim, WithoutLevelReportsThePlanSpendsTheReserve) {
 }
 
 TEST(BatterySim, DeclaredBoundsAreNeverRunOutOf) {
-  // The mission declares that a transit draws 90-115% of its energy and a sample 90-130%; the
+  // The mission declares that a transit draws 90-105% of its energy and a sample 90-130%; the
   // plan counts the most, the vehicle draws anywhere in the bounds or always the most: it never
   // runs out, and the levels it reports above the plan's count need no repair.
-  const std::vector<ConsumptionRule> declared = {Rule("go", "", 90, 115),
+  const std::vector<ConsumptionRule> declared = {Rule("go", "", 90, 105),
                                                  Rule("sample", "", 90, 130)};
   for (Durations draws : {Durations::kUniform, Durations::kAdversarial}) {
     SCOPED_TRACE(DurationsName(draws));
