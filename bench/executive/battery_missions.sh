@@ -18,8 +18,8 @@
 # quotes them in docs/benchmarks.md); exits 1 when a
 # mission ran out or a goal was lost that proactive achieves (the issue's targets), 0 otherwise.
 # 500 missions take about 30 s on a shared 2-core machine; the ctests battery_missions_smoke
-# (10 missions, report only) and battery_missions_exact (50, exact consumption, checked) run
-# fewer.
+# (10 missions, report only) and battery_missions_worst (50, every draw the most declared,
+# checked) run fewer.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 build="$(cd "${1:-$root/build}" && pwd)"

@@ -416,7 +416,8 @@ class Vehicle {
   // "*", a named fluent before an empty one), else +-consumption_spread.
   double Factor(const std::string& label, const std::string& fluent, double amount) {
     if (o_.consumption == "exact") return 1;
-    const std::string schema = label.substr(label.find('(') + 1, label.find(' ') - label.find('(') - 1);
+    const size_t from = label.find('(') + 1;  // "(go auv1 surface vent1)": "go"
+    const std::string schema = label.substr(from, label.find_first_of(" )", from) - from);
     double lo = 1 - o_.consumption_spread, hi = 1 + o_.consumption_spread;
     int best = -1;
     for (const v1::ContingentConsumption& rule : consumption_rules_) {

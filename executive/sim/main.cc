@@ -98,8 +98,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> consumption_rules;
   app.add_option("--contingent-consumption", consumption_rules,
                  "ACTION[:FLUENT]:MIN%:MAX%: what the action draws lies in that range of the "
-                 "domain's (go:90:120, 'go:(battery auv1):90:120', * for every action; as "
-                 "MissionConfig.contingent_consumption); repeatable")
+                 "domain's (go:90:105, 'go:(battery auv1):90:105', * for every action; as "
+                 "MissionConfig.contingent_consumption: the plan counts the most); repeatable")
       ->type_name("RULE");
   std::vector<std::string> resource_texts;
   app.add_option("--resource", resource_texts,

@@ -35,14 +35,15 @@ target_compile_definitions(battery_sim_test PRIVATE
   SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 # bench/executive/battery_missions.sh (issue 24's benchmark, 500 missions per policy) on a few
-# missions: it runs and reports (10 missions); with exact consumption its targets hold (50).
+# missions: it runs and reports (10 missions); with every draw the most the mission declares,
+# its targets hold (50).
 if(TARGET sextant-mission-sim)
   add_test(NAME battery_missions_smoke
            COMMAND ${PROJECT_SOURCE_DIR}/bench/executive/battery_missions.sh ${CMAKE_BINARY_DIR} 10)
   set_tests_properties(battery_missions_smoke PROPERTIES TIMEOUT 60 ENVIRONMENT "CHECK=0"
     PASS_REGULAR_EXPRESSION "proactive +ran out [0-9]+ of 10 missions")
-  add_test(NAME battery_missions_exact
+  add_test(NAME battery_missions_worst
            COMMAND ${PROJECT_SOURCE_DIR}/bench/executive/battery_missions.sh ${CMAKE_BINARY_DIR} 50)
-  set_tests_properties(battery_missions_exact PROPERTIES TIMEOUT 60 ENVIRONMENT
-    "CONSUMPTION=exact" PASS_REGULAR_EXPRESSION "targets met")
+  set_tests_properties(battery_missions_worst PROPERTIES TIMEOUT 60 ENVIRONMENT
+    "CONSUMPTION=adversarial" PASS_REGULAR_EXPRESSION "targets met")
 endif()

@@ -28,11 +28,7 @@ from support import Sextantd  # noqa: E402
 EXPERIMENT = os.path.join(support.EXAMPLES, "auv", "experiment-200.textproto")
 
 
-def tool(name):
-    path = os.environ.get(name, "")
-    if not path or not os.access(path, os.X_OK):
-        raise unittest.SkipTest(f"set {name} (CTest does)")
-    return path
+tool = support.tool
 
 
 def free_port():

@@ -34,6 +34,14 @@ def sextantd_path() -> str:
     return path
 
 
+def tool(name: str) -> str:
+    """The program named by environment variable `name` (CTest sets it), or skip the test."""
+    path = os.environ.get(name, "")
+    if not path or not os.access(path, os.X_OK):
+        raise unittest.SkipTest(f"set {name} (CTest does)")
+    return path
+
+
 def read(path: str) -> str:
     with open(path, encoding="utf-8") as f:
         return f.read()

@@ -41,11 +41,7 @@ except ImportError:  # the build tree's package (target sextant_python_client), 
 BATTERY = os.path.join(support.EXAMPLES, "auv-battery", "mission-12h.textproto")
 
 
-def tool(name):
-    path = os.environ.get(name, "")
-    if not path or not os.access(path, os.X_OK):
-        raise unittest.SkipTest(f"set {name} (CTest does)")
-    return path
+tool = support.tool
 
 
 class VehicleBatteryTest(unittest.TestCase):
@@ -167,16 +163,18 @@ class VehicleBatteryTest(unittest.TestCase):
         self.assert_home(mission, plan)
 
     def test_declared_bounds_at_their_worst(self):
-        # MissionConfig.contingent_consumption: a transit draws 100-110% of its energy; the
+        # MissionConfig.contingent_consumption: a transit draws 100-105% of its energy; the
         # vehicle takes the most (adversarial), a sample (no rule, no spread) exactly its 44 Wh.
         log, events, mission, plan = self.run_mission(
             "--consumption", "adversarial",
             extra_config='contingent_consumption { action: "go" min_percent: 100 '
-                         'max_percent: 110 }')
+                         'max_percent: 105 }')
         levels = [float(r["observation"]["level"]) for r in self.level_reports(events)]
-        # 1360 Wh read (the first transit's propulsion already charged, as planned), then its
-        # hotel load 60 x 1.1; Vent2 (325 x 1.1); the sample; back to Vent1 and the Surface.
-        expected = [1294, 936.5, 892.5, 535, 205]
+        # The plan counts every transit at 105% too: 1348 Wh read (the first transit's
+        # propulsion, 240 x 1.05, charged as counted), then its hotel load 60 x 1.05; Vent2
+        # (325 x 1.05); the sample's 44 Wh; back to Vent1 (325 x 1.05) and the Surface (300 x
+        # 1.05): 43.5 Wh above the reserve, as the plan said.
+        expected = [1285, 943.75, 899.75, 558.5, 243.5]
         self.assertEqual(len(levels), len(expected), log)
         for got, want in zip(levels, expected):
             self.assertAlmostEqual(got, want, places=6, msg=log)
