@@ -87,9 +87,9 @@ int main(int argc, char** argv) {
   std::string consumption = "exact";
   app.add_option("--consumption", consumption,
                  "what the vehicle draws from the resources (a numeric domain): exact (as the "
-                 "domain says), uniform (an action with a --contingent-consumption rule anywhere "
-                 "in its bounds, any other within --consumption-spread), adversarial (the worst "
-                 "of those: the most drawn, the least given back)")
+                 "domain says), uniform (a consumption with a --contingent-consumption rule "
+                 "anywhere in its bounds, any other change within --consumption-spread), "
+                 "adversarial (the worst of those: the most drawn, the least given back)")
       ->check(CLI::IsMember({"exact", "uniform", "adversarial"}));
   app.add_option("--consumption-spread", options.consumption_spread,
                  "0 to 1: how far a draw without a --contingent-consumption rule may run from "
