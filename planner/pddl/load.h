@@ -18,7 +18,8 @@
 // Refused, with "file:line:col: unsupported feature: ..." (absl::StatusCode::kUnimplemented):
 // instantaneous :action (write it as a durative action), numeric effects (increase, decrease,
 // assign, ...), numeric conditions, conditional effects (when), quantifiers (forall, exists),
-// disjunctions (or, imply), :derived, PDDL3 :constraints and preferences, other metrics.
+// disjunctions (or, imply), :derived, PDDL3 :constraints and preferences (at their place; read
+// by LoadTaskWithPddl3 below), other metrics.
 // Every other error is kInvalidArgument "file:line:col: what is wrong". Grounding blow-ups past
 // the limits in LoadOptions are kResourceExhausted.
 
@@ -27,6 +28,7 @@
 
 #include "absl/status/statusor.h"
 #include "planner/pddl/options.h"
+#include "planner/pddl/pddl3_spec.h"
 #include "planner/task.h"
 
 namespace sextant::planner::pddl {
@@ -38,6 +40,17 @@ absl::StatusOr<Task> LoadTask(std::string_view domain_text, std::string_view dom
 
 absl::StatusOr<Task> LoadTaskFromFiles(const std::string& domain_path, const std::string& problem_path,
                                        const LoadOptions& options = {}, GroundStats* stats = nullptr);
+
+// As LoadTask, and a problem's PDDL3 goal preferences and :constraints (which LoadTask refuses
+// at their place, kUnimplemented) resolved against the Task into `pddl3` (planner/pddl3 compiles
+// them). The Task itself is the problem without them.
+absl::StatusOr<Task> LoadTaskWithPddl3(std::string_view domain_text, std::string_view domain_file,
+                                       std::string_view problem_text, std::string_view problem_file,
+                                       Pddl3Spec* pddl3, const LoadOptions& options = {},
+                                       GroundStats* stats = nullptr);
+absl::StatusOr<Task> LoadTaskFromFilesWithPddl3(const std::string& domain_path, const std::string& problem_path,
+                                                Pddl3Spec* pddl3, const LoadOptions& options = {},
+                                                GroundStats* stats = nullptr);
 
 // The whole file, or NotFound / Unavailable naming the path.
 absl::StatusOr<std::string> ReadTextFile(const std::string& path);

@@ -7,5 +7,6 @@ sextant_library(sextant_replan
     mission.cc
     partial_admission.cc
     levels.cc
+    late_goals.cc
   DEPS sextant_pop sextant_pddl sextant_plan_io sextant_task sextant_stn sextant_stn_resource
        absl::status absl::statusor absl::strings)

@@ -14,6 +14,7 @@
 #include "planner/plan/numeric_check.h"
 #include "planner/plan/validator.h"
 #include "planner/pop/plan_builder.h"
+#include "planner/replan/late_goals.h"
 #include "planner/resources.h"
 #include "planner/uncertainty.h"
 
@@ -216,6 +217,10 @@ Mission::Mission(Plan plan) : plan_(std::move(plan)) {
 
 std::string Mission::TimeText(Time t) const {
   return TimeTextOf(plan_).Time(t);
+}
+
+std::string Mission::DurationText(Time d) const {
+  return TimeTextOf(plan_).Duration(d);
 }
 
 std::string Mission::Valid(const Plan& plan) const {
@@ -471,8 +476,8 @@ absl::StatusOr<EditResult> Mission::AddGoal(const GoalSpec& spec, const EditOpti
   if (!lit.ok()) return lit.status();
   if (spec.window.earliest > spec.window.latest || spec.window.min_duration < 0) {
     return absl::InvalidArgumentError(absl::StrCat("goal ", spec.literal, ": empty window [",
-                                                   spec.window.earliest, ", ",
-                                                   spec.window.latest, "]"));
+                                                   TimeText(spec.window.earliest), ", ",
+                                                   TimeText(spec.window.latest), "]"));
   }
   // In place, rolled back unless committed.
   std::vector<stn::Bounds> bounds(plan_.stn.num_timepoints());
@@ -737,6 +742,7 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
   }
   Plan& c = trial;
   for (const auto& [g, deadline] : relaxed) {
+    c.goals[g].missed_deadline = deadline;
     c.goals[g].reason = absl::StrCat(trigger, "; a safety goal: it can no longer be met by ",
                                      TimeText(deadline), ", so it is pursued as soon as possible "
                                      "(late) instead");
@@ -777,7 +783,7 @@ absl::Status Mission::Repair(Plan& trial, const std::string& trigger, const Edit
 absl::StatusOr<EditResult> Mission::AdvanceTime(Time now, const EditOptions& options) {
   if (now < now_) {
     return absl::InvalidArgumentError(
-        absl::StrCat("time cannot go back: now is ", now_, ", asked for ", now));
+        absl::StrCat("time cannot go back: now is ", TimeText(now_), ", asked for ", TimeText(now)));
   }
   Transaction tx(plan_);
   Plan& trial = plan_;
@@ -806,7 +812,9 @@ absl::StatusOr<EditResult> Mission::AdvanceTime(Time now, const EditOptions& opt
       if (t > now || !trial.stn.Execute(s.start, t).ok()) continue;
     }
     const Time te = trial.stn.lb(s.end);
-    if (te <= now && trial.stn.Execute(s.end, te).ok()) g.status = GoalStatus::kAchieved;
+    if (te <= now && trial.stn.Execute(s.end, te).ok()) {
+      MarkAchieved(trial, s.goal, trial.stn.lb(s.start));
+    }
   }
   absl::StatusOr<std::vector<stn::Network::Overdue>> overdue = trial.stn.AdvanceNow(now);
   if (!overdue.ok()) return overdue.status();
@@ -909,8 +917,8 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
       }
       trigger = kind == ObservationKind::kFailed
                     ? absl::StrCat(name, " failed at ", TimeText(at))
-                    : absl::StrCat(name, " ended at ", TimeText(at), " after ", TimeText(d),
-                                   " instead of ", TimeText(a.min_duration));
+                    : absl::StrCat(name, " ended at ", TimeText(at), " after ", DurationText(d),
+                                   " instead of ", DurationText(a.min_duration));
     }
     if (kind == ObservationKind::kFailed) {
       s.status = StepStatus::kFailed;
@@ -925,6 +933,9 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
   }
   stn::Conflict conflict;
   std::vector<TakenOut> taken_out;  // what the contradiction below takes out for the repair
+  // What this end was to achieve, read before the rest is taken out (late_goals.h).
+  LateEnd late_end(trial, step, at);
+  std::vector<GoalId> late;  // failed: this end achieved them only after a passed deadline
   absl::Status ex = trial.stn.Execute(tp, at, &conflict);
   if (!ex.ok()) {
     // The observed time contradicts what is planned after it: take the unexecuted rest out
@@ -960,6 +971,7 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
         const stn::TimepointId other = k.from == tp ? k.to : k.from;
         if (other == tp || !(trial.stn.IsExecuted(other) || past[other])) continue;
         if (k.from == s.start && k.to == s.end) continue;  // the step's own duration: kept
+        if (tp == s.end) late_end.GivesWay(trial, k, other);
         (void)trial.stn.RemoveConstraint(c);
         for (CausalLink& l : trial.links) {
           if (l.active && l.constraint == c) l.active = false;
@@ -982,6 +994,8 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
       trigger = absl::StrCat(name, " observed at ", TimeText(at),
                              " breaks what had already happened (", why,
                              "); recorded as observed");
+      // What it was to achieve came too late: FAILED, with when and how late.
+      late = late_end.FailGoals(trial);
     }
     if (trigger.empty()) {
       trigger = absl::StrCat(name, " observed at ", TimeText(at), ": ", conflict.message);
@@ -994,6 +1008,7 @@ absl::StatusOr<EditResult> Mission::ObserveStep(StepId step, ObservationKind kin
     absl::Status r = Repair(trial, trigger, options, budget, result, taken_out);
     if (!r.ok()) return r;
     result.outcome = EditOutcome::kRepaired;
+    result.failed.insert(result.failed.begin(), late.begin(), late.end());
   }
   result.expansions = budget.used();
   tx.Finish({}, result);

@@ -179,6 +179,7 @@ class Mission {
   // A validator message with its leading "at <PDDL time>: " in the mission's clock.
   std::string WithMissionTime(const std::string& message) const;
   std::string TimeText(Time t) const;
+  std::string DurationText(Time d) const;
 
   Plan plan_;
   Time now_ = 0;
