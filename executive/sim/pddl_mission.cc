@@ -70,6 +70,28 @@ absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
   return out;
 }
 
+SimOptions PaperScenario(PddlMission planned, int32_t missions, bool reaction_rounds) {
+  SimOptions o;
+  o.missions = missions;
+  o.random_goals = 0;
+  o.reaction_rounds = reaction_rounds;
+  o.resolution = planned.resolution;
+  o.chain.horizon = 720 * o.resolution;
+  o.tick_period = o.resolution;
+  o.nominal_durations = std::move(planned.nominal_durations);
+  // As RunMission sets it on every mission's copy: how late the executive learns an end.
+  planned.plan.observation_delay = reaction_rounds ? 0 : o.tick_period;
+  o.base_plan = std::make_shared<const Plan>(std::move(planned.plan));
+  o.repair_end = ReplanEndRepairer();
+  GoalRequest g;
+  g.name = "sample-vent1";
+  g.predicate = "sampled";
+  g.args = {"vent1"};
+  g.policy = Policy::kEarliestStart;
+  o.scheduled_goals.emplace_back(210 * o.resolution, g);
+  return o;
+}
+
 std::vector<planner::ContingentRule> SpreadRules(double spread) {
   planner::ContingentRule r;
   r.action = "*";

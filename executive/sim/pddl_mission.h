@@ -45,6 +45,12 @@ absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
 // "FLUENT[=UNIT[:RESERVE]]" ("(battery auv1)=Wh:200"), as `sextant mission create --resource`.
 absl::StatusOr<planner::ResourceRule> ParseResourceRule(const std::string& text);
 
+// The paper's 12-hour scenario on a planned mission (the robustness and battery tests): its
+// plan, nominal durations and resolution; 720 minutes, one tick a minute; reaction rounds or
+// not (the plan's observation delay set to match); the replanner's end repairs; no random
+// goals, "sample Vent1" (proactive) arriving at 11:30 (minute 210).
+SimOptions PaperScenario(PddlMission planned, int32_t missions, bool reaction_rounds);
+
 // --model contingent without --contingent: every action contingent in [100 (1 - spread),
 // 100 (1 + spread)] percent of its duration, the range the vehicle's uniform draws cover.
 std::vector<planner::ContingentRule> SpreadRules(double spread);

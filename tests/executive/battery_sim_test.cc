@@ -30,25 +30,9 @@ SimOptions BatteryScenario(int32_t missions, const std::vector<ConsumptionRule>&
   auto planned = PlanPddlMission(kBattery + "domain.pddl", kBattery + "mission-12h.pddl", {},
                                  {battery}, {"(at auv1 surface)"}, declared);
   EXPECT_TRUE(planned.ok()) << planned.status();
-  SimOptions o;
-  if (!planned.ok()) return o;
-  o.missions = missions;
-  o.random_goals = 0;
-  o.reaction_rounds = true;
-  o.resolution = planned->resolution;
-  o.chain.horizon = 720 * o.resolution;
-  o.tick_period = o.resolution;
-  o.nominal_durations = planned->nominal_durations;
-  planned->plan.observation_delay = 0;
-  o.base_plan = std::make_shared<const Plan>(std::move(planned->plan));
-  o.repair_end = ReplanEndRepairer();
+  if (!planned.ok()) return SimOptions{};
+  SimOptions o = PaperScenario(*std::move(planned), missions, /*reaction_rounds=*/true);
   o.report_level = ReplanLevelReporter();
-  GoalRequest g;
-  g.name = "sample-vent1";
-  g.predicate = "sampled";
-  g.args = {"vent1"};
-  g.policy = Policy::kEarliestStart;
-  o.scheduled_goals.emplace_back(210 * o.resolution, g);
   o.consumption_rules = declared;
   return o;
 }

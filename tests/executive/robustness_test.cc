@@ -24,28 +24,11 @@ SimOptions Scenario(const std::string& model, Durations durations, int32_t missi
       kAuv + "domain.pddl", kAuv + problem,
       model == "contingent" ? SpreadRules(0.1) : std::vector<planner::ContingentRule>{});
   EXPECT_TRUE(planned.ok()) << planned.status();
-  SimOptions o;
-  if (!planned.ok()) return o;
-  o.missions = missions;
+  if (!planned.ok()) return SimOptions{};
+  SimOptions o = PaperScenario(*std::move(planned), missions, reaction_rounds);
   o.model = model;
   o.durations = durations;
   o.spread = 0.1;
-  o.random_goals = 0;
-  o.reaction_rounds = reaction_rounds;
-  o.resolution = planned->resolution;
-  o.chain.horizon = 720 * o.resolution;
-  o.tick_period = o.resolution;
-  o.nominal_durations = planned->nominal_durations;
-  // As RunMission sets it on every mission's copy: how late the executive learns an end.
-  planned->plan.observation_delay = reaction_rounds ? 0 : o.tick_period;
-  o.base_plan = std::make_shared<const Plan>(std::move(planned->plan));
-  o.repair_end = ReplanEndRepairer();
-  GoalRequest g;
-  g.name = "sample-vent1";
-  g.predicate = "sampled";
-  g.args = {"vent1"};
-  g.policy = Policy::kEarliestStart;
-  o.scheduled_goals.emplace_back(210 * o.resolution, g);
   return o;
 }
 
