@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "executive/sim/mission_sim.h"
+#include "planner/resources.h"
 #include "planner/uncertainty.h"
 
 namespace sextant::executive::sim {
@@ -28,9 +29,27 @@ struct PddlMission {
 // proactive, the others deferred (the paper's set-up; problem files carry no policies).
 // INVALID_ARGUMENT / NOT_FOUND for bad files or rules, FAILED_PRECONDITION when the planner
 // finds no plan.
+// `resources`: the mission's resources (units, reserves: planner/resources.h, as
+// MissionConfig.resources); `safety`: the literals of the problem goals that are safety goals
+// ("(at auv1 surface)": first claim on the reserve), NOT_FOUND naming one no goal has;
+// `consumption`: MissionConfig.contingent_consumption (planner::ApplyConsumptionRules, before
+// the reserves, as sextantd does): the plan counts each decrease at its most.
 absl::StatusOr<PddlMission> PlanPddlMission(const std::string& domain_file,
                                             const std::string& problem_file,
-                                            const std::vector<planner::ContingentRule>& rules);
+                                            const std::vector<planner::ContingentRule>& rules,
+                                            const std::vector<planner::ResourceRule>& resources = {},
+                                            const std::vector<std::string>& safety = {},
+                                            const std::vector<planner::ConsumptionRule>&
+                                                consumption = {});
+
+// "FLUENT[=UNIT[:RESERVE]]" ("(battery auv1)=Wh:200"), as `sextant mission create --resource`.
+absl::StatusOr<planner::ResourceRule> ParseResourceRule(const std::string& text);
+
+// The paper's 12-hour scenario on a planned mission (the robustness and battery tests): its
+// plan, nominal durations and resolution; 720 minutes, one tick a minute; reaction rounds or
+// not (the plan's observation delay set to match); the replanner's end repairs; no random
+// goals, "sample Vent1" (proactive) arriving at 11:30 (minute 210).
+SimOptions PaperScenario(PddlMission planned, int32_t missions, bool reaction_rounds);
 
 // --model contingent without --contingent: every action contingent in [100 (1 - spread),
 // 100 (1 + spread)] percent of its duration, the range the vehicle's uniform draws cover.
@@ -43,6 +62,9 @@ GoalInserter ReplanGoalInserter();
 // (server/plan_reviser.cc ObserveStep): the end observed at max(at, editor's now), then time
 // advanced to `now`, repairing what became overdue; version = current's + 1.
 EndRepairer ReplanEndRepairer();
+// The replanner's handling of a reported level, as sextantd's plan reviser does it
+// (ObserveLevel at min(at, the editor's now)); version = current's + 1.
+LevelReporter ReplanLevelReporter();
 
 }  // namespace sextant::executive::sim
 

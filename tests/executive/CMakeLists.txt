@@ -26,3 +26,24 @@ target_compile_definitions(executive_temporal_guard_test PRIVATE
 sextant_test(robustness_test SOURCES robustness_test.cc DEPS sextant_mission_sim_pddl)
 target_compile_definitions(robustness_test PRIVATE
   SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# The simulator on the battery mission (examples/auv-battery, issue 24): the vehicle drains its
+# true battery with noise and reports levels to the replanner; goals failed for resources and
+# missions that ran out are counted against proactive.
+sextant_test(battery_sim_test SOURCES battery_sim_test.cc DEPS sextant_mission_sim_pddl)
+target_compile_definitions(battery_sim_test PRIVATE
+  SEXTANT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# bench/executive/battery_missions.sh (issue 24's benchmark, 500 missions per policy) on a few
+# missions: it runs and reports (10 missions); with every draw the most the mission declares,
+# its targets hold (50).
+if(TARGET sextant-mission-sim)
+  add_test(NAME battery_missions_smoke
+           COMMAND ${PROJECT_SOURCE_DIR}/bench/executive/battery_missions.sh ${CMAKE_BINARY_DIR} 10)
+  set_tests_properties(battery_missions_smoke PROPERTIES TIMEOUT 60 ENVIRONMENT "CHECK=0"
+    PASS_REGULAR_EXPRESSION "proactive +ran out [0-9]+ of 10 missions")
+  add_test(NAME battery_missions_worst
+           COMMAND ${PROJECT_SOURCE_DIR}/bench/executive/battery_missions.sh ${CMAKE_BINARY_DIR} 50)
+  set_tests_properties(battery_missions_worst PROPERTIES TIMEOUT 60 ENVIRONMENT
+    "CONSUMPTION=adversarial" PASS_REGULAR_EXPRESSION "targets met")
+endif()
