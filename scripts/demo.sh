@@ -6,7 +6,9 @@
 # (examples/auv/mission-12h-surface1300-contingent.textproto), on accelerated simulated time
 # (15 mission minutes per wall second); the simulated vehicle draws every duration within its
 # bounds; the CLI adds "sample Vent1" at 11:30 mission time. It prints the dispatch stream and
-# the final timeline. About a minute of wall time after the build.
+# the final timeline. Then a second act with a battery (examples/auv-battery): goals admitted
+# with the levels they leave or refused for the battery, a low level that drops a goal while
+# the vehicle still comes home. About a minute and a half of wall time after the build.
 #
 #   scripts/demo.sh            # build dir: build/ (SEXTANT_BUILD_DIR to change it)
 #   SEXTANT_DEMO_NO_BUILD=1 scripts/demo.sh   # reuse an existing build
@@ -96,6 +98,35 @@ echo "== the final timeline"
 "$bin/sextant" goal list "$mission"
 echo "== the executed plan (IPC format)"
 "$bin/sextant" plan export "$mission"
+
+# Act 2: the same mission with a battery (examples/auv-battery: 1600 Wh, a 200 Wh reserve for
+# the way home), 60 mission minutes per wall second. Goals are admitted with the levels they
+# leave or refused for the battery; a low level reported mid-transit drops what the battery can
+# no longer pay for, and the vehicle still comes home.
+battery=auv-battery
+echo "== the battery: sextant mission create --config examples/auv-battery/mission-12h.textproto --time-scale 60"
+"$bin/sextant" mission create --config "$root/examples/auv-battery/mission-12h.textproto" \
+  --time-scale 60 >/dev/null
+"$bin/sextant" plan show "$battery" --width 60 | tail -n 4
+# --no-levels: the vehicle's own reports would restore the level it drew as planned; this act
+# reports one low level by hand instead.
+"$bin/sextant-vehicle-sim" --mission "$battery" --no-levels --quiet &
+vehicle_pid=$!
+"$bin/sextant" watch "$battery" --from 1 --until 09:30 >/dev/null
+echo "== 09:30: sextant goal add $battery '(sampled vent1)' --policy earliest"
+"$bin/sextant" goal add "$battery" "(sampled vent1)" --policy earliest || \
+  echo "(the goal was not admitted: exit status $?)"
+echo "== 09:30: sextant goal add $battery '(sampled vent3)' --policy earliest"
+"$bin/sextant" goal add "$battery" "(sampled vent3)" --policy earliest || \
+  echo "(refused, as the battery says: exit status $?)"
+echo "== the battery reads 950 Wh (the plan counted 1040): sextant observe-level $battery '(battery auv1)' 950"
+"$bin/sextant" observe-level "$battery" "(battery auv1)" 950
+"$bin/sextant" watch "$battery" --from 1 --until 20:30 >/dev/null
+kill "$vehicle_pid" 2>/dev/null || true
+wait "$vehicle_pid" 2>/dev/null || true
+vehicle_pid=""
+"$bin/sextant" goal list "$battery"
+"$bin/sextant" plan show "$battery" | sed -n '/^resources:/,$p'
 if [ "${SEXTANT_DEMO_HOLD:-0}" = 1 ] && [ -n "$console" ]; then
   echo "== console: $console stays up with sextantd; Ctrl-C to stop"
   wait "$web_pid" || true
