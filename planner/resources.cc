@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "planner/uncertainty.h"
 
 namespace sextant::planner {
 namespace {
@@ -60,17 +61,7 @@ absl::StatusOr<FluentId> FindFluent(const Task& task, const std::string& text,
 absl::Status ApplyConsumptionRules(Task& task, const std::vector<ConsumptionRule>& rules) {
   std::vector<FluentId> fluents;  // per rule, -1: every one
   for (const ConsumptionRule& r : rules) {
-    const std::string action = absl::AsciiStrToLower(r.action);
-    if (action.empty()) return absl::InvalidArgumentError(absl::StrCat(r.where, ".action: empty"));
-    if (action != "*") {
-      bool known = false;
-      for (const SchemaInfo& s : task.schemas) known = known || s.name == action;
-      if (!known) {
-        return absl::InvalidArgumentError(absl::StrCat(r.where, ".action: no durative action '",
-                                                       r.action, "' in domain ",
-                                                       task.domain_name));
-      }
-    }
+    if (absl::Status st = CheckRuleAction(task, r.action, r.where); !st.ok()) return st;
     if (!(r.min_percent > 0 && r.min_percent <= 100)) {
       return absl::InvalidArgumentError(
           absl::StrCat(r.where, ".min_percent: ", r.min_percent, " is not in (0, 100]"));

@@ -23,20 +23,22 @@ Time Scaled(Time d, double percent, bool up) {
 
 }  // namespace
 
+absl::Status CheckRuleAction(const Task& task, const std::string& action,
+                             const std::string& where) {
+  const std::string lower = absl::AsciiStrToLower(action);
+  if (lower.empty()) return absl::InvalidArgumentError(absl::StrCat(where, ".action: empty"));
+  if (lower == "*") return absl::OkStatus();
+  for (const SchemaInfo& s : task.schemas) {
+    if (s.name == lower) return absl::OkStatus();
+  }
+  return absl::InvalidArgumentError(absl::StrCat(where, ".action: no durative action '", action,
+                                                 "' in domain ", task.domain_name));
+}
+
 absl::Status ApplyContingentRules(Task& task, const std::vector<ContingentRule>& rules) {
   // Check everything first: a refused rule leaves the task as it was.
   for (const ContingentRule& r : rules) {
-    const std::string action = absl::AsciiStrToLower(r.action);
-    if (action.empty()) return absl::InvalidArgumentError(absl::StrCat(r.where, ".action: empty"));
-    if (action != "*") {
-      bool known = false;
-      for (const SchemaInfo& s : task.schemas) known = known || s.name == action;
-      if (!known) {
-        return absl::InvalidArgumentError(absl::StrCat(r.where, ".action: no durative action '",
-                                                       r.action, "' in domain ",
-                                                       task.domain_name));
-      }
-    }
+    if (absl::Status st = CheckRuleAction(task, r.action, r.where); !st.ok()) return st;
     const bool domain_bounds = r.min_percent == 0 && r.max_percent == 0;
     if (!domain_bounds && !(r.min_percent > 0 && r.min_percent <= 100)) {
       return absl::InvalidArgumentError(absl::StrCat(

@@ -35,6 +35,11 @@ struct ContingentRule {
 // the task is left unchanged then.
 absl::Status ApplyContingentRules(Task& task, const std::vector<ContingentRule>& rules);
 
+// A rule's action: a durative action schema of the task ("go", any case) or "*";
+// INVALID_ARGUMENT naming `where`.action otherwise.
+absl::Status CheckRuleAction(const Task& task, const std::string& action,
+                             const std::string& where);
+
 // "go", "go:90:130", "*:95:110" (the simulators' --contingent). INVALID_ARGUMENT naming the
 // text otherwise.
 absl::StatusOr<ContingentRule> ParseContingentRule(std::string_view text);

@@ -320,6 +320,25 @@ std::string ReadFileOrFail(const std::string& path) {
   return s.str();
 }
 
+// `observe` and `observe-level`: one observation, stamped --at (default: the mission's now).
+void ReportOne(const Common& c, const std::string& mission, const std::string& at,
+               const std::string& request_id, v1::Observation o) {
+  Client client(c);
+  client.BeginMutation(request_id);
+  v1::ReportObservationRequest r;
+  r.set_mission_id(mission);
+  if (!at.empty()) {
+    const MissionClock clock = MissionClock::Of(client.Mission(mission));
+    *o.mutable_at() = MissionClock::D(TimeOrFail(clock, at, "--at", false));
+  }
+  *r.add_observations() = std::move(o);
+  v1::ReportObservationResponse resp =
+      client.Mutate(&v1::Sextant::Stub::ReportObservation, r, request_id);
+  std::cout << (c.json ? Json(resp) : absl::StrCat("acknowledged ", resp.accepted(),
+                                                   " observation(s); each ends in an OBSERVE "
+                                                   "event (sextant watch)")) << "\n";
+}
+
 void MissionCreate(const MissionCreateArgs& a) {
   v1::CreateMissionRequest req;
   if (!a.config.empty()) {
@@ -915,21 +934,10 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("--at", a->at, "when (default: the mission's now): 11:30 or 3h30m from the origin");
     AddRequestId(cmd, a->request_id);
     cmd->callback([a] {
-      Client client(a->c);
-      client.BeginMutation(a->request_id);
-      v1::ReportObservationRequest r;
-      r.set_mission_id(a->mission);
-      v1::Observation* o = r.add_observations();
-      o->set_step(a->step);
-      o->set_kind(a->what == "started" ? v1::OBSERVED_STARTED : a->what == "ended" ? v1::OBSERVED_ENDED : v1::OBSERVED_FAILED);
-      if (!a->at.empty()) {
-        const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
-        *o->mutable_at() = MissionClock::D(TimeOrFail(clock, a->at, "--at", false));
-      }
-      v1::ReportObservationResponse resp = client.Mutate(&v1::Sextant::Stub::ReportObservation, r, a->request_id);
-      std::cout << (a->c.json ? Json(resp) : absl::StrCat("acknowledged ", resp.accepted(),
-                                                   " observation(s); each ends in an OBSERVE "
-                                                   "event (sextant watch)")) << "\n";
+      v1::Observation o;
+      o.set_step(a->step);
+      o.set_kind(a->what == "started" ? v1::OBSERVED_STARTED : a->what == "ended" ? v1::OBSERVED_ENDED : v1::OBSERVED_FAILED);
+      ReportOne(a->c, a->mission, a->at, a->request_id, std::move(o));
     });
   }
 
@@ -950,22 +958,11 @@ void RegisterOnlineCommands(CLI::App& app) {
     cmd->add_option("--at", a->at, "when (default: the mission's now): 11:30 or 3h30m from the origin");
     AddRequestId(cmd, a->request_id);
     cmd->callback([a] {
-      Client client(a->c);
-      client.BeginMutation(a->request_id);
-      v1::ReportObservationRequest r;
-      r.set_mission_id(a->mission);
-      v1::Observation* o = r.add_observations();
-      o->set_kind(v1::OBSERVED_LEVEL);
-      o->set_fluent(a->fluent);
-      o->set_level(a->level);
-      if (!a->at.empty()) {
-        const MissionClock clock = MissionClock::Of(client.Mission(a->mission));
-        *o->mutable_at() = MissionClock::D(TimeOrFail(clock, a->at, "--at", false));
-      }
-      v1::ReportObservationResponse resp = client.Mutate(&v1::Sextant::Stub::ReportObservation, r, a->request_id);
-      std::cout << (a->c.json ? Json(resp) : absl::StrCat("acknowledged ", resp.accepted(),
-                                                   " observation(s); each ends in an OBSERVE "
-                                                   "event (sextant watch)")) << "\n";
+      v1::Observation o;
+      o.set_kind(v1::OBSERVED_LEVEL);
+      o.set_fluent(a->fluent);
+      o.set_level(a->level);
+      ReportOne(a->c, a->mission, a->at, a->request_id, std::move(o));
     });
   }
 

@@ -141,8 +141,11 @@ class ServerTest(unittest.TestCase):
     def test_a_per_call_timeout(self):
         m = create_paper_mission(self.client, "timeouts")
         with sc.connect(self.server.address, environ={}, retries=0) as impatient:
+            # A call that takes the server milliseconds (a dry run it must diagnose): a reply
+            # to a quick read can beat gRPC's deadline timer on loopback, this one cannot.
             with self.assertRaises(sc.DeadlineExceeded):
-                impatient.get_plan(m, timeout=1e-6)
+                impatient.add_goal(m, "(sampled vent1)", window=(None, "08:10"), dry_run=True,
+                                   timeout=1e-6)
             self.assertEqual(impatient.get_plan(m, timeout=30).version, m.plan_version)
 
     def test_a_request_id_is_applied_once(self):
