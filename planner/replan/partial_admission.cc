@@ -87,6 +87,7 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
   std::stable_sort(order.begin(), order.end(),
                    [](const ProblemGoal& a, const ProblemGoal& b) { return a.safety > b.safety; });
   int admitted = 0;
+  std::vector<std::string> left_out;  // "goal: why", for a refusal of the whole mission
   for (const ProblemGoal& g : order) {
     const std::string text = FactToString(task->facts[g.fact]);
     GoalSpec spec;
@@ -113,6 +114,7 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
         "at risk: at creation, no plan could guarantee it together with the goals kept "
         "before it (safety goals first) for every declared duration; ",
         WhyAtRisk(plan, spec, options.edit, r->reason));
+    left_out.push_back(absl::StrCat(spec.literal, ": ", r->reason));
     plan.goals.push_back(std::move(at_risk));
   }
   // A mission of only the goals that already hold (back at the surface, where it starts)
@@ -121,10 +123,13 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
     return s.active && s.kind == StepKind::kAction;
   });
   if (admitted == 0 || !acts) {
-    return absl::FailedPreconditionError(
+    // Each goal left out with its own reason (a deadline, a duration, the battery): the
+    // operator learns what to change, not only that nothing fits.
+    return absl::FailedPreconditionError(absl::StrCat(
         admitted == 0 ? "not one goal can be guaranteed on its own"
                       : "not one goal that needs an action can be guaranteed (those that can "
-                        "hold already)");
+                        "hold already)",
+        left_out.empty() ? "" : ": ", absl::StrJoin(left_out, "; ")));
   }
   return plan;
 }

@@ -283,18 +283,14 @@ TEST(Resources, UncertainConsumptionIsPlannedAtItsMostAndTheEnvelopeShowsTheSpre
   EXPECT_TRUE(r.ended) << r.log;
   EXPECT_EQ(r.goals.at("(sampled vent2)").status(), v1::ACHIEVED) << r.log;
   EXPECT_THAT(r.log, ::testing::Not(HasSubstr("repaired"))) << r.log;
-  // With 120% the plan for Vent2 would break the reserve: refused at creation, or at risk.
+  // With 120% the plan for Vent2 would break the reserve, and going home needs no action: the
+  // mission is refused whole, naming the battery.
   c->set_max_percent(120);
   absl::StatusOr<std::unique_ptr<TestMission>> tight = MakeMission(req);
-  if (tight.ok()) {
-    v1::ListGoalsResponse goals;
-    (**tight)->ListGoals(&goals);
-    for (const v1::GoalInfo& g : goals.goals()) {
-      if (g.literal() == "(sampled vent2)") {
-        EXPECT_NE(g.status(), v1::ADMITTED) << g.reason();
-      }
-    }
-  }
+  ASSERT_FALSE(tight.ok());
+  EXPECT_THAT(std::string(tight.status().message()),
+              HasSubstr("(sampled vent2): goal (sampled vent2)"));
+  EXPECT_THAT(std::string(tight.status().message()), HasSubstr("(battery auv1) would fall to"));
 }
 
 TEST(Resources, BadResourceInputIsRefusedNamingTheField) {
