@@ -27,9 +27,47 @@ bool Contains(const std::vector<FactId>& v, FactId f) {
   return std::find(v.begin(), v.end(), f) != v.end();
 }
 
+// Orderings a splice has put into the plan (its sub-plan's causal links and orderings, and
+// those its threat checks add), none of which it removes: a path along them from a to b is a
+// proof that a is at least the path's separations before b, whatever else the network holds.
+// On a long plan most threats the splice checks are ordered so, a few hops apart (a step after
+// the one before it on the same fact), where the network's distance search from b would visit
+// every timepoint that may have to come before it.
+class KnownOrder {
+ public:
+  void Add(stn::TimepointId from, stn::TimepointId to, Time separation) {
+    if (from < 0 || to < 0 || from == to || separation < 0) return;
+    const size_t need = static_cast<size_t>(std::max(from, to)) + 1;
+    if (after_.size() < need) after_.resize(need);
+    after_[from].push_back({to, separation});
+  }
+  // Whether such a path of at most kHops orderings leads from a to b, adding up to >= eps
+  // (a bounded look: false says nothing).
+  bool Proves(stn::TimepointId a, stn::TimepointId b, Time eps) const {
+    int64_t budget = kVisits;
+    return Reach(a, b, eps, 0, kHops, budget);
+  }
+
+ private:
+  static constexpr int kHops = 3;
+  static constexpr int64_t kVisits = 64;
+  bool Reach(stn::TimepointId x, stn::TimepointId b, Time eps, Time sum, int hops,
+             int64_t& budget) const {
+    if (x == b) return sum >= eps;
+    if (hops == 0 || static_cast<size_t>(x) >= after_.size()) return false;
+    for (const auto& [y, separation] : after_[x]) {
+      if (--budget < 0) return false;
+      if (Reach(y, b, eps, sum + separation, hops - 1, budget)) return true;
+    }
+    return false;
+  }
+  std::vector<std::vector<std::pair<stn::TimepointId, Time>>> after_;
+};
+
 // Whether `a` is certainly at least `eps` before `b`: by the bounds first (cheap), then by the
-// network's distance.
-bool SurelyBefore(const stn::Network& n, stn::TimepointId a, stn::TimepointId b, Time eps) {
+// orderings the splice knows of (`known`, may be null), then by the network's distance.
+bool SurelyBefore(const stn::Network& n, stn::TimepointId a, stn::TimepointId b, Time eps,
+                  const KnownOrder* known = nullptr) {
   const stn::Bounds ba = n.bounds(a), bb = n.bounds(b);
   if (ba.ub < stn::kInfinity && bb.lb > -stn::kInfinity && ba.ub + eps <= bb.lb) return true;
   // Surely not when a schedule the network allows has `a` less than eps before `b`: the
@@ -39,6 +77,7 @@ bool SurelyBefore(const stn::Network& n, stn::TimepointId a, stn::TimepointId b,
   // may have to come before it (on a chain of steps, much of the plan) for each threat checked.
   if (ba.lb > -stn::kInfinity && bb.lb > -stn::kInfinity && ba.lb - bb.lb > -eps) return false;
   if (ba.ub < stn::kInfinity && bb.ub < stn::kInfinity && ba.ub - bb.ub > -eps) return false;
+  if (known != nullptr && known->Proves(a, b, eps)) return true;
   return n.DistanceCapped(b, a, 1 - eps) <= -eps;
 }
 
@@ -51,7 +90,7 @@ const Goal* GoalOfStep(const Plan& plan, StepId s) {
 // Protects `link` from the happening (threat, at): the threat goes epsilon before the producer
 // or epsilon after the link's end (not after an end goal: it must hold at the end).
 absl::Status Protect(Plan& plan, const CausalLink& link, StepId threat, Happening at,
-                     bool prefer_before) {
+                     bool prefer_before, KnownOrder* known = nullptr) {
   const stn::TimepointId t = TimepointOf(plan, threat, at);
   const stn::TimepointId producer = TimepointOf(plan, link.producer, link.produced_at);
   const stn::TimepointId until = LinkEnd(plan, link);
@@ -62,7 +101,8 @@ absl::Status Protect(Plan& plan, const CausalLink& link, StepId threat, Happenin
   if (plan.steps[link.producer].kind == StepKind::kInitial && plan.stn.IsExecuted(t)) {
     return absl::OkStatus();
   }
-  if (SurelyBefore(plan.stn, t, producer, eps) || SurelyBefore(plan.stn, until, t, eps)) {
+  if (SurelyBefore(plan.stn, t, producer, eps, known) ||
+      SurelyBefore(plan.stn, until, t, eps, known)) {
     return absl::OkStatus();
   }
   const Goal* g = GoalOfStep(plan, link.consumer);
@@ -79,7 +119,12 @@ absl::Status Protect(Plan& plan, const CausalLink& link, StepId threat, Happenin
     if (!before && !allow_after) continue;
     absl::StatusOr<int32_t> o = before ? AddOrdering(plan, t, producer, eps, why)
                                        : AddOrdering(plan, until, t, eps, why);
-    if (o.ok()) return absl::OkStatus();
+    if (o.ok()) {
+      if (known != nullptr) {
+        before ? known->Add(t, producer, eps) : known->Add(until, t, eps);
+      }
+      return absl::OkStatus();
+    }
     last = std::string(o.status().message());
   }
   return absl::FailedPreconditionError(
@@ -547,6 +592,18 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     }
   }
 
+  // The orderings the splice adds from here on (KnownOrder), the new steps' durations first.
+  KnownOrder known;
+  auto know = [&](stn::ConstraintId c) {
+    if (c < 0 || !plan.stn.IsActive(c)) return;
+    const stn::Constraint& k = plan.stn.constraint(c);
+    known.Add(k.from, k.to, k.min);
+  };
+  for (StepId ns : new_steps) {
+    const Step& step = plan.steps[ns];
+    known.Add(step.start, step.end, task.actions[step.action].min_duration);
+  }
+
   // Causal links; the sub-plan's achievers of the facts to restore.
   const size_t old_links = plan.links.size();
   std::vector<LinkId> new_links;
@@ -563,6 +620,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
                                                  target, ConditionKind::kGoal);
         if (!l.ok()) return l.status();
         new_links.push_back(*l);
+        know(plan.links[*l].constraint);
       }
       continue;
     }
@@ -570,6 +628,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
                                              smap[pl.consumer], pl.condition);
     if (!l.ok()) return l.status();
     new_links.push_back(*l);
+    know(plan.links[*l].constraint);
   }
   // Latest first (by the earlier end): each ordering then tightens the upper bounds before it
   // once, instead of every later one tightening all the earlier ones again.
@@ -589,6 +648,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     if (from < 0 || to < 0 || c.min <= -stn::kInfinity) continue;
     absl::StatusOr<int32_t> r = AddOrdering(plan, from, to, c.min, o.reason);
     if (!r.ok()) return r.status();
+    known.Add(from, to, c.min);
   }
 
   // Who deletes / adds / touches each fact, over the whole plan now. A touch records how
@@ -633,7 +693,9 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
     for (const Happen& h : cands) {
       if (h.step == link.consumer && h.step == link.producer) continue;
       if (!Threatens(plan, h.step, h.at, link.fact, link.positive)) continue;
-      if (absl::Status s = Protect(plan, link, h.step, h.at, time_of(h.step, h.at) < pt); !s.ok()) {
+      if (absl::Status s =
+              Protect(plan, link, h.step, h.at, time_of(h.step, h.at) < pt, &known);
+          !s.ok()) {
         return s;
       }
     }
@@ -659,7 +721,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
           const CausalLink link = plan.links[lid];
           if (!Threatens(plan, ns, at, f, link.positive)) continue;
           const Time pt = time_of(link.producer, link.produced_at);
-          absl::Status s = Protect(plan, link, ns, at, time_of(ns, at) < pt);
+          absl::Status s = Protect(plan, link, ns, at, time_of(ns, at) < pt, &known);
           if (s.ok()) continue;
           // Re-link the consumer to the sub-plan's achiever of the fact, when it has one.
           auto r = restorer.find({f, link.positive});
@@ -671,6 +733,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
           absl::StatusOr<LinkId> nl = AddCausalLink(plan, r->second.step, r->second.at, f,
                                                     link.positive, link.consumer, link.condition);
           if (!nl.ok()) return nl.status();
+          know(plan.links[*nl].constraint);
           if (absl::Status ps = protect_all(*nl); !ps.ok()) return ps;
         }
       }
@@ -692,7 +755,10 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
           if (h.step == ns || !Interfere(ma, h.kind)) continue;
           const stn::TimepointId b = TimepointOf(plan, h.step, h.at);
           if (!done.insert({std::min(a, b), std::max(a, b)}).second) continue;
-          if (SurelyBefore(plan.stn, a, b, eps) || SurelyBefore(plan.stn, b, a, eps)) continue;
+          if (SurelyBefore(plan.stn, a, b, eps, &known) ||
+              SurelyBefore(plan.stn, b, a, eps, &known)) {
+            continue;
+          }
           const std::string why =
               absl::StrCat("mutex on ", FactToString(task.facts[f]), ": ", StepName(plan, ns),
                            " and ", StepName(plan, h.step));
@@ -703,6 +769,7 @@ absl::Status SpliceAt(Plan& plan, const std::vector<FactObservation>& observatio
             o = a_first ? AddOrdering(plan, b, a, eps, why) : AddOrdering(plan, a, b, eps, why);
           }
           if (!o.ok()) return o.status();
+          know(plan.orderings[*o].constraint);
         }
       }
     }
