@@ -8,10 +8,12 @@
 namespace sextant::executive {
 
 void DispatchLimits::Reset(const planner::Plan& plan, stn::Time observation_delay,
-                           bool fold_executed) {
+                           bool fold_executed, bool incremental) {
   links_ = planner::ContingentLinks(plan);
   observation_delay_ = observation_delay;
   fold_executed_ = fold_executed;
+  incremental_ = incremental;
+  // memo_ is kept: the new version's first check takes what the change left as it was.
   dirty_ = true;
   controllable_ = false;
   problem_.clear();
@@ -34,7 +36,10 @@ void DispatchLimits::Refresh(const planner::Plan& plan) {
   stn::DcOptions options;
   options.reaction_delay = observation_delay_;
   options.fold_executed = fold_executed_;
-  absl::StatusOr<stn::DcResult> r = stn::CheckDynamicControllability(plan.stn, links_, options);
+  absl::StatusOr<stn::DcResult> r = stn::CheckDynamicControllability(
+      plan.stn, links_, options, incremental_ ? &memo_ : nullptr);
+  reused_ += memo_.reused;
+  rerun_ += memo_.rerun;
   if (!r.ok()) {
     problem_ = std::string(r.status().message());
     return;
@@ -106,6 +111,7 @@ DispatchLimits::State DispatchLimits::ExportState() const {
 }
 
 void DispatchLimits::ImportState(State s) {
+  memo_ = stn::DcMemo{};
   links_ = std::move(s.links);
   observation_delay_ = s.observation_delay;
   dirty_ = s.dirty;

@@ -7,6 +7,9 @@
 // what follows it), the earliest, and the waits (not before A + x unless contingent C has been
 // observed). Recomputed lazily, after each execution, from the executed plan: the check then
 // knows every duration observed so far, and what it allows only widens as ends come in early.
+// The re-check is incremental (stn::DcMemo): it re-runs only the back-propagations that the
+// execution, the clock or a running step's remaining bounds reach (and, on a new plan version,
+// the steps added or removed); same limits as a full check.
 //
 // Plans without contingent steps have no limits (the STN's bounds are the whole story).
 
@@ -23,8 +26,10 @@ class DispatchLimits {
  public:
   // A new plan version: its contingent links. `observation_delay`: how late an end may be
   // learnt (the executive's round), checked as part of each contingent duration.
-  // `fold_executed`: stn::DcOptions::fold_executed.
-  void Reset(const planner::Plan& plan, stn::Time observation_delay, bool fold_executed = true);
+  // `fold_executed`: stn::DcOptions::fold_executed. `incremental`: each check starts from what
+  // the last one left (stn::DcMemo); false: a full check every time (the reference).
+  void Reset(const planner::Plan& plan, stn::Time observation_delay, bool fold_executed = true,
+             bool incremental = true);
   // Something executed: the limits are recomputed before they are next read.
   void Invalidate() { dirty_ = true; }
 
@@ -48,6 +53,9 @@ class DispatchLimits {
   Hold WaitOf(const planner::Plan& plan, stn::TimepointId t) const;
 
   int64_t checks() const { return checks_; }  // DC checks run (for tests and benchmarks)
+  // Back-propagations the incremental checks took as they were / ran again, over all checks.
+  int64_t reused_backprops() const { return reused_; }
+  int64_t rerun_backprops() const { return rerun_; }
 
   // Snapshots: the limits as they are, including a result computed before later clock steps
   // (Active refreshes only after an execution or a new plan, not when now moves): a limits
@@ -72,6 +80,11 @@ class DispatchLimits {
   std::vector<stn::ContingentLink> links_;
   stn::Time observation_delay_ = 0;
   bool fold_executed_ = true;
+  bool incremental_ = true;
+  // What the last check left for the next (not in snapshots: a restored one starts afresh,
+  // with the same result).
+  stn::DcMemo memo_;
+  int64_t reused_ = 0, rerun_ = 0;
   bool dirty_ = true;
   bool controllable_ = false;
   std::string problem_;

@@ -250,7 +250,7 @@ void Executive::Rebuild() {
     limits_.Reset(plan_,
                   options_.observation_delay >= 0 ? options_.observation_delay
                                                   : options_.tick_period,
-                  options_.fold_executed);
+                  options_.fold_executed, options_.incremental_dc);
   }
 }
 

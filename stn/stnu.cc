@@ -62,8 +62,9 @@ struct Csr {  // a node's edges: list[start[v]] .. list[start[v + 1] - 1]
 
 class Checker {
  public:
-  Checker(const Network& net, const std::vector<ContingentLink>& links, const DcOptions& options)
-      : net_(net), links_(links), options_(options), n_(net.num_timepoints()) {}
+  Checker(const Network& net, const std::vector<ContingentLink>& links, const DcOptions& options,
+          DcMemo* memo = nullptr)
+      : net_(net), links_(links), options_(options), n_(net.num_timepoints()), memo_(memo) {}
 
   absl::StatusOr<DcResult> Run();
   bool folded_any() const { return folded_any_; }
@@ -95,10 +96,20 @@ class Checker {
 
   bool ComputeBounds();
 
+  // Incremental checks (DcMemo). A node's stable id: 2t for timepoint t, 2c + 1 for the clone
+  // of the link whose contingent is c (link indices shift as links end, and timepoints may be
+  // added: a new plan version); Current is the inverse (-1: no such node now).
+  int32_t Stable(int32_t v) const { return v < n_ ? 2 * v : 2 * links_[v - n_].contingent + 1; }
+  int32_t Current(int32_t s) const;
+  void BuildKeys(std::vector<int32_t>* start, std::vector<DcMemo::Key>* keys) const;
+  void Reuse();
+  void Remember(const std::vector<Wait>& raw_waits);
+
   const Network& net_;
   const std::vector<ContingentLink>& links_;
   const DcOptions options_;
   const int32_t n_;
+  DcMemo* const memo_;
   int32_t num_nodes_ = 0;  // timepoints, then one clone A_k per link
 
   dc_internal::Base base_;
@@ -124,6 +135,15 @@ class Checker {
   std::vector<std::vector<HeapItem>> heaps_;  // one per depth, capacity kept
   std::vector<Record> records_;
   int64_t next_call_ = 0;
+
+  // With a memo: the new in-edge keys; by stable id, the sources taken from the memo; the
+  // (source, node) pairs of the back-propagations run now, and the order they ended in.
+  std::vector<int32_t> new_key_start_;
+  std::vector<DcMemo::Key> new_keys_;
+  std::vector<bool> reused_;
+  std::vector<int32_t> kept_order_;
+  std::vector<std::pair<int32_t, int32_t>> reads_;
+  std::vector<int32_t> fresh_order_;
 
   DcResult result_;
 };
@@ -233,6 +253,7 @@ void Checker::PushFrame(int32_t source) {
   std::vector<HeapItem>& heap = heaps_[depth];
   heap.clear();
   on_stack_[source] = true;
+  if (memo_ != nullptr) reads_.push_back({source, source});
   // Morris: the queue starts with the tails of the source's incoming edges. Non-negative ones
   // would stop at once and only re-derive themselves; they are kept as `existing`, so that no
   // derived edge duplicates an edge that is at least as tight.
@@ -252,6 +273,7 @@ void Checker::FinishFrame() {
   const Frame& f = stack_.back();
   terminated_[f.source] = true;
   on_stack_[f.source] = false;
+  if (memo_ != nullptr) fresh_order_.push_back(f.source);
   for (size_t i = log_.size(); i > f.log_start; --i) entries_[log_[i - 1].first] = log_[i - 1].second;
   log_.resize(f.log_start);
   heaps_[stack_.size() - 1].clear();
@@ -263,6 +285,7 @@ void Checker::Relax(int32_t depth, int32_t u) {
   const int32_t upper_link = stack_[depth].upper_link;
   const Time du = entries_[u].dist;
   std::vector<HeapItem>& heap = heaps_[depth];
+  if (memo_ != nullptr) reads_.push_back({stack_[depth].source, u});
   ForEachIn(u, [&](int32_t ei) {
     const Edge& ed = edges_[ei];
     if (ed.weight < 0) return;
@@ -544,12 +567,14 @@ absl::StatusOr<DcResult> Checker::Run() {
   }
   Index();
   records_.reserve(edges_.size());
+  if (memo_ != nullptr) Reuse();
   for (int32_t v = 0; v < num_nodes_; ++v) {
     if (negative_[v] && !terminated_[v] && !Backprop(v)) {
       result_.waits.clear();
       return result_;
     }
   }
+  if (memo_ != nullptr) Remember(result_.waits);
   if (!ComputeBounds()) {
     return absl::InternalError("dynamic controllability check: derived edges are inconsistent");
   }
@@ -578,7 +603,143 @@ absl::StatusOr<DcResult> Checker::Run() {
   return result_;
 }
 
+int32_t Checker::Current(int32_t s) const {
+  const int32_t t = s / 2;
+  if (s < 0 || t >= n_) return -1;
+  if (s % 2 == 0) return t;
+  return contingent_of_[t] >= 0 ? n_ + contingent_of_[t] : -1;
+}
+
+// Per stable node, what its back-propagation steps read of it: its flags (a header entry) and
+// its static incoming edges (tail, weight, and for a labelled edge its kind and link), sorted.
+void Checker::BuildKeys(std::vector<int32_t>* start, std::vector<DcMemo::Key>* keys) const {
+  const int32_t num_stable = 2 * n_;
+  start->assign(num_stable + 1, 0);
+  for (int32_t v = 0; v < num_nodes_; ++v) ++(*start)[Stable(v) + 1];
+  for (int32_t i = 0; i < static_edges_; ++i) ++(*start)[Stable(edges_[i].to) + 1];
+  for (int32_t s = 0; s < num_stable; ++s) (*start)[s + 1] += (*start)[s];
+  keys->resize((*start)[num_stable]);
+  std::vector<int32_t> pos(start->begin(), start->end() - 1);
+  for (int32_t v = 0; v < num_nodes_; ++v) {
+    DcMemo::Key header{-1, 0, 0};
+    if (v < n_) {
+      header.code = (executed_[v] ? 1 : 0) | (contingent_of_[v] >= 0 ? 2 : 0) |
+                    (folded_.empty() || !folded_[v] ? 0 : 4);
+    } else {
+      const int32_t k = v - n_;
+      header.code = 8 | (base_.uncertain[k] ? 16 : 0);
+      header.weight = eff_lower_[k];  // what RecordNegative compares with
+    }
+    (*keys)[pos[Stable(v)]++] = header;
+  }
+  for (int32_t i = 0; i < static_edges_; ++i) {
+    const Edge& e = edges_[i];
+    int32_t code = 0;
+    if (Labelled(e.kind)) {
+      code = (e.kind == Kind::kLowerCase ? 1 : 2) + 4 * (links_[e.ref].contingent + 1);
+    }
+    (*keys)[pos[Stable(e.to)]++] = {Stable(e.from), code, e.weight};
+  }
+  for (int32_t s = 0; s < num_stable; ++s) {
+    std::sort(keys->begin() + (*start)[s], keys->begin() + (*start)[s + 1]);
+  }
+}
+
+// Takes from the memo every back-propagation whose inputs are as they were (DcMemo): its
+// derived edges and waits go into the graph, and its source counts as done.
+void Checker::Reuse() {
+  DcMemo& m = *memo_;
+  BuildKeys(&new_key_start_, &new_keys_);
+  const int32_t num_stable = 2 * n_;
+  reused_.assign(num_stable, false);
+  if (m.num_timepoints < 0) return;
+  // A node that is new (timepoints added since) has changed.
+  const int32_t old_stable = std::min(num_stable, 2 * m.num_timepoints);
+  std::vector<bool> changed(num_stable, true);
+  for (int32_t s = 0; s < old_stable; ++s) {
+    changed[s] = !std::equal(m.keys.begin() + m.key_start[s], m.keys.begin() + m.key_start[s + 1],
+                             new_keys_.begin() + new_key_start_[s],
+                             new_keys_.begin() + new_key_start_[s + 1]);
+  }
+  for (const int32_t s : m.order) {
+    DcMemo::Source& src = m.sources[s];
+    const int32_t v = Current(s);
+    bool ok = src.valid && v >= 0 && negative_[v] && !terminated_[v];
+    for (size_t i = 0; ok && i < src.read.size(); ++i) {
+      const int32_t r = src.read[i];
+      const int32_t cr = Current(r);
+      if (cr < 0) {
+        ok = false;
+        break;
+      }
+      // A negative node it went through: its derived edges were read too.
+      ok = !changed[r] && (r == s || !negative_[cr] || reused_[r]);
+    }
+    for (size_t i = 0; ok && i < src.edges.size(); ++i) ok = Current(src.edges[i].first) >= 0;
+    if (!ok) {
+      src = DcMemo::Source{};
+      continue;
+    }
+    reused_[s] = true;
+    kept_order_.push_back(s);
+    for (const auto& [u, w] : src.edges) {
+      if (w >= 0) {
+        AddDerived(Current(u), v, w, -1);
+      } else {
+        edges_.push_back({Current(u), v, w, Kind::kDerived, Side::kMax, -1});
+        next_in_.push_back(-1);
+      }
+    }
+    for (const auto& [waiter, delay] : src.waits) result_.waits.push_back({waiter, v - n_, delay});
+    terminated_[v] = true;
+  }
+}
+
+// The memo for the next check: the new keys, the sources taken, and those run now.
+void Checker::Remember(const std::vector<Wait>& raw_waits) {
+  DcMemo& m = *memo_;
+  const int32_t num_stable = 2 * n_;
+  // Sources of nodes beyond the network (fewer timepoints than last time) are dropped.
+  for (int32_t s = num_stable; s < static_cast<int32_t>(m.sources.size()); ++s) {
+    m.sources[s] = DcMemo::Source{};
+  }
+  m.sources.resize(num_stable);
+  for (const int32_t v : fresh_order_) {
+    m.sources[Stable(v)] = DcMemo::Source{};
+    m.sources[Stable(v)].valid = true;
+  }
+  for (const auto& [v, u] : reads_) m.sources[Stable(v)].read.push_back(Stable(u));
+  for (size_t i = static_edges_; i < edges_.size(); ++i) {
+    const Edge& e = edges_[i];
+    if (e.kind != Kind::kDerived || reused_[Stable(e.to)]) continue;
+    m.sources[Stable(e.to)].edges.push_back({Stable(e.from), e.weight});
+  }
+  for (const Wait& w : raw_waits) {
+    const int32_t s = Stable(n_ + w.link);
+    if (!reused_[s]) m.sources[s].waits.push_back({w.waiter, w.delay});
+  }
+  m.order = std::move(kept_order_);
+  m.reused = static_cast<int64_t>(m.order.size());
+  m.rerun = static_cast<int64_t>(fresh_order_.size());
+  for (const int32_t v : fresh_order_) m.order.push_back(Stable(v));
+  m.key_start = std::move(new_key_start_);
+  m.keys = std::move(new_keys_);
+  m.num_timepoints = n_;
+}
+
 }  // namespace
+
+absl::StatusOr<DcResult> CheckDynamicControllability(const Network& net,
+                                                     const std::vector<ContingentLink>& links,
+                                                     const DcOptions& options, DcMemo* memo) {
+  if (memo == nullptr) return CheckDynamicControllability(net, links, options);
+  Checker checker(net, links, options, memo);
+  absl::StatusOr<DcResult> r = checker.Run();
+  if (r.ok() && r->controllable) return r;
+  // Not controllable, or an error: the plain check's result, explanation included.
+  *memo = DcMemo{};
+  return CheckDynamicControllability(net, links, options);
+}
 
 absl::StatusOr<DcResult> CheckDynamicControllability(const Network& net,
                                                      const std::vector<ContingentLink>& links,

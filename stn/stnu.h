@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -78,6 +79,42 @@ struct DcResult {
   int64_t derived_edges = 0;  // edges the check added (for the benchmarks)
 };
 
+// What a check leaves for the next one on the same network, so that a re-check after an
+// execution or a clock step redoes only what the change reaches (the incremental checks of
+// Nilsson, Kvarnstrom & Doherty's EfficientIDC, on Morris 2014's back-propagations): per
+// back-propagation source, the nodes whose incoming edges it read and the edges it derived.
+// A back-propagation is taken as it was when none of the nodes it read has other incoming
+// edges than last time (same tails, weights, labels; executed and contingent alike) and every
+// back-propagation it went through is taken too; the others run again. The derived edges of a
+// back-propagation are a function of what it reads, so the result is the same as without a
+// memo (verdict, earliest, latest, waits, derived_edges; tests/stn/stnu_fold_test.cc). A result
+// that is not controllable is the plain check's (the memo is then emptied). What is taken is
+// decided by comparing edges alone, so a memo may be given another network than the last one
+// (a new plan version with timepoints added): it is then used where the two agree. Only the
+// check reads or writes the fields.
+struct DcMemo {
+  struct Key {  // one incoming edge of a node, in stable node ids (see stnu.cc)
+    int32_t from;
+    int32_t code;
+    Time weight;
+    friend bool operator==(const Key&, const Key&) = default;
+    friend auto operator<=>(const Key&, const Key&) = default;
+  };
+  struct Source {  // one back-propagation
+    bool valid = false;
+    std::vector<int32_t> read;                   // stable ids
+    std::vector<std::pair<int32_t, Time>> edges;  // derived u -> source: (stable u, weight)
+    std::vector<std::pair<TimepointId, Time>> waits;  // (waiter, delay), for a clone source
+  };
+  int32_t num_timepoints = -1;  // -1: empty
+  std::vector<int32_t> key_start;
+  std::vector<Key> keys;
+  std::vector<int32_t> order;  // sources, each after those it went through
+  std::vector<Source> sources;  // by stable id
+  // The last check's counts (for tests and benchmarks).
+  int64_t reused = 0, rerun = 0;
+};
+
 // Checks the network's active constraints plus `links`. Executed timepoints are fixed at their
 // times; a link whose contingent has executed is an ordinary constraint; a link whose
 // activation has executed and whose contingent has not: nature's remaining choice is
@@ -91,6 +128,11 @@ struct DcResult {
 absl::StatusOr<DcResult> CheckDynamicControllability(const Network& net,
                                                      const std::vector<ContingentLink>& links,
                                                      const DcOptions& options = {});
+// The same check, incremental: `memo` holds what the last check on this network left (empty at
+// first) and is updated. nullptr: as above.
+absl::StatusOr<DcResult> CheckDynamicControllability(const Network& net,
+                                                     const std::vector<ContingentLink>& links,
+                                                     const DcOptions& options, DcMemo* memo);
 
 }  // namespace sextant::stn
 

@@ -13,6 +13,7 @@
 #include "executive/sim/auv_plans.h"
 #include "executive/sim/plan_builder.h"
 #include "gmock/gmock.h"
+#include "tests/executive/random_plans.h"
 #include "gtest/gtest.h"
 
 namespace sextant::executive::testing {
@@ -226,13 +227,19 @@ TEST(DynamicControl, AStepThatMustNotRunAheadOfAContingentEndWaitsForIt) {
   }
 }
 
-// The limits' DC check folds the executed past into the origin (stn::DcOptions::fold_executed):
-// the same missions dispatched with it and with the whole plan checked every time make the same
-// decisions, tick by tick, with the same windows, waits and explanations, whatever the
-// durations (drawn within the bounds, or for one step in ten up to three times its longest: the
-// plan then stops being controllable and both fall back on the STN's bounds alike).
-TEST(DynamicControl, FoldingTheExecutedPastChangesNoDecision) {
-  int64_t compared = 0, controllable = 0, uncontrollable = 0, checks = 0;
+struct Tallies {
+  int64_t compared = 0, controllable = 0, uncontrollable = 0, checks = 0, goals_added = 0;
+  int64_t reused = 0, rerun = 0;  // back-propagations of a's checks
+};
+
+// The same chain missions (three policies, twelve duration draws: within the bounds, or for one
+// step in ten up to three times its longest, when the plan stops being controllable and the
+// executive falls back on the STN's bounds) dispatched with options `a` and `b`: the same
+// decisions, tick by tick, with the same windows, waits and explanations, and the same DC
+// checks. `same_limits`: the limits themselves are compared too (every 7 ticks). `add_goal`: a
+// goal arrives halfway (a new plan version, the same for both).
+void ExpectSameDispatch(ExecutiveOptions a_options, ExecutiveOptions b_options, bool same_limits,
+                        bool add_goal, Tallies* tally) {
   for (const char* policy : {"proactive", "deferred", "temporal"}) {
     for (uint64_t seed = 1; seed <= 12; ++seed) {
       sim::ChainSpec spec = sim::ScaledSpec(40);
@@ -245,47 +252,96 @@ TEST(DynamicControl, FoldingTheExecutedPastChangesNoDecision) {
         const stn::Time past = rng() % 10 == 0 ? 2 * hi : 0;
         return std::uniform_int_distribution<stn::Time>(lo, hi + past)(rng);
       };
-      ExecutiveOptions options;
-      options.observation_delay = 1;
-      options.fold_executed = true;
-      TrueDurations folded(chain->plan, policy, options, duration);
-      options.fold_executed = false;
-      TrueDurations whole(chain->plan, policy, options, duration);
+      TrueDurations a(chain->plan, policy, a_options, duration);
+      TrueDurations b(chain->plan, policy, b_options, duration);
       const stn::Time end = 2 * spec.horizon;
+      bool added = !add_goal;
       for (stn::Time t = 0; t <= end; t += 7) {
-        folded.RunUntil(t);
-        whole.RunUntil(t);
-        ASSERT_EQ(folded.decisions().size(), whole.decisions().size()) << policy << " " << seed;
-        EXPECT_EQ(folded.exec().limits().problem(), whole.exec().limits().problem());
-        (folded.exec().limits().problem().empty() ? controllable : uncontrollable) += 1;
+        if (!added && t >= spec.horizon / 2) {
+          added = true;
+          std::mt19937_64 rng(seed);
+          absl::StatusOr<planner::Plan> next = AddRandomGoal(b.exec().plan(), rng, 0);
+          if (next.ok()) {
+            ASSERT_TRUE(a.exec().ReplacePlan(*next).ok());
+            ASSERT_TRUE(b.exec().ReplacePlan(*std::move(next)).ok());
+            ++tally->goals_added;
+          }
+        }
+        a.RunUntil(t);
+        b.RunUntil(t);
+        ASSERT_EQ(a.decisions().size(), b.decisions().size()) << policy << " " << seed;
+        EXPECT_EQ(a.exec().limits().problem(), b.exec().limits().problem());
+        (a.exec().limits().problem().empty() ? tally->controllable : tally->uncontrollable) += 1;
+        if (same_limits) {
+          SCOPED_TRACE(::testing::Message() << policy << " seed " << seed << " at " << t);
+          const DispatchLimits::State x = a.exec().limits().ExportState();
+          const DispatchLimits::State y = b.exec().limits().ExportState();
+          EXPECT_EQ(x.controllable, y.controllable);
+          EXPECT_EQ(x.earliest, y.earliest);
+          EXPECT_EQ(x.latest, y.latest);
+          EXPECT_EQ(x.waits, y.waits);
+        }
       }
-      for (size_t i = 0; i < whole.decisions().size(); ++i) {
-        const Decision& a = folded.decisions()[i];
-        const Decision& b = whole.decisions()[i];
+      for (size_t i = 0; i < b.decisions().size(); ++i) {
+        const Decision& x = a.decisions()[i];
+        const Decision& y = b.decisions()[i];
         SCOPED_TRACE(::testing::Message() << policy << " seed " << seed << " decision " << i);
-        EXPECT_EQ(a.tick, b.tick);
-        EXPECT_EQ(a.timepoint, b.timepoint);
-        EXPECT_EQ(a.action, b.action);
-        EXPECT_EQ(a.reason, b.reason);
-        EXPECT_EQ(a.at, b.at);
-        EXPECT_EQ(a.latest, b.latest);
-        EXPECT_EQ(a.waits_for_step, b.waits_for_step);
-        EXPECT_EQ(a.wait_until, b.wait_until);
-        EXPECT_EQ(a.explanation, b.explanation);
-        ++compared;
+        EXPECT_EQ(x.tick, y.tick);
+        EXPECT_EQ(x.timepoint, y.timepoint);
+        EXPECT_EQ(x.action, y.action);
+        EXPECT_EQ(x.reason, y.reason);
+        EXPECT_EQ(x.at, y.at);
+        EXPECT_EQ(x.latest, y.latest);
+        EXPECT_EQ(x.waits_for_step, y.waits_for_step);
+        EXPECT_EQ(x.wait_until, y.wait_until);
+        EXPECT_EQ(x.explanation, y.explanation);
+        ++tally->compared;
       }
-      EXPECT_EQ(folded.errors().size(), whole.errors().size());
-      EXPECT_EQ(folded.exec().limits().checks(), whole.exec().limits().checks());
-      checks += folded.exec().limits().checks();
+      EXPECT_EQ(a.errors().size(), b.errors().size());
+      EXPECT_EQ(a.exec().limits().checks(), b.exec().limits().checks());
+      tally->checks += a.exec().limits().checks();
+      tally->reused += a.exec().limits().reused_backprops();
+      tally->rerun += a.exec().limits().rerun_backprops();
     }
   }
-  std::printf("decisions compared %lld, DC checks %lld, rounds controllable %lld, not %lld\n",
-              static_cast<long long>(compared), static_cast<long long>(checks),
-              static_cast<long long>(controllable), static_cast<long long>(uncontrollable));
-  EXPECT_GT(compared, 1500);
-  EXPECT_GT(checks, 300);
-  EXPECT_GT(controllable, 500);
-  EXPECT_GT(uncontrollable, 100);
+  std::printf("decisions compared %lld, DC checks %lld, rounds controllable %lld, not %lld, "
+              "goals added %lld, back-propagations taken %lld, run %lld\n",
+              static_cast<long long>(tally->compared), static_cast<long long>(tally->checks),
+              static_cast<long long>(tally->controllable),
+              static_cast<long long>(tally->uncontrollable),
+              static_cast<long long>(tally->goals_added), static_cast<long long>(tally->reused),
+              static_cast<long long>(tally->rerun));
+  EXPECT_GT(tally->compared, 1500);
+  EXPECT_GT(tally->checks, 300);
+  EXPECT_GT(tally->controllable, 500);
+  EXPECT_GT(tally->uncontrollable, 100);
+}
+
+// The limits' DC check folds the executed past into the origin (stn::DcOptions::fold_executed):
+// the same decisions as with the whole plan checked every time.
+TEST(DynamicControl, FoldingTheExecutedPastChangesNoDecision) {
+  ExecutiveOptions options;
+  options.observation_delay = 1;
+  options.fold_executed = true;
+  ExecutiveOptions whole = options;
+  whole.fold_executed = false;
+  Tallies tally;
+  ExpectSameDispatch(options, whole, /*same_limits=*/false, /*add_goal=*/false, &tally);
+}
+
+// The limits' DC check is incremental (stn::DcMemo): after an execution, a clock step or a goal
+// arrival it re-runs only the back-propagations the change reaches, and the limits, decisions
+// and explanations are those of a full check every time. Most back-propagations are taken.
+TEST(DynamicControl, TheIncrementalCheckChangesNoLimitNorDecision) {
+  ExecutiveOptions options;
+  options.observation_delay = 1;
+  options.incremental_dc = true;
+  ExecutiveOptions full = options;
+  full.incremental_dc = false;
+  Tallies tally;
+  ExpectSameDispatch(options, full, /*same_limits=*/true, /*add_goal=*/true, &tally);
+  EXPECT_GT(tally.goals_added, 20);
+  EXPECT_GT(tally.reused, 2 * tally.rerun);
 }
 
 }  // namespace

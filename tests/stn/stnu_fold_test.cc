@@ -3,7 +3,9 @@
 // STNUs (chains of contingent and controllable steps, some in parallel, cross constraints and
 // deadlines), executed mostly as a DC strategy would (inside the limits the check gives, ends
 // within their bounds) and sometimes not (late, outside the limits, past a deadline), every
-// state gets the same verdict, message, earliest and latest times and waits from both.
+// state gets the same verdict, message, earliest and latest times and waits from both. And the
+// incremental check (a DcMemo carried along the sequence, folded and unfolded) against the same
+// check without one: the same result, derived edges included.
 
 #include <gtest/gtest.h>
 
@@ -63,18 +65,65 @@ class FoldGen : public testing::RandomGen {
     }
     return in;
   }
+
+  // A step (a contingent link or a controllable duration) after a timepoint not yet executed,
+  // before another one maybe.
+  void AddStep(FoldCase* in) {
+    std::vector<TimepointId> open;
+    for (TimepointId t = 1; t < in->net.num_timepoints(); ++t) {
+      if (!in->net.IsExecuted(t)) open.push_back(t);
+    }
+    if (open.empty()) return;
+    const TimepointId p = open[U(0, static_cast<int>(open.size()) - 1)];
+    const TimepointId a = in->net.AddTimepoint("added_s");
+    const TimepointId e = in->net.AddTimepoint("added_e");
+    in->net.AddConstraint(p, a, U(0, 2), U(3, 12)).IgnoreError();
+    const Time l = U(1, 6);
+    const Time u = l + U(0, 5);
+    const absl::StatusOr<ConstraintId> id = in->net.AddConstraint(a, e, l, u);
+    if (id.ok() && U(0, 2) != 0) in->links.push_back({a, e, l, u, *id, "added step"});
+    const TimepointId q = open[U(0, static_cast<int>(open.size()) - 1)];
+    if (q != p) in->net.AddConstraint(e, q, 0, kInfinity).IgnoreError();
+  }
 };
 
 struct Tally {
   int dc = 0, not_dc = 0, folded_dc = 0;
+  int64_t reused = 0, rerun = 0;  // back-propagations taken from a memo, run again
 };
 
-void Compare(const FoldCase& in, const std::string& what, Tally* tally, DcResult* limits) {
+struct Memos {
+  DcMemo folded, unfolded;
+};
+
+void ExpectSame(const absl::StatusOr<DcResult>& x, const absl::StatusOr<DcResult>& y,
+                const std::string& what) {
+  ASSERT_EQ(x.ok(), y.ok()) << what;
+  if (!y.ok()) {
+    EXPECT_EQ(x.status(), y.status()) << what;
+    return;
+  }
+  ASSERT_EQ(x->controllable, y->controllable) << what << ": " << y->message;
+  EXPECT_EQ(x->message, y->message) << what;
+  EXPECT_EQ(x->earliest, y->earliest) << what;
+  EXPECT_EQ(x->latest, y->latest) << what;
+  EXPECT_EQ(x->waits, y->waits) << what;
+  EXPECT_EQ(x->derived_edges, y->derived_edges) << what;
+}
+
+void Compare(const FoldCase& in, const std::string& what, Tally* tally, Memos* memos,
+             DcResult* limits) {
   DcOptions folded{.reaction_delay = in.reaction_delay};
   DcOptions reference = folded;
   reference.fold_executed = false;
   const absl::StatusOr<DcResult> f = CheckDynamicControllability(in.net, in.links, folded);
   const absl::StatusOr<DcResult> r = CheckDynamicControllability(in.net, in.links, reference);
+  ExpectSame(CheckDynamicControllability(in.net, in.links, folded, &memos->folded), f,
+             absl::StrCat(what, " (incremental, folded)"));
+  tally->reused += memos->folded.reused;
+  tally->rerun += memos->folded.rerun;
+  ExpectSame(CheckDynamicControllability(in.net, in.links, reference, &memos->unfolded), r,
+             absl::StrCat(what, " (incremental, unfolded)"));
   ASSERT_EQ(f.ok(), r.ok()) << what;
   if (!r.ok()) {
     EXPECT_EQ(f.status(), r.status()) << what;
@@ -103,19 +152,28 @@ void RunSequence(uint64_t seed, Tally* tally) {
   FoldGen gen(seed);
   FoldCase in = gen.Plan();
   const int n = in.net.num_timepoints();
-  std::vector<int32_t> link_of(n, -1);
+  std::vector<int32_t> link_of(n + 2, -1);
   for (int32_t k = 0; k < static_cast<int32_t>(in.links.size()); ++k) {
     link_of[in.links[k].contingent] = k;
   }
   DcResult limits;
+  Memos memos;
   const std::string what = absl::StrCat("seed ", seed);
-  Compare(in, absl::StrCat(what, " at start"), tally, &limits);
+  Compare(in, absl::StrCat(what, " at start"), tally, &memos, &limits);
   const bool obey = gen.U(0, 4) != 0;
   Time now = 0;
   for (int round = 0; round < 60 && !::testing::Test::HasFailure(); ++round) {
     now += gen.U(0, 3);
     if (!in.net.AdvanceNow(now).ok()) return;
-    for (TimepointId t = 1; t < n; ++t) {
+    if (round == 10 && gen.U(0, 1) == 0) {
+      // A new plan version: a step added after a timepoint still to execute, the memos kept.
+      gen.AddStep(&in);
+      link_of.resize(in.net.num_timepoints(), -1);
+      if (static_cast<int32_t>(in.links.size()) > 0 && in.links.back().contingent >= n) {
+        link_of[in.links.back().contingent] = static_cast<int32_t>(in.links.size()) - 1;
+      }
+    }
+    for (TimepointId t = 1; t < in.net.num_timepoints(); ++t) {
       if (in.net.IsExecuted(t) || gen.U(0, 2) != 0) continue;
       Time lo = std::max<Time>(in.net.lb(t), 0), hi = std::min(in.net.ub(t), now);
       const int32_t k = link_of[t];
@@ -141,7 +199,7 @@ void RunSequence(uint64_t seed, Tally* tally) {
       if (lo > hi) continue;
       if (!in.net.Execute(t, gen.U(static_cast<int>(lo), static_cast<int>(hi))).ok()) continue;
     }
-    Compare(in, absl::StrCat(what, " round ", round, " now ", now), tally, &limits);
+    Compare(in, absl::StrCat(what, " round ", round, " now ", now), tally, &memos, &limits);
   }
 }
 
@@ -150,10 +208,13 @@ TEST(StnuFoldTest, AgreesWithTheUnfoldedCheckAlongExecutions) {
   for (uint64_t seed = 1; seed <= 800 && !::testing::Test::HasFailure(); ++seed) {
     RunSequence(seed, &tally);
   }
-  std::printf("DC %d (with executed timepoints %d), not DC %d\n", tally.dc, tally.folded_dc,
-              tally.not_dc);
+  std::printf("DC %d (with executed timepoints %d), not DC %d; incremental: %lld back-propagations "
+              "taken, %lld run again\n",
+              tally.dc, tally.folded_dc, tally.not_dc, static_cast<long long>(tally.reused),
+              static_cast<long long>(tally.rerun));
   EXPECT_GT(tally.folded_dc, 5000);
   EXPECT_GT(tally.not_dc, 2000);
+  EXPECT_GT(tally.reused, tally.rerun);  // the memo is used, not only refilled
 }
 
 }  // namespace
