@@ -258,13 +258,23 @@ std::vector<stn::ContingentLink> ContingentLinks(const Plan& plan) {
   bool any = false;
   for (const GroundAction& a : plan.task->actions) any = any || a.contingent;
   if (!any) return links;
-  // The duration constraint of each step (start -> end), found in one pass: the link stands
-  // for it (nature's range, not a requirement the executive must meet).
+  // The duration constraint of each contingent step (start -> end), found in one pass: the
+  // link stands for it (nature's range, not a requirement the executive must meet). Only the
+  // steps still running or to run are looked up (the executive asks after every execution).
   absl::flat_hash_map<std::pair<stn::TimepointId, stn::TimepointId>, stn::ConstraintId> duration;
-  for (stn::ConstraintId c = 0; c < plan.stn.num_constraint_ids(); ++c) {
+  for (const Step& s : plan.steps) {
+    if (s.active && s.kind == StepKind::kAction && s.start != s.end &&
+        s.status != StepStatus::kFailed && s.action >= 0 &&
+        s.action < static_cast<ActionId>(plan.task->actions.size()) &&
+        plan.task->actions[s.action].contingent && !plan.stn.IsExecuted(s.end)) {
+      duration.try_emplace({s.start, s.end}, -1);
+    }
+  }
+  for (stn::ConstraintId c = 0; c < plan.stn.num_constraint_ids() && !duration.empty(); ++c) {
     if (!plan.stn.IsActive(c)) continue;
     const stn::Constraint& k = plan.stn.constraint(c);
-    duration.try_emplace({k.from, k.to}, c);
+    auto it = duration.find({k.from, k.to});
+    if (it != duration.end() && it->second < 0) it->second = c;
   }
   for (const Step& s : plan.steps) {
     if (!s.active || s.kind != StepKind::kAction || s.start == s.end) continue;
@@ -288,7 +298,7 @@ std::vector<stn::ContingentLink> ContingentLinks(const Plan& plan) {
       if (ran > a.max_duration + plan.observation_delay) l.lower = l.upper = ran;
     }
     l.label = ActionToString(a);
-    if (auto it = duration.find({s.start, s.end}); it != duration.end()) {
+    if (auto it = duration.find({s.start, s.end}); it != duration.end() && it->second >= 0) {
       const stn::Constraint& k = plan.stn.constraint(it->second);
       // Only the duration itself: a tighter or other constraint between the two stays a
       // requirement (and a plan that squeezes nature's range is then not controllable).

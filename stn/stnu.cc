@@ -151,6 +151,9 @@ class Checker {
 bool Checker::Build() {
   const int32_t num_links = static_cast<int32_t>(links_.size());
   num_nodes_ = n_ + num_links;
+  // Requirements (two sides), executions or now, links, and about as many derived edges again.
+  edges_.reserve(2 * static_cast<size_t>(net_.num_constraint_ids()) + 4 * static_cast<size_t>(n_) +
+                 6 * static_cast<size_t>(num_links));
   if (!dc_internal::BuildBase(net_, links_, options_, &base_, &edges_, &result_)) return false;
   for (int32_t k = 0; k < num_links; ++k) {
     const ContingentLink& l = links_[k];

@@ -32,7 +32,10 @@
 //       run on the whole plan every time (contingent_late/whole: stn::DcOptions::fold_executed
 //       false, as before issue 26's fold), and with the executed past folded into the origin
 //       (contingent_late/folded, the default). The 10000-step mission only runs its first 8000
-//       ticks (about a fifth of it; `unfinished` 1).
+//       ticks (about a fifth of it; `unfinished` 1). contingent_late/folded runs a full (folded)
+//       check every time; contingent_late/incremental (the default) re-runs only the
+//       back-propagations an execution or the clock reaches (stn::DcMemo; counters reused and
+//       rerun: back-propagations per run taken as they were / run again).
 //
 //   cmake --build build-release-dc --target dispatch_dc_bench && build-release-dc/bench/dispatch_dc_bench
 
@@ -120,6 +123,7 @@ struct TickTimes {
   std::vector<bool> event;  // the tick followed an execution
   std::vector<bool> first;  // the mission's first tick (binds the plan, first DC check)
   int64_t runs = 0, dc_checks = 0, unfinished = 0, errors = 0, reactions = 0;
+  int64_t reused = 0, rerun = 0;
 };
 
 // One mission from tick 0 until the executive is done (or `limit` ticks). `reaction_rounds`:
@@ -127,12 +131,13 @@ struct TickTimes {
 // own (timed like a tick), and the plan's observation delay is 0; else it is learnt at the next
 // tick, and the delay is one tick.
 absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rounds, bool fold,
-                     int64_t limit, TickTimes* out) {
+                     bool incremental, int64_t limit, TickTimes* out) {
   const Time delay = reaction_rounds ? 0 : m.period;
   ExecutiveOptions options;
   options.tick_period = m.period;
   options.observation_delay = delay;
   options.fold_executed = fold;
+  options.incremental_dc = incremental;
   planner::Plan plan = m.plan;
   plan.observation_delay = delay;
   auto search = MakePolicySearch(policy);
@@ -205,6 +210,8 @@ absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rou
   }
   ++out->runs;
   out->dc_checks += (*exec)->limits().checks();
+  out->reused += (*exec)->limits().reused_backprops();
+  out->rerun += (*exec)->limits().rerun_backprops();
   out->unfinished += (*exec)->Done() ? 0 : 1;
   return absl::OkStatus();
 }
@@ -222,7 +229,7 @@ double Pct(std::vector<double> v, double q) {
 }
 
 void BM_RunToEnd(benchmark::State& state, int32_t chain_steps, int model, const char* policy,
-                 bool fold, int64_t limit) {
+                 bool fold, bool incremental, int64_t limit) {
   const bool contingent = model != 0;
   const MissionPlan m =
       chain_steps > 0 ? ChainMission(contingent, chain_steps) : PaperMission(contingent);
@@ -233,7 +240,7 @@ void BM_RunToEnd(benchmark::State& state, int32_t chain_steps, int model, const 
   TickTimes times;
   for (auto _ : state) {
     const bool reaction_rounds = model != 2;
-    if (absl::Status st = RunOnce(m, policy, reaction_rounds, fold, limit, &times);
+    if (absl::Status st = RunOnce(m, policy, reaction_rounds, fold, incremental, limit, &times);
         !st.ok()) {
       state.SkipWithError(std::string(st.message()).c_str());
       return;
@@ -266,6 +273,8 @@ void BM_RunToEnd(benchmark::State& state, int32_t chain_steps, int model, const 
   state.counters["ticks"] = static_cast<double>(times.wall_us.size()) / runs;
   state.counters["event_ticks"] = static_cast<double>(event_wall.size()) / runs;
   state.counters["dc_checks"] = static_cast<double>(times.dc_checks) / runs;
+  state.counters["reused"] = static_cast<double>(times.reused) / runs;
+  state.counters["rerun"] = static_cast<double>(times.rerun) / runs;
   state.counters["unfinished"] = static_cast<double>(times.unfinished);
   state.counters["errors"] = static_cast<double>(times.errors);
   state.counters["reactions"] = static_cast<double>(times.reactions) / runs;
@@ -287,7 +296,7 @@ int Register() {
     for (int model = 0; model < 3; ++model) {
       benchmark::RegisterBenchmark(
           absl::StrCat("RunToEnd/paper/", models[model], "/", policy).c_str(), BM_RunToEnd,
-          0, model, policy, true, 100000)
+          0, model, policy, true, true, 100000)
           ->Unit(benchmark::kMillisecond);
     }
   }
@@ -295,20 +304,21 @@ int Register() {
     for (int model : {0, 2}) {
       benchmark::RegisterBenchmark(
           absl::StrCat("RunToEnd/chain1000/", models[model], "/", policy).c_str(), BM_RunToEnd,
-          1000, model, policy, true, 100000)
+          1000, model, policy, true, true, 100000)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
     }
   }
-  // The DC check with the executed past folded into the origin (the default) against the whole
-  // plan every time, and today's model, side by side, on chains of 100, 1000 and 10000 steps
-  // (10000: the first 8000 ticks, about a fifth of the mission).
+  // The DC check incremental (the default), full with the executed past folded into the origin,
+  // and full on the whole plan every time, and today's model, side by side, on chains of 100,
+  // 1000 and 10000 steps (10000: the first 8000 ticks, about a fifth of the mission).
   for (int32_t steps : {100, 1000, 10000}) {
-    for (int variant = 0; variant < 3; ++variant) {
-      const char* const names[] = {"today", "contingent_late/whole", "contingent_late/folded"};
+    for (int variant = 0; variant < 4; ++variant) {
+      const char* const names[] = {"today", "contingent_late/whole", "contingent_late/folded",
+                                   "contingent_late/incremental"};
       benchmark::RegisterBenchmark(
           absl::StrCat("Fold/chain", steps, "/", names[variant], "/temporal").c_str(),
-          BM_RunToEnd, steps, variant == 0 ? 0 : 2, "temporal", variant == 2,
+          BM_RunToEnd, steps, variant == 0 ? 0 : 2, "temporal", variant >= 2, variant == 3,
           steps >= 10000 ? 8000 : 100000)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(steps >= 1000 ? 1 : 20);
