@@ -96,8 +96,9 @@ struct Memos {
   DcMemo folded, unfolded;
 };
 
+// `same_derived`: derived_edges too (folding derives fewer).
 void ExpectSame(const absl::StatusOr<DcResult>& x, const absl::StatusOr<DcResult>& y,
-                const std::string& what) {
+                const std::string& what, bool same_derived) {
   ASSERT_EQ(x.ok(), y.ok()) << what;
   if (!y.ok()) {
     EXPECT_EQ(x.status(), y.status()) << what;
@@ -108,7 +109,9 @@ void ExpectSame(const absl::StatusOr<DcResult>& x, const absl::StatusOr<DcResult
   EXPECT_EQ(x->earliest, y->earliest) << what;
   EXPECT_EQ(x->latest, y->latest) << what;
   EXPECT_EQ(x->waits, y->waits) << what;
-  EXPECT_EQ(x->derived_edges, y->derived_edges) << what;
+  if (same_derived) {
+    EXPECT_EQ(x->derived_edges, y->derived_edges) << what;
+  }
 }
 
 void Compare(const FoldCase& in, const std::string& what, Tally* tally, Memos* memos,
@@ -119,21 +122,13 @@ void Compare(const FoldCase& in, const std::string& what, Tally* tally, Memos* m
   const absl::StatusOr<DcResult> f = CheckDynamicControllability(in.net, in.links, folded);
   const absl::StatusOr<DcResult> r = CheckDynamicControllability(in.net, in.links, reference);
   ExpectSame(CheckDynamicControllability(in.net, in.links, folded, &memos->folded), f,
-             absl::StrCat(what, " (incremental, folded)"));
+             absl::StrCat(what, " (incremental, folded)"), true);
   tally->reused += memos->folded.reused;
   tally->rerun += memos->folded.rerun;
   ExpectSame(CheckDynamicControllability(in.net, in.links, reference, &memos->unfolded), r,
-             absl::StrCat(what, " (incremental, unfolded)"));
-  ASSERT_EQ(f.ok(), r.ok()) << what;
-  if (!r.ok()) {
-    EXPECT_EQ(f.status(), r.status()) << what;
-    return;
-  }
-  ASSERT_EQ(f->controllable, r->controllable) << what << ": " << r->message;
-  EXPECT_EQ(f->message, r->message) << what;
-  EXPECT_EQ(f->earliest, r->earliest) << what;
-  EXPECT_EQ(f->latest, r->latest) << what;
-  EXPECT_EQ(f->waits, r->waits) << what;
+             absl::StrCat(what, " (incremental, unfolded)"), true);
+  ExpectSame(f, r, what, false);
+  if (::testing::Test::HasFatalFailure() || !r.ok()) return;
   if (!r->controllable) {
     ++tally->not_dc;
     return;
