@@ -38,6 +38,7 @@ SUITES = [
     ("large ground task", "bench/planner/coverage/fleet"),
     ("deadlines (closing TILs)", "bench/planner/coverage/courier"),
     ("compiled deadlines", "bench/planner/coverage/courier-compiled"),
+    ("store areas, hoists (storage-like)", "bench/planner/coverage/storage"),
 ]
 
 

@@ -125,12 +125,15 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
   // waits behind the whole plateau, and the plateau walked depth first collects picks and
   // drops in place instead (latch p03: 51,165 expansions to the first plan; 1,689 so).
   // Where an action is such a transition (its start deletes a fact whose predicate its end
-  // adds with other arguments), its end deletes nothing and needs nothing its over-all
-  // conditions do not (they hold right after the start), and nothing ever undoes those
-  // conditions (no other happening bears on it while it runs), the merging search applies
-  // start and end as one successor. A plan seldom needs a happening between them; where one
-  // does (it deletes what the end adds, and must come first), the complete search without
-  // merging, which tries starts alone, still finds it, so "unsolvable" stays a proof. The
+  // adds with other arguments, or that shares an object with a fact its end adds: a crate
+  // lifted from a store area is on nothing until the hoist holds it), its end deletes
+  // nothing and needs nothing its over-all conditions do not (they hold right after the
+  // start), and no end nor timed literal undoes those conditions (no envelope's window; a
+  // start that undoes one cannot come while the action runs, its invariant forbids it), the
+  // merging search applies start and end as one successor. A plan seldom needs a happening
+  // between them; where one does (it deletes what the end adds, and must come first), the
+  // complete search without merging, which tries starts alone, still finds it, so
+  // "unsolvable" stays a proof. The
   // end keeps its own happening, timepoint and orderings: only happenings that interfere
   // with it are ordered after it, and the lifted plan is as flexible as before. Measured
   // (bench/planner/coverage): compressing also actions whose over-all conditions something
@@ -141,16 +144,18 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
   // transitions) gave stacks p12 / p16 first plans 6 longer. Not on numeric tasks, nor for
   // contingent durations. Nor where the helpful actions come from the deadline-aware pass
   // (deadlines that only close, timed_reach.h): courier p05 (five deliveries, two trucks,
-  // compressed drives) found no plan in 226,571 expansions, 66,039 without.
+  // compressed drives) found no plan in 226,571 expansions, 66,039 without. Lifts and drops
+  // (bench/planner/coverage/storage: the crate changes predicate, the hoist's moves undo their
+  // over-all condition) were left out until the object rule and the starts' exemption: p04's
+  // first plan after 7,285 expansions, 2,337 with them (p05 65,705 and 9,447).
   if (!numeric_ && options_.compress_actions && !timed_helpful_on_) {
     const int32_t na = task_->num_actions();
-    // Facts some happening deletes (1) or adds (2): what could undo an over-all condition.
+    // Facts some end deletes (1) or adds (2), or a timed literal: what could undo an over-all
+    // condition while its action runs. A start that would is refused then (the invariant).
     std::vector<uint8_t> changed(task_->num_facts(), 0);
     for (ActionId a = 0; a < na; ++a) {
-      for (OpKind kind : {OpKind::kStart, OpKind::kEnd}) {
-        for (FactId f : task_->snap(Op{kind, a}).del) changed[f] |= 1;
-        for (FactId f : task_->snap(Op{kind, a}).add) changed[f] |= 2;
-      }
+      for (FactId f : task_->snap(Op{OpKind::kEnd, a}).del) changed[f] |= 1;
+      for (FactId f : task_->snap(Op{OpKind::kEnd, a}).add) changed[f] |= 2;
     }
     for (const TimedLiteral& til : task_->task().timed_literals) {
       changed[til.fact] |= til.positive ? 2 : 1;
@@ -165,11 +170,19 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
         });
       };
       // A transition: the start deletes a fact whose predicate the end adds with other
-      // arguments (where the robot is), so in between the object has no value at all.
+      // arguments (where the robot is), or one that names an object a fact the end adds
+      // names too (where the crate is: on an area, then held), so in between the object has
+      // no value at all.
       const std::vector<Fact>& facts = task_->task().facts;
       const bool transition = std::any_of(start.del.begin(), start.del.end(), [&](FactId d) {
         return std::any_of(end.add.begin(), end.add.end(), [&](FactId f) {
-          return f != d && facts[f].predicate == facts[d].predicate;
+          if (f == d) return false;
+          if (facts[f].predicate == facts[d].predicate) return true;
+          return std::any_of(facts[d].args.begin(), facts[d].args.end(),
+                             [&](const std::string& o) {
+                               return std::find(facts[f].args.begin(), facts[f].args.end(), o) !=
+                                      facts[f].args.end();
+                             });
         });
       });
       compressed_[a] = transition && !task_->task().actions[a].contingent && end.del.empty() &&

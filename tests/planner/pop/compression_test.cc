@@ -85,10 +85,61 @@ TEST(CompressionTest, CompressedActionsStillOverlapInThePlan) {
   EXPECT_EQ(r.stats.first_solution_expanded, 2);  // each move one successor: start and end
 }
 
+// storage p04 (bench/planner/coverage/storage: 2 depots of 2x3 store areas, 3 hoists, 6
+// crates): a lift's start takes the crate off its area and its end puts it in the hoist, a
+// drop the other way round, other predicates, so they were not compressed, and their over-all
+// condition (the hoist stays where it is) is undone by the hoist's moves. The lifts and drops
+// of the hoist at the load area then made the plateau (7,285 expansions to the first plan with
+// moves compressed only; 2,337 with lifts and drops too).
+TEST(CompressionTest, StorageLiftsAndDropsAreCompressed) {
+  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/storage", "p04.pddl");
+  ASSERT_NE(task, nullptr);
+  SolveOptions options;
+  options.search.max_expansions = 3000;
+  options.search.improve_expansions = 0;
+  SolveResult r = SolveChecked(task, options);
+  ASSERT_EQ(OutcomeName(r.outcome), "solved") << r.reason;
+  EXPECT_LT(r.stats.first_solution_expanded, 3000);
+}
+
+// A crate lifted (on the floor, then held: two predicates naming the crate) and dropped onto
+// a shelf while the hoist stays put (over all), which only another action's start undoes:
+// each is one successor, and the plan still has both ends at their times.
+TEST(CompressionTest, AnObjectMovedFromOneRelationToAnotherIsATransition) {
+  testing::TaskBuilder b;
+  const FactId floor = b.Fact("on-floor"), held = b.Fact("held"), shelf = b.Fact("on-shelf");
+  const FactId here = b.Fact("hoist-here"), away = b.Fact("hoist-away");
+  b.Init(floor);
+  b.Init(here);
+  b.Goal(shelf);
+  GroundAction& lift = b.Action("lift", 2);
+  lift.start_pos = {floor};
+  lift.over_pos = {here};
+  lift.start_del = {floor};
+  lift.end_add = {held};
+  GroundAction& drop = b.Action("drop", 3);
+  drop.start_pos = {held};
+  drop.over_pos = {here};
+  drop.start_del = {held};
+  drop.end_add = {shelf};
+  b.Transit("leave", 1, here, away);
+  Task task = *b.Build();
+  Rename(task, floor, "on", {"crate", "floor"});
+  Rename(task, held, "lifting", {"hoist", "crate"});
+  Rename(task, shelf, "on", {"crate", "shelf"});
+  SolveResult r = SolveChecked(std::make_shared<const Task>(task));
+  ASSERT_EQ(OutcomeName(r.outcome), "solved") << r.reason;
+  EXPECT_EQ(r.makespan, 6);  // drop starts one epsilon (1 tick) after the lift ends
+  EXPECT_EQ(r.stats.first_solution_expanded, 2);  // lift, drop: start and end each
+}
+
 // The only plan needs `spoil` to happen while `brew` runs: spoil's end deletes what brew's end
 // adds, so it must end first, and brew can happen once only. The merging search, with brew's
 // end at once after its start, finds no plan; the complete search, starts alone, does.
-TEST(CompressionTest, AHappeningNeededInsideACompressedActionIsStillFound) {
+// `fresh` and `tea` printed as one predicate with two arguments, or as two predicates naming
+// one object (both make brew a transition).
+void ExpectHappeningInsideCompressedActionFound(std::pair<std::string, std::string> fresh_as,
+                                                std::pair<std::string, std::string> tea_as) {
   testing::TaskBuilder b;
   const FactId fresh = b.Fact("fresh"), ready = b.Fact("ready"), tea = b.Fact("tea");
   const FactId spoiled = b.Fact("spoiled");
@@ -105,11 +156,16 @@ TEST(CompressionTest, AHappeningNeededInsideACompressedActionIsStillFound) {
   spoil.end_del = {tea};
   spoil.end_add = {spoiled};
   Task task = *b.Build();
-  Rename(task, fresh, "water", {"fresh"});
-  Rename(task, tea, "water", {"tea"});
+  Rename(task, fresh, fresh_as.first, {fresh_as.second});
+  Rename(task, tea, tea_as.first, {tea_as.second});
   SolveResult r = SolveChecked(std::make_shared<const Task>(task));
   ASSERT_EQ(OutcomeName(r.outcome), "solved") << r.reason;
   EXPECT_GT(r.stats.complete_expanded, 0);
+}
+
+TEST(CompressionTest, AHappeningNeededInsideACompressedActionIsStillFound) {
+  ExpectHappeningInsideCompressedActionFound({"water", "fresh"}, {"water", "tea"});
+  ExpectHappeningInsideCompressedActionFound({"fresh", "water"}, {"brewed", "water"});
 }
 
 }  // namespace
