@@ -517,6 +517,30 @@ TEST(DifferentialTest, PlannerNeverClaimsUnsolvableWhatBruteForceSolves) {
               tally.mutual_support, tally.exhausted);
 }
 
+// The same random tasks with every fact naming one object, as (f3 o): every action whose start
+// deletes a fact and whose end adds another is then a transition the merging search applies
+// start and end of as one successor (search.cc, "Compressed actions": a crate leaving its
+// area for the hoist, bench/planner/coverage/storage), also where another action's start
+// undoes its over-all condition (it changes the search on about 75 of these 2000 tasks). The
+// complete search must still find what that hides, and the plans found must validate.
+TEST(DifferentialTest, CompressedTransitionsNeverHideAPlan) {
+  std::mt19937 rng(20261225);
+  constexpr int kTasks = 2000;
+  Tally tally;
+  for (int i = 0; i < kTasks; ++i) {
+    Task task = *RandomTask(rng).task;
+    for (Fact& fact : task.facts) fact.args = {"o"};
+    SCOPED_TRACE(absl::StrCat("task ", i, ":", Describe(task)));
+    Compare(std::make_shared<const Task>(std::move(task)), &tally);
+  }
+  EXPECT_GT(tally.solvable, kTasks / 10);
+  std::printf("%d tasks, facts of one object: %d solvable by brute force; planner: %d solved, "
+              "%d unsolvable (%d of them solvable only with mutual support at one instant), "
+              "%d budget exhausted\n",
+              kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
+              tally.exhausted);
+}
+
 // Deadlines compiled into actions (planner/pop/envelope.h, issue 25 section 4): a day envelope
 // (its start needs (dawn), which nothing gives back), a clock of two ticks inside it, each
 // tick's end taking away a fact nothing adds (due-a, due-b: a delivery's deadline), two
