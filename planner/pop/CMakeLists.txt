@@ -19,4 +19,5 @@ sextant_library(sextant_pop
     schedule.cc
     search.cc
     timed_reach.cc
+    token_groups.cc
   DEPS sextant_task sextant_stn sextant_plan_io absl::status absl::statusor absl::strings)

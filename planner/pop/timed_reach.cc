@@ -163,6 +163,105 @@ TimedReach::TimedReach(const CompiledTask* task) : task_(task) {
   counter_.resize(num_snaps_);
   fired_.resize(num_snaps_);
   goal_mark_.assign(num_facts_, 0);
+  fire_time_.resize(num_snaps_);
+  first_time_.resize(num_snaps_);
+  BuildTokenPairs();
+}
+
+void TimedReach::BuildTokenPairs() {
+  tokens_ = std::make_unique<TokenGroups>(task_);
+  const Task& t = task_->task();
+  const int32_t na = task_->num_actions();
+  const int32_t ntf = task_->num_task_facts();
+  // What an action's snap needs at its own time: a start its at-start and over-all
+  // conditions (the latter hold from just after it), an end its at-end and over-all ones
+  // (until just before it). Other snaps: nothing here.
+  std::vector<FactId> reads;
+  auto read_by = [&](int32_t id) -> const std::vector<FactId>& {
+    reads.clear();
+    if (id >= 2 * na) return reads;
+    const Op op = task_->OpAt(id);
+    const GroundAction& a = t.actions[op.index];
+    reads = op.kind == OpKind::kStart ? a.start_pos : a.end_pos;
+    reads.insert(reads.end(), a.over_pos.begin(), a.over_pos.end());
+    return reads;
+  };
+  std::vector<std::vector<int32_t>> adders(ntf);
+  for (int32_t id = 0; id < num_snaps_; ++id) {
+    for (FactId f : task_->snap(id).add) {
+      if (f < ntf) adders[f].push_back(id);
+    }
+  }
+  // A fact every achiever of which needs one fact of the same group: its group, and per
+  // achiever that fact.
+  token_of_.assign(ntf, -1);
+  achiever_off_.assign(1, 0);
+  std::vector<FactId> needs;
+  for (FactId p = 0; p < ntf; ++p) {
+    if (window_index_[p] < 0 && tokens_->group_of(p) < 0 && !adders[p].empty()) {
+      std::vector<int32_t> groups;
+      for (FactId f : read_by(adders[p][0])) {
+        if (tokens_->group_of(f) >= 0) groups.push_back(tokens_->group_of(f));
+      }
+      for (int32_t g : groups) {
+        needs.clear();
+        for (int32_t id : adders[p]) {
+          FactId need = -1;
+          for (FactId f : read_by(id)) {
+            if (tokens_->group_of(f) == g) need = f;
+          }
+          if (need < 0) break;
+          needs.push_back(need);
+        }
+        if (needs.size() != adders[p].size()) continue;
+        token_of_[p] = g;
+        for (size_t k = 0; k < needs.size(); ++k) {
+          achiever_snap_.push_back(adders[p][k]);
+          achiever_needs_.push_back(needs[k]);
+        }
+        break;
+      }
+    }
+    achiever_off_.push_back(static_cast<int32_t>(achiever_snap_.size()));
+  }
+  // Per snap: the pairs (p, w) it needs at once, p such a fact and w a fact of p's group.
+  pair_off_.assign(1, 0);
+  for (int32_t id = 0; id < num_snaps_; ++id) {
+    const std::vector<FactId> r = read_by(id);
+    for (FactId p : r) {
+      if (token_of_[p] < 0) continue;
+      for (FactId w : r) {
+        if (tokens_->group_of(w) != token_of_[p]) continue;
+        pair_p_.push_back(p);
+        pair_w_.push_back(w);
+      }
+    }
+    pair_off_.push_back(static_cast<int32_t>(pair_p_.size()));
+  }
+  if (pair_p_.empty()) tokens_.reset();
+}
+
+Time TimedReach::TokenBound(const uint64_t* facts, int32_t id, Time t0) const {
+  Time t = t0;
+  for (int32_t k = pair_off_[id]; k < pair_off_[id + 1]; ++k) {
+    const FactId p = pair_p_[k];
+    if (HasFact(facts, p)) continue;  // it may hold on from the state, wherever the token is
+    // The last achiever of p before the snap happens, at the earliest, where this pass or the
+    // first one puts it, the token at the fact it needs; the token then moves to w.
+    Time bound = stn::kInfinity;
+    for (int32_t j = achiever_off_[p]; j < achiever_off_[p + 1]; ++j) {
+      const int32_t a = achiever_snap_[j];
+      const Time d = tokens_->Distance(achiever_needs_[j], pair_w_[k]);
+      if (!stn::IsFinite(d)) continue;
+      const Time at = fire_time_[a] < stn::kInfinity
+                          ? fire_time_[a]
+                          : std::max(now_, first_time_[a] < stn::kInfinity ? first_time_[a]
+                                                                           : first_cut_);
+      if (stn::IsFinite(at)) bound = std::min(bound, at + d);
+    }
+    t = std::max(t, bound);
+  }
+  return t;
 }
 
 void TimedReach::BuildWindows(const uint64_t* facts, int32_t next_til,
@@ -282,6 +381,39 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     }
   }
   BuildWindows(facts, next_til, context);
+  if (!Pass(facts, running, next_til, context, /*tokens=*/false, unreached)) return false;
+  if (tokens_ != nullptr) {
+    // Again with the token groups' bounds (TokenBound), which need this pass's times of the
+    // achievers that fire later than the snap that reads what they add.
+    first_time_.swap(fire_time_);
+    first_cut_ = cut_;
+    if (!Pass(facts, running, next_til, context, /*tokens=*/true, unreached)) return false;
+  }
+  const int32_t na = task_->num_actions();
+  const int32_t til_base = 2 * na;
+  if (helpful != nullptr) ExtractHelpful(facts, running, helpful);
+  if (slack != nullptr) {
+    for (size_t g = 0; g < goals_.size(); ++g) {
+      const FactId f = goals_[g];
+      if (HasFact(facts, f)) continue;
+      Time latest = -1;
+      if (f >= task_->num_task_facts()) {
+        // A goal step's done fact: its end, the shortest stay after the latest start.
+        const int32_t start = til_base + task_->num_tils() + (f - task_->num_task_facts());
+        latest = stn::IsFinite(latest_[start]) ? latest_[start] + length_[start]
+                                               : stn::kInfinity;
+      } else {
+        for (int32_t id : goal_achievers_[g]) latest = std::max(latest, Latest(id));
+      }
+      if (stn::IsFinite(latest)) *slack = std::min(*slack, latest - time_[f]);
+    }
+  }
+  return true;
+}
+
+bool TimedReach::Pass(const uint64_t* facts, const std::vector<int32_t>& running,
+                      int32_t next_til, const PathContext& context, bool tokens,
+                      FactId* unreached) {
   const Task& t = task_->task();
   const int32_t na = task_->num_actions();
   const int32_t til_base = 2 * na;
@@ -294,6 +426,9 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
   }
   for (int32_t id = 0; id < num_snaps_; ++id) counter_[id] = pre_off_[id + 1] - pre_off_[id];
   std::fill(fired_.begin(), fired_.end(), 0);
+  std::fill(fire_time_.begin(), fire_time_.end(), stn::kInfinity);
+  now_ = -stn::kMaxFinite;
+  cut_ = stn::kInfinity;
   heap_.clear();
   auto reach = [&](int32_t f, Time at, int32_t by) {
     if (at >= time_[f]) return;
@@ -303,7 +438,6 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
   };
   // A condition of snap `id` is met at `at` (final: Dijkstra order, or a start's end, below).
-  // A condition of snap `id` is met at `at` (final: Dijkstra order, or a start's end, below).
   // Ends are met from inside a start's firing: queued in pending_ rather than recursing.
   pending_.clear();
   auto met = [&](int32_t id, Time at) {
@@ -311,9 +445,12 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     if (--counter_[id] == 0) pending_.push_back(id);
   };
   auto fire = [&](int32_t id) {
-    const Time when = Feasible(id, t0_[id]);
+    const Time from = tokens ? TokenBound(facts, id, t0_[id]) : t0_[id];
+    if (!stn::IsFinite(from)) return;
+    const Time when = Feasible(id, from);
     if (!stn::IsFinite(when) || when > latest_[id]) return;
     fired_[id] = 1;
+    fire_time_[id] = when;
     for (int32_t k = eff_off_[id]; k < eff_off_[id + 1]; ++k) {
       const int32_t f = eff_[k];
       if (f < num_facts_) {
@@ -381,7 +518,11 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     const auto [at, f] = heap_.back();
     heap_.pop_back();
     if (at > time_[f]) continue;  // reached earlier since
-    if (goal_mark_[f] && --open == 0 && ends_fired()) break;
+    now_ = at;
+    if (goal_mark_[f] && --open == 0 && ends_fired()) {
+      cut_ = at;  // what has not fired would fire at `at` or later
+      break;
+    }
     for (int32_t k = users_off_[f]; k < users_off_[f + 1]; ++k) met(users_[k], at);
     drain();
   }
@@ -397,23 +538,6 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     const int32_t end = r < na ? na + r
                                : til_base + task_->num_tils() + task_->num_window_goals() + (r - na);
     if (!fired_[end]) return false;
-  }
-  if (helpful != nullptr) ExtractHelpful(facts, running, helpful);
-  if (slack != nullptr) {
-    for (size_t g = 0; g < goals_.size(); ++g) {
-      const FactId f = goals_[g];
-      if (HasFact(facts, f)) continue;
-      Time latest = -1;
-      if (f >= task_->num_task_facts()) {
-        // A goal step's done fact: its end, the shortest stay after the latest start.
-        const int32_t start = til_base + task_->num_tils() + (f - task_->num_task_facts());
-        latest = stn::IsFinite(latest_[start]) ? latest_[start] + length_[start]
-                                               : stn::kInfinity;
-      } else {
-        for (int32_t id : goal_achievers_[g]) latest = std::max(latest, Latest(id));
-      }
-      if (stn::IsFinite(latest)) *slack = std::min(*slack, latest - time_[f]);
-    }
   }
   return true;
 }

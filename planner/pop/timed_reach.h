@@ -38,6 +38,7 @@
 #include "planner/pop/compiled_task.h"
 #include "planner/pop/envelope.h"
 #include "planner/pop/path_context.h"
+#include "planner/pop/token_groups.h"
 
 namespace sextant::planner::pop {
 
@@ -114,6 +115,17 @@ class TimedReach {
   std::vector<int32_t> goals_;
   std::vector<std::vector<int32_t>> goal_achievers_;  // per goal: the snaps that add it
   // Scratch.
+  // One Dijkstra pass from the state (see Reachable); with `tokens`, each snap also waits for
+  // TokenBound. False when a goal or the end of something running is not reached.
+  bool Pass(const uint64_t* facts, const std::vector<int32_t>& running, int32_t next_til,
+            const PathContext& context, bool tokens, FactId* unreached);
+  // Token groups (token_groups.h): the pairs a snap needs at once of a fact p whose every
+  // achiever needs a fact of one group and a fact w of that group. p's last achiever before
+  // the snap needed its fact v of the group, so the token moved from v to w in between: the
+  // snap comes no earlier than that achiever's earliest time plus the distance from v to w.
+  // The earliest time >= t0 at which snap `id` can happen by these pairs (kInfinity: never).
+  Time TokenBound(const uint64_t* facts, int32_t id, Time t0) const;
+  void BuildTokenPairs();
   // Fills `helpful` from achiever_ (see Reachable).
   void ExtractHelpful(const uint64_t* facts, const std::vector<int32_t>& running,
                       std::vector<int32_t>* helpful);
@@ -139,6 +151,18 @@ class TimedReach {
   std::vector<int32_t> rel_queue_;
   std::vector<uint8_t> rel_queued_;
   std::vector<std::pair<int32_t, Time>> latest_saved_;
+
+  // Token groups (null when no snap needs a pair, see TokenBound).
+  std::unique_ptr<TokenGroups> tokens_;
+  std::vector<int32_t> token_of_;  // per task fact: the group all its achievers need, or -1
+  std::vector<int32_t> achiever_off_, achiever_snap_;  // per fact: its achievers ...
+  std::vector<FactId> achiever_needs_;                 // ... and the fact of the group each needs
+  std::vector<int32_t> pair_off_;                      // per snap: its pairs (p, w)
+  std::vector<FactId> pair_p_, pair_w_;
+  // Per pass: each snap's time (kInfinity: not fired), the first pass's, the time of the
+  // last fact taken from the heap, and where a pass stopped early (kInfinity: it did not).
+  std::vector<Time> fire_time_, first_time_;
+  Time now_ = 0, cut_ = 0, first_cut_ = 0;
 };
 
 }  // namespace sextant::planner::pop
