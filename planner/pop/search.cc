@@ -95,7 +95,7 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
       options_(options),
       context_(task_.get()),
       relaxed_(task_.get()),
-      timed_(task_.get()),
+      timed_(task_.get(), options_.token_bounds),
       use_timed_(options_.timed_reachability && timed_.enabled()),
       fact_words_((task_->num_facts() + 63) / 64 + 1),
       words_(fact_words_ + task_->num_fluents()),

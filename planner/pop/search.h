@@ -70,6 +70,10 @@ struct SearchOptions {
   // longer be reached in time, and breaks ties by the least slack to a deadline. Sound; off
   // only to measure what it buys, or to test what the search does without it.
   bool timed_reachability = true;
+  // Within it, the token groups' bounds (token_groups.h: a truck is at one place at a time
+  // and drives between places no faster than its roads allow). Sound; off only to measure
+  // what they buy.
+  bool token_bounds = true;
   // Actions whose end deletes nothing and needs nothing beyond their over-all conditions (a
   // move, a pick, a drop) are started and ended in one successor by the merging search (see
   // Search::Search); the complete search without merging tries their starts alone, so

@@ -13,7 +13,7 @@ inline bool HasFact(const uint64_t* facts, FactId f) { return facts[f >> 6] >> (
 
 }  // namespace
 
-TimedReach::TimedReach(const CompiledTask* task) : task_(task) {
+TimedReach::TimedReach(const CompiledTask* task, bool token_bounds) : task_(task) {
   const Task& t = task->task();
   const int32_t na = task->num_actions();
   num_facts_ = task->num_facts();
@@ -164,8 +164,7 @@ TimedReach::TimedReach(const CompiledTask* task) : task_(task) {
   fired_.resize(num_snaps_);
   goal_mark_.assign(num_facts_, 0);
   fire_time_.resize(num_snaps_);
-  first_time_.resize(num_snaps_);
-  BuildTokenPairs();
+  if (token_bounds) BuildTokenPairs();
 }
 
 void TimedReach::BuildTokenPairs() {
@@ -195,13 +194,14 @@ void TimedReach::BuildTokenPairs() {
   // A fact every achiever of which needs one fact of the same group: its group, and per
   // achiever that fact.
   token_of_.assign(ntf, -1);
-  achiever_off_.assign(1, 0);
+  slot_off_.assign(1, 0);
   std::vector<FactId> needs;
   for (FactId p = 0; p < ntf; ++p) {
-    if (window_index_[p] < 0 && tokens_->group_of(p) < 0 && !adders[p].empty()) {
-      std::vector<int32_t> groups;
+    if (window_index_[p] < 0 && !adders[p].empty()) {
+      std::vector<int32_t> groups;  // of p's first achiever's conditions, but p's own
       for (FactId f : read_by(adders[p][0])) {
-        if (tokens_->group_of(f) >= 0) groups.push_back(tokens_->group_of(f));
+        const int32_t g = tokens_->group_of(f);
+        if (g >= 0 && g != tokens_->group_of(p)) groups.push_back(g);
       }
       for (int32_t g : groups) {
         needs.clear();
@@ -215,14 +215,32 @@ void TimedReach::BuildTokenPairs() {
         }
         if (needs.size() != adders[p].size()) continue;
         token_of_[p] = g;
+        // One slot per fact of the group some achiever needs.
+        const int32_t first_slot = static_cast<int32_t>(slot_fact_.size());
         for (size_t k = 0; k < needs.size(); ++k) {
+          int32_t slot = first_slot;
+          while (slot < static_cast<int32_t>(slot_fact_.size()) && slot_fact_[slot] != needs[k]) {
+            ++slot;
+          }
+          if (slot == static_cast<int32_t>(slot_fact_.size())) slot_fact_.push_back(needs[k]);
           achiever_snap_.push_back(adders[p][k]);
-          achiever_needs_.push_back(needs[k]);
+          achiever_slot_.push_back(slot);
         }
         break;
       }
     }
-    achiever_off_.push_back(static_cast<int32_t>(achiever_snap_.size()));
+    slot_off_.push_back(static_cast<int32_t>(slot_fact_.size()));
+  }
+  slot_time_.resize(slot_fact_.size());
+  slot_fired_.resize(slot_fact_.size());
+  std::vector<std::vector<int32_t>> slots_of(num_snaps_);
+  for (size_t j = 0; j < achiever_snap_.size(); ++j) {
+    slots_of[achiever_snap_[j]].push_back(achiever_slot_[j]);
+  }
+  snap_slot_off_.assign(1, 0);
+  for (const std::vector<int32_t>& v : slots_of) {
+    snap_slots_.insert(snap_slots_.end(), v.begin(), v.end());
+    snap_slot_off_.push_back(static_cast<int32_t>(snap_slots_.size()));
   }
   // Per snap: the pairs (p, w) it needs at once, p such a fact and w a fact of p's group.
   pair_off_.assign(1, 0);
@@ -246,18 +264,15 @@ Time TimedReach::TokenBound(const uint64_t* facts, int32_t id, Time t0) const {
   for (int32_t k = pair_off_[id]; k < pair_off_[id + 1]; ++k) {
     const FactId p = pair_p_[k];
     if (HasFact(facts, p)) continue;  // it may hold on from the state, wherever the token is
-    // The last achiever of p before the snap happens, at the earliest, where this pass or the
-    // first one puts it, the token at the fact it needs; the token then moves to w.
+    // p's last achiever before the snap, no earlier than the first pass puts it, needed the
+    // token at its slot's fact; the token then moved to w.
     Time bound = stn::kInfinity;
-    for (int32_t j = achiever_off_[p]; j < achiever_off_[p + 1]; ++j) {
-      const int32_t a = achiever_snap_[j];
-      const Time d = tokens_->Distance(achiever_needs_[j], pair_w_[k]);
-      if (!stn::IsFinite(d)) continue;
-      const Time at = fire_time_[a] < stn::kInfinity
-                          ? fire_time_[a]
-                          : std::max(now_, first_time_[a] < stn::kInfinity ? first_time_[a]
-                                                                           : first_cut_);
-      if (stn::IsFinite(at)) bound = std::min(bound, at + d);
+    for (int32_t slot = slot_off_[p]; slot < slot_off_[p + 1]; ++slot) {
+      const Time d = tokens_->Distance(slot_fact_[slot], pair_w_[k]);
+      // Fired in this pass: no earlier than there; else where the first pass put it, and no
+      // earlier than the facts this pass has yet to take from its heap.
+      const Time at = std::min(slot_fired_[slot], std::max(now_, slot_time_[slot]));
+      if (stn::IsFinite(d) && stn::IsFinite(at)) bound = std::min(bound, at + d);
     }
     t = std::max(t, bound);
   }
@@ -383,10 +398,15 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
   BuildWindows(facts, next_til, context);
   if (!Pass(facts, running, next_til, context, /*tokens=*/false, unreached)) return false;
   if (tokens_ != nullptr) {
-    // Again with the token groups' bounds (TokenBound), which need this pass's times of the
-    // achievers that fire later than the snap that reads what they add.
-    first_time_.swap(fire_time_);
-    first_cut_ = cut_;
+    // Again with the token groups' bounds (TokenBound), from this pass's times of the
+    // achievers: per slot, the earliest of its achievers, where the first pass fired them or
+    // where it stopped (they would have fired there or later). A third pass, from the
+    // second's times, pruned no more on courier-compiled p05 (24,965 expansions, not 20,361).
+    std::fill(slot_time_.begin(), slot_time_.end(), stn::kInfinity);
+    for (size_t j = 0; j < achiever_snap_.size(); ++j) {
+      const Time at = fired_[achiever_snap_[j]] ? fire_time_[achiever_snap_[j]] : cut_;
+      slot_time_[achiever_slot_[j]] = std::min(slot_time_[achiever_slot_[j]], at);
+    }
     if (!Pass(facts, running, next_til, context, /*tokens=*/true, unreached)) return false;
   }
   const int32_t na = task_->num_actions();
@@ -426,9 +446,9 @@ bool TimedReach::Pass(const uint64_t* facts, const std::vector<int32_t>& running
   }
   for (int32_t id = 0; id < num_snaps_; ++id) counter_[id] = pre_off_[id + 1] - pre_off_[id];
   std::fill(fired_.begin(), fired_.end(), 0);
-  std::fill(fire_time_.begin(), fire_time_.end(), stn::kInfinity);
-  now_ = -stn::kMaxFinite;
   cut_ = stn::kInfinity;
+  now_ = -stn::kMaxFinite;
+  if (tokens) std::fill(slot_fired_.begin(), slot_fired_.end(), stn::kInfinity);
   heap_.clear();
   auto reach = [&](int32_t f, Time at, int32_t by) {
     if (at >= time_[f]) return;
@@ -451,6 +471,11 @@ bool TimedReach::Pass(const uint64_t* facts, const std::vector<int32_t>& running
     if (!stn::IsFinite(when) || when > latest_[id]) return;
     fired_[id] = 1;
     fire_time_[id] = when;
+    if (tokens) {
+      for (int32_t k = snap_slot_off_[id]; k < snap_slot_off_[id + 1]; ++k) {
+        slot_fired_[snap_slots_[k]] = std::min(slot_fired_[snap_slots_[k]], when);
+      }
+    }
     for (int32_t k = eff_off_[id]; k < eff_off_[id + 1]; ++k) {
       const int32_t f = eff_[k];
       if (f < num_facts_) {

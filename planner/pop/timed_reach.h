@@ -44,7 +44,8 @@ namespace sextant::planner::pop {
 
 class TimedReach {
  public:
-  explicit TimedReach(const CompiledTask* task);
+  // `token_bounds`: with the token groups' bounds (TokenBound below).
+  explicit TimedReach(const CompiledTask* task, bool token_bounds = true);
 
   // Whether the test is worth running on this task: some action reads a window fact that a
   // timed literal opens, or two or more deadline facts (timed literals', or a compiled
@@ -122,7 +123,8 @@ class TimedReach {
   // Token groups (token_groups.h): the pairs a snap needs at once of a fact p whose every
   // achiever needs a fact of one group and a fact w of that group. p's last achiever before
   // the snap needed its fact v of the group, so the token moved from v to w in between: the
-  // snap comes no earlier than that achiever's earliest time plus the distance from v to w.
+  // snap comes no earlier than that achiever's earliest time (the first pass's) plus the
+  // distance from v to w.
   // The earliest time >= t0 at which snap `id` can happen by these pairs (kInfinity: never).
   Time TokenBound(const uint64_t* facts, int32_t id, Time t0) const;
   void BuildTokenPairs();
@@ -155,14 +157,22 @@ class TimedReach {
   // Token groups (null when no snap needs a pair, see TokenBound).
   std::unique_ptr<TokenGroups> tokens_;
   std::vector<int32_t> token_of_;  // per task fact: the group all its achievers need, or -1
-  std::vector<int32_t> achiever_off_, achiever_snap_;  // per fact: its achievers ...
-  std::vector<FactId> achiever_needs_;                 // ... and the fact of the group each needs
-  std::vector<int32_t> pair_off_;                      // per snap: its pairs (p, w)
+  // Per such fact, its slots (slot_off_): the facts of the group its achievers need
+  // (slot_fact_), each with the first pass's earliest time of those achievers (slot_time_).
+  std::vector<int32_t> slot_off_;
+  std::vector<FactId> slot_fact_;
+  std::vector<Time> slot_time_;
+  std::vector<Time> slot_fired_;  // the second pass's earliest achiever that has fired
+  std::vector<int32_t> achiever_snap_, achiever_slot_;  // every achiever of those facts
+  std::vector<int32_t> snap_slot_off_, snap_slots_;     // per snap: the slots it achieves
+  std::vector<int32_t> pair_off_;                       // per snap: its pairs (p, w)
   std::vector<FactId> pair_p_, pair_w_;
-  // Per pass: each snap's time (kInfinity: not fired), the first pass's, the time of the
-  // last fact taken from the heap, and where a pass stopped early (kInfinity: it did not).
-  std::vector<Time> fire_time_, first_time_;
-  Time now_ = 0, cut_ = 0, first_cut_ = 0;
+  // Per pass: each fired snap's time, and where the pass stopped early (kInfinity: it did
+  // not; what has not fired would fire there or later).
+  // The time of the last fact the pass took from its heap: what fires later fires there or
+  // later.
+  std::vector<Time> fire_time_;
+  Time cut_ = 0, now_ = 0;
 };
 
 }  // namespace sextant::planner::pop

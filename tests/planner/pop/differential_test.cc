@@ -39,7 +39,9 @@
 #include "gtest/gtest.h"
 #include "planner/plan/validator.h"
 #include "planner/pop/planner.h"
+#include "planner/pop/path_context.h"
 #include "planner/pop/schedule.h"
+#include "planner/pop/timed_reach.h"
 #include "tests/planner/pop/task_builder.h"
 
 namespace sextant::planner::pop {
@@ -602,6 +604,98 @@ TEST(DifferentialTest, CompiledDeadlinesNeverPruneAPlan) {
               "pruned states in %d\n",
               kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
               tally.exhausted, pruned);
+}
+
+// A truck between two or three places (planner/pop/token_groups.h: at most one of at-0,
+// at-1, at-2 holds, and only drives move it), one parcel to take from one place to another
+// while a window is open (timed literals), read over all or at the unload's end; the truck's
+// place is read at start, over all or at end, and sometimes a cab puts the truck somewhere
+// without a drive (the places are then no token). The window closes around the time the
+// drives need, so the truck's bound (a load at one place, an unload at another no sooner
+// than the drive between them after it) decides many tasks: it must never prune a state a
+// plan goes through.
+std::shared_ptr<const Task> RandomTruckTask(std::mt19937& rng) {
+  auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  testing::TaskBuilder b;
+  const int places = pick(2, 3);
+  std::vector<FactId> at;
+  for (int i = 0; i < places; ++i) at.push_back(b.Fact(absl::StrCat("at-", i)));
+  const FactId waiting = b.Fact("waiting"), in = b.Fact("in"), done = b.Fact("done");
+  const FactId open = b.Fact("open");
+  const bool cab = chance(0.2);
+  std::vector<std::pair<int, int>> roads = {{0, 1}, {1, 0}};
+  if (places == 3) {  // two more roads, one with the cab (six actions at most)
+    std::vector<std::pair<int, int>> more = {{0, 2}, {2, 0}, {1, 2}, {2, 1}};
+    std::shuffle(more.begin(), more.end(), rng);
+    roads.insert(roads.end(), more.begin(), more.begin() + (cab ? 1 : 2));
+  }
+  for (const auto& [from, to] : roads) {
+    b.Transit(absl::StrCat("drive-", from, "-", to), pick(1, 4), at[from], at[to]);
+  }
+  const int from = pick(0, places - 1);
+  const int to = (from + pick(1, places - 1)) % places;
+  auto place_condition = [&](GroundAction& a, FactId f) {
+    switch (pick(0, 3)) {
+      case 0: a.start_pos.push_back(f); break;
+      case 1: a.end_pos.push_back(f); break;
+      default: a.over_pos.push_back(f); break;
+    }
+  };
+  GroundAction& load = b.Action("load", pick(1, 2));
+  load.start_pos = {waiting};
+  load.start_del = {waiting};
+  place_condition(load, at[from]);
+  load.end_add = {in};
+  GroundAction& unload = b.Action("unload", pick(1, 2));
+  unload.start_pos = {in};
+  unload.start_del = {in};
+  place_condition(unload, at[to]);
+  (chance(0.7) ? unload.over_pos : unload.end_pos).push_back(open);
+  unload.end_add = {done};
+  if (cab) {
+    GroundAction& ride = b.Action("cab", pick(1, 3));
+    ride.end_add = {at[to]};
+  }
+  b.Init(at[pick(0, places - 1)]);
+  b.Init(waiting);
+  const Time opens = pick(0, 2);
+  b.Til(opens, open, true);
+  b.Til(opens + pick(3, 14), open, false);
+  b.Goal(done);
+  return b.Build();
+}
+
+// Whether the timed pass reaches every goal from the task's initial state.
+bool ReachableAtFirst(const std::shared_ptr<const Task>& task, bool token_bounds) {
+  absl::StatusOr<std::shared_ptr<const CompiledTask>> compiled = CompiledTask::Create(task, {});
+  EXPECT_TRUE(compiled.ok()) << compiled.status();
+  if (!compiled.ok()) return true;
+  TimedReach reach(compiled->get(), token_bounds);
+  PathContext context(compiled->get());
+  std::vector<uint64_t> facts(1, ToBits(task->init));
+  return reach.Reachable(facts.data(), {}, 0, context);
+}
+
+TEST(DifferentialTest, ATrucksBoundsNeverPruneAPlan) {
+  std::mt19937 rng(20261226);
+  constexpr int kTasks = 500;
+  Tally tally;
+  int decided = 0;  // tasks whose first state only the truck's bound proves too late
+  for (int i = 0; i < kTasks; ++i) {
+    const std::shared_ptr<const Task> task = RandomTruckTask(rng);
+    SCOPED_TRACE(absl::StrCat("task ", i, ":", Describe(*task)));
+    if (ReachableAtFirst(task, true) != ReachableAtFirst(task, false)) ++decided;
+    Compare(task, &tally, /*max_uses=*/2, /*expansions=*/500);
+  }
+  EXPECT_GT(tally.solvable, kTasks / 4);
+  EXPECT_LT(tally.solvable, kTasks);
+  EXPECT_GT(decided, kTasks / 20);
+  std::printf("%d truck tasks: %d solvable by brute force; planner: %d solved, %d unsolvable "
+              "(%d only with mutual support at one instant), %d budget exhausted; the "
+              "truck's bound alone refused %d at once\n",
+              kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
+              tally.exhausted, decided);
 }
 
 }  // namespace

@@ -167,6 +167,77 @@ TEST(TimedReachTest, DeadlinesCompiledIntoAClockAreOrderedInTime) {
   ExpectPlannedOnlyWithTheTest("courier-compiled", "p02.pddl", 20000);
 }
 
+// Six packages of two trucks, each before its tick's end (courier-compiled p04): the timed
+// pass let a truck that had driven off to load a package unload it where it had been (its
+// place there was never deleted), so a delivery out of reach looked in time and the search
+// spent 109,554 expansions on such states. With the truck's place a token (token_groups.h:
+// the unload comes no sooner than the drive from the load's place after the load) it plans
+// after 74.
+TEST(TimedReachTest, ATruckDrivesBeforeItUnloadsWhatItLoadedElsewhere) {
+  std::shared_ptr<const Task> task =
+      LoadExample("../bench/planner/coverage/courier-compiled", "p04.pddl");
+  ASSERT_NE(task, nullptr);
+  SolveOptions options;
+  options.search.max_expansions = 1000;
+  options.search.improve_expansions = 0;
+  SolveResult r = SolveChecked(task, options);
+  EXPECT_EQ(r.outcome, Outcome::kSolved) << r.reason;
+  options.search.token_bounds = false;
+  EXPECT_EQ(SolveChecked(task, options).outcome, Outcome::kBudgetExhausted);
+}
+
+// A truck at b, a parcel waiting at a for b (roads of 5 each way, load and unload 1 each),
+// the unload while the office is open (from 1 until `closes`, over all): drive to a (0-5),
+// load (5-6), drive back (6-11), unload (11-12). Ignoring deletes the truck is still at b
+// once it has loaded at a, and the unload could end at 7.
+std::shared_ptr<const Task> TruckTask(Time closes) {
+  TaskBuilder b;
+  const FactId at_a = b.Fact("at-a"), at_b = b.Fact("at-b"), waiting = b.Fact("waiting");
+  const FactId in = b.Fact("in"), done = b.Fact("done"), open = b.Fact("open");
+  b.Transit("drive-a-b", 5, at_a, at_b);
+  b.Transit("drive-b-a", 5, at_b, at_a);
+  GroundAction& load = b.Action("load", 1);
+  load.start_pos = {waiting};
+  load.start_del = {waiting};
+  load.over_pos = {at_a};
+  load.end_add = {in};
+  GroundAction& unload = b.Action("unload", 1);
+  unload.start_pos = {in};
+  unload.start_del = {in};
+  unload.over_pos = {at_b, open};
+  unload.end_add = {done};
+  b.Init(at_b);
+  b.Init(waiting);
+  b.Til(1, open, true);
+  b.Til(closes, open, false);
+  b.Goal(done);
+  return b.Build();
+}
+
+TEST(TimedReachTest, ATruckIsInOnePlaceAtATime) {
+  for (bool tokens : {true, false}) {
+    absl::StatusOr<std::shared_ptr<const CompiledTask>> compiled =
+        CompiledTask::Create(TruckTask(10), {});
+    ASSERT_TRUE(compiled.ok()) << compiled.status();
+    TimedReach reach(compiled->get(), tokens);
+    ASSERT_TRUE(reach.enabled());
+    PathContext context(compiled->get());
+    std::vector<uint64_t> facts(1, 0);
+    for (FactId f : compiled->get()->task().init) facts[0] |= uint64_t{1} << f;
+    EXPECT_EQ(reach.Reachable(facts.data(), {}, 0, context), !tokens);
+  }
+  // Refused before searching when the office closes at 10; planned, to the tick, at 12 (the
+  // drives and the load may share their instants: over-all conditions).
+  SolveResult r = SolveChecked(TruckTask(10));
+  EXPECT_EQ(r.outcome, Outcome::kUnsolvable);
+  EXPECT_EQ(r.stats.expanded, 0);
+  SolveResult in_time = SolveChecked(TruckTask(12));
+  ASSERT_EQ(in_time.outcome, Outcome::kSolved) << in_time.reason;
+  const StepId unload = FindStep(in_time.plan, "(unload");
+  ASSERT_GE(unload, 0);
+  EXPECT_EQ(in_time.plan.stn.lb(in_time.plan.steps[unload].end), 12);
+}
+
 // A day that can only start once the crew is ready (60): the ticks' deadlines count from the
 // day's start s, not from 0. Two deliveries (3 each, b's after a's), each before its tick's
 // end (40 and then 50, in a day of 100): a's before s + 50, b's before s + 100. As absolute
