@@ -254,9 +254,19 @@ void TimedReach::BuildTokenPairs() {
         pair_w_.push_back(w);
       }
     }
+    if (pair_p_.size() > static_cast<size_t>(pair_off_.back())) token_snaps_.push_back(id);
     pair_off_.push_back(static_cast<int32_t>(pair_p_.size()));
   }
   if (pair_p_.empty()) tokens_.reset();
+}
+
+bool TimedReach::TokensDelay(const uint64_t* facts) {
+  now_ = -stn::kMaxFinite;
+  std::fill(slot_fired_.begin(), slot_fired_.end(), stn::kInfinity);
+  for (int32_t id : token_snaps_) {
+    if (fired_[id] && TokenBound(facts, id, fire_time_[id]) > fire_time_[id]) return true;
+  }
+  return false;
 }
 
 Time TimedReach::TokenBound(const uint64_t* facts, int32_t id, Time t0) const {
@@ -407,7 +417,9 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
       const Time at = fired_[achiever_snap_[j]] ? fire_time_[achiever_snap_[j]] : cut_;
       slot_time_[achiever_slot_[j]] = std::min(slot_time_[achiever_slot_[j]], at);
     }
-    if (!Pass(facts, running, next_til, context, /*tokens=*/true, unreached)) return false;
+    if (TokensDelay(facts) && !Pass(facts, running, next_til, context, /*tokens=*/true, unreached)) {
+      return false;
+    }
   }
   const int32_t na = task_->num_actions();
   const int32_t til_base = 2 * na;

@@ -28,6 +28,16 @@
 // distances from it, PathContext::TimesAfter; what is not ordered after it, as early as it
 // likes), which the claim above holds for as well: the bounds hold in every plan, whenever
 // the envelope starts.
+//
+// Ignoring deletes, a truck that drives off to load a package is still where it was, and
+// unloads there at once: courier-compiled p04's states with a delivery out of reach looked in
+// time, and the search spent 109,554 expansions on them. Where a group of facts is a token
+// (token_groups.h: a truck's place), a second pass makes each snap that needs a fact p and a
+// fact w of the group wait, when p is not in the state and each achiever of p needs a fact v
+// of the group, until p's earliest achiever (the first pass's time, or this pass's when it
+// has fired) plus the drive from v to w: p's last achiever before the snap had the token at v,
+// which then moved to w. Each bound holds in every plan, so the claim holds for this pass
+// too; p04 then plans after 74 expansions, p05 after about 20,000 (none in 30 s before).
 
 #include <cstdint>
 #include <utility>
@@ -127,6 +137,11 @@ class TimedReach {
   // distance from v to w.
   // The earliest time >= t0 at which snap `id` can happen by these pairs (kInfinity: never).
   Time TokenBound(const uint64_t* facts, int32_t id, Time t0) const;
+  // After the first pass: whether a snap it fired would wait for its pairs by the first
+  // pass's times alone. When none would, the second pass is skipped: it could still differ
+  // (a snap waiting for an achiever this pass fires later), rarely, and it doubled the cost
+  // of an evaluation on tasks where trucks seldom need it (courier p03-p05).
+  bool TokensDelay(const uint64_t* facts);
   void BuildTokenPairs();
   // Fills `helpful` from achiever_ (see Reachable).
   void ExtractHelpful(const uint64_t* facts, const std::vector<int32_t>& running,
@@ -166,6 +181,7 @@ class TimedReach {
   std::vector<int32_t> achiever_snap_, achiever_slot_;  // every achiever of those facts
   std::vector<int32_t> snap_slot_off_, snap_slots_;     // per snap: the slots it achieves
   std::vector<int32_t> pair_off_;                       // per snap: its pairs (p, w)
+  std::vector<int32_t> token_snaps_;                    // the snaps with pairs
   std::vector<FactId> pair_p_, pair_w_;
   // Per pass: each fired snap's time, and where the pass stopped early (kInfinity: it did
   // not; what has not fired would fire there or later).
