@@ -138,9 +138,9 @@ class TimedReach {
   // The earliest time >= t0 at which snap `id` can happen by these pairs (kInfinity: never).
   Time TokenBound(const uint64_t* facts, int32_t id, Time t0) const;
   // After the first pass: whether a snap it fired would wait for its pairs by the first
-  // pass's times alone. When none would, the second pass is skipped: it could still differ
-  // (a snap waiting for an achiever this pass fires later), rarely, and it doubled the cost
-  // of an evaluation on tasks where trucks seldom need it (courier p03-p05).
+  // pass's times alone. When none would, the second pass would repeat the first (each snap's
+  // nearest achiever fires before it, at the same time in both), and is skipped: it doubled
+  // the cost of an evaluation where trucks seldom bind (courier p03-p05).
   bool TokensDelay(const uint64_t* facts);
   void BuildTokenPairs();
   // Fills `helpful` from achiever_ (see Reachable).

@@ -161,8 +161,8 @@ TEST(TimedReachTest, DeliveriesBeforeTheirDeadlinesAreOrderedInTime) {
 // unit longer, each tick's end taking away the deliveries due then (planner/pop/envelope.h).
 // Before, the pass knew only timed literals and stayed off: the merging search was exhausted
 // without a proof after some 60,000 expansions and the search without merging ran out (the
-// same with the pass off, below). With the ticks' latest ends as deadlines it plans in about
-// 700.
+// same with the pass off, below). With the ticks' latest ends as deadlines it planned in
+// about 700; with the trucks' token bounds too, in 48.
 TEST(TimedReachTest, DeadlinesCompiledIntoAClockAreOrderedInTime) {
   ExpectPlannedOnlyWithTheTest("courier-compiled", "p02.pddl", 20000);
 }
