@@ -417,7 +417,8 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
       const Time at = fired_[achiever_snap_[j]] ? fire_time_[achiever_snap_[j]] : cut_;
       slot_time_[achiever_slot_[j]] = std::min(slot_time_[achiever_slot_[j]], at);
     }
-    if (TokensDelay(facts) && !Pass(facts, running, next_til, context, /*tokens=*/true, unreached)) {
+    if (TokensDelay(facts) &&
+        !Pass(facts, running, next_til, context, /*tokens=*/true, unreached)) {
       return false;
     }
   }
