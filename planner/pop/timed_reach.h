@@ -28,6 +28,16 @@
 // distances from it, PathContext::TimesAfter; what is not ordered after it, as early as it
 // likes), which the claim above holds for as well: the bounds hold in every plan, whenever
 // the envelope starts.
+//
+// Ignoring deletes, a truck that drives off to load a package is still where it was, and
+// unloads there at once: courier-compiled p04's states with a delivery out of reach looked in
+// time, and the search spent 109,554 expansions on them. Where a group of facts is a token
+// (token_groups.h: a truck's place), a second pass makes each snap that needs a fact p and a
+// fact w of the group wait, when p is not in the state and each achiever of p needs a fact v
+// of the group, until p's earliest achiever (the first pass's time, or this pass's when it
+// has fired) plus the drive from v to w: p's last achiever before the snap had the token at v,
+// which then moved to w. Each bound holds in every plan, so the claim holds for this pass
+// too; p04 then plans after 74 expansions, p05 after about 20,000 (none in 30 s before).
 
 #include <cstdint>
 #include <utility>
@@ -38,12 +48,14 @@
 #include "planner/pop/compiled_task.h"
 #include "planner/pop/envelope.h"
 #include "planner/pop/path_context.h"
+#include "planner/pop/token_groups.h"
 
 namespace sextant::planner::pop {
 
 class TimedReach {
  public:
-  explicit TimedReach(const CompiledTask* task);
+  // `token_bounds`: with the token groups' bounds (TokenBound below).
+  explicit TimedReach(const CompiledTask* task, bool token_bounds = true);
 
   // Whether the test is worth running on this task: some action reads a window fact that a
   // timed literal opens, or two or more deadline facts (timed literals', or a compiled
@@ -114,6 +126,23 @@ class TimedReach {
   std::vector<int32_t> goals_;
   std::vector<std::vector<int32_t>> goal_achievers_;  // per goal: the snaps that add it
   // Scratch.
+  // One Dijkstra pass from the state (see Reachable); with `tokens`, each snap also waits for
+  // TokenBound. False when a goal or the end of something running is not reached.
+  bool Pass(const uint64_t* facts, const std::vector<int32_t>& running, int32_t next_til,
+            const PathContext& context, bool tokens, FactId* unreached);
+  // Token groups (token_groups.h): the pairs a snap needs at once of a fact p whose every
+  // achiever needs a fact of one group and a fact w of that group. p's last achiever before
+  // the snap needed its fact v of the group, so the token moved from v to w in between: the
+  // snap comes no earlier than that achiever's earliest time (the first pass's) plus the
+  // distance from v to w.
+  // The earliest time >= t0 at which snap `id` can happen by these pairs (kInfinity: never).
+  Time TokenBound(const uint64_t* facts, int32_t id, Time t0) const;
+  // After the first pass: whether a snap it fired would wait for its pairs by the first
+  // pass's times alone. When none would, the second pass would repeat the first (each snap's
+  // nearest achiever fires before it, at the same time in both), and is skipped: it doubled
+  // the cost of an evaluation where trucks seldom bind (courier p03-p05).
+  bool TokensDelay(const uint64_t* facts);
+  void BuildTokenPairs();
   // Fills `helpful` from achiever_ (see Reachable).
   void ExtractHelpful(const uint64_t* facts, const std::vector<int32_t>& running,
                       std::vector<int32_t>* helpful);
@@ -139,6 +168,27 @@ class TimedReach {
   std::vector<int32_t> rel_queue_;
   std::vector<uint8_t> rel_queued_;
   std::vector<std::pair<int32_t, Time>> latest_saved_;
+
+  // Token groups (null when no snap needs a pair, see TokenBound).
+  std::unique_ptr<TokenGroups> tokens_;
+  std::vector<int32_t> token_of_;  // per task fact: the group all its achievers need, or -1
+  // Per such fact, its slots (slot_off_): the facts of the group its achievers need
+  // (slot_fact_), each with the first pass's earliest time of those achievers (slot_time_).
+  std::vector<int32_t> slot_off_;
+  std::vector<FactId> slot_fact_;
+  std::vector<Time> slot_time_;
+  std::vector<Time> slot_fired_;  // the second pass's earliest achiever that has fired
+  std::vector<int32_t> achiever_snap_, achiever_slot_;  // every achiever of those facts
+  std::vector<int32_t> snap_slot_off_, snap_slots_;     // per snap: the slots it achieves
+  std::vector<int32_t> pair_off_;                       // per snap: its pairs (p, w)
+  std::vector<int32_t> token_snaps_;                    // the snaps with pairs
+  std::vector<FactId> pair_p_, pair_w_;
+  // Per pass: each fired snap's time, and where the pass stopped early (kInfinity: it did
+  // not; what has not fired would fire there or later).
+  // The time of the last fact the pass took from its heap: what fires later fires there or
+  // later.
+  std::vector<Time> fire_time_;
+  Time cut_ = 0, now_ = 0;
 };
 
 }  // namespace sextant::planner::pop
