@@ -9,9 +9,12 @@
 
 namespace sextant::stn {
 
+using internal::EdgeRef;
+using internal::Edge;
 using internal::kNoEdge;
 using internal::kWideInf;
 using internal::NowRef;
+using internal::Wide;
 
 absl::Status Network::Execute(TimepointId t, Time at, Conflict* conflict) {
   Impl& s = *impl_;
@@ -68,11 +71,21 @@ void Network::Impl::BuildOpen() {
   for (TimepointId t = 1; t < n(); ++t) {
     if (exempt_[t]) exempt_list_.push_back(t);
     if (executed_[t]) continue;
-    open_key_[t] = lb_[t];
-    open_.push_back({lb_[t], t});
+    open_key_[t] = Lb(t);
+    open_.push_back({open_key_[t], t});
   }
   std::make_heap(open_.begin(), open_.end(), std::greater<>());
   open_valid_ = true;
+  BuildCross();
+}
+
+void Network::Impl::BuildCross() {
+  cross_.clear();
+  std::fill(cross_key_.begin(), cross_key_.end(), kWideInf);
+  if (num_relative_ == 0) return;
+  for (TimepointId t = 1; t < n(); ++t) {
+    if (!lb_rel_[t]) FileCrossings(t);  // every pair has an absolute tail
+  }
 }
 
 void Network::Impl::PopDue(Time now, std::vector<TimepointId>* due) {
@@ -83,10 +96,72 @@ void Network::Impl::PopDue(Time now, std::vector<TimepointId>* due) {
     if (t >= n() || item.key != open_key_[t]) continue;
     open_key_[t] = kWideInf;
     if (executed_[t]) continue;  // needs no entry (Open files it again if it is undone)
-    if (lb_[t] < now) {
+    if (Lb(t) < now) {
       due->push_back(t);  // filed again by the caller once it is done with it
     } else {
       Open(t);  // its lb rose since it was filed: under lb >= now, not popped again here
+    }
+  }
+}
+
+void Network::Impl::CrossPush(Wide key, TimepointId t) {
+  if (key >= cross_key_[t]) return;  // a lower entry is filed already
+  cross_key_[t] = key;
+  cross_.push_back({key, t});
+  std::push_heap(cross_.begin(), cross_.end(), std::greater<>());
+}
+
+EdgeRef Network::Impl::BestRelativeEdge(TimepointId t, Wide* relative) const {
+  EdgeRef best = kNoEdge;
+  for (const EdgeRef r : out_[t]) {
+    const Edge& edge = edges_[r];
+    if (!lb_rel_[edge.to]) continue;
+    const Wide candidate = lb_[edge.to] - edge.weight;
+    if (best == kNoEdge || candidate > *relative) {
+      best = r;
+      *relative = candidate;
+    }
+  }
+  return best;
+}
+
+void Network::Impl::FileCrossings(TimepointId t) {
+  if (!open_valid_ || num_relative_ == 0) return;
+  if (lb_rel_[t]) {
+    for (const EdgeRef r : in_[t]) FileCrossingEdge(r);
+  } else if (t != kOrigin && !executed_[t]) {
+    Wide relative = 0;
+    if (BestRelativeEdge(t, &relative) != kNoEdge) CrossPush(lb_[t] - relative, t);
+  }
+}
+
+// An executed tail never crosses: lb(q) - w > lb(t) = ub(t) >= ub(q) - w would be inconsistent,
+// and AdvanceNow exempts the overdue timepoints (loosening what they held) before crossings.
+// Nor does the origin, for the same reason.
+void Network::Impl::FileCrossingEdge(EdgeRef e) {
+  if (!open_valid_ || num_relative_ == 0) return;
+  const Edge& edge = edges_[e];
+  const TimepointId t = edge.from;
+  if (t == kOrigin || executed_[t] || lb_rel_[t] || !lb_rel_[edge.to]) return;
+  CrossPush(lb_[t] - (lb_[edge.to] - edge.weight), t);
+}
+
+void Network::Impl::PopCrossings(Time now, std::vector<TimepointId>* crossing) {
+  while (!cross_.empty() && cross_.front().key < Wide{now}) {
+    std::pop_heap(cross_.begin(), cross_.end(), std::greater<>());
+    const HeapItem item = cross_.back();
+    cross_.pop_back();
+    const TimepointId t = item.node;
+    if (t >= n() || item.key != cross_key_[t]) continue;  // a leftover
+    cross_key_[t] = kWideInf;
+    if (t == kOrigin || executed_[t] || lb_rel_[t]) continue;  // filed again if that changes
+    Wide relative = 0;
+    if (BestRelativeEdge(t, &relative) == kNoEdge) continue;
+    const Wide threshold = lb_[t] - relative;
+    if (threshold < Wide{now}) {
+      crossing->push_back(t);
+    } else {
+      CrossPush(threshold, t);
     }
   }
 }
@@ -169,10 +244,29 @@ absl::StatusOr<std::vector<Network::Overdue>> Network::AdvanceNow(Time now) {
       due.erase(std::unique(due.begin(), due.end()), due.end());
     }
   }
+  // The absolute lower bounds that a relative one overtakes at this now.
+  std::vector<TimepointId>& crossing = s.crossing_;
+  crossing.clear();
+  if (s.num_relative_ > 0) {
+    if (scan) {
+      for (TimepointId t = 1; t < s.n(); ++t) {
+        if (s.executed_[t] || s.lb_rel_[t]) continue;
+        Wide relative = 0;
+        if (s.BestRelativeEdge(t, &relative) != kNoEdge && s.lb_[t] - relative < Wide{now}) {
+          crossing.push_back(t);
+        }
+      }
+    } else {
+      // Leftovers pile up as in open_: rebuilt once they outnumber the timepoints.
+      if (s.cross_.size() > 2 * static_cast<size_t>(s.n()) + 64) s.BuildCross();
+      s.PopCrossings(now, &crossing);
+      std::sort(crossing.begin(), crossing.end());
+    }
+  }
   // Also with an unchanged now: timepoints that stopped being overdue take it on again.
   absl::Status status = s.RaisePotentialsForNow(scan ? nullptr : &due);
   if (status.ok()) {
-    s.RaiseLowerBoundsToNow();
+    s.RaiseLowerBoundsToNow(crossing);
   } else {
     s.Rewind(start);
   }

@@ -61,6 +61,8 @@ TimepointId Network::Impl::AddTimepoint(std::string_view name) {
   const bool at_origin = t == kOrigin;
   ub_.push_back(at_origin ? 0 : kWideInf);
   lb_.push_back(at_origin ? 0 : -kWideInf);
+  lb_rel_.push_back(0);
+  cross_key_.push_back(kWideInf);
   ub_parent_.push_back(kNoEdge);
   lb_parent_.push_back(kNoEdge);
   executed_.push_back(0);
@@ -73,7 +75,9 @@ TimepointId Network::Impl::AddTimepoint(std::string_view name) {
   pot_.push_back(at_origin ? 0 : pot_[kOrigin]);
   if (!at_origin && NowSet()) {
     pot_[t] = pot_[kOrigin] + now_;
-    lb_[t] = now_;
+    lb_[t] = 0;  // relative: now
+    lb_rel_[t] = 1;
+    ++num_relative_;
     lb_parent_[t] = NowRef(t);
   }
   trail_.push_back({TrailKind::kNewTimepoint, t, 0, 0});
@@ -245,7 +249,7 @@ int32_t Network::num_constraint_ids() const {
 
 Bounds Network::bounds(TimepointId t) const {
   if (!impl_->ValidTimepoint(t)) return Bounds{};
-  return Bounds{ToTime(impl_->lb_[t]), ToTime(impl_->ub_[t])};
+  return Bounds{ToTime(impl_->Lb(t)), ToTime(impl_->ub_[t])};
 }
 
 bool Network::IsExecuted(TimepointId t) const {

@@ -18,7 +18,11 @@
 //     Bellman-Ford, and costs what it touches.
 //   - ub = shortest distance origin -> t, with the edge that set it (ub_parent: the
 //     shortest-path tree, used to find what a removed edge supported);
-//   - lb = -(shortest distance t -> origin), with lb_parent (the reverse tree).
+//   - lb = -(shortest distance t -> origin), with lb_parent (the reverse tree). A lower bound
+//     whose tree path ends at a now edge is kept relative to now (lb_rel_: lb_ holds lb - now),
+//     since it moves with now: AdvanceNow then changes no bound that only follows now (a
+//     waiting step and everything after it), and looks only at bounds that stop following
+//     something fixed and start following now (Impl::cross_, below).
 // All of them are 128-bit internally: sums of many int64 weights can never overflow; the
 // public Time values are clamped to +-kInfinity only on the way out.
 
@@ -77,7 +81,8 @@ struct ConstraintRecord {
 // code as Undo.
 enum class TrailKind : uint8_t {
   kUb,             // a = timepoint, b = old parent, v = old ub
-  kLb,             // a = timepoint, b = old parent, v = old lb
+  kLb,             // a = timepoint, b = old parent, v = old lb (absolute)
+  kLbRelative,     // the same, the old lb relative to now (lb_rel_ was 1)
   kPot,            // a = timepoint, v = old potential
   kNewTimepoint,   // undo: pop the last timepoint
   kNewConstraint,  // undo: pop the last constraint record
@@ -94,6 +99,13 @@ struct TrailEntry {
   int32_t a = 0;
   int32_t b = 0;
   Wide v = 0;
+};
+
+// A timepoint whose lower bound AdvanceNow raises, with the value and the tree edge.
+struct LbSource {
+  TimepointId t;
+  Wide value;
+  EdgeRef parent;
 };
 
 struct HeapItem {
@@ -121,8 +133,19 @@ struct Network::Impl {
 
   // --- state ----------------------------------------------------------------------------------
   std::vector<std::string> names_;
-  std::vector<Wide> lb_, ub_, pot_;
+  std::vector<Wide> lb_, ub_, pot_;  // lb_: read through Lb() (relative ones add now)
   std::vector<EdgeRef> lb_parent_, ub_parent_;
+  // 1: lb_[t] is lb(t) - now, because lb_parent_ ends at a now edge: t's own (NowRef(t)) or
+  // that of the timepoint its parent edge leads to (so the flag follows the tree). Such a bound
+  // follows now with no work. The origin and timepoints without a finite lb are never relative.
+  std::vector<uint8_t> lb_rel_;
+  int32_t num_relative_ = 0;  // timepoints with lb_rel_ set
+  Wide Lb(TimepointId t) const { return lb_rel_[t] ? Wide{now_} + lb_[t] : lb_[t]; }
+  // The flag a lower bound set along `parent` (a lower-bound tree edge of t) takes.
+  uint8_t RelativeVia(TimepointId t, EdgeRef parent) const {
+    if (parent == internal::NowRef(t)) return 1;
+    return parent >= 0 ? lb_rel_[edges_[parent].to] : 0;
+  }
   std::vector<uint8_t> executed_, exempt_;
   std::vector<std::vector<EdgeRef>> out_, in_;
   std::vector<Edge> edges_;
@@ -151,15 +174,41 @@ struct Network::Impl {
   std::vector<TimepointId> exempt_list_;
   bool open_valid_ = false;
   bool full_scan_ = false;  // Network::SetAdvanceNowFullScan: the reference path, no heap
+  // Since lb only rises as now moves, a key filed under lb stays <= lb; only an undo that moves
+  // now back can break that, and it then drops the heap (Rewind).
   void Open(TimepointId t) {
-    if (open_valid_ && t != kOrigin && !executed_[t] && lb_[t] < open_key_[t]) {
-      open_key_[t] = lb_[t];
-      OpenPush(lb_[t], t);
+    if (open_valid_ && t != kOrigin && !executed_[t] && Lb(t) < open_key_[t]) {
+      open_key_[t] = Lb(t);
+      OpenPush(open_key_[t], t);
     }
   }
   void OpenPush(Wide key, TimepointId t);
   HeapItem OpenPop();
-  void BuildOpen();
+  void BuildOpen();   // and the crossings
+  void BuildCross();
+  // The crossings: an absolute lb(t) (not relative) becomes relative once now passes
+  // lb(t) + w - (lb(q) - now) for an edge t -> q (weight w) whose head q is relative: from then
+  // on lb(q) - w > lb(t). That threshold does not move with now. cross_ is a lazy min-heap with,
+  // while open_valid_, an entry (key <= threshold, t) for every such pair: cross_key_[t] (the
+  // lowest key filed, kWideInf: none) is pushed whenever a pair appears or its threshold drops
+  // (a bound set or restored, an edge attached or restored, an execution undone); entries
+  // whose key is not cross_key_ of their timepoint are leftovers. A crossing always starts
+  // from one: a bound that starts following now does so along a path whose last absolute
+  // timepoint's edge into a relative one crosses, or whose end is a constrained timepoint whose
+  // own absolute lb is below now (open_). Not state, like open_.
+  std::vector<HeapItem> cross_;
+  std::vector<Wide> cross_key_;
+  // Files the pairs t is part of: as the tail (t absolute) and as the head (t relative).
+  void FileCrossings(TimepointId t);
+  void FileCrossingEdge(EdgeRef e);
+  void CrossPush(Wide key, TimepointId t);
+  // For an absolute, unexecuted t (not the origin): the edge t -> q into a relative q with the
+  // largest lb(q) - w (the first in adjacency order on ties) and that value relative to now, or
+  // kNoEdge.
+  EdgeRef BestRelativeEdge(TimepointId t, Wide* relative) const;
+  // Pops the entries below `now`: appends to *crossing the timepoints that cross at `now` (the
+  // caller raises them), files the others again under their threshold.
+  void PopCrossings(Time now, std::vector<TimepointId>* crossing);
   // Pops every entry below `now`; appends to *due the timepoints popped that are unexecuted
   // with lb < now (the caller files them again), files the others again under their lb.
   void PopDue(Time now, std::vector<TimepointId>* due);
@@ -185,6 +234,8 @@ struct Network::Impl {
   std::vector<TimepointId> list_;
   std::vector<EdgeRef> one_edge_;
   std::vector<TimepointId> due_;  // AdvanceNow's candidates
+  std::vector<TimepointId> crossing_;  // AdvanceNow's crossings
+  std::vector<internal::LbSource> sources_;  // RaiseLowerBoundsToNow's
 
   // --- small helpers ---------------------------------------------------------------------------
   int32_t n() const { return static_cast<int32_t>(names_.size()); }
@@ -215,6 +266,8 @@ struct Network::Impl {
 
   // --- trail (trail.cc) -------------------------------------------------------------------------
   void SetUb(TimepointId t, Wide v, EdgeRef parent);
+  // v is the lower bound itself (at the current now); it is stored relative to now when the
+  // parent leads to a now edge (RelativeVia).
   void SetLb(TimepointId t, Wide v, EdgeRef parent);
   void SetPot(TimepointId t, Wide v);
   void SetActive(ConstraintId c, bool active);
@@ -246,8 +299,11 @@ struct Network::Impl {
   // Looks at `candidates` (ascending ids, every constrained timepoint with lb < now among them)
   // or, when null, at every timepoint.
   absl::Status RaisePotentialsForNow(const std::vector<TimepointId>* candidates);
-  // Then: lb = now for the timepoints RaisePotentialsForNow found below it, and propagation.
-  void RaiseLowerBoundsToNow();
+  // Then the lower bounds that now raises, and propagation: lb = now for the timepoints
+  // RaisePotentialsForNow found below it (absolute ones: a relative lb of a constrained
+  // timepoint is never below now), and those that cross (`crossing`, ascending ids). Relative
+  // bounds followed now already.
+  void RaiseLowerBoundsToNow(const std::vector<TimepointId>& crossing);
 
   // --- removal (removal.cc) ---------------------------------------------------------------------
   // Loosens the bounds an edge that is already gone (detached, or an implicit now edge whose

@@ -39,10 +39,10 @@ bool Network::Impl::InsertEdge(EdgeRef e, std::vector<EdgeRef>* cycle) {
     HeapPush(ub_[v] - pot_[v], v);
     RunUbDijkstra(false);
   }
-  if (lb_[v] > -kWideInf && lb_[v] - w > lb_[u]) {
-    SetLb(u, lb_[v] - w, e);
+  if (Lb(v) > -kWideInf && Lb(v) - w > Lb(u)) {
+    SetLb(u, Lb(v) - w, e);
     heap_.clear();
-    HeapPush(pot_[u] - lb_[u], u);
+    HeapPush(pot_[u] - Lb(u), u);
     RunLbDijkstra(false);
   }
   return true;
@@ -121,14 +121,15 @@ void Network::Impl::RunLbDijkstra(bool restrict_to_marked) {
   while (!heap_.empty()) {
     const HeapItem item = HeapPop();
     const TimepointId s = item.node;
-    if (item.key > pot_[s] - lb_[s]) continue;  // stale entry
+    const Wide lb_s = Lb(s);
+    if (item.key > pot_[s] - lb_s) continue;  // stale entry
     // The origin (lb 0) is never raised, so its implicit in-edges (now) never need scanning.
     for (const EdgeRef r : in_[s]) {
       const Edge& edge = edges_[r];
       const TimepointId q = edge.from;
       if (restrict_to_marked && !Marked(q)) continue;
-      const Wide candidate = lb_[s] - edge.weight;
-      if (candidate > lb_[q]) {
+      const Wide candidate = lb_s - edge.weight;
+      if (candidate > Lb(q)) {
         SetLb(q, candidate, r);
         HeapPush(pot_[q] - candidate, q);
       }
@@ -156,7 +157,7 @@ absl::Status Network::Impl::RaisePotentialsForNow(const std::vector<TimepointId>
       tmp_[t] = floor - pot_[t];
       HeapPush(-tmp_[t], t);
     }
-    if (lb_[t] < now_) list_.push_back(t);
+    if (Lb(t) < now_) list_.push_back(t);  // absolute: a relative one is >= now
   };
   if (candidates == nullptr) {
     for (TimepointId t = 1; t < n(); ++t) look_at(t);
@@ -186,11 +187,35 @@ absl::Status Network::Impl::RaisePotentialsForNow(const std::vector<TimepointId>
   return absl::OkStatus();
 }
 
-void Network::Impl::RaiseLowerBoundsToNow() {
+void Network::Impl::RaiseLowerBoundsToNow(const std::vector<TimepointId>& crossing) {
+  // The sources, in ascending ids (both lists are), each with the larger of now (list_) and
+  // its best relative edge (crossing), now first on a tie; values taken before any is set.
+  using Source = internal::LbSource;
+  std::vector<Source>& sources = sources_;
+  sources.clear();
+  size_t i = 0, j = 0;
+  while (i < list_.size() || j < crossing.size()) {
+    const TimepointId t = j == crossing.size() || (i < list_.size() && list_[i] <= crossing[j])
+                              ? list_[i]
+                              : crossing[j];
+    Source src{t, -kWideInf, kNoEdge};
+    if (i < list_.size() && list_[i] == t) {
+      src = {t, now_, NowRef(t)};
+      ++i;
+    }
+    if (j < crossing.size() && crossing[j] == t) {
+      Wide relative = 0;
+      const EdgeRef r = BestRelativeEdge(t, &relative);
+      if (r != kNoEdge && now_ + relative > src.value) src = {t, now_ + relative, r};
+      ++j;
+    }
+    sources.push_back(src);
+  }
   heap_.clear();
-  for (const TimepointId t : list_) {
-    SetLb(t, now_, NowRef(t));
-    HeapPush(pot_[t] - lb_[t], t);
+  for (const Source& src : sources) {
+    if (src.parent == kNoEdge || src.value <= Lb(src.t)) continue;
+    SetLb(src.t, src.value, src.parent);
+    HeapPush(pot_[src.t] - src.value, src.t);
   }
   RunLbDijkstra(false);
 }

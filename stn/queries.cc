@@ -58,8 +58,8 @@ Time Network::DistanceCapped(TimepointId a, TimepointId b, Time cap) const {
   if (!s.ValidTimepoint(a) || !s.ValidTimepoint(b)) return kInfinity;
   if (a == b) return std::min<Time>(0, cap);
   Wide best = kWideInf;  // reduced
-  if (s.ub_[b] < kWideInf && s.lb_[a] > -kWideInf) {
-    best = s.ub_[b] - s.lb_[a] + s.pot_[a] - s.pot_[b];
+  if (s.ub_[b] < kWideInf && s.Lb(a) > -kWideInf) {
+    best = s.ub_[b] - s.Lb(a) + s.pot_[a] - s.pot_[b];
   }
   if (cap < kInfinity) best = std::min(best, internal::ToWide(cap) + s.pot_[a] - s.pot_[b]);
   QueryScratch& q = Scratch();
@@ -112,12 +112,14 @@ std::vector<Support> Network::LowerBoundSupport(TimepointId t) const {
 void Network::LowerBoundSupport(TimepointId t, std::vector<Support>* supports) const {
   const Impl& s = *impl_;
   supports->clear();
-  if (!s.ValidTimepoint(t) || t == kOrigin || s.lb_[t] <= -kWideInf) return;
+  if (!s.ValidTimepoint(t) || t == kOrigin || s.Lb(t) <= -kWideInf) return;
+  const Wide lb_t = s.Lb(t);
   for (const internal::EdgeRef r : s.out_[t]) {
     const internal::Edge& edge = s.edges_[r];
     if (edge.cid < 0) continue;  // executions are not constraints
-    if (s.lb_[edge.to] <= -kWideInf) continue;
-    if (s.lb_[t] == s.lb_[edge.to] - edge.weight) {
+    const Wide lb_to = s.Lb(edge.to);
+    if (lb_to <= -kWideInf) continue;
+    if (lb_t == lb_to - edge.weight) {
       supports->push_back({{edge.cid, edge.side}, edge.to});
     }
   }
@@ -133,7 +135,7 @@ const std::vector<TimepointId>& Network::ExecutionLog() const { return impl_->ex
 
 bool Network::LowerBoundFromNow(TimepointId t) const {
   const Impl& s = *impl_;
-  return s.ValidTimepoint(t) && s.Constrained(t) && s.lb_[t] == s.now_;
+  return s.ValidTimepoint(t) && s.Constrained(t) && s.Lb(t) == s.now_;
 }
 
 size_t Network::MemoryBytes() const { return impl_->MemoryBytes(); }
@@ -146,6 +148,7 @@ size_t Network::Impl::MemoryBytes() const {
     if (name.capacity() > 15) bytes += name.capacity() + 1;  // beyond the small-string buffer
   }
   vec(lb_);
+  vec(lb_rel_);
   vec(ub_);
   vec(pot_);
   vec(lb_parent_);
@@ -173,6 +176,10 @@ size_t Network::Impl::MemoryBytes() const {
   vec(due_);
   vec(open_);
   vec(open_key_);
+  vec(cross_);
+  vec(cross_key_);
+  vec(crossing_);
+  vec(sources_);
   vec(exempt_list_);
   return bytes;
 }

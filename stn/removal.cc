@@ -95,8 +95,8 @@ void Network::Impl::LoosenLb(const std::vector<EdgeRef>& removed) {
     }
     for (const EdgeRef r : out_[t]) {
       const TimepointId q = edges_[r].to;
-      if (Marked(q) || lb_[q] <= -kWideInf) continue;
-      const Wide candidate = lb_[q] - edges_[r].weight;
+      if (Marked(q) || Lb(q) <= -kWideInf) continue;
+      const Wide candidate = Lb(q) - edges_[r].weight;
       if (candidate > best) {
         best = candidate;
         best_edge = r;

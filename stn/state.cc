@@ -47,7 +47,8 @@ absl::StatusOr<NetworkState> Network::ExportState() const {
   }
   NetworkState st;
   st.names = s.names_;
-  st.lb = ToValues(s.lb_);
+  st.lb.reserve(s.lb_.size());  // the bounds themselves: relative ones at the current now
+  for (TimepointId t = 0; t < s.n(); ++t) st.lb.push_back(ToValue(s.Lb(t)));
   st.ub = ToValues(s.ub_);
   st.pot = ToValues(s.pot_);
   st.lb_parent = s.lb_parent_;
@@ -144,6 +145,57 @@ absl::StatusOr<Network> Network::FromState(const NetworkState& st) {
   }
   s.now_ = st.now;
   s.next_checkpoint_ = st.next_checkpoint;
+  // Which lower bounds follow now: those whose tree path ends at a now edge (network_impl.h).
+  // Each path is followed once (memoized), so this is linear; a path that loops is refused.
+  s.lb_rel_.assign(n, 0);
+  s.num_relative_ = 0;
+  s.cross_key_.assign(n, internal::kWideInf);
+  std::vector<uint8_t> done(n, 0);  // 1: on the path being followed, 2: flag known
+  std::vector<TimepointId> path;
+  for (TimepointId t0 = 0; t0 < num_tp; ++t0) {
+    path.clear();
+    TimepointId t = t0;
+    uint8_t rel = 0;
+    for (;;) {
+      if (done[t] == 2) {
+        rel = s.lb_rel_[t];
+        break;
+      }
+      if (done[t] == 1) return bad(absl::StrCat("the lower bound of timepoint ", t, " rests on itself"));
+      const int32_t parent = s.lb_parent_[t];
+      if (parent == internal::kNoEdge || t == kOrigin || !s.NowSet() ||
+          s.lb_[t] <= -internal::kWideInf) {
+        path.push_back(t);
+        break;
+      }
+      if (internal::IsNowRef(parent)) {
+        if (internal::NowRefNode(parent) != t) {
+          return bad(absl::StrCat("the lower bound of timepoint ", t,
+                                  " rests on the now edge of another timepoint"));
+        }
+        path.push_back(t);
+        rel = 1;
+        break;
+      }
+      if (s.edges_[parent].from != t) {
+        return bad(absl::StrCat("the lower bound of timepoint ", t,
+                                " rests on an edge that does not leave it"));
+      }
+      done[t] = 1;
+      path.push_back(t);
+      t = s.edges_[parent].to;
+    }
+    for (const TimepointId x : path) {
+      // Origin, unset now or no finite lb: absolute, and so is what rests on it.
+      const uint8_t flag = rel && x != kOrigin && s.lb_[x] > -internal::kWideInf ? 1 : 0;
+      s.lb_rel_[x] = flag;
+      done[x] = 2;
+      if (flag) {
+        s.lb_[x] -= internal::Wide{s.now_};
+        ++s.num_relative_;
+      }
+    }
+  }
   // The order of the executions is not state: id order is one that can have happened.
   s.execution_log_.clear();
   for (TimepointId t = 0; t < static_cast<TimepointId>(s.executed_.size()); ++t) {

@@ -10,6 +10,7 @@
 namespace sextant::stn {
 
 using internal::kNoEdge;
+using internal::kWideInf;
 using internal::TrailKind;
 
 void Network::Impl::SetUb(TimepointId t, Wide v, EdgeRef parent) {
@@ -19,11 +20,16 @@ void Network::Impl::SetUb(TimepointId t, Wide v, EdgeRef parent) {
 }
 
 void Network::Impl::SetLb(TimepointId t, Wide v, EdgeRef parent) {
-  trail_.push_back({TrailKind::kLb, t, lb_parent_[t], lb_[t]});
-  if (v != lb_[t]) ++lb_epoch_;
-  lb_[t] = v;
+  const uint8_t was = lb_rel_[t];
+  trail_.push_back({was ? TrailKind::kLbRelative : TrailKind::kLb, t, lb_parent_[t], lb_[t]});
+  if (v != Lb(t)) ++lb_epoch_;
+  const uint8_t rel = v > -kWideInf ? RelativeVia(t, parent) : 0;
+  num_relative_ += static_cast<int32_t>(rel) - static_cast<int32_t>(was);
+  lb_rel_[t] = rel;
+  lb_[t] = rel ? v - Wide{now_} : v;
   lb_parent_[t] = parent;
   Open(t);
+  FileCrossings(t);
 }
 
 void Network::Impl::SetPot(TimepointId t, Wide v) {
@@ -52,6 +58,7 @@ void Network::Impl::SetExempt(TimepointId t, bool exempt) {
 
 void Network::Impl::SetNow(Time now) {
   trail_.push_back({TrailKind::kNow, 0, 0, now_});
+  if (now != now_ && num_relative_ > 0) ++lb_epoch_;  // the relative bounds move with it
   now_ = now;
 }
 
@@ -63,6 +70,7 @@ void Network::Impl::Attach(EdgeRef e) {
   in_[edge.to].push_back(e);
   trail_.push_back({TrailKind::kAttach, e, 0, 0});
   if (edge.cid >= 0) ++lb_epoch_;  // a constraint side: supports may change
+  FileCrossingEdge(e);
 }
 
 // Swap-with-last removal, O(1). Its undo puts the edge back at the very same positions, so the
@@ -87,6 +95,7 @@ void Network::Impl::Detach(EdgeRef e) {
 
 void Network::Impl::Rewind(size_t trail_pos) {
   if (trail_.size() > trail_pos) ++lb_epoch_;
+  const Time now_before = now_;
   while (trail_.size() > trail_pos) {
     const TrailEntry entry = trail_.back();
     trail_.pop_back();
@@ -96,16 +105,25 @@ void Network::Impl::Rewind(size_t trail_pos) {
         ub_parent_[entry.a] = entry.b;
         break;
       case TrailKind::kLb:
+      case TrailKind::kLbRelative: {
+        const uint8_t rel = entry.kind == TrailKind::kLbRelative ? 1 : 0;
+        num_relative_ += static_cast<int32_t>(rel) - static_cast<int32_t>(lb_rel_[entry.a]);
+        lb_rel_[entry.a] = rel;
         lb_[entry.a] = entry.v;
         lb_parent_[entry.a] = entry.b;
         Open(entry.a);
+        FileCrossings(entry.a);
         break;
+      }
       case TrailKind::kPot:
         pot_[entry.a] = entry.v;
         break;
       case TrailKind::kNewTimepoint:
         names_.pop_back();
         lb_.pop_back();
+        num_relative_ -= lb_rel_.back();  // set without a trail entry (AddTimepoint)
+        lb_rel_.pop_back();
+        cross_key_.pop_back();
         ub_.pop_back();
         pot_.pop_back();
         lb_parent_.pop_back();
@@ -153,6 +171,7 @@ void Network::Impl::Rewind(size_t trail_pos) {
           in[in_pos] = entry.a;
         }
         edge.in_pos = in_pos;
+        FileCrossingEdge(entry.a);
         break;
       }
       case TrailKind::kActive:
@@ -166,6 +185,7 @@ void Network::Impl::Rewind(size_t trail_pos) {
         }
         executed_[entry.a] = static_cast<uint8_t>(entry.b);
         Open(entry.a);
+        FileCrossings(entry.a);
         break;
       case TrailKind::kExempt:
         exempt_[entry.a] = static_cast<uint8_t>(entry.b);
@@ -175,6 +195,11 @@ void Network::Impl::Rewind(size_t trail_pos) {
         now_ = static_cast<Time>(entry.v);
         break;
     }
+  }
+  // now went back: relative bounds went down with it, maybe below their keys in open_.
+  if (now_ != now_before && num_relative_ > 0) {
+    open_valid_ = false;
+    open_.clear();
   }
 }
 
