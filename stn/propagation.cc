@@ -124,14 +124,17 @@ void Network::Impl::RunLbDijkstra(bool restrict_to_marked) {
     const Wide lb_s = Lb(s);
     if (item.key > pot_[s] - lb_s) continue;  // stale entry
     // The origin (lb 0) is never raised, so its implicit in-edges (now) never need scanning.
+    // A relative s files its pairs with the tails it does not raise here, once settled: filed
+    // when set, a pair would often be of a tail raised a moment later (a leftover to pop).
     for (const EdgeRef r : in_[s]) {
       const Edge& edge = edges_[r];
       const TimepointId q = edge.from;
-      if (restrict_to_marked && !Marked(q)) continue;
       const Wide candidate = lb_s - edge.weight;
-      if (candidate > Lb(q)) {
+      if ((!restrict_to_marked || Marked(q)) && candidate > Lb(q)) {
         SetLb(q, candidate, r);
         HeapPush(pot_[q] - candidate, q);
+      } else if (lb_rel_[s]) {
+        FileCrossingEdge(r);
       }
     }
   }

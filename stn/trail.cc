@@ -29,7 +29,9 @@ void Network::Impl::SetLb(TimepointId t, Wide v, EdgeRef parent) {
   lb_[t] = rel ? v - Wide{now_} : v;
   lb_parent_[t] = parent;
   Open(t);
-  FileCrossings(t);
+  // As a tail; as a head (relative), its pairs are filed once it is settled (RunLbDijkstra:
+  // every caller that sets a relative bound propagates from it).
+  if (!rel) FileCrossings(t);
 }
 
 void Network::Impl::SetPot(TimepointId t, Wide v) {

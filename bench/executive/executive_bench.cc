@@ -13,6 +13,8 @@
 //       while the plan grows: issue 28's "dispatch per round stays O(steps ready)".
 //       temporal-walk: the temporal search walking its tight supports every round (what it did
 //       before it reused them), for the side-by-side figure. Counter walks: full walks a round.
+//       deferred: every step waits for its latest start, so each round a step waits and every
+//       later lower bound follows now (kept relative to now by the STN: no round moves them).
 
 #include <chrono>
 #include <memory>
@@ -221,7 +223,7 @@ int Register() {
     benchmark::RegisterBenchmark((std::string("Tick/") + name).c_str(), BM_Tick, name)
         ->Apply(TickSizes);
   }
-  for (const char* name : {"paper", "temporal", "temporal-walk"}) {
+  for (const char* name : {"paper", "temporal", "temporal-walk", "deferred"}) {
     for (int64_t n : {100, 1000, 10000}) {
       for (int64_t explain : {0, 1}) {
         benchmark::RegisterBenchmark((std::string("Round/") + name).c_str(), BM_Round, name)
