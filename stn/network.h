@@ -172,6 +172,12 @@ class Network {
   const std::vector<TimepointId>& ExecutionLog() const;
   // Whether lb(t) was raised by AdvanceNow (lb == now because of now, not a constraint).
   bool LowerBoundFromNow(TimepointId t) const;
+  // Added: whether lb(t) moves with now: it rests, through the constraints, on a timepoint
+  // waiting for now (a step held past its earliest time, and what comes after it), so the next
+  // AdvanceNow raises it by as much as now moves, at no cost (such bounds are kept relative to
+  // now). False when something fixed (the origin, a window, an execution) sets it; on a tie
+  // either may be named.
+  bool LowerBoundFollowsNow(TimepointId t) const;
 
   // --- execution ------------------------------------------------------------------------------
   // Fixes t at the observed time. If that contradicts the network, returns FAILED_PRECONDITION

@@ -138,6 +138,10 @@ bool Network::LowerBoundFromNow(TimepointId t) const {
   return s.ValidTimepoint(t) && s.Constrained(t) && s.Lb(t) == s.now_;
 }
 
+bool Network::LowerBoundFollowsNow(TimepointId t) const {
+  return impl_->ValidTimepoint(t) && impl_->lb_rel_[t] != 0;
+}
+
 size_t Network::MemoryBytes() const { return impl_->MemoryBytes(); }
 
 size_t Network::Impl::MemoryBytes() const {

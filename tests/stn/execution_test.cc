@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "stn/network.h"
@@ -88,6 +89,38 @@ TEST_F(StnExecutionTest, AdvanceNowRaisesLowerBoundsOfWhatIsNotExecuted) {
   EXPECT_EQ(back.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(back.status().message(), HasSubstr("now is 25 and cannot go back to 24"));
   EXPECT_EQ(net_.AdvanceNow(kInfinity).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+// The fixture's dive waiting past its release (10): its start follows now, and so do the end
+// and the surfacing after it. A window on the surfacing (not before 80) holds it until the
+// waiting dive overtakes it: start + 30 + 5 > 80 once now passes 45.
+TEST_F(StnExecutionTest, BoundsBehindAWaitingStepFollowNowUntilExecuted) {
+  ASSERT_TRUE(net_.AddConstraint(kOrigin, surface_, 80, kInfinity, "surfacing window").ok());
+  ASSERT_TRUE(net_.AdvanceNow(20).ok());
+  EXPECT_EQ(net_.lb(start_), 20);
+  EXPECT_EQ(net_.lb(end_), 50);
+  EXPECT_EQ(net_.lb(surface_), 80);
+  EXPECT_TRUE(net_.LowerBoundFollowsNow(start_));
+  EXPECT_TRUE(net_.LowerBoundFollowsNow(end_));
+  EXPECT_FALSE(net_.LowerBoundFollowsNow(surface_));  // the window holds it
+  for (Time now = 21; now <= 60; ++now) {
+    const uint64_t epoch = net_.LowerBoundEpoch();
+    ASSERT_TRUE(net_.AdvanceNow(now).ok());
+    EXPECT_NE(net_.LowerBoundEpoch(), epoch) << "lower bounds moved at " << now;
+    EXPECT_EQ(net_.lb(start_), now);
+    EXPECT_EQ(net_.lb(end_), now + 30);
+    EXPECT_EQ(net_.lb(surface_), std::max<Time>(80, now + 35)) << now;
+    EXPECT_EQ(net_.LowerBoundFollowsNow(surface_), now > 45) << now;
+  }
+  // Executed: nothing follows now any more, and a clock step moves no bound.
+  ASSERT_TRUE(net_.Execute(start_, 60).ok());
+  EXPECT_FALSE(net_.LowerBoundFollowsNow(end_));
+  EXPECT_FALSE(net_.LowerBoundFollowsNow(surface_));
+  const uint64_t epoch = net_.LowerBoundEpoch();
+  ASSERT_TRUE(net_.AdvanceNow(70).ok());
+  EXPECT_EQ(net_.LowerBoundEpoch(), epoch);
+  EXPECT_EQ(net_.bounds(end_), (Bounds{90, 100}));
+  EXPECT_EQ(net_.lb(surface_), 95);
 }
 
 TEST_F(StnExecutionTest, OverdueTimepointsAreReportedNotMoved) {

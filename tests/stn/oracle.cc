@@ -93,4 +93,29 @@ std::vector<Time> OracleModel::Lb() const {
   return lb;
 }
 
+std::vector<Time> OracleModel::LbWithoutNow() const {
+  OracleModel without = *this;
+  without.now.reset();
+  return without.Lb();
+}
+
+std::vector<Time> OracleModel::LbThroughNow() const {
+  std::vector<Time> lb(n, -kInfinity);
+  if (!now.has_value()) return lb;
+  // Reversed edges from a virtual node N that each constrained timepoint reaches by weight 0.
+  OracleModel without = *this;
+  without.now.reset();
+  std::vector<OracleEdge> reversed = without.Edges();
+  for (OracleEdge& e : reversed) std::swap(e.from, e.to);
+  for (int32_t t = 1; t < n; ++t) {
+    if (Constrained(t)) reversed.push_back({n, t, 0});
+  }
+  std::vector<Time> dist;
+  BellmanFord(n + 1, reversed, n, &dist);
+  for (int32_t t = 0; t < n; ++t) {
+    if (dist[t] < kInfinity) lb[t] = *now - dist[t];
+  }
+  return lb;
+}
+
 }  // namespace sextant::stn::testing

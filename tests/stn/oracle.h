@@ -41,6 +41,10 @@ struct OracleModel {
   std::vector<Time> DistancesTo(int32_t target) const;
   std::vector<Time> Ub() const { return DistancesFrom(0); }
   std::vector<Time> Lb() const;
+  // The largest lower bound along paths that end at the origin by a constraint or an execution
+  // (never by a now edge), and along those that end by a now edge: Lb() is the larger of the two.
+  std::vector<Time> LbWithoutNow() const;
+  std::vector<Time> LbThroughNow() const;
 };
 
 }  // namespace sextant::stn::testing

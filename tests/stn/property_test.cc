@@ -26,7 +26,8 @@ using testing::OracleModel;
 // What the random sequences exercised, so that a reader can see the interesting cases happen.
 struct Stats {
   int added = 0, refused = 0, invalid = 0, removed = 0, undone = 0, executed = 0,
-      execute_refused = 0, overdue = 0, now_bounds = 0, now_compared = 0;
+      execute_refused = 0, overdue = 0, now_bounds = 0, now_compared = 0, followed = 0,
+      crossed = 0, epoch_kept = 0;
 };
 Stats stats;
 
@@ -37,11 +38,40 @@ class Runner {
   Runner(uint64_t seed, Time scale = 1, int max_initial = 30)
       : rng_(seed), scale_(scale), max_initial_(max_initial) {}
 
+  // Clock-heavy sequences (see Run) on networks shaped like plans (Chain).
+  Runner& ClockHeavy() {
+    clock_ = true;
+    return *this;
+  }
+
   void Run(int ops) {
     const int initial = Uniform(2, max_initial_);
     for (int i = 1; i < initial; ++i) AddTimepoint();
     for (int i = 0; i < ops && !::testing::Test::HasFatalFailure(); ++i) {
       const int dice = Uniform(0, 99);
+      if (clock_) {
+        // Mostly the clock in small steps, executions, undo: bounds that follow a waiting
+        // timepoint, windows they overtake, and exemptions that cut them off.
+        if (dice < 40) {
+          AdvanceNow(3);
+        } else if (dice < 55) {
+          Execute();
+        } else if (dice < 62) {
+          Checkpoint();
+        } else if (dice < 70) {
+          Undo();
+        } else if (dice < 80) {
+          AddConstraint();
+        } else if (dice < 85) {
+          Remove();
+        } else if (dice < 90) {
+          AddTimepoint();
+        } else {
+          Chain(Uniform(2, 6));
+        }
+        CheckAll();
+        continue;
+      }
       if (dice < 45) {
         AddConstraint();
       } else if (dice < 53) {
@@ -53,7 +83,7 @@ class Runner {
       } else if (dice < 80) {
         Execute();
       } else if (dice < 88) {
-        AdvanceNow();
+        AdvanceNow(15);
       } else if (dice < 92) {
         AddTimepoint();
       } else {
@@ -72,6 +102,23 @@ class Runner {
     ASSERT_EQ(net_.AddTimepoint(absl::StrCat("p", model_.n)), model_.AddTimepoint());
   }
 
+  // A plan-like chain of new timepoints: each after the previous one by a duration with some
+  // slack, some of them in a window from the origin (a step before its window waits for it).
+  void Chain(int length) {
+    TimepointId prev = Uniform(0, model_.n - 1);
+    for (int i = 0; i < length && !::testing::Test::HasFatalFailure(); ++i) {
+      AddTimepoint();
+      const TimepointId t = model_.n - 1;
+      const Time d = Scaled(0, 6);
+      Add(prev, t, d, Chance(30) ? kInfinity : d + Scaled(0, 4));
+      if (Chance(25)) {
+        const Time open = model_.now.value_or(0) + Scaled(0, 20);
+        Add(kOrigin, t, open, Chance(50) ? kInfinity : open + Scaled(0, 10));
+      }
+      prev = t;
+    }
+  }
+
   void AddConstraint() {
     const TimepointId from = Uniform(0, model_.n - 1);
     const TimepointId to = Chance(5) ? from : Uniform(0, model_.n - 1);
@@ -79,6 +126,10 @@ class Runner {
     Time max = Chance(20) ? kInfinity : (min > -kInfinity ? min : 0) + Scaled(0, 30);
     if (Chance(4)) std::swap(min, max);  // mostly min > max: invalid
     if (min == -kInfinity && max == kInfinity && Chance(50)) max = Scaled(-10, 10);
+    Add(from, to, min, max);
+  }
+
+  void Add(TimepointId from, TimepointId to, Time min, Time max) {
     Conflict conflict;
     const auto result = net_.AddConstraint(from, to, min, max, "c", &conflict);
     if (min > max || min >= kInfinity || max <= -kInfinity) {
@@ -197,13 +248,14 @@ class Runner {
     }
   }
 
-  void AdvanceNow() {
+  void AdvanceNow(int max_step) {
     const Time base = model_.now.value_or(0);
     if (model_.now.has_value() && Chance(5)) {
       ASSERT_EQ(net_.AdvanceNow(base - 1).status().code(), absl::StatusCode::kInvalidArgument);
       return;
     }
-    const Time now = base + Scaled(0, 15);
+    const Time now = base + Scaled(0, max_step);
+    const std::vector<Time> lb_before = model_.Lb();
     const std::vector<Time> ub = model_.Ub();
     // Two references: a copy that looks at every timepoint (SetAdvanceNowFullScan), for the
     // due-list net_ keeps through every operation, undo included; and the same network rebuilt
@@ -239,6 +291,9 @@ class Runner {
       ASSERT_EQ(a.ub_parent, b.ub_parent);
       ASSERT_EQ(a.exempt, b.exempt);
       ASSERT_EQ(a.now, b.now);
+      for (TimepointId t = 0; t < net_.num_timepoints(); ++t) {
+        ASSERT_EQ(net_.LowerBoundFollowsNow(t), reference.LowerBoundFollowsNow(t)) << t;
+      }
       ++stats.now_compared;
     };
     same(full_scan);
@@ -252,6 +307,17 @@ class Runner {
       if (ub[t] < now) late.push_back(t);
     }
     model_.now = now;
+    // What the lower bounds did: followed now (a waiting timepoint and what rests on it) or
+    // started following it past something fixed (a window, an execution).
+    const std::vector<Time> lb_after = model_.Lb();
+    for (TimepointId t = 1; t < model_.n && model_.now > base; ++t) {
+      if (model_.executed[t].has_value() || !IsFinite(lb_before[t])) continue;
+      if (lb_after[t] - lb_before[t] == now - base) {
+        ++stats.followed;
+      } else if (lb_after[t] > lb_before[t] && lb_after[t] > now) {
+        ++stats.crossed;
+      }
+    }
     ASSERT_EQ(result->size(), late.size());
     stats.overdue += static_cast<int>(late.size());
     for (size_t i = 0; i < late.size(); ++i) {
@@ -358,6 +424,22 @@ class Runner {
     ASSERT_EQ(net_.now(), model_.now.value_or(-kInfinity));
     const std::vector<Time> ub = model_.Ub();
     const std::vector<Time> lb = model_.Lb();
+    // LowerBoundEpoch: unchanged only if no lower bound moved (callers cache on it); bounds
+    // that follow now move with every clock step.
+    if (net_.LowerBoundEpoch() == last_epoch_ && lb.size() == last_lb_.size()) {
+      ASSERT_EQ(lb, last_lb_) << "LowerBoundEpoch kept while lower bounds changed";
+      ++stats.epoch_kept;
+    }
+    last_epoch_ = net_.LowerBoundEpoch();
+    last_lb_ = lb;
+    // A bound said to follow now is one a path ending at a now edge sets, the others are set
+    // without now (else they would not follow the clock, or follow it wrongly).
+    const std::vector<Time> without_now = model_.LbWithoutNow();
+    const std::vector<Time> through_now = model_.LbThroughNow();
+    for (TimepointId t = 0; t < model_.n; ++t) {
+      ASSERT_EQ(net_.LowerBoundFollowsNow(t) ? through_now[t] : without_now[t], lb[t])
+          << "timepoint " << t << (net_.LowerBoundFollowsNow(t) ? " follows now" : "");
+    }
     for (TimepointId t = 0; t < model_.n; ++t) {
       ASSERT_EQ(net_.bounds(t), (Bounds{lb[t], ub[t]})) << "timepoint " << t;
       ASSERT_EQ(net_.IsExecuted(t), model_.executed[t].has_value());
@@ -408,6 +490,9 @@ class Runner {
   std::mt19937_64 rng_;
   Time scale_;
   int max_initial_;
+  bool clock_ = false;
+  uint64_t last_epoch_ = ~uint64_t{0};
+  std::vector<Time> last_lb_;
   Network net_;
   OracleModel model_;
   std::vector<Saved> stack_;
@@ -437,6 +522,27 @@ TEST(StnPropertyTest, LargerNetworksMatchBellmanFord) {
     Runner(seed, 1, 150).Run(300);
     if (::testing::Test::HasFatalFailure()) return;
   }
+}
+
+// Lower bounds kept relative to now (stn/network_impl.h): plan-like chains under a clock in
+// small steps, so that bounds follow waiting timepoints for many steps, windows and executions
+// are overtaken (crossings), and exemptions and undo cut them off or move now back. Every bound
+// against Bellman-Ford after every operation, every clock step against the full scan and a
+// rebuilt network, and the lower-bound epoch against the bounds.
+TEST(StnPropertyTest, BoundsFollowingNowMatchBellmanFord) {
+  const Stats before = stats;
+  for (uint64_t seed = 300001; seed <= 300300; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Runner(seed, 1, 12).ClockHeavy().Run(120);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  // The cases this is about did happen (counted on the oracle's bounds).
+  EXPECT_GT(stats.followed - before.followed, 2000);
+  EXPECT_GT(stats.crossed - before.crossed, 200);
+  EXPECT_GT(stats.epoch_kept - before.epoch_kept, 1000);
+  std::printf("bounds following now: %d, crossed: %d, epoch kept: %d\n",
+              stats.followed - before.followed, stats.crossed - before.crossed,
+              stats.epoch_kept - before.epoch_kept);
 }
 
 // Long sequences on small networks: deep trails, many checkpoints, many removals.
