@@ -197,9 +197,11 @@ class Network {
   };
   absl::StatusOr<std::vector<Overdue>> AdvanceNow(Time now);
   Time now() const;  // -kInfinity until AdvanceNow is first called
-  // AdvanceNow looks only at the timepoints it may change (lb below now, or overdue): a round
-  // costs what is due, not the network's size. With full_scan it looks at every timepoint, as
-  // it once did: the same results and state (for the property test and side-by-side benchmarks).
+  // AdvanceNow looks only at the timepoints it may change (lb below now, or overdue, and bounds
+  // a waiting timepoint overtakes): a round costs what is due, not the network's size, also
+  // while a step waits (the bounds that follow now move with it untouched). With full_scan it
+  // looks at every timepoint, as it once did: the same results and state (for the property
+  // test and side-by-side benchmarks).
   // Not state: copies keep it, FromState starts without it.
   void SetAdvanceNowFullScan(bool full_scan);
 
