@@ -172,6 +172,12 @@ class Network {
   const std::vector<TimepointId>& ExecutionLog() const;
   // Whether lb(t) was raised by AdvanceNow (lb == now because of now, not a constraint).
   bool LowerBoundFromNow(TimepointId t) const;
+  // Added: whether lb(t) moves with now: it rests, through the constraints, on a timepoint
+  // waiting for now (a step held past its earliest time, and what comes after it), so the next
+  // AdvanceNow raises it by as much as now moves, at no cost (such bounds are kept relative to
+  // now). False when something fixed (the origin, a window, an execution) sets it; on a tie
+  // either may be named.
+  bool LowerBoundFollowsNow(TimepointId t) const;
 
   // --- execution ------------------------------------------------------------------------------
   // Fixes t at the observed time. If that contradicts the network, returns FAILED_PRECONDITION
@@ -191,9 +197,11 @@ class Network {
   };
   absl::StatusOr<std::vector<Overdue>> AdvanceNow(Time now);
   Time now() const;  // -kInfinity until AdvanceNow is first called
-  // AdvanceNow looks only at the timepoints it may change (lb below now, or overdue): a round
-  // costs what is due, not the network's size. With full_scan it looks at every timepoint, as
-  // it once did: the same results and state (for the property test and side-by-side benchmarks).
+  // AdvanceNow looks only at the timepoints it may change (lb below now, or overdue, and bounds
+  // a waiting timepoint overtakes): a round costs what is due, not the network's size, also
+  // while a step waits (the bounds that follow now move with it untouched). With full_scan it
+  // looks at every timepoint, as it once did: the same results and state (for the property
+  // test and side-by-side benchmarks).
   // Not state: copies keep it, FromState starts without it.
   void SetAdvanceNowFullScan(bool full_scan);
 
