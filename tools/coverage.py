@@ -34,6 +34,7 @@ SUITES = [
     ("required concurrency", "bench/planner/coverage/latch"),
     ("required concurrency", "bench/planner/coverage/kilnworks"),
     ("required concurrency", "bench/planner/coverage/machineshop"),
+    ("dead ends (floor-tile)", "bench/planner/coverage/floortile"),
     ("openstacks-like", "bench/planner/coverage/stacks"),
     ("large ground task", "bench/planner/coverage/fleet"),
     ("deadlines (closing TILs)", "bench/planner/coverage/courier"),

@@ -90,10 +90,12 @@ void RunSolve(const SolveArgs& args) {
   if (!args.quiet) {
     std::cerr << absl::StrFormat(
         "search: %s in %.1f ms; %d expanded, %d generated, %d evaluated, %d duplicates, %d "
-        "temporally inconsistent, %d dead ends (%d too late for a deadline); initial h %d; "
+        "temporally inconsistent, %d dead ends (%d too late for a deadline, %d in no goal order); "
+        "initial h %d; "
         "first plan after %d expansions (%.1f ms), %d plans\n",
         planner::pop::OutcomeName(result->outcome), s.seconds * 1e3, s.expanded, s.generated,
-        s.evaluated, s.duplicates, s.temporally_inconsistent, s.dead_ends, s.too_late, s.initial_h,
+        s.evaluated, s.duplicates, s.temporally_inconsistent, s.dead_ends, s.too_late, s.trapped,
+        s.initial_h,
         s.first_solution_expanded, s.first_solution_seconds * 1e3, s.solutions);
   }
   switch (result->outcome) {

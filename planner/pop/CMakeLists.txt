@@ -6,7 +6,9 @@ sextant_library(sextant_pop
     continuous.cc
     eliminate.cc
     envelope.cc
+    goal_order.cc
     lift.cc
+    mutex.cc
     numeric_lift.cc
     numeric_ops.cc
     numeric_relaxation.cc

@@ -96,6 +96,8 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
       context_(task_.get()),
       relaxed_(task_.get()),
       timed_(task_.get()),
+      goal_order_(*task_),
+      use_goal_order_(options_.goal_order && goal_order_.enabled()),
       use_timed_(options_.timed_reachability && timed_.enabled()),
       fact_words_((task_->num_facts() + 63) / 64 + 1),
       words_(fact_words_ + task_->num_fluents()),
@@ -831,6 +833,11 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
   }
   if (r.h == kDeadEnd && !timed_estimate) {
     ++stats_.dead_ends;
+    return;
+  }
+  if (use_goal_order_ && goal_order_.Trapped(scratch_facts_.data())) {
+    ++stats_.dead_ends;
+    ++stats_.trapped;
     return;
   }
   if (!ApplyToContext(op, compressed)) {

@@ -24,6 +24,7 @@
 
 #include "absl/status/statusor.h"
 #include "planner/pop/compiled_task.h"
+#include "planner/pop/goal_order.h"
 #include "planner/pop/path_context.h"
 #include "planner/pop/relaxed_plan.h"
 #include "planner/pop/timed_reach.h"
@@ -84,6 +85,10 @@ struct SearchOptions {
   // Once alternating, one expansion in this many breaks ties oldest first (1: all of them;
   // with alternate_ties_after 0, from the first plateau on: Solve's second search).
   int64_t oldest_ties_every = 4;
+  // Prunes states from which the goals nothing deletes cannot all be reached in any order
+  // (goal_order.h: a painted tile is never walked on again). Sound; off only to measure what
+  // it buys.
+  bool goal_order = true;
 };
 
 struct SearchStats {
@@ -96,6 +101,9 @@ struct SearchStats {
   // Of the dead ends: states from which a goal can no longer be reached before its deadline
   // (timed_reach.h), found although the relaxed plan still reached every goal.
   int64_t too_late = 0;
+  // Of the dead ends: states whose remaining goals no order reaches (goal_order.h), found
+  // although the relaxed plan still reached every goal.
+  int64_t trapped = 0;
   int64_t solutions = 0;  // plans found (each better than the one before)
   int64_t first_solution_expanded = 0;  // expansions when the first plan was found
   // Expansions of the complete search without duplicate merging (0: not needed).
@@ -266,6 +274,8 @@ class Search {
   PathContext context_;
   RelaxedPlanner relaxed_;
   TimedReach timed_;
+  GoalOrder goal_order_;
+  bool use_goal_order_;  // options_.goal_order && goal_order_.enabled()
   bool use_timed_;  // options_.timed_reachability && timed_.enabled()
   bool timed_helpful_on_;  // helpful actions from timed_ (TimedReach::deadlines_only)
   std::vector<int32_t> timed_helpful_;  // scratch of TimedReach::Reachable

@@ -604,5 +604,94 @@ TEST(DifferentialTest, CompiledDeadlinesNeverPruneAPlan) {
               tally.exhausted, pruned);
 }
 
+// Goals nothing deletes reached in an order (planner/pop/goal_order.h, issue 25 section 4): one
+// robot in a column of three tiles (t0 at the bottom), moving up or down onto a clear tile and
+// painting the tile above or below the one it stands on; a painted tile is never clear again.
+// Two of the four moves and three or four of the four paints, at random, so some columns can
+// only be painted in one order or not at all; some tiles painted already; the goal paints t1 and t2 (sometimes t0).
+// The goal-order test prunes states it proves dead: it must never prune a state a plan goes
+// through.
+std::shared_ptr<const Task> RandomColumnTask(std::mt19937& rng) {
+  auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  testing::TaskBuilder b;
+  FactId at[3], clear[3], painted[3];
+  for (int t = 0; t < 3; ++t) {
+    at[t] = b.Fact(absl::StrCat("at", t));
+    clear[t] = b.Fact(absl::StrCat("clear", t));
+    painted[t] = b.Fact(absl::StrCat("painted", t));
+  }
+  struct Kind {
+    bool paint;
+    int from, to;  // a move's tiles; a paint's: where the robot stands, the tile painted
+  };
+  // Four paints, two of the four moves (at random).
+  std::vector<Kind> kinds = {{false, 0, 1}, {false, 1, 2}, {false, 1, 0}, {false, 2, 1}};
+  std::shuffle(kinds.begin(), kinds.end(), rng);
+  kinds.resize(2);
+  for (const Kind& k : {Kind{true, 0, 1}, Kind{true, 1, 2}, Kind{true, 2, 1}, Kind{true, 1, 0}}) {
+    if (kinds.size() < 5 || chance(0.5)) kinds.push_back(k);
+  }
+  for (const Kind& k : kinds) {
+    GroundAction& a = b.Action(absl::StrCat(k.paint ? "paint" : "move", k.from, k.to), pick(1, 3));
+    if (k.paint) {
+      a.start_pos = {at[k.from], clear[k.to]};
+      if (chance(0.5)) a.over_pos = {at[k.from]};
+      a.start_del = {clear[k.to]};
+      a.end_add = {painted[k.to]};
+    } else {
+      a.start_pos = {at[k.from], clear[k.to]};
+      a.start_del = {at[k.from], clear[k.to]};
+      a.end_add = {at[k.to], clear[k.from]};
+    }
+  }
+  const int robot = chance(0.5) ? 1 : 2 * pick(0, 1);
+  b.Init(at[robot]);
+  for (int t = 0; t < 3; ++t) {
+    if (t == robot) continue;
+    if (chance(0.15)) {
+      b.Init(painted[t]);
+    } else {
+      b.Init(clear[t]);
+    }
+  }
+  b.Goal(painted[1]);
+  b.Goal(painted[2]);
+  if (chance(0.2)) b.Goal(painted[0]);
+  return b.Build();
+}
+
+TEST(DifferentialTest, GoalOrderNeverPrunesAPlan) {
+  std::mt19937 rng(20261226);
+  constexpr int kTasks = 1000;
+  Tally tally;
+  int pruned = 0, pruned_solvable = 0;  // tasks where the goal-order test cut states
+  for (int i = 0; i < kTasks; ++i) {
+    const std::shared_ptr<const Task> task = RandomColumnTask(rng);
+    SCOPED_TRACE(absl::StrCat("task ", i, ":", Describe(*task)));
+    const bool solvable = Compare(task, &tally, /*max_uses=*/2, /*expansions=*/300);
+    SolveOptions options;
+    options.search.max_expansions = 300;
+    options.search.complete_expansions = 1200;
+    absl::StatusOr<SolveResult> r = Solve(task, options);
+    ASSERT_TRUE(r.ok()) << r.status();
+    if (r->stats.trapped > 0) {
+      ++pruned;
+      if (solvable) ++pruned_solvable;
+    }
+  }
+  // The generator reaches what the test is about: solvable and unsolvable tasks, and the test
+  // prunes states of solvable ones (which must still be solved, Compare) too.
+  EXPECT_GT(tally.solvable, kTasks / 5);
+  EXPECT_LT(tally.solvable, kTasks);
+  EXPECT_GT(pruned, kTasks / 10);
+  EXPECT_GT(pruned_solvable, kTasks / 200);
+  std::printf("%d column tasks: %d solvable by brute force; planner: %d solved, %d unsolvable "
+              "(%d only with mutual support at one instant), %d budget exhausted; goal order "
+              "pruned states in %d (%d solvable)\n",
+              kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
+              tally.exhausted, pruned, pruned_solvable);
+}
+
 }  // namespace
 }  // namespace sextant::planner::pop

@@ -1,0 +1,48 @@
+; floortile: robots paint the tiles above and below them; a painted tile cannot be walked on.
+(define (domain floortile)
+  (:requirements :strips :typing :durative-actions)
+  (:types robot tile colour)
+  (:predicates (at ?r - robot ?t - tile) (above ?a ?b - tile) (beside ?a ?b - tile)
+               (clear ?t - tile) (painted ?t - tile ?c - colour) (holding ?r - robot ?c - colour)
+               (offered ?c - colour))
+  (:durative-action swap-colour
+    :parameters (?r - robot ?c ?d - colour)
+    :duration (= ?duration 5)
+    :condition (and (at start (holding ?r ?c)) (at start (offered ?d)))
+    :effect (and (at start (not (holding ?r ?c))) (at end (holding ?r ?d))))
+  (:durative-action paint-above
+    :parameters (?r - robot ?t ?here - tile ?c - colour)
+    :duration (= ?duration 2)
+    :condition (and (over all (holding ?r ?c)) (over all (at ?r ?here)) (at start (above ?t ?here))
+                    (at start (clear ?t)))
+    :effect (and (at start (not (clear ?t))) (at end (painted ?t ?c))))
+  (:durative-action paint-below
+    :parameters (?r - robot ?t ?here - tile ?c - colour)
+    :duration (= ?duration 2)
+    :condition (and (over all (holding ?r ?c)) (over all (at ?r ?here)) (at start (above ?here ?t))
+                    (at start (clear ?t)))
+    :effect (and (at start (not (clear ?t))) (at end (painted ?t ?c))))
+  (:durative-action move-up
+    :parameters (?r - robot ?from ?to - tile)
+    :duration (= ?duration 3)
+    :condition (and (at start (at ?r ?from)) (at start (above ?to ?from)) (at start (clear ?to)))
+    :effect (and (at start (not (at ?r ?from))) (at start (not (clear ?to)))
+                 (at end (at ?r ?to)) (at end (clear ?from))))
+  (:durative-action move-down
+    :parameters (?r - robot ?from ?to - tile)
+    :duration (= ?duration 1)
+    :condition (and (at start (at ?r ?from)) (at start (above ?from ?to)) (at start (clear ?to)))
+    :effect (and (at start (not (at ?r ?from))) (at start (not (clear ?to)))
+                 (at end (at ?r ?to)) (at end (clear ?from))))
+  (:durative-action move-right
+    :parameters (?r - robot ?from ?to - tile)
+    :duration (= ?duration 1)
+    :condition (and (at start (at ?r ?from)) (at start (beside ?to ?from)) (at start (clear ?to)))
+    :effect (and (at start (not (at ?r ?from))) (at start (not (clear ?to)))
+                 (at end (at ?r ?to)) (at end (clear ?from))))
+  (:durative-action move-left
+    :parameters (?r - robot ?from ?to - tile)
+    :duration (= ?duration 1)
+    :condition (and (at start (at ?r ?from)) (at start (beside ?from ?to)) (at start (clear ?to)))
+    :effect (and (at start (not (at ?r ?from))) (at start (not (clear ?to)))
+                 (at end (at ?r ?to)) (at end (clear ?from)))))
