@@ -835,7 +835,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     ++stats_.dead_ends;
     return;
   }
-  if (use_goal_order_ && goal_order_.Trapped(scratch_facts_.data())) {
+  if (use_goal_order_ && goal_order_.Trapped(scratch_facts_.data(), running)) {
     ++stats_.dead_ends;
     ++stats_.trapped;
     return;

@@ -26,8 +26,9 @@ using testing::SolveChecked;
 class FloortileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    // p02: tiles t0-1 .. t3-2 (rows 1-3 to paint), robots r1 on t0-1 and r2 on t0-2.
-    task_ = LoadExample("../bench/planner/coverage/floortile", "p02.pddl");
+    // p01: tiles t0-1 .. t4-3 (rows 1-4 to paint), robots r1 on t0-1 and r2 on t0-2; t(r, c)
+    // is to be white when r + c is even, else black.
+    task_ = LoadExample("../bench/planner/coverage/floortile", "p01.pddl");
     ASSERT_NE(task_, nullptr);
     absl::StatusOr<std::shared_ptr<const CompiledTask>> ct = CompiledTask::Create(task_, {});
     ASSERT_TRUE(ct.ok()) << ct.status();
@@ -47,9 +48,17 @@ class FloortileTest : public ::testing::Test {
       facts_[f >> 6] &= ~(uint64_t{1} << (f & 63));
     }
   }
-  void Paint(const std::string& tile, const std::string& colour) {
-    Set(Fact("(clear " + tile + ")"), false);
-    Set(Fact("(painted " + tile + " " + colour + ")"), true);
+  void Paint(const std::string& tile, const std::string& colour, bool painted = true) {
+    Set(Fact("(clear " + tile + ")"), !painted);
+    Set(Fact("(painted " + tile + " " + colour + ")"), painted);
+  }
+  // The action running in the state (no other), by its printed name.
+  std::vector<int32_t> Running(const std::string& name) const {
+    for (size_t a = 0; a < task_->actions.size(); ++a) {
+      if (ActionToString(task_->actions[a]) == name) return {static_cast<int32_t>(a)};
+    }
+    ADD_FAILURE() << name;
+    return {};
   }
 
   std::shared_ptr<const Task> task_;
@@ -71,29 +80,45 @@ TEST_F(FloortileTest, AGapInAColumnIsADeadEndTheRelaxedPlanMisses) {
   GoalOrder order(*compiled_);
   ASSERT_TRUE(order.enabled());
   RelaxedPlanner relaxed(compiled_.get());
-  EXPECT_FALSE(order.Trapped(facts_.data()));
+  EXPECT_FALSE(order.Trapped(facts_.data(), {}));
   // Top down: the column can still be finished from below.
-  Paint("t3-1", "white");
-  EXPECT_FALSE(order.Trapped(facts_.data()));
-  // t1-1 painted under t2-1 (t3-1 painted): t2-1 alone in its gap, the relaxed plan sees it.
-  Paint("t1-1", "white");
-  EXPECT_TRUE(order.Trapped(facts_.data()));
+  Paint("t4-1", "black");
+  EXPECT_FALSE(order.Trapped(facts_.data(), {}));
+  // t2-1 painted under t3-1 (t4-1 painted): t3-1 alone in its gap, the relaxed plan sees it.
+  Paint("t2-1", "black");
+  EXPECT_TRUE(order.Trapped(facts_.data(), {}));
   EXPECT_EQ(relaxed.Evaluate(facts_, {}, 0).h, kDeadEnd);
-  // Without t3-1: t2-1 and t3-1 each need a robot on the other one. The relaxed plan sends
-  // r2 up the other column onto t2-1 to paint t3-1, then onto t3-1 to paint t2-1.
-  Set(Fact("(painted t3-1 white)"), false);
-  Set(Fact("(clear t3-1)"), true);
-  EXPECT_TRUE(order.Trapped(facts_.data()));
+  // Without t4-1: t3-1 and t4-1 each need a robot on the other one. The relaxed plan sends
+  // r2 up the next column and onto t3-1 to paint t4-1, then onto t4-1 to paint t3-1.
+  Paint("t4-1", "black", /*painted=*/false);
+  EXPECT_TRUE(order.Trapped(facts_.data(), {}));
   EXPECT_NE(relaxed.Evaluate(facts_, {}, 0).h, kDeadEnd);
+  // The same while t2-1 is still being painted (r1 on t1-1): nobody will stand on it again.
+  Paint("t2-1", "black", /*painted=*/false);
+  Set(Fact("(clear t2-1)"), false);
+  Set(Fact("(at r1 t0-1)"), false);
+  Set(Fact("(clear t0-1)"), true);
+  Set(Fact("(at r1 t1-1)"), true);
+  Set(Fact("(clear t1-1)"), false);
+  const std::vector<int32_t> painting = Running("(paint-above r1 t2-1 t1-1 black)");
+  EXPECT_TRUE(order.Trapped(facts_.data(), painting));
+  // Painting the top tile first is fine (r1 on t3-1).
+  Set(Fact("(at r1 t1-1)"), false);
+  Set(Fact("(clear t1-1)"), true);
+  Set(Fact("(clear t2-1)"), true);
+  Set(Fact("(at r1 t3-1)"), true);
+  Set(Fact("(clear t3-1)"), false);
+  Set(Fact("(clear t4-1)"), false);
+  EXPECT_FALSE(order.Trapped(facts_.data(), Running("(paint-above r1 t4-1 t3-1 black)")));
 }
 
-// The first plan of p03 (3 rows of 3, 2 robots) took 4,868 expansions without the test, p04
-// (4 rows of 3) 194,964; with it 158 and 1,714.
+// The first plan of p03 (6 rows of 4, 3 robots) and p05 (8 rows of 8, 4 robots): none in
+// 30 s without the test (over 100,000 expansions); 180 and 933 expansions with it.
 TEST(GoalOrderTest, FloortilePlansWithoutWanderingIntoGaps) {
   std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/floortile", "p03.pddl");
   ASSERT_NE(task, nullptr);
   SolveOptions options;
-  options.search.max_expansions = 3000;
+  options.search.max_expansions = 5000;
   options.search.improve_expansions = 0;
   SolveResult r = SolveChecked(task, options);
   EXPECT_EQ(OutcomeName(r.outcome), "solved") << r.reason;

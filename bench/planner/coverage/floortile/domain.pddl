@@ -13,13 +13,13 @@
   (:durative-action paint-above
     :parameters (?r - robot ?t ?here - tile ?c - colour)
     :duration (= ?duration 2)
-    :condition (and (over all (holding ?r ?c)) (over all (at ?r ?here)) (at start (above ?t ?here))
+    :condition (and (over all (holding ?r ?c)) (at start (at ?r ?here)) (at start (above ?t ?here))
                     (at start (clear ?t)))
     :effect (and (at start (not (clear ?t))) (at end (painted ?t ?c))))
   (:durative-action paint-below
     :parameters (?r - robot ?t ?here - tile ?c - colour)
     :duration (= ?duration 2)
-    :condition (and (over all (holding ?r ?c)) (over all (at ?r ?here)) (at start (above ?here ?t))
+    :condition (and (over all (holding ?r ?c)) (at start (at ?r ?here)) (at start (above ?here ?t))
                     (at start (clear ?t)))
     :effect (and (at start (not (clear ?t))) (at end (painted ?t ?c))))
   (:durative-action move-up

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the floortile coverage family (issue 25, section 4): the shape of the IPC's floor-tile
 domain (written for Sextant, nothing copied). Robots paint the tiles of a grid, each robot only
-the tile straight above or below the one it stands on, with the colour it carries; a robot may
+the tile straight above or below the one it stands on (it may leave once the paint has begun),
+with the colour it carries; a robot may
 swap its colour for another one on offer; it moves to a neighbouring tile only if that tile is
 clear, and a painted tile is never clear again. So painting a tile a robot still has to cross,
 or the tile it must stand on to paint another one, is a dead end the relaxed plan does not
@@ -31,13 +32,13 @@ DOMAIN = """\
   (:durative-action paint-above
     :parameters (?r - robot ?t ?here - tile ?c - colour)
     :duration (= ?duration 2)
-    :condition (and (over all (holding ?r ?c)) (over all (at ?r ?here)) (at start (above ?t ?here))
+    :condition (and (over all (holding ?r ?c)) (at start (at ?r ?here)) (at start (above ?t ?here))
                     (at start (clear ?t)))
     :effect (and (at start (not (clear ?t))) (at end (painted ?t ?c))))
   (:durative-action paint-below
     :parameters (?r - robot ?t ?here - tile ?c - colour)
     :duration (= ?duration 2)
-    :condition (and (over all (holding ?r ?c)) (over all (at ?r ?here)) (at start (above ?here ?t))
+    :condition (and (over all (holding ?r ?c)) (at start (at ?r ?here)) (at start (above ?here ?t))
                     (at start (clear ?t)))
     :effect (and (at start (not (clear ?t))) (at end (painted ?t ?c))))
 {moves})
@@ -56,8 +57,8 @@ MOVES = [("up", 3, "above", "?to ?from"), ("down", 1, "above", "?from ?to"),
          ("right", 1, "beside", "?to ?from"), ("left", 1, "beside", "?from ?to")]
 
 # instance: (rows to paint, columns, robots)
-INSTANCES = {"p01": (2, 2, 1), "p02": (3, 2, 2), "p03": (3, 3, 2), "p04": (4, 3, 2),
-             "p05": (4, 4, 3)}
+INSTANCES = {"p01": (4, 3, 2), "p02": (5, 4, 2), "p03": (6, 4, 3), "p04": (7, 5, 3),
+             "p05": (8, 8, 4)}
 
 
 def tile(row, col):
