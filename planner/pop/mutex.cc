@@ -11,6 +11,9 @@ struct AtomAction {
   std::vector<int32_t> pre, add, del;
 };
 
+// Work allowed: this many applications of every snap (FIFO rounds), in all.
+constexpr int32_t kRoundsOfAll = 40;
+
 std::vector<int32_t> SortedUnique(std::vector<int32_t> v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -72,14 +75,40 @@ std::optional<SnapMutexes> SnapMutexes::Compute(const CompiledTask& task, int32_
     reached[f >> 6] |= uint64_t{1} << (f & 63);
     for (FactId g : init) set_pair(f, g);
   }
+  // Rounds over the actions whose preconditions' rows changed in the round before (at first,
+  // all): what an action yields depends only on those rows (and, with no precondition, on
+  // the atoms reached). A chain of 1,000 waypoints takes 1,000 rounds, each touching a few.
+  std::vector<std::vector<int32_t>> by_pre(atoms);
+  std::vector<int32_t> no_pre;
+  for (size_t i = 0; i < actions.size(); ++i) {
+    if (actions[i].pre.empty()) no_pre.push_back(static_cast<int32_t>(i));
+    for (int32_t p : actions[i].pre) by_pre[p].push_back(static_cast<int32_t>(i));
+  }
+  std::vector<int32_t> round(actions.size());
+  for (size_t i = 0; i < actions.size(); ++i) round[i] = static_cast<int32_t>(i);
+  std::vector<uint8_t> dirty(atoms, 0), queued(actions.size(), 0);
+  std::vector<int32_t> dirty_atoms;
+  bool reached_grew = false;
+  auto touch = [&](int32_t x) {
+    if (!dirty[x]) {
+      dirty[x] = 1;
+      dirty_atoms.push_back(x);
+    }
+  };
   std::vector<uint64_t> mask(words), add_mask(words);
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const AtomAction& a : actions) {
+  // A bound on the work: where the rounds keep coming back to most actions (a fact every action
+  // needs, whose row grows each round along a chain of 1,000 waypoints) the table costs more
+  // than it can buy; then no table (the test that uses it is off).
+  int64_t budget = int64_t{kRoundsOfAll} * static_cast<int64_t>(actions.size());
+  while (!round.empty()) {
+    budget -= static_cast<int64_t>(round.size());
+    if (budget < 0) return std::nullopt;
+    for (int32_t i : round) {
+      const AtomAction& a = actions[i];
       bool applicable = true;
-      for (size_t i = 0; i < a.pre.size() && applicable; ++i) {
-        for (size_t j = i; j < a.pre.size() && applicable; ++j) {
-          applicable = !m.Mutex(a.pre[i], a.pre[j]);
+      for (size_t x = 0; x < a.pre.size() && applicable; ++x) {
+        for (size_t y = x; y < a.pre.size() && applicable; ++y) {
+          applicable = !m.Mutex(a.pre[x], a.pre[y]);
         }
       }
       if (!applicable) continue;
@@ -94,20 +123,44 @@ std::optional<SnapMutexes> SnapMutexes::Compute(const CompiledTask& task, int32_
       std::fill(add_mask.begin(), add_mask.end(), 0);
       for (int32_t q : a.add) add_mask[q >> 6] |= uint64_t{1} << (q & 63);
       for (int32_t q : a.add) {
+        if (!(reached[q >> 6] >> (q & 63) & 1)) reached_grew = true;
         reached[q >> 6] |= uint64_t{1} << (q & 63);
         uint64_t* rq = row(q);
         for (size_t w = 0; w < words; ++w) {
           uint64_t fresh = (mask[w] | add_mask[w]) & ~rq[w];
           if (fresh == 0) continue;
-          changed = true;
           rq[w] |= fresh;
+          touch(q);
           for (; fresh != 0; fresh &= fresh - 1) {
             const int32_t f = static_cast<int32_t>(w * 64 + __builtin_ctzll(fresh));
             row(f)[q >> 6] |= uint64_t{1} << (q & 63);
+            touch(f);
           }
         }
       }
     }
+    round.clear();
+    for (int32_t x : dirty_atoms) {
+      dirty[x] = 0;
+      for (int32_t i : by_pre[x]) {
+        if (!queued[i]) {
+          queued[i] = 1;
+          round.push_back(i);
+        }
+      }
+    }
+    dirty_atoms.clear();
+    if (reached_grew) {
+      for (int32_t i : no_pre) {
+        if (!queued[i]) {
+          queued[i] = 1;
+          round.push_back(i);
+        }
+      }
+      reached_grew = false;
+    }
+    for (int32_t i : round) queued[i] = 0;
+    std::sort(round.begin(), round.end());  // deterministic, in op order
   }
   return m;
 }

@@ -23,8 +23,9 @@ namespace sextant::planner::pop {
 
 class SnapMutexes {
  public:
-  // nullopt when the task has more than `max_atoms` atoms (facts and runnable items): the
-  // table holds atoms^2 bits and every pass reads it whole.
+  // nullopt when the task has more than `max_atoms` atoms (facts and runnable items; the
+  // table holds atoms^2 bits), or when reaching the fixpoint takes more than 40 applications
+  // of every snap (mutex.cc).
   static std::optional<SnapMutexes> Compute(const CompiledTask& task, int32_t max_atoms = 4096);
 
   // The atom of runnable item `r` (an action id, or num_actions() + a window goal) running.

@@ -96,8 +96,6 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
       context_(task_.get()),
       relaxed_(task_.get()),
       timed_(task_.get()),
-      goal_order_(*task_),
-      use_goal_order_(options_.goal_order && goal_order_.enabled()),
       use_timed_(options_.timed_reachability && timed_.enabled()),
       fact_words_((task_->num_facts() + 63) / 64 + 1),
       words_(fact_words_ + task_->num_fluents()),
@@ -781,6 +779,16 @@ bool Search::ApplyToContext(Op op, bool compressed) {
   return true;
 }
 
+bool Search::GoalOrderOn() {
+  if (!goal_order_built_ && options_.goal_order && stats_.dead_ends >= kGoalOrderAfterDeadEnds &&
+      10 * stats_.dead_ends >= stats_.evaluated) {
+    goal_order_built_ = true;
+    goal_order_ = std::make_unique<GoalOrder>(*task_);
+    if (!goal_order_->enabled()) goal_order_.reset();
+  }
+  return goal_order_ != nullptr;
+}
+
 void Search::UndoFromContext(bool compressed) {
   context_.Undo();
   if (compressed) context_.Undo();
@@ -835,7 +843,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
     ++stats_.dead_ends;
     return;
   }
-  if (use_goal_order_ && goal_order_.Trapped(scratch_facts_.data(), running)) {
+  if (GoalOrderOn() && goal_order_->Trapped(scratch_facts_.data(), running)) {
     ++stats_.dead_ends;
     ++stats_.trapped;
     return;

@@ -274,8 +274,14 @@ class Search {
   PathContext context_;
   RelaxedPlanner relaxed_;
   TimedReach timed_;
-  GoalOrder goal_order_;
-  bool use_goal_order_;  // options_.goal_order && goal_order_.enabled()
+  // The goal-order test (goal_order.h), built once the relaxed plan has found
+  // kGoalOrderAfterDeadEnds dead ends, a tenth of its evaluations or more (where dead ends
+  // abound: its mutexes cost a quarter of the search on the AUV's 1000-waypoint chain, which
+  // meets few); null before, or when off or useless.
+  static constexpr int64_t kGoalOrderAfterDeadEnds = 50;
+  bool GoalOrderOn();
+  std::unique_ptr<GoalOrder> goal_order_;
+  bool goal_order_built_ = false;
   bool use_timed_;  // options_.timed_reachability && timed_.enabled()
   bool timed_helpful_on_;  // helpful actions from timed_ (TimedReach::deadlines_only)
   std::vector<int32_t> timed_helpful_;  // scratch of TimedReach::Reachable

@@ -113,7 +113,7 @@ TEST_F(FloortileTest, AGapInAColumnIsADeadEndTheRelaxedPlanMisses) {
 }
 
 // The first plan of p03 (6 rows of 4, 3 robots) and p05 (8 rows of 8, 4 robots): none in
-// 30 s without the test (over 100,000 expansions); 180 and 933 expansions with it.
+// 30 s without the test (over 100,000 expansions); 339 and 1,102 expansions with it.
 TEST(GoalOrderTest, FloortilePlansWithoutWanderingIntoGaps) {
   std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/floortile", "p03.pddl");
   ASSERT_NE(task, nullptr);
