@@ -3,7 +3,8 @@
 makespan and metric value per instance, as a markdown table on stdout.
 
 Instances: the coverage domains of bench/planner/coverage/ (deadlines from timed literals,
-compiled timed literals, required concurrency, a large ground task), the examples of
+compiled timed literals, required concurrency, dead ends the relaxed plan misses, a large
+ground task), the examples of
 examples/domains/, the AUV missions of examples/auv/ and the numeric examples of
 examples/features/numeric-*/. Every plan found is checked with
 `sextant validate`, which must print the same metric value as `sextant solve` (issue 23).

@@ -780,8 +780,9 @@ bool Search::ApplyToContext(Op op, bool compressed) {
 }
 
 bool Search::GoalOrderOn() {
-  if (!goal_order_built_ && options_.goal_order && stats_.dead_ends >= kGoalOrderAfterDeadEnds &&
-      10 * stats_.dead_ends >= stats_.evaluated) {
+  const int64_t after = options_.goal_order_after_dead_ends;
+  if (!goal_order_built_ && options_.goal_order && stats_.dead_ends >= after &&
+      (after <= 0 || 10 * stats_.dead_ends >= stats_.evaluated)) {
     goal_order_built_ = true;
     goal_order_ = std::make_unique<GoalOrder>(*task_);
     if (!goal_order_->enabled()) goal_order_.reset();

@@ -89,6 +89,10 @@ struct SearchOptions {
   // (goal_order.h: a painted tile is never walked on again). Sound; off only to measure what
   // it buys.
   bool goal_order = true;
+  // It is built once the relaxed plan has found this many dead ends, a tenth of its
+  // evaluations or more (where dead ends abound: its mutexes cost a quarter of the search on
+  // the AUV's 1000-waypoint chain); 0: from the first successor on.
+  int64_t goal_order_after_dead_ends = 50;
 };
 
 struct SearchStats {
@@ -274,11 +278,8 @@ class Search {
   PathContext context_;
   RelaxedPlanner relaxed_;
   TimedReach timed_;
-  // The goal-order test (goal_order.h), built once the relaxed plan has found
-  // kGoalOrderAfterDeadEnds dead ends, a tenth of its evaluations or more (where dead ends
-  // abound: its mutexes cost a quarter of the search on the AUV's 1000-waypoint chain, which
-  // meets few); null before, or when off or useless.
-  static constexpr int64_t kGoalOrderAfterDeadEnds = 50;
+  // The goal-order test (goal_order.h), once built (SearchOptions::goal_order_after_dead_ends);
+  // null before, or when off or useless on the task.
   bool GoalOrderOn();
   std::unique_ptr<GoalOrder> goal_order_;
   bool goal_order_built_ = false;

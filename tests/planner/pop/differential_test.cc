@@ -669,12 +669,29 @@ TEST(DifferentialTest, GoalOrderNeverPrunesAPlan) {
   for (int i = 0; i < kTasks; ++i) {
     const std::shared_ptr<const Task> task = RandomColumnTask(rng);
     SCOPED_TRACE(absl::StrCat("task ", i, ":", Describe(*task)));
+    // Compare's planner checks the test only where it is built (50 dead ends, never on tasks
+    // this small); so the planner again with it from the first successor, checked the same way.
     const bool solvable = Compare(task, &tally, /*max_uses=*/2, /*expansions=*/300);
     SolveOptions options;
     options.search.max_expansions = 300;
     options.search.complete_expansions = 1200;
+    options.search.goal_order_after_dead_ends = 0;
     absl::StatusOr<SolveResult> r = Solve(task, options);
     ASSERT_TRUE(r.ok()) << r.status();
+    if (r->outcome == Outcome::kUnsolvable && solvable) {
+      // The known limit (Compare), or a false claim?
+      const std::optional<IpcPlan> sequential =
+          BruteForce(*task, /*sequential=*/true, /*max_uses=*/2).Solve();
+      EXPECT_FALSE(sequential.has_value())
+          << "the planner says unsolvable (" << r->reason << "), but this plan is valid:"
+          << (sequential.has_value() ? PlanText(*task, *sequential) : "");
+    } else if (r->outcome == Outcome::kSolved) {
+      const IpcPlan plan = ToIpcPlan(r->plan);
+      absl::StatusOr<ValidationReport> report = ValidatePlan(*task, plan);
+      ASSERT_TRUE(report.ok()) << report.status();
+      EXPECT_TRUE(report->valid) << report->message << PlanText(*task, plan);
+      EXPECT_TRUE(Semantics(*task).Valid(plan)) << PlanText(*task, plan);
+    }
     if (r->stats.trapped > 0) {
       ++pruned;
       if (solvable) ++pruned_solvable;
