@@ -792,6 +792,17 @@ bool Search::ApplyToContext(Op op, bool compressed) {
   return true;
 }
 
+bool Search::GoalOrderOn() {
+  const int64_t after = options_.goal_order_after_dead_ends;
+  if (!goal_order_built_ && options_.goal_order && stats_.dead_ends >= after &&
+      (after <= 0 || 10 * stats_.dead_ends >= stats_.evaluated)) {
+    goal_order_built_ = true;
+    goal_order_ = std::make_unique<GoalOrder>(*task_);
+    if (!goal_order_->enabled()) goal_order_.reset();
+  }
+  return goal_order_ != nullptr;
+}
+
 void Search::UndoFromContext(bool compressed) {
   context_.Undo();
   if (compressed) context_.Undo();
@@ -844,6 +855,11 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
   }
   if (r.h == kDeadEnd && !timed_estimate) {
     ++stats_.dead_ends;
+    return;
+  }
+  if (GoalOrderOn() && goal_order_->Trapped(scratch_facts_.data(), running)) {
+    ++stats_.dead_ends;
+    ++stats_.trapped;
     return;
   }
   if (!ApplyToContext(op, compressed)) {
