@@ -160,6 +160,20 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
     for (const TimedLiteral& til : task_->task().timed_literals) {
       changed[til.fact] |= til.positive ? 2 : 1;
     }
+    // Goals nothing deletes (goal_order.h): an action whose end adds one is not compressed by
+    // the object rule below. Floortile's paints (the tile is clear, then painted) would be,
+    // and there the first plan of p05 took 163,149 expansions instead of 1,102.
+    std::vector<uint8_t> deleted(task_->num_facts(), 0);
+    for (ActionId a = 0; a < na; ++a) {
+      for (OpKind kind : {OpKind::kStart, OpKind::kEnd}) {
+        for (FactId f : task_->snap(Op{kind, a}).del) deleted[f] = 1;
+      }
+    }
+    for (const TimedLiteral& til : task_->task().timed_literals) {
+      if (!til.positive) deleted[til.fact] = 1;
+    }
+    std::vector<uint8_t> permanent_goal(task_->num_facts(), 0);
+    for (FactId g : task_->task().goal_pos) permanent_goal[g] = deleted[g] == 0;
     compressed_.assign(na, 0);
     for (ActionId a = 0; a < na; ++a) {
       const Snap& start = task_->snap(Op{OpKind::kStart, a});
@@ -178,7 +192,7 @@ Search::Search(std::shared_ptr<const CompiledTask> task, SearchOptions options)
         return std::any_of(end.add.begin(), end.add.end(), [&](FactId f) {
           if (f == d) return false;
           if (facts[f].predicate == facts[d].predicate) return true;
-          return std::any_of(facts[d].args.begin(), facts[d].args.end(),
+          return permanent_goal[f] == 0 && std::any_of(facts[d].args.begin(), facts[d].args.end(),
                              [&](const std::string& o) {
                                return std::find(facts[f].args.begin(), facts[f].args.end(), o) !=
                                       facts[f].args.end();

@@ -236,7 +236,10 @@ async function main() {
     assert.match(summary, /cannot be met by 11:45/);
     assert.doesNotMatch(summary, /move its deadline/);
     assert.equal(await page.$eval('#goal-message .long-text-body', (e) => e.checkVisibility()), false, 'the detail is folded');
-    await page.click('#goal-message details summary');
+    // The click goes to the summary element itself, not to its place on the screen: under
+    // load a stream event can redraw the tables above between finding the place and clicking
+    // (one CI run: the click landed beside it and the detail stayed folded for 30 s).
+    await page.$eval('#goal-message details summary', (e) => e.click());
     await page.waitForFunction(() => document.querySelector('#goal-message .long-text-body').checkVisibility());
     assert.match(await page.$eval('#goal-message .long-text-body', (e) => e.textContent), /move its deadline to/);
     log('long refusal:', summary);

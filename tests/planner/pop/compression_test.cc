@@ -122,6 +122,12 @@ TEST(CompressionTest, AnObjectMovedFromOneRelationToAnotherIsATransition) {
   drop.over_pos = {here};
   drop.start_del = {held};
   drop.end_add = {shelf};
+  // The crate can come off the shelf again: `(on crate shelf)` is no goal nothing deletes,
+  // which search.cc leaves uncompressed (floortile's paints).
+  GroundAction& take = b.Action("take", 1);
+  take.start_pos = {shelf};
+  take.start_del = {shelf};
+  take.end_add = {floor};
   b.Transit("leave", 1, here, away);
   Task task = *b.Build();
   Rename(task, floor, "on", {"crate", "floor"});

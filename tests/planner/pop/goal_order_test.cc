@@ -126,5 +126,18 @@ TEST(GoalOrderTest, FloortilePlansWithoutWanderingIntoGaps) {
   EXPECT_GT(r.stats.trapped, 0);
 }
 
+// Paints are not compressed (search.cc, "Compressed actions": an end that adds a goal nothing
+// deletes). Compressed by the object rule, p05's first plan took 163,149 expansions.
+TEST(GoalOrderTest, FloortileP05PlansWithPaintsUncompressed) {
+  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/floortile", "p05.pddl");
+  ASSERT_NE(task, nullptr);
+  SolveOptions options;
+  options.search.max_expansions = 5000;
+  options.search.improve_expansions = 0;
+  SolveResult r = SolveChecked(task, options);
+  EXPECT_EQ(OutcomeName(r.outcome), "solved") << r.reason;
+  EXPECT_LT(r.stats.first_solution_expanded, 2000);
+}
+
 }  // namespace
 }  // namespace sextant::planner::pop
