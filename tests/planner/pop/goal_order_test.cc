@@ -112,15 +112,20 @@ TEST_F(FloortileTest, AGapInAColumnIsADeadEndTheRelaxedPlanMisses) {
   EXPECT_FALSE(order.Trapped(facts_.data(), Running("(paint-above r1 t4-1 t3-1 black)")));
 }
 
-// The first plan of p03 (6 rows of 4, 3 robots) and p05 (8 rows of 8, 4 robots): none in
-// 30 s without the test (over 100,000 expansions); 339 and 1,102 expansions with it.
-TEST(GoalOrderTest, FloortilePlansWithoutWanderingIntoGaps) {
-  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/floortile", "p03.pddl");
-  ASSERT_NE(task, nullptr);
+// The first plan of a floortile instance, within 5,000 expansions, unimproved.
+SolveResult FirstFloortilePlan(const std::string& file) {
+  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/floortile", file);
+  EXPECT_NE(task, nullptr) << file;
   SolveOptions options;
   options.search.max_expansions = 5000;
   options.search.improve_expansions = 0;
-  SolveResult r = SolveChecked(task, options);
+  return SolveChecked(task, options);
+}
+
+// The first plan of p03 (6 rows of 4, 3 robots) and p05 (8 rows of 8, 4 robots): none in
+// 30 s without the test (over 100,000 expansions); 339 and 1,102 expansions with it.
+TEST(GoalOrderTest, FloortilePlansWithoutWanderingIntoGaps) {
+  SolveResult r = FirstFloortilePlan("p03.pddl");
   EXPECT_EQ(OutcomeName(r.outcome), "solved") << r.reason;
   EXPECT_LT(r.stats.first_solution_expanded, 1000);
   EXPECT_GT(r.stats.trapped, 0);
@@ -129,12 +134,7 @@ TEST(GoalOrderTest, FloortilePlansWithoutWanderingIntoGaps) {
 // Paints are not compressed (search.cc, "Compressed actions": an end that adds a goal nothing
 // deletes). Compressed by the object rule, p05's first plan took 163,149 expansions.
 TEST(GoalOrderTest, FloortileP05PlansWithPaintsUncompressed) {
-  std::shared_ptr<const Task> task = LoadExample("../bench/planner/coverage/floortile", "p05.pddl");
-  ASSERT_NE(task, nullptr);
-  SolveOptions options;
-  options.search.max_expansions = 5000;
-  options.search.improve_expansions = 0;
-  SolveResult r = SolveChecked(task, options);
+  SolveResult r = FirstFloortilePlan("p05.pddl");
   EXPECT_EQ(OutcomeName(r.outcome), "solved") << r.reason;
   EXPECT_LT(r.stats.first_solution_expanded, 2000);
 }
