@@ -41,6 +41,7 @@ SUITES = [
     ("deadlines (closing TILs)", "bench/planner/coverage/courier"),
     ("compiled deadlines", "bench/planner/coverage/courier-compiled"),
     ("store areas, hoists (storage-like)", "bench/planner/coverage/storage"),
+    ("pushed stones (sokoban-like)", "bench/planner/coverage/sokoban"),
 ]
 
 
