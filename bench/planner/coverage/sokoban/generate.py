@@ -35,26 +35,20 @@ DOMAIN = """\
     :condition (and (at start (at ?p ?from)) (at start (clear ?to)) (at start (next ?from ?to ?d)))
     :effect (and (at start (not (at ?p ?from))) (at start (not (clear ?to)))
                  (at end (at ?p ?to)) (at end (clear ?from))))
-  (:durative-action push-onto-goal
-    :parameters (?p - player ?s - stone ?ppos ?from ?to - cell ?d - direction)
-    :duration (= ?duration 2)
-    :condition (and (at start (at ?p ?ppos)) (at start (at ?s ?from)) (at start (clear ?to))
-                    (at start (next ?ppos ?from ?d)) (at start (next ?from ?to ?d))
-                    (at start (goal-cell ?to)))
-    :effect (and (at start (not (at ?p ?ppos))) (at start (not (at ?s ?from)))
-                 (at start (not (clear ?to))) (at start (not (at-goal ?s)))
-                 (at end (at ?p ?from)) (at end (at ?s ?to)) (at end (clear ?ppos))
-                 (at end (at-goal ?s))))
-  (:durative-action push-onto-plain
-    :parameters (?p - player ?s - stone ?ppos ?from ?to - cell ?d - direction)
-    :duration (= ?duration 2)
-    :condition (and (at start (at ?p ?ppos)) (at start (at ?s ?from)) (at start (clear ?to))
-                    (at start (next ?ppos ?from ?d)) (at start (next ?from ?to ?d))
-                    (at start (plain-cell ?to)))
-    :effect (and (at start (not (at ?p ?ppos))) (at start (not (at ?s ?from)))
-                 (at start (not (clear ?to))) (at start (not (at-goal ?s)))
-                 (at end (at ?p ?from)) (at end (at ?s ?to)) (at end (clear ?ppos)))))
+{pushes})
 """
+
+# A push onto a goal cell makes its stone count, onto a plain cell no longer.
+PUSH = """\
+  (:durative-action push-onto-{kind}
+    :parameters (?p - player ?s - stone ?ppos ?from ?to - cell ?d - direction)
+    :duration (= ?duration 2)
+    :condition (and (at start (at ?p ?ppos)) (at start (at ?s ?from)) (at start (clear ?to))
+                    (at start (next ?ppos ?from ?d)) (at start (next ?from ?to ?d))
+                    (at start ({kind}-cell ?to)))
+    :effect (and (at start (not (at ?p ?ppos))) (at start (not (at ?s ?from)))
+                 (at start (not (clear ?to))) (at start (not (at-goal ?s)))
+                 (at end (at ?p ?from)) (at end (at ?s ?to)) (at end (clear ?ppos)){counts}))"""
 
 # name: the level, rows of cells
 LEVELS = {
@@ -250,8 +244,10 @@ def problem(name, level):
 
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+    pushes = "\n".join([PUSH.format(kind="goal", counts="\n                 (at end (at-goal ?s))"),
+                        PUSH.format(kind="plain", counts="")])
     with open(os.path.join(out, "domain.pddl"), "w") as f:
-        f.write(DOMAIN)
+        f.write(DOMAIN.format(pushes=pushes))
     for name, level in LEVELS.items():
         cells, stones, goals, player = parse(level)
         pushes = solve(cells, stones, goals, player)
