@@ -41,6 +41,8 @@ SUITES = [
     ("deadlines (closing TILs)", "bench/planner/coverage/courier"),
     ("compiled deadlines", "bench/planner/coverage/courier-compiled"),
     ("store areas, hoists (storage-like)", "bench/planner/coverage/storage"),
+    ("many objects (depots hand-coded)", "bench/planner/coverage/depots"),
+    ("many objects (rovers hand-coded)", "bench/planner/coverage/rovers"),
 ]
 
 

@@ -587,32 +587,42 @@ def stacks_problem(orders, products, stacks):
     return "\n".join(lines) + "\n"
 
 
-def fleet_problem(n, places):
-    """n drivers, trucks and packages on `places` places; each place has roads to the next
-    five (a ring with chords) and a footpath to its neighbours."""
+def fleet_problem(n, places, packages=None):
+    """n drivers and trucks and `packages` packages (n unless given) on `places` places; each
+    place has roads to the next five (a ring with chords) and a footpath to its neighbours."""
+    k = n if packages is None else packages
     ps = [f"p{i}" for i in range(places)]
-    lines = [f"; {n} drivers, {n} trucks, {n} packages, {places} places.",
-             f"(define (problem fleet-{n})", "  (:domain fleet)",
+    what = (f"{n} drivers, {n} trucks, {k} packages, {places} places." if packages is None else
+            f"{n} drivers, {n} trucks, {k} packages, {places} places (the driverlog hand-coded"
+            " track's sizes).")
+    lines = [f"; {what}",
+             f"(define (problem fleet-{n}{'' if packages is None else f'-{k}'})",
+             "  (:domain fleet)",
              "  (:objects " + " ".join(ps) + " - place",
              "            " + " ".join(f"dr{i}" for i in range(n)) + " - driver",
              "            " + " ".join(f"tr{i}" for i in range(n)) + " - truck",
-             "            " + " ".join(f"pk{i}" for i in range(n)) + " - package)", "  (:init"]
+             "            " + " ".join(f"pk{i}" for i in range(k)) + " - package)", "  (:init"]
     reach = min(5, (places - 1) // 2)  # each road once
     for a in range(places):
-        for k in range(1, reach + 1):
-            b = (a + k) % places
-            t = 3 + (a * 5 + k * 7) % 9
+        for j in range(1, reach + 1):
+            b = (a + j) % places
+            t = 3 + (a * 5 + j * 7) % 9
             lines.append(f"    (road p{a} p{b}) (road p{b} p{a})"
                          f" (= (drive-time p{a} p{b}) {t}) (= (drive-time p{b} p{a}) {t})")
         b = (a + 1) % places
         lines.append(f"    (path p{a} p{b}) (path p{b} p{a})"
                      f" (= (walk-time p{a} p{b}) 10) (= (walk-time p{b} p{a}) 10)")
-    for i in range(n):
-        lines.append(f"    (at dr{i} p{(3 * i) % places}) (at tr{i} p{(3 * i + 1) % places})"
-                     f" (empty tr{i}) (at pk{i} p{(7 * i + 2) % places})")
+    for i in range(max(n, k)):
+        parts = []
+        if i < n:
+            parts.append(f"(at dr{i} p{(3 * i) % places}) (at tr{i} p{(3 * i + 1) % places})"
+                         f" (empty tr{i})")
+        if i < k:
+            parts.append(f"(at pk{i} p{(7 * i + 2) % places})")
+        lines.append("    " + " ".join(parts))
     lines.append("  )")
     lines.append("  (:goal (and " + " ".join(f"(at pk{i} p{(5 * i + 9) % places})"
-                                            for i in range(n)) + "))")
+                                            for i in range(k)) + "))")
     lines.append("  (:metric minimize (total-time)))")
     return "\n".join(lines) + "\n"
 
@@ -833,7 +843,8 @@ def main():
                                    "p12": stacks_problem(12, 10, 12),
                                    "p16": stacks_problem(16, 12, 16)}),
         "fleet": (FLEET_DOMAIN, {"p03": fleet_problem(3, 8), "p08": fleet_problem(8, 14),
-                                 "p20": fleet_problem(20, 30)}),
+                                 "p20": fleet_problem(20, 30),
+                                 "p40": fleet_problem(10, 60, packages=40)}),
         # (trucks, packages, places, areas)
         "courier": (COURIER_DOMAIN, {f"p{n:02d}": courier_instance(*size)[0]
                                      for n, size in enumerate(COURIER_SIZES, 1)}),
