@@ -45,7 +45,9 @@ INSTANTIATE_TEST_SUITE_P(Classes, CoverageSmokeTest,
                                            Instance{"cellar", "p05.pddl"},
                                            Instance{"latch", "p01.pddl"},
                                            Instance{"kilnworks", "p04.pddl"},
-                                           Instance{"fleet", "p03.pddl"}),
+                                           Instance{"fleet", "p03.pddl"},
+                                           Instance{"depots", "p01.pddl"},
+                                           Instance{"rovers", "p01.pddl"}),
                          [](const ::testing::TestParamInfo<Instance>& param) {
                            std::string name = param.param.domain + "_" +
                                               param.param.problem.substr(0, 3);
