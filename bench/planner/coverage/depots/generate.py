@@ -14,6 +14,9 @@ Usage: generate.py [OUTDIR]   (default: the folder of this script)
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from family import Lcg, problem_text, write_family  # noqa: E402  (bench/planner/coverage/family.py)
+
 DOMAIN = """\
 ; depots: trucks carry crates between depots and distributors; hoists stack and unstack them.
 (define (domain depots)
@@ -69,17 +72,6 @@ PROBLEMS = {
     "p04": (4, 4, 8, 12, 14, 36, 24),
     "p05": (6, 4, 12, 20, 20, 60, 40),
 }
-
-
-class Lcg:
-    """A fixed linear congruential generator (the constants of Numerical Recipes)."""
-
-    def __init__(self, seed):
-        self.state = seed
-
-    def below(self, n):
-        self.state = (self.state * 1664525 + 1013904223) % (1 << 32)
-        return (self.state >> 8) % n
 
 
 def towers(rng, crates, pallets):
@@ -141,25 +133,8 @@ def problem(name, depots, distributors, trucks, hoists, pallets, crates, goals):
     for i in range(0, crates, 20):
         lines.append("    " + " ".join(crate_names[i:i + 20]) + " - crate")
     lines[-1] += ")"
-    lines.append("  (:init")
-    lines.extend("    " + x for x in init)
-    lines.append("  )")
-    lines.append("  (:goal (and")
-    lines.extend("    " + g for g in goal)
-    lines.append("  ))")
-    lines.append("  (:metric minimize (total-time)))")
-    return "\n".join(lines) + "\n"
-
-
-def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "domain.pddl"), "w") as f:
-        f.write(DOMAIN)
-    for name, args in PROBLEMS.items():
-        with open(os.path.join(out, name + ".pddl"), "w") as f:
-            f.write(problem(name, *args))
+    return problem_text(lines, init, goal)
 
 
 if __name__ == "__main__":
-    main()
+    write_family(__file__, DOMAIN, ((n, problem(n, *args)) for n, args in PROBLEMS.items()))

@@ -15,6 +15,9 @@ Usage: generate.py [OUTDIR]   (default: the folder of this script)
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from family import Lcg, problem_text, write_family  # noqa: E402  (bench/planner/coverage/family.py)
+
 DOMAIN = """\
 ; rovers: rovers sample soil and rock, image objectives, and send what they found to a lander.
 (define (domain rovers)
@@ -112,17 +115,6 @@ PROBLEMS = {
 MODES = ["colour", "high-res", "low-res"]
 
 
-class Lcg:
-    """A fixed linear congruential generator (the constants of Numerical Recipes)."""
-
-    def __init__(self, seed):
-        self.state = seed
-
-    def below(self, n):
-        self.state = (self.state * 1664525 + 1013904223) % (1 << 32)
-        return (self.state >> 8) % n
-
-
 def problem(name, rovers, waypoints, objectives, cameras, soils, rocks, images):
     rng = Lcg(sum(map(ord, name)) * 104729)
     ws = [f"waypoint{i}" for i in range(waypoints)]
@@ -188,25 +180,8 @@ def problem(name, rovers, waypoints, objectives, cameras, soils, rocks, images):
     lines.append("    " + " ".join(MODES) + " - mode")
     lines.append("    general - lander")
     lines.append("    " + " ".join(os_) + " - objective)")
-    lines.append("  (:init")
-    lines.extend("    " + x for x in init)
-    lines.append("  )")
-    lines.append("  (:goal (and")
-    lines.extend("    " + g for g in goal)
-    lines.append("  ))")
-    lines.append("  (:metric minimize (total-time)))")
-    return "\n".join(lines) + "\n"
-
-
-def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "domain.pddl"), "w") as f:
-        f.write(DOMAIN)
-    for name, args in PROBLEMS.items():
-        with open(os.path.join(out, name + ".pddl"), "w") as f:
-            f.write(problem(name, *args))
+    return problem_text(lines, init, goal)
 
 
 if __name__ == "__main__":
-    main()
+    write_family(__file__, DOMAIN, ((n, problem(n, *args)) for n, args in PROBLEMS.items()))
