@@ -42,6 +42,8 @@ SUITES = [
     ("compiled deadlines", "bench/planner/coverage/courier-compiled"),
     ("store areas, hoists (storage-like)", "bench/planner/coverage/storage"),
     ("pushed stones (sokoban-like)", "bench/planner/coverage/sokoban"),
+    ("many objects (depots hand-coded)", "bench/planner/coverage/depots"),
+    ("many objects (rovers hand-coded)", "bench/planner/coverage/rovers"),
 ]
 
 
