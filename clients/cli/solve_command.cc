@@ -159,7 +159,8 @@ void RegisterSolveCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--improve-expansions", args->improve_expansions,
                   "after the first plan, search this many more expansions for an earlier-finishing "
-                  "one (negative: as many as the first plan took, at least 1000; 0: keep the first "
+                  "one (negative: as many as the first plan took, at least 1000, and as many again "
+                  "ordered by makespan so far where those found a better plan; 0: keep the first "
                   "plan as found, useless actions included); where compressed actions bring the "
                   "first plan sooner, a search without them runs after it too")
       ->capture_default_str();

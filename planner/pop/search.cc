@@ -230,8 +230,8 @@ double Search::PlanCost(const uint64_t* words, Time total) const {
 }
 
 double Search::CostBound(const uint64_t* words, Time makespan) const {
-  if (!metric_bounds_) return -std::numeric_limits<double>::infinity();
-  // (total-time) never has a negative weight in the cost (the front end refuses it), the
+  if (metric_mode_ && !metric_bounds_) return -std::numeric_limits<double>::infinity();
+  // The makespan alone: PlanCost is the makespan so far. (total-time) never has a negative weight in the cost (the front end refuses it), the
   // makespan so far only grows, and so do the metric's fluents, weighted, by metric_bounds_.
   const double cost = PlanCost(words, makespan);
   return std::isnan(cost) ? -std::numeric_limits<double>::infinity() : cost;  // an undefined fluent
@@ -498,8 +498,8 @@ double Search::CostKey(const uint64_t* words, Time makespan, int32_t h) const {
 
 void Search::StartCostOrder() {
   cost_order_ = true;
-  // What the first plan paid per happening, the price of each happening the estimate says is
-  // still to come.
+  // What the best plan so far paid per happening, the price of each happening the estimate
+  // says is still to come.
   cost_per_step_ = std::max(0.0, best_cost_ - CostBound(root_facts_.data(), 0)) /
                    static_cast<double>(std::max<size_t>(1, solution_.size()));
   for (Queue copy = regular_[0]; !copy.empty(); copy.pop()) {
@@ -508,6 +508,18 @@ void Search::StartCostOrder() {
       cost_queue_.push(CostEntry{CostKey(FactsOf(node), nodes_[node].makespan, nodes_[node].h), nodes_[node].h, node});
     }
   }
+}
+
+bool Search::StartMakespanOrder() {
+  // Only where the heuristic's order improved the first plan at all: elsewhere (the AUV
+  // missions, whose first plan the budget never improves) the search ends as before.
+  if (!options_.makespan_order || options_.improve_expansions >= 0 || metric_mode_ ||
+      cost_order_ || stats_.solutions < 2) {
+    return false;
+  }
+  StartCostOrder();
+  improve_limit_ = stats_.expanded + improve_window_;
+  return true;
 }
 
 int32_t Search::PopCheapest() {
@@ -569,7 +581,7 @@ SearchStatus Search::Step(int64_t expansions) {
       stop(SearchStatus::kCancelled, "cancelled");
       break;
     }
-    if (has_solution_ && stats_.expanded >= improve_limit_) {
+    if (has_solution_ && stats_.expanded >= improve_limit_ && !StartMakespanOrder()) {
       status_ = SearchStatus::kSolved;
       break;
     }
@@ -601,8 +613,9 @@ SearchStatus Search::Step(int64_t expansions) {
             std::max<int64_t>(options_.alternate_ties_after, 2 * int64_t{stats_.initial_h})) {
       StartAlternatingTies();
     }
-    // Improving under a metric with cost bounds: every other expansion is the open state
-    // with the least cost so far (see StartCostOrder).
+    // Improving under a metric with cost bounds, or the makespan once the heuristic's order
+    // has had its budget (StartMakespanOrder): every other expansion is the open state with
+    // the least cost so far (see StartCostOrder).
     const int32_t cheapest = cost_order_ && (cost_turn_++ & 1) == 0 ? PopCheapest() : -1;
     Queue* q = nullptr;
     // The next open node of a pair of queues: preferred while boosted, else alternating;
@@ -938,6 +951,7 @@ void Search::TrySuccessor(int32_t parent, Op op, std::vector<int32_t> running, i
                                   ? options_.improve_expansions
                                   : std::max<int64_t>(1000, stats_.expanded);
         improve_limit_ = stats_.expanded + extra;
+        improve_window_ = extra;
         if (extra == 0) status_ = SearchStatus::kSolved;
         if (extra > 0 && metric_bounds_) StartCostOrder();
       }

@@ -97,6 +97,13 @@ struct SearchOptions {
   // evaluations or more (where dead ends abound: its mutexes cost a quarter of the search on
   // the AUV's 1000-waypoint chain); 0: from the first successor on.
   int64_t goal_order_after_dead_ends = 50;
+  // With the default improvement budget (improve_expansions < 0) and the makespan as the
+  // measure: once that budget is spent, if it found a plan better than the first, the search
+  // goes on for as many expansions again, every other one the open state of least makespan so
+  // far plus its estimate at the best plan's time per happening (StartCostOrder). The
+  // heuristic's order alone stays near the first plan (doorway p02 30.005, fleet p03 52.001;
+  // with this phase 23.004, 28.002). Off to measure what it buys.
+  bool makespan_order = true;
 };
 
 struct SearchStats {
@@ -206,6 +213,9 @@ class Search {
   // returned to the root's economical first flight; by the cost so far alone (uniform cost),
   // 500 expansions reached states of cost 12 of 19; by CostKey, 19 (optimal) is found.
   void StartCostOrder();
+  // Once the improvement budget is spent: starts SearchOptions::makespan_order's phase and
+  // extends the budget; false when that does not apply (the search then ends).
+  bool StartMakespanOrder();
   // The open state of least cost bound that may still improve on the best plan; -1 if none.
   int32_t PopCheapest();
   // The cost queue's key: CostBound plus h happenings at cost_per_step_.
@@ -344,6 +354,7 @@ class Search {
   int64_t cost_turn_ = 0;
   std::priority_queue<CostEntry, std::vector<CostEntry>, std::greater<>> cost_queue_;
   int64_t improve_limit_ = 0;
+  int64_t improve_window_ = 0;  // the improvement budget (expansions after the first plan)
   std::chrono::steady_clock::time_point step_begin_;
   std::chrono::steady_clock::time_point deadline_;  // of the current Step (time limit)
   bool has_deadline_ = false;
