@@ -65,6 +65,14 @@ def tile(row, col):
     return f"t{row}-{col}"
 
 
+def lower_bound(rows, cols, robots):
+    """A makespan no plan beats. The top row is painted only from the row below it (paint-above),
+    reached from row 0 by rows - 1 moves up of 3 each; some robot stands there under
+    ceil(cols / robots) distinct tiles, one move (1) or more apart; the tile it stands on last is
+    clear only at the end of its move away (1), and is painted after that (2)."""
+    return 3 * (rows - 1) + (-(-cols // robots) - 1) + 1 + 2
+
+
 def problem(name, rows, cols, robots):
     tiles = [tile(r, c) for r in range(rows + 1) for c in range(1, cols + 1)]
     # Robots start on row 0, spread over its columns.
@@ -84,7 +92,8 @@ def problem(name, rows, cols, robots):
     init += ["(offered white)", "(offered black)"]
     goal = [f"(painted {tile(r, c)} {'white' if (r + c) % 2 == 0 else 'black'})"
             for r in range(1, rows + 1) for c in range(1, cols + 1)]
-    lines = [f"; floortile {name}: {rows} rows of {cols} tiles to paint, {robots} robot(s)",
+    lines = [f"; floortile {name}: {rows} rows of {cols} tiles to paint, {robots} robot(s); "
+             f"lower bound of the makespan: {lower_bound(rows, cols, robots)}",
              f"(define (problem floortile-{name})",
              "  (:domain floortile)",
              f"  (:objects {' '.join(starts)} - robot",

@@ -1,4 +1,4 @@
-; floortile p01: 4 rows of 3 tiles to paint, 2 robot(s)
+; floortile p01: 4 rows of 3 tiles to paint, 2 robot(s); lower bound of the makespan: 13
 (define (problem floortile-p01)
   (:domain floortile)
   (:objects r1 r2 - robot

@@ -1,4 +1,4 @@
-; floortile p02: 5 rows of 4 tiles to paint, 2 robot(s)
+; floortile p02: 5 rows of 4 tiles to paint, 2 robot(s); lower bound of the makespan: 16
 (define (problem floortile-p02)
   (:domain floortile)
   (:objects r1 r2 - robot

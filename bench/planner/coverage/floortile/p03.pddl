@@ -1,4 +1,4 @@
-; floortile p03: 6 rows of 4 tiles to paint, 3 robot(s)
+; floortile p03: 6 rows of 4 tiles to paint, 3 robot(s); lower bound of the makespan: 19
 (define (problem floortile-p03)
   (:domain floortile)
   (:objects r1 r2 r3 - robot

@@ -1,4 +1,4 @@
-; floortile p04: 7 rows of 5 tiles to paint, 3 robot(s)
+; floortile p04: 7 rows of 5 tiles to paint, 3 robot(s); lower bound of the makespan: 22
 (define (problem floortile-p04)
   (:domain floortile)
   (:objects r1 r2 r3 - robot

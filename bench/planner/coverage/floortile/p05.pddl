@@ -1,4 +1,4 @@
-; floortile p05: 8 rows of 8 tiles to paint, 4 robot(s)
+; floortile p05: 8 rows of 8 tiles to paint, 4 robot(s); lower bound of the makespan: 25
 (define (problem floortile-p05)
   (:domain floortile)
   (:objects r1 r2 r3 r4 - robot

@@ -114,8 +114,13 @@ def problem(name, depots, hoists, crates):
         init.append(f"(area-in {s} container0) (on crate{i} {s}) (crate-in crate{i} container0)")
     goals = [f"(crate-in crate{i} depot{i % len(depots)})" for i in range(crates)]
     free = sum(r * c for r, c in depots) - sum(hoists)
+    # A makespan no plan beats: every crate is lifted (2) and dropped (2) once at least, a hoist
+    # handles one crate at a time, and no lift starts before 1 (the crates start in the
+    # container, reached only from the load area, a move of 1 at least from every hoist).
+    bound = 1 + 4 * crates / sum(hoists)
     head = (f"; {len(depots)} depots ({', '.join(f'{r}x{c}' for r, c in depots)}, access point "
-            f"area 1-1), {sum(hoists)} hoists, {crates} crates, {free} free depot areas.\n")
+            f"area 1-1), {sum(hoists)} hoists, {crates} crates, {free} free depot areas; "
+            f"lower bound of the makespan: {bound:g}\n")
     return head + f"""\
 (define (problem storage-{name})
   (:domain storage)

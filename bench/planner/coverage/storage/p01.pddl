@@ -1,4 +1,4 @@
-; 1 depots (2x2, access point area 1-1), 1 hoists, 2 crates, 3 free depot areas.
+; 1 depots (2x2, access point area 1-1), 1 hoists, 2 crates, 3 free depot areas; lower bound of the makespan: 9
 (define (problem storage-p01)
   (:domain storage)
   (:objects depot0-1-1 depot0-1-2 depot0-2-1 depot0-2-2 container-0-0 container-0-1 - storearea

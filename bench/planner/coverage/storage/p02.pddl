@@ -1,4 +1,4 @@
-; 1 depots (2x3, access point area 1-1), 2 hoists, 3 crates, 4 free depot areas.
+; 1 depots (2x3, access point area 1-1), 2 hoists, 3 crates, 4 free depot areas; lower bound of the makespan: 7
 (define (problem storage-p02)
   (:domain storage)
   (:objects depot0-1-1 depot0-1-2 depot0-1-3 depot0-2-1 depot0-2-2 depot0-2-3 container-0-0 container-0-1 container-0-2 - storearea

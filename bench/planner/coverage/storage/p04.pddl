@@ -1,4 +1,4 @@
-; 2 depots (2x3, 2x3, access point area 1-1), 3 hoists, 6 crates, 9 free depot areas.
+; 2 depots (2x3, 2x3, access point area 1-1), 3 hoists, 6 crates, 9 free depot areas; lower bound of the makespan: 9
 (define (problem storage-p04)
   (:domain storage)
   (:objects depot0-1-1 depot0-1-2 depot0-1-3 depot0-2-1 depot0-2-2 depot0-2-3 depot1-1-1 depot1-1-2 depot1-1-3 depot1-2-1 depot1-2-2 depot1-2-3 container-0-0 container-0-1 container-0-2 container-0-3 container-0-4 container-0-5 - storearea

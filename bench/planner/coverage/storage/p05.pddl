@@ -1,4 +1,4 @@
-; 3 depots (3x3, 2x3, 2x2, access point area 1-1), 4 hoists, 9 crates, 15 free depot areas.
+; 3 depots (3x3, 2x3, 2x2, access point area 1-1), 4 hoists, 9 crates, 15 free depot areas; lower bound of the makespan: 10
 (define (problem storage-p05)
   (:domain storage)
   (:objects depot0-1-1 depot0-1-2 depot0-1-3 depot0-2-1 depot0-2-2 depot0-2-3 depot0-3-1 depot0-3-2 depot0-3-3 depot1-1-1 depot1-1-2 depot1-1-3 depot1-2-1 depot1-2-2 depot1-2-3 depot2-1-1 depot2-1-2 depot2-2-1 depot2-2-2 container-0-0 container-0-1 container-0-2 container-0-3 container-0-4 container-0-5 container-0-6 container-0-7 container-0-8 - storearea
