@@ -20,6 +20,7 @@ sextant_test(pop_test
     eliminate_test.cc
     compression_test.cc
     goal_order_test.cc
+    makespan_order_test.cc
     test_util.cc
   DEPS sextant_pop sextant_pddl sextant_plan_io)
 target_compile_definitions(pop_test PRIVATE SEXTANT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
