@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "gtest/gtest.h"
 #include "planner/plan/validator.h"
 #include "planner/pop/planner.h"
@@ -403,7 +404,14 @@ std::string Describe(const Task& task) {
   auto list = [&](const char* what, const std::vector<FactId>& v) {
     if (v.empty()) return;
     absl::StrAppend(&out, " ", what, ":");
-    for (FactId x : v) absl::StrAppend(&out, " ", task.facts[x].predicate);
+    for (FactId x : v) {
+      const Fact& fact = task.facts[x];
+      if (fact.args.empty()) {
+        absl::StrAppend(&out, " ", fact.predicate);
+      } else {
+        absl::StrAppend(&out, " (", fact.predicate, " ", absl::StrJoin(fact.args, " "), ")");
+      }
+    }
   };
   for (const GroundAction& a : task.actions) {
     absl::StrAppend(&out, "\n  ", a.schema, " [", a.min_duration, "]");
@@ -448,7 +456,8 @@ struct Tally {
 // planner searches `expansions` merging states, then 4 x as many without (budget exhausted
 // is no claim). `too_late` (may be null): its states pruned as too late for a deadline.
 bool Compare(const std::shared_ptr<const Task>& shared, Tally* tally, int max_uses = kMaxUses,
-             int64_t expansions = 5000, int64_t* too_late = nullptr) {
+             int64_t expansions = 5000, int64_t* too_late = nullptr,
+             SearchStats* stats = nullptr) {
   const Task& task = *shared;
   const std::optional<IpcPlan> brute = BruteForce(task, /*sequential=*/false, max_uses).Solve();
   if (brute.has_value()) {
@@ -466,6 +475,7 @@ bool Compare(const std::shared_ptr<const Task>& shared, Tally* tally, int max_us
   EXPECT_TRUE(r.ok()) << r.status();
   if (!r.ok()) return brute.has_value();
   if (too_late != nullptr) *too_late = r->stats.too_late;
+  if (stats != nullptr) *stats = r->stats;
   switch (r->outcome) {
     case Outcome::kSolved: {
       ++tally->solved;
@@ -519,12 +529,113 @@ TEST(DifferentialTest, PlannerNeverClaimsUnsolvableWhatBruteForceSolves) {
               tally.mutual_support, tally.exhausted);
 }
 
+// A task whose plans (if any) need a happening while a compressed action runs. `move` takes
+// an object from `from` to `to` (its start deletes one, its end adds the other): a transition,
+// by the predicate rule ((at o a), (at o b)) or by the object rule ((on o floor), (held h o):
+// two predicates naming `o`; search.cc "Compressed actions"). It can happen once only. `job`
+// can start only after move's start (it needs what that start adds, or `from` gone) and must
+// come before move's end: its end deletes `to` (a goal), or it needs `to` false at its start
+// or over all. Sometimes move has an over-all condition that only another action's start
+// undoes (the starts' exemption), and sometimes a random extra action adds noise. The merging
+// search, with move's end at once after its start, cannot place job; the complete search
+// (which the merging search's exhaustion starts when something was compressed) must.
+struct InsideTask {
+  std::shared_ptr<const Task> task;
+  bool object_rule = false;  // the transition is one by the object rule
+  bool exempt = false;       // move's over-all condition is undone by a start only
+};
+
+InsideTask RandomInsideTask(std::mt19937& rng) {
+  auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  InsideTask g;
+  g.object_rule = chance(0.5);
+  g.exempt = chance(0.5);
+  testing::TaskBuilder b;
+  const FactId from = b.Fact("from"), to = b.Fact("to"), ready = b.Fact("ready");
+  const FactId done = b.Fact("done"), steady = b.Fact("steady"), spare = b.Fact("spare");
+  const FactId calm = b.Fact("calm");
+  const std::vector<FactId> all = {from, to, ready, done, steady, spare};
+  b.Init(from);
+  b.Init(steady);
+  b.Init(calm);
+  b.Goal(to);
+  b.Goal(done);
+  const bool adds_ready = chance(0.7);
+  {
+    GroundAction& move = b.Action("move", pick(2, 5));
+    move.start_pos = {from};
+    move.start_del = {from};
+    if (adds_ready) move.start_add = {ready};
+    move.end_add = {to};
+    if (g.exempt || chance(0.3)) move.over_pos = {steady};
+  }
+  const int inside = pick(0, 2);  // job's end deletes `to`, or needs it false at start / over all
+  {
+    GroundAction& job = b.Action("job", pick(1, 4));
+    if (adds_ready) {
+      job.start_pos = {ready};
+    } else {
+      job.start_neg = {from};
+    }
+    if (inside == 0) job.end_del = {to};
+    if (inside == 1) job.start_neg = {to};
+    if (inside == 2) job.over_neg = {to};
+    job.end_add = {done};
+  }
+  if (inside != 0 && !g.exempt) {
+    // Something may delete `to`, so that the object rule holds (a goal nothing deletes does
+    // not make a transition by the object rule: floortile's paints).
+    GroundAction& undo = b.Action("undo", pick(1, 3));
+    undo.start_pos = {done};
+    undo.end_del = {to};
+    undo.end_add = {spare};
+  }
+  if (g.exempt) {
+    // Once only, after job (or it would commute with the others, and the states merged as
+    // duplicates would start the complete search anyway); it deletes `to` too where undo
+    // would.
+    GroundAction& shake = b.Action("shake", pick(1, 3));
+    shake.start_pos = {steady, done, calm};
+    shake.start_del = {steady, calm};
+    shake.end_add = {steady, spare};
+    if (inside != 0) shake.end_del = {to};
+  }
+  if (chance(0.3)) {
+    GroundAction& a = b.Action("extra", pick(1, 4));
+    for (FactId x : all) {
+      if (chance(0.2)) a.start_pos.push_back(x);
+      if (chance(0.1)) a.over_pos.push_back(x);
+      if (chance(0.15)) a.start_add.push_back(x);
+      if (chance(0.25)) a.end_add.push_back(x);
+      if (chance(0.1) && x != to && x != steady) a.end_del.push_back(x);
+    }
+    if (a.end_add.empty()) a.end_add = {spare};
+  }
+  Task task = *b.Build();
+  for (Fact& fact : task.facts) fact.args = {};
+  if (g.object_rule) {
+    task.facts[from] = {"on", {"o", "floor"}};
+    task.facts[to] = {"held", {"h", "o"}};
+  } else {
+    task.facts[from] = {"at", {"o", "a"}};
+    task.facts[to] = {"at", {"o", "b"}};
+  }
+  g.task = std::make_shared<const Task>(std::move(task));
+  return g;
+}
+
 // The same random tasks with every fact naming one object, as (f3 o): every action whose start
 // deletes a fact and whose end adds another is then a transition the merging search applies
 // start and end of as one successor (search.cc, "Compressed actions": a crate leaving its
 // area for the hoist, bench/planner/coverage/storage), also where another action's start
 // undoes its over-all condition (it changes the search on about 75 of these 2000 tasks). The
-// complete search must still find what that hides, and the plans found must validate.
+// complete search must still find what that hides, and the plans found must validate. Then
+// RandomInsideTask's tasks, whose plans need a happening inside a compressed action: they
+// catch the fallback disabled (no complete search after a merging search that compressed
+// something: 288 false "unsolvable" of 600; the 2000 random tasks, none), and so each kind of
+// compression left alone with the fallback off: the object rule's (133) and the starts'
+// exemption's (165); and the complete search compressing too (308).
 TEST(DifferentialTest, CompressedTransitionsNeverHideAPlan) {
   std::mt19937 rng(20261225);
   constexpr int kTasks = 2000;
@@ -541,6 +652,50 @@ TEST(DifferentialTest, CompressedTransitionsNeverHideAPlan) {
               "%d budget exhausted\n",
               kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
               tally.exhausted);
+  // Those random tasks seldom need a happening inside a compressed action where the merging
+  // search dropped no duplicate (which starts the complete search anyway): with the fallback
+  // off (search.cc, `compresses()` in the exhaustion test) they still passed. These do. A
+  // task counts as hidden where the brute force plans it, the merging search alone plans it
+  // without compression, and with compression finds no plan and drops no duplicate (so only
+  // the fallback starts the complete search, which plans it). Each kind of compression must
+  // hide plans here, so that disabling the fallback for any of them fails this test.
+  constexpr int kInside = 600;
+  Tally inside;
+  int hidden = 0, hidden_object = 0, hidden_predicate = 0, hidden_exempt = 0;
+  for (int i = 0; i < kInside; ++i) {
+    const InsideTask g = RandomInsideTask(rng);
+    SCOPED_TRACE(absl::StrCat("inside task ", i, (g.object_rule ? " (object rule)" : ""),
+                              (g.exempt ? " (exempt)" : ""), ":", Describe(*g.task)));
+    SearchStats stats;
+    if (!Compare(g.task, &inside, kMaxUses, 5000, nullptr, &stats) ||
+        stats.complete_expanded == 0) {
+      continue;
+    }
+    // The merging search alone (no complete search after it), with and without compression.
+    SolveOptions merging;
+    merging.search.complete_expansions = 0;
+    absl::StatusOr<SolveResult> compressed = Solve(g.task, merging);
+    merging.search.compress_actions = false;
+    absl::StatusOr<SolveResult> plain = Solve(g.task, merging);
+    ASSERT_TRUE(compressed.ok() && plain.ok());
+    if (compressed->outcome == Outcome::kSolved || compressed->stats.duplicates > 0 ||
+        plain->outcome != Outcome::kSolved) {
+      continue;
+    }
+    ++hidden;
+    ++(g.object_rule ? hidden_object : hidden_predicate);
+    if (g.exempt) ++hidden_exempt;
+  }
+  EXPECT_GT(hidden, kInside / 4);
+  EXPECT_GT(hidden_object, kInside / 10);
+  EXPECT_GT(hidden_predicate, kInside / 10);
+  EXPECT_GT(hidden_exempt, kInside / 10);
+  std::printf("%d tasks with a happening inside a compressed action: %d solvable by brute "
+              "force, %d of them hidden from the merging search by compression (%d by the "
+              "object rule, %d by the predicate rule; %d exempt); planner: %d solved, %d "
+              "unsolvable, %d budget exhausted\n",
+              kInside, inside.solvable, hidden, hidden_object, hidden_predicate, hidden_exempt,
+              inside.solved, inside.unsolvable, inside.exhausted);
 }
 
 // Deadlines compiled into actions (planner/pop/envelope.h, issue 25 section 4): a day envelope
