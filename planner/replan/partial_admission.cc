@@ -43,32 +43,44 @@ std::optional<Plan> PlannedWithDurationsChosen(const Plan& plan, const GoalSpec&
 // How far the contingent durations of `nominal`, all at their longest, overrun its other
 // constraints, in total: each link still open is pinned at its longest (widened by the
 // observation delay, as the plan's controllability check widens it: the executive learns an
-// end up to a round late) in turn; where that closes a negative cycle, the cycle's weight is
-// the overrun, and the link is pinned that much shorter before the next one. 0 when they all
+// end up to a round late) in turn, in place of its own duration constraint. Where the rest
+// allows it at most D < longest (the pin would close a negative cycle of weight D - longest),
+// the overrun is longest - D and the link is pinned at D before the next one. 0 when they all
 // fit at their longest (the plan fails only on what the executive can observe in time).
+// D is asked of the network (a capped distance), not learnt from a refused pin: on a tight
+// plan nearly every link overruns, and each refusal cost a propagation and a conflict
+// explanation that nobody read. A link that the rest holds below its own upper bound keeps
+// its constraint: its duration is D in every schedule already, the pin only raises its lower
+// bound to D.
 Time OverrunAtLongest(Plan nominal) {
   Time total = 0;
   for (const stn::ContingentLink& link : ContingentLinks(nominal)) {
     if (nominal.stn.IsExecuted(link.contingent)) continue;
-    // The step's own duration constraint gives way to the pin.
-    if (link.constraint >= 0 && nominal.stn.IsActive(link.constraint) &&
-        !nominal.stn.RemoveConstraint(link.constraint).ok()) {
+    const Time longest = link.upper + nominal.observation_delay;
+    const bool own = link.constraint >= 0 && nominal.stn.IsActive(link.constraint);
+    if (own) {
+      // With its own constraint [lower, upper], the distance is min(D, upper): below upper it
+      // is D (>= lower: the plan is consistent).
+      const Time d = nominal.stn.DistanceCapped(link.activation, link.contingent, link.upper);
+      if (d < link.upper && d < longest) {
+        total += longest - d;
+        if (d > link.lower) {
+          (void)nominal.stn.AddConstraint(link.activation, link.contingent, d, stn::kInfinity);
+        }
+        continue;
+      }
+      // The step's own duration constraint gives way to the pin.
+      if (!nominal.stn.RemoveConstraint(link.constraint).ok()) continue;
+    }
+    const Time d = nominal.stn.DistanceCapped(link.activation, link.contingent, longest);
+    if (d < link.lower) {
+      // Not even its shortest fits: counted in full, and the link left without a pin (the
+      // rest is measured without it).
+      total += longest - d;
       continue;
     }
-    const Time longest = link.upper + nominal.observation_delay;
-    Time at = longest;
-    for (int round = 0; round < 8 && at >= link.lower; ++round) {
-      stn::Conflict conflict;
-      if (nominal.stn.AddConstraint(link.activation, link.contingent, at, longest, "",
-                                    &conflict).ok()) {
-        break;
-      }
-      Time weight = 0;
-      for (const stn::CycleEdge& e : conflict.edges) weight += e.weight;
-      if (weight >= 0) break;  // not a cycle this link can shorten
-      total += -weight;
-      at += weight;
-    }
+    total += longest - d;
+    (void)nominal.stn.AddConstraint(link.activation, link.contingent, d, longest);
   }
   return total;
 }
@@ -178,6 +190,9 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
   std::vector<ProblemGoal> order = goals;
   std::stable_sort(order.begin(), order.end(),
                    [](const ProblemGoal& a, const ProblemGoal& b) { return a.safety > b.safety; });
+  // Nothing has run yet: replan first (EditOptions::replan_first).
+  EditOptions edit = options.edit;
+  edit.replan_first = true;
   int admitted = 0;
   std::vector<std::string> left_out;  // "goal: why", for a refusal of the whole mission
   for (const ProblemGoal& g : order) {
@@ -187,7 +202,7 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
     spec.policy = g.policy;
     spec.safety = g.safety;
     PlanEditor editor(plan);
-    absl::StatusOr<EditResult> r = editor.AddGoal(spec, options.edit);
+    absl::StatusOr<EditResult> r = editor.AddGoal(spec, edit);
     if (!r.ok()) return r.status();
     std::string odds;
     if (r->outcome == EditOutcome::kAdmitted || r->outcome == EditOutcome::kAdmittedWithDrops) {
@@ -206,7 +221,7 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
     // Under a risk bound: admitted all the same when the odds are good enough.
     if (odds.empty() && options.min_met_probability > 0 && options.met_probability) {
       absl::StatusOr<RiskyAdmission> risky =
-          AdmitNominally(plan, spec, options.edit, options.met_probability);
+          AdmitNominally(plan, spec, edit, options.met_probability);
       if (risky.ok()) {
         odds = BelowRiskBound(risky->plan, risky->goal, risky->met, options.min_met_probability);
         if (odds.empty()) {
@@ -225,7 +240,7 @@ absl::StatusOr<Plan> AdmitWhatFits(std::shared_ptr<const Task> task,
     at_risk.safety = g.safety;
     at_risk.status = GoalStatus::kAtRisk;
     Time deficit = 0;
-    const std::string why = WhyAtRisk(plan, spec, options.edit, r->reason, &deficit);
+    const std::string why = WhyAtRisk(plan, spec, edit, r->reason, &deficit);
     at_risk.reason = absl::StrCat(
         "at risk: at creation, no plan could guarantee it together with the goals kept "
         "before it (safety goals first) for every declared duration; ",

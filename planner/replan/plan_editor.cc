@@ -265,6 +265,28 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
                                  last.empty() ? "" : ". Last conflict: ", last);
     return false;
   };
+  std::vector<GoalId> goals = OpenGoals(trial);
+  if (std::find(goals.begin(), goals.end(), goal) == goals.end()) goals.push_back(goal);
+  // Replanning the unexecuted rest for every open goal (step 2): true when admitted; else the
+  // plan is as it was and `last` says why not.
+  auto replan_rest = [&]() {
+    const auto t1 = std::chrono::steady_clock::now();
+    const Snapshot before(trial);
+    absl::Status s = ReplanRest(trial, goals, options.splice, budget);
+    const std::string v = s.ok() ? Valid(trial) : std::string(s.message());
+    result.replan_seconds += Since(t1);
+    if (s.ok() && v.empty()) {
+      result.method = Method::kReplan;
+      return true;
+    }
+    last = v;
+    Restore(trial, before);
+    return false;
+  };
+  // EditOptions::replan_first: the replan's reason is the one a refusal gives (as when it runs
+  // after the splices).
+  bool replanned = false;
+  std::string replan_last;
   if (options.refine) {
     const Snapshot before_attach(trial);
     if (absl::Status s = AttachGoalStep(trial, goal); !s.ok()) {
@@ -274,7 +296,7 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
       if (absl::Status r = ReuseProducer(trial, goal); r.ok()) {
         if (const std::string v = Valid(trial); v.empty()) {
           result.method = Method::kReuse;
-          result.refine_seconds = Since(t0);
+          result.refine_seconds = Since(t0) - result.replan_seconds;
           return true;
         } else {
           last = v;
@@ -283,6 +305,13 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
         last = std::string(r.message());
       }
       Restore(trial, before_attach);
+      if (options.replan_first && options.replan) {
+        result.refine_seconds = Since(t0) - result.replan_seconds;
+        if (replan_rest()) return true;
+        if (budget.spent()) return refuse_spent("while replanning the rest for every open goal");
+        replanned = true;
+        replan_last = last;
+      }
       int32_t tried = 0;
       // A splice plans its sub-plan from the levels at the cut, blind to what the steps after
       // it consume: with numbers, the goal is planned with the whole rest instead (below), so
@@ -291,7 +320,7 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
       for (Time cut : RankCuts(trial, QuiescentCuts(trial, now_), trial.goals[goal])) {
         if (tried >= max_cuts) break;
         if (budget.spent()) {
-          result.refine_seconds = Since(t0);
+          result.refine_seconds = Since(t0) - result.replan_seconds;
           return refuse_spent(absl::StrCat("while refining the plan (splicing; ", tried,
                                            " cut(s) tried)"));
         }
@@ -302,7 +331,7 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
         if (sp.ok()) {
           if (const std::string v = Valid(trial); v.empty()) {
             result.method = Method::kSplice;
-            result.refine_seconds = Since(t0);
+            result.refine_seconds = Since(t0) - result.replan_seconds;
             return true;
           } else {
             last = v;
@@ -314,30 +343,18 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
       }
     }
   }
-  result.refine_seconds = Since(t0);
+  result.refine_seconds = Since(t0) - result.replan_seconds;
   if (budget.spent()) return refuse_spent("while refining the plan (splicing)");
   if (!options.replan) {
     result.reason = last;
     return false;
   }
   const auto t1 = std::chrono::steady_clock::now();
-  std::vector<GoalId> goals = OpenGoals(trial);
-  if (std::find(goals.begin(), goals.end(), goal) == goals.end()) goals.push_back(goal);
-  {
-    const Snapshot before(trial);
-    absl::Status s = ReplanRest(trial, goals, options.splice, budget);
-    const std::string v = s.ok() ? Valid(trial) : std::string(s.message());
-    if (s.ok() && v.empty()) {
-      result.method = Method::kReplan;
-      result.replan_seconds = Since(t1);
-      return true;
-    }
-    last = v;
-    Restore(trial, before);
-  }
-  if (budget.spent()) {
-    result.replan_seconds = Since(t1);
-    return refuse_spent("while replanning the rest for every open goal");
+  if (replanned) {
+    last = replan_last;
+  } else {
+    if (replan_rest()) return true;
+    if (budget.spent()) return refuse_spent("while replanning the rest for every open goal");
   }
   // Oversubscription: displace lower-priority goals, the lowest (then the newest) first.
   const int32_t pri = trial.goals[goal].priority;
@@ -355,7 +372,7 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
   std::vector<GoalId> dropped;
   for (GoalId d : lower) {
     if (budget.spent()) {
-      result.replan_seconds = Since(t1);
+      result.replan_seconds += Since(t1);
       return refuse_spent(absl::StrCat("while displacing lower-priority goals (", dropped.size(),
                                        " of ", lower.size(), " displacement(s) tried)"));
     }
@@ -375,12 +392,12 @@ bool PlanEditor::Admit(Plan& trial, GoalId goal, const EditOptions& options, Bud
     if (s.ok() && Valid(trial).empty()) {
       result.method = Method::kReplan;
       result.dropped = dropped;
-      result.replan_seconds = Since(t1);
+      result.replan_seconds += Since(t1);
       return true;
     }
     Restore(trial, before);
   }
-  result.replan_seconds = Since(t1);
+  result.replan_seconds += Since(t1);
   if (budget.spent()) {
     return refuse_spent(absl::StrCat("while displacing lower-priority goals (", dropped.size(),
                                      " of ", lower.size(), " displacement(s) tried)"));

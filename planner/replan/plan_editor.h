@@ -95,6 +95,13 @@ struct EditOptions {
   bool return_proposed = true;  // dry run: also return the plan it would commit (a copy)
   bool refine = true;   // try refinement first
   bool replan = true;   // fall back to replanning the rest
+  // Replan the rest before splicing (after reusing a producer): at creation
+  // (AdmitWhatFits), where nothing has run and no bridge has seen the plan, the replan is a
+  // plan of every goal from the start and keeps as much as a splice would. On a chain of
+  // waypoints every cut's splice fails (its sub-plan, woven in by scheduled time, closes an
+  // ordering cycle) at the cost of a replan each. The splices still run when the replan fails;
+  // a refusal gives the replan's reason, as in the default order.
+  bool replan_first = false;
   int32_t max_cuts = 6; // refinement: cuts tried
   SpliceOptions splice;  // per sub-search
   // The node budget of the whole edit, shared by all its sub-searches (each one gets
