@@ -11,7 +11,8 @@
 //       (sampled vent2) is AT_RISK. Else an AUV chain
 //       mission (bench/planner/chain_mission.h) whose close is moved to 3% past its nominal
 //       length, so that the worst case of the later samples overruns it: 480 waypoints / 40
-//       goals are ~1000 action steps. Counters: p50_ms, p99_ms (wall, over the repetitions),
+//       goals are ~1000 action steps with every goal (960 transits and 40 samples), the
+//       issue's 1000-step case; the plan kept (27 of 41 goals) has 650. Counters: p50_ms, p99_ms (wall, over the repetitions),
 //       cpu_ms (median), kept / at_risk (goals), steps (action steps of the plan kept).
 //
 //   Targets (the issue): p99 < 20 ms on the paper mission; < 1 s at 1000 steps.
