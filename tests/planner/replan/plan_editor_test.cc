@@ -67,6 +67,34 @@ TEST(PlanEditorTest, PaperScenarioSampleVent1IsPlacedAfterThe1300Surfacing) {
   EXPECT_EQ(p.stn.ub(p.steps[home].start), Min(p, 660) - p.task->epsilon);
 }
 
+// EditOptions::replan_first (creation-time partial admission): the same goal is admitted by
+// replanning the rest, before any splice is tried; the plan is as valid. Without the option the
+// splice comes first (the test above).
+TEST(PlanEditorTest, ReplanFirstReplansTheRestBeforeSplicing) {
+  PlanEditor m = PaperMissionAt1130();
+  EditOptions options;
+  options.replan_first = true;
+  absl::StatusOr<EditResult> r = m.AddGoal(Spec("(sampled vent1)"), options);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->outcome, EditOutcome::kAdmitted) << r->reason;
+  EXPECT_EQ(r->method, Method::kReplan);
+  EXPECT_GE(FindAction(m.plan(), "(sample auv1 vent1)"), 0);
+  EXPECT_EQ(CheckPlan(m), "");
+  // A refusal gives the replan's reason in either order.
+  for (const bool first : {false, true}) {
+    PlanEditor late = PaperMissionAt1130();
+    EditOptions o;
+    o.replan_first = first;
+    TimeWindow w;
+    w.latest = Min(late.plan(), 240);
+    absl::StatusOr<EditResult> refused = late.AddGoal(Spec("(sampled vent1)", w), o);
+    ASSERT_TRUE(refused.ok()) << refused.status();
+    EXPECT_EQ(refused->outcome, EditOutcome::kRefused);
+    EXPECT_NE(refused->reason.find("cannot be met by 240"), std::string::npos)
+        << first << ": " << refused->reason;
+  }
+}
+
 TEST(PlanEditorTest, GoalThatCannotFitIsRefusedWithReasonAndPlanUnchanged) {
   PlanEditor m = PaperMissionAt1130();
   const std::string dump = CanonicalDump(m.plan());
