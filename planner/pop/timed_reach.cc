@@ -163,7 +163,6 @@ TimedReach::TimedReach(const CompiledTask* task, bool token_bounds) : task_(task
   counter_.resize(num_snaps_);
   fired_.resize(num_snaps_);
   goal_mark_.assign(num_facts_, 0);
-  fire_time_.resize(num_snaps_);
   if (token_bounds) BuildTokenPairs();
 }
 
@@ -231,8 +230,6 @@ void TimedReach::BuildTokenPairs() {
     }
     slot_off_.push_back(static_cast<int32_t>(slot_fact_.size()));
   }
-  slot_time_.resize(slot_fact_.size());
-  slot_fired_.resize(slot_fact_.size());
   std::vector<std::vector<int32_t>> slots_of(num_snaps_);
   for (size_t j = 0; j < achiever_snap_.size(); ++j) {
     slots_of[achiever_snap_[j]].push_back(achiever_slot_[j]);
@@ -257,36 +254,65 @@ void TimedReach::BuildTokenPairs() {
     if (pair_p_.size() > static_cast<size_t>(pair_off_.back())) token_snaps_.push_back(id);
     pair_off_.push_back(static_cast<int32_t>(pair_p_.size()));
   }
-  if (pair_p_.empty()) tokens_.reset();
-}
-
-bool TimedReach::TokensDelay(const uint64_t* facts) {
-  now_ = -stn::kMaxFinite;
-  std::fill(slot_fired_.begin(), slot_fired_.end(), stn::kInfinity);
-  for (int32_t id : token_snaps_) {
-    if (fired_[id] && TokenBound(facts, id, fire_time_[id]) > fire_time_[id]) return true;
+  if (pair_p_.empty()) {
+    tokens_.reset();
+    return;
   }
-  return false;
-}
-
-Time TimedReach::TokenBound(const uint64_t* facts, int32_t id, Time t0) const {
-  Time t = t0;
-  for (int32_t k = pair_off_[id]; k < pair_off_[id + 1]; ++k) {
-    const FactId p = pair_p_[k];
-    if (HasFact(facts, p)) continue;  // it may hold on from the state, wherever the token is
-    // p's last achiever before the snap, no earlier than the first pass puts it, needed the
-    // token at its slot's fact; the token then moved to w.
-    Time bound = stn::kInfinity;
-    for (int32_t slot = slot_off_[p]; slot < slot_off_[p + 1]; ++slot) {
-      const Time d = tokens_->Distance(slot_fact_[slot], pair_w_[k]);
-      // Fired in this pass: no earlier than there; else where the first pass put it, and no
-      // earlier than the facts this pass has yet to take from its heap.
-      const Time at = std::min(slot_fired_[slot], std::max(now_, slot_time_[slot]));
-      if (stn::IsFinite(d) && stn::IsFinite(at)) bound = std::min(bound, at + d);
+  // A pair whose p has one slot v, and that its snap waits for (a start's over-all
+  // condition the start adds itself is none): once p is reached, at time_[p], that slot's
+  // earliest achiever has fired at time_[p], and every later one fires no earlier; so the
+  // bound is time_[p] plus the distance from v to w, taken as the snap fires (direct_).
+  // The others (p with several slots: a cargo area freed at any place) are distinct pairs
+  // (bounds) with heap entries: per bound its snaps, per slot the bounds of its fact.
+  std::vector<std::vector<int32_t>> snaps_of;
+  std::vector<std::vector<int32_t>> bounds_of_fact(ntf);
+  direct_off_.assign(num_snaps_ + 1, 0);
+  event_off_.assign(num_snaps_ + 1, 0);
+  for (int32_t id = 0; id < num_snaps_; ++id) {
+    for (int32_t k = pair_off_[id]; k < pair_off_[id + 1]; ++k) {
+      const FactId p = pair_p_[k];
+      if (slot_off_[p + 1] - slot_off_[p] == 1 &&
+          std::find(pre_.begin() + pre_off_[id], pre_.begin() + pre_off_[id + 1], p) !=
+              pre_.begin() + pre_off_[id + 1]) {
+        const Time d = tokens_->Distance(slot_fact_[slot_off_[p]], pair_w_[k]);
+        direct_p_.push_back(p);
+        direct_d_.push_back(d);  // kInfinity: w cannot follow v
+        continue;
+      }
+      event_p_.push_back(p);
+      std::vector<int32_t>& of_p = bounds_of_fact[pair_p_[k]];
+      auto it = std::find_if(of_p.begin(), of_p.end(),
+                             [&](int32_t u) { return bound_w_[u] == pair_w_[k]; });
+      int32_t u;
+      if (it != of_p.end()) {
+        u = *it;
+      } else {
+        u = static_cast<int32_t>(bound_w_.size());
+        bound_w_.push_back(pair_w_[k]);
+        snaps_of.emplace_back();
+        of_p.push_back(u);
+      }
+      snaps_of[u].push_back(id);
     }
-    t = std::max(t, bound);
+    direct_off_[id + 1] = static_cast<int32_t>(direct_p_.size());
+    event_off_[id + 1] = static_cast<int32_t>(event_p_.size());
   }
-  return t;
+  bound_snap_off_.assign(1, 0);
+  for (const std::vector<int32_t>& v : snaps_of) {
+    bound_snaps_.insert(bound_snaps_.end(), v.begin(), v.end());
+    bound_snap_off_.push_back(static_cast<int32_t>(bound_snaps_.size()));
+  }
+  slot_p_.resize(slot_fact_.size());
+  slot_bound_off_.assign(1, 0);
+  for (FactId p = 0; p < ntf; ++p) {
+    for (int32_t slot = slot_off_[p]; slot < slot_off_[p + 1]; ++slot) {
+      slot_p_[slot] = p;
+      slot_bounds_.insert(slot_bounds_.end(), bounds_of_fact[p].begin(), bounds_of_fact[p].end());
+      slot_bound_off_.push_back(static_cast<int32_t>(slot_bounds_.size()));
+    }
+  }
+  bound_time_.resize(bound_w_.size());
+  slot_best_.resize(slot_fact_.size());
 }
 
 void TimedReach::BuildWindows(const uint64_t* facts, int32_t next_til,
@@ -406,22 +432,7 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
     }
   }
   BuildWindows(facts, next_til, context);
-  if (!Pass(facts, running, next_til, context, /*tokens=*/false, unreached)) return false;
-  if (tokens_ != nullptr) {
-    // Again with the token groups' bounds (TokenBound), from this pass's times of the
-    // achievers: per slot, the earliest of its achievers, where the first pass fired them or
-    // where it stopped (they would have fired there or later). A third pass, from the
-    // second's times, pruned no more on courier-compiled p05 (24,965 expansions, not 20,361).
-    std::fill(slot_time_.begin(), slot_time_.end(), stn::kInfinity);
-    for (size_t j = 0; j < achiever_snap_.size(); ++j) {
-      const Time at = fired_[achiever_snap_[j]] ? fire_time_[achiever_snap_[j]] : cut_;
-      slot_time_[achiever_slot_[j]] = std::min(slot_time_[achiever_slot_[j]], at);
-    }
-    if (TokensDelay(facts) &&
-        !Pass(facts, running, next_til, context, /*tokens=*/true, unreached)) {
-      return false;
-    }
-  }
+  if (!Pass(facts, running, next_til, context, unreached)) return false;
   const int32_t na = task_->num_actions();
   const int32_t til_base = 2 * na;
   if (helpful != nullptr) ExtractHelpful(facts, running, helpful);
@@ -445,8 +456,8 @@ bool TimedReach::Reachable(const uint64_t* facts, const std::vector<int32_t>& ru
 }
 
 bool TimedReach::Pass(const uint64_t* facts, const std::vector<int32_t>& running,
-                      int32_t next_til, const PathContext& context, bool tokens,
-                      FactId* unreached) {
+                      int32_t next_til, const PathContext& context, FactId* unreached) {
+  ++passes_;
   const Task& t = task_->task();
   const int32_t na = task_->num_actions();
   const int32_t til_base = 2 * na;
@@ -458,10 +469,19 @@ bool TimedReach::Pass(const uint64_t* facts, const std::vector<int32_t>& running
     std::copy(earliest_.begin(), earliest_.end(), t0_.begin());
   }
   for (int32_t id = 0; id < num_snaps_; ++id) counter_[id] = pre_off_[id + 1] - pre_off_[id];
+  if (tokens_ != nullptr) {
+    // Each pair (p, w) whose p is not in the state is one more condition of its snap, met
+    // when the token can be at w after p's last achiever: the earliest, over p's slots v, of
+    // the slot's first achiever's time plus the distance from v to w (fire, below).
+    std::fill(bound_time_.begin(), bound_time_.end(), stn::kInfinity);
+    std::fill(slot_best_.begin(), slot_best_.end(), stn::kInfinity);
+    for (int32_t id : token_snaps_) {
+      for (int32_t k = event_off_[id]; k < event_off_[id + 1]; ++k) {
+        counter_[id] += HasFact(facts, event_p_[k]) ? 0 : 1;
+      }
+    }
+  }
   std::fill(fired_.begin(), fired_.end(), 0);
-  cut_ = stn::kInfinity;
-  now_ = -stn::kMaxFinite;
-  if (tokens) std::fill(slot_fired_.begin(), slot_fired_.end(), stn::kInfinity);
   heap_.clear();
   auto reach = [&](int32_t f, Time at, int32_t by) {
     if (at >= time_[f]) return;
@@ -478,15 +498,41 @@ bool TimedReach::Pass(const uint64_t* facts, const std::vector<int32_t>& running
     if (--counter_[id] == 0) pending_.push_back(id);
   };
   auto fire = [&](int32_t id) {
-    const Time from = tokens ? TokenBound(facts, id, t0_[id]) : t0_[id];
-    if (!stn::IsFinite(from)) return;
-    const Time when = Feasible(id, from);
+    if (tokens_ != nullptr && direct_off_[id] < direct_off_[id + 1]) {
+      Time from = t0_[id];
+      for (int32_t k = direct_off_[id]; k < direct_off_[id + 1]; ++k) {
+        if (HasFact(facts, direct_p_[k])) continue;
+        if (!stn::IsFinite(direct_d_[k])) return;
+        from = std::max(from, time_[direct_p_[k]] + direct_d_[k]);
+      }
+      if (from > t0_[id]) {
+        // Later than its other conditions: taken up again there (a heap entry of its own,
+        // -1 - bounds - snap), when the bounds above are the same.
+        t0_[id] = from;
+        heap_.push_back({from, -1 - static_cast<int32_t>(bound_w_.size()) - id});
+        std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+        return;
+      }
+    }
+    const Time when = Feasible(id, t0_[id]);
     if (!stn::IsFinite(when) || when > latest_[id]) return;
     fired_[id] = 1;
-    fire_time_[id] = when;
-    if (tokens) {
-      for (int32_t k = snap_slot_off_[id]; k < snap_slot_off_[id + 1]; ++k) {
-        slot_fired_[snap_slots_[k]] = std::min(slot_fired_[snap_slots_[k]], when);
+    if (tokens_ != nullptr) {
+      // An achiever of p at its slot v, p not in the state: each bound (p, w) at `when` plus
+      // the distance from v to w, an entry of its own in the heap (-1 - bound).
+      for (int32_t j = snap_slot_off_[id]; j < snap_slot_off_[id + 1]; ++j) {
+        const int32_t slot = snap_slots_[j];
+        // A later achiever at the same slot, no sooner, bounds nothing sooner.
+        if (when >= slot_best_[slot] || HasFact(facts, slot_p_[slot])) continue;
+        slot_best_[slot] = when;
+        for (int32_t i = slot_bound_off_[slot]; i < slot_bound_off_[slot + 1]; ++i) {
+          const int32_t u = slot_bounds_[i];
+          const Time d = tokens_->Distance(slot_fact_[slot], bound_w_[u]);
+          if (!stn::IsFinite(d) || when + d >= bound_time_[u]) continue;
+          bound_time_[u] = when + d;
+          heap_.push_back({when + d, -1 - u});
+          std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+        }
       }
     }
     for (int32_t k = eff_off_[id]; k < eff_off_[id + 1]; ++k) {
@@ -555,12 +601,24 @@ bool TimedReach::Pass(const uint64_t* facts, const std::vector<int32_t>& running
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const auto [at, f] = heap_.back();
     heap_.pop_back();
-    if (at > time_[f]) continue;  // reached earlier since
-    now_ = at;
-    if (goal_mark_[f] && --open == 0 && ends_fired()) {
-      cut_ = at;  // what has not fired would fire at `at` or later
-      break;
+    if (f < 0) {
+      // A token pair's bound (fire): a condition of its snaps, met once, at its final time.
+      const int32_t u = -1 - f;
+      if (u >= static_cast<int32_t>(bound_w_.size())) {
+        fire(u - static_cast<int32_t>(bound_w_.size()));  // a snap its direct pairs delayed
+        drain();
+        continue;
+      }
+      if (at > bound_time_[u]) continue;
+      bound_time_[u] = -stn::kInfinity;  // met: no later entry counts
+      for (int32_t i = bound_snap_off_[u]; i < bound_snap_off_[u + 1]; ++i) {
+        met(bound_snaps_[i], at);
+      }
+      drain();
+      continue;
     }
+    if (at > time_[f]) continue;  // reached earlier since
+    if (goal_mark_[f] && --open == 0 && ends_fired()) break;
     for (int32_t k = users_off_[f]; k < users_off_[f + 1]; ++k) met(users_[k], at);
     drain();
   }

@@ -32,12 +32,18 @@
 // Ignoring deletes, a truck that drives off to load a package is still where it was, and
 // unloads there at once: courier-compiled p04's states with a delivery out of reach looked in
 // time, and the search spent 109,554 expansions on them. Where a group of facts is a token
-// (token_groups.h: a truck's place), a second pass makes each snap that needs a fact p and a
-// fact w of the group wait, when p is not in the state and each achiever of p needs a fact v
-// of the group, until p's earliest achiever (the first pass's time, or this pass's when it
-// has fired) plus the drive from v to w: p's last achiever before the snap had the token at v,
-// which then moved to w. Each bound holds in every plan, so the claim holds for this pass
-// too; p04 then plans after 74 expansions, p05 after about 20,000 (none in 30 s before).
+// (token_groups.h: a truck's place), each snap that needs a fact p and a fact w of the group
+// waits, when p is not in the state and each achiever of p needs a fact v of the group, until
+// p's earliest achiever at v plus the drive from v to w (the least over p's places v): p's
+// last achiever before the snap had the token at v, which then moved to w. Each bound holds
+// in every plan, so the claim holds for the pass too; p04 then plans after 74 expansions, p05
+// after about 20,000 (none in 30 s before). The bounds are conditions within the one pass
+// (issue 25 section 4): where p has one place v (a package loaded where it waits), the bound
+// is p's own time plus the drive, taken as the snap fires; else each (p, w) is an entry of
+// the heap of its own, at the achievers' times in this pass. Session 15 ran a first pass
+// without the bounds and a second with them, from the first pass's times, where a bound
+// delayed anything: the same bounds or weaker, and courier p05's first plan took 8.9 s of CPU
+// where the pass without bounds took 6.0.
 
 #include <cstdint>
 #include <utility>
@@ -86,6 +92,8 @@ class TimedReach {
   bool Reachable(const uint64_t* facts, const std::vector<int32_t>& running, int32_t next_til,
                  const PathContext& context, FactId* unreached = nullptr,
                  Time* slack = nullptr, std::vector<int32_t>* helpful = nullptr);
+  // Dijkstra passes run so far, one per Reachable call that the test is enabled for.
+  int64_t passes() const { return passes_; }
 
  private:
   struct Window {
@@ -126,22 +134,15 @@ class TimedReach {
   std::vector<int32_t> goals_;
   std::vector<std::vector<int32_t>> goal_achievers_;  // per goal: the snaps that add it
   // Scratch.
-  // One Dijkstra pass from the state (see Reachable); with `tokens`, each snap also waits for
-  // TokenBound. False when a goal or the end of something running is not reached.
+  // The Dijkstra pass from the state (see Reachable), with the token groups' pairs as
+  // conditions of their snaps (see pair_time_). False when a goal or the end of something
+  // running is not reached.
   bool Pass(const uint64_t* facts, const std::vector<int32_t>& running, int32_t next_til,
-            const PathContext& context, bool tokens, FactId* unreached);
+            const PathContext& context, FactId* unreached);
   // Token groups (token_groups.h): the pairs a snap needs at once of a fact p whose every
   // achiever needs a fact of one group and a fact w of that group. p's last achiever before
   // the snap needed its fact v of the group, so the token moved from v to w in between: the
-  // snap comes no earlier than that achiever's earliest time (the first pass's) plus the
-  // distance from v to w.
-  // The earliest time >= t0 at which snap `id` can happen by these pairs (kInfinity: never).
-  Time TokenBound(const uint64_t* facts, int32_t id, Time t0) const;
-  // After the first pass: whether a snap it fired would wait for its pairs by the first
-  // pass's times alone. When none would, the second pass would repeat the first (each snap's
-  // nearest achiever fires before it, at the same time in both), and is skipped: it doubled
-  // the cost of an evaluation where trucks seldom bind (courier p03-p05).
-  bool TokensDelay(const uint64_t* facts);
+  // snap comes no earlier than that achiever's earliest time plus the distance from v to w.
   void BuildTokenPairs();
   // Fills `helpful` from achiever_ (see Reachable).
   void ExtractHelpful(const uint64_t* facts, const std::vector<int32_t>& running,
@@ -169,26 +170,37 @@ class TimedReach {
   std::vector<uint8_t> rel_queued_;
   std::vector<std::pair<int32_t, Time>> latest_saved_;
 
-  // Token groups (null when no snap needs a pair, see TokenBound).
+  // Token groups (null when no snap needs a pair, see BuildTokenPairs).
   std::unique_ptr<TokenGroups> tokens_;
   std::vector<int32_t> token_of_;  // per task fact: the group all its achievers need, or -1
   // Per such fact, its slots (slot_off_): the facts of the group its achievers need
-  // (slot_fact_), each with the first pass's earliest time of those achievers (slot_time_).
+  // (slot_fact_).
   std::vector<int32_t> slot_off_;
   std::vector<FactId> slot_fact_;
-  std::vector<Time> slot_time_;
-  std::vector<Time> slot_fired_;  // the second pass's earliest achiever that has fired
   std::vector<int32_t> achiever_snap_, achiever_slot_;  // every achiever of those facts
   std::vector<int32_t> snap_slot_off_, snap_slots_;     // per snap: the slots it achieves
   std::vector<int32_t> pair_off_;                       // per snap: its pairs (p, w)
   std::vector<int32_t> token_snaps_;                    // the snaps with pairs
   std::vector<FactId> pair_p_, pair_w_;
-  // Per pass: each fired snap's time, and where the pass stopped early (kInfinity: it did
-  // not; what has not fired would fire there or later).
-  // The time of the last fact the pass took from its heap: what fires later fires there or
-  // later.
-  std::vector<Time> fire_time_;
-  Time cut_ = 0, now_ = 0;
+  // The distinct pairs (bounds): per bound its w (bound_w_) and the snaps that need it; per
+  // slot its fact p and the bounds of p.
+  std::vector<FactId> bound_w_;
+  // Per snap (flat): its direct pairs' p and distance from p's slot to w, and the p of its
+  // other pairs.
+  std::vector<int32_t> direct_off_, event_off_;
+  std::vector<FactId> direct_p_, event_p_;
+  std::vector<Time> direct_d_;
+  std::vector<int32_t> bound_snap_off_, bound_snaps_;
+  std::vector<FactId> slot_p_;
+  std::vector<int32_t> slot_bound_off_, slot_bounds_;
+  // Per bound, this pass: the earliest time the token can be at w after an achiever of p
+  // (kInfinity: none fired yet; -kInfinity: met). A heap entry of its own (-1 - bound): the
+  // pair is a condition of its snaps, so each slot counts at its achievers' times in this
+  // pass (session 15's second pass took them from a first pass without the pairs: the same
+  // bounds or weaker, and two passes where a bound delayed anything).
+  std::vector<Time> bound_time_;
+  std::vector<Time> slot_best_;  // per slot, this pass: its earliest achiever fired so far
+  int64_t passes_ = 0;
 };
 
 }  // namespace sextant::planner::pop

@@ -637,8 +637,10 @@ TEST(DifferentialTest, CompiledDeadlinesNeverPruneAPlan) {
 // without a drive (the places are then no token). The window closes around the time the
 // drives need, so the truck's bound (a load at one place, an unload at another no sooner
 // than the drive between them after it) decides many tasks: it must never prune a state a
-// plan goes through.
-std::shared_ptr<const Task> RandomTruckTask(std::mt19937& rng) {
+// plan goes through. With `two_loads`, a second parcel waits at the third place and either
+// load puts a parcel in the truck: the cargo then has two slots (timed_reach.h), the bound's
+// case where the first achiever to fire need not be the one that counts.
+std::shared_ptr<const Task> RandomTruckTask(std::mt19937& rng, bool two_loads = false) {
   auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
   auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
   testing::TaskBuilder b;
@@ -647,12 +649,12 @@ std::shared_ptr<const Task> RandomTruckTask(std::mt19937& rng) {
   for (int i = 0; i < places; ++i) at.push_back(b.Fact(absl::StrCat("at-", i)));
   const FactId waiting = b.Fact("waiting"), in = b.Fact("in"), done = b.Fact("done");
   const FactId open = b.Fact("open");
-  const bool cab = chance(0.2);
+  const bool cab = !two_loads && chance(0.2);
   std::vector<std::pair<int, int>> roads = {{0, 1}, {1, 0}};
-  if (places == 3) {  // two more roads, one with the cab (six actions at most)
+  if (places == 3) {  // two more roads, one with the cab or a second load (six actions at most)
     std::vector<std::pair<int, int>> more = {{0, 2}, {2, 0}, {1, 2}, {2, 1}};
     std::shuffle(more.begin(), more.end(), rng);
-    roads.insert(roads.end(), more.begin(), more.begin() + (cab ? 1 : 2));
+    roads.insert(roads.end(), more.begin(), more.begin() + (cab || two_loads ? 1 : 2));
   }
   for (const auto& [from, to] : roads) {
     b.Transit(absl::StrCat("drive-", from, "-", to), pick(1, 4), at[from], at[to]);
@@ -671,6 +673,16 @@ std::shared_ptr<const Task> RandomTruckTask(std::mt19937& rng) {
   load.start_del = {waiting};
   place_condition(load, at[from]);
   load.end_add = {in};
+  if (two_loads) {
+    const FactId waiting_b = b.Fact("waiting-b");
+    GroundAction& load_b = b.Action("load-b", pick(1, 2));
+    load_b.start_pos = {waiting_b};
+    load_b.start_del = {waiting_b};
+    // The third place (with two, the first load's: one slot, two achievers).
+    place_condition(load_b, at[places == 3 ? 3 - from - to : from]);
+    load_b.end_add = {in};
+    b.Init(waiting_b);
+  }
   GroundAction& unload = b.Action("unload", pick(1, 2));
   unload.start_pos = {in};
   unload.start_del = {in};
@@ -718,6 +730,27 @@ TEST(DifferentialTest, ATrucksBoundsNeverPruneAPlan) {
   std::printf("%d truck tasks: %d solvable by brute force; planner: %d solved, %d unsolvable "
               "(%d only with mutual support at one instant), %d budget exhausted; the "
               "truck's bound alone refused %d at once\n",
+              kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
+              tally.exhausted, decided);
+}
+
+TEST(DifferentialTest, ATrucksBoundsFromSeveralPlacesNeverPruneAPlan) {
+  std::mt19937 rng(20261227);
+  constexpr int kTasks = 500;
+  Tally tally;
+  int decided = 0;
+  for (int i = 0; i < kTasks; ++i) {
+    const std::shared_ptr<const Task> task = RandomTruckTask(rng, /*two_loads=*/true);
+    SCOPED_TRACE(absl::StrCat("task ", i, ":", Describe(*task)));
+    if (ReachableAtFirst(task, true) != ReachableAtFirst(task, false)) ++decided;
+    Compare(task, &tally, /*max_uses=*/2, /*expansions=*/500);
+  }
+  EXPECT_GT(tally.solvable, kTasks / 4);
+  EXPECT_LT(tally.solvable, kTasks);
+  EXPECT_GT(decided, kTasks / 20);
+  std::printf("%d truck tasks with two loads: %d solvable by brute force; planner: %d solved, "
+              "%d unsolvable (%d only with mutual support at one instant), %d budget exhausted; "
+              "the truck's bound alone refused %d at once\n",
               kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
               tally.exhausted, decided);
 }

@@ -226,6 +226,20 @@ TEST(TimedReachTest, ATruckIsInOnePlaceAtATime) {
     for (FactId f : compiled->get()->task().init) facts[0] |= uint64_t{1} << f;
     EXPECT_EQ(reach.Reachable(facts.data(), {}, 0, context), !tokens);
   }
+  // Refused by one pass of the timed relaxation, the truck's bound a condition of the unload
+  // within it (session 15 ran a first pass without the bounds, then a second with them,
+  // where a bound delayed anything: courier p05's first plan took 8.9 s of CPU, not 6.0).
+  {
+    absl::StatusOr<std::shared_ptr<const CompiledTask>> compiled =
+        CompiledTask::Create(TruckTask(10), {});
+    ASSERT_TRUE(compiled.ok()) << compiled.status();
+    TimedReach reach(compiled->get());
+    PathContext context(compiled->get());
+    std::vector<uint64_t> facts(1, 0);
+    for (FactId f : compiled->get()->task().init) facts[0] |= uint64_t{1} << f;
+    EXPECT_FALSE(reach.Reachable(facts.data(), {}, 0, context));
+    EXPECT_EQ(reach.passes(), 1);
+  }
   // Refused before searching when the office closes at 10; planned, to the tick, at 12 (the
   // drives and the load may share their instants: over-all conditions).
   SolveResult r = SolveChecked(TruckTask(10));
