@@ -713,13 +713,15 @@ bool ReachableAtFirst(const std::shared_ptr<const Task>& task, bool token_bounds
   return reach.Reachable(facts.data(), {}, 0, context);
 }
 
-TEST(DifferentialTest, ATrucksBoundsNeverPruneAPlan) {
-  std::mt19937 rng(20261226);
+// 500 random truck tasks (RandomTruckTask) against the brute force: no false "unsolvable",
+// and the truck's bound alone refuses some at once.
+void CompareTruckTasks(uint32_t seed, bool two_loads) {
+  std::mt19937 rng(seed);
   constexpr int kTasks = 500;
   Tally tally;
   int decided = 0;  // tasks whose first state only the truck's bound proves too late
   for (int i = 0; i < kTasks; ++i) {
-    const std::shared_ptr<const Task> task = RandomTruckTask(rng);
+    const std::shared_ptr<const Task> task = RandomTruckTask(rng, two_loads);
     SCOPED_TRACE(absl::StrCat("task ", i, ":", Describe(*task)));
     if (ReachableAtFirst(task, true) != ReachableAtFirst(task, false)) ++decided;
     Compare(task, &tally, /*max_uses=*/2, /*expansions=*/500);
@@ -727,32 +729,17 @@ TEST(DifferentialTest, ATrucksBoundsNeverPruneAPlan) {
   EXPECT_GT(tally.solvable, kTasks / 4);
   EXPECT_LT(tally.solvable, kTasks);
   EXPECT_GT(decided, kTasks / 20);
-  std::printf("%d truck tasks: %d solvable by brute force; planner: %d solved, %d unsolvable "
+  std::printf("%d truck tasks%s: %d solvable by brute force; planner: %d solved, %d unsolvable "
               "(%d only with mutual support at one instant), %d budget exhausted; the "
               "truck's bound alone refused %d at once\n",
-              kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
-              tally.exhausted, decided);
+              kTasks, two_loads ? " with two loads" : "", tally.solvable, tally.solved,
+              tally.unsolvable, tally.mutual_support, tally.exhausted, decided);
 }
 
+TEST(DifferentialTest, ATrucksBoundsNeverPruneAPlan) { CompareTruckTasks(20261226, false); }
+
 TEST(DifferentialTest, ATrucksBoundsFromSeveralPlacesNeverPruneAPlan) {
-  std::mt19937 rng(20261227);
-  constexpr int kTasks = 500;
-  Tally tally;
-  int decided = 0;
-  for (int i = 0; i < kTasks; ++i) {
-    const std::shared_ptr<const Task> task = RandomTruckTask(rng, /*two_loads=*/true);
-    SCOPED_TRACE(absl::StrCat("task ", i, ":", Describe(*task)));
-    if (ReachableAtFirst(task, true) != ReachableAtFirst(task, false)) ++decided;
-    Compare(task, &tally, /*max_uses=*/2, /*expansions=*/500);
-  }
-  EXPECT_GT(tally.solvable, kTasks / 4);
-  EXPECT_LT(tally.solvable, kTasks);
-  EXPECT_GT(decided, kTasks / 20);
-  std::printf("%d truck tasks with two loads: %d solvable by brute force; planner: %d solved, "
-              "%d unsolvable (%d only with mutual support at one instant), %d budget exhausted; "
-              "the truck's bound alone refused %d at once\n",
-              kTasks, tally.solvable, tally.solved, tally.unsolvable, tally.mutual_support,
-              tally.exhausted, decided);
+  CompareTruckTasks(20261227, true);
 }
 
 // Goals nothing deletes reached in an order (planner/pop/goal_order.h, issue 25 section 4): one
