@@ -458,6 +458,70 @@ int PotentialDijkstra(const std::vector<Edge>& edges, const Csr& g, const std::v
   return 1;
 }
 
+// The same distances, updated from candidates `d` (in: any values, kInfinity for none; out: the
+// distances) for the incremental checks (DcMemo): the last check's distances, or the
+// network's own earliest times. A candidate is kept when a path of tight edges (d(w) = d(v) +
+// w(v, w)) joins it to the origin: it is then the length of a real path. The others are
+// dropped, and Dijkstra on the reduced weights runs from the nodes that some edge improves,
+// so only the nodes whose distance changed (or lost the path that proved it) are ever pushed
+// (a dynamic shortest-path update in the manner of Ramalingam & Reps, the affected nodes
+// found by one scan of the edges). Exact: at the end no edge improves any node, so no
+// distance is above the true one, and every one is a real path's length, so none is below
+// (no negative cycle: the check's derived graph has none when the check succeeded). `kept`:
+// the candidates proved, `pops`: the nodes settled after. 1: done; -1: more than `budget`
+// pops (a potential far off; d is then unusable and the caller runs the full pass).
+template <bool kForward>
+int RepairDistances(const std::vector<Edge>& edges, const Csr& g, const std::vector<Time>& pot,
+                    int64_t budget, std::vector<Time>& d, std::vector<int32_t>& queue,
+                    std::vector<bool>& reached, std::vector<HeapItem>& heap, int64_t* kept,
+                    int64_t* pops) {
+  const int32_t num_nodes = static_cast<int32_t>(pot.size());
+  d.resize(num_nodes, kInfinity);
+  auto key = [&pot](int32_t v, Time dv) { return kForward ? dv - pot[v] : dv + pot[v]; };
+  auto other = [](const Edge& e) { return kForward ? e.to : e.from; };
+  d[kOrigin] = 0;
+  reached.assign(num_nodes, false);
+  reached[kOrigin] = true;
+  queue.assign(1, kOrigin);
+  for (size_t qi = 0; qi < queue.size(); ++qi) {
+    const int32_t v = queue[qi];
+    for (int32_t i = g.start[v], end = g.start[v + 1]; i < end; ++i) {
+      const Edge& e = edges[g.list[i]];
+      const int32_t w = other(e);
+      if (reached[w] || !IsFinite(d[w]) || d[w] != AddTime(d[v], e.weight)) continue;
+      reached[w] = true;
+      queue.push_back(w);
+    }
+  }
+  *kept += static_cast<int64_t>(queue.size());
+  for (int32_t v = 0; v < num_nodes; ++v) {
+    if (!reached[v]) d[v] = kInfinity;
+  }
+  heap.clear();
+  auto relax = [&](int32_t v) {
+    for (int32_t i = g.start[v], end = g.start[v + 1]; i < end; ++i) {
+      const Edge& e = edges[g.list[i]];
+      const int32_t w = other(e);
+      const Time nd = AddTime(d[v], e.weight);
+      if (nd >= d[w]) continue;
+      d[w] = nd;
+      heap.push_back({key(w, nd), w});
+      std::push_heap(heap.begin(), heap.end(), std::greater<>());
+    }
+  };
+  for (const int32_t v : queue) relax(v);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const HeapItem item = heap.back();
+    heap.pop_back();
+    if (item.dist != key(item.node, d[item.node])) continue;  // stale
+    if (--budget < 0) return -1;
+    ++*pops;
+    relax(item.node);
+  }
+  return 1;
+}
+
 // The same distances by queue-based Bellman-Ford: the fallback. False on a negative cycle.
 bool BellmanFord(const std::vector<Edge>& edges, const Csr& g, bool forward,
                  std::vector<Time>& d) {
@@ -537,7 +601,20 @@ bool Checker::ComputeBounds() {
   std::vector<int32_t> hops;
   std::vector<HeapItem> heap;
   heap.reserve(2 * num_nodes_);
-  int r = PotentialDijkstra</*kForward=*/false>(edges_, in, pot, budget, to, hops, heap);
+  // Incremental (a memo): each pass starts from candidates and settles only what they get
+  // wrong (RepairDistances); to the origin from the network's earliest times (the STN keeps
+  // them up to date on every change, and they are the answer but where derived edges or a
+  // link's delay make a difference), from the origin from the last check's distances (an
+  // execution changes the latest times of few nodes). The full passes are the fallback.
+  std::vector<bool> reached;
+  int r = -1;
+  if (memo_ != nullptr) {
+    to.resize(num_nodes_);
+    for (int32_t v = 0; v < num_nodes_; ++v) to[v] = NegateTime(pot[v]);
+    r = RepairDistances</*kForward=*/false>(edges_, in, pot, budget, to, hops, reached, heap,
+                                            &memo_->bounds_kept, &memo_->bounds_settled);
+  }
+  if (r < 0) r = PotentialDijkstra</*kForward=*/false>(edges_, in, pot, budget, to, hops, heap);
   if (r == 0) return false;  // a negative cycle: a bug upstream
   if (r < 0 && !BellmanFord(edges_, in, /*forward=*/false, to)) return false;
   for (TimepointId t = 1; folded_any_ && t < n_; ++t) {
@@ -547,9 +624,23 @@ bool Checker::ComputeBounds() {
     // pot(v) - pot(u) = to(u) - to(v) <= w(u, v): feasible.
     for (int32_t v = 0; v < num_nodes_; ++v) pot[v] = NegateTime(to[v]);
   }
-  r = PotentialDijkstra</*kForward=*/true>(edges_, out, pot, budget, from, hops, heap);
+  r = -1;
+  if (memo_ != nullptr) {
+    from.assign(num_nodes_, kInfinity);
+    for (int32_t v = 0; v < num_nodes_; ++v) {
+      const size_t s = static_cast<size_t>(Stable(v));
+      if (s < memo_->from.size()) from[v] = memo_->from[s];
+    }
+    r = RepairDistances</*kForward=*/true>(edges_, out, pot, budget, from, hops, reached, heap,
+                                           &memo_->bounds_kept, &memo_->bounds_settled);
+  }
+  if (r < 0) r = PotentialDijkstra</*kForward=*/true>(edges_, out, pot, budget, from, hops, heap);
   if (r == 0) return false;
   if (r < 0 && !BellmanFord(edges_, out, /*forward=*/true, from)) return false;
+  if (memo_ != nullptr) {  // the graph's own distances (before the pins below), by stable id
+    memo_->from.assign(2 * static_cast<size_t>(n_), kInfinity);
+    for (int32_t v = 0; v < num_nodes_; ++v) memo_->from[Stable(v)] = from[v];
+  }
   for (TimepointId t = 1; folded_any_ && t < n_; ++t) {
     if (folded_[t]) from[t] = net_.lb(t);
   }
@@ -724,6 +815,7 @@ void Checker::Remember(const std::vector<Wait>& raw_waits) {
   m.order = std::move(kept_order_);
   m.reused = static_cast<int64_t>(m.order.size());
   m.rerun = static_cast<int64_t>(fresh_order_.size());
+  m.bounds_kept = m.bounds_settled = 0;  // counted by ComputeBounds, next
   for (const int32_t v : fresh_order_) m.order.push_back(Stable(v));
   m.key_start = std::move(new_key_start_);
   m.keys = std::move(new_keys_);

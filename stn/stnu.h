@@ -111,8 +111,14 @@ struct DcMemo {
   std::vector<Key> keys;
   std::vector<int32_t> order;  // sources, each after those it went through
   std::vector<Source> sources;  // by stable id
-  // The last check's counts (for tests and benchmarks).
+  // The last check's latest times: each node's distance from the origin in the graph the
+  // bounds are computed on (by stable id; kInfinity: none), from which the next check's pass
+  // starts.
+  std::vector<Time> from;
+  // The last check's counts (for tests and benchmarks): back-propagations taken / run again;
+  // in the bounds' two passes, nodes whose candidate distance was proved / settled again.
   int64_t reused = 0, rerun = 0;
+  int64_t bounds_kept = 0, bounds_settled = 0;
 };
 
 // Checks the network's active constraints plus `links`. Executed timepoints are fixed at their

@@ -4,8 +4,9 @@
 // deadlines), executed mostly as a DC strategy would (inside the limits the check gives, ends
 // within their bounds) and sometimes not (late, outside the limits, past a deadline), every
 // state gets the same verdict, message, earliest and latest times and waits from both. And the
-// incremental check (a DcMemo carried along the sequence, folded and unfolded) against the same
-// check without one: the same result, derived edges included.
+// incremental check (a DcMemo carried along the sequence, folded and unfolded; new plan
+// versions midway, with a step added or a requirement dropped) against the same check without
+// one: the same result, derived edges included.
 
 #include <gtest/gtest.h>
 
@@ -85,11 +86,26 @@ class FoldGen : public testing::RandomGen {
     const TimepointId q = open[U(0, static_cast<int>(open.size()) - 1)];
     if (q != p) in->net.AddConstraint(e, q, 0, kInfinity).IgnoreError();
   }
+
+  void DropConstraint(FoldCase* in);
 };
+
+// Another new plan version: a requirement dropped (a goal given up, a step replanned), so that
+// some bounds loosen and the memo's distances are too tight for the new network.
+void FoldGen::DropConstraint(FoldCase* in) {
+  std::vector<ConstraintId> ids;
+  for (ConstraintId c = 0; c < in->net.num_constraint_ids(); ++c) {
+    const bool link = std::any_of(in->links.begin(), in->links.end(),
+                                  [c](const ContingentLink& l) { return l.constraint == c; });
+    if (in->net.IsActive(c) && !link) ids.push_back(c);
+  }
+  if (!ids.empty()) in->net.RemoveConstraint(ids[U(0, static_cast<int>(ids.size()) - 1)]).IgnoreError();
+}
 
 struct Tally {
   int dc = 0, not_dc = 0, folded_dc = 0;
   int64_t reused = 0, rerun = 0;  // back-propagations taken from a memo, run again
+  int64_t bounds_kept = 0, bounds_settled = 0;  // the bounds' candidates proved, nodes settled
 };
 
 struct Memos {
@@ -125,6 +141,8 @@ void Compare(const FoldCase& in, const std::string& what, Tally* tally, Memos* m
              absl::StrCat(what, " (incremental, folded)"), true);
   tally->reused += memos->folded.reused;
   tally->rerun += memos->folded.rerun;
+  tally->bounds_kept += memos->folded.bounds_kept;
+  tally->bounds_settled += memos->folded.bounds_settled;
   ExpectSame(CheckDynamicControllability(in.net, in.links, reference, &memos->unfolded), r,
              absl::StrCat(what, " (incremental, unfolded)"), true);
   ExpectSame(f, r, what, false);
@@ -168,6 +186,7 @@ void RunSequence(uint64_t seed, Tally* tally) {
         link_of[in.links.back().contingent] = static_cast<int32_t>(in.links.size()) - 1;
       }
     }
+    if (round == 20 && gen.U(0, 1) == 0) gen.DropConstraint(&in);
     for (TimepointId t = 1; t < in.net.num_timepoints(); ++t) {
       if (in.net.IsExecuted(t) || gen.U(0, 2) != 0) continue;
       Time lo = std::max<Time>(in.net.lb(t), 0), hi = std::min(in.net.ub(t), now);
@@ -204,12 +223,47 @@ TEST(StnuFoldTest, AgreesWithTheUnfoldedCheckAlongExecutions) {
     RunSequence(seed, &tally);
   }
   std::printf("DC %d (with executed timepoints %d), not DC %d; incremental: %lld back-propagations "
-              "taken, %lld run again\n",
+              "taken, %lld run again; bounds: %lld distances proved, %lld settled again\n",
               tally.dc, tally.folded_dc, tally.not_dc, static_cast<long long>(tally.reused),
-              static_cast<long long>(tally.rerun));
+              static_cast<long long>(tally.rerun), static_cast<long long>(tally.bounds_kept),
+              static_cast<long long>(tally.bounds_settled));
   EXPECT_GT(tally.folded_dc, 5000);
   EXPECT_GT(tally.not_dc, 2000);
   EXPECT_GT(tally.reused, tally.rerun);  // the memo is used, not only refilled
+  // The bounds start from their candidates, and correct some (both paths are exercised).
+  EXPECT_GT(tally.bounds_kept, 2 * tally.bounds_settled);
+  EXPECT_GT(tally.bounds_settled, 1000);
+}
+
+// The incremental check's bounds start from candidates (the network's own earliest times, the
+// last check's latest times) and keep only those that a path proves: a timepoint with a
+// deadline but nothing before it has no earliest time, although the network's potential for it
+// is its deadline; and a deadline dropped in a new plan version takes the latest times it held
+// with it, although the memo still has them.
+TEST(StnuFoldTest, TheIncrementalBoundsKeepOnlyWhatAPathProves) {
+  Network net;
+  const TimepointId a = net.AddTimepoint("A"), c = net.AddTimepoint("C"),
+                    x = net.AddTimepoint("X"), y = net.AddTimepoint("Y");
+  ASSERT_TRUE(net.AddConstraint(kOrigin, a, 0, 5).ok());
+  const ConstraintId dive = *net.AddConstraint(a, c, 2, 6, "(dive)");
+  const std::vector<ContingentLink> links = {{a, c, 2, 6, dive, "(dive)"}};
+  ASSERT_TRUE(net.AddConstraint(kOrigin, x, -kInfinity, 10).ok());  // no earliest time
+  ASSERT_TRUE(net.AddConstraint(c, y, 0, kInfinity).ok());
+  const ConstraintId deadline = *net.AddConstraint(kOrigin, y, -kInfinity, 30);
+  DcMemo memo;
+  absl::StatusOr<DcResult> r = CheckDynamicControllability(net, links, {}, &memo);
+  ASSERT_TRUE(r.ok() && r->controllable);
+  EXPECT_EQ(r->earliest[x], -kInfinity);
+  EXPECT_EQ(r->latest[x], 10);
+  EXPECT_EQ(r->latest[y], 30);
+  EXPECT_EQ(r->latest[a], 5);
+  ExpectSame(r, CheckDynamicControllability(net, links), "first check", true);
+  ASSERT_TRUE(net.RemoveConstraint(deadline).ok());
+  r = CheckDynamicControllability(net, links, {}, &memo);
+  ASSERT_TRUE(r.ok() && r->controllable);
+  EXPECT_EQ(r->latest[y], kInfinity);
+  EXPECT_EQ(r->latest[c], 11);  // A at 5 at the latest, then the dive at its longest
+  ExpectSame(r, CheckDynamicControllability(net, links), "deadline dropped", true);
 }
 
 }  // namespace
