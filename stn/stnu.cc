@@ -102,8 +102,10 @@ class Checker {
   int32_t Stable(int32_t v) const { return v < n_ ? 2 * v : 2 * links_[v - n_].contingent + 1; }
   int32_t Current(int32_t s) const;
   void BuildKeys(std::vector<int32_t>* start, std::vector<DcMemo::Key>* keys) const;
-  void Reuse();
+  bool Reuse();
   void Remember(const std::vector<Wait>& raw_waits);
+  // Whether the back-propagation from v, just run at `depth`, derived what the memo has for it.
+  bool SameAsMemo(int32_t v, size_t depth) const;
 
   const Network& net_;
   const std::vector<ContingentLink>& links_;
@@ -141,7 +143,13 @@ class Checker {
   std::vector<int32_t> new_key_start_;
   std::vector<DcMemo::Key> new_keys_;
   std::vector<bool> reused_;
-  std::vector<int32_t> kept_order_;
+  // By stable id: taken, or run again with the same derived edges and waits as in the memo (a
+  // back-propagation that went through it may then still be taken: early cutoff).
+  std::vector<bool> same_;
+  std::vector<int32_t> kept_order_;  // sources taken and run, in the order they were decided
+  // Per frame depth: the derived edges (indices) and waits (waiter, delay) it added.
+  std::vector<std::vector<int32_t>> frame_edges_;
+  std::vector<std::vector<std::pair<TimepointId, Time>>> frame_waits_;
   std::vector<std::pair<int32_t, int32_t>> reads_;
   std::vector<int32_t> fresh_order_;
 
@@ -256,7 +264,15 @@ void Checker::PushFrame(int32_t source) {
   std::vector<HeapItem>& heap = heaps_[depth];
   heap.clear();
   on_stack_[source] = true;
-  if (memo_ != nullptr) reads_.push_back({source, source});
+  if (memo_ != nullptr) {
+    reads_.push_back({source, source});
+    if (static_cast<int32_t>(frame_edges_.size()) <= depth) {
+      frame_edges_.emplace_back();
+      frame_waits_.emplace_back();
+    }
+    frame_edges_[depth].clear();
+    frame_waits_[depth].clear();
+  }
   // Morris: the queue starts with the tails of the source's incoming edges. Non-negative ones
   // would stop at once and only re-derive themselves; they are kept as `existing`, so that no
   // derived edge duplicates an edge that is at least as tight.
@@ -276,7 +292,11 @@ void Checker::FinishFrame() {
   const Frame& f = stack_.back();
   terminated_[f.source] = true;
   on_stack_[f.source] = false;
-  if (memo_ != nullptr) fresh_order_.push_back(f.source);
+  if (memo_ != nullptr) {
+    fresh_order_.push_back(f.source);
+    kept_order_.push_back(Stable(f.source));
+    same_[Stable(f.source)] = SameAsMemo(f.source, stack_.size() - 1);
+  }
   for (size_t i = log_.size(); i > f.log_start; --i) entries_[log_[i - 1].first] = log_[i - 1].second;
   log_.resize(f.log_start);
   heaps_[stack_.size() - 1].clear();
@@ -312,6 +332,7 @@ void Checker::AddDerived(int32_t from, int32_t to, Time weight, int32_t rec) {
   next_in_.push_back(in_head_[to]);
   in_head_[to] = id;
   ++result_.derived_edges;
+  if (memo_ != nullptr && rec >= 0) frame_edges_[stack_.size() - 1].push_back(id);
 }
 
 // A popped node with a negative distance is the end of a negative reduced edge u -> source.
@@ -321,6 +342,9 @@ void Checker::AddDerived(int32_t from, int32_t to, Time weight, int32_t rec) {
 // skips negative edges anyway); upper-case ones are waits, ordinary once delay <= lower.
 void Checker::RecordNegative(const Frame& f, int32_t u, Time dist, int32_t rec) {
   if (f.upper_link < 0 || -dist <= eff_lower_[f.upper_link]) {
+    if (memo_ != nullptr) {
+      frame_edges_[stack_.size() - 1].push_back(static_cast<int32_t>(edges_.size()));
+    }
     edges_.push_back({u, f.source, dist, Kind::kDerived, Side::kMax, rec});
     next_in_.push_back(-1);  // not linked: the check never walks it
     return;
@@ -328,6 +352,7 @@ void Checker::RecordNegative(const Frame& f, int32_t u, Time dist, int32_t rec) 
   if (u < n_ && contingent_of_[u] < 0 && !executed_[u]) {
     // u >= A_k + (-dist) unless C_k has happened: a wait.
     result_.waits.push_back({u, f.upper_link, -dist});
+    if (memo_ != nullptr) frame_waits_[stack_.size() - 1].push_back({u, -dist});
   }
 }
 
@@ -661,7 +686,10 @@ absl::StatusOr<DcResult> Checker::Run() {
   }
   Index();
   records_.reserve(edges_.size());
-  if (memo_ != nullptr) Reuse();
+  if (memo_ != nullptr && !Reuse()) {
+    result_.waits.clear();
+    return result_;
+  }
   for (int32_t v = 0; v < num_nodes_; ++v) {
     if (negative_[v] && !terminated_[v] && !Backprop(v)) {
       result_.waits.clear();
@@ -741,12 +769,13 @@ void Checker::BuildKeys(std::vector<int32_t>* start, std::vector<DcMemo::Key>* k
 
 // Takes from the memo every back-propagation whose inputs are as they were (DcMemo): its
 // derived edges and waits go into the graph, and its source counts as done.
-void Checker::Reuse() {
+bool Checker::Reuse() {
   DcMemo& m = *memo_;
   BuildKeys(&new_key_start_, &new_keys_);
   const int32_t num_stable = 2 * n_;
   reused_.assign(num_stable, false);
-  if (m.num_timepoints < 0) return;
+  same_.assign(num_stable, false);
+  if (m.num_timepoints < 0) return true;
   // A node that is new (timepoints added since) has changed.
   const int32_t old_stable = std::min(num_stable, 2 * m.num_timepoints);
   std::vector<bool> changed(num_stable, true);
@@ -758,7 +787,8 @@ void Checker::Reuse() {
   for (const int32_t s : m.order) {
     DcMemo::Source& src = m.sources[s];
     const int32_t v = Current(s);
-    bool ok = src.valid && v >= 0 && negative_[v] && !terminated_[v];
+    if (!src.valid || v < 0 || !negative_[v] || terminated_[v]) continue;
+    bool ok = true;
     for (size_t i = 0; ok && i < src.read.size(); ++i) {
       const int32_t r = src.read[i];
       const int32_t cr = Current(r);
@@ -766,15 +796,18 @@ void Checker::Reuse() {
         ok = false;
         break;
       }
-      // A negative node it went through: its derived edges were read too.
-      ok = !changed[r] && (r == s || !negative_[cr] || reused_[r]);
+      // A negative node it went through: its derived edges were read too (taken, or derived
+      // again the same).
+      ok = !changed[r] && (r == s || !negative_[cr] || (r < num_stable && same_[r]));
     }
     for (size_t i = 0; ok && i < src.edges.size(); ++i) ok = Current(src.edges[i].first) >= 0;
     if (!ok) {
-      src = DcMemo::Source{};
+      // Run now, so that what went through it can be decided (the memo's order puts those
+      // after it); what it runs first is run too.
+      if (!Backprop(v)) return false;
       continue;
     }
-    reused_[s] = true;
+    reused_[s] = same_[s] = true;
     kept_order_.push_back(s);
     for (const auto& [u, w] : src.edges) {
       if (w >= 0) {
@@ -787,6 +820,21 @@ void Checker::Reuse() {
     for (const auto& [waiter, delay] : src.waits) result_.waits.push_back({waiter, v - n_, delay});
     terminated_[v] = true;
   }
+  return true;
+}
+
+bool Checker::SameAsMemo(int32_t v, size_t depth) const {
+  const int32_t s = Stable(v);
+  if (memo_->num_timepoints < 0 || s >= static_cast<int32_t>(memo_->sources.size())) return false;
+  const DcMemo::Source& old = memo_->sources[s];
+  const std::vector<int32_t>& added = frame_edges_[depth];
+  const std::vector<std::pair<TimepointId, Time>>& waits = frame_waits_[depth];
+  if (!old.valid || old.edges.size() != added.size() || old.waits != waits) return false;
+  for (size_t i = 0; i < added.size(); ++i) {
+    const Edge& e = edges_[added[i]];
+    if (old.edges[i] != std::pair<int32_t, Time>(Stable(e.from), e.weight)) return false;
+  }
+  return true;
 }
 
 // The memo for the next check: the new keys, the sources taken, and those run now.
@@ -798,6 +846,9 @@ void Checker::Remember(const std::vector<Wait>& raw_waits) {
     m.sources[s] = DcMemo::Source{};
   }
   m.sources.resize(num_stable);
+  for (int32_t s = 0; s < num_stable; ++s) {
+    if (!reused_[s]) m.sources[s] = DcMemo::Source{};  // run again below, or gone
+  }
   for (const int32_t v : fresh_order_) {
     m.sources[Stable(v)] = DcMemo::Source{};
     m.sources[Stable(v)].valid = true;
@@ -813,10 +864,9 @@ void Checker::Remember(const std::vector<Wait>& raw_waits) {
     if (!reused_[s]) m.sources[s].waits.push_back({w.waiter, w.delay});
   }
   m.order = std::move(kept_order_);
-  m.reused = static_cast<int64_t>(m.order.size());
   m.rerun = static_cast<int64_t>(fresh_order_.size());
+  m.reused = static_cast<int64_t>(m.order.size()) - m.rerun;
   m.bounds_kept = m.bounds_settled = 0;  // counted by ComputeBounds, next
-  for (const int32_t v : fresh_order_) m.order.push_back(Stable(v));
   m.key_start = std::move(new_key_start_);
   m.keys = std::move(new_keys_);
   m.num_timepoints = n_;

@@ -37,6 +37,16 @@
 //       back-propagations an execution or the clock reaches (stn::DcMemo; counters reused and
 //       rerun: back-propagations per run taken as they were / run again).
 //
+//   Goal/chain<steps>/contingent_late/<full|incremental>/temporal   the first tick after a goal
+//       arrives (a new plan version: a goal step, held by the arrival at a waypoint halfway
+//       along what is left, Executive::ReplacePlan), on the same chains: four goals, one every
+//       fifth of the ticks run (10000 steps: of the first 8000), each timed
+//       (goal_tick_us / goal_tick_cpu_us, mean over the four and every iteration); the run
+//       stops after the fourth. full: the limits' check of the new version is a full (folded)
+//       one; incremental (the default): it starts from what the last check of the old version
+//       left (stn::DcMemo survives ReplacePlan; goal_reused / goal_rerun: back-propagations
+//       taken / run again in those checks).
+//
 //   cmake --build build-release-dc --target dispatch_dc_bench && build-release-dc/bench/dispatch_dc_bench
 
 #include <time.h>
@@ -53,6 +63,7 @@
 #include "executive/executive.h"
 #include "executive/sim/auv_plans.h"
 #include "executive/sim/pddl_mission.h"
+#include "executive/sim/plan_builder.h"
 #include "planner/uncertainty.h"
 
 namespace sextant::executive {
@@ -122,16 +133,42 @@ struct TickTimes {
   std::vector<double> wall_us, cpu_us;
   std::vector<bool> event;  // the tick followed an execution
   std::vector<bool> first;  // the mission's first tick (binds the plan, first DC check)
+  std::vector<bool> goal;   // the first tick after a goal arrived (a new plan version)
+  int64_t goal_reused = 0, goal_rerun = 0;  // back-propagations of those ticks' checks
   int64_t runs = 0, dc_checks = 0, unfinished = 0, errors = 0, reactions = 0;
   int64_t reused = 0, rerun = 0;
 };
+
+// A new plan version of `current`: a goal step held by the arrival (a causal link's fact)
+// of the step halfway along the steps not yet started.
+absl::StatusOr<planner::Plan> WithGoalHalfwayAlong(const planner::Plan& current, int serial) {
+  std::vector<const planner::CausalLink*> open;
+  for (const planner::CausalLink& l : current.links) {
+    if (!l.active || current.steps[l.producer].kind != planner::StepKind::kAction) continue;
+    if (!current.stn.IsExecuted(current.steps[l.producer].start)) open.push_back(&l);
+  }
+  if (open.empty()) return absl::NotFoundError("no step left to start");
+  const planner::CausalLink& l = *open[open.size() / 2];
+  sim::PlanBuilder b(current);
+  absl::StatusOr<planner::GoalId> goal =
+      b.Goal(absl::StrCat("arrival", serial), l.fact, planner::Policy::kEarliestStart, {});
+  if (!goal.ok()) return goal.status();
+  if (absl::Status st = b.Link(l.producer, l.produced_at, l.fact, b.plan().goals[*goal].step,
+                               planner::ConditionKind::kGoal);
+      !st.ok()) {
+    return st;
+  }
+  return b.Build();
+}
 
 // One mission from tick 0 until the executive is done (or `limit` ticks). `reaction_rounds`:
 // an end that falls between two ticks is applied at its own time, in a decision round of its
 // own (timed like a tick), and the plan's observation delay is 0; else it is learnt at the next
 // tick, and the delay is one tick.
+// `goal_every` > 0: a goal arrives (WithGoalHalfwayAlong) before ticks goal_every, 2
+// goal_every, ..., and the run stops after the fourth.
 absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rounds, bool fold,
-                     bool incremental, int64_t limit, TickTimes* out) {
+                     bool incremental, int64_t limit, TickTimes* out, int64_t goal_every = 0) {
   const Time delay = reaction_rounds ? 0 : m.period;
   ExecutiveOptions options;
   options.tick_period = m.period;
@@ -165,7 +202,10 @@ absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rou
     return any;
   };
   // One decision round, timed; starts the vehicle on what it dispatched.
+  bool goal_arrived = false;
   auto round = [&](const executive::Tick& tick) -> absl::Status {
+    const int64_t reused0 = (*exec)->limits().reused_backprops();
+    const int64_t rerun0 = (*exec)->limits().rerun_backprops();
     const double c0 = ThreadMicros();
     const auto t0 = std::chrono::steady_clock::now();
     absl::StatusOr<TickResult> r = (*exec)->Tick(tick);
@@ -176,6 +216,12 @@ absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rou
     out->cpu_us.push_back(c1 - c0);
     out->event.push_back(executed);
     out->first.push_back(out->first.size() == first_index);
+    out->goal.push_back(goal_arrived);
+    if (goal_arrived) {
+      out->goal_reused += (*exec)->limits().reused_backprops() - reused0;
+      out->goal_rerun += (*exec)->limits().rerun_backprops() - rerun0;
+    }
+    goal_arrived = false;
     out->errors += static_cast<int64_t>(r->errors.size());
     executed = false;
     const planner::Plan& p = (*exec)->plan();
@@ -194,7 +240,16 @@ absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rou
     return absl::OkStatus();
   };
   executive::Tick last;
+  int goals = 0;
   for (int64_t ticks = 0; ticks < limit && !(*exec)->Done(); ++ticks) {
+    if (goal_every > 0 && ticks > 0 && ticks % goal_every == 0) {
+      if (goals == 4) break;
+      absl::StatusOr<planner::Plan> next = WithGoalHalfwayAlong((*exec)->plan(), goals);
+      if (!next.ok()) return next.status();
+      if (absl::Status st = (*exec)->ReplacePlan(*std::move(next)); !st.ok()) return st;
+      goal_arrived = true;
+      ++goals;
+    }
     const executive::Tick tick = clock.Next();
     while (reaction_rounds && ticks > 0) {
       Time next = stn::kInfinity;
@@ -229,7 +284,7 @@ double Pct(std::vector<double> v, double q) {
 }
 
 void BM_RunToEnd(benchmark::State& state, int32_t chain_steps, int model, const char* policy,
-                 bool fold, bool incremental, int64_t limit) {
+                 bool fold, bool incremental, int64_t limit, int64_t goal_every) {
   const bool contingent = model != 0;
   const MissionPlan m =
       chain_steps > 0 ? ChainMission(contingent, chain_steps) : PaperMission(contingent);
@@ -240,14 +295,20 @@ void BM_RunToEnd(benchmark::State& state, int32_t chain_steps, int model, const 
   TickTimes times;
   for (auto _ : state) {
     const bool reaction_rounds = model != 2;
-    if (absl::Status st = RunOnce(m, policy, reaction_rounds, fold, incremental, limit, &times);
+    if (absl::Status st =
+            RunOnce(m, policy, reaction_rounds, fold, incremental, limit, &times, goal_every);
         !st.ok()) {
       state.SkipWithError(std::string(st.message()).c_str());
       return;
     }
   }
   std::vector<double> event_wall, event_cpu, quiet_wall, quiet_cpu, first_wall, first_cpu;
+  std::vector<double> goal_wall, goal_cpu;
   for (size_t i = 0; i < times.wall_us.size(); ++i) {
+    if (times.goal[i]) {
+      goal_wall.push_back(times.wall_us[i]);
+      goal_cpu.push_back(times.cpu_us[i]);
+    }
     if (times.first[i]) {
       first_wall.push_back(times.wall_us[i]);
       first_cpu.push_back(times.cpu_us[i]);
@@ -265,6 +326,13 @@ void BM_RunToEnd(benchmark::State& state, int32_t chain_steps, int model, const 
   state.counters["tick_max_us"] = Pct(times.wall_us, 1.0);
   state.counters["first_tick_us"] = Mean(first_wall);
   state.counters["first_tick_cpu_us"] = Mean(first_cpu);
+  if (goal_every > 0) {
+    state.counters["goal_tick_us"] = Mean(goal_wall);
+    state.counters["goal_tick_cpu_us"] = Mean(goal_cpu);
+    state.counters["goals"] = static_cast<double>(goal_wall.size()) / runs;
+    state.counters["goal_reused"] = static_cast<double>(times.goal_reused) / runs;
+    state.counters["goal_rerun"] = static_cast<double>(times.goal_rerun) / runs;
+  }
   state.counters["clock_cpu_us"] = ClockOverheadMicros();
   state.counters["event_tick_us"] = Mean(event_wall);
   state.counters["event_tick_cpu_us"] = Mean(event_cpu);
@@ -296,7 +364,7 @@ int Register() {
     for (int model = 0; model < 3; ++model) {
       benchmark::RegisterBenchmark(
           absl::StrCat("RunToEnd/paper/", models[model], "/", policy).c_str(), BM_RunToEnd,
-          0, model, policy, true, true, 100000)
+          0, model, policy, true, true, 100000, 0)
           ->Unit(benchmark::kMillisecond);
     }
   }
@@ -304,7 +372,7 @@ int Register() {
     for (int model : {0, 2}) {
       benchmark::RegisterBenchmark(
           absl::StrCat("RunToEnd/chain1000/", models[model], "/", policy).c_str(), BM_RunToEnd,
-          1000, model, policy, true, true, 100000)
+          1000, model, policy, true, true, 100000, 0)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
     }
@@ -319,9 +387,22 @@ int Register() {
       benchmark::RegisterBenchmark(
           absl::StrCat("Fold/chain", steps, "/", names[variant], "/temporal").c_str(),
           BM_RunToEnd, steps, variant == 0 ? 0 : 2, "temporal", variant >= 2, variant == 3,
-          steps >= 10000 ? 8000 : 100000)
+          steps >= 10000 ? 8000 : 100000, 0)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(steps >= 1000 ? 1 : 20);
+    }
+  }
+  // The first tick after a goal arrives, the new version's check full or incremental.
+  for (int32_t steps : {100, 1000, 10000}) {
+    const int64_t ticks = steps == 100 ? 420 : steps == 1000 ? 4160 : 8000;
+    for (const bool incremental : {false, true}) {
+      benchmark::RegisterBenchmark(
+          absl::StrCat("Goal/chain", steps, "/contingent_late/",
+                       incremental ? "incremental" : "full", "/temporal")
+              .c_str(),
+          BM_RunToEnd, steps, 2, "temporal", true, incremental, 100000, ticks / 5)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(steps >= 10000 ? 1 : steps >= 1000 ? 3 : 20);
     }
   }
   return 0;
