@@ -9,7 +9,8 @@
 // knows every duration observed so far, and what it allows only widens as ends come in early.
 // The re-check is incremental (stn::DcMemo): it re-runs only the back-propagations that the
 // execution, the clock or a running step's remaining bounds reach (and, on a new plan version,
-// the steps added or removed); same limits as a full check.
+// the steps added or removed), and its bounds settle only the timepoints whose earliest or
+// latest time changed; same limits as a full check.
 //
 // Plans without contingent steps have no limits (the STN's bounds are the whole story).
 

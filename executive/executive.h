@@ -150,7 +150,7 @@ struct ExecutiveOptions {
   // every time (the reference, for dispatch_dc_bench's side-by-side figures).
   bool fold_executed = true;
   // The limits' DC check is incremental (stn::DcMemo): after an execution it re-runs only the
-  // back-propagations the change reaches; same limits. False: a full check every time (the
+  // back-propagations the change reaches and settles only the bounds it changes; same limits. False: a full check every time (the
   // reference, for the differential test and dispatch_dc_bench).
   bool incremental_dc = true;
 };

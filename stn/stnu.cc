@@ -103,6 +103,7 @@ class Checker {
   int32_t Current(int32_t s) const;
   void BuildKeys(std::vector<int32_t>* start, std::vector<DcMemo::Key>* keys) const;
   bool Reuse();
+  bool TryTake(int32_t v);
   void Remember(const std::vector<Wait>& raw_waits);
   // Whether the back-propagation from v, just run at `depth`, derived what the memo has for it.
   bool SameAsMemo(int32_t v, size_t depth) const;
@@ -146,6 +147,8 @@ class Checker {
   // By stable id: taken, or run again with the same derived edges and waits as in the memo (a
   // back-propagation that went through it may then still be taken: early cutoff).
   std::vector<bool> same_;
+  std::vector<bool> tried_, changed_;  // by stable id: TryTake looked at it; its in-edges differ
+  bool taking_ = false;  // in Reuse: a negative node met before its turn may be taken
   std::vector<int32_t> kept_order_;  // sources taken and run, in the order they were decided
   // Per frame depth: the derived edges (indices) and waits (waiter, delay) it added.
   std::vector<std::vector<int32_t>> frame_edges_;
@@ -396,7 +399,7 @@ bool Checker::Backprop(int32_t start) {
         Fail(depth, u, e.rec);
         return false;
       }
-      if (!terminated_[u]) {
+      if (!terminated_[u] && !(taking_ && TryTake(u))) {
         stack_[depth].resume = u;
         stack_[depth].resume_rec = e.rec;
         PushFrame(u);
@@ -775,51 +778,70 @@ bool Checker::Reuse() {
   const int32_t num_stable = 2 * n_;
   reused_.assign(num_stable, false);
   same_.assign(num_stable, false);
+  tried_.assign(num_stable, false);
   if (m.num_timepoints < 0) return true;
   // A node that is new (timepoints added since) has changed.
   const int32_t old_stable = std::min(num_stable, 2 * m.num_timepoints);
-  std::vector<bool> changed(num_stable, true);
+  changed_.assign(num_stable, true);
   for (int32_t s = 0; s < old_stable; ++s) {
-    changed[s] = !std::equal(m.keys.begin() + m.key_start[s], m.keys.begin() + m.key_start[s + 1],
-                             new_keys_.begin() + new_key_start_[s],
-                             new_keys_.begin() + new_key_start_[s + 1]);
+    changed_[s] = !std::equal(m.keys.begin() + m.key_start[s],
+                              m.keys.begin() + m.key_start[s + 1],
+                              new_keys_.begin() + new_key_start_[s],
+                              new_keys_.begin() + new_key_start_[s + 1]);
   }
+  // First what is as it was, each after those it went through (the memo's order).
   for (const int32_t s : m.order) {
-    DcMemo::Source& src = m.sources[s];
     const int32_t v = Current(s);
-    if (!src.valid || v < 0 || !negative_[v] || terminated_[v]) continue;
-    bool ok = true;
-    for (size_t i = 0; ok && i < src.read.size(); ++i) {
-      const int32_t r = src.read[i];
-      const int32_t cr = Current(r);
-      if (cr < 0) {
-        ok = false;
-        break;
-      }
-      // A negative node it went through: its derived edges were read too (taken, or derived
-      // again the same).
-      ok = !changed[r] && (r == s || !negative_[cr] || (r < num_stable && same_[r]));
-    }
-    for (size_t i = 0; ok && i < src.edges.size(); ++i) ok = Current(src.edges[i].first) >= 0;
-    if (!ok) {
-      // Run now, so that what went through it can be decided (the memo's order puts those
-      // after it); what it runs first is run too.
-      if (!Backprop(v)) return false;
-      continue;
-    }
-    reused_[s] = same_[s] = true;
-    kept_order_.push_back(s);
-    for (const auto& [u, w] : src.edges) {
-      if (w >= 0) {
-        AddDerived(Current(u), v, w, -1);
-      } else {
-        edges_.push_back({Current(u), v, w, Kind::kDerived, Side::kMax, -1});
-        next_in_.push_back(-1);
-      }
-    }
-    for (const auto& [waiter, delay] : src.waits) result_.waits.push_back({waiter, v - n_, delay});
-    terminated_[v] = true;
+    if (v >= 0 && negative_[v] && !terminated_[v]) TryTake(v);
   }
+  // Then the rest in the same order, each run unless what made it wait was run again with the
+  // same result (what went through it can then be decided); what a run needs first is taken
+  // when it can be (Backprop), else run too.
+  tried_.assign(num_stable, false);
+  taking_ = true;
+  for (const int32_t s : m.order) {
+    const int32_t v = Current(s);
+    if (v < 0 || !negative_[v] || terminated_[v] || TryTake(v)) continue;
+    if (m.sources[s].valid && !Backprop(v)) return false;
+  }
+  taking_ = false;
+  return true;
+}
+
+// Takes the memo's back-propagation from negative node v (not yet done) when its inputs are as
+// they were: none of the nodes it read changed, and every negative node it went through was
+// taken or derived the same again. Its derived edges and waits go into the graph.
+bool Checker::TryTake(int32_t v) {
+  const int32_t s = Stable(v);
+  if (tried_[s]) return false;
+  tried_[s] = true;
+  const int32_t num_stable = 2 * n_;
+  if (s >= static_cast<int32_t>(memo_->sources.size())) return false;
+  const DcMemo::Source& src = memo_->sources[s];
+  if (!src.valid) return false;
+  for (const int32_t r : src.read) {
+    const int32_t cr = Current(r);
+    // A negative node it went through: its derived edges were read too (taken, or derived
+    // again the same).
+    if (cr < 0 || changed_[r] || (r != s && negative_[cr] && !(r < num_stable && same_[r]))) {
+      return false;
+    }
+  }
+  for (const auto& e : src.edges) {
+    if (Current(e.first) < 0) return false;
+  }
+  reused_[s] = same_[s] = true;
+  kept_order_.push_back(s);
+  for (const auto& [u, w] : src.edges) {
+    if (w >= 0) {
+      AddDerived(Current(u), v, w, -1);
+    } else {
+      edges_.push_back({Current(u), v, w, Kind::kDerived, Side::kMax, -1});
+      next_in_.push_back(-1);
+    }
+  }
+  for (const auto& [waiter, delay] : src.waits) result_.waits.push_back({waiter, v - n_, delay});
+  terminated_[v] = true;
   return true;
 }
 

@@ -85,9 +85,13 @@ struct DcResult {
 // back-propagation source, the nodes whose incoming edges it read and the edges it derived.
 // A back-propagation is taken as it was when none of the nodes it read has other incoming
 // edges than last time (same tails, weights, labels; executed and contingent alike) and every
-// back-propagation it went through is taken too; the others run again. The derived edges of a
+// back-propagation it went through is taken too, or was run again and derived the same edges
+// and waits as last time (early cutoff); the others run again. The derived edges of a
 // back-propagation are a function of what it reads, so the result is the same as without a
-// memo (verdict, earliest, latest, waits, derived_edges; tests/stn/stnu_fold_test.cc). A result
+// memo (verdict, earliest, latest, waits, derived_edges; tests/stn/stnu_fold_test.cc). The
+// bounds' two shortest-path passes start from candidates (to the origin: the network's own
+// earliest times; from it: the last check's latest times, kept here) and settle only the
+// nodes whose candidate no path of tight edges proves or some edge improves. A result
 // that is not controllable is the plain check's (the memo is then emptied). What is taken is
 // decided by comparing edges alone, so a memo may be given another network than the last one
 // (a new plan version with timepoints added): it is then used where the two agree. Only the
