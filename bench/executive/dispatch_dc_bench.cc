@@ -40,8 +40,10 @@
 //   Goal/chain<steps>/contingent_late/<full|incremental>/temporal   the first tick after a goal
 //       arrives (a new plan version: a goal step, held by the arrival at a waypoint halfway
 //       along what is left, Executive::ReplacePlan), on the same chains: four goals, one every
-//       fifth of the ticks run (10000 steps: of the first 8000), each timed
-//       (goal_tick_us / goal_tick_cpu_us, mean over the four and every iteration); the run
+//       fifth of the ticks run (10000 steps: of the first 8000), each timed with the new
+//       version's first check, which it forces (the limits are checked when first read)
+//       (goal_tick_us / goal_tick_cpu_us, mean over the four and every iteration;
+//       goal_check_cpu_us: the check alone); the run
 //       stops after the fourth. full: the limits' check of the new version is a full (folded)
 //       one; incremental (the default): it starts from what the last check of the old version
 //       left (stn::DcMemo survives ReplacePlan; goal_reused / goal_rerun: back-propagations
@@ -135,6 +137,7 @@ struct TickTimes {
   std::vector<bool> first;  // the mission's first tick (binds the plan, first DC check)
   std::vector<bool> goal;   // the first tick after a goal arrived (a new plan version)
   int64_t goal_reused = 0, goal_rerun = 0;  // back-propagations of those ticks' checks
+  std::vector<double> goal_check_cpu_us;    // the check alone
   int64_t runs = 0, dc_checks = 0, unfinished = 0, errors = 0, reactions = 0;
   int64_t reused = 0, rerun = 0;
 };
@@ -208,6 +211,12 @@ absl::Status RunOnce(const MissionPlan& m, const char* policy, bool reaction_rou
     const int64_t rerun0 = (*exec)->limits().rerun_backprops();
     const double c0 = ThreadMicros();
     const auto t0 = std::chrono::steady_clock::now();
+    // The limits are checked when first read: after a goal, in this round, whatever it
+    // dispatches.
+    if (goal_arrived) {
+      (*exec)->limits().Active((*exec)->plan());
+      out->goal_check_cpu_us.push_back(ThreadMicros() - c0);
+    }
     absl::StatusOr<TickResult> r = (*exec)->Tick(tick);
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = ThreadMicros();
@@ -329,6 +338,7 @@ void BM_RunToEnd(benchmark::State& state, int32_t chain_steps, int model, const 
   if (goal_every > 0) {
     state.counters["goal_tick_us"] = Mean(goal_wall);
     state.counters["goal_tick_cpu_us"] = Mean(goal_cpu);
+    state.counters["goal_check_cpu_us"] = Mean(times.goal_check_cpu_us);
     state.counters["goals"] = static_cast<double>(goal_wall.size()) / runs;
     state.counters["goal_reused"] = static_cast<double>(times.goal_reused) / runs;
     state.counters["goal_rerun"] = static_cast<double>(times.goal_rerun) / runs;
