@@ -102,8 +102,11 @@ class Checker {
   int32_t Stable(int32_t v) const { return v < n_ ? 2 * v : 2 * links_[v - n_].contingent + 1; }
   int32_t Current(int32_t s) const;
   void BuildKeys(std::vector<int32_t>* start, std::vector<DcMemo::Key>* keys) const;
-  void Reuse();
+  bool Reuse();
+  bool TryTake(int32_t v);
   void Remember(const std::vector<Wait>& raw_waits);
+  // Whether the back-propagation from v, just run at `depth`, derived what the memo has for it.
+  bool SameAsMemo(int32_t v, size_t depth) const;
 
   const Network& net_;
   const std::vector<ContingentLink>& links_;
@@ -141,7 +144,15 @@ class Checker {
   std::vector<int32_t> new_key_start_;
   std::vector<DcMemo::Key> new_keys_;
   std::vector<bool> reused_;
-  std::vector<int32_t> kept_order_;
+  // By stable id: taken, or run again with the same derived edges and waits as in the memo (a
+  // back-propagation that went through it may then still be taken: early cutoff).
+  std::vector<bool> same_;
+  std::vector<bool> tried_, changed_;  // by stable id: TryTake looked at it; its in-edges differ
+  bool taking_ = false;  // in Reuse: a negative node met before its turn may be taken
+  std::vector<int32_t> kept_order_;  // sources taken and run, in the order they were decided
+  // Per frame depth: the derived edges (indices) and waits (waiter, delay) it added.
+  std::vector<std::vector<int32_t>> frame_edges_;
+  std::vector<std::vector<std::pair<TimepointId, Time>>> frame_waits_;
   std::vector<std::pair<int32_t, int32_t>> reads_;
   std::vector<int32_t> fresh_order_;
 
@@ -256,7 +267,15 @@ void Checker::PushFrame(int32_t source) {
   std::vector<HeapItem>& heap = heaps_[depth];
   heap.clear();
   on_stack_[source] = true;
-  if (memo_ != nullptr) reads_.push_back({source, source});
+  if (memo_ != nullptr) {
+    reads_.push_back({source, source});
+    if (static_cast<int32_t>(frame_edges_.size()) <= depth) {
+      frame_edges_.emplace_back();
+      frame_waits_.emplace_back();
+    }
+    frame_edges_[depth].clear();
+    frame_waits_[depth].clear();
+  }
   // Morris: the queue starts with the tails of the source's incoming edges. Non-negative ones
   // would stop at once and only re-derive themselves; they are kept as `existing`, so that no
   // derived edge duplicates an edge that is at least as tight.
@@ -276,7 +295,11 @@ void Checker::FinishFrame() {
   const Frame& f = stack_.back();
   terminated_[f.source] = true;
   on_stack_[f.source] = false;
-  if (memo_ != nullptr) fresh_order_.push_back(f.source);
+  if (memo_ != nullptr) {
+    fresh_order_.push_back(f.source);
+    kept_order_.push_back(Stable(f.source));
+    same_[Stable(f.source)] = SameAsMemo(f.source, stack_.size() - 1);
+  }
   for (size_t i = log_.size(); i > f.log_start; --i) entries_[log_[i - 1].first] = log_[i - 1].second;
   log_.resize(f.log_start);
   heaps_[stack_.size() - 1].clear();
@@ -312,6 +335,7 @@ void Checker::AddDerived(int32_t from, int32_t to, Time weight, int32_t rec) {
   next_in_.push_back(in_head_[to]);
   in_head_[to] = id;
   ++result_.derived_edges;
+  if (memo_ != nullptr && rec >= 0) frame_edges_[stack_.size() - 1].push_back(id);
 }
 
 // A popped node with a negative distance is the end of a negative reduced edge u -> source.
@@ -321,6 +345,9 @@ void Checker::AddDerived(int32_t from, int32_t to, Time weight, int32_t rec) {
 // skips negative edges anyway); upper-case ones are waits, ordinary once delay <= lower.
 void Checker::RecordNegative(const Frame& f, int32_t u, Time dist, int32_t rec) {
   if (f.upper_link < 0 || -dist <= eff_lower_[f.upper_link]) {
+    if (memo_ != nullptr) {
+      frame_edges_[stack_.size() - 1].push_back(static_cast<int32_t>(edges_.size()));
+    }
     edges_.push_back({u, f.source, dist, Kind::kDerived, Side::kMax, rec});
     next_in_.push_back(-1);  // not linked: the check never walks it
     return;
@@ -328,6 +355,7 @@ void Checker::RecordNegative(const Frame& f, int32_t u, Time dist, int32_t rec) 
   if (u < n_ && contingent_of_[u] < 0 && !executed_[u]) {
     // u >= A_k + (-dist) unless C_k has happened: a wait.
     result_.waits.push_back({u, f.upper_link, -dist});
+    if (memo_ != nullptr) frame_waits_[stack_.size() - 1].push_back({u, -dist});
   }
 }
 
@@ -371,7 +399,7 @@ bool Checker::Backprop(int32_t start) {
         Fail(depth, u, e.rec);
         return false;
       }
-      if (!terminated_[u]) {
+      if (!terminated_[u] && !(taking_ && TryTake(u))) {
         stack_[depth].resume = u;
         stack_[depth].resume_rec = e.rec;
         PushFrame(u);
@@ -458,6 +486,70 @@ int PotentialDijkstra(const std::vector<Edge>& edges, const Csr& g, const std::v
   return 1;
 }
 
+// The same distances, updated from candidates `d` (in: any values, kInfinity for none; out: the
+// distances) for the incremental checks (DcMemo): the last check's distances, or the
+// network's own earliest times. A candidate is kept when a path of tight edges (d(w) = d(v) +
+// w(v, w)) joins it to the origin: it is then the length of a real path. The others are
+// dropped, and Dijkstra on the reduced weights runs from the nodes that some edge improves,
+// so only the nodes whose distance changed (or lost the path that proved it) are ever pushed
+// (a dynamic shortest-path update in the manner of Ramalingam & Reps, the affected nodes
+// found by one scan of the edges). Exact: at the end no edge improves any node, so no
+// distance is above the true one, and every one is a real path's length, so none is below
+// (no negative cycle: the check's derived graph has none when the check succeeded). `kept`:
+// the candidates proved, `pops`: the nodes settled after. 1: done; -1: more than `budget`
+// pops (a potential far off; d is then unusable and the caller runs the full pass).
+template <bool kForward>
+int RepairDistances(const std::vector<Edge>& edges, const Csr& g, const std::vector<Time>& pot,
+                    int64_t budget, std::vector<Time>& d, std::vector<int32_t>& queue,
+                    std::vector<bool>& reached, std::vector<HeapItem>& heap, int64_t* kept,
+                    int64_t* pops) {
+  const int32_t num_nodes = static_cast<int32_t>(pot.size());
+  d.resize(num_nodes, kInfinity);
+  auto key = [&pot](int32_t v, Time dv) { return kForward ? dv - pot[v] : dv + pot[v]; };
+  auto other = [](const Edge& e) { return kForward ? e.to : e.from; };
+  d[kOrigin] = 0;
+  reached.assign(num_nodes, false);
+  reached[kOrigin] = true;
+  queue.assign(1, kOrigin);
+  for (size_t qi = 0; qi < queue.size(); ++qi) {
+    const int32_t v = queue[qi];
+    for (int32_t i = g.start[v], end = g.start[v + 1]; i < end; ++i) {
+      const Edge& e = edges[g.list[i]];
+      const int32_t w = other(e);
+      if (reached[w] || !IsFinite(d[w]) || d[w] != AddTime(d[v], e.weight)) continue;
+      reached[w] = true;
+      queue.push_back(w);
+    }
+  }
+  *kept += static_cast<int64_t>(queue.size());
+  for (int32_t v = 0; v < num_nodes; ++v) {
+    if (!reached[v]) d[v] = kInfinity;
+  }
+  heap.clear();
+  auto relax = [&](int32_t v) {
+    for (int32_t i = g.start[v], end = g.start[v + 1]; i < end; ++i) {
+      const Edge& e = edges[g.list[i]];
+      const int32_t w = other(e);
+      const Time nd = AddTime(d[v], e.weight);
+      if (nd >= d[w]) continue;
+      d[w] = nd;
+      heap.push_back({key(w, nd), w});
+      std::push_heap(heap.begin(), heap.end(), std::greater<>());
+    }
+  };
+  for (const int32_t v : queue) relax(v);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const HeapItem item = heap.back();
+    heap.pop_back();
+    if (item.dist != key(item.node, d[item.node])) continue;  // stale
+    if (--budget < 0) return -1;
+    ++*pops;
+    relax(item.node);
+  }
+  return 1;
+}
+
 // The same distances by queue-based Bellman-Ford: the fallback. False on a negative cycle.
 bool BellmanFord(const std::vector<Edge>& edges, const Csr& g, bool forward,
                  std::vector<Time>& d) {
@@ -537,7 +629,20 @@ bool Checker::ComputeBounds() {
   std::vector<int32_t> hops;
   std::vector<HeapItem> heap;
   heap.reserve(2 * num_nodes_);
-  int r = PotentialDijkstra</*kForward=*/false>(edges_, in, pot, budget, to, hops, heap);
+  // Incremental (a memo): each pass starts from candidates and settles only what they get
+  // wrong (RepairDistances); to the origin from the network's earliest times (the STN keeps
+  // them up to date on every change, and they are the answer but where derived edges or a
+  // link's delay make a difference), from the origin from the last check's distances (an
+  // execution changes the latest times of few nodes). The full passes are the fallback.
+  std::vector<bool> reached;
+  int r = -1;
+  if (memo_ != nullptr) {
+    to.resize(num_nodes_);
+    for (int32_t v = 0; v < num_nodes_; ++v) to[v] = NegateTime(pot[v]);
+    r = RepairDistances</*kForward=*/false>(edges_, in, pot, budget, to, hops, reached, heap,
+                                            &memo_->bounds_kept, &memo_->bounds_settled);
+  }
+  if (r < 0) r = PotentialDijkstra</*kForward=*/false>(edges_, in, pot, budget, to, hops, heap);
   if (r == 0) return false;  // a negative cycle: a bug upstream
   if (r < 0 && !BellmanFord(edges_, in, /*forward=*/false, to)) return false;
   for (TimepointId t = 1; folded_any_ && t < n_; ++t) {
@@ -547,9 +652,23 @@ bool Checker::ComputeBounds() {
     // pot(v) - pot(u) = to(u) - to(v) <= w(u, v): feasible.
     for (int32_t v = 0; v < num_nodes_; ++v) pot[v] = NegateTime(to[v]);
   }
-  r = PotentialDijkstra</*kForward=*/true>(edges_, out, pot, budget, from, hops, heap);
+  r = -1;
+  if (memo_ != nullptr) {
+    from.assign(num_nodes_, kInfinity);
+    for (int32_t v = 0; v < num_nodes_; ++v) {
+      const size_t s = static_cast<size_t>(Stable(v));
+      if (s < memo_->from.size()) from[v] = memo_->from[s];
+    }
+    r = RepairDistances</*kForward=*/true>(edges_, out, pot, budget, from, hops, reached, heap,
+                                           &memo_->bounds_kept, &memo_->bounds_settled);
+  }
+  if (r < 0) r = PotentialDijkstra</*kForward=*/true>(edges_, out, pot, budget, from, hops, heap);
   if (r == 0) return false;
   if (r < 0 && !BellmanFord(edges_, out, /*forward=*/true, from)) return false;
+  if (memo_ != nullptr) {  // the graph's own distances (before the pins below), by stable id
+    memo_->from.assign(2 * static_cast<size_t>(n_), kInfinity);
+    for (int32_t v = 0; v < num_nodes_; ++v) memo_->from[Stable(v)] = from[v];
+  }
   for (TimepointId t = 1; folded_any_ && t < n_; ++t) {
     if (folded_[t]) from[t] = net_.lb(t);
   }
@@ -570,7 +689,10 @@ absl::StatusOr<DcResult> Checker::Run() {
   }
   Index();
   records_.reserve(edges_.size());
-  if (memo_ != nullptr) Reuse();
+  if (memo_ != nullptr && !Reuse()) {
+    result_.waits.clear();
+    return result_;
+  }
   for (int32_t v = 0; v < num_nodes_; ++v) {
     if (negative_[v] && !terminated_[v] && !Backprop(v)) {
       result_.waits.clear();
@@ -650,52 +772,91 @@ void Checker::BuildKeys(std::vector<int32_t>* start, std::vector<DcMemo::Key>* k
 
 // Takes from the memo every back-propagation whose inputs are as they were (DcMemo): its
 // derived edges and waits go into the graph, and its source counts as done.
-void Checker::Reuse() {
+bool Checker::Reuse() {
   DcMemo& m = *memo_;
   BuildKeys(&new_key_start_, &new_keys_);
   const int32_t num_stable = 2 * n_;
   reused_.assign(num_stable, false);
-  if (m.num_timepoints < 0) return;
+  same_.assign(num_stable, false);
+  tried_.assign(num_stable, false);
+  if (m.num_timepoints < 0) return true;
   // A node that is new (timepoints added since) has changed.
   const int32_t old_stable = std::min(num_stable, 2 * m.num_timepoints);
-  std::vector<bool> changed(num_stable, true);
+  changed_.assign(num_stable, true);
   for (int32_t s = 0; s < old_stable; ++s) {
-    changed[s] = !std::equal(m.keys.begin() + m.key_start[s], m.keys.begin() + m.key_start[s + 1],
-                             new_keys_.begin() + new_key_start_[s],
-                             new_keys_.begin() + new_key_start_[s + 1]);
+    changed_[s] = !std::equal(m.keys.begin() + m.key_start[s],
+                              m.keys.begin() + m.key_start[s + 1],
+                              new_keys_.begin() + new_key_start_[s],
+                              new_keys_.begin() + new_key_start_[s + 1]);
   }
+  // First what is as it was, each after those it went through (the memo's order).
   for (const int32_t s : m.order) {
-    DcMemo::Source& src = m.sources[s];
     const int32_t v = Current(s);
-    bool ok = src.valid && v >= 0 && negative_[v] && !terminated_[v];
-    for (size_t i = 0; ok && i < src.read.size(); ++i) {
-      const int32_t r = src.read[i];
-      const int32_t cr = Current(r);
-      if (cr < 0) {
-        ok = false;
-        break;
-      }
-      // A negative node it went through: its derived edges were read too.
-      ok = !changed[r] && (r == s || !negative_[cr] || reused_[r]);
-    }
-    for (size_t i = 0; ok && i < src.edges.size(); ++i) ok = Current(src.edges[i].first) >= 0;
-    if (!ok) {
-      src = DcMemo::Source{};
-      continue;
-    }
-    reused_[s] = true;
-    kept_order_.push_back(s);
-    for (const auto& [u, w] : src.edges) {
-      if (w >= 0) {
-        AddDerived(Current(u), v, w, -1);
-      } else {
-        edges_.push_back({Current(u), v, w, Kind::kDerived, Side::kMax, -1});
-        next_in_.push_back(-1);
-      }
-    }
-    for (const auto& [waiter, delay] : src.waits) result_.waits.push_back({waiter, v - n_, delay});
-    terminated_[v] = true;
+    if (v >= 0 && negative_[v] && !terminated_[v]) TryTake(v);
   }
+  // Then the rest in the same order, each run unless what made it wait was run again with the
+  // same result (what went through it can then be decided); what a run needs first is taken
+  // when it can be (Backprop), else run too.
+  tried_.assign(num_stable, false);
+  taking_ = true;
+  for (const int32_t s : m.order) {
+    const int32_t v = Current(s);
+    if (v < 0 || !negative_[v] || terminated_[v] || TryTake(v)) continue;
+    if (m.sources[s].valid && !Backprop(v)) return false;
+  }
+  taking_ = false;
+  return true;
+}
+
+// Takes the memo's back-propagation from negative node v (not yet done) when its inputs are as
+// they were: none of the nodes it read changed, and every negative node it went through was
+// taken or derived the same again. Its derived edges and waits go into the graph.
+bool Checker::TryTake(int32_t v) {
+  const int32_t s = Stable(v);
+  if (tried_[s]) return false;
+  tried_[s] = true;
+  const int32_t num_stable = 2 * n_;
+  if (s >= static_cast<int32_t>(memo_->sources.size())) return false;
+  const DcMemo::Source& src = memo_->sources[s];
+  if (!src.valid) return false;
+  for (const int32_t r : src.read) {
+    const int32_t cr = Current(r);
+    // A negative node it went through: its derived edges were read too (taken, or derived
+    // again the same).
+    if (cr < 0 || changed_[r] || (r != s && negative_[cr] && !(r < num_stable && same_[r]))) {
+      return false;
+    }
+  }
+  for (const auto& e : src.edges) {
+    if (Current(e.first) < 0) return false;
+  }
+  reused_[s] = same_[s] = true;
+  kept_order_.push_back(s);
+  for (const auto& [u, w] : src.edges) {
+    if (w >= 0) {
+      AddDerived(Current(u), v, w, -1);
+    } else {
+      edges_.push_back({Current(u), v, w, Kind::kDerived, Side::kMax, -1});
+      next_in_.push_back(-1);
+    }
+  }
+  for (const auto& [waiter, delay] : src.waits) result_.waits.push_back({waiter, v - n_, delay});
+  terminated_[v] = true;
+  return true;
+}
+
+bool Checker::SameAsMemo(int32_t v, size_t depth) const {
+  const int32_t s = Stable(v);
+  if (memo_->num_timepoints < 0 || s >= static_cast<int32_t>(memo_->sources.size())) return false;
+  const DcMemo::Source& old = memo_->sources[s];
+  const std::vector<int32_t>& added = frame_edges_[depth];
+  const std::vector<std::pair<TimepointId, Time>>& waits = frame_waits_[depth];
+  if (!old.valid || old.edges.size() != added.size() || old.waits != waits) return false;
+  for (size_t i = 0; i < added.size(); ++i) {
+    const Edge& e = edges_[added[i]];
+    if (old.edges[i] != std::pair<int32_t, Time>(Stable(e.from), e.weight)) return false;
+  }
+  return true;
 }
 
 // The memo for the next check: the new keys, the sources taken, and those run now.
@@ -707,6 +868,9 @@ void Checker::Remember(const std::vector<Wait>& raw_waits) {
     m.sources[s] = DcMemo::Source{};
   }
   m.sources.resize(num_stable);
+  for (int32_t s = 0; s < num_stable; ++s) {
+    if (!reused_[s]) m.sources[s] = DcMemo::Source{};  // run again below, or gone
+  }
   for (const int32_t v : fresh_order_) {
     m.sources[Stable(v)] = DcMemo::Source{};
     m.sources[Stable(v)].valid = true;
@@ -722,9 +886,9 @@ void Checker::Remember(const std::vector<Wait>& raw_waits) {
     if (!reused_[s]) m.sources[s].waits.push_back({w.waiter, w.delay});
   }
   m.order = std::move(kept_order_);
-  m.reused = static_cast<int64_t>(m.order.size());
   m.rerun = static_cast<int64_t>(fresh_order_.size());
-  for (const int32_t v : fresh_order_) m.order.push_back(Stable(v));
+  m.reused = static_cast<int64_t>(m.order.size()) - m.rerun;
+  m.bounds_kept = m.bounds_settled = 0;  // counted by ComputeBounds, next
   m.key_start = std::move(new_key_start_);
   m.keys = std::move(new_keys_);
   m.num_timepoints = n_;
